@@ -1,0 +1,197 @@
+use nalgebra::{DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+use crate::model::{Data, Model};
+use crate::spatial::{Force, Motion, Se3};
+
+/// Computes the world placement of every link, `data.omi[link]`, for configuration `q`.
+///
+/// # Panics
+/// If `q.len() != model.nq()`.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {
+    update_placements(model, data, q);
+    for (omi, oxi) in data.omi.iter_mut().zip(&data.oxi) {
+        *omi = oxi.to_isometry();
+    }
+}
+
+/// Computes link world placements (`data.omi`) and link twists for `(q, v)`, for
+/// [`point_velocity`]; the contact model needs both before [`aba`](crate::algorithm::aba).
+///
+/// # Panics
+/// If `q.len() != model.nq()` or `v.len() != model.nv()`.
+pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &DVector<f64>, v: &DVector<f64>) {
+    forward_kinematics(model, data, q);
+    update_velocities(model, data, Some(v));
+}
+
+/// World-frame velocity of the material point of `link` at world position `p`, from the twists
+/// of the last [`forward_kinematics_velocity`] (or any algorithm that took `v`).
+#[inline]
+pub fn point_velocity(data: &Data, link: usize, p: &Vector3<f64>) -> Vector3<f64> {
+    let x = &data.oxi[link];
+    let tw = &data.v[link];
+    let r_local = x.rotation.transpose() * (p - x.translation);
+    x.rotation * (tw.linear + tw.angular.cross(&r_local))
+}
+
+/// Placement of the free-flyer base in the world from `q = [p, (x, y, z, w), …]`; the
+/// quaternion is normalised here so a slightly drifted `q` still gives a rotation.
+pub(crate) fn base_placement(q: &DVector<f64>) -> Se3 {
+    let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]));
+    Se3::new(
+        *quat.to_rotation_matrix().matrix(),
+        Vector3::new(q[0], q[1], q[2]),
+    )
+}
+
+/// Rotation by `angle` about the unit `axis` (Rodrigues: `cos 1 + sin [a]× + (1 − cos) a aᵀ`).
+#[inline]
+fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    let k = 1.0 - c;
+    Matrix3::new(
+        c + k * x * x,
+        k * x * y - s * z,
+        k * x * z + s * y,
+        k * x * y + s * z,
+        c + k * y * y,
+        k * y * z - s * x,
+        k * x * z - s * y,
+        k * y * z + s * x,
+        c + k * z * z,
+    )
+}
+
+/// Fills `data.limi` (placement in the parent) and `data.oxi` (in the world) for `q`.
+pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
+    assert_eq!(
+        q.len(),
+        model.nq(),
+        "q has length {}, model nq is {}",
+        q.len(),
+        model.nq()
+    );
+    let root = if model.is_floating_base() {
+        base_placement(q)
+    } else {
+        Se3::identity()
+    };
+    data.limi[0] = root;
+    data.oxi[0] = root;
+    let q_joints = &q.as_slice()[model.base_nq()..];
+    for (j, (joint, &angle)) in model.joints.iter().zip(q_joints).enumerate() {
+        let i = j + 1;
+        let link = &model.links[i];
+        let turn = Se3::new(axis_rotation(&joint.axis, angle), Vector3::zeros());
+        data.limi[i] = link.placement * turn;
+        data.oxi[i] = data.oxi[parent(model, i)] * data.limi[i];
+    }
+}
+
+/// Fills `data.v` (link twists) and `data.c` (`v ×ₘ S q̇`) from `data.limi` and `v`
+/// (`None` = all zero). Requires [`update_placements`] first.
+pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: Option<&DVector<f64>>) {
+    let Some(v) = v else {
+        data.v.fill(Motion::zero());
+        data.c.fill(Motion::zero());
+        return;
+    };
+    assert_eq!(
+        v.len(),
+        model.nv(),
+        "v has length {}, model nv is {}",
+        v.len(),
+        model.nv()
+    );
+    data.v[0] = if model.is_floating_base() {
+        base_motion(v)
+    } else {
+        Motion::zero()
+    };
+    data.c[0] = Motion::zero();
+    for j in 0..model.njoints() {
+        let i = j + 1;
+        let s_qd = joint_motion(model, j, v[model.base_nv() + j]);
+        let vi = data.limi[i].act_inv_motion(&data.v[parent(model, i)]) + s_qd;
+        data.c[i] = vi.cross(&s_qd);
+        data.v[i] = vi;
+    }
+}
+
+/// The base block `[linear; angular]` of a `v`-like vector as a motion.
+#[inline]
+pub(crate) fn base_motion(v: &DVector<f64>) -> Motion {
+    Motion::new(
+        Vector3::new(v[0], v[1], v[2]),
+        Vector3::new(v[3], v[4], v[5]),
+    )
+}
+
+/// Joint `j`'s motion subspace times a rate: `S q̇ = [0; axis q̇]` in the child frame.
+#[inline]
+pub(crate) fn joint_motion(model: &Model, j: usize, rate: f64) -> Motion {
+    Motion::new(Vector3::zeros(), model.joints[j].axis.into_inner() * rate)
+}
+
+/// Projection `Sᵀ f` of a link-frame force on joint `j`'s axis.
+#[inline]
+pub(crate) fn joint_projection(model: &Model, j: usize, f: &Force) -> f64 {
+    model.joints[j].axis.dot(&f.angular)
+}
+
+/// Parent index of a non-root link (the loader guarantees every link but 0 has one).
+#[inline]
+pub(crate) fn parent(model: &Model, link: usize) -> usize {
+    model.links[link].parent.unwrap_or(0)
+}
+
+/// External force on `link` in its own frame; `f_ext` is world-frame about the origin.
+#[inline]
+pub(crate) fn local_external_force(data: &Data, f_ext: &[Force], link: usize) -> Force {
+    match f_ext.get(link) {
+        Some(f) => data.oxi[link].act_inv_force(f),
+        None => Force::zero(),
+    }
+}
+
+/// Checks that `f_ext` is empty or has one entry per link.
+pub(crate) fn check_external_forces(model: &Model, f_ext: &[Force]) {
+    assert!(
+        f_ext.is_empty() || f_ext.len() == model.nlinks(),
+        "f_ext has {} entries; expected 0 or one per link ({})",
+        f_ext.len(),
+        model.nlinks()
+    );
+}
+
+/// The gravity field as a spatial acceleration in the root frame, `[Rᵀ g; 0]`.
+#[inline]
+pub(crate) fn root_gravity(model: &Model, data: &Data) -> Motion {
+    Motion::new(
+        data.oxi[0].rotation.tr_mul(&model.gravity),
+        Vector3::zeros(),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Rotation3, Unit};
+
+    #[test]
+    fn axis_rotation_matches_nalgebra() {
+        let axis = Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
+        let r = axis_rotation(&axis, 0.7);
+        let reference = Rotation3::from_axis_angle(&axis, 0.7);
+        assert!((r - reference.matrix()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn pitch_of_a_leg_swings_the_foot_backward() {
+        // SPEC.md: R_y(θ) applied to (0, 0, −1) gives (−sin θ, 0, −cos θ).
+        let r = axis_rotation(&Vector3::y(), 0.4);
+        let foot = r * Vector3::new(0.0, 0.0, -1.0);
+        assert!((foot - Vector3::new(-(0.4f64).sin(), 0.0, -(0.4f64).cos())).norm() < 1e-15);
+    }
+}

@@ -1,0 +1,118 @@
+//! The measured zero-moment point and the support polygon.
+//!
+//! Definition used everywhere in gaitlab (and logged as `zmp/measured`): the point `p` on the
+//! horizontal plane `z = z0` about which the net contact wrench has no horizontal moment,
+//!
+//! `p_x = Σ (x_i f_zi − (z_i − z0) f_xi) / Σ f_zi`,  `p_y = Σ (y_i f_zi − (z_i − z0) f_yi) / Σ f_zi`,
+//!
+//! with `z0` the height of the lowest loaded contact point. On flat ground (all `z_i = z0`) it
+//! is the centre of pressure; in double support on two treads it stays the exact ZMP of the
+//! net contact wrench on the lower tread's plane (Sardain & Bessonnet 2004), which the plain
+//! centre of pressure of vertical forces would not be.
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::contact::ContactPoint;
+use crate::gait::polygon;
+
+/// Contacts carrying less than this normal force (N) do not count as loaded.
+pub const LOADED_FORCE_N: f64 = 0.5;
+
+/// The ZMP (see the module docs) of the contacts, or `None` when nothing is loaded.
+pub fn measured_zmp(contacts: &[ContactPoint]) -> Option<Vector3<f64>> {
+    let loaded = || contacts.iter().filter(|c| c.force.z > LOADED_FORCE_N);
+    let z0 = loaded().map(|c| c.position.z).fold(f64::INFINITY, f64::min);
+    if !z0.is_finite() {
+        return None;
+    }
+    let (mut sx, mut sy, mut fz) = (0.0, 0.0, 0.0);
+    for c in loaded() {
+        let dz = c.position.z - z0;
+        sx += c.position.x * c.force.z - dz * c.force.x;
+        sy += c.position.y * c.force.z - dz * c.force.y;
+        fz += c.force.z;
+    }
+    Some(Vector3::new(sx / fz, sy / fz, z0))
+}
+
+/// Convex hull (counter-clockwise) of the loaded contact points projected on the ground plane.
+pub fn support_polygon(contacts: &[ContactPoint]) -> Vec<Vector2<f64>> {
+    let pts: Vec<Vector2<f64>> = contacts
+        .iter()
+        .filter(|c| c.force.z > LOADED_FORCE_N)
+        .map(|c| c.position.xy())
+        .collect();
+    polygon::convex_hull(&pts)
+}
+
+/// The balance state of one instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Balance {
+    /// Measured ZMP, if any contact is loaded.
+    pub zmp: Option<Vector3<f64>>,
+    /// Support polygon (counter-clockwise), possibly degenerate.
+    pub polygon: Vec<Vector2<f64>>,
+    /// Signed distance (m) from the ZMP to the polygon's edge, positive inside.
+    pub margin: Option<f64>,
+}
+
+impl Balance {
+    /// Computes ZMP, support polygon and margin from the contact points.
+    pub fn from_contacts(contacts: &[ContactPoint]) -> Self {
+        let zmp = measured_zmp(contacts);
+        let polygon = support_polygon(contacts);
+        let margin = match zmp {
+            Some(p) if polygon.len() >= 3 => Some(polygon::signed_distance(&polygon, p.xy())),
+            _ => None,
+        };
+        Self { zmp, polygon, margin }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cp(x: f64, y: f64, z: f64, f: Vector3<f64>) -> ContactPoint {
+        ContactPoint {
+            link: 0,
+            foot: 0,
+            position: Vector3::new(x, y, z),
+            normal: Vector3::z(),
+            depth: 1e-3,
+            force: f,
+        }
+    }
+
+    #[test]
+    fn zmp_is_centre_of_pressure_on_flat_ground() {
+        let c = [
+            cp(0.0, 0.0, 0.0, Vector3::new(0.0, 0.0, 10.0)),
+            cp(0.1, 0.0, 0.0, Vector3::new(0.0, 0.0, 30.0)),
+            cp(0.1, 0.1, 0.0, Vector3::new(0.0, 0.0, 0.1)), // unloaded: ignored
+        ];
+        let p = measured_zmp(&c).unwrap();
+        assert!((p - Vector3::new(0.075, 0.0, 0.0)).norm() < 1e-15);
+        assert_eq!(support_polygon(&c).len(), 2);
+    }
+
+    #[test]
+    fn zmp_on_two_treads_accounts_for_horizontal_forces() {
+        // Upper contact 0.03 m higher pushing forward 2 N: its moment about the lower plane
+        // shifts the ZMP back by 0.03·2/20 = 3 mm.
+        let c = [
+            cp(0.0, 0.0, 0.0, Vector3::new(0.0, 0.0, 10.0)),
+            cp(0.2, 0.0, 0.03, Vector3::new(2.0, 0.0, 10.0)),
+        ];
+        let p = measured_zmp(&c).unwrap();
+        assert!((p.x - (0.1 - 0.003)).abs() < 1e-15);
+        assert_eq!(p.z, 0.0);
+    }
+
+    #[test]
+    fn nothing_loaded_means_no_zmp() {
+        assert!(measured_zmp(&[]).is_none());
+        let b = Balance::from_contacts(&[]);
+        assert!(b.margin.is_none() && b.polygon.is_empty());
+    }
+}

@@ -1,0 +1,212 @@
+//! Contact detection with parry3d-f64 and the per-step contact forces.
+
+use nalgebra::{Isometry3, Vector3};
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry3d_f64::math::{Pose, Rotation, Vector};
+use parry3d_f64::query::{self, ContactManifold};
+use parry3d_f64::query::details::contact_manifold_cuboid_cuboid;
+use parry3d_f64::shape::{Cuboid, Shape, SharedShape};
+
+use super::force::{friction_force, normal_force, ContactParams};
+use crate::terrain::Terrain;
+
+/// A collision shape attached to a link.
+#[derive(Clone)]
+pub struct ContactBody {
+    /// Index of the link that carries the shape.
+    pub link: usize,
+    /// Placement of the shape in the link frame.
+    pub local: Isometry3<f64>,
+    /// The shape itself.
+    pub shape: SharedShape,
+    /// Feet get contact forces; any other body touching the terrain is a fall.
+    pub is_foot: bool,
+}
+
+/// The static part of contact: the terrain boxes and the robot's collision bodies.
+#[derive(Clone)]
+pub struct ContactGeometry {
+    boxes: Vec<(Pose, Cuboid, Aabb)>,
+    bodies: Vec<ContactBody>,
+    feet: Vec<usize>,
+}
+
+/// A contact point with its force, for the episode's metrics and the recording.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactPoint {
+    /// Link the force acts on.
+    pub link: usize,
+    /// Index of the foot body in [`ContactGeometry::feet`] order.
+    pub foot: usize,
+    /// Contact point on the foot, world frame (m).
+    pub position: Vector3<f64>,
+    /// Unit normal pointing from the terrain into the foot.
+    pub normal: Vector3<f64>,
+    /// Penetration depth (m, positive inside).
+    pub depth: f64,
+    /// Force on the foot, world frame (N).
+    pub force: Vector3<f64>,
+}
+
+/// Per-point friction anchor carried by parry's contact tracking.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Anchor {
+    position: [f64; 3],
+    active: bool,
+}
+
+/// The mutable part of contact: one persistent manifold per (foot, terrain box) pair.
+#[derive(Clone, Default)]
+pub struct ContactState {
+    manifolds: Vec<ContactManifold<(), Anchor>>,
+}
+
+fn to_pose(iso: &Isometry3<f64>) -> Pose {
+    let t = iso.translation.vector;
+    let r = iso.rotation.coords; // (i, j, k, w)
+    Pose::from_parts(
+        Vector::new(t.x, t.y, t.z),
+        Rotation::from_xyzw(r.x, r.y, r.z, r.w),
+    )
+}
+
+fn to_na(v: Vector) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}
+
+impl ContactGeometry {
+    /// Builds the geometry from the terrain's boxes and the robot's collision bodies.
+    ///
+    /// Feet must be cuboids (a sole plate), so that each foot–box pair yields a face–face
+    /// manifold of up to four points.
+    pub fn new(terrain: &Terrain, bodies: Vec<ContactBody>) -> Result<Self, String> {
+        let boxes = terrain
+            .boxes
+            .iter()
+            .map(|b| {
+                let pose = Pose::from_translation(Vector::new(b.center.x, b.center.y, b.center.z));
+                let h = b.half_extents;
+                let cuboid = Cuboid::new(Vector::new(h.x, h.y, h.z));
+                let aabb = cuboid.compute_aabb(&pose);
+                (pose, cuboid, aabb)
+            })
+            .collect();
+        let mut feet = Vec::new();
+        for (i, b) in bodies.iter().enumerate() {
+            if b.is_foot {
+                if b.shape.as_cuboid().is_none() {
+                    return Err(format!("foot body on link {} is not a box", b.link));
+                }
+                feet.push(i);
+            }
+        }
+        Ok(Self { boxes, bodies, feet })
+    }
+
+    /// The collision bodies, in the order given to [`ContactGeometry::new`].
+    pub fn bodies(&self) -> &[ContactBody] {
+        &self.bodies
+    }
+
+    /// Indices into [`ContactGeometry::bodies`] of the feet.
+    pub fn feet(&self) -> &[usize] {
+        &self.feet
+    }
+
+    /// A fresh contact state (no manifolds, no anchors).
+    pub fn new_state(&self) -> ContactState {
+        ContactState {
+            manifolds: vec![ContactManifold::new(); self.feet.len() * self.boxes.len()],
+        }
+    }
+
+    /// The first non-foot body that touches the terrain, if any (a fall).
+    ///
+    /// `link_pose[l]` is link `l`'s world placement.
+    pub fn non_foot_touch(&self, link_pose: &[Isometry3<f64>]) -> Option<usize> {
+        for body in self.bodies.iter().filter(|b| !b.is_foot) {
+            let pose = to_pose(&(link_pose[body.link] * body.local));
+            let aabb = body.shape.compute_aabb(&pose);
+            for (bpose, cuboid, baabb) in &self.boxes {
+                if !aabb.intersects(baabb) {
+                    continue;
+                }
+                let hit = query::intersection_test(&pose, body.shape.as_ref(), bpose, cuboid)
+                    .map(|r| r.intersecting)
+                    .unwrap_or(true);
+                if hit {
+                    return Some(body.link);
+                }
+            }
+        }
+        None
+    }
+
+    /// Detects foot contacts and computes their forces, appending them to `out` (cleared first).
+    ///
+    /// `link_pose[l]` is link `l`'s world placement, `link_velocity(l, p)` the world velocity of
+    /// the material point of link `l` at world position `p`. Friction anchors in `state` are
+    /// updated (they slide when a point slips).
+    pub fn contact_forces(
+        &self,
+        params: &ContactParams,
+        friction: f64,
+        state: &mut ContactState,
+        link_pose: &[Isometry3<f64>],
+        link_velocity: impl Fn(usize, &Vector3<f64>) -> Vector3<f64>,
+        out: &mut Vec<ContactPoint>,
+    ) {
+        out.clear();
+        let nb = self.boxes.len();
+        for (fi, &bi) in self.feet.iter().enumerate() {
+            let body = &self.bodies[bi];
+            let foot_iso = link_pose[body.link] * body.local;
+            let pose1 = to_pose(&foot_iso);
+            let cuboid1 = body.shape.as_cuboid().expect("checked in new");
+            let aabb1 = cuboid1.compute_aabb(&pose1).loosened(params.prediction);
+            for (k, (pose2, cuboid2, aabb2)) in self.boxes.iter().enumerate() {
+                let manifold = &mut state.manifolds[fi * nb + k];
+                if !aabb1.intersects(aabb2) {
+                    manifold.clear();
+                    continue;
+                }
+                let pos12 = pose1.inv_mul(pose2);
+                contact_manifold_cuboid_cuboid(&pos12, cuboid1, cuboid2, params.prediction, manifold);
+                let n_foot_out = to_na(pose1.rotation * manifold.local_n1);
+                let normal = -n_foot_out; // from the terrain into the foot
+                for pt in manifold.points.iter_mut() {
+                    let depth = -pt.dist;
+                    if depth <= 0.0 {
+                        pt.data.active = false;
+                        continue;
+                    }
+                    let position = to_na(pose1 * pt.local_p1);
+                    let vel = link_velocity(body.link, &position);
+                    let v_n = vel.dot(&normal);
+                    let v_t = vel - normal * v_n;
+                    let f_n = normal_force(params, depth, -v_n);
+                    let mut anchor = if pt.data.active {
+                        Vector3::from(pt.data.position)
+                    } else {
+                        position
+                    };
+                    let f_t = if f_n > 0.0 {
+                        friction_force(params, &position, &mut anchor, &v_t, &normal, friction, f_n)
+                    } else {
+                        anchor = position;
+                        Vector3::zeros()
+                    };
+                    pt.data = Anchor { position: anchor.into(), active: true };
+                    out.push(ContactPoint {
+                        link: body.link,
+                        foot: fi,
+                        position,
+                        normal,
+                        depth,
+                        force: normal * f_n + f_t,
+                    });
+                }
+            }
+        }
+    }
+}

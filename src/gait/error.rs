@@ -1,0 +1,41 @@
+//! Errors of the inverse kinematics and of the gait planner.
+
+/// Why a leg IK target was rejected (never a NaN joint angle).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IkError {
+    /// Hip-to-ankle distance beyond the straight leg.
+    #[error("IK target out of reach: hip-ankle distance {distance:.4} m > leg length {max:.4} m")]
+    OutOfReach { distance: f64, max: f64 },
+    /// A joint angle outside its position limit.
+    #[error("IK joint limit: {joint} = {value:.4} rad outside [{lo}, {hi}]")]
+    JointLimit { joint: &'static str, value: f64, lo: f64, hi: f64 },
+}
+
+/// Why a gait could not be planned (names the violated limit and the value).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GaitError {
+    /// A stair riser higher than the legs reach at the given CoM height.
+    #[error("stair rise {rise:.4} m exceeds the reachable limit {limit:.4} m ({reason})")]
+    RiseTooHigh { rise: f64, limit: f64, reason: &'static str },
+    /// A stride (distance between consecutive stances) the trailing leg cannot span.
+    #[error("stride {stride:.4} m exceeds the reachable limit {limit:.4} m at this CoM height")]
+    StrideTooLong { stride: f64, limit: f64 },
+    /// A tread shorter than the foot plus the margins.
+    #[error("stair tread {tread:.4} m shorter than the required {limit:.4} m (foot + margins)")]
+    TreadTooShort { tread: f64, limit: f64 },
+    /// The route does not suit the planner.
+    #[error("route: {0}")]
+    Route(String),
+    /// Malformed gait-parameter TOML.
+    #[error("gait parameters TOML: {0}")]
+    ParamToml(String),
+    /// A parameter out of its valid range.
+    #[error("gait parameter `{name}` = {value}: {reason}")]
+    Param { name: &'static str, value: f64, reason: &'static str },
+    /// A footstep lands where there is no terrain or not on a single surface.
+    #[error("footstep {index} at x = {x:.4} m: {reason}")]
+    Footstep { index: usize, x: f64, reason: &'static str },
+    /// The legs cannot reach a planned pose.
+    #[error("IK failed at t = {t:.3} s ({side:?} leg): {source}")]
+    Ik { t: f64, side: crate::gait::Side, source: IkError },
+}

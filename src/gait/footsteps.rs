@@ -1,0 +1,202 @@
+//! Footstep planning along the terrain's route.
+//!
+//! Flat ground: an alternating walk whose footprints are `step_length` apart along the route,
+//! closed by a final step that brings the feet together. Stairs: a step-to gait (both feet on
+//! every tread: the lead foot steps onto the next tread, the trailing foot joins, the lead
+//! alternates) with the feet in the middle of each tread. Both start and end in double support.
+use super::geometry::{LegGeometry, Side};
+use super::{GaitError, GaitParams};
+use crate::terrain::{Stairs, Terrain};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector2};
+
+/// One swing of one foot between two sole poses (world), with its timing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// The swinging foot.
+    pub side: Side,
+    /// Sole pose at lift-off.
+    pub from: Isometry3<f64>,
+    /// Sole pose at touchdown.
+    pub to: Isometry3<f64>,
+    /// Lift-off time (s): end of the double support that precedes the swing.
+    pub lift_off: f64,
+    /// Touchdown time (s).
+    pub touchdown: f64,
+}
+
+/// The footstep sequence: initial stance, the swings, total duration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FootstepPlan {
+    /// Initial sole poses, `[left, right]`.
+    pub start: [Isometry3<f64>; 2],
+    /// The swings in time order.
+    pub steps: Vec<Step>,
+    /// Total duration (s) including the standing phases.
+    pub duration: f64,
+}
+
+/// Walking frame of the route: where a foot of `side` stands at arc length `s`.
+struct RouteFrame {
+    start: Vector2<f64>,
+    dir: Vector2<f64>,
+    half_width: f64,
+}
+
+impl RouteFrame {
+    fn foot_xy(&self, s: f64, side: Side) -> Vector2<f64> {
+        let lateral = Vector2::new(-self.dir.y, self.dir.x);
+        self.start + self.dir * s + lateral * (side.sign() * self.half_width)
+    }
+
+    fn yaw(&self) -> f64 {
+        self.dir.y.atan2(self.dir.x)
+    }
+}
+
+/// Sole pose at (x, y) with the route's yaw, on the surface under it; the whole sole rectangle
+/// must rest on one flat surface (checked at its corners).
+fn sole_on_terrain(terrain: &Terrain, geom: &LegGeometry, xy: Vector2<f64>, yaw: f64, index: usize) -> Result<Isometry3<f64>, GaitError> {
+    let rot = UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw);
+    let z = terrain.height_at(xy.x, xy.y);
+    if !z.is_finite() {
+        return Err(GaitError::Footstep { index, x: xy.x, reason: "no terrain under the foot" });
+    }
+    for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+        let c = rot * nalgebra::Vector3::new(sx * 0.5 * geom.foot_length, sy * 0.5 * geom.foot_width, 0.0);
+        if (terrain.height_at(xy.x + c.x, xy.y + c.y) - z).abs() > 1e-9 {
+            return Err(GaitError::Footstep { index, x: xy.x, reason: "sole not fully on one surface" });
+        }
+    }
+    Ok(Isometry3::from_parts(Translation3::new(xy.x, xy.y, z), rot))
+}
+
+/// Splits [a, b] into the fewest equal parts no longer than `max_gap`; returns the interior
+/// points and b (not a).
+fn split(a: f64, b: f64, max_gap: f64) -> Vec<f64> {
+    let n = ((b - a) / max_gap - 1e-9).ceil().max(1.0) as usize;
+    (1..=n).map(|i| a + (b - a) * i as f64 / n as f64).collect()
+}
+
+/// Necessary kinematic conditions for a step-to gait on `stairs` (see [`GaitError`] variants):
+/// the tread fits the foot with `nose_clearance` on both sides; a swing foot lifted by
+/// rise + `step_height` right under its hip stays beyond the knee-limited shortest leg (best
+/// case: torso over the stance foot, so the swing foot is `step_width − hip_offset_y` aside);
+/// the trailing leg spans one tread at the standing hip height with a straight knee at most.
+fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Result<(), GaitError> {
+    let min_tread = geom.foot_length + 2.0 * params.nose_clearance;
+    if stairs.tread < min_tread {
+        return Err(GaitError::TreadTooShort { tread: stairs.tread, limit: min_tread });
+    }
+    let hip_height = params.com_height - geom.com_offset.z - geom.sole_depth;
+    let aside = params.step_width - geom.hip_offset_y;
+    let shortest_vertical = (geom.min_leg_length().powi(2) - aside * aside).max(0.0).sqrt();
+    let rise_limit = hip_height - params.step_height - shortest_vertical;
+    if stairs.rise > rise_limit {
+        let reason = "swing foot lifted by rise + step_height under the hip violates the knee limit";
+        return Err(GaitError::RiseTooHigh { rise: stairs.rise, limit: rise_limit, reason });
+    }
+    let stride_limit = (geom.max_leg_length().powi(2) - hip_height * hip_height).max(0.0).sqrt();
+    if stairs.tread > stride_limit {
+        return Err(GaitError::StrideTooLong { stride: stairs.tread, limit: stride_limit });
+    }
+    Ok(())
+}
+
+/// Arc lengths of the step-to stations (both feet together) after the start, for stairs
+/// along +x: the landing before the first riser, every tread middle, the platform, the end.
+fn stair_stations(stairs: &Stairs, start_x: f64, end_x: f64) -> Result<Vec<f64>, GaitError> {
+    let tread_mid = |j: usize| stairs.start_x + (j as f64 - 0.5) * stairs.tread;
+    let (first, last) = (tread_mid(0), tread_mid(stairs.count));
+    if start_x > first + 1e-9 {
+        return Err(GaitError::Route(format!("starts at x = {start_x} after the approach position {first:.4}")));
+    }
+    if end_x < last - 1e-9 {
+        return Err(GaitError::Route(format!("ends at x = {end_x} before the last stair position {last:.4}")));
+    }
+    let mut xs = Vec::new();
+    if first - start_x > 1e-9 {
+        xs.extend(split(start_x, first, stairs.tread));
+    }
+    xs.extend((1..=stairs.count).map(tread_mid));
+    if end_x - last > 1e-9 {
+        xs.extend(split(last, end_x, stairs.tread));
+    }
+    Ok(xs.into_iter().map(|x| x - start_x).collect())
+}
+
+/// Plans the footsteps of `terrain`'s route.
+///
+/// # Errors
+/// Stairs that are too high or too short ([`GaitError::RiseTooHigh`],
+/// [`GaitError::TreadTooShort`], [`GaitError::StrideTooLong`]), a route not along the
+/// stairs' +x, or a footprint not fully on one surface.
+pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry) -> Result<FootstepPlan, GaitError> {
+    params.validate()?;
+    let route = &terrain.route;
+    let frame = RouteFrame { start: route.start, dir: route.direction(), half_width: 0.5 * params.step_width };
+    // Each entry: (swinging side, arc length of its touchdown).
+    let swings: Vec<(Side, f64)> = match &terrain.stairs {
+        None => {
+            let n = (route.length() / params.step_length - 1e-9).ceil().max(1.0) as usize;
+            let footprint = |k: usize| route.length() * k as f64 / n as f64;
+            let side = |k: usize| if k % 2 == 1 { Side::Left } else { Side::Right };
+            let mut w: Vec<(Side, f64)> = (1..=n).map(|k| (side(k), footprint(k))).collect();
+            w.push((side(n).other(), footprint(n)));
+            w
+        }
+        Some(stairs) => {
+            if frame.dir.y.abs() > 1e-9 || frame.dir.x <= 0.0 {
+                return Err(GaitError::Route("must run along +x over stairs".into()));
+            }
+            check_stairs(stairs, params, geom)?;
+            let stations = stair_stations(stairs, route.start.x, route.end.x)?;
+            let lead = |i: usize| if i % 2 == 0 { Side::Left } else { Side::Right };
+            stations.iter().enumerate().flat_map(|(i, &s)| [(lead(i), s), (lead(i).other(), s)]).collect()
+        }
+    };
+    let yaw = frame.yaw();
+    let start_of = |side| sole_on_terrain(terrain, geom, frame.foot_xy(0.0, side), yaw, 0);
+    let start = [start_of(Side::Left)?, start_of(Side::Right)?];
+    let mut feet = start;
+    let (t_ds, t_step) = (params.double_support(), params.step_duration);
+    let mut steps = Vec::with_capacity(swings.len());
+    for (k, &(side, s)) in swings.iter().enumerate() {
+        let to = sole_on_terrain(terrain, geom, frame.foot_xy(s, side), yaw, k + 1)?;
+        let slot = (side == Side::Right) as usize;
+        let ds_start = params.stand_duration + k as f64 * t_step;
+        steps.push(Step { side, from: feet[slot], to, lift_off: ds_start + t_ds, touchdown: ds_start + t_step });
+        feet[slot] = to;
+    }
+    let duration = 2.0 * params.stand_duration + steps.len() as f64 * t_step;
+    Ok(FootstepPlan { start, steps, duration })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_is_even_and_bounded() {
+        let p = split(0.0, 0.2, 0.16);
+        assert_eq!(p.len(), 2);
+        assert!((p[0] - 0.1).abs() < 1e-15 && (p[1] - 0.2).abs() < 1e-15);
+        assert_eq!(split(0.0, 0.16, 0.16).len(), 1);
+    }
+
+    #[test]
+    fn rise_limit_follows_the_leg_lengths() {
+        let stairs = Stairs { start_x: 0.15, rise: 0.03, tread: 0.16, width: 0.6, count: 4, direction: crate::terrain::StairDirection::Up };
+        let (p, g) = (GaitParams::default(), LegGeometry::default());
+        assert!(check_stairs(&stairs, &p, &g).is_ok());
+        // Hand value: hip height 0.21 − 0.03 − 0.03 = 0.15; shortest leg at knee 2.3:
+        // 0.22·cos(1.15) = 0.089873; aside 0.05 → vertical 0.074683; limit 0.15 − 0.025 − 0.074683.
+        match check_stairs(&Stairs { rise: 0.2, ..stairs.clone() }, &p, &g) {
+            Err(GaitError::RiseTooHigh { limit, .. }) => assert!((limit - 0.050317).abs() < 1e-5, "{limit}"),
+            other => panic!("{other:?}"),
+        }
+        match check_stairs(&Stairs { tread: 0.10, ..stairs }, &p, &g) {
+            Err(GaitError::TreadTooShort { limit, .. }) => assert!((limit - 0.147).abs() < 1e-12),
+            other => panic!("{other:?}"),
+        }
+    }
+}

@@ -1,0 +1,17 @@
+//! Gait planning: footsteps, swing trajectories, ZMP preview control and leg IK.
+mod error;
+pub mod footsteps;
+mod geometry;
+pub mod ik;
+mod params;
+mod plan;
+pub mod polygon;
+pub mod preview;
+pub mod swing;
+mod timeline;
+
+pub use error::{GaitError, IkError};
+pub use geometry::{LegGeometry, Side, LEG_JOINT_NAMES};
+pub use params::GaitParams;
+pub use plan::{plan, Footstep, GaitPlan, GaitSample};
+pub use timeline::Support;

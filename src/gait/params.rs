@@ -1,0 +1,123 @@
+//! Gait parameters (TOML-overridable, every field has a default).
+use super::GaitError;
+use serde::Deserialize;
+
+/// Tunable numbers of the walking pattern. Any subset can be given in TOML; the rest keep the
+/// defaults (`#[serde(default)]`), unknown keys are errors.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitParams {
+    /// Distance (m) between consecutive footprints along the route on flat ground (a foot
+    /// advances twice this per swing). Default 0.05.
+    pub step_length: f64,
+    /// Lateral distance (m) between the foot centres; default 0.10 = the hip spacing.
+    pub step_width: f64,
+    /// Swing apex clearance (m) of the sole above the higher of lift-off and touchdown
+    /// surfaces. Default 0.025.
+    pub step_height: f64,
+    /// Duration (s) of one step = double support + single support. Default 0.6.
+    pub step_duration: f64,
+    /// Fraction of `step_duration` spent in double support. Default 0.3.
+    pub double_support_ratio: f64,
+    /// CoM height (m) above the support surface (the lower sole, see `plan`). Default 0.21:
+    /// knees bent. On 0.16 m × 0.03 m stairs the window is narrow: below it a flat stance or
+    /// swing foot needs more ankle pitch than ±1.2 rad, above 0.211 the trailing leg cannot
+    /// span a tread.
+    pub com_height: f64,
+    /// Minimum horizontal gap (m) between a planted foot and a stair nose or riser: a tread
+    /// must be at least foot length + 2 × this. Default 0.01.
+    pub nose_clearance: f64,
+    /// Standing double support (s) before the first and after the last step. Default 1.0.
+    pub stand_duration: f64,
+    /// Shoulder pitch swing amplitude (rad), opposite to the same-side hip pitch. Default 0.2.
+    pub arm_swing: f64,
+    /// Constant elbow angle (rad, flexion negative). Default −0.3.
+    pub elbow: f64,
+    /// Outward shoulder roll (rad, applied +left / −right). Default 0.1.
+    pub shoulder_roll: f64,
+}
+
+impl Default for GaitParams {
+    fn default() -> Self {
+        GaitParams {
+            step_length: 0.05,
+            step_width: 0.10,
+            step_height: 0.025,
+            step_duration: 0.6,
+            double_support_ratio: 0.3,
+            com_height: 0.21,
+            nose_clearance: 0.01,
+            stand_duration: 1.0,
+            arm_swing: 0.2,
+            elbow: -0.3,
+            shoulder_roll: 0.1,
+        }
+    }
+}
+
+impl GaitParams {
+    /// Parses a TOML table of overrides.
+    pub fn from_toml_str(s: &str) -> Result<GaitParams, GaitError> {
+        let p: GaitParams = toml::from_str(s).map_err(|e| GaitError::ParamToml(e.message().to_owned()))?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Double-support duration (s).
+    pub fn double_support(&self) -> f64 {
+        self.step_duration * self.double_support_ratio
+    }
+
+    /// Single-support (swing) duration (s).
+    pub fn single_support(&self) -> f64 {
+        self.step_duration - self.double_support()
+    }
+
+    /// Rejects non-finite or out-of-range values, naming the parameter.
+    pub fn validate(&self) -> Result<(), GaitError> {
+        let positive = [
+            ("step_length", self.step_length),
+            ("step_width", self.step_width),
+            ("step_height", self.step_height),
+            ("step_duration", self.step_duration),
+            ("com_height", self.com_height),
+            ("stand_duration", self.stand_duration),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(GaitError::Param { name, value, reason: "must be finite and > 0" });
+            }
+        }
+        let r = self.double_support_ratio;
+        if !(r > 0.0 && r < 1.0) {
+            return Err(GaitError::Param { name: "double_support_ratio", value: r, reason: "must be in (0, 1)" });
+        }
+        let others = [
+            ("nose_clearance", self.nose_clearance),
+            ("arm_swing", self.arm_swing),
+            ("elbow", self.elbow),
+            ("shoulder_roll", self.shoulder_roll),
+        ];
+        for (name, value) in others {
+            if !value.is_finite() {
+                return Err(GaitError::Param { name, value, reason: "must be finite" });
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn toml_overrides_a_subset_and_rejects_unknown_keys() {
+        let p = GaitParams::from_toml_str("step_length = 0.04\n").unwrap();
+        assert_eq!(p.step_length, 0.04);
+        assert_eq!(p.step_width, GaitParams::default().step_width);
+        assert!(GaitParams::from_toml_str("step_lenght = 0.04\n").unwrap_err().to_string().contains("step_lenght"));
+        let e = GaitParams::from_toml_str("double_support_ratio = 1.5\n").unwrap_err();
+        assert!(e.to_string().contains("double_support_ratio"));
+    }
+}

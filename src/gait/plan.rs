@@ -1,0 +1,222 @@
+//! The gait plan: footsteps + ZMP-preview CoM + swing feet + leg IK, tabulated at
+//! [`PREVIEW_DT`] and linearly interpolated when sampled (every 1 ms by the simulator).
+use super::footsteps::{plan_footsteps, Step};
+use super::geometry::{LegGeometry, Side};
+use super::ik::{leg_ik, leg_ik_unlimited};
+use super::polygon::convex_hull;
+use super::preview::{PreviewController, PREVIEW_DT, PREVIEW_HORIZON};
+use super::timeline::{support_at, Support, Timeline};
+use super::{GaitError, GaitParams};
+use crate::terrain::Terrain;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector2, Vector3};
+
+/// A planned touchdown: which foot, its sole pose (world) and when.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Footstep {
+    /// The foot that lands.
+    pub side: Side,
+    /// Sole centre pose at touchdown.
+    pub pose: Isometry3<f64>,
+    /// Touchdown time (s).
+    pub time: f64,
+}
+
+/// The planned state at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaitSample {
+    /// Desired joint angles (rad), SPEC order.
+    pub q_des: [f64; 18],
+    /// Desired joint rates (rad/s), SPEC order.
+    pub v_des: [f64; 18],
+    /// Planned CoM (world).
+    pub com: Vector3<f64>,
+    /// Planned ZMP (world x, y) of the cart-table model.
+    pub zmp: Vector2<f64>,
+    /// Torso (base) pose used for the IK.
+    pub torso: Isometry3<f64>,
+    /// Left sole centre pose.
+    pub left_foot: Isometry3<f64>,
+    /// Right sole centre pose.
+    pub right_foot: Isometry3<f64>,
+    /// Planned support phase.
+    pub support: Support,
+    foot_size: Vector2<f64>,
+}
+
+/// One tabulated instant.
+#[derive(Debug, Clone)]
+struct Row {
+    com: Vector3<f64>,
+    zmp: Vector2<f64>,
+    torso: Isometry3<f64>,
+    feet: [Isometry3<f64>; 2],
+    q: [f64; 18],
+    v: [f64; 18],
+}
+
+/// A complete walking plan over a terrain's route.
+#[derive(Debug, Clone)]
+pub struct GaitPlan {
+    rows: Vec<Row>,
+    footsteps: Vec<Footstep>,
+    swings: Vec<(f64, f64, Side)>,
+    duration: f64,
+    foot_size: Vector2<f64>,
+}
+
+fn sole_corners(pose: &Isometry3<f64>, size: Vector2<f64>) -> [Vector2<f64>; 4] {
+    [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)]
+        .map(|(sx, sy)| (pose * nalgebra::Point3::new(0.5 * sx * size.x, 0.5 * sy * size.y, 0.0)).coords.xy())
+}
+
+impl GaitSample {
+    /// Planned support polygon (convex, counter-clockwise, world x-y): the stance sole in single
+    /// support, the convex hull of both soles (projected on the ground) in double support.
+    pub fn support_polygon(&self) -> Vec<Vector2<f64>> {
+        let l = sole_corners(&self.left_foot, self.foot_size);
+        let r = sole_corners(&self.right_foot, self.foot_size);
+        match self.support {
+            Support::Left => l.to_vec(),
+            Support::Right => r.to_vec(),
+            Support::Double => convex_hull(&[l, r].concat()),
+        }
+    }
+}
+
+/// Arm pattern: each shoulder pitch swings opposite to its own leg's hip pitch (as in human
+/// walking, counteracting the legs' yaw moment), scaled so the largest swing is
+/// `params.arm_swing`; elbows at `params.elbow`; shoulders rolled outwards by
+/// `params.shoulder_roll`. Writes joints 12..18.
+fn set_arms(rows: &mut [Row], params: &GaitParams) {
+    let spread = |q: &[f64; 18]| 0.5 * (q[2] - q[8]);
+    let max_spread = rows.iter().map(|r| spread(&r.q).abs()).fold(0.0, f64::max);
+    let gain = if max_spread > 1e-9 { params.arm_swing / max_spread } else { 0.0 };
+    for row in rows {
+        let s = gain * spread(&row.q);
+        row.q[12..18].copy_from_slice(&[-s, params.shoulder_roll, params.elbow, s, -params.shoulder_roll, params.elbow]);
+    }
+}
+
+/// Plans a walk over `terrain`'s route.
+///
+/// The CoM follows ZMP preview control in x and y with a constant height `com_height` above
+/// the support surface of [`Timeline::base_z`]; the LIPM ignores the vertical acceleration of
+/// the CoM climbing a riser (a 0.03 m min-jerk rise over one swing peaks at ≈ 1 m/s², 10 % of
+/// g, changing the ZMP offset c − p by at most 10 %; the tests bound its effect). The torso is
+/// upright with the route's yaw, at CoM − R·`com_offset`.
+///
+/// # Errors
+/// Footstep errors (stairs too high or too short, bad route) and [`GaitError::Ik`] if a planned
+/// pose is out of the legs' reach or joint limits.
+pub fn plan(terrain: &Terrain, params: &GaitParams, robot: &LegGeometry) -> Result<GaitPlan, GaitError> {
+    let steps = plan_footsteps(terrain, params, robot)?;
+    let timeline = Timeline::new(&steps, params);
+    let swings: Vec<(f64, f64, Side)> = steps.steps.iter().map(|s| (s.lift_off, s.touchdown, s.side)).collect();
+    let n = (steps.duration / PREVIEW_DT).ceil() as usize + 1;
+    let times: Vec<f64> = (0..n).map(|i| i as f64 * PREVIEW_DT).collect();
+    let zmp_ref: Vec<Vector2<f64>> = times.iter().map(|&t| timeline.zmp_ref(t)).collect();
+    let preview = PreviewController::new(params.com_height, PREVIEW_DT, PREVIEW_HORIZON);
+    let axis = |i: usize| {
+        let r: Vec<f64> = zmp_ref.iter().map(|p| p[i]).collect();
+        preview.track(&r, Vector3::new(r[0], 0.0, 0.0))
+    };
+    let (cx, cy) = (axis(0), axis(1));
+    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), terrain.route.direction().y.atan2(terrain.route.direction().x));
+    let mut rows = Vec::with_capacity(n);
+    for (i, &t) in times.iter().enumerate() {
+        let com = Vector3::new(cx[i].x, cy[i].x, timeline.base_z(t) + params.com_height);
+        let torso = Isometry3::from_parts(Translation3::from(com - yaw * robot.com_offset), yaw);
+        let mut feet = timeline.feet(t);
+        match support_at(&swings, t) {
+            Support::Left => feet[1] = tilt_swing_foot(robot, Side::Right, &torso, &feet[1]),
+            Support::Right => feet[0] = tilt_swing_foot(robot, Side::Left, &torso, &feet[0]),
+            Support::Double => {}
+        }
+        let mut q = [0.0; 18];
+        for side in [Side::Left, Side::Right] {
+            let leg = leg_ik(robot, side, &torso, &feet[(side == Side::Right) as usize])
+                .map_err(|source| GaitError::Ik { t, side, source })?;
+            q[side.leg_offset()..side.leg_offset() + 6].copy_from_slice(&leg);
+        }
+        let zmp = Vector2::new(preview.zmp(&cx[i]), preview.zmp(&cy[i]));
+        rows.push(Row { com, zmp, torso, feet, q, v: [0.0; 18] });
+    }
+    set_arms(&mut rows, params);
+    for i in 0..n {
+        let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+        let span = (b - a).max(1) as f64 * PREVIEW_DT;
+        rows[i].v = std::array::from_fn(|j| (rows[b].q[j] - rows[a].q[j]) / span);
+    }
+    let footsteps = steps.steps.iter().map(|s: &Step| Footstep { side: s.side, pose: s.to, time: s.touchdown }).collect();
+    let foot_size = Vector2::new(robot.foot_length, robot.foot_width);
+    Ok(GaitPlan { rows, footsteps, swings, duration: steps.duration, foot_size })
+}
+
+/// Ankle-pitch margin (rad) inside which a swinging foot is tilted instead of held flat.
+const ANKLE_MARGIN: f64 = 0.05;
+
+/// A swinging foot far behind (or ahead of) a crouched hip would need more ankle pitch than the
+/// joint allows if kept flat; tilt it about the ankle's pitch axis (toe down behind, toe up
+/// ahead) just enough to stay `ANKLE_MARGIN` inside the limit. Continuous in time (the tilt
+/// grows from zero); the ankle position, hence the knee, is unchanged.
+fn tilt_swing_foot(robot: &LegGeometry, side: Side, torso: &Isometry3<f64>, sole: &Isometry3<f64>) -> Isometry3<f64> {
+    let Ok(q) = leg_ik_unlimited(robot, torso, sole, side) else { return *sole };
+    let (lo, hi) = robot.leg_limits[4];
+    let tilt = (lo + ANKLE_MARGIN - q[4]).max(0.0) + (hi - ANKLE_MARGIN - q[4]).min(0.0);
+    let ankle = Isometry3::translation(0.0, 0.0, robot.sole_depth);
+    sole * ankle * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), tilt) * ankle.inverse()
+}
+
+fn lerp_pose(a: &Isometry3<f64>, b: &Isometry3<f64>, alpha: f64) -> Isometry3<f64> {
+    let p = a.translation.vector.lerp(&b.translation.vector, alpha);
+    Isometry3::from_parts(Translation3::from(p), a.rotation.slerp(&b.rotation, alpha))
+}
+
+impl GaitPlan {
+    /// Total duration (s), standing phases included.
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// The planned touchdowns in time order.
+    pub fn footsteps(&self) -> &[Footstep] {
+        &self.footsteps
+    }
+
+    /// Planned support phase at `t`.
+    pub fn support(&self, t: f64) -> Support {
+        support_at(&self.swings, t)
+    }
+
+    /// The plan at `t` (clamped to [0, duration]): linear interpolation of the 5 ms table.
+    pub fn sample(&self, t: f64) -> GaitSample {
+        let x = (t / PREVIEW_DT).clamp(0.0, (self.rows.len() - 1) as f64);
+        let i = (x.floor() as usize).min(self.rows.len().saturating_sub(2));
+        let alpha = x - i as f64;
+        let (a, b) = (&self.rows[i], &self.rows[(i + 1).min(self.rows.len() - 1)]);
+        let mix = |p: &[f64; 18], q: &[f64; 18]| std::array::from_fn(|j| p[j] + (q[j] - p[j]) * alpha);
+        GaitSample {
+            q_des: mix(&a.q, &b.q),
+            v_des: mix(&a.v, &b.v),
+            com: a.com.lerp(&b.com, alpha),
+            zmp: a.zmp.lerp(&b.zmp, alpha),
+            torso: lerp_pose(&a.torso, &b.torso, alpha),
+            left_foot: lerp_pose(&a.feet[0], &b.feet[0], alpha),
+            right_foot: lerp_pose(&a.feet[1], &b.feet[1], alpha),
+            support: self.support(t),
+            foot_size: self.foot_size,
+        }
+    }
+
+    /// Floating-base configuration at t = 0 (nq = 25: base position, base quaternion stored
+    /// x, y, z, w, then the 18 joints): standing with both soles on the start surface.
+    pub fn initial_q(&self) -> [f64; 25] {
+        let row = &self.rows[0];
+        let (p, r) = (row.torso.translation.vector, row.torso.rotation.coords);
+        let mut q = [0.0; 25];
+        q[..3].copy_from_slice(p.as_slice());
+        q[3..7].copy_from_slice(r.as_slice());
+        q[7..].copy_from_slice(&row.q);
+        q
+    }
+}

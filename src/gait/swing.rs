@@ -1,0 +1,108 @@
+//! Swing-foot trajectories: piecewise quintic (minimum-jerk) segments between via points, each
+//! starting and ending at rest, so velocity and acceleration are zero at lift-off and touchdown.
+use super::footsteps::Step;
+use nalgebra::{Isometry3, Translation3};
+
+/// Minimum-jerk blend 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1] (clamped outside): zero velocity and
+/// acceleration at both ends.
+pub fn min_jerk(tau: f64) -> f64 {
+    let t = tau.clamp(0.0, 1.0);
+    t * t * t * (10.0 + t * (-15.0 + 6.0 * t))
+}
+
+/// The sole pose of one swing as a function of time.
+///
+/// Level steps: the sole rises to the apex during the first half and descends during the second
+/// while moving horizontally the whole time. Steps between surfaces of different heights use
+/// three sequential segments through the via points lift-off → above lift-off at the apex →
+/// above touchdown at the apex → touchdown: on ascent the foot is above the next tread before
+/// it moves toward the riser; on descent it is past the stair nose before it goes down. The
+/// apex is `step_height` above the higher of the two surfaces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwingTrajectory {
+    from: Isometry3<f64>,
+    to: Isometry3<f64>,
+    apex_z: f64,
+    lift_off: f64,
+    touchdown: f64,
+    level: bool,
+}
+
+impl SwingTrajectory {
+    /// The trajectory of `step` with the given apex clearance (m).
+    pub fn new(step: &Step, step_height: f64) -> Self {
+        let (z0, z1) = (step.from.translation.z, step.to.translation.z);
+        SwingTrajectory {
+            from: step.from,
+            to: step.to,
+            apex_z: z0.max(z1) + step_height,
+            lift_off: step.lift_off,
+            touchdown: step.touchdown,
+            level: (z1 - z0).abs() < 1e-9,
+        }
+    }
+
+    /// Sole pose at time `t` (clamped to the swing interval).
+    pub fn pose(&self, t: f64) -> Isometry3<f64> {
+        let tau = ((t - self.lift_off) / (self.touchdown - self.lift_off)).clamp(0.0, 1.0);
+        let (z0, z1) = (self.from.translation.z, self.to.translation.z);
+        let (horizontal, z) = if self.level {
+            let z = if tau < 0.5 {
+                z0 + (self.apex_z - z0) * min_jerk(2.0 * tau)
+            } else {
+                self.apex_z + (z1 - self.apex_z) * min_jerk(2.0 * tau - 1.0)
+            };
+            (min_jerk(tau), z)
+        } else {
+            let up = min_jerk(3.0 * tau);
+            let down = min_jerk(3.0 * tau - 2.0);
+            (min_jerk(3.0 * tau - 1.0), z0 + (self.apex_z - z0) * up + (z1 - self.apex_z) * down)
+        };
+        let p = self.from.translation.vector.lerp(&self.to.translation.vector, horizontal);
+        let rotation = self.from.rotation.slerp(&self.to.rotation, horizontal);
+        Isometry3::from_parts(Translation3::new(p.x, p.y, z), rotation)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::footsteps::plan_footsteps;
+    use crate::gait::{GaitParams, LegGeometry};
+    use crate::terrain::Terrain;
+
+    #[test]
+    fn min_jerk_is_at_rest_at_both_ends() {
+        // Near each end the blend departs as 10·h³: value, velocity and acceleration vanish.
+        let h = 1e-3;
+        assert!((min_jerk(h) / h.powi(3) - 10.0).abs() < 0.02);
+        assert!(((1.0 - min_jerk(1.0 - h)) / h.powi(3) - 10.0).abs() < 0.02);
+        assert!((min_jerk(0.5) - 0.5).abs() < 1e-15);
+        assert_eq!((min_jerk(-1.0), min_jerk(2.0)), (0.0, 1.0));
+    }
+
+    /// The sole never goes more than 5 mm below the terrain under any of its corners.
+    #[test]
+    fn sole_stays_above_terrain_on_all_terrains() {
+        let (params, geom) = (GaitParams::default(), LegGeometry::default());
+        for name in ["flat", "stairs-up", "stairs-down"] {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("terrains/{name}.toml"));
+            let terrain = Terrain::from_toml_file(&path).unwrap();
+            let plan = plan_footsteps(&terrain, &params, &geom).unwrap();
+            let mut worst = f64::INFINITY;
+            for step in &plan.steps {
+                let swing = SwingTrajectory::new(step, params.step_height);
+                for i in 1..200 {
+                    let t = step.lift_off + (step.touchdown - step.lift_off) * i as f64 / 200.0;
+                    let pose = swing.pose(t);
+                    for (sx, sy) in [(0.5, 0.5), (0.5, -0.5), (-0.5, 0.5), (-0.5, -0.5)] {
+                        let c = pose * nalgebra::Point3::new(sx * geom.foot_length, sy * geom.foot_width, 0.0);
+                        worst = worst.min(c.z - terrain.height_at(c.x, c.y));
+                    }
+                }
+                assert_eq!(swing.pose(step.touchdown), step.to);
+            }
+            assert!(worst > -0.005, "{name}: sole {worst} below the terrain");
+        }
+    }
+}

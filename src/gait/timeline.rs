@@ -1,0 +1,109 @@
+//! Time-indexed views of a footstep plan: planted/swinging feet, support phase, the reference
+//! ZMP and the support surface height the CoM rides on.
+use super::footsteps::FootstepPlan;
+use super::geometry::Side;
+use super::swing::{min_jerk, SwingTrajectory};
+use super::GaitParams;
+use nalgebra::{Isometry3, Vector2};
+
+/// Which feet carry the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Support {
+    /// Both feet planted.
+    Double,
+    /// Only the left foot planted.
+    Left,
+    /// Only the right foot planted.
+    Right,
+}
+
+/// Support phase at `t` given the swing windows `(lift_off, touchdown, swinging side)` in time
+/// order.
+pub(crate) fn support_at(swings: &[(f64, f64, Side)], t: f64) -> Support {
+    let k = swings.partition_point(|s| s.1 <= t);
+    match swings.get(k) {
+        Some(&(lift_off, _, Side::Left)) if t >= lift_off => Support::Right,
+        Some(&(lift_off, _, Side::Right)) if t >= lift_off => Support::Left,
+        _ => Support::Double,
+    }
+}
+
+/// A footstep plan with its swing trajectories, queried by time.
+pub(crate) struct Timeline<'a> {
+    plan: &'a FootstepPlan,
+    swings: Vec<SwingTrajectory>,
+    double_support: f64,
+    /// ZMP key points: start midpoint, the stance-foot centre of every step, final midpoint.
+    keys: Vec<Vector2<f64>>,
+}
+
+fn slot(side: Side) -> usize {
+    (side == Side::Right) as usize
+}
+
+fn xy(pose: &Isometry3<f64>) -> Vector2<f64> {
+    pose.translation.vector.xy()
+}
+
+impl<'a> Timeline<'a> {
+    pub(crate) fn new(plan: &'a FootstepPlan, params: &GaitParams) -> Self {
+        let swings = plan.steps.iter().map(|s| SwingTrajectory::new(s, params.step_height)).collect();
+        let mut tl = Timeline { plan, swings, double_support: params.double_support(), keys: Vec::new() };
+        let mid = |f: [Isometry3<f64>; 2]| 0.5 * (xy(&f[0]) + xy(&f[1]));
+        let mut keys = vec![mid(plan.start)];
+        keys.extend(plan.steps.iter().map(|s| xy(&tl.feet(s.lift_off)[slot(s.side.other())])));
+        keys.push(mid(tl.feet(plan.duration)));
+        tl.keys = keys;
+        tl
+    }
+
+    /// The step whose double support or swing contains `t` (its window is
+    /// [lift_off − double support, touchdown)).
+    fn step_at(&self, t: f64) -> Option<usize> {
+        let k = self.plan.steps.partition_point(|s| s.touchdown <= t);
+        (k < self.plan.steps.len() && t >= self.plan.steps[k].lift_off - self.double_support).then_some(k)
+    }
+
+    /// Sole poses `[left, right]` at `t`.
+    pub(crate) fn feet(&self, t: f64) -> [Isometry3<f64>; 2] {
+        let mut feet = self.plan.start;
+        for (step, swing) in self.plan.steps.iter().zip(&self.swings) {
+            if step.lift_off > t {
+                break;
+            }
+            feet[slot(step.side)] = if t < step.touchdown { swing.pose(t) } else { step.to };
+        }
+        feet
+    }
+
+    /// Reference ZMP: on the stance-foot centre in single support, moving linearly between
+    /// consecutive key points during each double support (and the final weight shift back to
+    /// the middle of the feet).
+    pub(crate) fn zmp_ref(&self, t: f64) -> Vector2<f64> {
+        let n = self.plan.steps.len();
+        let (from, to, start) = match self.step_at(t) {
+            Some(k) => (k, k + 1, self.plan.steps[k].lift_off - self.double_support),
+            None if n > 0 && t >= self.plan.steps[n - 1].touchdown => (n, n + 1, self.plan.steps[n - 1].touchdown),
+            None => return self.keys[0],
+        };
+        let alpha = ((t - start) / self.double_support).clamp(0.0, 1.0);
+        self.keys[from].lerp(&self.keys[to], alpha)
+    }
+
+    /// Height of the surface the CoM height is measured from: the lower of the two feet's
+    /// surfaces, where a swinging foot counts with its lift-off surface, blended (minimum jerk)
+    /// to its touchdown surface from lift-off to the end of the following double support.
+    /// Following the lower foot keeps the trailing leg within reach when it spans a tread;
+    /// changing height only while the lower foot swings, and finishing a descent during the
+    /// next double support, keeps the swing knee and the stance ankle within their limits.
+    pub(crate) fn base_z(&self, t: f64) -> f64 {
+        let lower = |f: [Isometry3<f64>; 2]| f[0].translation.z.min(f[1].translation.z);
+        let mut z = lower(self.plan.start);
+        for s in &self.plan.steps {
+            let stance = self.feet(s.lift_off)[slot(s.side.other())].translation.z;
+            let (a, b) = (stance.min(s.from.translation.z), stance.min(s.to.translation.z));
+            z += (b - a) * min_jerk((t - s.lift_off) / (s.touchdown + self.double_support - s.lift_off));
+        }
+        z
+    }
+}

@@ -1,0 +1,78 @@
+use std::path::PathBuf;
+
+/// Why a URDF could not be turned into a [`super::Model`]. Every message names the source
+/// (the file path, or `<string>` for [`super::Model::from_urdf_str`]) and the offending item.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    /// The file could not be read (missing, unreadable, not UTF-8).
+    #[error("cannot read URDF file `{}`: {source}", path.display())]
+    Read {
+        /// The path that was given.
+        path: PathBuf,
+        /// The underlying I/O error.
+        source: std::io::Error,
+    },
+    /// The text is not well-formed XML or not a valid URDF document.
+    #[error("malformed URDF in {origin}: {message}")]
+    Malformed {
+        /// File path or `<string>`.
+        origin: String,
+        /// The parser's description.
+        message: String,
+    },
+    /// A moving link has no usable inertia (urdf-rs turns a missing `<inertial>` into zeros).
+    #[error(
+        "{origin}: link `{link}` has mass {mass} kg and/or a non-positive-definite inertia \
+         tensor; every moving link needs an <inertial> with positive mass and inertia"
+    )]
+    InvalidInertia {
+        /// File path or `<string>`.
+        origin: String,
+        /// The link (after merging its fixed-joint children).
+        link: String,
+        /// Its mass.
+        mass: f64,
+    },
+    /// A joint type other than revolute, continuous or fixed.
+    #[error(
+        "{origin}: joint `{joint}` has unsupported type `{kind}` \
+         (only revolute, continuous and fixed are supported)"
+    )]
+    UnsupportedJoint {
+        /// File path or `<string>`.
+        origin: String,
+        /// The joint.
+        joint: String,
+        /// Its URDF type.
+        kind: String,
+    },
+    /// A revolute joint with a zero or non-finite axis.
+    #[error("{origin}: joint `{joint}` has an invalid axis {axis:?}")]
+    InvalidAxis {
+        /// File path or `<string>`.
+        origin: String,
+        /// The joint.
+        joint: String,
+        /// The axis as written.
+        axis: [f64; 3],
+    },
+    /// A collision geometry that has no [`super::Shape`] counterpart (mesh, capsule) or has
+    /// non-positive dimensions.
+    #[error("{origin}: link `{link}` has an unsupported collision geometry: {problem}")]
+    UnsupportedGeometry {
+        /// File path or `<string>`.
+        origin: String,
+        /// The link.
+        link: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The links and joints do not form one tree with a single root.
+    #[error("{origin}: links do not form a single tree: {problem}")]
+    NotATree {
+        /// File path or `<string>`.
+        origin: String,
+        /// What is wrong (names the links/joints involved).
+        problem: String,
+    },
+}

@@ -1,0 +1,122 @@
+//! Batch evaluation and bookkeeping shared by every optimiser.
+
+use rayon::prelude::*;
+
+use super::{Budget, Objective, Progress, RunResult};
+
+/// Maps a non-finite cost (NaN, ±inf) to `+inf` so that it never wins a comparison.
+pub(crate) fn sanitize(cost: f64) -> f64 {
+    if cost.is_finite() {
+        cost
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Evaluates an optimiser's batches and records the best point, the best-so-far cost per
+/// iteration and every cost, so that no algorithm can get this bookkeeping wrong on its own.
+pub(crate) struct Tracker<'a> {
+    objective: &'a Objective<'a>,
+    progress: Option<&'a Progress<'a>>,
+    best_x: Vec<f64>,
+    best_cost: f64,
+    best_per_iteration: Vec<f64>,
+    evaluations: Vec<f64>,
+}
+
+impl<'a> Tracker<'a> {
+    /// An empty record sized for `budget`.
+    pub(crate) fn new(
+        objective: &'a Objective<'a>,
+        progress: Option<&'a Progress<'a>>,
+        budget: Budget,
+    ) -> Self {
+        Tracker {
+            objective,
+            progress,
+            best_x: Vec::new(),
+            best_cost: f64::INFINITY,
+            best_per_iteration: Vec::with_capacity(budget.iterations),
+            evaluations: Vec::with_capacity(budget.population * budget.iterations),
+        }
+    }
+
+    /// Evaluates one iteration's points in parallel (order preserved) and returns their
+    /// sanitised costs. The first strictly better point in batch order becomes the best, which
+    /// keeps the choice among equal costs independent of the thread count.
+    pub(crate) fn evaluate(&mut self, points: &[Vec<f64>]) -> Vec<f64> {
+        let objective = self.objective;
+        let costs: Vec<f64> = points.par_iter().map(|x| sanitize(objective(x))).collect();
+        for (x, &cost) in points.iter().zip(&costs) {
+            // An empty best_x means nothing was evaluated yet: even an infinite cost is a best.
+            if cost < self.best_cost || self.best_x.is_empty() {
+                self.best_cost = cost;
+                self.best_x.clone_from(x);
+            }
+        }
+        self.evaluations.extend_from_slice(&costs);
+        let iteration = self.best_per_iteration.len();
+        self.best_per_iteration.push(self.best_cost);
+        if let Some(progress) = self.progress {
+            progress(iteration, self.best_cost);
+        }
+        costs
+    }
+
+    /// The best point evaluated so far (empty before the first batch).
+    pub(crate) fn best_x(&self) -> &[f64] {
+        &self.best_x
+    }
+
+    /// The best cost evaluated so far (`+inf` before the first batch).
+    pub(crate) fn best_cost(&self) -> f64 {
+        self.best_cost
+    }
+
+    /// The finished record.
+    pub(crate) fn finish(self) -> RunResult {
+        RunResult {
+            best_x: self.best_x,
+            best_cost: self.best_cost,
+            best_per_iteration: self.best_per_iteration,
+            evaluations: self.evaluations,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_costs_become_infinite_and_never_win() {
+        let objective = |x: &[f64]| if x[0] < 0.0 { f64::NAN } else { x[0] };
+        let mut tracker = Tracker::new(
+            &objective,
+            None,
+            Budget {
+                population: 3,
+                iterations: 1,
+            },
+        );
+        let costs = tracker.evaluate(&[vec![-1.0], vec![2.0], vec![1.0]]);
+        assert_eq!(costs, vec![f64::INFINITY, 2.0, 1.0]);
+        assert_eq!(tracker.best_cost(), 1.0);
+        assert_eq!(tracker.best_x(), &[1.0]);
+    }
+
+    #[test]
+    fn all_infinite_batch_still_has_a_best_point() {
+        let objective = |_: &[f64]| f64::INFINITY;
+        let mut tracker = Tracker::new(
+            &objective,
+            None,
+            Budget {
+                population: 2,
+                iterations: 1,
+            },
+        );
+        tracker.evaluate(&[vec![5.0], vec![6.0]]);
+        assert_eq!(tracker.best_x(), &[5.0]);
+    }
+}

@@ -1,0 +1,269 @@
+//! One episode: a controller tracks a gait plan on a terrain until the plan ends or it falls.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use nalgebra::{DVector, Isometry3, Vector2, Vector3};
+use rand::{RngExt, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+use super::fall::{FallCriteria, FallReason};
+use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader};
+use super::plant::{base_tilt, Plant, SimState, FEET};
+use crate::balance::Balance;
+use crate::contact::{ContactParams, ContactPoint};
+use crate::control::{ControlInput, Controller};
+use crate::gait::{GaitPlan, GaitSample, Side};
+use crate::model::Model;
+use crate::terrain::Terrain;
+
+/// Settings of an episode that are not the robot, the terrain or the controller.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeConfig {
+    /// Simulation and control time step (s). 1 ms: the contact springs (ω ≈ 100 rad/s) and the
+    /// joint servos (ω ≈ 40 rad/s with the reflected rotor inertia) are resolved ≥ 60 steps a
+    /// period.
+    pub dt: f64,
+    /// Simulated time (s); `None` runs the whole plan.
+    pub duration: Option<f64>,
+    /// Contact model parameters.
+    pub contact: ContactParams,
+    /// Fall thresholds.
+    pub fall: FallCriteria,
+    /// Half-width (rad) of the uniform noise added to every joint of the initial pose when the
+    /// seed is non-zero.
+    pub perturbation: f64,
+}
+
+impl Default for EpisodeConfig {
+    fn default() -> Self {
+        Self {
+            dt: 1e-3,
+            duration: None,
+            contact: ContactParams::default(),
+            fall: FallCriteria::default(),
+            perturbation: 0.02,
+        }
+    }
+}
+
+/// Everything an observer (the recorder) may look at after a step.
+pub struct Frame<'a> {
+    /// Simulated time at the start of the step (s).
+    pub t: f64,
+    /// Step index.
+    pub step: u64,
+    /// Configuration at the start of the step.
+    pub q: &'a DVector<f64>,
+    /// Joint torques applied during the step (N·m).
+    pub tau: &'a [f64],
+    /// The plan at `t`.
+    pub sample: &'a GaitSample,
+    /// Link world placements at `t`.
+    pub link_poses: &'a [Isometry3<f64>],
+    /// Contact points and forces during the step.
+    pub contacts: &'a [ContactPoint],
+    /// Measured balance at `t`.
+    pub balance: &'a Balance,
+    /// Measured centre of mass at `t` (only computed when an observer asks, see
+    /// [`Observer::wants_frame`]).
+    pub com: Vector3<f64>,
+}
+
+/// Receives the episode as it runs (the recorder implements it).
+pub trait Observer {
+    /// Whether the observer wants a full [`Frame`] at this step (it may subsample).
+    fn wants_frame(&self, step: u64) -> bool;
+    /// A full frame.
+    fn frame(&mut self, frame: &Frame);
+    /// A foot touched down at `position` (sole centre, world) at time `t`.
+    fn touchdown(&mut self, t: f64, side: Side, position: Vector3<f64>);
+}
+
+/// Load (N) above which a foot counts as landed; below [`LIFT_N`] it counts as in the air.
+const LAND_N: f64 = 8.0;
+const LIFT_N: f64 = 1.0;
+/// A touchdown needs this much time in the air first (s), so that the settling of the initial
+/// pose and brief unloadings while standing are not counted as steps.
+const MIN_SWING_S: f64 = 0.1;
+
+/// Per-foot touchdown detection with hysteresis.
+#[derive(Clone, Copy, Default)]
+struct FootPhase {
+    airborne_since: Option<f64>,
+    next_planned: usize,
+}
+
+/// Runs one episode and returns its metrics.
+///
+/// `seed` perturbs the initial pose (0 = none). `stop`, when set by another thread (Ctrl-C),
+/// ends the episode early, reported as completed steps so far. The controller is reset first.
+#[allow(clippy::too_many_arguments)]
+pub fn run_episode(
+    model: &Model,
+    terrain: &Terrain,
+    plan: &GaitPlan,
+    controller: &mut dyn Controller,
+    config: &EpisodeConfig,
+    seed: u64,
+    mut observer: Option<&mut dyn Observer>,
+    stop: Option<&AtomicBool>,
+) -> Result<EpisodeMetrics, String> {
+    let mut plant = Plant::new(model, terrain, config.contact, config.dt)?;
+    let mut state = initial_state(&plant, plan, config, seed);
+    let duration = config.duration.unwrap_or(plan.duration());
+    let n_steps = (duration / config.dt).round() as u64;
+    let nj = model.njoints();
+    controller.reset();
+
+    let foot_links: Vec<usize> = FEET.iter().filter_map(|f| model.link_index(f)).collect();
+    let sole_offset = sole_offsets(model, &foot_links);
+    let route_normal = route_normal(terrain);
+    let planned: [Vec<(Vector3<f64>, f64)>; 2] = [Side::Left, Side::Right].map(|side| {
+        plan.footsteps()
+            .iter()
+            .filter(|s| s.side == side)
+            .map(|s| (s.pose.translation.vector, s.time))
+            .collect()
+    });
+    let mut phases = [FootPhase::default(); 2];
+    let mut acc = MetricsAccumulator::new(nj);
+    let mut tau = vec![0.0; nj];
+    let mut err = vec![0.0; nj];
+    let mut fall = None;
+    let mut data = crate::model::Data::new(model);
+
+    for _ in 0..n_steps {
+        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            break;
+        }
+        let t = state.t;
+        let sample = plan.sample(t);
+        let input = ControlInput {
+            t,
+            dt: config.dt,
+            q: &state.q.as_slice()[model.base_nq()..],
+            v: &state.v.as_slice()[model.base_nv()..],
+            q_des: &sample.q_des,
+            v_des: &sample.v_des,
+        };
+        controller.torques(&input, &mut tau);
+        for ((e, qd), q) in err.iter_mut().zip(&sample.q_des).zip(input.q) {
+            *e = qd - q;
+        }
+        let q_start = state.q.clone();
+        plant.step(&mut state, &tau);
+        acc.step(&tau, &err);
+
+        let contacts = plant.contacts();
+        let balance = Balance::from_contacts(contacts);
+        if balance.zmp.is_some() {
+            acc.balance(balance.margin);
+        }
+        acc.sink(contacts.iter().map(|c| c.depth).fold(0.0, f64::max));
+        for (side_idx, phase) in phases.iter_mut().enumerate() {
+            let load: f64 = contacts.iter().filter(|c| c.foot == side_idx).map(|c| c.force.z).sum();
+            if load < LIFT_N {
+                phase.airborne_since.get_or_insert(t);
+            } else if load > LAND_N && phase.airborne_since.take().is_some_and(|t0| t - t0 >= MIN_SWING_S) {
+                let link = foot_links[side_idx];
+                let pos = (plant.link_poses()[link] * sole_offset[side_idx]).coords;
+                let side = if side_idx == 0 { Side::Left } else { Side::Right };
+                if let Some(&(target, _)) = planned[side_idx].get(phase.next_planned) {
+                    let lateral = (pos - target).xy().dot(&route_normal).abs();
+                    acc.touchdown(lateral, (pos - target).xy().norm());
+                    phase.next_planned += 1;
+                }
+                if let Some(o) = observer.as_deref_mut() {
+                    o.touchdown(t, side, pos);
+                }
+            }
+        }
+        if let Some(o) = observer.as_deref_mut() {
+            if o.wants_frame(state.step - 1) {
+                let com = crate::algorithm::center_of_mass(model, &mut data, &q_start);
+                o.frame(&Frame {
+                    t,
+                    step: state.step - 1,
+                    q: &q_start,
+                    tau: &tau,
+                    sample: &sample,
+                    link_poses: plant.link_poses(),
+                    contacts,
+                    balance: &balance,
+                    com,
+                });
+            }
+        }
+        fall = detect_fall(&plant, &state, terrain, &config.fall);
+        if fall.is_some() {
+            break;
+        }
+    }
+
+    let end = plan.sample(duration);
+    let torso_end = state.q.fixed_rows::<2>(0).into_owned();
+    let completed = fall.is_none()
+        && state.step >= n_steps
+        && duration >= plan.duration()
+        && (torso_end - end.torso.translation.vector.xy()).norm() < 0.05;
+    Ok(acc.finish(MetricsHeader {
+        controller: controller.name().to_string(),
+        terrain: terrain.name.clone(),
+        seed,
+        dt: config.dt,
+        diverged: matches!(fall, Some(FallReason::Diverged { .. })),
+        fall_reason: fall,
+        footsteps_planned: plan.footsteps().len(),
+        route_completed: completed,
+    }))
+}
+
+/// The plan's initial pose, perturbed by `seed`, at rest.
+fn initial_state(plant: &Plant, plan: &GaitPlan, config: &EpisodeConfig, seed: u64) -> SimState {
+    let mut q = DVector::from_row_slice(&plan.initial_q());
+    if seed != 0 {
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let nb = plant.model().base_nq();
+        for qi in q.as_mut_slice()[nb..].iter_mut() {
+            *qi += rng.random_range(-config.perturbation..=config.perturbation);
+        }
+    }
+    plant.state_at(q)
+}
+
+/// Sole centre of each foot in its link frame (the centre of its collision box's bottom face).
+fn sole_offsets(model: &Model, feet: &[usize]) -> Vec<nalgebra::Point3<f64>> {
+    feet.iter()
+        .map(|&l| {
+            let s = &model.links[l].shapes[0];
+            let h = match s.shape {
+                crate::model::Shape::Cuboid { half_extents } => half_extents.z,
+                _ => 0.0,
+            };
+            s.placement * nalgebra::Point3::new(0.0, 0.0, -h)
+        })
+        .collect()
+}
+
+/// Unit normal of the terrain's reference line in the ground plane (pointing left).
+fn route_normal(terrain: &Terrain) -> Vector2<f64> {
+    let d = terrain.route.direction();
+    Vector2::new(-d.y, d.x)
+}
+
+/// A fall or divergence after the step, if any.
+fn detect_fall(plant: &Plant, state: &SimState, terrain: &Terrain, c: &FallCriteria) -> Option<FallReason> {
+    if !state.q.iter().chain(state.v.iter()).all(|x| x.is_finite()) {
+        return Some(FallReason::Diverged { step: state.step });
+    }
+    let ground = terrain.height_at(state.q[0], state.q[1]);
+    let height = state.q[2] - if ground.is_finite() { ground } else { 0.0 };
+    if height < c.min_base_height {
+        return Some(FallReason::BaseTooLow { height_m: height });
+    }
+    let tilt = base_tilt(&state.q);
+    if tilt > c.max_tilt {
+        return Some(FallReason::Tilt { angle_rad: tilt });
+    }
+    plant.non_foot_touch().map(|l| FallReason::LinkContact { link: plant.model().links[l].name.clone() })
+}

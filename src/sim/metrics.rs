@@ -1,0 +1,182 @@
+//! Episode metrics: accumulated step by step, written as JSON, checked by snapshot tests.
+
+use serde::{Deserialize, Serialize};
+
+use super::fall::FallReason;
+
+/// What one episode measured. Every field is documented because the JSON is a published output.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeMetrics {
+    /// Controller name (`pid`, `anffopid`, `mciwo-nn`).
+    pub controller: String,
+    /// Terrain name from its TOML file.
+    pub terrain: String,
+    /// Seed of the initial-pose perturbation (0 = none).
+    pub seed: u64,
+    /// Whether the episode ended in a fall.
+    pub fell: bool,
+    /// Why it fell (absent if it did not).
+    pub fall_reason: Option<FallReason>,
+    /// Whether the state became non-finite (the step is in `sim_steps`).
+    pub diverged: bool,
+    /// Simulated time (s).
+    pub sim_time_s: f64,
+    /// Number of simulation steps taken.
+    pub sim_steps: u64,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Mean over steps and the 18 joints of |τ| (N·m).
+    pub mean_abs_torque_nm: f64,
+    /// Largest |τ| of any joint at any step (N·m).
+    pub peak_torque_nm: f64,
+    /// Mean over steps of the 12 leg joints' |τ| (N·m): the paper's "required torque".
+    pub mean_abs_leg_torque_nm: f64,
+    /// Root mean square of q_des − q over the episode, per joint (rad), SPEC joint order.
+    pub rms_joint_error_rad: Vec<f64>,
+    /// Root mean square of q_des − q over the episode and the 12 leg joints (rad).
+    pub rms_leg_error_rad: f64,
+    /// Root mean square of q_des − q over the episode and all 18 joints (rad).
+    pub rms_joint_error_overall_rad: f64,
+    /// Planned footsteps (swing-foot touchdowns) of the plan.
+    pub footsteps_planned: usize,
+    /// Touchdowns that happened before the episode ended.
+    pub footsteps_completed: usize,
+    /// The plan ran to its end without a fall and the torso ended near the route's end.
+    pub route_completed: bool,
+    /// Fraction of loaded steps whose measured ZMP lies inside the support polygon.
+    pub zmp_inside_fraction: f64,
+    /// Smallest signed ZMP margin seen (m, negative = outside), over loaded steps.
+    pub min_zmp_margin_m: f64,
+    /// Mean signed ZMP margin (m) over loaded steps.
+    pub mean_zmp_margin_m: f64,
+    /// Mean |lateral offset of a foot marker − that foot's planned lateral offset| from the
+    /// reference line (m): how far touchdowns wander sideways from the plan (Figs. 12/14/15).
+    pub mean_lateral_deviation_m: f64,
+    /// Mean distance (m) between each touchdown and its planned footstep.
+    pub mean_footstep_error_m: f64,
+    /// Deepest penetration of any foot contact (m): the compliance of the contact model.
+    pub max_foot_sink_m: f64,
+}
+
+/// Running sums that become [`EpisodeMetrics`].
+#[derive(Clone, Debug, Default)]
+pub struct MetricsAccumulator {
+    steps: u64,
+    sum_abs_tau: f64,
+    sum_abs_leg_tau: f64,
+    peak_tau: f64,
+    sum_sq_err: Vec<f64>,
+    loaded_steps: u64,
+    inside_steps: u64,
+    min_margin: f64,
+    sum_margin: f64,
+    lateral: Vec<f64>,
+    footstep_error: Vec<f64>,
+    max_sink: f64,
+}
+
+impl MetricsAccumulator {
+    /// An empty accumulator for `n` joints.
+    pub fn new(n: usize) -> Self {
+        Self { sum_sq_err: vec![0.0; n], min_margin: f64::INFINITY, ..Default::default() }
+    }
+
+    /// Adds one step's torques and joint errors (`err = q_des − q`).
+    pub fn step(&mut self, tau: &[f64], err: &[f64]) {
+        self.steps += 1;
+        for (i, (&t, &e)) in tau.iter().zip(err).enumerate() {
+            let a = t.abs();
+            self.sum_abs_tau += a;
+            if i < 12 {
+                self.sum_abs_leg_tau += a;
+            }
+            self.peak_tau = self.peak_tau.max(a);
+            self.sum_sq_err[i] += e * e;
+        }
+    }
+
+    /// Adds one step's balance margin (only called while some contact is loaded).
+    pub fn balance(&mut self, margin: Option<f64>) {
+        self.loaded_steps += 1;
+        // A degenerate polygon (a foot on an edge) has no inside: the step counts as outside.
+        if let Some(m) = margin {
+            if m >= 0.0 {
+                self.inside_steps += 1;
+            }
+            self.min_margin = self.min_margin.min(m);
+            self.sum_margin += m;
+        }
+    }
+
+    /// Adds a touchdown: its lateral deviation from the plan and its distance to the plan.
+    pub fn touchdown(&mut self, lateral_deviation: f64, footstep_error: f64) {
+        self.lateral.push(lateral_deviation);
+        self.footstep_error.push(footstep_error);
+    }
+
+    /// Adds the current deepest foot penetration.
+    pub fn sink(&mut self, depth: f64) {
+        self.max_sink = self.max_sink.max(depth);
+    }
+
+    /// Number of touchdowns so far.
+    pub fn touchdowns(&self) -> usize {
+        self.lateral.len()
+    }
+
+    /// The finished metrics; the identification fields are filled by the caller.
+    pub fn finish(&self, header: MetricsHeader) -> EpisodeMetrics {
+        let n = self.steps.max(1) as f64;
+        let nj = self.sum_sq_err.len();
+        let rms: Vec<f64> = self.sum_sq_err.iter().map(|s| (s / n).sqrt()).collect();
+        let mean = |v: &[f64]| if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 };
+        let leg = nj.min(12);
+        EpisodeMetrics {
+            controller: header.controller,
+            terrain: header.terrain,
+            seed: header.seed,
+            fell: header.fall_reason.is_some(),
+            fall_reason: header.fall_reason,
+            diverged: header.diverged,
+            sim_time_s: self.steps as f64 * header.dt,
+            sim_steps: self.steps,
+            dt_s: header.dt,
+            mean_abs_torque_nm: self.sum_abs_tau / (n * nj.max(1) as f64),
+            peak_torque_nm: self.peak_tau,
+            mean_abs_leg_torque_nm: self.sum_abs_leg_tau / (n * leg.max(1) as f64),
+            rms_leg_error_rad: (self.sum_sq_err[..leg].iter().sum::<f64>() / (n * leg.max(1) as f64)).sqrt(),
+            rms_joint_error_overall_rad: (self.sum_sq_err.iter().sum::<f64>() / (n * nj.max(1) as f64)).sqrt(),
+            rms_joint_error_rad: rms,
+            footsteps_planned: header.footsteps_planned,
+            footsteps_completed: self.touchdowns(),
+            route_completed: header.route_completed,
+            zmp_inside_fraction: if self.loaded_steps == 0 { 0.0 } else { self.inside_steps as f64 / self.loaded_steps as f64 },
+            min_zmp_margin_m: if self.min_margin.is_finite() { self.min_margin } else { 0.0 },
+            mean_zmp_margin_m: if self.loaded_steps == 0 { 0.0 } else { self.sum_margin / self.loaded_steps as f64 },
+            mean_lateral_deviation_m: mean(&self.lateral),
+            mean_footstep_error_m: mean(&self.footstep_error),
+            max_foot_sink_m: self.max_sink,
+        }
+    }
+}
+
+/// The identification part of [`EpisodeMetrics`], known only when the episode ends.
+#[derive(Clone, Debug)]
+pub struct MetricsHeader {
+    /// Controller name.
+    pub controller: String,
+    /// Terrain name.
+    pub terrain: String,
+    /// Perturbation seed.
+    pub seed: u64,
+    /// Time step (s).
+    pub dt: f64,
+    /// Why the episode fell, if it did.
+    pub fall_reason: Option<FallReason>,
+    /// Whether the state became non-finite.
+    pub diverged: bool,
+    /// Footsteps in the plan.
+    pub footsteps_planned: usize,
+    /// Whether the route was completed.
+    pub route_completed: bool,
+}

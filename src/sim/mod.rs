@@ -1,0 +1,11 @@
+//! The episode: plant, controller and gait plan stepped together, with metrics and falls.
+
+pub mod fall;
+pub mod metrics;
+pub mod plant;
+
+pub use fall::{FallCriteria, FallReason};
+pub use metrics::{EpisodeMetrics, MetricsAccumulator};
+pub use plant::{Plant, SimState};
+pub mod episode;
+pub use episode::{run_episode, EpisodeConfig, Frame, Observer};

@@ -1,0 +1,152 @@
+//! The plant: one simulation step of the floating-base robot in contact with the terrain.
+
+use nalgebra::{DVector, Isometry3, Vector3};
+use parry3d_f64::shape::SharedShape;
+
+use crate::algorithm::{aba, forward_kinematics_velocity, integrate, point_velocity};
+use crate::contact::{ContactBody, ContactGeometry, ContactParams, ContactPoint, ContactState};
+use crate::model::{Data, Model, Shape};
+use crate::spatial::Force;
+use crate::terrain::Terrain;
+
+/// Names of the links whose (box) soles carry contact forces.
+pub const FEET: [&str; 2] = ["l_foot", "r_foot"];
+
+/// The explicit, resettable simulation state (MuJoCo style): everything that evolves.
+#[derive(Clone)]
+pub struct SimState {
+    /// Generalised coordinates (nq).
+    pub q: DVector<f64>,
+    /// Generalised velocities (nv).
+    pub v: DVector<f64>,
+    /// Simulated time (s).
+    pub t: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Contact manifolds with their friction anchors.
+    pub contact: ContactState,
+}
+
+/// Advances a [`SimState`] by semi-implicit (symplectic) Euler steps of `dt`.
+///
+/// Semi-implicit Euler (`v ← v + v̇ dt`, then `q ← q ⊕ v dt`) is the integrator of MuJoCo's
+/// default and of most penalty-contact simulators: first order, but it keeps energy bounded for
+/// the stiff contact springs where explicit Euler gains energy, at one ABA per step.
+pub struct Plant<'m> {
+    model: &'m Model,
+    data: Data,
+    geometry: ContactGeometry,
+    params: ContactParams,
+    friction: f64,
+    dt: f64,
+    contacts: Vec<ContactPoint>,
+    f_ext: Vec<Force>,
+    tau: DVector<f64>,
+}
+
+impl<'m> Plant<'m> {
+    /// A plant for `model` on `terrain` with time step `dt` (s).
+    pub fn new(model: &'m Model, terrain: &Terrain, params: ContactParams, dt: f64) -> Result<Self, String> {
+        let bodies = contact_bodies(model)?;
+        Ok(Self {
+            model,
+            data: Data::new(model),
+            geometry: ContactGeometry::new(terrain, bodies)?,
+            params,
+            friction: terrain.friction,
+            dt,
+            contacts: Vec::new(),
+            f_ext: vec![Force::zero(); model.nlinks()],
+            tau: DVector::zeros(model.nv()),
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    /// The time step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The contact geometry (terrain boxes and collision bodies).
+    pub fn geometry(&self) -> &ContactGeometry {
+        &self.geometry
+    }
+
+    /// A state at configuration `q`, at rest, with no contacts yet.
+    pub fn state_at(&self, q: DVector<f64>) -> SimState {
+        SimState { q, v: DVector::zeros(self.model.nv()), t: 0.0, step: 0, contact: self.geometry.new_state() }
+    }
+
+    /// World placements of the links at the last step's start.
+    pub fn link_poses(&self) -> &[Isometry3<f64>] {
+        &self.data.omi
+    }
+
+    /// Contact points and forces of the last step.
+    pub fn contacts(&self) -> &[ContactPoint] {
+        &self.contacts
+    }
+
+    /// The first non-foot link touching the terrain at the last step's start, if any.
+    pub fn non_foot_touch(&self) -> Option<usize> {
+        self.geometry.non_foot_touch(&self.data.omi)
+    }
+
+    /// One step with joint torques `tau_joints` (length `njoints`).
+    pub fn step(&mut self, state: &mut SimState, tau_joints: &[f64]) {
+        let model = self.model;
+        forward_kinematics_velocity(model, &mut self.data, &state.q, &state.v);
+        let data = &self.data;
+        self.geometry.contact_forces(
+            &self.params,
+            self.friction,
+            &mut state.contact,
+            &data.omi,
+            |link, p| point_velocity(data, link, p),
+            &mut self.contacts,
+        );
+        self.f_ext.fill(Force::zero());
+        for c in &self.contacts {
+            self.f_ext[c.link] += Force::at_point(&c.position, &c.force);
+        }
+        let nb = model.base_nv();
+        self.tau.as_mut_slice()[nb..].copy_from_slice(tau_joints);
+        let ddq = aba(model, &mut self.data, &state.q, &state.v, &self.tau, &self.f_ext);
+        state.v.axpy(self.dt, ddq, 1.0);
+        state.q = integrate(model, &state.q, &state.v, self.dt);
+        state.t += self.dt;
+        state.step += 1;
+    }
+}
+
+/// The robot's collision bodies for contact: the feet's soles and every other link's shapes.
+fn contact_bodies(model: &Model) -> Result<Vec<ContactBody>, String> {
+    let mut bodies = Vec::new();
+    for (link, l) in model.links.iter().enumerate() {
+        let is_foot = FEET.contains(&l.name.as_str());
+        for s in &l.shapes {
+            let shape = match s.shape {
+                Shape::Cuboid { half_extents: h } => SharedShape::cuboid(h.x, h.y, h.z),
+                Shape::Cylinder { half_height, radius } => SharedShape::cylinder(half_height, radius),
+                Shape::Sphere { radius } => SharedShape::ball(radius),
+            };
+            bodies.push(ContactBody { link, local: s.placement, shape, is_foot });
+        }
+    }
+    for foot in FEET {
+        if !bodies.iter().any(|b| b.is_foot && model.links[b.link].name == foot) {
+            return Err(format!("the model has no collision box on link `{foot}`"));
+        }
+    }
+    Ok(bodies)
+}
+
+/// Torso tilt: the angle between the base's z axis and the world vertical (rad).
+pub fn base_tilt(q: &DVector<f64>) -> f64 {
+    let quat = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));
+    (quat * Vector3::z()).z.clamp(-1.0, 1.0).acos()
+}

@@ -1,0 +1,125 @@
+use nalgebra::{Matrix3, Matrix6};
+use std::ops::AddAssign;
+
+use super::{skew, Force, Inertia, Motion, Se3};
+
+/// A symmetric 6×6 articulated-body inertia stored as its three distinct 3×3 blocks
+/// `[[ll, la], [laᵀ, aa]]` (`[linear; angular]` ordering), as used by the articulated-body
+/// algorithm. Unlike [`Inertia`] it is not a rigid-body inertia after joint projections, so it
+/// needs the general block form.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ArticulatedInertia {
+    /// Linear-linear block.
+    pub ll: Matrix3<f64>,
+    /// Linear-angular block (force from angular motion).
+    pub la: Matrix3<f64>,
+    /// Angular-angular block.
+    pub aa: Matrix3<f64>,
+}
+
+impl From<&Inertia> for ArticulatedInertia {
+    fn from(i: &Inertia) -> Self {
+        let mc = skew(&i.com) * i.mass;
+        Self {
+            ll: Matrix3::from_diagonal_element(i.mass),
+            la: -mc,
+            aa: i.rotational - mc * skew(&i.com),
+        }
+    }
+}
+
+impl ArticulatedInertia {
+    /// The product `Iᴬ m`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force::new(
+            self.ll * m.linear + self.la * m.angular,
+            self.la.tr_mul(&m.linear) + self.aa * m.angular,
+        )
+    }
+
+    /// Rank-one downdate `Iᴬ − u uᵀ / d`, the projection across a one-DOF joint with
+    /// `u = Iᴬ S` and `d = Sᵀ Iᴬ S` (plus armature).
+    #[inline]
+    pub fn subtract_outer(&mut self, u: &Force, inv_d: f64) {
+        let ul = u.linear * inv_d;
+        let ua = u.angular * inv_d;
+        self.ll -= ul * u.linear.transpose();
+        self.la -= ul * u.angular.transpose();
+        self.aa -= ua * u.angular.transpose();
+    }
+
+    /// The same inertia expressed in frame A given the placement `ᴬX_B`:
+    /// `ᴬX_B* Iᴬ ᴮX_A`, computed block-wise (rotate, then shift by `[t]×`).
+    #[inline]
+    pub fn transformed(&self, x: &Se3) -> Self {
+        let r = &x.rotation;
+        let ll = r * self.ll * r.transpose();
+        let la = r * self.la * r.transpose();
+        let aa = r * self.aa * r.transpose();
+        let s = skew(&x.translation);
+        let sb = s * la;
+        let sa = s * ll;
+        Self {
+            la: la + sa.transpose(), // B − A S = B + (S A)ᵀ since A is symmetric, S skew
+            aa: aa + sb + sb.transpose() - sa * s,
+            ll,
+        }
+    }
+
+    /// The dense symmetric 6×6 matrix.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.ll);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&self.la);
+        out.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&self.la.transpose());
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.aa);
+        out
+    }
+}
+
+impl AddAssign for ArticulatedInertia {
+    #[inline]
+    fn add_assign(&mut self, rhs: Self) {
+        self.ll += rhs.ll;
+        self.la += rhs.la;
+        self.aa += rhs.aa;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Rotation3, Vector3};
+
+    #[test]
+    fn block_transform_matches_dense_congruence() {
+        let body = Inertia::new(
+            0.8,
+            Vector3::new(0.05, 0.02, -0.1),
+            Matrix3::new(0.01, 0.0, 0.001, 0.0, 0.02, 0.0, 0.001, 0.0, 0.015),
+        );
+        let mut ia = ArticulatedInertia::from(&body);
+        // Make it non-rigid-body like, as after a joint projection.
+        let u = ia.mul_motion(&Motion::new(Vector3::zeros(), Vector3::y()));
+        ia.subtract_outer(&u, 0.5 / u.angular.y);
+        let x = Se3::new(
+            *Rotation3::from_euler_angles(0.2, -0.4, 0.9).matrix(),
+            Vector3::new(0.1, -0.3, 0.25),
+        );
+        // Dense reference: X* I X⁻¹ with X the motion transform of `x`.
+        let mut xm = Matrix6::zeros();
+        for k in 0..6 {
+            let mut e = nalgebra::Vector6::zeros();
+            e[k] = 1.0;
+            xm.set_column(k, &x.act_motion(&Motion::from_vector(&e)).to_vector());
+        }
+        let xm_inv = xm.try_inverse().unwrap();
+        let dense = xm_inv.transpose() * ia.to_matrix() * xm_inv;
+        assert!((ia.transformed(&x).to_matrix() - dense).norm() < 1e-13);
+        // And a rigid-body inertia transforms like its compact form.
+        let rigid = ArticulatedInertia::from(&body).transformed(&x).to_matrix();
+        assert!((rigid - body.transformed(&x).to_matrix()).norm() < 1e-14);
+    }
+}

@@ -1,0 +1,159 @@
+use nalgebra::{Matrix3, Matrix6, Vector3};
+use std::ops::Add;
+
+use super::{skew, Force, Motion, Se3};
+
+/// The spatial inertia of a rigid body in compact form: mass `m`, centre of mass `c` and
+/// rotational inertia `I_c` about the centre of mass, all in one frame.
+///
+/// The 6×6 matrix it stands for (motion `[v; ω]` → momentum `[h; k]`) is
+/// `[[m 1, −m [c]×], [m [c]×, I_c − m [c]×²]]`; it is only formed when a dense matrix is asked
+/// for ([`Inertia::to_matrix`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inertia {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass (m).
+    pub com: Vector3<f64>,
+    /// Rotational inertia about the centre of mass (kg·m²), axes of the frame.
+    pub rotational: Matrix3<f64>,
+}
+
+impl Inertia {
+    /// Builds an inertia from mass, centre of mass and rotational inertia about the COM.
+    #[inline]
+    pub const fn new(mass: f64, com: Vector3<f64>, rotational: Matrix3<f64>) -> Self {
+        Self {
+            mass,
+            com,
+            rotational,
+        }
+    }
+
+    /// True when the mass is positive and finite and `I_c` is symmetric positive definite,
+    /// i.e. the body can be accelerated by finite forces.
+    pub fn is_physical(&self) -> bool {
+        let symmetric = (self.rotational - self.rotational.transpose()).norm()
+            <= 1e-12 * self.rotational.norm().max(1e-300);
+        self.mass.is_finite()
+            && self.mass > 0.0
+            && self.com.iter().all(|c| c.is_finite())
+            && symmetric
+            && self.rotational.cholesky().is_some()
+    }
+
+    /// Momentum `I v` of the body moving with twist `v`:
+    /// `h = m (v − c × ω)`, `k = I_c ω + c × h`.
+    #[inline]
+    pub fn mul_motion(&self, v: &Motion) -> Force {
+        let linear = (v.linear - self.com.cross(&v.angular)) * self.mass;
+        Force::new(
+            linear,
+            self.rotational * v.angular + self.com.cross(&linear),
+        )
+    }
+
+    /// The same inertia expressed in frame A, given the body frame's placement `ᴬX_B`.
+    #[inline]
+    pub fn transformed(&self, x: &Se3) -> Inertia {
+        Inertia::new(
+            self.mass,
+            x.transform_point(&self.com),
+            x.rotation * self.rotational * x.rotation.transpose(),
+        )
+    }
+
+    /// The dense 6×6 spatial inertia, `[linear; angular]` ordering.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mc = skew(&self.com) * self.mass;
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(self.mass);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-mc));
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&mc);
+        out.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(self.rotational - mc * skew(&self.com)));
+        out
+    }
+}
+
+/// Rotational inertia of a point mass `m` at offset `d` about the origin: `m (|d|² 1 − d dᵀ)`.
+#[inline]
+fn parallel_axis(mass: f64, d: &Vector3<f64>) -> Matrix3<f64> {
+    (Matrix3::from_diagonal_element(d.norm_squared()) - d * d.transpose()) * mass
+}
+
+impl Add for Inertia {
+    type Output = Inertia;
+    /// The inertia of two bodies rigidly joined (both expressed in the same frame).
+    fn add(self, rhs: Inertia) -> Inertia {
+        let mass = self.mass + rhs.mass;
+        if mass == 0.0 {
+            // Two massless bodies: nothing to weight the COM with; keep rotational terms.
+            return Inertia::new(0.0, Vector3::zeros(), self.rotational + rhs.rotational);
+        }
+        let com = (self.com * self.mass + rhs.com * rhs.mass) / mass;
+        let rotational = self.rotational
+            + rhs.rotational
+            + parallel_axis(self.mass, &(self.com - com))
+            + parallel_axis(rhs.mass, &(rhs.com - com));
+        Inertia::new(mass, com, rotational)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Rotation3;
+
+    fn sample() -> Inertia {
+        Inertia::new(
+            1.7,
+            Vector3::new(0.1, -0.2, 0.3),
+            Matrix3::new(
+                0.03, 0.001, -0.002, 0.001, 0.02, 0.0005, -0.002, 0.0005, 0.025,
+            ),
+        )
+    }
+
+    #[test]
+    fn compact_product_matches_dense_matrix() {
+        let i = sample();
+        let v = Motion::new(Vector3::new(0.4, -1.0, 0.2), Vector3::new(1.0, 0.5, -2.0));
+        let dense = i.to_matrix() * v.to_vector();
+        assert!((i.mul_motion(&v).to_vector() - dense).norm() < 1e-14);
+        assert!(
+            i.to_matrix().cholesky().is_some(),
+            "spatial inertia must be SPD"
+        );
+    }
+
+    #[test]
+    fn transformed_inertia_gives_same_kinetic_energy() {
+        let i = sample();
+        let x = Se3::new(
+            *Rotation3::from_euler_angles(0.5, 0.1, -0.9).matrix(),
+            Vector3::new(0.3, 0.0, -0.4),
+        );
+        let v_b = Motion::new(Vector3::new(0.4, -1.0, 0.2), Vector3::new(1.0, 0.5, -2.0));
+        let v_a = x.act_motion(&v_b);
+        let e_b = v_b.dot(&i.mul_motion(&v_b));
+        let e_a = v_a.dot(&i.transformed(&x).mul_motion(&v_a));
+        assert!((e_a - e_b).abs() < 1e-13);
+    }
+
+    #[test]
+    fn two_point_masses_combine_by_parallel_axis() {
+        // Two 1 kg points at x = ±1: COM at 0, Iyy = Izz = 2, Ixx = 0.
+        let a = Inertia::new(1.0, Vector3::x(), Matrix3::zeros());
+        let b = Inertia::new(1.0, -Vector3::x(), Matrix3::zeros());
+        let s = a + b;
+        assert_eq!(s.mass, 2.0);
+        assert_eq!(s.com, Vector3::zeros());
+        assert_eq!(
+            s.rotational,
+            Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0))
+        );
+        assert!(!s.is_physical(), "a rod of points has a singular inertia");
+        assert!(sample().is_physical());
+    }
+}
