@@ -31,12 +31,14 @@
 //! spatial forces about the world origin, one per link (see [`algorithm`]).
 
 pub mod algorithm;
+pub mod app;
 pub mod balance;
 pub mod contact;
 pub mod control;
 pub mod gait;
 pub mod model;
 pub mod optim;
+pub mod record;
 pub mod sim;
 pub mod spatial;
 pub mod terrain;

@@ -15,6 +15,9 @@ fn joint_limits(geom: &LegGeometry) -> [(f64, f64); 18] {
     lim
 }
 
+/// SPEC velocity limit (rad/s) of every joint (Dynamixel XM430-W350).
+const VELOCITY_LIMIT: f64 = 4.8;
+
 fn terrain(name: &str) -> Terrain {
     Terrain::from_toml_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("terrains").join(format!("{name}.toml"))).unwrap()
 }
@@ -90,6 +93,7 @@ fn zmp_inside_support_polygon_ik_and_continuity() {
             worst_zmp * 1e3, worst_back * 1e3, max_jump, max_rate);
         assert!(worst_zmp > -0.005 && worst_back > -0.005, "{name}: ZMP outside by {worst_zmp} / {worst_back}");
         assert!(max_jump < 0.01, "{name}: q_des jump {max_jump}");
+        assert!(max_rate <= VELOCITY_LIMIT, "{name}: |v_des| {max_rate} rad/s above the actuator limit");
     }
 }
 

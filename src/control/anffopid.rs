@@ -22,22 +22,20 @@
 //! that both agree to 1e-12, and also that eq. 21 on the raw λ vector equals eq. 23 literally.
 //!
 //! # Parameters (470) and bounds
-//! `[w1 (36 × 12, row-major: rule k, column c), w2 (36), λ, μ]`. With w2 ≈ 1 and the rule
-//! weights summing to 1, a uniform column c gives the gain G·w1_c, so the bounds are set per
-//! column type to cover physical gains with a ×2–×4 margin over the presets:
-//! P columns w1 ∈ [0, 3000] (KP ≤ 30 N·m/rad per unit w2), D columns [0, 60] (KD ≤ 0.6 N·m·s/rad),
-//! I columns [0, 4000] (KI ≤ 40 N·m/(rad·s^λ)); w2 ∈ [0, 2] (a per-rule scale; its upper bound
-//! stops the w1·w2 product from drifting far along its scale symmetry); λ, μ ∈ [0.5, 1.5] (within
-//! half an order of the integer PID). Lower bounds of 0 exclude positive-feedback gains.
+//! `[w1 (36 × 12, row-major: rule k, column c), w2 (36), λ, μ]`. The rule weights sum to 1, so a
+//! group's gain is a convex combination of the rules' G·w1·w2; with w1 ∈ [0, GAIN_MAX/G] per
+//! column type and w2 ∈ [0, 1] the reachable gains are exactly [0, `GAIN_MAX`], the range every
+//! controller of the comparison shares. λ, μ ∈ [0.5, 1.5] (within half an order of the integer
+//! PID). Lower bounds of 0 exclude positive-feedback gains.
 
 use super::fopid::{Fopid, FopidState, PidGains, Terms};
 use super::fractional::DEFAULT_MEMORY;
 use super::fuzzy::{firing_strengths, infer, NUM_RULES};
 use super::gain::NonlinearGain;
-use super::group::{JointGroup, LEG_GROUPS, NUM_GROUPS};
+use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
 use super::params::{check_params, ParamBounds};
 use super::pid::arm_pd;
-use super::{effort_limits, saturate, ControlError, ControlInput, Controller};
+use super::{effort_limits, saturate, ControlError, ControlInput, Controller, Schedule};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 
 /// Output gain G of eq. 20.
@@ -65,6 +63,8 @@ pub struct Anffopid {
     fopid: Fopid,
     joints: Vec<FopidState>,
     effort: [f64; NUM_JOINTS],
+    /// Firing strengths and gains of the last step (for [`Controller::schedule`]).
+    last: Option<Schedule>,
 }
 
 /// Eq. 18 input vector of one leg joint: its (P, D, I) signals in its group's columns.
@@ -105,6 +105,7 @@ impl Anffopid {
             joints: vec![fopid.state(); NUM_LEG_JOINTS],
             fopid,
             effort: effort_limits(effort)?,
+            last: None,
         })
     }
 
@@ -137,9 +138,9 @@ impl Anffopid {
 
     /// Bounds of the 470 parameters (see the module docs).
     pub fn bounds() -> ParamBounds {
-        let column = [(0.0, 3000.0), (0.0, 60.0), (0.0, 4000.0)];
+        let column = [(0.0, GAIN_MAX.kp / G), (0.0, GAIN_MAX.kd / G), (0.0, GAIN_MAX.ki / G)];
         let mut b = ParamBounds::repeat(&column, NUM_RULES * NUM_GROUPS);
-        b.extend(&[(0.0, 2.0)], NUM_RULES);
+        b.extend(&[(0.0, 1.0)], NUM_RULES);
         b.extend(&[(0.5, 1.5), (0.5, 1.5)], 1);
         b
     }
@@ -181,11 +182,14 @@ impl Controller for Anffopid {
 
     fn reset(&mut self) {
         self.joints.iter_mut().for_each(FopidState::clear);
+        self.last = None;
     }
 
     fn torques(&mut self, input: &ControlInput, tau: &mut [f64]) {
         let lambda = self.scaled_errors(input);
-        let gains = self.scheduled_gains(&firing_strengths(&lambda));
+        let firing = firing_strengths(&lambda);
+        let gains = self.scheduled_gains(&firing);
+        self.last = Some(Schedule { firing: Some(firing), gains });
         let scales = self.fopid.scales(input.dt);
         for (j, state) in self.joints.iter_mut().enumerate() {
             let terms = self.fopid.terms(state, lambda[j], scales);
@@ -193,6 +197,10 @@ impl Controller for Anffopid {
         }
         arm_pd(input, tau);
         saturate(&mut tau[..NUM_JOINTS], &self.effort);
+    }
+
+    fn schedule(&self) -> Option<Schedule> {
+        self.last
     }
 }
 

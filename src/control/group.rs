@@ -26,6 +26,12 @@ pub enum JointGroup {
 /// Number of joint groups (eq. 23 has 4 gain triples).
 pub const NUM_GROUPS: usize = 4;
 
+/// The largest gains any trainable controller can reach (KP N·m/rad, KD N·m·s/rad, KI
+/// N·m/(rad·s)). One range for PID, ANFFOPID and MCIWO-NN, so that no controller of the
+/// comparison is given more authority than another; 80 N·m/rad saturates the 4.1 N·m servos at
+/// 0.05 rad of error, about twice the stiffest preset.
+pub const GAIN_MAX: PidGains = PidGains { kp: 80.0, kd: 2.0, ki: 80.0 };
+
 /// Group of each leg joint 0..11 in spec order (yaw, roll, pitch, knee, ankle pitch, ankle roll
 /// for the left leg, then the same for the right leg).
 pub const LEG_GROUPS: [JointGroup; NUM_LEG_JOINTS] = {
@@ -48,6 +54,16 @@ impl JointGroup {
     /// Position g of the group in eq. 23 (its gains are columns 3g, 3g+1, 3g+2 of w1).
     pub fn index(self) -> usize {
         self as usize
+    }
+
+    /// Stable snake_case name, used in recordings and metric files.
+    pub fn name(self) -> &'static str {
+        match self {
+            JointGroup::HipPitch => "hip_pitch",
+            JointGroup::Knee => "knee",
+            JointGroup::AnklePitch => "ankle_pitch",
+            JointGroup::FrontalYaw => "frontal_yaw",
+        }
     }
 
     /// Hand-set gains of a sensible joint PD with a weak integral, used by all presets.

@@ -7,8 +7,8 @@
 //! - hidden layer: a = tanh(W1·x + b1), 18 units (W1: 18 × 12, b1: 18);
 //! - output layer: z = W2·a + b2, 12 outputs (W2: 12 × 18, b2: 12) in the column order of eq. 23
 //!   (P, D, I of group 0, then group 1, …);
-//! - gains: K_c = Kmax_c·σ(z_c) with the logistic σ and Kmax = 40 N·m/rad (P),
-//!   0.8 N·m·s/rad (D), 40 N·m/(rad·s) (I): always positive and physically bounded.
+//! - gains: K_c = Kmax_c·σ(z_c) with the logistic σ and Kmax = [`GAIN_MAX`], the gain range
+//!   shared by every controller: always positive and physically bounded.
 //!
 //! Flat layout `[W1 row-major, b1, W2 row-major, b2]`; bounds W1, b1, W2 ∈ [−5, 5] and
 //! b2 ∈ [−6, 6] (σ(±6) spans 0.25 %–99.75 % of Kmax). The preset zeroes W1, b1, W2 and sets
@@ -23,10 +23,10 @@
 
 use super::fopid::{PidGains, Terms};
 use super::gain::NonlinearGain;
-use super::group::{JointGroup, LEG_GROUPS, NUM_GROUPS};
+use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
 use super::params::{check_params, ParamBounds};
 use super::pid::arm_pd;
-use super::{effort_limits, saturate, ControlError, ControlInput, Controller};
+use super::{effort_limits, saturate, ControlError, ControlInput, Controller, Schedule};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 
 /// Hidden units.
@@ -39,7 +39,7 @@ pub const MCIWO_NN_PARAM_COUNT: usize =
 /// Input normalisation (rad).
 const INPUT_SCALE: f64 = 0.1;
 /// Largest gain per (P, D, I) output.
-const KMAX: [f64; 3] = [40.0, 0.8, 40.0];
+const KMAX: [f64; 3] = [GAIN_MAX.kp, GAIN_MAX.kd, GAIN_MAX.ki];
 
 /// The MCIWO-NN controller (legs) with the shared arm PD.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,6 +51,8 @@ pub struct MciwoNn {
     prev: [Option<f64>; NUM_LEG_JOINTS],
     /// h·Σ ė per leg joint (rad·s).
     integral: [f64; NUM_LEG_JOINTS],
+    /// Gains of the last step (for [`Controller::schedule`]).
+    last: Option<Schedule>,
 }
 
 fn sigmoid(z: f64) -> f64 {
@@ -70,6 +72,7 @@ impl MciwoNn {
             params: x.to_vec(),
             gain,
             effort: effort_limits(effort)?,
+            last: None,
             prev: [None; NUM_LEG_JOINTS],
             integral: [0.0; NUM_LEG_JOINTS],
         })
@@ -141,12 +144,14 @@ impl Controller for MciwoNn {
     fn reset(&mut self) {
         self.prev = [None; NUM_LEG_JOINTS];
         self.integral = [0.0; NUM_LEG_JOINTS];
+        self.last = None;
     }
 
     fn torques(&mut self, input: &ControlInput, tau: &mut [f64]) {
         let lambda: [f64; NUM_LEG_JOINTS] =
             std::array::from_fn(|j| self.gain.scaled(input.q_des[j] - input.q[j]));
         let gains = self.scheduled_gains(&lambda);
+        self.last = Some(Schedule { firing: None, gains });
         for j in 0..NUM_LEG_JOINTS {
             let prev = self.prev[j].replace(lambda[j]).unwrap_or(lambda[j]);
             self.integral[j] += input.dt * lambda[j];
@@ -159,6 +164,10 @@ impl Controller for MciwoNn {
         }
         arm_pd(input, tau);
         saturate(&mut tau[..NUM_JOINTS], &self.effort);
+    }
+
+    fn schedule(&self) -> Option<Schedule> {
+        self.last
     }
 }
 
@@ -194,9 +203,9 @@ mod tests {
         let mut lambda = [0.0; 12];
         lambda[3] = 0.05;
         let gains = c.scheduled_gains(&lambda);
-        let want = 40.0 / (1.0 + (-2.0 * 0.5f64.tanh()).exp());
+        let want = GAIN_MAX.kp / (1.0 + (-2.0 * 0.5f64.tanh()).exp());
         assert!((gains[1].kp - want).abs() < 1e-12);
-        assert!((gains[0].kp - 20.0).abs() < 1e-12); // σ(0) = 1/2
+        assert!((gains[0].kp - GAIN_MAX.kp / 2.0).abs() < 1e-12); // σ(0) = 1/2
     }
 
     #[test]

@@ -52,7 +52,21 @@ pub trait Controller: Send {
     ///
     /// # Panics
     /// If any slice of `input` or `tau` is shorter than 18 (a simulator bug, not user input).
-    fn torques(&mut self, input: &ControlInput, tau: &mut [f64]); // writes 18 torques, saturated
+    fn torques(&mut self, input: &ControlInput, tau: &mut [f64]);
+    /// The gains (and fuzzy firing strengths) chosen at the last step, for gain-scheduling
+    /// controllers; logged to the recordings.
+    fn schedule(&self) -> Option<Schedule> {
+        None
+    }
+}
+
+/// What a gain-scheduling controller chose at its last step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Schedule {
+    /// Normalised rule firing strengths (eq. 17), for ANFFOPID.
+    pub firing: Option<[f64; fuzzy::NUM_RULES]>,
+    /// Effective (P, D, I) gains of the four joint groups.
+    pub gains: [fopid::PidGains; group::NUM_GROUPS],
 }
 
 /// Checks and copies the 18 per-joint effort limits (N·m) a controller is built with.

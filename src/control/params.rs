@@ -289,6 +289,12 @@ impl ParamFile {
             path: path.to_owned(),
             source,
         })?;
+        ParamFile::parse(path, &text)
+    }
+
+    /// Parses and validates the JSON text of a parameter file; `path` names it in errors
+    /// (shipped weights compiled into the binary are parsed this way).
+    pub fn parse(path: &Path, text: &str) -> Result<ParamFile, ParamError> {
         let raw: RawParamFile = serde_json::from_str(&text).map_err(|source| ParamError::Json {
             path: path.to_owned(),
             source,
@@ -315,7 +321,12 @@ impl ParamFile {
 
     /// Reads a file that must hold parameters of `expected`.
     pub fn load_expecting(path: &Path, expected: ControllerKind) -> Result<ParamFile, ParamError> {
-        let file = ParamFile::load(path)?;
+        ParamFile::load(path)?.expecting(path, expected)
+    }
+
+    /// `self` if it holds parameters of `expected`, else a [`ParamError::WrongKind`] naming `path`.
+    pub fn expecting(self, path: &Path, expected: ControllerKind) -> Result<ParamFile, ParamError> {
+        let file = self;
         if file.controller != expected {
             return Err(ParamError::WrongKind {
                 path: path.to_owned(),

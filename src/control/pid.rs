@@ -5,7 +5,7 @@
 //! servo's own PID would. Its 12 leg joints have individual gains; the arms use [`arm_pd`].
 
 use super::fopid::{PidGains, Terms};
-use super::group::LEG_GROUPS;
+use super::group::{GAIN_MAX, LEG_GROUPS};
 use super::params::ParamBounds;
 use super::{effort_limits, saturate, ControlError, ControlInput, Controller};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
@@ -85,10 +85,10 @@ impl Pid {
             .collect()
     }
 
-    /// Bounds per gain: KP ∈ [0, 40] N·m/rad, KD ∈ [0, 0.8] N·m·s/rad, KI ∈ [0, 40] N·m/(rad·s).
+    /// Bounds per gain: [0, `GAIN_MAX`], the range shared by every controller.
     /// They contain the preset with room for ×2 and exclude negative (positive-feedback) gains.
     pub fn bounds() -> ParamBounds {
-        ParamBounds::repeat(&[(0.0, 40.0), (0.0, 0.8), (0.0, 40.0)], NUM_LEG_JOINTS)
+        ParamBounds::repeat(&[(0.0, GAIN_MAX.kp), (0.0, GAIN_MAX.kd), (0.0, GAIN_MAX.ki)], NUM_LEG_JOINTS)
     }
 }
 

@@ -14,14 +14,18 @@ pub enum IkError {
 /// Why a gait could not be planned (names the violated limit and the value).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GaitError {
-    /// A stair riser higher than the legs reach at the given CoM height.
-    #[error("stair rise {rise:.4} m exceeds the reachable limit {limit:.4} m ({reason})")]
+    /// A stair riser higher than the legs reach at the given CoM height; `reason` is the
+    /// formula of `limit`.
+    #[error("stair rise {rise:.4} m exceeds the limit {limit:.4} m = {reason}")]
     RiseTooHigh { rise: f64, limit: f64, reason: &'static str },
-    /// A stride (distance between consecutive stances) the trailing leg cannot span.
-    #[error("stride {stride:.4} m exceeds the reachable limit {limit:.4} m at this CoM height")]
+    /// A stair tread (the stride of the step-to gait) the rear leg cannot span.
+    #[error(
+        "stair tread {stride:.4} m exceeds the limit {limit:.4} m = √((thigh + shank)² − h²), \
+         h = com_height − com_offset.z − sole_depth (rear leg spanning a tread)"
+    )]
     StrideTooLong { stride: f64, limit: f64 },
     /// A tread shorter than the foot plus the margins.
-    #[error("stair tread {tread:.4} m shorter than the required {limit:.4} m (foot + margins)")]
+    #[error("stair tread {tread:.4} m shorter than the limit {limit:.4} m = foot_length + 2·nose_clearance")]
     TreadTooShort { tread: f64, limit: f64 },
     /// The route does not suit the planner.
     #[error("route: {0}")]

@@ -31,6 +31,8 @@ pub struct FootstepPlan {
     pub start: [Isometry3<f64>; 2],
     /// The swings in time order.
     pub steps: Vec<Step>,
+    /// Double support (s) before every swing.
+    pub double_support: f64,
     /// Total duration (s) including the standing phases.
     pub duration: f64,
 }
@@ -81,7 +83,8 @@ fn split(a: f64, b: f64, max_gap: f64) -> Vec<f64> {
 /// the tread fits the foot with `nose_clearance` on both sides; a swing foot lifted by
 /// rise + `step_height` right under its hip stays beyond the knee-limited shortest leg (best
 /// case: torso over the stance foot, so the swing foot is `step_width − hip_offset_y` aside);
-/// the trailing leg spans one tread at the standing hip height with a straight knee at most.
+/// the rear leg spans one tread at the standing hip height with a straight knee at most (the
+/// CoM height follows the rear foot, see `Timeline::base_z`, so this holds in both directions).
 fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Result<(), GaitError> {
     let min_tread = geom.foot_length + 2.0 * params.nose_clearance;
     if stairs.tread < min_tread {
@@ -92,7 +95,9 @@ fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Res
     let shortest_vertical = (geom.min_leg_length().powi(2) - aside * aside).max(0.0).sqrt();
     let rise_limit = hip_height - params.step_height - shortest_vertical;
     if stairs.rise > rise_limit {
-        let reason = "swing foot lifted by rise + step_height under the hip violates the knee limit";
+        let reason = "h − step_height − √(l_min² − (step_width − hip_offset_y)²), \
+            h = com_height − com_offset.z − sole_depth, \
+            l_min = √(thigh² + shank² + 2·thigh·shank·cos(knee_max)) (swing foot lifted under the hip)";
         return Err(GaitError::RiseTooHigh { rise: stairs.rise, limit: rise_limit, reason });
     }
     let stride_limit = (geom.max_leg_length().powi(2) - hip_height * hip_height).max(0.0).sqrt();
@@ -150,7 +155,7 @@ pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry
             }
             check_stairs(stairs, params, geom)?;
             let stations = stair_stations(stairs, route.start.x, route.end.x)?;
-            let lead = |i: usize| if i % 2 == 0 { Side::Left } else { Side::Right };
+            let lead = |i: usize| if i.is_multiple_of(2) { Side::Left } else { Side::Right };
             stations.iter().enumerate().flat_map(|(i, &s)| [(lead(i), s), (lead(i).other(), s)]).collect()
         }
     };
@@ -158,7 +163,7 @@ pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry
     let start_of = |side| sole_on_terrain(terrain, geom, frame.foot_xy(0.0, side), yaw, 0);
     let start = [start_of(Side::Left)?, start_of(Side::Right)?];
     let mut feet = start;
-    let (t_ds, t_step) = (params.double_support(), params.step_duration);
+    let (t_step, t_ds) = params.step_timing(terrain.stairs.is_some());
     let mut steps = Vec::with_capacity(swings.len());
     for (k, &(side, s)) in swings.iter().enumerate() {
         let to = sole_on_terrain(terrain, geom, frame.foot_xy(s, side), yaw, k + 1)?;
@@ -168,7 +173,7 @@ pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry
         feet[slot] = to;
     }
     let duration = 2.0 * params.stand_duration + steps.len() as f64 * t_step;
-    Ok(FootstepPlan { start, steps, duration })
+    Ok(FootstepPlan { start, steps, double_support: t_ds, duration })
 }
 
 #[cfg(test)]
@@ -194,8 +199,13 @@ mod tests {
             Err(GaitError::RiseTooHigh { limit, .. }) => assert!((limit - 0.050317).abs() < 1e-5, "{limit}"),
             other => panic!("{other:?}"),
         }
+        // √(0.22² − 0.15²) = 0.160935.
+        match check_stairs(&Stairs { tread: 0.17, ..stairs.clone() }, &p, &g) {
+            Err(GaitError::StrideTooLong { limit, .. }) => assert!((limit - 0.160935).abs() < 1e-5, "{limit}"),
+            other => panic!("{other:?}"),
+        }
         match check_stairs(&Stairs { tread: 0.10, ..stairs }, &p, &g) {
-            Err(GaitError::TreadTooShort { limit, .. }) => assert!((limit - 0.147).abs() < 1e-12),
+            Err(GaitError::TreadTooShort { limit, .. }) => assert!((limit - 0.137).abs() < 1e-12),
             other => panic!("{other:?}"),
         }
     }

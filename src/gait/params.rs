@@ -15,17 +15,24 @@ pub struct GaitParams {
     /// Swing apex clearance (m) of the sole above the higher of lift-off and touchdown
     /// surfaces. Default 0.025.
     pub step_height: f64,
-    /// Duration (s) of one step = double support + single support. Default 0.6.
+    /// Duration (s) of one step = double support + single support on routes without stairs.
+    /// Default 0.6.
     pub step_duration: f64,
+    /// Duration (s) of one step on a route with stairs. Default 1.2: a stair swing travels a
+    /// whole tread and the riser on top, and with the flat 0.6 s its joint rates reached
+    /// 20 rad/s, four times the 4.8 rad/s actuator limit.
+    pub stair_step_duration: f64,
     /// Fraction of `step_duration` spent in double support. Default 0.3.
     pub double_support_ratio: f64,
-    /// CoM height (m) above the support surface (the lower sole, see `plan`). Default 0.21:
-    /// knees bent. On 0.16 m × 0.03 m stairs the window is narrow: below it a flat stance or
-    /// swing foot needs more ankle pitch than ±1.2 rad, above 0.211 the trailing leg cannot
-    /// span a tread.
+    /// CoM height (m) above the rear foot's surface (see `plan`). Default 0.21: knees bent,
+    /// hip 0.15 m above the ankle. The window is narrow: lower, a flat stance foot behind the
+    /// hip needs more ankle pitch than ±1.2 rad; higher, the rear leg cannot span a tread, and
+    /// on the 0.14 m × 0.025 m stairs going down the lead leg cannot reach the lower tread
+    /// (0.215 already breaks the 4.8 rad/s rate limit there, 0.205 the ankle limit).
     pub com_height: f64,
-    /// Minimum horizontal gap (m) between a planted foot and a stair nose or riser: a tread
-    /// must be at least foot length + 2 × this. Default 0.01.
+    /// Minimum horizontal gap (m) between a foot and a stair nose or riser, for planted feet
+    /// and swinging ones below the nose: a tread must be at least foot length + 2 × this.
+    /// Default 0.005, so the 0.127 m foot fits the 0.14 m treads.
     pub nose_clearance: f64,
     /// Standing double support (s) before the first and after the last step. Default 1.0.
     pub stand_duration: f64,
@@ -44,9 +51,10 @@ impl Default for GaitParams {
             step_width: 0.10,
             step_height: 0.025,
             step_duration: 0.6,
+            stair_step_duration: 1.2,
             double_support_ratio: 0.3,
             com_height: 0.21,
-            nose_clearance: 0.01,
+            nose_clearance: 0.005,
             stand_duration: 1.0,
             arm_swing: 0.2,
             elbow: -0.3,
@@ -63,12 +71,18 @@ impl GaitParams {
         Ok(p)
     }
 
-    /// Double-support duration (s).
+    /// Step duration and double-support duration (s) on a route with or without stairs.
+    pub fn step_timing(&self, stairs: bool) -> (f64, f64) {
+        let step = if stairs { self.stair_step_duration } else { self.step_duration };
+        (step, step * self.double_support_ratio)
+    }
+
+    /// Double-support duration (s) without stairs.
     pub fn double_support(&self) -> f64 {
         self.step_duration * self.double_support_ratio
     }
 
-    /// Single-support (swing) duration (s).
+    /// Single-support (swing) duration (s) without stairs.
     pub fn single_support(&self) -> f64 {
         self.step_duration - self.double_support()
     }
@@ -80,6 +94,7 @@ impl GaitParams {
             ("step_width", self.step_width),
             ("step_height", self.step_height),
             ("step_duration", self.step_duration),
+            ("stair_step_duration", self.stair_step_duration),
             ("com_height", self.com_height),
             ("stand_duration", self.stand_duration),
         ];

@@ -100,9 +100,9 @@ fn set_arms(rows: &mut [Row], params: &GaitParams) {
 /// Plans a walk over `terrain`'s route.
 ///
 /// The CoM follows ZMP preview control in x and y with a constant height `com_height` above
-/// the support surface of [`Timeline::base_z`]; the LIPM ignores the vertical acceleration of
-/// the CoM climbing a riser (a 0.03 m min-jerk rise over one swing peaks at ≈ 1 m/s², 10 % of
-/// g, changing the ZMP offset c − p by at most 10 %; the tests bound its effect). The torso is
+/// the rear foot's surface ([`Timeline::base_z`]); the LIPM ignores the vertical acceleration
+/// of the CoM climbing a riser (a 0.025 m min-jerk rise over one swing and double support,
+/// 1.2 s, peaks at ≈ 0.1 m/s², 1 % of g; the tests bound its effect). The torso is
 /// upright with the route's yaw, at CoM − R·`com_offset`.
 ///
 /// # Errors
@@ -159,6 +159,11 @@ const ANKLE_MARGIN: f64 = 0.05;
 /// joint allows if kept flat; tilt it about the ankle's pitch axis (toe down behind, toe up
 /// ahead) just enough to stay `ANKLE_MARGIN` inside the limit. Continuous in time (the tilt
 /// grows from zero); the ankle position, hence the knee, is unchanged.
+///
+/// Kept although the paper holds the feet flat (Ω6 = Ω12 = 0): the stance feet are still flat
+/// and the swing foot is flat at lift-off and touchdown, but without the tilt the rear foot of
+/// a 0.08–0.14 m step, lifted while the hip is ahead of it at the 0.15 m hip-to-ankle height,
+/// needs −1.202 rad of ankle pitch (stairs, both directions) beyond the ±1.2 rad limit.
 fn tilt_swing_foot(robot: &LegGeometry, side: Side, torso: &Isometry3<f64>, sole: &Isometry3<f64>) -> Isometry3<f64> {
     let Ok(q) = leg_ik_unlimited(robot, torso, sole, side) else { return *sole };
     let (lo, hi) = robot.leg_limits[4];

@@ -10,14 +10,32 @@ pub fn min_jerk(tau: f64) -> f64 {
     t * t * t * (10.0 + t * (-15.0 + 6.0 * t))
 }
 
+/// Fractions of a stair swing during which the sole rises to the apex, moves horizontally and
+/// descends to the touchdown surface. The three minimum-jerk segments overlap (each is at rest
+/// at its ends, so their sum is a smooth spline through the via points lift-off, apex above
+/// lift-off, apex above touchdown, touchdown): three sequential thirds made the foot cross a
+/// tread in a third of the swing (q̇ 20 rad/s at 0.6 s steps). With these windows, on the
+/// 0.14 m × 0.025 m stairs the sole (grown by `nose_clearance`) first overhangs the nose at
+/// 23 % of the ascent swing, when 62 % of the rise + `step_height` lift is done (50 % clears
+/// the nose); the descent is the same in reverse (`stair_swings_clear_the_nose` checks both).
+const STAIR_UP: (f64, f64) = (0.0, 0.4);
+/// See [`STAIR_UP`].
+const STAIR_FORWARD: (f64, f64) = (0.15, 0.85);
+/// See [`STAIR_UP`].
+const STAIR_DOWN: (f64, f64) = (0.6, 1.0);
+
+/// Minimum-jerk blend over the window `(a, b)` of the normalised swing time `tau`.
+fn blend(tau: f64, (a, b): (f64, f64)) -> f64 {
+    min_jerk((tau - a) / (b - a))
+}
+
 /// The sole pose of one swing as a function of time.
 ///
 /// Level steps: the sole rises to the apex during the first half and descends during the second
 /// while moving horizontally the whole time. Steps between surfaces of different heights use
-/// three sequential segments through the via points lift-off → above lift-off at the apex →
-/// above touchdown at the apex → touchdown: on ascent the foot is above the next tread before
-/// it moves toward the riser; on descent it is past the stair nose before it goes down. The
-/// apex is `step_height` above the higher of the two surfaces.
+/// the overlapping segments of [`STAIR_UP`]: on ascent the foot is above the next tread before
+/// it reaches the riser; on descent it is past the stair nose before it goes down. The apex is
+/// `step_height` above the higher of the two surfaces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SwingTrajectory {
     from: Isometry3<f64>,
@@ -54,9 +72,8 @@ impl SwingTrajectory {
             };
             (min_jerk(tau), z)
         } else {
-            let up = min_jerk(3.0 * tau);
-            let down = min_jerk(3.0 * tau - 2.0);
-            (min_jerk(3.0 * tau - 1.0), z0 + (self.apex_z - z0) * up + (z1 - self.apex_z) * down)
+            let (up, down) = (blend(tau, STAIR_UP), blend(tau, STAIR_DOWN));
+            (blend(tau, STAIR_FORWARD), z0 + (self.apex_z - z0) * up + (z1 - self.apex_z) * down)
         };
         let p = self.from.translation.vector.lerp(&self.to.translation.vector, horizontal);
         let rotation = self.from.rotation.slerp(&self.to.rotation, horizontal);
@@ -103,6 +120,29 @@ mod tests {
                 assert_eq!(swing.pose(step.touchdown), step.to);
             }
             assert!(worst > -0.005, "{name}: sole {worst} below the terrain");
+        }
+    }
+
+    /// Stair swings clear the nose by `nose_clearance`: the sole grown by it along x is never
+    /// below the highest terrain under it (at lift-off and touchdown it rests on its tread).
+    #[test]
+    fn stair_swings_clear_the_nose() {
+        let (params, geom) = (GaitParams::default(), LegGeometry::default());
+        for name in ["stairs-up", "stairs-down"] {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("terrains/{name}.toml"));
+            let terrain = Terrain::from_toml_file(&path).unwrap();
+            let plan = plan_footsteps(&terrain, &params, &geom).unwrap();
+            let half = 0.5 * geom.foot_length + params.nose_clearance;
+            let mut worst = f64::INFINITY;
+            for step in plan.steps.iter().filter(|s| s.from.translation.z != s.to.translation.z) {
+                let swing = SwingTrajectory::new(step, params.step_height);
+                for i in 0..=400 {
+                    let p = swing.pose(step.lift_off + (step.touchdown - step.lift_off) * i as f64 / 400.0).translation;
+                    let ground = (0..=50).map(|k| terrain.height_at(p.x - half + 2.0 * half * k as f64 / 50.0, p.y)).fold(f64::NEG_INFINITY, f64::max);
+                    worst = worst.min(p.z - ground);
+                }
+            }
+            assert!(worst > -1e-9, "{name}: sole {worst} m below a nose within the clearance");
         }
     }
 }

@@ -48,7 +48,7 @@ fn xy(pose: &Isometry3<f64>) -> Vector2<f64> {
 impl<'a> Timeline<'a> {
     pub(crate) fn new(plan: &'a FootstepPlan, params: &GaitParams) -> Self {
         let swings = plan.steps.iter().map(|s| SwingTrajectory::new(s, params.step_height)).collect();
-        let mut tl = Timeline { plan, swings, double_support: params.double_support(), keys: Vec::new() };
+        let mut tl = Timeline { plan, swings, double_support: plan.double_support, keys: Vec::new() };
         let mid = |f: [Isometry3<f64>; 2]| 0.5 * (xy(&f[0]) + xy(&f[1]));
         let mut keys = vec![mid(plan.start)];
         keys.extend(plan.steps.iter().map(|s| xy(&tl.feet(s.lift_off)[slot(s.side.other())])));
@@ -90,19 +90,24 @@ impl<'a> Timeline<'a> {
         self.keys[from].lerp(&self.keys[to], alpha)
     }
 
-    /// Height of the surface the CoM height is measured from: the lower of the two feet's
-    /// surfaces, where a swinging foot counts with its lift-off surface, blended (minimum jerk)
-    /// to its touchdown surface from lift-off to the end of the following double support.
-    /// Following the lower foot keeps the trailing leg within reach when it spans a tread;
-    /// changing height only while the lower foot swings, and finishing a descent during the
-    /// next double support, keeps the swing knee and the stance ankle within their limits.
+    /// Height of the surface the CoM height is measured from: the surface of the rear foot
+    /// (along the swing direction; side-by-side feet stand on one tread), blended (minimum jerk)
+    /// from its lift-off to its touchdown surface from lift-off to the end of the following
+    /// double support. So the CoM changes height only while the rear foot swings up to (or
+    /// down to) the lead foot's tread. Why the rear foot: it is the leg that spans a tread with
+    /// the hip ahead of it, the pose that needs the most leg length (stairs up) and, when it
+    /// stands on the higher tread (stairs down), the most ankle dorsiflexion. Following the
+    /// lower foot instead lowered the CoM while the rear foot was still on the higher tread
+    /// and drove its ankle pitch past −1.2 rad.
     pub(crate) fn base_z(&self, t: f64) -> f64 {
-        let lower = |f: [Isometry3<f64>; 2]| f[0].translation.z.min(f[1].translation.z);
-        let mut z = lower(self.plan.start);
+        let mut z = self.plan.start[0].translation.z.min(self.plan.start[1].translation.z);
         for s in &self.plan.steps {
-            let stance = self.feet(s.lift_off)[slot(s.side.other())].translation.z;
-            let (a, b) = (stance.min(s.from.translation.z), stance.min(s.to.translation.z));
-            z += (b - a) * min_jerk((t - s.lift_off) / (s.touchdown + self.double_support - s.lift_off));
+            let stance = self.feet(s.lift_off)[slot(s.side.other())];
+            let dir = xy(&s.to) - xy(&s.from);
+            let ahead = |a: &Isometry3<f64>, b: &Isometry3<f64>| (xy(a) - xy(b)).dot(&dir) > 1e-9;
+            let before = if ahead(&stance, &s.from) { s.from.translation.z } else { stance.translation.z };
+            let after = if ahead(&s.to, &stance) { stance.translation.z } else { s.to.translation.z };
+            z += (after - before) * min_jerk((t - s.lift_off) / (s.touchdown + self.double_support - s.lift_off));
         }
         z
     }

@@ -11,7 +11,7 @@ use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader};
 use super::plant::{base_tilt, Plant, SimState, FEET};
 use crate::balance::Balance;
 use crate::contact::{ContactParams, ContactPoint};
-use crate::control::{ControlInput, Controller};
+use crate::control::{ControlInput, Controller, Schedule};
 use crate::gait::{GaitPlan, GaitSample, Side};
 use crate::model::Model;
 use crate::terrain::Terrain;
@@ -67,6 +67,8 @@ pub struct Frame<'a> {
     /// Measured centre of mass at `t` (only computed when an observer asks, see
     /// [`Observer::wants_frame`]).
     pub com: Vector3<f64>,
+    /// The controller's gain schedule at this step, if it has one.
+    pub schedule: Option<Schedule>,
 }
 
 /// Receives the episode as it runs (the recorder implements it).
@@ -191,6 +193,7 @@ pub fn run_episode(
                     contacts,
                     balance: &balance,
                     com,
+                    schedule: controller.schedule(),
                 });
             }
         }
@@ -266,4 +269,57 @@ fn detect_fall(plant: &Plant, state: &SimState, terrain: &Terrain, c: &FallCrite
         return Some(FallReason::Tilt { angle_rad: tilt });
     }
     plant.non_foot_touch().map(|l| FallReason::LinkContact { link: plant.model().links[l].name.clone() })
+}
+
+/// Two observers fed from one episode (e.g. a recorder and a progress bar).
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn wants_frame(&self, step: u64) -> bool {
+        self.0.wants_frame(step) || self.1.wants_frame(step)
+    }
+
+    fn frame(&mut self, frame: &Frame) {
+        if self.0.wants_frame(frame.step) {
+            self.0.frame(frame);
+        }
+        if self.1.wants_frame(frame.step) {
+            self.1.frame(frame);
+        }
+    }
+
+    fn touchdown(&mut self, t: f64, side: Side, position: Vector3<f64>) {
+        self.0.touchdown(t, side, position);
+        self.1.touchdown(t, side, position);
+    }
+}
+
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn wants_frame(&self, step: u64) -> bool {
+        (**self).wants_frame(step)
+    }
+
+    fn frame(&mut self, frame: &Frame) {
+        (**self).frame(frame);
+    }
+
+    fn touchdown(&mut self, t: f64, side: Side, position: Vector3<f64>) {
+        (**self).touchdown(t, side, position);
+    }
+}
+
+impl<O: Observer> Observer for Option<O> {
+    fn wants_frame(&self, step: u64) -> bool {
+        self.as_ref().is_some_and(|o| o.wants_frame(step))
+    }
+
+    fn frame(&mut self, frame: &Frame) {
+        if let Some(o) = self {
+            o.frame(frame);
+        }
+    }
+
+    fn touchdown(&mut self, t: f64, side: Side, position: Vector3<f64>) {
+        if let Some(o) = self {
+            o.touchdown(t, side, position);
+        }
+    }
 }

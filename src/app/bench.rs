@@ -1,0 +1,144 @@
+//! `gaitlab bench`: speed of the dynamics, the controllers and the simulation, on one core.
+//!
+//! Each figure is the median over 7 batches of the per-call time, so one busy moment of the
+//! machine does not move it. Targets (issue tracker): ABA ≤ 5 µs, ANFFOPID ≤ 10 µs per step,
+//! a standing episode ≥ 100 000 steps per second.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use anyhow::Result;
+use nalgebra::DVector;
+use serde::Serialize;
+
+use super::inputs::{build_controller, load_model, load_terrain};
+use super::simulate::plan_for;
+use crate::algorithm::{aba, crba, rnea};
+use crate::control::params::ControllerKind;
+use crate::control::ControlInput;
+use crate::model::{Data, Model};
+use crate::sim::{run_episode, EpisodeConfig};
+
+/// The benchmark results (`gaitlab bench --json`).
+#[derive(Debug, Serialize)]
+pub struct BenchReport {
+    /// µs per RNEA call on the biped.
+    pub rnea_us: f64,
+    /// µs per CRBA call.
+    pub crba_us: f64,
+    /// µs per ABA call.
+    pub aba_us: f64,
+    /// µs per controller step (all 18 joints), PID.
+    pub pid_step_us: f64,
+    /// µs per controller step, ANFFOPID (256-sample fractional memory).
+    pub anffopid_step_us: f64,
+    /// µs per controller step, MCIWO-NN.
+    pub mciwo_nn_step_us: f64,
+    /// Simulation steps per second of a standing episode (PID, flat floor, no recording).
+    pub steps_per_second: f64,
+    /// Simulated seconds per wall-clock second of that episode.
+    pub real_time_factor: f64,
+}
+
+/// Median per-call time (µs) of `f` over 7 batches of `n` calls.
+fn time_us(n: usize, mut f: impl FnMut()) -> f64 {
+    let mut samples: Vec<f64> = (0..7)
+        .map(|_| {
+            let t0 = Instant::now();
+            for _ in 0..n {
+                f();
+            }
+            t0.elapsed().as_secs_f64() * 1e6 / n as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[3]
+}
+
+/// A reproducible non-trivial state: the neutral pose with small joint angles and rates.
+fn test_state(model: &Model) -> (DVector<f64>, DVector<f64>, DVector<f64>) {
+    let mut q = model.neutral_configuration();
+    let nb = model.base_nq();
+    for (i, qi) in q.as_mut_slice()[nb..].iter_mut().enumerate() {
+        *qi = 0.1 * ((i as f64) * 0.7).sin();
+    }
+    let v = DVector::from_fn(model.nv(), |i, _| 0.2 * ((i as f64) * 1.3).cos());
+    let tau = DVector::from_fn(model.nv(), |i, _| if i < 6 { 0.0 } else { 0.5 * ((i as f64) * 0.9).sin() });
+    (q, v, tau)
+}
+
+/// Runs all benchmarks.
+pub fn run() -> Result<BenchReport> {
+    let model = load_model(None)?;
+    let mut data = Data::new(&model);
+    let (q, v, tau) = test_state(&model);
+    let a = DVector::from_fn(model.nv(), |i, _| 0.1 * (i as f64).sin());
+    let rnea_us = time_us(20_000, || {
+        black_box(rnea(&model, &mut data, &q, &v, &a));
+    });
+    let crba_us = time_us(20_000, || {
+        black_box(crba(&model, &mut data, &q));
+    });
+    let aba_us = time_us(20_000, || {
+        black_box(aba(&model, &mut data, &q, &v, &tau, &[]));
+    });
+
+    let nb = (model.base_nq(), model.base_nv());
+    let q_des: Vec<f64> = q.as_slice()[nb.0..].iter().map(|x| x + 0.05).collect();
+    let zeros = vec![0.0; model.njoints()];
+    let controller_us = |kind: ControllerKind| -> Result<f64> {
+        let mut c = build_controller(&model, kind, &kind.preset())?;
+        let mut out = vec![0.0; model.njoints()];
+        let mut t = 0.0;
+        Ok(time_us(20_000, || {
+            t += 1e-3;
+            let input = ControlInput { t, dt: 1e-3, q: &q.as_slice()[nb.0..], v: &v.as_slice()[nb.1..], q_des: &q_des, v_des: &zeros };
+            c.torques(&input, &mut out);
+            black_box(&out);
+        }))
+    };
+    let pid_step_us = controller_us(ControllerKind::Pid)?;
+    let anffopid_step_us = controller_us(ControllerKind::Anffopid)?;
+    let mciwo_nn_step_us = controller_us(ControllerKind::MciwoNn)?;
+
+    // Standing: the plan's first second holds the initial pose.
+    let terrain = load_terrain(std::path::Path::new("flat"))?;
+    let gait = plan_for(&terrain)?;
+    let config = EpisodeConfig { duration: Some(1.0), ..Default::default() };
+    let kind = ControllerKind::Pid;
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let mut c = build_controller(&model, kind, &kind.preset())?;
+        let t0 = Instant::now();
+        let m = run_episode(&model, &terrain, &gait, c.as_mut(), &config, 0, None, None).map_err(anyhow::Error::msg)?;
+        let el = t0.elapsed().as_secs_f64() / m.sim_steps as f64;
+        best = best.min(el);
+    }
+    Ok(BenchReport {
+        rnea_us,
+        crba_us,
+        aba_us,
+        pid_step_us,
+        anffopid_step_us,
+        mciwo_nn_step_us,
+        steps_per_second: 1.0 / best,
+        real_time_factor: config.dt / best,
+    })
+}
+
+/// `gaitlab bench [--json]`.
+pub fn bench(json: bool) -> Result<()> {
+    let r = run()?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
+    }
+    println!("RNEA            {:8.2} µs", r.rnea_us);
+    println!("CRBA            {:8.2} µs", r.crba_us);
+    println!("ABA             {:8.2} µs   (target ≤ 5)", r.aba_us);
+    println!("PID step        {:8.2} µs", r.pid_step_us);
+    println!("ANFFOPID step   {:8.2} µs   (target ≤ 10)", r.anffopid_step_us);
+    println!("MCIWO-NN step   {:8.2} µs", r.mciwo_nn_step_us);
+    println!("standing sim    {:8.0} steps/s (target ≥ 100000), real-time factor {:.0}", r.steps_per_second, r.real_time_factor);
+    Ok(())
+}

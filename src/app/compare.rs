@@ -1,0 +1,107 @@
+//! `gaitlab compare`: ANFFOPID against MCIWO-NN, shipped weights, on the paper's terrains.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+
+use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
+use super::output::{check_writable, metrics_markdown, write_json};
+use super::simulate::{episode, log_world, plan_for, root_of};
+use crate::control::params::ControllerKind;
+use crate::record::{Recorder, Sink};
+use crate::sim::{EpisodeConfig, EpisodeMetrics};
+
+/// The two controllers the paper compares, in its order.
+pub const CONTESTANTS: [ControllerKind; 2] = [ControllerKind::Anffopid, ControllerKind::MciwoNn];
+
+/// Options of `gaitlab compare`.
+#[derive(Clone, Debug, Default)]
+pub struct CompareOptions {
+    /// Terrains (files or built-in names); empty = the three shipped terrains.
+    pub terrains: Vec<PathBuf>,
+    /// Where the recordings go. With several terrains and a file sink `DIR/NAME.rrd`, one file
+    /// per terrain is written as `DIR/NAME-<terrain>.rrd`.
+    pub sink: Option<Sink>,
+    /// Metrics JSON output (all episodes).
+    pub metrics: Option<PathBuf>,
+}
+
+/// The file of terrain `name` when `base` is given for `n` terrains.
+pub fn per_terrain_path(base: &Path, name: &str, n: usize) -> PathBuf {
+    if n == 1 {
+        return base.to_owned();
+    }
+    let stem = base.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "compare".into());
+    base.with_file_name(format!("{stem}-{name}.rrd"))
+}
+
+/// `gaitlab compare`: returns the metrics of every (terrain, controller) episode.
+pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
+    let model = load_model(None)?;
+    let terrains = if o.terrains.is_empty() {
+        TERRAINS.iter().map(|(n, _)| load_terrain(Path::new(n))).collect::<Result<Vec<_>>>()?
+    } else {
+        o.terrains.iter().map(|p| load_terrain(p)).collect::<Result<Vec<_>>>()?
+    };
+    let params: Vec<Vec<f64>> = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
+    let sinks: Vec<Option<Sink>> = terrains
+        .iter()
+        .map(|t| match &o.sink {
+            Some(Sink::File(p)) => Some(Sink::File(per_terrain_path(p, &t.name, terrains.len()))),
+            other => other.clone(),
+        })
+        .collect();
+    for s in sinks.iter().flatten() {
+        if let Sink::File(p) = s {
+            check_writable(p)?;
+        }
+    }
+    if let Some(p) = &o.metrics {
+        check_writable(p)?;
+    }
+    let config = EpisodeConfig::default();
+    let mut all = Vec::new();
+    for (terrain, sink) in terrains.iter().zip(sinks) {
+        let gait = plan_for(terrain)?;
+        let mut rec = match &sink {
+            Some(s) => {
+                let r = Recorder::new(s.clone(), "gaitlab", &format!("compare {}", terrain.name))?;
+                log_world(&r, terrain)?;
+                let roots: Vec<String> = CONTESTANTS.iter().map(|&k| root_of(k)).collect();
+                r.send_blueprint(&roots.iter().map(String::as_str).collect::<Vec<_>>(), false)?;
+                Some(r)
+            }
+            None => None,
+        };
+        let mut rows = Vec::new();
+        for (&kind, x) in CONTESTANTS.iter().zip(&params) {
+            rows.push(episode(&model, terrain, &gait, kind, x, &config, 0, rec.as_mut(), true)?);
+        }
+        if let Some(r) = rec {
+            r.finish()?;
+        }
+        println!("\n## {}\n", terrain.name);
+        print!("{}", metrics_markdown(&rows.iter().collect::<Vec<_>>()));
+        if let Some(Sink::File(p)) = &sink {
+            println!("recording: {} (open it with `rerun {}`)", p.display(), p.display());
+        }
+        all.extend(rows);
+    }
+    if let Some(p) = &o.metrics {
+        write_json(p, &all)?;
+    }
+    Ok(all)
+}
+
+/// `gaitlab` with no subcommand: the default comparison into `recordings/`.
+pub fn default_run() -> Result<()> {
+    let dir = Path::new("recordings");
+    super::output::check_writable_dir(dir)?;
+    compare(&CompareOptions {
+        terrains: Vec::new(),
+        sink: Some(Sink::File(dir.join("compare.rrd"))),
+        metrics: Some(dir.join("compare-metrics.json")),
+    })?;
+    println!("\nOpen all three together: rerun recordings/compare-*.rrd");
+    Ok(())
+}

@@ -1,0 +1,91 @@
+//! Loading the user's inputs (robot, terrain, controller parameters) with one-line errors.
+//!
+//! The shipped robot and terrains are compiled into the binary, so `gaitlab` runs from any
+//! directory; a terrain argument that is not an existing file is looked up by name among them.
+
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+
+use crate::control::params::{ControllerKind, ParamFile};
+use crate::control::Controller;
+use crate::model::{Model, ModelOptions};
+use crate::terrain::Terrain;
+
+/// The shipped biped, `assets/biped.urdf`.
+pub const BIPED_URDF: &str = include_str!("../../assets/biped.urdf");
+
+/// The shipped terrains by name, in the paper's order.
+pub const TERRAINS: [(&str, &str); 3] = [
+    ("flat", include_str!("../../terrains/flat.toml")),
+    ("stairs-up", include_str!("../../terrains/stairs-up.toml")),
+    ("stairs-down", include_str!("../../terrains/stairs-down.toml")),
+];
+
+/// The shipped trained weights by controller (written by `gaitlab train`, see the README).
+pub const WEIGHTS: [(ControllerKind, &str, &str); 2] = [
+    (ControllerKind::Anffopid, "assets/weights/anffopid.json", include_str!("../../assets/weights/anffopid.json")),
+    (ControllerKind::MciwoNn, "assets/weights/mciwo-nn.json", include_str!("../../assets/weights/mciwo-nn.json")),
+];
+
+/// The robot from `urdf`, or the shipped biped.
+pub fn load_model(urdf: Option<&Path>) -> Result<Model> {
+    let opts = ModelOptions::default();
+    Ok(match urdf {
+        Some(p) => Model::from_urdf_file(p, &opts)?,
+        None => Model::from_urdf_str(BIPED_URDF, &opts).context("built-in biped")?,
+    })
+}
+
+/// A terrain from a TOML file, or a shipped terrain by name (`flat`, `stairs-up`, `stairs-down`).
+pub fn load_terrain(arg: &Path) -> Result<Terrain> {
+    if arg.exists() {
+        return Ok(Terrain::from_toml_file(arg)?);
+    }
+    let name = arg.to_string_lossy();
+    let stem = name.strip_prefix("terrains/").unwrap_or(&name).trim_end_matches(".toml");
+    match TERRAINS.iter().find(|(n, _)| *n == stem) {
+        Some((_, text)) => Ok(Terrain::from_toml_str(text)?),
+        None => bail!(
+            "terrain `{name}`: no such file, and not a built-in terrain (flat, stairs-up, stairs-down)"
+        ),
+    }
+}
+
+/// Parses a controller name.
+pub fn controller_kind(name: &str) -> Result<ControllerKind> {
+    Ok(name.parse::<ControllerKind>()?)
+}
+
+/// A controller's parameters: from `weights`, else the shipped trained weights, else (PID) the
+/// hand-set preset.
+pub fn controller_params(kind: ControllerKind, weights: Option<&Path>) -> Result<Vec<f64>> {
+    if let Some(p) = weights {
+        return Ok(ParamFile::load_expecting(p, kind)?.values);
+    }
+    match WEIGHTS.iter().find(|(k, _, _)| *k == kind) {
+        Some((_, path, text)) => {
+            let path = Path::new(path);
+            Ok(ParamFile::parse(path, text)?.expecting(path, kind)?.values)
+        }
+        None => Ok(kind.preset()),
+    }
+}
+
+/// Builds a controller for `model`'s effort limits.
+pub fn build_controller(model: &Model, kind: ControllerKind, params: &[f64]) -> Result<Box<dyn Controller>> {
+    Ok(kind.build(params, &effort_limits(model))?)
+}
+
+/// The actuated joints' effort limits (N·m), joint order.
+pub fn effort_limits(model: &Model) -> Vec<f64> {
+    model.joints.iter().map(|j| j.limits.effort).collect()
+}
+
+/// A finite, positive number, or an error naming `what`.
+pub fn positive(what: &str, x: f64) -> Result<f64> {
+    if !x.is_finite() || x <= 0.0 {
+        bail!("{what} must be a positive number, got {x}");
+    }
+    Ok(x)
+}

@@ -1,0 +1,16 @@
+//! The commands of the `gaitlab` binary, as library functions (the binary only parses
+//! arguments), so tests and other programs run exactly what the command line runs.
+
+pub mod bench;
+pub mod compare;
+pub mod inputs;
+pub mod model_info;
+pub mod output;
+pub mod progress;
+pub mod simulate;
+
+pub use crate::record::Sink;
+pub use bench::bench;
+pub use compare::{compare, default_run, CompareOptions};
+pub use model_info::model;
+pub use simulate::{simulate, SimulateOptions};

@@ -1,0 +1,139 @@
+//! `gaitlab simulate`: one episode of one controller on one terrain.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+
+use super::inputs::{build_controller, controller_kind, controller_params, load_model, load_terrain, positive};
+use super::output::{check_writable, metrics_markdown, write_json};
+use super::progress::{bar, EpisodeProgress};
+use crate::control::params::ControllerKind;
+use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
+use crate::model::Model;
+use crate::record::{install_interrupt_flag, EpisodeObserver, Recorder, Sink};
+use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
+use crate::terrain::Terrain;
+
+/// Options of `gaitlab simulate`.
+#[derive(Clone, Debug, Default)]
+pub struct SimulateOptions {
+    /// Terrain file or built-in name.
+    pub terrain: PathBuf,
+    /// Controller name.
+    pub controller: String,
+    /// Parameter file (default: shipped weights or preset).
+    pub weights: Option<PathBuf>,
+    /// Simulated seconds (default: the whole plan).
+    pub duration: Option<f64>,
+    /// Initial-pose perturbation seed (0 = none).
+    pub seed: u64,
+    /// Metrics JSON output.
+    pub metrics: Option<PathBuf>,
+    /// Recording output.
+    pub sink: Option<Sink>,
+}
+
+/// Poses and joint signals are recorded every this many steps (100 Hz at 1 ms).
+pub const RECORD_EVERY: u64 = 10;
+
+/// The gait plan of a terrain with the default gait parameters.
+pub fn plan_for(terrain: &Terrain) -> Result<GaitPlan> {
+    plan(terrain, &GaitParams::default(), &LegGeometry::default())
+        .with_context(|| format!("planning the walk on terrain `{}`", terrain.name))
+}
+
+/// The recording root of a controller (`anffopid`, `mciwo_nn`, `pid`).
+pub fn root_of(kind: ControllerKind) -> String {
+    kind.name().replace('-', "_")
+}
+
+/// Logs the terrain and its reference line (static) into `rec`.
+pub fn log_world(rec: &Recorder, terrain: &Terrain) -> Result<()> {
+    let boxes: Vec<_> = terrain.boxes.iter().map(|b| (b.center, b.half_extents)).collect();
+    rec.terrain(&boxes)?;
+    let (s, e) = (terrain.route.start, terrain.route.end);
+    let z = |x: f64, y: f64| terrain.top_z_at(x, y).unwrap_or(0.0) + 0.002;
+    let n = 50;
+    let line: Vec<_> = (0..=n)
+        .map(|i| {
+            let p = s + (e - s) * (i as f64 / n as f64);
+            nalgebra::Vector3::new(p.x, p.y, z(p.x, p.y))
+        })
+        .collect();
+    rec.reference_line(&line)?;
+    Ok(())
+}
+
+/// Runs one episode, optionally recorded under `rec` and with a progress bar.
+#[allow(clippy::too_many_arguments)]
+pub fn episode(
+    model: &Model,
+    terrain: &Terrain,
+    gait: &GaitPlan,
+    kind: ControllerKind,
+    params: &[f64],
+    config: &EpisodeConfig,
+    seed: u64,
+    rec: Option<&mut Recorder>,
+    show_progress: bool,
+) -> Result<EpisodeMetrics> {
+    let mut controller = build_controller(model, kind, params)?;
+    let stop = install_interrupt_flag()?;
+    let steps = (config.duration.unwrap_or(gait.duration()) / config.dt).round() as u64;
+    let progress = show_progress.then(|| EpisodeProgress(bar(steps, &format!("{} {}", kind.name(), terrain.name), "steps")));
+    let mut recorder = match rec {
+        Some(r) => Some(EpisodeObserver::new(r, &root_of(kind), model, RECORD_EVERY)?),
+        None => None,
+    };
+    let metrics = {
+        let mut obs = (&mut recorder, progress);
+        let m = run_episode(model, terrain, gait, controller.as_mut(), config, seed, Some(&mut obs), Some(&stop))
+            .map_err(anyhow::Error::msg)?;
+        if let Some(p) = &obs.1 {
+            p.0.finish_and_clear();
+        }
+        m
+    };
+    if let Some(r) = recorder {
+        r.finish(&metrics_markdown(&[&metrics]))?;
+    }
+    Ok(metrics)
+}
+
+/// `gaitlab simulate`.
+pub fn simulate(o: &SimulateOptions) -> Result<()> {
+    let kind = controller_kind(&o.controller)?;
+    if let Some(d) = o.duration {
+        positive("--duration", d)?;
+    }
+    let model = load_model(None)?;
+    let terrain = load_terrain(&o.terrain)?;
+    let params = controller_params(kind, o.weights.as_deref())?;
+    let gait = plan_for(&terrain)?;
+    if let Some(p) = &o.metrics {
+        check_writable(p)?;
+    }
+    let mut rec = match &o.sink {
+        Some(sink) => {
+            let r = Recorder::new(sink.clone(), "gaitlab", &format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed))?;
+            log_world(&r, &terrain)?;
+            r.send_blueprint(&[&root_of(kind)], false)?;
+            Some(r)
+        }
+        None => None,
+    };
+    let config = EpisodeConfig { duration: o.duration, ..Default::default() };
+    let m = episode(&model, &terrain, &gait, kind, &params, &config, o.seed, rec.as_mut(), true)?;
+    if let Some(r) = rec {
+        r.finish()?;
+    }
+    print!("{}", metrics_markdown(&[&m]));
+    if let Some(p) = &o.metrics {
+        write_json(p, &m)?;
+        println!("metrics written to {}", p.display());
+    }
+    if let Some(Sink::File(p)) = &o.sink {
+        println!("recording written to {} (open it with `rerun {}`)", p.display(), p.display());
+    }
+    Ok(())
+}

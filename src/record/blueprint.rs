@@ -1,0 +1,98 @@
+//! The viewer layout reviewers open: one tab per group of the paper's figures.
+
+use rerun::blueprint::{
+    BarChartView, Blueprint, BlueprintActivation, ContainerLike, Grid, Horizontal, Spatial2DView, Spatial3DView, Tabs,
+    TextDocumentView, TimeSeriesView, Vertical,
+};
+
+use super::error::{RecordError, Result};
+use super::paths;
+use super::recorder::Recorder;
+use super::style::label_of;
+
+/// Joints per plot tab (one leg, or both arms, in the SPEC's joint order).
+const JOINTS_PER_TAB: usize = 6;
+
+impl Recorder {
+    /// Sends the layout: tab "walk" (the roots' 3D views side by side, the top view and the
+    /// metrics; Figs. 11–15), joint error and torque tabs overlaying the roots (Figs. 9–10),
+    /// "ZMP" (Fig. 16), "ANFFOPID internals", and with `include_optimizers` the convergence
+    /// curves and torque histograms (Figs. 7–8). Call it after the episodes were opened,
+    /// since the joint tabs use their joint names.
+    pub fn send_blueprint(&self, roots: &[&str], include_optimizers: bool) -> Result<()> {
+        let mut tabs: Vec<ContainerLike> = vec![walk_tab(roots)];
+        for kind in ["error", "torque"] {
+            for joints in self.joint_names.chunks(JOINTS_PER_TAB) {
+                tabs.push(joint_tab(roots, joints, kind));
+            }
+        }
+        tabs.push(zmp_tab(roots));
+        tabs.push(internals_tab(roots));
+        if include_optimizers {
+            tabs.push(optimizer_tab(&self.optimizers));
+        }
+        Blueprint::new(Tabs::new(tabs))
+            .with_auto_views(false)
+            .send(&self.rec, BlueprintActivation { make_active: true, make_default: true })
+            .map_err(RecordError::rerun)
+    }
+}
+
+/// `+ <root>/<suffix>` for every root.
+fn per_root(roots: &[&str], suffixes: &[&str]) -> Vec<String> {
+    roots.iter().flat_map(|r| suffixes.iter().map(move |s| format!("+ {r}/{s}"))).collect()
+}
+
+fn walk_tab(roots: &[&str]) -> ContainerLike {
+    let views_3d = roots.iter().map(|root| {
+        Spatial3DView::new(label_of(root))
+            .with_origin("/")
+            .with_contents([
+                "+ world/**".to_owned(),
+                format!("+ {root}/**"),
+                format!("- {root}/joints/**"),
+                format!("- {root}/anffopid/**"),
+                format!("- {root}/metrics"),
+            ])
+            .into()
+    });
+    let mut top_contents = vec![format!("+ {}", paths::TOP_TERRAIN), format!("+ {}", paths::TOP_REFERENCE_LINE)];
+    top_contents.extend(roots.iter().map(|r| format!("+ {}", paths::top_feet(r))));
+    let top = Spatial2DView::new("top view: reference line and foot markers").with_origin("/top").with_contents(top_contents);
+    let metrics = roots.iter().map(|root| {
+        TextDocumentView::new(format!("{} metrics", label_of(root))).with_origin(format!("{root}/metrics")).into()
+    });
+    let bottom = Horizontal::new(std::iter::once(top.into()).chain(metrics));
+    Vertical::new([Horizontal::new(views_3d).into(), bottom.into()]).with_name("walk").into()
+}
+
+fn joint_tab(roots: &[&str], joints: &[String], kind: &str) -> ContainerLike {
+    let views = joints.iter().map(|joint| {
+        let suffix = format!("joints/{joint}/{kind}");
+        TimeSeriesView::new(format!("{joint} {kind}")).with_origin("/").with_contents(per_root(roots, &[&suffix])).into()
+    });
+    let name = format!("{kind}s {}..{}", joints[0], joints[joints.len() - 1]);
+    Grid::new(views).with_grid_columns(2).with_name(name).into()
+}
+
+fn zmp_tab(roots: &[&str]) -> ContainerLike {
+    let axis_view = |axis: &str| {
+        let suffixes = [format!("zmp/{axis}"), format!("zmp/{axis}_min"), format!("zmp/{axis}_max")];
+        let suffixes: Vec<&str> = suffixes.iter().map(String::as_str).collect();
+        TimeSeriesView::new(format!("ZMP {axis} and support bounds")).with_origin("/").with_contents(per_root(roots, &suffixes)).into()
+    };
+    Vertical::new([axis_view("x"), axis_view("y")]).with_name("ZMP").into()
+}
+
+fn internals_tab(roots: &[&str]) -> ContainerLike {
+    let firing = TimeSeriesView::new("rule firing strengths").with_origin("/").with_contents(per_root(roots, &["anffopid/firing/**"]));
+    let gains = TimeSeriesView::new("scheduled gains").with_origin("/").with_contents(per_root(roots, &["anffopid/gains/**"]));
+    Horizontal::new([firing.into(), gains.into()]).with_name("ANFFOPID internals").into()
+}
+
+fn optimizer_tab(optimizers: &[String]) -> ContainerLike {
+    let curves = TimeSeriesView::new("mean best cost vs iteration").with_origin(paths::OPTIMIZERS)
+        .with_contents([format!("+ {}/**", paths::OPTIMIZERS)]);
+    let bars = optimizers.iter().map(|name| BarChartView::new(format!("{} |τ| histogram (N·m)", name.to_uppercase())).with_origin(paths::torque(name)).into());
+    Horizontal::new([curves.into(), Grid::new(bars).with_name("torque distribution").into()]).with_name("optimisers").into()
+}

@@ -1,0 +1,118 @@
+//! Glue between the episode loop ([`crate::sim::Observer`]) and an [`EpisodeRecorder`].
+
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+
+use super::episode::EpisodeRecorder;
+use super::error::Result;
+use super::recorder::Recorder;
+use super::shapes::LinkShape;
+use crate::control::group::JointGroup;
+use crate::gait::Side;
+use crate::model::{Model, Shape};
+use crate::sim::{Frame, Observer};
+
+/// Logs an episode at a reduced rate into a recording under `root`.
+///
+/// Poses, balance and joint signals are logged every `every` steps (10 = 100 Hz at the 1 ms
+/// step): enough to see a 0.6 s step cycle, and it keeps recording under 10 % of the
+/// simulation's cost. Recording errors are kept and returned by [`EpisodeObserver::finish`], so
+/// an I/O failure midway does not abort the simulation.
+pub struct EpisodeObserver {
+    rec: EpisodeRecorder,
+    every: u64,
+    error: Option<super::RecordError>,
+    err_buf: Vec<f64>,
+    support: Vec<Vector3<f64>>,
+}
+
+/// The model's collision shapes as recording shapes, per link.
+pub fn link_shapes(model: &Model) -> Vec<Vec<LinkShape>> {
+    // Rerun's cylinders lie along their z axis, the model's (parry's) along y.
+    let y_from_z = Isometry3::from_parts(
+        nalgebra::Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -std::f64::consts::FRAC_PI_2),
+    );
+    model
+        .links
+        .iter()
+        .map(|l| {
+            l.shapes
+                .iter()
+                .map(|s| match s.shape {
+                    Shape::Cuboid { half_extents } => LinkShape::Cuboid { local: s.placement, half_extents },
+                    Shape::Cylinder { half_height, radius } => {
+                        LinkShape::Cylinder { local: s.placement * y_from_z, radius, half_length: half_height }
+                    }
+                    Shape::Sphere { radius } => LinkShape::Sphere { local: s.placement, radius },
+                })
+                .collect()
+        })
+        .collect()
+}
+
+impl EpisodeObserver {
+    /// Starts logging `model` under `root` of `recorder`, every `every` steps.
+    pub fn new(recorder: &mut Recorder, root: &str, model: &Model, every: u64) -> Result<Self> {
+        let links: Vec<&str> = model.links.iter().map(|l| l.name.as_str()).collect();
+        let joints = model.joint_names();
+        let rec = recorder.episode(root, &links, &link_shapes(model), &joints)?;
+        Ok(Self { rec, every: every.max(1), error: None, err_buf: vec![0.0; joints.len()], support: Vec::new() })
+    }
+
+    /// Writes the metrics table and flushes; returns the first recording error, if any.
+    pub fn finish(self, metrics_markdown: &str) -> Result<()> {
+        if let Some(e) = self.error {
+            return Err(e);
+        }
+        self.rec.metrics_markdown(metrics_markdown)?;
+        self.rec.finish()
+    }
+
+    fn log(&mut self, f: &Frame) -> Result<()> {
+        let z = f.balance.zmp.map_or(f.sample.left_foot.translation.z.min(f.sample.right_foot.translation.z), |p| p.z);
+        self.support.clear();
+        self.support.extend(f.balance.polygon.iter().map(|p| Vector3::new(p.x, p.y, z)));
+        let planned = Vector3::new(f.sample.zmp.x, f.sample.zmp.y, z);
+        self.rec.frame(f.t, f.link_poses, &f.com, f.balance.zmp.as_ref(), &planned, &self.support)?;
+        let nb = f.q.len() - self.err_buf.len();
+        let q = &f.q.as_slice()[nb..];
+        for ((e, qd), qi) in self.err_buf.iter_mut().zip(&f.sample.q_des).zip(q) {
+            *e = qd - qi;
+        }
+        self.rec.joints(f.t, &self.err_buf, f.tau, q, &f.sample.q_des)?;
+        if let Some(s) = &f.schedule {
+            if let Some(firing) = &s.firing {
+                for (k, w) in firing.iter().enumerate() {
+                    self.rec.scalar(f.t, &format!("anffopid/firing/{k}"), *w)?;
+                }
+            }
+            for (g, gains) in JointGroup::ALL.iter().zip(&s.gains) {
+                let name = g.name();
+                self.rec.scalar(f.t, &format!("anffopid/gains/kp/{name}"), gains.kp)?;
+                self.rec.scalar(f.t, &format!("anffopid/gains/kd/{name}"), gains.kd)?;
+                self.rec.scalar(f.t, &format!("anffopid/gains/ki/{name}"), gains.ki)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Observer for EpisodeObserver {
+    fn wants_frame(&self, step: u64) -> bool {
+        self.error.is_none() && step % self.every == 0
+    }
+
+    fn frame(&mut self, f: &Frame) {
+        if let Err(e) = self.log(f) {
+            self.error = Some(e);
+        }
+    }
+
+    fn touchdown(&mut self, t: f64, _side: Side, position: Vector3<f64>) {
+        if self.error.is_none() {
+            if let Err(e) = self.rec.foot_marker(t, &position) {
+                self.error = Some(e);
+            }
+        }
+    }
+}
