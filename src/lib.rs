@@ -42,3 +42,4 @@ pub mod record;
 pub mod sim;
 pub mod spatial;
 pub mod terrain;
+pub mod train;

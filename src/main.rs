@@ -73,6 +73,74 @@ enum Command {
         #[command(flatten)]
         record: RecordArgs,
     },
+    /// Train a controller's parameters with an optimiser.
+    Train {
+        /// Controller: anffopid, mciwo-nn or pid.
+        #[arg(long)]
+        controller: String,
+        /// Optimiser: isma, sma, pso, ga or mciwo.
+        #[arg(long, default_value = "isma")]
+        optimizer: String,
+        /// Terrain of the cost (repeat for several; default: all three).
+        #[arg(long)]
+        terrain: Vec<PathBuf>,
+        /// Population size.
+        #[arg(long, default_value_t = 10)]
+        population: usize,
+        /// Iterations.
+        #[arg(long, default_value_t = 10)]
+        iterations: usize,
+        /// Optimiser seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Shorten every training episode to this many seconds.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Weights file to write (JSON).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// The optimiser comparison (Figs. 7-8), or the optimisers on benchmark functions.
+    Optimizers {
+        /// Size: quick (seconds), default (minutes) or paper (hours).
+        #[arg(long, default_value = "default")]
+        preset: String,
+        /// Runs per optimiser (overrides the preset).
+        #[arg(long)]
+        runs: Option<usize>,
+        /// Output folder.
+        #[arg(long, default_value = "recordings/optimizers")]
+        out: PathBuf,
+        /// First seed (run r uses seed + r).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Run the benchmark functions instead of training ANFFOPID.
+        #[arg(long)]
+        benchmark: bool,
+        /// Benchmark function (e.g. rastrigin, shifted-f9; default: F1-F13 plain and shifted).
+        #[arg(long)]
+        function: Option<String>,
+        /// Benchmark dimension.
+        #[arg(long, default_value_t = 30)]
+        dim: usize,
+        /// Benchmark population.
+        #[arg(long, default_value_t = 30)]
+        population: usize,
+        /// Benchmark iterations.
+        #[arg(long, default_value_t = 500)]
+        iterations: usize,
+    },
+    /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
+    Compare {
+        /// Terrain (repeat for several; default: all three).
+        #[arg(long)]
+        terrain: Vec<PathBuf>,
+        /// Metrics of every episode as JSON.
+        #[arg(long)]
+        metrics: Option<PathBuf>,
+        #[command(flatten)]
+        record: RecordArgs,
+    },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
         /// Print JSON instead of text.
@@ -96,6 +164,30 @@ fn main() -> ExitCode {
                 metrics,
                 sink: record.sink(),
             })
+        }
+        Some(Command::Train { controller, optimizer, terrain, population, iterations, seed, duration, out }) => {
+            app::train(&app::TrainOptions {
+                controller,
+                optimizer,
+                terrains: terrain,
+                population,
+                iterations,
+                seed,
+                duration,
+                out,
+                command: std::env::args().collect::<Vec<_>>().join(" "),
+            })
+        }
+        Some(Command::Optimizers { preset, runs, out, seed, benchmark, function, dim, population, iterations }) => {
+            if benchmark {
+                app::benchmarks(&app::BenchmarkOptions { function, dim, runs: runs.unwrap_or(10), population, iterations, seed })
+            } else {
+                preset.parse().and_then(|preset| app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink: None }).map(drop))
+            }
+        }
+        Some(Command::Compare { terrain, metrics, record }) => {
+            let sink = record.sink().or_else(|| Some(app::Sink::File("recordings/compare.rrd".into())));
+            app::compare(&app::CompareOptions { terrains: terrain, sink, metrics }).map(drop)
         }
         Some(Command::Bench { json }) => app::bench(json),
     };

@@ -5,12 +5,16 @@ pub mod bench;
 pub mod compare;
 pub mod inputs;
 pub mod model_info;
+pub mod optimizers;
 pub mod output;
 pub mod progress;
 pub mod simulate;
+pub mod train;
 
 pub use crate::record::Sink;
 pub use bench::bench;
 pub use compare::{compare, default_run, CompareOptions};
 pub use model_info::model;
+pub use optimizers::{benchmarks, optimizers, BenchmarkOptions, OptimizersOptions, Preset};
 pub use simulate::{simulate, SimulateOptions};
+pub use train::{train, TrainOptions};

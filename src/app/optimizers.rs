@@ -1,0 +1,218 @@
+//! `gaitlab optimizers`: the paper's optimiser comparison (Figs. 7–8), or the optimisers on the
+//! classical benchmark functions (`--benchmark`).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+
+use super::output::{check_writable_dir, write_json};
+use super::progress::bar;
+use super::train::{budget, Walks};
+use crate::control::params::ControllerKind;
+use crate::optim::benchmark::{benchmark_report, Benchmark, TestFunction};
+use crate::optim::{Budget, OptimizerKind};
+use crate::record::{Recorder, Sink};
+use crate::train::{compare_optimizers, ComparisonReport};
+
+/// Size presets of the experiments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// Seconds: CI and a first look (2 runs, 6 × 4 evaluations, 3 s of the flat walk).
+    Quick,
+    /// Minutes (5 runs, 10 × 10 evaluations, the whole flat walk).
+    Default,
+    /// The paper's size (30 runs, 30 × 50 evaluations, all three terrains): hours.
+    Paper,
+}
+
+impl FromStr for Preset {
+    type Err = anyhow::Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "quick" => Ok(Preset::Quick),
+            "default" => Ok(Preset::Default),
+            "paper" => Ok(Preset::Paper),
+            _ => bail!("unknown preset `{s}` (expected quick, default or paper)"),
+        }
+    }
+}
+
+/// What a preset runs.
+#[derive(Clone, Debug)]
+pub struct PresetSpec {
+    /// Runs per optimiser.
+    pub runs: usize,
+    /// Budget of a run.
+    pub budget: Budget,
+    /// Terrains of the cost.
+    pub terrains: Vec<PathBuf>,
+    /// Training episodes shortened to this many seconds, if set.
+    pub duration: Option<f64>,
+}
+
+impl Preset {
+    /// The preset's settings.
+    pub fn spec(self) -> PresetSpec {
+        let t = |names: &[&str]| names.iter().map(PathBuf::from).collect();
+        match self {
+            Preset::Quick => PresetSpec { runs: 2, budget: Budget { population: 6, iterations: 4 }, terrains: t(&["flat"]), duration: Some(3.0) },
+            Preset::Default => PresetSpec { runs: 5, budget: Budget { population: 10, iterations: 10 }, terrains: t(&["flat"]), duration: None },
+            Preset::Paper => PresetSpec { runs: 30, budget: Budget { population: 30, iterations: 50 }, terrains: t(&["flat", "stairs-up", "stairs-down"]), duration: None },
+        }
+    }
+}
+
+/// Options of `gaitlab optimizers` (comparison mode).
+#[derive(Clone, Debug)]
+pub struct OptimizersOptions {
+    /// Size preset.
+    pub preset: Preset,
+    /// Overrides the preset's runs.
+    pub runs: Option<usize>,
+    /// Output folder.
+    pub out: PathBuf,
+    /// First seed.
+    pub seed: u64,
+    /// Where the recording goes (default: `OUT/optimizers.rrd`).
+    pub sink: Option<Sink>,
+}
+
+/// Runs the comparison and writes its files; returns the report.
+pub fn optimizers(o: &OptimizersOptions) -> Result<ComparisonReport> {
+    let mut spec = o.preset.spec();
+    if let Some(r) = o.runs {
+        if r == 0 {
+            bail!("--runs must be at least 1");
+        }
+        spec.runs = r;
+    }
+    check_writable_dir(&o.out)?;
+    let walks = Walks::load(&spec.terrains)?;
+    let cost = walks.cost(ControllerKind::Anffopid, spec.duration);
+    let kinds = OptimizerKind::ALL;
+
+    // Expected time from one timed evaluation of the preset controller.
+    let t0 = Instant::now();
+    cost.cost(&ControllerKind::Anffopid.preset());
+    let per_eval = t0.elapsed().as_secs_f64();
+    let evals = spec.runs * kinds.len() * spec.budget.population * spec.budget.iterations;
+    let threads = rayon::current_num_threads() as f64;
+    println!(
+        "{} runs × {} optimisers × {}×{} evaluations = {evals} episodes-sets of ANFFOPID, about {:.0} s on {threads} threads",
+        spec.runs,
+        kinds.len(),
+        spec.budget.population,
+        spec.budget.iterations,
+        evals as f64 * per_eval / threads
+    );
+    let pb = bar((spec.runs * kinds.len()) as u64, "optimizers", "runs");
+    let progress = |k: OptimizerKind, r: usize| {
+        pb.set_message(format!("{} run {}", k.name(), r + 1));
+        pb.inc(if r == 0 && k == kinds[0] { 0 } else { 1 });
+    };
+    let report = compare_optimizers(&cost, &kinds, spec.budget, spec.runs, o.seed, &progress)?;
+    pb.finish_and_clear();
+    write_outputs(&report, &o.out, o.sink.clone())?;
+    print_report(&report);
+    Ok(report)
+}
+
+/// Writes `convergence.csv`, `torque.csv`, `rank_sum.csv`, `report.json` and the recording.
+pub fn write_outputs(r: &ComparisonReport, dir: &Path, sink: Option<Sink>) -> Result<()> {
+    let mut conv = String::from("iteration");
+    for s in &r.summaries {
+        write!(conv, ",{0}_mean,{0}_median", s.optimizer)?;
+    }
+    conv.push('\n');
+    for i in 0..r.iterations {
+        write!(conv, "{i}")?;
+        for s in &r.summaries {
+            write!(conv, ",{},{}", s.mean_curve[i], s.median_curve[i])?;
+        }
+        conv.push('\n');
+    }
+    let mut torque = String::from("optimizer,run,best_cost,mean_abs_leg_torque_nm,falls\n");
+    for s in &r.summaries {
+        for (k, ((c, t), f)) in s.best_costs.iter().zip(&s.torque_per_run).zip(&s.falls_per_run).enumerate() {
+            writeln!(torque, "{},{k},{c},{t},{f}", s.optimizer)?;
+        }
+    }
+    let mut ranks = String::from("a,b,median_a,median_b,p_value\n");
+    for t in &r.rank_sum {
+        writeln!(ranks, "{},{},{},{},{}", t.a, t.b, t.median_a, t.median_b, t.p_value)?;
+    }
+    for (name, text) in [("convergence.csv", conv), ("torque.csv", torque), ("rank_sum.csv", ranks)] {
+        let p = dir.join(name);
+        std::fs::write(&p, text).with_context(|| format!("cannot write `{}`", p.display()))?;
+    }
+    write_json(&dir.join("report.json"), r)?;
+    let sink = sink.unwrap_or_else(|| Sink::File(dir.join("optimizers.rrd")));
+    let mut rec = Recorder::new(sink, "gaitlab", "optimizers")?;
+    for s in &r.summaries {
+        rec.optimizer_curve(&s.optimizer, &s.mean_curve)?;
+        rec.torque_distribution(&s.optimizer, &s.torque_per_run)?;
+    }
+    rec.send_blueprint(&[], true)?;
+    rec.finish()?;
+    Ok(())
+}
+
+/// The comparison as a terminal table.
+fn print_report(r: &ComparisonReport) {
+    println!("\nANFFOPID trained by each optimiser: {} runs, budget {}×{}", r.runs, r.population, r.iterations);
+    println!("{:<8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>6}", "", "mean", "median", "std", "best", "worst", "torque N·m", "falls");
+    for s in &r.summaries {
+        let torque = crate::optim::stats::mean(&s.torque_per_run);
+        let falls: usize = s.falls_per_run.iter().sum();
+        println!("{:<8} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>12.3} {:>6}", s.optimizer, s.mean, s.median, s.std, s.best, s.worst, torque, falls);
+    }
+    println!("\nrank-sum p-values (two-sided):");
+    for t in &r.rank_sum {
+        println!("  {:<6} vs {:<6} p = {:.4}", t.a, t.b, t.p_value);
+    }
+    println!("\n{}", r.verdict);
+}
+
+/// Options of `gaitlab optimizers --benchmark`.
+#[derive(Clone, Debug)]
+pub struct BenchmarkOptions {
+    /// Function name (e.g. `rastrigin`, `shifted-f9`); `None` = F1–F13, plain and shifted.
+    pub function: Option<String>,
+    /// Dimension.
+    pub dim: usize,
+    /// Runs per optimiser and function.
+    pub runs: usize,
+    /// Budget of a run.
+    pub population: usize,
+    /// Iterations of a run.
+    pub iterations: usize,
+    /// First seed.
+    pub seed: u64,
+}
+
+/// `gaitlab optimizers --benchmark`: mean, std, best and worst per function and optimiser.
+pub fn benchmarks(o: &BenchmarkOptions) -> Result<()> {
+    if o.dim == 0 || o.runs == 0 {
+        bail!("--dim and --runs must be at least 1");
+    }
+    let budget = budget(o.population, o.iterations)?;
+    let list: Vec<Benchmark> = match &o.function {
+        Some(name) => vec![name.parse()?],
+        None => TestFunction::ALL
+            .iter()
+            .flat_map(|&f| [false, true].map(|shifted| Benchmark { function: f, shifted }))
+            .collect(),
+    };
+    println!("{} runs, D = {}, budget {}×{}", o.runs, o.dim, o.population, o.iterations);
+    println!("{:<22} {:<6} {:>12} {:>12} {:>12} {:>12}", "function", "", "mean", "std", "best", "worst");
+    for b in list {
+        for kind in OptimizerKind::ALL {
+            let r = benchmark_report(kind, b, o.dim, o.runs, budget, o.seed)?;
+            println!("{:<22} {:<6} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}", b.to_string(), kind.name(), r.mean, r.std, r.best, r.worst);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,142 @@
+//! `gaitlab train`: one optimiser trains one controller; the weights file says how.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+
+use super::inputs::{controller_kind, load_model, load_terrain, positive};
+use super::output::check_writable;
+use super::progress::bar;
+use super::simulate::plan_for;
+use crate::control::params::{ControllerKind, ParamFile, Provenance};
+use crate::gait::GaitPlan;
+use crate::model::Model;
+use crate::optim::{run, Bounds, Budget, OptimizerKind};
+use crate::sim::EpisodeConfig;
+use crate::terrain::Terrain;
+use crate::train::TrainingCost;
+
+/// Options of `gaitlab train`.
+#[derive(Clone, Debug)]
+pub struct TrainOptions {
+    /// Controller to train (`anffopid`, `mciwo-nn`, `pid`).
+    pub controller: String,
+    /// Optimiser (`isma`, `sma`, `pso`, `ga`, `mciwo`).
+    pub optimizer: String,
+    /// Terrains of the cost (files or built-in names); empty = all three.
+    pub terrains: Vec<PathBuf>,
+    /// Population size.
+    pub population: usize,
+    /// Iterations.
+    pub iterations: usize,
+    /// Seed of the optimiser.
+    pub seed: u64,
+    /// Shortens every training episode to this many seconds (default: the whole walk).
+    pub duration: Option<f64>,
+    /// Weights file to write.
+    pub out: PathBuf,
+    /// The command line, recorded in the weights file.
+    pub command: String,
+}
+
+/// The robot, terrains and plans of a training cost, loaded once.
+pub struct Walks {
+    /// The robot.
+    pub model: Model,
+    /// Terrains and their plans.
+    pub walks: Vec<(Terrain, GaitPlan)>,
+}
+
+impl Walks {
+    /// Loads the terrains (empty = all three shipped ones) and plans them.
+    pub fn load(terrains: &[PathBuf]) -> Result<Walks> {
+        let names: Vec<PathBuf> = if terrains.is_empty() {
+            super::inputs::TERRAINS.iter().map(|(n, _)| PathBuf::from(n)).collect()
+        } else {
+            terrains.to_vec()
+        };
+        let walks = names
+            .iter()
+            .map(|p| {
+                let t = load_terrain(p)?;
+                let plan = plan_for(&t)?;
+                Ok((t, plan))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Walks { model: load_model(None)?, walks })
+    }
+
+    /// The cost of `kind` over these walks.
+    pub fn cost(&self, kind: ControllerKind, duration: Option<f64>) -> TrainingCost<'_> {
+        TrainingCost {
+            model: &self.model,
+            walks: self.walks.iter().map(|(t, p)| (t, p)).collect(),
+            kind,
+            config: EpisodeConfig { duration, ..Default::default() },
+        }
+    }
+}
+
+/// Checks a budget from the command line.
+pub fn budget(population: usize, iterations: usize) -> Result<Budget> {
+    if population == 0 || iterations == 0 {
+        bail!("--population and --iterations must be at least 1 (got {population} and {iterations})");
+    }
+    Ok(Budget { population, iterations })
+}
+
+/// `gaitlab train`.
+pub fn train(o: &TrainOptions) -> Result<()> {
+    let kind = controller_kind(&o.controller)?;
+    let optimizer: OptimizerKind = o.optimizer.parse()?;
+    let budget = budget(o.population, o.iterations)?;
+    if let Some(d) = o.duration {
+        positive("--duration", d)?;
+    }
+    check_writable(&o.out)?;
+    let walks = Walks::load(&o.terrains)?;
+    let cost = walks.cost(kind, o.duration);
+    let b = kind.bounds();
+    let bounds = Bounds::new(b.lower, b.upper)?;
+    let pb = bar(budget.iterations as u64, &format!("{} {}", optimizer.name(), kind.name()), "iterations");
+    let progress = |it: usize, best: f64| {
+        pb.set_position(it as u64 + 1);
+        pb.set_message(format!("best {best:.4}"));
+    };
+    let objective = |x: &[f64]| cost.cost(x);
+    let res = run(optimizer, &objective, &bounds, budget, o.seed, Some(&progress))?;
+    pb.finish_and_clear();
+    let episodes = cost.episodes(&res.best_x).map_err(anyhow::Error::msg)?;
+    let provenance = Provenance {
+        optimiser: Some(optimizer.name().to_string()),
+        seed: Some(o.seed),
+        budget: Some((budget.population * budget.iterations) as u64),
+        cost: Some(res.best_cost),
+        code_version: Some(concat!("gaitlab ", env!("CARGO_PKG_VERSION")).to_string()),
+        command: Some(o.command.clone()),
+        extra: [
+            ("population".to_string(), serde_json::json!(budget.population)),
+            ("iterations".to_string(), serde_json::json!(budget.iterations)),
+            ("terrains".to_string(), serde_json::json!(walks.walks.iter().map(|(t, _)| t.name.clone()).collect::<Vec<_>>())),
+            ("falls".to_string(), serde_json::json!(episodes.iter().filter(|m| m.fell).count())),
+        ]
+        .into_iter()
+        .collect(),
+    };
+    ParamFile { controller: kind, values: res.best_x, provenance }
+        .save(&o.out)
+        .with_context(|| format!("saving {}", o.out.display()))?;
+    println!("best cost {:.4} after {} evaluations; weights written to {}", res.best_cost, res.evaluations.len(), o.out.display());
+    for m in &episodes {
+        println!(
+            "  {:<12} {}  RMS leg error {:.4} rad, mean |τ| legs {:.3} N·m, {} of {} footsteps",
+            m.terrain,
+            if m.fell { "FELL " } else { "walks" },
+            m.rms_leg_error_rad,
+            m.mean_abs_leg_torque_nm,
+            m.footsteps_completed,
+            m.footsteps_planned
+        );
+    }
+    Ok(())
+}

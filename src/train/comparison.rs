@@ -1,0 +1,188 @@
+//! The paper's optimiser comparison (section 6, Figs. 7–8): every optimiser trains the same
+//! controller on the same cost with the same budget and the same seeds, `runs` times.
+
+use serde::Serialize;
+
+use super::cost::TrainingCost;
+use crate::optim::stats::{mean, median, rank_sum_test, std_dev};
+use crate::optim::{run, Bounds, Budget, OptimError, OptimizerKind};
+
+/// One optimiser's results over all runs.
+#[derive(Clone, Debug, Serialize)]
+pub struct OptimizerSummary {
+    /// Optimiser name.
+    pub optimizer: String,
+    /// Best cost of each run.
+    pub best_costs: Vec<f64>,
+    /// Mean over runs of the best-so-far cost per iteration (Fig. 7).
+    pub mean_curve: Vec<f64>,
+    /// Median over runs of the best-so-far cost per iteration.
+    pub median_curve: Vec<f64>,
+    /// Mean of the runs' best costs.
+    pub mean: f64,
+    /// Median of the runs' best costs.
+    pub median: f64,
+    /// Sample standard deviation of the runs' best costs.
+    pub std: f64,
+    /// Lowest best cost.
+    pub best: f64,
+    /// Highest best cost.
+    pub worst: f64,
+    /// Mean |τ| of the leg joints (N·m) of each run's best controller over its episodes
+    /// (Fig. 8's "required torque").
+    pub torque_per_run: Vec<f64>,
+    /// Falls of each run's best controller, summed over its episodes.
+    pub falls_per_run: Vec<usize>,
+    /// Each run's best parameter vector.
+    #[serde(skip)]
+    pub best_x: Vec<Vec<f64>>,
+}
+
+/// A two-sided Wilcoxon rank-sum test between two optimisers' best costs.
+#[derive(Clone, Debug, Serialize)]
+pub struct PairTest {
+    /// First optimiser.
+    pub a: String,
+    /// Second optimiser.
+    pub b: String,
+    /// Median best cost of `a`.
+    pub median_a: f64,
+    /// Median best cost of `b`.
+    pub median_b: f64,
+    /// Two-sided p-value.
+    pub p_value: f64,
+}
+
+/// The whole comparison.
+#[derive(Clone, Debug, Serialize)]
+pub struct ComparisonReport {
+    /// Controller trained.
+    pub controller: String,
+    /// Budget of every run.
+    pub population: usize,
+    /// Iterations of every run.
+    pub iterations: usize,
+    /// Runs per optimiser (run r uses seed `seed + r` for every optimiser).
+    pub runs: usize,
+    /// First seed.
+    pub seed: u64,
+    /// Per optimiser.
+    pub summaries: Vec<OptimizerSummary>,
+    /// Every pair.
+    pub rank_sum: Vec<PairTest>,
+    /// The optimiser with the lowest median best cost.
+    pub best_by_median: String,
+    /// Plain-language verdict on the paper's claim that ISMA beats the others.
+    pub verdict: String,
+}
+
+/// Per-iteration statistic across runs.
+fn across(curves: &[Vec<f64>], stat: fn(&[f64]) -> f64) -> Vec<f64> {
+    let n = curves.iter().map(Vec::len).min().unwrap_or(0);
+    (0..n).map(|i| stat(&curves.iter().map(|c| c[i]).collect::<Vec<_>>())).collect()
+}
+
+/// Runs the comparison. `progress(optimizer, run)` is called as each run starts.
+pub fn compare_optimizers(
+    cost: &TrainingCost,
+    optimizers: &[OptimizerKind],
+    budget: Budget,
+    runs: usize,
+    seed: u64,
+    progress: &(dyn Fn(OptimizerKind, usize) + Sync),
+) -> Result<ComparisonReport, OptimError> {
+    let b = cost.kind.bounds();
+    let bounds = Bounds::new(b.lower, b.upper)?;
+    let objective = |x: &[f64]| cost.cost(x);
+    let mut summaries = Vec::new();
+    for &kind in optimizers {
+        let mut curves = Vec::new();
+        let mut best_x = Vec::new();
+        let mut best_costs = Vec::new();
+        let mut torque_per_run = Vec::new();
+        let mut falls_per_run = Vec::new();
+        for r in 0..runs {
+            progress(kind, r);
+            let res = run(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None)?;
+            let episodes = cost.episodes(&res.best_x).unwrap_or_default();
+            let n = episodes.len().max(1) as f64;
+            torque_per_run.push(episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n);
+            falls_per_run.push(episodes.iter().filter(|m| m.fell).count());
+            best_costs.push(res.best_cost);
+            curves.push(res.best_per_iteration);
+            best_x.push(res.best_x);
+        }
+        summaries.push(OptimizerSummary {
+            optimizer: kind.name().to_string(),
+            mean: mean(&best_costs),
+            median: median(&best_costs),
+            std: if runs > 1 { std_dev(&best_costs) } else { 0.0 },
+            best: best_costs.iter().copied().fold(f64::INFINITY, f64::min),
+            worst: best_costs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            mean_curve: across(&curves, mean),
+            median_curve: across(&curves, median),
+            best_costs,
+            torque_per_run,
+            falls_per_run,
+            best_x,
+        });
+    }
+    let mut rank_sum = Vec::new();
+    for (i, a) in summaries.iter().enumerate() {
+        for b in &summaries[i + 1..] {
+            let t = rank_sum_test(&a.best_costs, &b.best_costs)?;
+            rank_sum.push(PairTest {
+                a: a.optimizer.clone(),
+                b: b.optimizer.clone(),
+                median_a: a.median,
+                median_b: b.median,
+                p_value: t.p_value,
+            });
+        }
+    }
+    let best_by_median = summaries
+        .iter()
+        .min_by(|a, b| a.median.total_cmp(&b.median))
+        .map(|s| s.optimizer.clone())
+        .unwrap_or_default();
+    let verdict = verdict(&summaries, &rank_sum, &best_by_median);
+    Ok(ComparisonReport {
+        controller: cost.kind.name().to_string(),
+        population: budget.population,
+        iterations: budget.iterations,
+        runs,
+        seed,
+        summaries,
+        rank_sum,
+        best_by_median,
+        verdict,
+    })
+}
+
+/// Whether the paper's claim (ISMA has the lowest cost) holds here, and how firmly.
+fn verdict(summaries: &[OptimizerSummary], tests: &[PairTest], best: &str) -> String {
+    if !summaries.iter().any(|s| s.optimizer == "isma") {
+        return format!("ISMA was not run; lowest median best cost: {best}.");
+    }
+    let vs_isma: Vec<&PairTest> = tests.iter().filter(|t| t.a == "isma" || t.b == "isma").collect();
+    let significant_wins = vs_isma
+        .iter()
+        .filter(|t| {
+            let isma_lower = if t.a == "isma" { t.median_a < t.median_b } else { t.median_b < t.median_a };
+            isma_lower && t.p_value < 0.05
+        })
+        .count();
+    if best == "isma" {
+        format!(
+            "ISMA has the lowest median best cost, as the paper claims; it is significantly lower \
+             (rank-sum p < 0.05) than {significant_wins} of {} other optimisers.",
+            vs_isma.len()
+        )
+    } else {
+        format!(
+            "The paper's claim does not hold here: {best} has the lowest median best cost, not ISMA \
+             (ISMA is significantly lower than {significant_wins} of {} other optimisers at p < 0.05).",
+            vs_isma.len()
+        )
+    }
+}

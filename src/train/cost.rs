@@ -1,0 +1,109 @@
+//! The training cost J(θ) of a controller's parameters.
+//!
+//! `J(θ) = mean over terrains of  w_e·RMS_leg(θ) + w_τ·mean|τ_leg|(θ) + [fell]·(c_f + w_f·(1 − t_survived/T))`
+//!
+//! with the RMS leg-joint tracking error in rad (the paper's objective, "minimum angular
+//! displacement error of the joint motors"), the mean absolute leg torque in N·m (the paper's
+//! "required torque", Fig. 8) and the fraction of the planned walk that was lost to a fall.
+//! Weights ([`COST_WEIGHTS`]): w_e = 100 /rad (0.01 rad of error costs 1), w_τ = 0.1 /(N·m) (a
+//! tie-breaker: 0.4 N·m costs 0.04), c_f = 5 for any fall (the error cost of a 0.05 rad RMS
+//! walk, several times what walking controllers make) plus w_f = 10 times the fraction of the
+//! walk lost, so that a late fall still loses to any plausible walk and falling earlier costs
+//! more. The same J, budget and seeds serve every controller and every optimiser.
+
+use crate::control::params::ControllerKind;
+use crate::gait::GaitPlan;
+use crate::model::Model;
+use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
+use crate::terrain::Terrain;
+
+/// Weights (w_e per rad, w_τ per N·m, c_f, w_f) of the cost terms; see the module docs.
+pub const COST_WEIGHTS: (f64, f64, f64, f64) = (100.0, 0.1, 5.0, 10.0);
+
+/// J of one episode's metrics, with the episode's planned duration `planned_s` (s).
+pub fn cost_of(m: &EpisodeMetrics, planned_s: f64) -> f64 {
+    let (we, wt, cf, wf) = COST_WEIGHTS;
+    let fall = if m.fell { cf + wf * (1.0 - m.sim_time_s / planned_s).clamp(0.0, 1.0) } else { 0.0 };
+    we * m.rms_leg_error_rad + wt * m.mean_abs_leg_torque_nm + fall
+}
+
+/// Everything needed to evaluate J(θ) for one controller kind: immutable, shared by the
+/// parallel evaluations.
+pub struct TrainingCost<'a> {
+    /// The robot.
+    pub model: &'a Model,
+    /// Terrains with their gait plans.
+    pub walks: Vec<(&'a Terrain, &'a GaitPlan)>,
+    /// Controller being trained.
+    pub kind: ControllerKind,
+    /// Episode settings (its `duration`, when set, shortens every walk).
+    pub config: EpisodeConfig,
+}
+
+impl TrainingCost<'_> {
+    /// The episodes of θ, one per terrain (unperturbed, seed 0).
+    pub fn episodes(&self, theta: &[f64]) -> Result<Vec<EpisodeMetrics>, String> {
+        let effort: Vec<f64> = self.model.joints.iter().map(|j| j.limits.effort).collect();
+        self.walks
+            .iter()
+            .map(|(terrain, plan)| {
+                let mut c = self.kind.build(theta, &effort).map_err(|e| e.to_string())?;
+                run_episode(self.model, terrain, plan, c.as_mut(), &self.config, 0, None, None)
+            })
+            .collect()
+    }
+
+    /// J(θ); a θ that cannot even be built (outside the controller's domain) costs +∞.
+    pub fn cost(&self, theta: &[f64]) -> f64 {
+        match self.episodes(theta) {
+            Ok(ms) => {
+                let n = ms.len().max(1) as f64;
+                ms.iter()
+                    .zip(&self.walks)
+                    .map(|(m, (_, plan))| cost_of(m, self.config.duration.unwrap_or(plan.duration())))
+                    .sum::<f64>()
+                    / n
+            }
+            Err(_) => f64::INFINITY,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::metrics::{MetricsAccumulator, MetricsHeader};
+    use crate::sim::FallReason;
+
+    fn metrics(rms: f64, tau: f64, fell_at: Option<f64>) -> EpisodeMetrics {
+        let mut m = MetricsAccumulator::new(18).finish(MetricsHeader {
+            controller: "pid".into(),
+            terrain: "flat".into(),
+            seed: 0,
+            dt: 1e-3,
+            fall_reason: fell_at.map(|_| FallReason::Tilt { angle_rad: 1.0 }),
+            diverged: false,
+            footsteps_planned: 1,
+            route_completed: fell_at.is_none(),
+        });
+        m.rms_leg_error_rad = rms;
+        m.mean_abs_leg_torque_nm = tau;
+        m.sim_time_s = fell_at.unwrap_or(10.0);
+        m
+    }
+
+    #[test]
+    fn cost_matches_hand_values() {
+        // 100·0.012 + 0.1·0.4 = 1.24 for a walk; a fall at 2.5 s of 10 s adds 5 + 10·0.75.
+        assert!((cost_of(&metrics(0.012, 0.4, None), 10.0) - 1.24).abs() < 1e-12);
+        assert!((cost_of(&metrics(0.012, 0.4, Some(2.5)), 10.0) - 13.74).abs() < 1e-12);
+    }
+
+    #[test]
+    fn any_fall_costs_more_than_a_sloppy_walk() {
+        // 0.05 rad RMS is far worse than any walking controller here (≈ 0.012 rad).
+        let sloppy_walk = cost_of(&metrics(0.045, 1.0, None), 10.0);
+        let late_fall = cost_of(&metrics(0.001, 0.0, Some(9.99)), 10.0);
+        assert!(sloppy_walk < late_fall, "{sloppy_walk} vs {late_fall}");
+    }
+}
