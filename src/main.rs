@@ -62,7 +62,7 @@ enum Command {
         #[arg(long)]
         weights: Option<PathBuf>,
         /// Simulated time in seconds (default: the whole walk).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// Seed of the initial-pose perturbation (0 = none).
         #[arg(long, default_value_t = 0)]
@@ -150,7 +150,16 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(), // --help, --version
+        Err(e) => {
+            // One line, like every other gaitlab error; `--help` has the usage.
+            let text = e.render().to_string();
+            eprintln!("{} (see `gaitlab --help`)", text.lines().next().unwrap_or("error: invalid arguments"));
+            return ExitCode::from(2);
+        }
+    };
     let result = match cli.command {
         None => app::default_run(),
         Some(Command::Model { urdf, json }) => app::model(urdf.as_deref(), json),

@@ -262,11 +262,12 @@ mod tests {
         x[NUM_RULES * NUM_COLUMNS] = 2.0;
         let c = Anffopid::from_params(&x, &[4.1; NUM_JOINTS]).unwrap();
         let small = c.scheduled_gains(&firing_strengths(&[0.0; 12]));
-        assert!((small[1].kp - 18.0 * 13.0 / 12.0).abs() < 1e-12);
+        let knee = JointGroup::Knee.preset_gains().kp;
+        assert!((small[1].kp - knee * 13.0 / 12.0).abs() < 1e-12);
         let mut lambda = [0.0; 12];
         lambda[0] = 0.5;
         let large = c.scheduled_gains(&firing_strengths(&lambda));
-        assert!((large[1].kp - 18.0).abs() < 1e-12);
+        assert!((large[1].kp - knee).abs() < 1e-12);
     }
 
     #[test]

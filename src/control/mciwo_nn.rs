@@ -216,7 +216,8 @@ mod tests {
         let mut tau = [0.0; 18];
         let g = NonlinearGain::default();
         let h = 1e-3;
-        q_des[3] = 0.1;
+        let k = JointGroup::Knee.preset_gains();
+        q_des[3] = 0.05;
         let input = ControlInput {
             t: 0.0,
             dt: h,
@@ -226,10 +227,10 @@ mod tests {
             v_des: &v_des,
         };
         c.torques(&input, &mut tau);
-        let l1 = g.scaled(0.1);
-        assert!((tau[3] - (18.0 * l1 + 4.0 * h * l1)).abs() < 1e-12); // no derivative kick
+        let l1 = g.scaled(0.05);
+        assert!((tau[3] - (k.kp * l1 + k.ki * h * l1)).abs() < 1e-12); // no derivative kick
         let mut q_des2 = q_des;
-        q_des2[3] = 0.11;
+        q_des2[3] = 0.055;
         c.torques(
             &ControlInput {
                 q_des: &q_des2,
@@ -237,8 +238,8 @@ mod tests {
             },
             &mut tau,
         );
-        let l2 = g.scaled(0.11);
-        let want = 18.0 * l2 + 0.4 * (l2 - l1) / h + 4.0 * h * (l1 + l2);
+        let l2 = g.scaled(0.055);
+        let want = k.kp * l2 + k.kd * (l2 - l1) / h + k.ki * h * (l1 + l2);
         assert!((tau[3] - want).abs() < 1e-12);
     }
 }

@@ -125,7 +125,8 @@ mod tests {
     fn pid_torque_by_hand_and_arm_pd() {
         let mut pid = Pid::from_params(&Pid::preset(), &[4.1; NUM_JOINTS]).unwrap();
         let (mut q, v, mut q_des, mut v_des) = ([0.0; 18], [0.0; 18], [0.0; 18], [0.0; 18]);
-        q_des[3] = 0.1; // knee: KP 18, KD 0.4, KI 4
+        let k = crate::control::group::JointGroup::Knee.preset_gains();
+        q_des[3] = 0.05;
         v_des[3] = 0.5;
         q[14] = -0.2; // elbow: arm PD pulls back to 0
         let mut tau = [0.0; 18];
@@ -138,7 +139,7 @@ mod tests {
             v_des: &v_des,
         };
         pid.torques(&input, &mut tau);
-        assert!((tau[3] - (1.8 + 0.2 + 4.0 * 1e-4)).abs() < 1e-12);
+        assert!((tau[3] - (k.kp * 0.05 + k.kd * 0.5 + k.ki * 0.05 * 1e-3)).abs() < 1e-12);
         assert!((tau[14] - 1.2).abs() < 1e-12);
         assert_eq!(tau[0], 0.0);
         let mut q2 = q;

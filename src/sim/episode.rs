@@ -110,7 +110,7 @@ pub fn run_episode(
     mut observer: Option<&mut dyn Observer>,
     stop: Option<&AtomicBool>,
 ) -> Result<EpisodeMetrics, String> {
-    let mut plant = Plant::new(model, terrain, config.contact, config.dt)?;
+    let mut plant = Plant::new(model, terrain, config.contact, config.dt, &FEET)?;
     let mut state = initial_state(&plant, plan, config, seed);
     let duration = config.duration.unwrap_or(plan.duration());
     let n_steps = (duration / config.dt).round() as u64;

@@ -45,9 +45,10 @@ pub struct Plant<'m> {
 }
 
 impl<'m> Plant<'m> {
-    /// A plant for `model` on `terrain` with time step `dt` (s).
-    pub fn new(model: &'m Model, terrain: &Terrain, params: ContactParams, dt: f64) -> Result<Self, String> {
-        let bodies = contact_bodies(model)?;
+    /// A plant for `model` on `terrain` with time step `dt` (s); the links named in `feet`
+    /// (the biped's: [`FEET`]) carry contact forces through their box soles.
+    pub fn new(model: &'m Model, terrain: &Terrain, params: ContactParams, dt: f64, feet: &[&str]) -> Result<Self, String> {
+        let bodies = contact_bodies(model, feet)?;
         Ok(Self {
             model,
             data: Data::new(model),
@@ -124,10 +125,10 @@ impl<'m> Plant<'m> {
 }
 
 /// The robot's collision bodies for contact: the feet's soles and every other link's shapes.
-fn contact_bodies(model: &Model) -> Result<Vec<ContactBody>, String> {
+fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, String> {
     let mut bodies = Vec::new();
     for (link, l) in model.links.iter().enumerate() {
-        let is_foot = FEET.contains(&l.name.as_str());
+        let is_foot = feet.contains(&l.name.as_str());
         for s in &l.shapes {
             let shape = match s.shape {
                 Shape::Cuboid { half_extents: h } => SharedShape::cuboid(h.x, h.y, h.z),
@@ -137,7 +138,7 @@ fn contact_bodies(model: &Model) -> Result<Vec<ContactBody>, String> {
             bodies.push(ContactBody { link, local: s.placement, shape, is_foot });
         }
     }
-    for foot in FEET {
+    for &foot in feet {
         if !bodies.iter().any(|b| b.is_foot && model.links[b.link].name == foot) {
             return Err(format!("the model has no collision box on link `{foot}`"));
         }

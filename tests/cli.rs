@@ -1,0 +1,104 @@
+//! The command line as a user meets it: bad input gets one line naming the problem and a
+//! non-zero exit, never a panic.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn gaitlab(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+fn scratch(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gaitlab-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Fails with exactly one stderr line that contains every `needle`.
+fn fails_with(args: &[&str], needles: &[&str]) {
+    let (ok, _, err) = gaitlab(args);
+    assert!(!ok, "{args:?} succeeded");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    for n in needles {
+        assert!(lines[0].contains(n), "{args:?}: `{}` lacks `{n}`", lines[0]);
+    }
+}
+
+#[test]
+fn model_prints_the_joints_and_mass() {
+    let (ok, out, _) = gaitlab(&["model", "--json"]);
+    assert!(ok);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["actuated_dof"], 18);
+    assert_eq!(v["base_dof"], 6);
+    assert_eq!(v["joints"][3]["name"], "l_knee");
+    assert!((v["total_mass_kg"].as_f64().unwrap() - 3.12).abs() < 0.01);
+}
+
+#[test]
+fn missing_and_malformed_files() {
+    fails_with(&["model", "--urdf", "no/such.urdf"], &["no/such.urdf"]);
+    let bad = scratch("bad.urdf", "<robot name='x'><link name='a'>");
+    fails_with(&["model", "--urdf", bad.to_str().unwrap()], &["malformed URDF", "bad.urdf"]);
+    let no_inertia = scratch(
+        "noinertia.urdf",
+        r#"<robot name="r"><link name="base"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+        <link name="arm"/><joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
+    );
+    fails_with(&["model", "--urdf", no_inertia.to_str().unwrap()], &["arm", "inertia"]);
+    fails_with(&["simulate", "--terrain", "no/such.toml"], &["no/such.toml"]);
+    let toml = scratch("bad.toml", "name = \"x\"\nfriction = [");
+    fails_with(&["simulate", "--terrain", toml.to_str().unwrap()], &["bad.toml"]);
+}
+
+#[test]
+fn impossible_terrains() {
+    let stairs = |rise: &str, tread: &str| {
+        format!("name = \"s\"\nfriction = 0.8\n[stairs]\nstart_x = 0.15\nrise = {rise}\ntread = {tread}\nwidth = 0.6\ncount = 4\ndirection = \"up\"\n[route]\nstart = [0.0, 0.0]\nend = [0.75, 0.0]\n")
+    };
+    let neg = scratch("neg.toml", &stairs("-0.02", "0.14"));
+    fails_with(&["simulate", "--terrain", neg.to_str().unwrap()], &["rise"]);
+    let zero = scratch("zero.toml", &stairs("0.02", "0.0"));
+    fails_with(&["simulate", "--terrain", zero.to_str().unwrap()], &["tread"]);
+    let high = scratch("high.toml", &stairs("0.2", "0.14"));
+    fails_with(&["simulate", "--terrain", high.to_str().unwrap()], &["rise"]);
+    let short = scratch("short.toml", &stairs("0.02", "0.10"));
+    fails_with(&["simulate", "--terrain", short.to_str().unwrap()], &["tread"]);
+}
+
+#[test]
+fn bad_parameters() {
+    fails_with(&["simulate", "--controller", "lqr"], &["lqr"]);
+    fails_with(&["simulate", "--duration", "0"], &["--duration"]);
+    fails_with(&["simulate", "--duration", "-1"], &["--duration"]);
+    fails_with(&["simulate", "--duration", "NaN"], &["--duration"]);
+    fails_with(&["train", "--controller", "anffopid", "--optimizer", "de", "--out", "/tmp/x.json"], &["de"]);
+    fails_with(&["train", "--controller", "anffopid", "--population", "0", "--out", "/tmp/x.json"], &["--population"]);
+    fails_with(&["optimizers", "--preset", "huge"], &["huge"]);
+}
+
+#[test]
+fn bad_weights_files() {
+    let short = scratch("short.json", r#"{"controller": "anffopid", "param_count": 2, "values": [1.0, 2.0]}"#);
+    fails_with(&["simulate", "--controller", "anffopid", "--weights", short.to_str().unwrap()], &["short.json", "470"]);
+    let other = scratch("other.json", &std::fs::read_to_string("assets/weights/mciwo-nn.json").unwrap());
+    fails_with(&["simulate", "--controller", "anffopid", "--weights", other.to_str().unwrap()], &["other.json", "mciwo-nn"]);
+    let text = std::fs::read_to_string("assets/weights/anffopid.json").unwrap();
+    let nan = scratch("nan.json", &text.replacen("\"values\": [\n    ", "\"values\": [\n    null, ", 1).replacen(r#""param_count": 470"#, r#""param_count": 471"#, 1));
+    fails_with(&["simulate", "--controller", "anffopid", "--weights", nan.to_str().unwrap()], &["nan.json"]);
+    fails_with(&["simulate", "--controller", "anffopid", "--weights", "no/such.json"], &["no/such.json"]);
+}
+
+#[test]
+fn unwritable_outputs_fail_before_simulating() {
+    let t0 = std::time::Instant::now();
+    fails_with(&["simulate", "--out", "/proc/no/such.rrd"], &["/proc/no/such.rrd"]);
+    fails_with(&["simulate", "--metrics", "/proc/no/such.json"], &["/proc/no/such.json"]);
+    fails_with(&["train", "--controller", "pid", "--out", "/proc/no/w.json"], &["/proc/no/w.json"]);
+    assert!(t0.elapsed().as_secs_f64() < 5.0, "an output check came after the work");
+}

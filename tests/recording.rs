@@ -1,0 +1,92 @@
+//! Recordings as a reviewer gets them: read back with Rerun's own decoder, checked against the
+//! metrics file, valid for `rerun rrd verify`, and still valid after Ctrl-C.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use gaitlab::app::{simulate, SimulateOptions, Sink};
+use gaitlab::record::read_back;
+use gaitlab::sim::EpisodeMetrics;
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gaitlab-rec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// `rerun rrd verify` on `path` when the viewer's CLI is installed (`pip install rerun-sdk`).
+fn verify_if_possible(path: &Path) {
+    match Command::new("rerun").args(["rrd", "verify"]).arg(path).output() {
+        Ok(out) => {
+            let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+            assert!(out.status.success() && text.contains("verified without error"), "rerun rrd verify: {text}");
+        }
+        Err(_) => eprintln!("note: `rerun` not on PATH, skipping `rerun rrd verify`"),
+    }
+}
+
+#[test]
+fn a_recording_reads_back_and_matches_its_metrics() {
+    let (rrd, json) = (temp("walk.rrd"), temp("walk.json"));
+    simulate(&SimulateOptions {
+        terrain: "flat".into(),
+        controller: "anffopid".into(),
+        duration: Some(3.0),
+        metrics: Some(json.clone()),
+        sink: Some(Sink::File(rrd.clone())),
+        ..Default::default()
+    })
+    .unwrap();
+    let m: EpisodeMetrics = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let back = read_back(&rrd).unwrap();
+    assert!(back.has_blueprint);
+    for e in ["world/terrain", "world/reference_line", "anffopid/robot/torso", "anffopid/robot/l_foot", "anffopid/feet/markers", "anffopid/zmp/measured", "anffopid/support_polygon", "anffopid/com", "anffopid/metrics"] {
+        assert!(back.entity_paths.contains(e), "missing {e}: {:?}", back.entity_paths);
+    }
+    // Joint signals at 100 Hz: 300 samples of 3 s; their peak cannot exceed the episode's.
+    let mut peak: f64 = 0.0;
+    for j in ["l_hip_pitch", "l_knee", "r_knee", "l_ankle_roll"] {
+        let tau = back.scalars(&format!("anffopid/joints/{j}/torque"));
+        assert_eq!(tau.len() as u64, m.sim_steps / 10, "{j}");
+        peak = tau.iter().fold(peak, |p, (_, v)| p.max(v.abs()));
+    }
+    assert!(peak <= m.peak_torque_nm && peak > 0.5 * m.peak_torque_nm, "{peak} vs {}", m.peak_torque_nm);
+    // The RMS of the logged knee error is the metric's, subsampled.
+    let err = back.scalars("anffopid/joints/l_knee/error");
+    let rms = (err.iter().map(|(_, e)| e * e).sum::<f64>() / err.len() as f64).sqrt();
+    assert!((rms - m.rms_joint_error_rad[3]).abs() < 0.1 * m.rms_joint_error_rad[3], "{rms} vs {}", m.rms_joint_error_rad[3]);
+    // ANFFOPID internals: 36 firing strengths summing to 1 and 12 gains.
+    let firing: f64 = (0..36).map(|k| back.scalars(&format!("anffopid/anffopid/firing/{k}"))[0].1).sum();
+    assert!((firing - 1.0).abs() < 1e-6, "firing strengths sum to {firing}");
+    assert!(!back.scalars("anffopid/anffopid/gains/kp/knee").is_empty());
+    verify_if_possible(&rrd);
+}
+
+#[test]
+fn ctrl_c_leaves_a_valid_recording() {
+    let rrd = temp("interrupted.rrd");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(["simulate", "--terrain", "flat", "--duration", "600", "--out"])
+        .arg(&rrd)
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let status = child.wait().unwrap();
+    assert!(status.code().is_some(), "killed by a signal instead of stopping: {status:?}");
+    let back = read_back(&rrd).unwrap();
+    let knee = back.scalars("pid/joints/l_knee/torque");
+    assert!(knee.len() > 100, "only {} samples survived", knee.len());
+    assert!(knee.len() < 60_000, "the run was not interrupted");
+    verify_if_possible(&rrd);
+}
+
+#[test]
+fn same_seed_same_metrics() {
+    let run = |name: &str| {
+        let json = temp(name);
+        simulate(&SimulateOptions { terrain: "stairs-down".into(), controller: "mciwo-nn".into(), duration: Some(2.0), seed: 3, metrics: Some(json.clone()), ..Default::default() }).unwrap();
+        std::fs::read_to_string(json).unwrap()
+    };
+    assert_eq!(run("a.json"), run("b.json"));
+}

@@ -1,0 +1,73 @@
+//! Snapshot tests of logged metrics: quick deterministic episodes and a quick optimiser run.
+//! Floats are rounded to 6 significant digits, so the snapshots hold across libm versions while
+//! any change of behaviour shows up. Update deliberately with `INSTA_UPDATE=always`.
+
+use std::path::Path;
+
+use gaitlab::app::inputs::{controller_params, effort_limits, load_model, load_terrain};
+use gaitlab::app::simulate::plan_for;
+use gaitlab::app::train::Walks;
+use gaitlab::control::params::ControllerKind;
+use gaitlab::optim::benchmark::Problem;
+use gaitlab::optim::{run, Budget, OptimizerKind};
+use gaitlab::sim::{run_episode, EpisodeConfig};
+use gaitlab::train::compare_optimizers;
+use serde_json::Value;
+
+fn round(v: Value) -> Value {
+    match v {
+        Value::Number(n) => match n.as_f64() {
+            Some(x) if n.is_f64() && x != 0.0 && x.is_finite() => {
+                let digits = 6 - 1 - x.abs().log10().floor() as i32;
+                let scale = 10f64.powi(digits);
+                serde_json::json!((x * scale).round() / scale)
+            }
+            _ => Value::Number(n),
+        },
+        Value::Array(a) => Value::Array(a.into_iter().map(round).collect()),
+        Value::Object(o) => Value::Object(o.into_iter().map(|(k, v)| (k, round(v))).collect()),
+        other => other,
+    }
+}
+
+fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: u64) -> Value {
+    let model = load_model(None).unwrap();
+    let terrain = load_terrain(Path::new(terrain)).unwrap();
+    let plan = plan_for(&terrain).unwrap();
+    let params = controller_params(kind, None).unwrap();
+    let mut c = kind.build(&params, &effort_limits(&model)).unwrap();
+    let config = EpisodeConfig { duration: Some(seconds), ..Default::default() };
+    let m = run_episode(&model, &terrain, &plan, c.as_mut(), &config, seed, None, None).unwrap();
+    round(serde_json::to_value(m).unwrap())
+}
+
+#[test]
+fn pid_on_flat_ground() {
+    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, 0));
+}
+
+#[test]
+fn anffopid_up_the_stairs() {
+    insta::assert_json_snapshot!(episode("stairs-up", ControllerKind::Anffopid, 3.0, 1));
+}
+
+#[test]
+fn mciwo_nn_down_the_stairs() {
+    insta::assert_json_snapshot!(episode("stairs-down", ControllerKind::MciwoNn, 3.0, 2));
+}
+
+#[test]
+fn isma_on_the_shifted_sphere() {
+    let problem = Problem::new("shifted-sphere".parse().unwrap(), 5, 0).unwrap();
+    let objective = |x: &[f64]| problem.cost(x);
+    let r = run(OptimizerKind::Isma, &objective, &problem.bounds(), Budget { population: 8, iterations: 10 }, 42, None).unwrap();
+    insta::assert_json_snapshot!(round(serde_json::json!({ "best_cost": r.best_cost, "best_per_iteration": r.best_per_iteration })));
+}
+
+#[test]
+fn quick_optimizer_comparison_on_anffopid() {
+    let walks = Walks::load(&["flat".into()]).unwrap();
+    let cost = walks.cost(ControllerKind::Anffopid, Some(1.5));
+    let report = compare_optimizers(&cost, &OptimizerKind::ALL, Budget { population: 3, iterations: 2 }, 2, 7, &|_, _| {}).unwrap();
+    insta::assert_json_snapshot!(round(serde_json::to_value(&report).unwrap()));
+}
