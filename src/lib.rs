@@ -38,6 +38,7 @@ pub mod control;
 pub mod gait;
 pub mod model;
 pub mod optim;
+pub mod plot;
 pub mod record;
 pub mod sim;
 pub mod spatial;

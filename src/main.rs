@@ -141,6 +141,19 @@ enum Command {
         #[command(flatten)]
         record: RecordArgs,
     },
+    /// Reproduce the paper's section 6: Figs. 7-16 as PNGs, metrics, recordings and a report
+    /// that checks each claim.
+    Reproduce {
+        /// Size of the optimiser comparison: quick (seconds), default (minutes) or paper (hours).
+        #[arg(long, default_value = "default")]
+        preset: String,
+        /// Output folder.
+        #[arg(long, default_value = "recordings/reproduce")]
+        out: PathBuf,
+        /// First optimiser seed (run r uses seed + r).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
         /// Print JSON instead of text.
@@ -197,6 +210,9 @@ fn main() -> ExitCode {
         Some(Command::Compare { terrain, metrics, record }) => {
             let sink = record.sink().or_else(|| Some(app::Sink::File("recordings/compare.rrd".into())));
             app::compare(&app::CompareOptions { terrains: terrain, sink, metrics }).map(drop)
+        }
+        Some(Command::Reproduce { preset, out, seed }) => {
+            preset.parse().and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed }).map(drop))
         }
         Some(Command::Bench { json }) => app::bench(json),
     };

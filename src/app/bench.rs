@@ -11,8 +11,13 @@ use anyhow::Result;
 use nalgebra::DVector;
 use serde::Serialize;
 
+use rayon::prelude::*;
+
 use super::inputs::{build_controller, load_model, load_terrain};
-use super::simulate::plan_for;
+use super::simulate::{episode, log_world, plan_for};
+use super::train::Walks;
+use crate::optim::{self, Bounds, Budget, OptimizerKind};
+use crate::record::{Recorder, Sink};
 use crate::algorithm::{aba, crba, rnea};
 use crate::control::params::ControllerKind;
 use crate::control::ControlInput;
@@ -38,6 +43,15 @@ pub struct BenchReport {
     pub steps_per_second: f64,
     /// Simulated seconds per wall-clock second of that episode.
     pub real_time_factor: f64,
+    /// Extra wall time of recording a 10 s walk to a file, as a fraction of the episode's.
+    pub recording_overhead: f64,
+    /// Size (bytes) of that 10 s recording.
+    pub recording_bytes_10s: u64,
+    /// Speed-up of a batch of ANFFOPID cost evaluations on 2 threads over 1, divided by 2.
+    pub parallel_efficiency_2_threads: f64,
+    /// ISMA's own work per iteration (population 30, 470 parameters) as a fraction of the
+    /// iteration's evaluation time (30 flat-walk costs).
+    pub optimizer_overhead: f64,
 }
 
 /// Median per-call time (µs) of `f` over 7 batches of `n` calls.
@@ -114,6 +128,8 @@ pub fn run() -> Result<BenchReport> {
         let el = t0.elapsed().as_secs_f64() / m.sim_steps as f64;
         best = best.min(el);
     }
+    let (recording_overhead, recording_bytes_10s) = recording_cost(&model, &terrain, &gait)?;
+    let (parallel_efficiency_2_threads, optimizer_overhead) = training_cost()?;
     Ok(BenchReport {
         rnea_us,
         crba_us,
@@ -123,7 +139,58 @@ pub fn run() -> Result<BenchReport> {
         mciwo_nn_step_us,
         steps_per_second: 1.0 / best,
         real_time_factor: config.dt / best,
+        recording_overhead,
+        recording_bytes_10s,
+        parallel_efficiency_2_threads,
+        optimizer_overhead,
     })
+}
+
+/// Wall time of a 10 s PID walk with and without a file recording; the recording's size.
+fn recording_cost(model: &Model, terrain: &crate::terrain::Terrain, gait: &crate::gait::GaitPlan) -> Result<(f64, u64)> {
+    let kind = ControllerKind::Pid;
+    let config = EpisodeConfig { duration: Some(10.0), ..Default::default() };
+    let path = std::env::temp_dir().join(format!("gaitlab-bench-{}.rrd", std::process::id()));
+    let mut plain = f64::INFINITY;
+    let mut recorded = f64::INFINITY;
+    for _ in 0..3 {
+        let t0 = Instant::now();
+        episode(model, terrain, gait, kind, &kind.preset(), &config, 0, None, false, None)?;
+        plain = plain.min(t0.elapsed().as_secs_f64());
+        let t0 = Instant::now();
+        let mut rec = Recorder::new(Sink::File(path.clone()), "gaitlab", "bench")?;
+        log_world(&rec, terrain)?;
+        episode(model, terrain, gait, kind, &kind.preset(), &config, 0, Some(&mut rec), false, None)?;
+        rec.finish()?;
+        recorded = recorded.min(t0.elapsed().as_secs_f64());
+    }
+    let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    std::fs::remove_file(&path).ok();
+    Ok((recorded / plain - 1.0, bytes))
+}
+
+/// Parallel efficiency of a batch of 8 ANFFOPID costs (2 s of the flat walk) on 2 threads, and
+/// ISMA's overhead per iteration relative to evaluating its population.
+fn training_cost() -> Result<(f64, f64)> {
+    let walks = Walks::load(&[std::path::PathBuf::from("flat")])?;
+    let cost = walks.cost(ControllerKind::Anffopid, Some(2.0));
+    let kind = ControllerKind::Anffopid;
+    let batch: Vec<Vec<f64>> = (0..8).map(|_| kind.preset()).collect();
+    let time_batch = |threads: usize| -> Result<f64> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let t0 = Instant::now();
+        pool.install(|| batch.par_iter().map(|x| cost.cost(x)).collect::<Vec<_>>());
+        Ok(t0.elapsed().as_secs_f64())
+    };
+    let (t1, t2) = (time_batch(1)?, time_batch(2)?);
+    let per_eval = t1 / batch.len() as f64;
+    let b = kind.bounds();
+    let bounds = Bounds::new(b.lower, b.upper)?;
+    let budget = Budget { population: 30, iterations: 50 };
+    let t0 = Instant::now();
+    optim::run(OptimizerKind::Isma, &|x: &[f64]| x[0], &bounds, budget, 1, None)?;
+    let per_iteration = t0.elapsed().as_secs_f64() / budget.iterations as f64;
+    Ok((t1 / (2.0 * t2), per_iteration / (per_eval * budget.population as f64)))
 }
 
 /// `gaitlab bench [--json]`.
@@ -140,5 +207,8 @@ pub fn bench(json: bool) -> Result<()> {
     println!("ANFFOPID step   {:8.2} µs   (target ≤ 10)", r.anffopid_step_us);
     println!("MCIWO-NN step   {:8.2} µs", r.mciwo_nn_step_us);
     println!("standing sim    {:8.0} steps/s (target ≥ 100000), real-time factor {:.0}", r.steps_per_second, r.real_time_factor);
+    println!("recording       {:8.1} % of a 10 s walk's time (target ≤ 10 %), {:.1} MB", 100.0 * r.recording_overhead, r.recording_bytes_10s as f64 / 1e6);
+    println!("training batch  {:8.1} % parallel efficiency on 2 threads (target ≥ 90 %)", 100.0 * r.parallel_efficiency_2_threads);
+    println!("ISMA overhead   {:8.3} % of an iteration's evaluations (target < 1 %)", 100.0 * r.optimizer_overhead);
     Ok(())
 }

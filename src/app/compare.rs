@@ -75,7 +75,7 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
         };
         let mut rows = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
-            rows.push(episode(&model, terrain, &gait, kind, x, &config, 0, rec.as_mut(), true)?);
+            rows.push(episode(&model, terrain, &gait, kind, x, &config, 0, rec.as_mut(), true, None)?);
         }
         if let Some(r) = rec {
             r.finish()?;

@@ -8,6 +8,7 @@ pub mod model_info;
 pub mod optimizers;
 pub mod output;
 pub mod progress;
+pub mod reproduce;
 pub mod simulate;
 pub mod train;
 
@@ -16,5 +17,6 @@ pub use bench::bench;
 pub use compare::{compare, default_run, CompareOptions};
 pub use model_info::model;
 pub use optimizers::{benchmarks, optimizers, BenchmarkOptions, OptimizersOptions, Preset};
+pub use reproduce::{reproduce, ReproduceOptions, ReproduceSummary};
 pub use simulate::{simulate, SimulateOptions};
 pub use train::{train, TrainOptions};

@@ -11,7 +11,7 @@ use crate::control::params::ControllerKind;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
 use crate::model::Model;
 use crate::record::{install_interrupt_flag, EpisodeObserver, Recorder, Sink};
-use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
+use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics, Observer};
 use crate::terrain::Terrain;
 
 /// Options of `gaitlab simulate`.
@@ -64,7 +64,8 @@ pub fn log_world(rec: &Recorder, terrain: &Terrain) -> Result<()> {
     Ok(())
 }
 
-/// Runs one episode, optionally recorded under `rec` and with a progress bar.
+/// Runs one episode, optionally recorded under `rec`, with a progress bar, and fed to `extra`
+/// (e.g. the figures' trace).
 #[allow(clippy::too_many_arguments)]
 pub fn episode(
     model: &Model,
@@ -76,6 +77,7 @@ pub fn episode(
     seed: u64,
     rec: Option<&mut Recorder>,
     show_progress: bool,
+    extra: Option<&mut dyn Observer>,
 ) -> Result<EpisodeMetrics> {
     let mut controller = build_controller(model, kind, params)?;
     let stop = install_interrupt_flag()?;
@@ -86,10 +88,10 @@ pub fn episode(
         None => None,
     };
     let metrics = {
-        let mut obs = (&mut recorder, progress);
+        let mut obs = (&mut recorder, (progress, extra));
         let m = run_episode(model, terrain, gait, controller.as_mut(), config, seed, Some(&mut obs), Some(&stop))
             .map_err(anyhow::Error::msg)?;
-        if let Some(p) = &obs.1 {
+        if let Some(p) = &(obs.1).0 {
             p.0.finish_and_clear();
         }
         m
@@ -123,7 +125,7 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
         None => None,
     };
     let config = EpisodeConfig { duration: o.duration, ..Default::default() };
-    let m = episode(&model, &terrain, &gait, kind, &params, &config, o.seed, rec.as_mut(), true)?;
+    let m = episode(&model, &terrain, &gait, kind, &params, &config, o.seed, rec.as_mut(), true, None)?;
     if let Some(r) = rec {
         r.finish()?;
     }

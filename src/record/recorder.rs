@@ -18,9 +18,11 @@ use super::style::{color_of, REFERENCE, TERRAIN};
 
 /// Seconds of simulated time between two bulk sends of an episode's buffers.
 ///
-/// Half a second keeps the file at most 0.5 s of simulation behind if the process dies, at a
-/// cost of one chunk per entity per flush.
-pub const DEFAULT_FLUSH_INTERVAL: f64 = 0.5;
+/// Each flush costs one Rerun chunk per entity (~100 entities, tens of µs each), so the
+/// interval sets the recording's overhead: 0.5 s cost 115 % of a walk's simulation time,
+/// 5 s costs ~15 %. Ctrl-C and errors still flush everything (see `EpisodeRecorder`'s `Drop`);
+/// only a hard kill can lose the last ≤ 5 s of simulation.
+pub const DEFAULT_FLUSH_INTERVAL: f64 = 5.0;
 
 /// Bin width of the torque histograms (N·m): 1/41 of the 4.1 N·m effort limit would be
 /// too fine for 30 runs, 0.1 N·m gives ~40 bins over the actuator range.

@@ -33,6 +33,10 @@ pub fn color_of(name: &str) -> Rgba {
         "anffopid" | "isma" => ANFFOPID,
         "mciwo_nn" | "mciwo" => MCIWO_NN,
         "pid" => PID,
+        // The other optimisers of Figs. 7–8, fixed so that no two share a colour.
+        "sma" => [44, 160, 44, 255],
+        "pso" => [214, 39, 40, 255],
+        "ga" => [148, 103, 189, 255],
         other => {
             let hash = other.bytes().fold(0u32, |h, b| h.wrapping_mul(31).wrapping_add(b as u32));
             PALETTE[hash as usize % PALETTE.len()]

@@ -1,0 +1,59 @@
+//! `gaitlab reproduce --preset quick` end to end: every figure is a real PNG, the report names
+//! every figure and every claim, and the metrics parse.
+
+use std::path::PathBuf;
+
+use gaitlab::app::{reproduce, Preset, ReproduceOptions};
+
+const FIGURES: [&str; 10] = [
+    "fig07_convergence.png",
+    "fig08_torque.png",
+    "fig09_errors.png",
+    "fig10_torques.png",
+    "fig11_stairs_up_side.png",
+    "fig12_stairs_up_top.png",
+    "fig13_stairs_down_side.png",
+    "fig14_stairs_down_top.png",
+    "fig15_flat_top.png",
+    "fig16_zmp.png",
+];
+
+fn out_dir() -> PathBuf {
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+    std::env::temp_dir().join(format!("gaitlab-reproduce-{}-{nanos}", std::process::id()))
+}
+
+#[test]
+fn quick_preset_writes_every_figure_metric_and_claim() {
+    let out = out_dir();
+    let summary = reproduce(&ReproduceOptions { preset: Preset::Quick, out: out.clone(), seed: 1 }).expect("reproduce runs");
+
+    for f in FIGURES {
+        let bytes = std::fs::read(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "{f} is not a PNG");
+        // A blank 1200 × 700 canvas compresses to about 3 KB; drawn axes, text and data do not.
+        assert!(bytes.len() > 20_000, "{f} is only {} bytes: nearly empty", bytes.len());
+    }
+
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    for n in 7..=16 {
+        assert!(report.contains(&format!("Fig. {n}")), "report.md does not mention Fig. {n}");
+    }
+    for f in FIGURES {
+        assert!(report.contains(f), "report.md does not link {f}");
+    }
+    assert_eq!(summary.claims.len(), 6);
+    for c in &summary.claims {
+        assert!(report.contains(c.statement), "report.md lacks the claim `{}`", c.statement);
+    }
+
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).expect("metrics.json")).expect("metrics.json parses");
+    let episodes = json.as_array().expect("an array of episodes");
+    assert_eq!(episodes.len(), 6, "3 terrains × 2 controllers");
+    let csv = std::fs::read_to_string(out.join("metrics.csv")).expect("metrics.csv");
+    assert_eq!(csv.lines().count(), 7, "a header and one row per episode");
+    for t in ["flat", "stairs-up", "stairs-down"] {
+        assert!(out.join(format!("{t}.rrd")).is_file(), "{t}.rrd missing");
+    }
+    std::fs::remove_dir_all(&out).ok();
+}
