@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use gaitlab::app::inputs::{controller_params, effort_limits, load_model, load_terrain};
+use gaitlab::app::inputs::{effort_limits, load_model, load_terrain};
 use gaitlab::app::simulate::plan_for;
 use gaitlab::app::train::Walks;
 use gaitlab::control::params::ControllerKind;
@@ -34,7 +34,7 @@ fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: u64) -> Valu
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new(terrain)).unwrap();
     let plan = plan_for(&terrain).unwrap();
-    let params = controller_params(kind, None).unwrap();
+    let params = kind.preset();
     let mut c = kind.build(&params, &effort_limits(&model)).unwrap();
     let config = EpisodeConfig { duration: Some(seconds), ..Default::default() };
     let m = run_episode(&model, &terrain, &plan, c.as_mut(), &config, seed, None, None).unwrap();

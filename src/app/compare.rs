@@ -67,8 +67,6 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
             Some(s) => {
                 let r = Recorder::new(s.clone(), "gaitlab", &format!("compare {}", terrain.name))?;
                 log_world(&r, terrain)?;
-                let roots: Vec<String> = CONTESTANTS.iter().map(|&k| root_of(k)).collect();
-                r.send_blueprint(&roots.iter().map(String::as_str).collect::<Vec<_>>(), false)?;
                 Some(r)
             }
             None => None,
@@ -78,6 +76,9 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
             rows.push(episode(&model, terrain, &gait, kind, x, &config, 0, rec.as_mut(), true, None)?);
         }
         if let Some(r) = rec {
+            // After the episodes: the blueprint's joint tabs list the joints they logged.
+            let roots: Vec<String> = CONTESTANTS.iter().map(|&k| root_of(k)).collect();
+            r.send_blueprint(&roots.iter().map(String::as_str).collect::<Vec<_>>(), false)?;
             r.finish()?;
         }
         println!("\n## {}\n", terrain.name);

@@ -112,8 +112,6 @@ fn run_walks(dir: &Path) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
         let plan = plan_for(&terrain)?;
         let mut rec = Recorder::new(Sink::File(dir.join(format!("{name}.rrd"))), "gaitlab", &format!("reproduce {name}"))?;
         log_world(&rec, &terrain)?;
-        let roots = CONTESTANTS.map(root_of);
-        rec.send_blueprint(&roots.each_ref().map(String::as_str), false)?;
         let mut runs = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
             let mut trace = Trace::new(&model, RECORD_EVERY)?;
@@ -121,6 +119,9 @@ fn run_walks(dir: &Path) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
             runs.push(Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace });
             episodes.push(m);
         }
+        // After the episodes: the blueprint's joint tabs list the joints they logged.
+        let roots = CONTESTANTS.map(root_of);
+        rec.send_blueprint(&roots.each_ref().map(String::as_str), false)?;
         rec.finish()?;
         walks.push(Walk { terrain, plan, runs });
     }

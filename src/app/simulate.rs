@@ -119,7 +119,6 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
         Some(sink) => {
             let r = Recorder::new(sink.clone(), "gaitlab", &format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed))?;
             log_world(&r, &terrain)?;
-            r.send_blueprint(&[&root_of(kind)], false)?;
             Some(r)
         }
         None => None,
@@ -127,6 +126,8 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     let config = EpisodeConfig { duration: o.duration, ..Default::default() };
     let m = episode(&model, &terrain, &gait, kind, &params, &config, o.seed, rec.as_mut(), true, None)?;
     if let Some(r) = rec {
+        // After the episode: the blueprint's joint tabs list the joints it logged.
+        r.send_blueprint(&[&root_of(kind)], false)?;
         r.finish()?;
     }
     print!("{}", metrics_markdown(&[&m]));

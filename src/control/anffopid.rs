@@ -46,8 +46,12 @@ pub const NUM_COLUMNS: usize = 3 * NUM_GROUPS;
 pub const NUM_WEIGHTS: usize = NUM_RULES * NUM_COLUMNS + NUM_RULES;
 /// Flat parameter count: the 468 weights plus λ and μ.
 pub const ANFFOPID_PARAM_COUNT: usize = NUM_WEIGHTS + 2;
-/// Fractional orders of the preset: a mildly fractional FOPID (λ = μ = 1 is the integer PID).
-pub const PRESET_ORDER: f64 = 0.9;
+/// Integral order λ of the preset: a fractional PI^λ D (λ = μ = 1 is the integer PID).
+pub const PRESET_LAMBDA: f64 = 0.9;
+/// Derivative order μ of the preset. An integer derivative: with μ = 0.9 (and 0.95) the
+/// preset falls on flat ground, because D^0.9 keeps 1 s of memory of past errors and lags the
+/// swing-phase error changes (see the README's results).
+pub const PRESET_MU: f64 = 1.0;
 
 /// The ANFFOPID controller (legs) with the shared arm PD.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,12 +131,12 @@ impl Anffopid {
         x
     }
 
-    /// The hand-set preset: group preset gains with λ = μ = [`PRESET_ORDER`].
+    /// The hand-set preset: group preset gains with λ = [`PRESET_LAMBDA`], μ = [`PRESET_MU`].
     pub fn preset() -> Vec<f64> {
         Anffopid::preset_with(
             &JointGroup::ALL.map(JointGroup::preset_gains),
-            PRESET_ORDER,
-            PRESET_ORDER,
+            PRESET_LAMBDA,
+            PRESET_MU,
         )
     }
 
@@ -274,7 +278,7 @@ mod tests {
     fn preset_equals_a_plain_fopid_with_group_gains() {
         let h = 1e-3;
         let mut c = Anffopid::from_params(&Anffopid::preset(), &[100.0; NUM_JOINTS]).unwrap();
-        let fopid = Fopid::new(PRESET_ORDER, PRESET_ORDER, DEFAULT_MEMORY).unwrap();
+        let fopid = Fopid::new(PRESET_LAMBDA, PRESET_MU, DEFAULT_MEMORY).unwrap();
         let mut states = vec![fopid.state(); NUM_LEG_JOINTS];
         let gain = NonlinearGain::default();
         let (v, q_des, v_des) = ([0.0; 18], [0.0; 18], [0.0; 18]);

@@ -7,10 +7,12 @@
 //! Riemann–Liouville definition with lower terminal t_0). The scheme is first order in h.
 //!
 //! Memory: only the last N samples are kept (the short-memory principle), so one step costs
-//! O(N) with weights precomputed once per order. [`DEFAULT_MEMORY`] = 256 samples, i.e. 0.256 s
-//! at the 1 kHz control rate, which is about half a gait step: long enough that a derivative
-//! forgets only a distant past (error bound below) and short enough that the 24 GL sums of the
-//! 12 leg joints cost well under the 10 µs budget of one control step.
+//! O(N) with weights precomputed once per order. [`DEFAULT_MEMORY`] = 1024 samples, i.e. 1.024 s
+//! at the 1 kHz control rate, about two gait steps. It was 256 (0.256 s) first: then the windowed
+//! I term (below) was too weak to remove the stance knee's gravity sag, and ANFFOPID fell on the
+//! stairs where MCIWO-NN's unbounded integer-order integral did not. 1024 samples cost ≈ 7.5 µs
+//! for the 24 GL sums of the 12 leg joints (`gaitlab bench`), inside the 10 µs budget of one
+//! control step. The error figures below are for N = 256; the bound shrinks as L^(−α).
 //!
 //! Short-memory error: for a derivative (α > 0) of a signal with |x| ≤ M, dropping the past
 //! beyond L = N·h changes the result by at most M·L^(−α)/|Γ(1−α)| ([`short_memory_bound`]):
@@ -25,8 +27,8 @@
 use super::gamma::gamma;
 use super::ControlError;
 
-/// Default GL memory length in samples (0.256 s at 1 kHz; see the module docs).
-pub const DEFAULT_MEMORY: usize = 256;
+/// Default GL memory length in samples (1.024 s at 1 kHz; see the module docs).
+pub const DEFAULT_MEMORY: usize = 1024;
 
 /// Precomputed GL weights of one order (immutable; shared by all joints using that order).
 #[derive(Debug, Clone, PartialEq)]

@@ -69,10 +69,16 @@ impl JointGroup {
     /// Hand-set gains of a sensible joint PD with a weak integral, used by all presets.
     ///
     /// The robot is ~3.1 kg with 0.011 kg·m² reflected rotor inertia per joint; a leg joint sees
-    /// about 0.013–0.02 kg·m² when swinging, so KP = 12–18 N·m/rad gives a 25–35 rad/s
-    /// bandwidth and KD = 0.3–0.4 N·m·s/rad (plus 0.05 passive damping) a damping ratio of
-    /// about 0.4–0.6. A 0.1 rad error then asks 1.2–1.8 N·m, well inside the 4.1 N·m limit.
-    /// KI (N·m/(rad·s^λ)) is small: it only removes the gravity-induced steady-state offset.
+    /// about 0.013–0.02 kg·m² when swinging, so KP = 35–55 N·m/rad gives a 40–65 rad/s
+    /// bandwidth. KI (N·m/(rad·s^λ)) is small: it only removes the gravity-induced offset.
+    ///
+    /// The knee is stiffer (KP 55, was 45) because in single support it carries the whole
+    /// weight with a ≈ 0.08 m moment arm (hip 0.15 m above the ankle), ≈ 2.6–3.2 N·m while it
+    /// extends to lift the body onto the next stair: at KP 45 the stance knee sagged 0.05 rad,
+    /// pitching the torso back 0.1 rad and leaving the trailing swing toe ≈ 20 mm below the
+    /// plan, into the stair nose (falls on stairs-up with seeds 1, 3, 4). KP 60–80 also climbs
+    /// but loses ZMP margin on the flat and made stairs-down fall with seed 5; its KD 1.2
+    /// (was 0.8) keeps the damping ratio of the stiffer loop.
     pub fn preset_gains(self) -> PidGains {
         match self {
             JointGroup::HipPitch => PidGains {
@@ -81,8 +87,8 @@ impl JointGroup {
                 ki: 20.0,
             },
             JointGroup::Knee => PidGains {
-                kp: 45.0,
-                kd: 0.8,
+                kp: 55.0,
+                kd: 1.2,
                 ki: 20.0,
             },
             JointGroup::AnklePitch => PidGains {

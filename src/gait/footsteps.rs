@@ -6,7 +6,7 @@
 //! alternates) with the feet in the middle of each tread. Both start and end in double support.
 use super::geometry::{LegGeometry, Side};
 use super::{GaitError, GaitParams};
-use crate::terrain::{Stairs, Terrain};
+use crate::terrain::{StairDirection, Stairs, Terrain};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector2};
 
 /// One swing of one foot between two sole poses (world), with its timing.
@@ -81,7 +81,7 @@ fn split(a: f64, b: f64, max_gap: f64) -> Vec<f64> {
 
 /// Necessary kinematic conditions for a step-to gait on `stairs` (see [`GaitError`] variants):
 /// the tread fits the foot with `nose_clearance` on both sides; a swing foot lifted by
-/// rise + `step_height` right under its hip stays beyond the knee-limited shortest leg (best
+/// rise + its apex clearance ([`GaitParams::apex_clearance`]) right under its hip stays beyond the knee-limited shortest leg (best
 /// case: torso over the stance foot, so the swing foot is `step_width − hip_offset_y` aside);
 /// the rear leg spans one tread at the standing hip height with a straight knee at most (the
 /// CoM height follows the rear foot, see `Timeline::base_z`, so this holds in both directions).
@@ -93,9 +93,10 @@ fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Res
     let hip_height = params.com_height - geom.com_offset.z - geom.sole_depth;
     let aside = params.step_width - geom.hip_offset_y;
     let shortest_vertical = (geom.min_leg_length().powi(2) - aside * aside).max(0.0).sqrt();
-    let rise_limit = hip_height - params.step_height - shortest_vertical;
+    let climb = if stairs.direction == StairDirection::Up { stairs.rise } else { 0.0 };
+    let rise_limit = hip_height - params.apex_clearance(climb) - shortest_vertical;
     if stairs.rise > rise_limit {
-        let reason = "h − step_height − √(l_min² − (step_width − hip_offset_y)²), \
+        let reason = "h − apex clearance (ascent_step_height up, step_height down) − √(l_min² − (step_width − hip_offset_y)²), \
             h = com_height − com_offset.z − sole_depth, \
             l_min = √(thigh² + shank² + 2·thigh·shank·cos(knee_max)) (swing foot lifted under the hip)";
         return Err(GaitError::RiseTooHigh { rise: stairs.rise, limit: rise_limit, reason });
@@ -190,12 +191,18 @@ mod tests {
 
     #[test]
     fn rise_limit_follows_the_leg_lengths() {
-        let stairs = Stairs { start_x: 0.15, rise: 0.03, tread: 0.16, width: 0.6, count: 4, direction: crate::terrain::StairDirection::Up };
+        let stairs = Stairs { start_x: 0.15, rise: 0.03, tread: 0.16, width: 0.6, count: 4, direction: StairDirection::Up };
         let (p, g) = (GaitParams::default(), LegGeometry::default());
         assert!(check_stairs(&stairs, &p, &g).is_ok());
         // Hand value: hip height 0.21 − 0.03 − 0.03 = 0.15; shortest leg at knee 2.3:
-        // 0.22·cos(1.15) = 0.089873; aside 0.05 → vertical 0.074683; limit 0.15 − 0.025 − 0.074683.
+        // 0.22·cos(1.15) = 0.089873; aside 0.05 → vertical 0.074683; limit 0.15 − 0.04 − 0.074683
+        // going up (ascent_step_height), 0.15 − 0.025 − 0.074683 going down (step_height).
         match check_stairs(&Stairs { rise: 0.2, ..stairs.clone() }, &p, &g) {
+            Err(GaitError::RiseTooHigh { limit, .. }) => assert!((limit - 0.035317).abs() < 1e-5, "{limit}"),
+            other => panic!("{other:?}"),
+        }
+        let down = Stairs { rise: 0.2, direction: StairDirection::Down, ..stairs.clone() };
+        match check_stairs(&down, &p, &g) {
             Err(GaitError::RiseTooHigh { limit, .. }) => assert!((limit - 0.050317).abs() < 1e-5, "{limit}"),
             other => panic!("{other:?}"),
         }

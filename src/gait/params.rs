@@ -13,8 +13,16 @@ pub struct GaitParams {
     /// Lateral distance (m) between the foot centres; default 0.10 = the hip spacing.
     pub step_width: f64,
     /// Swing apex clearance (m) of the sole above the higher of lift-off and touchdown
-    /// surfaces. Default 0.025.
+    /// surfaces on level steps and steps down. Default 0.025.
     pub step_height: f64,
+    /// Swing apex clearance (m) of the sole above the upper tread on steps up. Default 0.04.
+    /// Larger than `step_height` because the trailing foot, lifted behind the crouched hip, is
+    /// tilted toe-down by up to 0.5 rad (see `plan`'s swing-foot tilt), which drops its toe by
+    /// up to 30 mm below the sole centre: with 0.025 the planned toe passed the first stair
+    /// nose 2 mm above it, and the ≈ 20 mm lag of the joint PID's swing foot behind the plan
+    /// drove the toe into the riser (32 N backwards, torso pitched back, fall). 0.04 leaves
+    /// 12 mm at the nose; 0.045 needs more ankle pitch than the joint allows.
+    pub ascent_step_height: f64,
     /// Duration (s) of one step = double support + single support on routes without stairs.
     /// Default 0.6.
     pub step_duration: f64,
@@ -50,6 +58,7 @@ impl Default for GaitParams {
             step_length: 0.05,
             step_width: 0.10,
             step_height: 0.025,
+            ascent_step_height: 0.04,
             step_duration: 0.6,
             stair_step_duration: 1.2,
             double_support_ratio: 0.3,
@@ -77,6 +86,12 @@ impl GaitParams {
         (step, step * self.double_support_ratio)
     }
 
+    /// Swing apex clearance (m) of a swing that climbs `rise` (m): `ascent_step_height` when
+    /// it goes up, `step_height` otherwise.
+    pub fn apex_clearance(&self, rise: f64) -> f64 {
+        if rise > 1e-9 { self.ascent_step_height } else { self.step_height }
+    }
+
     /// Double-support duration (s) without stairs.
     pub fn double_support(&self) -> f64 {
         self.step_duration * self.double_support_ratio
@@ -93,6 +108,7 @@ impl GaitParams {
             ("step_length", self.step_length),
             ("step_width", self.step_width),
             ("step_height", self.step_height),
+            ("ascent_step_height", self.ascent_step_height),
             ("step_duration", self.step_duration),
             ("stair_step_duration", self.stair_step_duration),
             ("com_height", self.com_height),

@@ -16,8 +16,9 @@ pub fn min_jerk(tau: f64) -> f64 {
 /// lift-off, apex above touchdown, touchdown): three sequential thirds made the foot cross a
 /// tread in a third of the swing (q̇ 20 rad/s at 0.6 s steps). With these windows, on the
 /// 0.14 m × 0.025 m stairs the sole (grown by `nose_clearance`) first overhangs the nose at
-/// 23 % of the ascent swing, when 62 % of the rise + `step_height` lift is done (50 % clears
-/// the nose); the descent is the same in reverse (`stair_swings_clear_the_nose` checks both).
+/// 23 % of the ascent swing, when 62 % of the rise + `ascent_step_height` lift is done (38 %
+/// clears the nose); the descent is the same in reverse with `step_height` (50 % clears it;
+/// `stair_swings_clear_the_nose` checks both).
 const STAIR_UP: (f64, f64) = (0.0, 0.4);
 /// See [`STAIR_UP`].
 const STAIR_FORWARD: (f64, f64) = (0.15, 0.85);
@@ -108,7 +109,7 @@ mod tests {
             let plan = plan_footsteps(&terrain, &params, &geom).unwrap();
             let mut worst = f64::INFINITY;
             for step in &plan.steps {
-                let swing = SwingTrajectory::new(step, params.step_height);
+                let swing = SwingTrajectory::new(step, params.apex_clearance(step.to.translation.z - step.from.translation.z));
                 for i in 1..200 {
                     let t = step.lift_off + (step.touchdown - step.lift_off) * i as f64 / 200.0;
                     let pose = swing.pose(t);
@@ -135,7 +136,7 @@ mod tests {
             let half = 0.5 * geom.foot_length + params.nose_clearance;
             let mut worst = f64::INFINITY;
             for step in plan.steps.iter().filter(|s| s.from.translation.z != s.to.translation.z) {
-                let swing = SwingTrajectory::new(step, params.step_height);
+                let swing = SwingTrajectory::new(step, params.apex_clearance(step.to.translation.z - step.from.translation.z));
                 for i in 0..=400 {
                     let p = swing.pose(step.lift_off + (step.touchdown - step.lift_off) * i as f64 / 400.0).translation;
                     let ground = (0..=50).map(|k| terrain.height_at(p.x - half + 2.0 * half * k as f64 / 50.0, p.y)).fold(f64::NEG_INFINITY, f64::max);
