@@ -25,8 +25,7 @@ use super::fopid::{PidGains, Terms};
 use super::gain::NonlinearGain;
 use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
 use super::params::{check_params, ParamBounds};
-use super::pid::arm_pd;
-use super::{effort_limits, saturate, ControlError, ControlInput, Controller, Schedule};
+use super::{effort_limits, finish_step, ControlError, ControlInput, Controller, Schedule};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 
 /// Hidden units.
@@ -162,8 +161,7 @@ impl Controller for MciwoNn {
             };
             tau[j] = gains[LEG_GROUPS[j].index()].torque(&terms);
         }
-        arm_pd(input, tau);
-        saturate(&mut tau[..NUM_JOINTS], &self.effort);
+        finish_step(input, tau, &self.effort);
     }
 
     fn schedule(&self) -> Option<Schedule> {

@@ -90,6 +90,13 @@ pub fn saturate(tau: &mut [f64], limits: &[f64; NUM_JOINTS]) {
     }
 }
 
+/// The common end of every controller's step: the arms get the shared PD (so only the legs
+/// differ between controllers) and all 18 torques are saturated.
+pub fn finish_step(input: &ControlInput, tau: &mut [f64], limits: &[f64; NUM_JOINTS]) {
+    pid::arm_pd(input, tau);
+    saturate(&mut tau[..NUM_JOINTS], limits);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,7 +7,7 @@
 use super::fopid::{PidGains, Terms};
 use super::group::{GAIN_MAX, LEG_GROUPS};
 use super::params::ParamBounds;
-use super::{effort_limits, saturate, ControlError, ControlInput, Controller};
+use super::{effort_limits, finish_step, ControlError, ControlInput, Controller};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 
 /// Fixed PD of the six arm joints (12..17), identical for all controllers so that only the legs
@@ -112,8 +112,7 @@ impl Controller for Pid {
             };
             *t = self.gains[j].torque(&terms);
         }
-        arm_pd(input, tau);
-        saturate(&mut tau[..NUM_JOINTS], &self.effort);
+        finish_step(input, tau, &self.effort);
     }
 }
 

@@ -1,0 +1,60 @@
+//! The walks of the paper's three terrains complete, for the PID baseline with perturbed
+//! initial poses and for the hand-set presets and shipped weights of both trained controllers.
+
+use std::path::Path;
+
+use gaitlab::app::inputs::{controller_params, effort_limits, load_model, load_terrain};
+use gaitlab::app::simulate::plan_for;
+use gaitlab::control::params::ControllerKind;
+use gaitlab::model::Model;
+use gaitlab::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
+
+const TERRAINS: [&str; 3] = ["flat", "stairs-up", "stairs-down"];
+
+fn walk(model: &Model, terrain: &str, kind: ControllerKind, params: &[f64], seed: u64) -> EpisodeMetrics {
+    let terrain = load_terrain(Path::new(terrain)).unwrap();
+    let plan = plan_for(&terrain).unwrap();
+    let mut c = kind.build(params, &effort_limits(model)).unwrap();
+    run_episode(model, &terrain, &plan, c.as_mut(), &EpisodeConfig::default(), seed, None, None).unwrap()
+}
+
+fn assert_completes(m: &EpisodeMetrics) {
+    assert!(
+        !m.fell && m.route_completed && m.footsteps_completed == m.footsteps_planned,
+        "{} on {} (seed {}): fell {:?}, {} of {} footsteps, route completed {}",
+        m.controller, m.terrain, m.seed, m.fall_reason, m.footsteps_completed, m.footsteps_planned, m.route_completed
+    );
+}
+
+#[test]
+fn pid_walks_every_terrain_with_perturbed_starts() {
+    let model = load_model(None).unwrap();
+    let kind = ControllerKind::Pid;
+    for terrain in TERRAINS {
+        for seed in 0..=5 {
+            let m = walk(&model, terrain, kind, &kind.preset(), seed);
+            assert_completes(&m);
+            // Measured: 0.74–0.94 of loaded steps (README); a drop below 0.7 is a regression.
+            assert!(m.zmp_inside_fraction > 0.7, "{terrain} seed {seed}: ZMP inside {}", m.zmp_inside_fraction);
+        }
+    }
+}
+
+#[test]
+fn hand_set_presets_walk_the_flat_route() {
+    let model = load_model(None).unwrap();
+    for kind in [ControllerKind::Anffopid, ControllerKind::MciwoNn] {
+        assert_completes(&walk(&model, "flat", kind, &kind.preset(), 0));
+    }
+}
+
+#[test]
+fn shipped_weights_walk_every_terrain() {
+    let model = load_model(None).unwrap();
+    for kind in [ControllerKind::Anffopid, ControllerKind::MciwoNn] {
+        let params = controller_params(kind, None).unwrap();
+        for terrain in TERRAINS {
+            assert_completes(&walk(&model, terrain, kind, &params, 0));
+        }
+    }
+}
