@@ -88,11 +88,17 @@ const LIFT_N: f64 = 1.0;
 /// pose and brief unloadings while standing are not counted as steps.
 const MIN_SWING_S: f64 = 0.1;
 
+/// A touchdown is the planned footstep of its foot whose planned time is nearest, if that is
+/// within this many seconds (a quarter of the 2.4 s between one foot's stair touchdowns and
+/// below half the 1.2 s on flat ground) and not matched yet. Matching by time, not by order,
+/// keeps one extra touch (a heel that bounces, a re-landing) from shifting every later match by
+/// a stride.
+const MATCH_WINDOW_S: f64 = 0.5;
+
 /// Per-foot touchdown detection with hysteresis.
 #[derive(Clone, Copy, Default)]
 struct FootPhase {
     airborne_since: Option<f64>,
-    next_planned: usize,
 }
 
 /// Runs one episode and returns its metrics.
@@ -128,6 +134,7 @@ pub fn run_episode(
             .collect()
     });
     let mut phases = [FootPhase::default(); 2];
+    let mut matched: [Vec<bool>; 2] = [vec![false; planned[0].len()], vec![false; planned[1].len()]];
     let mut acc = MetricsAccumulator::new(nj);
     let mut tau = vec![0.0; nj];
     let mut err = vec![0.0; nj];
@@ -170,10 +177,15 @@ pub fn run_episode(
                 let link = foot_links[side_idx];
                 let pos = (plant.link_poses()[link] * sole_offset[side_idx]).coords;
                 let side = if side_idx == 0 { Side::Left } else { Side::Right };
-                if let Some(&(target, _)) = planned[side_idx].get(phase.next_planned) {
+                let nearest = planned[side_idx]
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, (_, tp))| !matched[side_idx][*k] && (tp - t).abs() < MATCH_WINDOW_S)
+                    .min_by(|a, b| (a.1 .1 - t).abs().total_cmp(&(b.1 .1 - t).abs()));
+                if let Some((k, &(target, _))) = nearest {
+                    matched[side_idx][k] = true;
                     let lateral = (pos - target).xy().dot(&route_normal).abs();
                     acc.touchdown(lateral, (pos - target).xy().norm());
-                    phase.next_planned += 1;
                 }
                 if let Some(o) = observer.as_deref_mut() {
                     o.touchdown(t, side, pos);

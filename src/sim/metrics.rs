@@ -39,7 +39,8 @@ pub struct EpisodeMetrics {
     pub rms_joint_error_overall_rad: f64,
     /// Planned footsteps (swing-foot touchdowns) of the plan.
     pub footsteps_planned: usize,
-    /// Touchdowns that happened before the episode ended.
+    /// Planned footsteps matched by a measured touchdown of the same foot within 0.5 s of the
+    /// planned time, before the episode ended.
     pub footsteps_completed: usize,
     /// The plan ran to its end without a fall and the torso ended near the route's end.
     pub route_completed: bool,
