@@ -102,3 +102,15 @@ fn unwritable_outputs_fail_before_simulating() {
     fails_with(&["train", "--controller", "pid", "--out", "/proc/no/w.json"], &["/proc/no/w.json"]);
     assert!(t0.elapsed().as_secs_f64() < 5.0, "an output check came after the work");
 }
+
+#[test]
+fn absurd_sizes_are_refused_not_crashed_on() {
+    let stairs = |count: &str, end: &str| {
+        format!("name = \"s\"\nfriction = 0.8\n[stairs]\nstart_x = 0.15\nrise = 0.02\ntread = 0.14\nwidth = 0.6\ncount = {count}\ndirection = \"up\"\n[route]\nstart = [0.0, 0.0]\nend = [{end}, 0.0]\n")
+    };
+    let many = scratch("many.toml", &stairs("1000000000000", "0.75"));
+    fails_with(&["simulate", "--terrain", many.to_str().unwrap()], &["stairs.count"]);
+    let far = scratch("far.toml", &stairs("4", "1e300"));
+    fails_with(&["simulate", "--terrain", far.to_str().unwrap()], &["route.end"]);
+    fails_with(&["simulate", "--duration", "1e300"], &["--duration"]);
+}

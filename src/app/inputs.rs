@@ -82,10 +82,13 @@ pub fn effort_limits(model: &Model) -> Vec<f64> {
     model.joints.iter().map(|j| j.limits.effort).collect()
 }
 
-/// A finite, positive number, or an error naming `what`.
-pub fn positive(what: &str, x: f64) -> Result<f64> {
-    if !x.is_finite() || x <= 0.0 {
-        bail!("{what} must be a positive number, got {x}");
+/// Longest simulated duration accepted (s): an hour of walking, about a minute of wall time.
+pub const MAX_DURATION_S: f64 = 3600.0;
+
+/// A simulated duration in (0, [`MAX_DURATION_S`]], or an error naming `what`.
+pub fn duration(what: &str, x: f64) -> Result<f64> {
+    if !x.is_finite() || x <= 0.0 || x > MAX_DURATION_S {
+        bail!("{what} must be a number of seconds in (0, {MAX_DURATION_S}], got {x}");
     }
     Ok(x)
 }

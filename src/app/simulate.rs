@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 
-use super::inputs::{build_controller, controller_kind, controller_params, load_model, load_terrain, positive};
+use super::inputs::{build_controller, controller_kind, controller_params, load_model, load_terrain, duration};
 use super::output::{check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
 use crate::control::params::ControllerKind;
@@ -106,7 +106,7 @@ pub fn episode(
 pub fn simulate(o: &SimulateOptions) -> Result<()> {
     let kind = controller_kind(&o.controller)?;
     if let Some(d) = o.duration {
-        positive("--duration", d)?;
+        duration("--duration", d)?;
     }
     let model = load_model(None)?;
     let terrain = load_terrain(&o.terrain)?;

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{controller_kind, load_model, load_terrain, positive};
+use super::inputs::{controller_kind, load_model, load_terrain, duration};
 use super::output::check_writable;
 use super::progress::bar;
 use super::simulate::plan_for;
@@ -91,7 +91,7 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     let optimizer: OptimizerKind = o.optimizer.parse()?;
     let budget = budget(o.population, o.iterations)?;
     if let Some(d) = o.duration {
-        positive("--duration", d)?;
+        duration("--duration", d)?;
     }
     check_writable(&o.out)?;
     let walks = Walks::load(&o.terrains)?;

@@ -73,16 +73,10 @@ pub fn friction_force(
     if norm <= cap {
         return f;
     }
-    // Slip: the force lies on the cone, opposite to the spring stretch; the anchor follows the
-    // point so that the spring alone carries the cone force.
+    // Slip: the force lies on the cone and the anchor moves so that the spring alone carries
+    // it (stretch −f_slip/k_t), whatever part the damper had in exceeding the cone.
     let f_slip = f * (cap / norm);
-    let d_norm = d.norm();
-    if d_norm > 0.0 {
-        let dir = d / d_norm;
-        *anchor = point - n * n.dot(&(point - *anchor)) - dir * (cap / p.tangential_stiffness);
-    } else {
-        *anchor = *point;
-    }
+    *anchor = point - n * n.dot(&(point - *anchor)) + f_slip / p.tangential_stiffness;
     f_slip
 }
 

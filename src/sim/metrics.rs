@@ -46,9 +46,10 @@ pub struct EpisodeMetrics {
     pub route_completed: bool,
     /// Fraction of loaded steps whose measured ZMP lies inside the support polygon.
     pub zmp_inside_fraction: f64,
-    /// Smallest signed ZMP margin seen (m, negative = outside), over loaded steps.
+    /// Smallest signed ZMP margin seen (m, negative = outside), over loaded steps with a proper
+    /// support polygon (0 if there was none).
     pub min_zmp_margin_m: f64,
-    /// Mean signed ZMP margin (m) over loaded steps.
+    /// Mean signed ZMP margin (m) over loaded steps with a proper (≥ 3-point) support polygon.
     pub mean_zmp_margin_m: f64,
     /// Mean |lateral offset of a foot marker − that foot's planned lateral offset| from the
     /// reference line (m): how far touchdowns wander sideways from the plan (Figs. 12/14/15).
@@ -68,6 +69,7 @@ pub struct MetricsAccumulator {
     peak_tau: f64,
     sum_sq_err: Vec<f64>,
     loaded_steps: u64,
+    margin_steps: u64,
     inside_steps: u64,
     min_margin: f64,
     sum_margin: f64,
@@ -106,6 +108,7 @@ impl MetricsAccumulator {
             }
             self.min_margin = self.min_margin.min(m);
             self.sum_margin += m;
+            self.margin_steps += 1;
         }
     }
 
@@ -153,7 +156,7 @@ impl MetricsAccumulator {
             route_completed: header.route_completed,
             zmp_inside_fraction: if self.loaded_steps == 0 { 0.0 } else { self.inside_steps as f64 / self.loaded_steps as f64 },
             min_zmp_margin_m: if self.min_margin.is_finite() { self.min_margin } else { 0.0 },
-            mean_zmp_margin_m: if self.loaded_steps == 0 { 0.0 } else { self.sum_margin / self.loaded_steps as f64 },
+            mean_zmp_margin_m: if self.margin_steps == 0 { 0.0 } else { self.sum_margin / self.margin_steps as f64 },
             mean_lateral_deviation_m: mean(&self.lateral),
             mean_footstep_error_m: mean(&self.footstep_error),
             max_foot_sink_m: self.max_sink,

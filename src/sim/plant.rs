@@ -124,23 +124,28 @@ impl<'m> Plant<'m> {
     }
 }
 
-/// The robot's collision bodies for contact: the feet's soles and every other link's shapes.
+/// The robot's collision bodies for contact: first the feet's soles in `feet` order (so that a
+/// [`ContactPoint::foot`] index is an index into `feet`), one box each, then every other
+/// link's shapes.
 fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, String> {
+    let parry = |s: &Shape| match *s {
+        Shape::Cuboid { half_extents: h } => SharedShape::cuboid(h.x, h.y, h.z),
+        Shape::Cylinder { half_height, radius } => SharedShape::cylinder(half_height, radius),
+        Shape::Sphere { radius } => SharedShape::ball(radius),
+    };
     let mut bodies = Vec::new();
-    for (link, l) in model.links.iter().enumerate() {
-        let is_foot = feet.contains(&l.name.as_str());
-        for s in &l.shapes {
-            let shape = match s.shape {
-                Shape::Cuboid { half_extents: h } => SharedShape::cuboid(h.x, h.y, h.z),
-                Shape::Cylinder { half_height, radius } => SharedShape::cylinder(half_height, radius),
-                Shape::Sphere { radius } => SharedShape::ball(radius),
-            };
-            bodies.push(ContactBody { link, local: s.placement, shape, is_foot });
+    for &foot in feet {
+        let link = model.link_index(foot).ok_or_else(|| format!("the model has no link `{foot}`"))?;
+        match model.links[link].shapes.as_slice() {
+            [s] if matches!(s.shape, Shape::Cuboid { .. }) => {
+                bodies.push(ContactBody { link, local: s.placement, shape: parry(&s.shape), is_foot: true })
+            }
+            _ => return Err(format!("link `{foot}` needs exactly one collision box (its sole)")),
         }
     }
-    for &foot in feet {
-        if !bodies.iter().any(|b| b.is_foot && model.links[b.link].name == foot) {
-            return Err(format!("the model has no collision box on link `{foot}`"));
+    for (link, l) in model.links.iter().enumerate().filter(|(_, l)| !feet.contains(&l.name.as_str())) {
+        for s in &l.shapes {
+            bodies.push(ContactBody { link, local: s.placement, shape: parry(&s.shape), is_foot: false });
         }
     }
     Ok(bodies)

@@ -41,10 +41,21 @@ struct RouteToml {
     end: [f64; 2],
 }
 
+/// Largest coordinate or size accepted (m): a terrain is a lab floor, and the limit keeps
+/// footstep and preview tables of absurd routes from exhausting memory.
+pub const MAX_EXTENT_M: f64 = 1000.0;
+/// Longest route accepted (m): 2000 footsteps, a gait plan of a few hundred MB at most.
+pub const MAX_ROUTE_M: f64 = 100.0;
+/// Most stair steps accepted.
+pub const MAX_STEPS: i64 = 1000;
+
 fn finite(field: &str, values: &[f64]) -> Result<(), TerrainError> {
-    match values.iter().all(|v| v.is_finite()) {
+    if !values.iter().all(|v| v.is_finite()) {
+        return Err(TerrainError::invalid(field, "must be finite"));
+    }
+    match values.iter().all(|v| v.abs() <= MAX_EXTENT_M) {
         true => Ok(()),
-        false => Err(TerrainError::invalid(field, "must be finite")),
+        false => Err(TerrainError::invalid(field, format!("must be within ±{MAX_EXTENT_M} m"))),
     }
 }
 
@@ -81,6 +92,9 @@ impl TerrainToml {
         if route.length() <= 0.0 {
             return Err(TerrainError::invalid("route", "start and end must differ"));
         }
+        if route.length() > MAX_ROUTE_M {
+            return Err(TerrainError::invalid("route", format!("is {:.0} m long, at most {MAX_ROUTE_M} m", route.length())));
+        }
         Ok(Terrain { name: self.name, friction: self.friction, boxes, stairs, route })
     }
 }
@@ -91,8 +105,8 @@ impl StairsToml {
         positive("stairs.rise", self.rise)?;
         positive("stairs.tread", self.tread)?;
         positive("stairs.width", self.width)?;
-        if self.count < 1 {
-            return Err(TerrainError::invalid("stairs.count", format!("must be >= 1, got {}", self.count)));
+        if !(1..=MAX_STEPS).contains(&self.count) {
+            return Err(TerrainError::invalid("stairs.count", format!("must be 1 to {MAX_STEPS}, got {}", self.count)));
         }
         Ok(Stairs {
             start_x: self.start_x,

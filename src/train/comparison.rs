@@ -104,8 +104,9 @@ pub fn compare_optimizers(
         for r in 0..runs {
             progress(kind, r);
             let res = run(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None)?;
+            // A best point that cannot be simulated (never seen: it was evaluated) shows as NaN.
             let episodes = cost.episodes(&res.best_x).unwrap_or_default();
-            let n = episodes.len().max(1) as f64;
+            let n = episodes.len() as f64;
             torque_per_run.push(episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n);
             falls_per_run.push(episodes.iter().filter(|m| m.fell).count());
             best_costs.push(res.best_cost);
