@@ -43,11 +43,11 @@ fn a_recording_reads_back_and_matches_its_metrics() {
     for e in ["world/terrain", "world/reference_line", "anffopid/robot/torso", "anffopid/robot/l_foot", "anffopid/feet/markers", "anffopid/zmp/measured", "anffopid/support_polygon", "anffopid/com", "anffopid/metrics"] {
         assert!(back.entity_paths.contains(e), "missing {e}: {:?}", back.entity_paths);
     }
-    // Joint signals at 100 Hz: 300 samples of 3 s; their peak cannot exceed the episode's.
+    // Joint signals at 50 Hz: 150 samples of 3 s; their peak cannot exceed the episode's.
     let mut peak: f64 = 0.0;
     for j in ["l_hip_pitch", "l_knee", "r_knee", "l_ankle_roll"] {
         let tau = back.scalars(&format!("anffopid/joints/{j}/torque"));
-        assert_eq!(tau.len() as u64, m.sim_steps / 10, "{j}");
+        assert_eq!(tau.len() as u64, m.sim_steps / gaitlab::app::simulate::RECORD_EVERY, "{j}");
         peak = tau.iter().fold(peak, |p, (_, v)| p.max(v.abs()));
     }
     assert!(peak <= m.peak_torque_nm && peak > 0.5 * m.peak_torque_nm, "{peak} vs {}", m.peak_torque_nm);

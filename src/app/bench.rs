@@ -43,7 +43,8 @@ pub struct BenchReport {
     pub steps_per_second: f64,
     /// Simulated seconds per wall-clock second of that episode.
     pub real_time_factor: f64,
-    /// Extra wall time of recording a 10 s walk to a file, as a fraction of the episode's.
+    /// Extra wall time of recording a 60 s episode (the walk, then standing) to a file, as a
+    /// fraction of the episode's, setup and the file's footer included.
     pub recording_overhead: f64,
     /// Size (bytes) of that 10 s recording.
     pub recording_bytes_10s: u64,
@@ -146,11 +147,18 @@ pub fn run() -> Result<BenchReport> {
     })
 }
 
-/// Wall time of a 10 s PID walk with and without a file recording; the recording's size.
+/// Wall time of a 60 s PID episode with and without a file recording; the size of the
+/// recording's first 10 s (the size of a 10 s walk).
 fn recording_cost(model: &Model, terrain: &crate::terrain::Terrain, gait: &crate::gait::GaitPlan) -> Result<(f64, u64)> {
     let kind = ControllerKind::Pid;
-    let config = EpisodeConfig { duration: Some(10.0), ..Default::default() };
+    let config = EpisodeConfig { duration: Some(60.0), ..Default::default() };
     let path = std::env::temp_dir().join(format!("gaitlab-bench-{}.rrd", std::process::id()));
+    let mut rec = Recorder::new(Sink::File(path.clone()), "gaitlab", "bench")?;
+    log_world(&rec, terrain)?;
+    let short = EpisodeConfig { duration: Some(10.0), ..config };
+    episode(model, terrain, gait, kind, &kind.preset(), &short, 0, Some(&mut rec), false, None)?;
+    rec.finish()?;
+    let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let mut plain = f64::INFINITY;
     let mut recorded = f64::INFINITY;
     for _ in 0..3 {
@@ -164,7 +172,6 @@ fn recording_cost(model: &Model, terrain: &crate::terrain::Terrain, gait: &crate
         rec.finish()?;
         recorded = recorded.min(t0.elapsed().as_secs_f64());
     }
-    let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     std::fs::remove_file(&path).ok();
     Ok((recorded / plain - 1.0, bytes))
 }
@@ -207,7 +214,7 @@ pub fn bench(json: bool) -> Result<()> {
     println!("ANFFOPID step   {:8.2} µs   (target ≤ 10)", r.anffopid_step_us);
     println!("MCIWO-NN step   {:8.2} µs", r.mciwo_nn_step_us);
     println!("standing sim    {:8.0} steps/s (target ≥ 100000), real-time factor {:.0}", r.steps_per_second, r.real_time_factor);
-    println!("recording       {:8.1} % of a 10 s walk's time (target ≤ 10 %), {:.1} MB", 100.0 * r.recording_overhead, r.recording_bytes_10s as f64 / 1e6);
+    println!("recording       {:8.1} % of a 60 s episode's time (target ≤ 10 %); a 10 s walk's file: {:.1} MB", 100.0 * r.recording_overhead, r.recording_bytes_10s as f64 / 1e6);
     println!("training batch  {:8.1} % parallel efficiency on 2 threads (target ≥ 90 %)", 100.0 * r.parallel_efficiency_2_threads);
     println!("ISMA overhead   {:8.3} % of an iteration's evaluations (target < 1 %)", 100.0 * r.optimizer_overhead);
     Ok(())

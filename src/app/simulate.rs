@@ -33,8 +33,9 @@ pub struct SimulateOptions {
     pub sink: Option<Sink>,
 }
 
-/// Poses and joint signals are recorded every this many steps (100 Hz at 1 ms).
-pub const RECORD_EVERY: u64 = 10;
+/// Poses and joint signals are recorded every this many steps: 50 Hz at 1 ms, 30 samples of a
+/// 0.6 s step; 100 Hz doubled the recording's cost for no visible gain in the viewer.
+pub const RECORD_EVERY: u64 = 20;
 
 /// The gait plan of a terrain with the default gait parameters.
 pub fn plan_for(terrain: &Terrain) -> Result<GaitPlan> {

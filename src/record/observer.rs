@@ -13,7 +13,7 @@ use crate::sim::{Frame, Observer};
 
 /// Logs an episode at a reduced rate into a recording under `root`.
 ///
-/// Poses, balance and joint signals are logged every `every` steps (10 = 100 Hz at the 1 ms
+/// Poses, balance and joint signals are logged every `every` steps (20 = 50 Hz at the 1 ms
 /// step): enough to see a 0.6 s step cycle, and it keeps recording under 10 % of the
 /// simulation's cost. Recording errors are kept and returned by [`EpisodeObserver::finish`], so
 /// an I/O failure midway does not abort the simulation.
