@@ -129,6 +129,9 @@ enum Command {
         /// Benchmark iterations.
         #[arg(long, default_value_t = 500)]
         iterations: usize,
+        /// Where the convergence recording goes (default: OUT/optimizers.rrd).
+        #[command(flatten)]
+        record: RecordArgs,
     },
     /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
     Compare {
@@ -200,11 +203,12 @@ fn main() -> ExitCode {
                 command: std::env::args().collect::<Vec<_>>().join(" "),
             })
         }
-        Some(Command::Optimizers { preset, runs, out, seed, benchmark, function, dim, population, iterations }) => {
+        Some(Command::Optimizers { preset, runs, out, seed, benchmark, function, dim, population, iterations, record }) => {
             if benchmark {
                 app::benchmarks(&app::BenchmarkOptions { function, dim, runs: runs.unwrap_or(10), population, iterations, seed })
             } else {
-                preset.parse().and_then(|preset| app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink: None }).map(drop))
+                let sink = record.sink();
+                preset.parse().and_then(|preset| app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink }).map(drop))
             }
         }
         Some(Command::Compare { terrain, metrics, record }) => {

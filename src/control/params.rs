@@ -295,7 +295,7 @@ impl ParamFile {
     /// Parses and validates the JSON text of a parameter file; `path` names it in errors
     /// (shipped weights compiled into the binary are parsed this way).
     pub fn parse(path: &Path, text: &str) -> Result<ParamFile, ParamError> {
-        let raw: RawParamFile = serde_json::from_str(&text).map_err(|source| ParamError::Json {
+        let raw: RawParamFile = serde_json::from_str(text).map_err(|source| ParamError::Json {
             path: path.to_owned(),
             source,
         })?;

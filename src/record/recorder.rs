@@ -1,7 +1,7 @@
 //! The recording stream of one run: sink setup, static scene, optimiser results.
 
 use std::fs::OpenOptions;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::Vector3;
 use rerun::{BarChart, Boxes3D, FillMode, LineStrips2D, LineStrips3D, RecordingStream, RecordingStreamBuilder, TimeColumn, ViewCoordinates};
@@ -179,12 +179,12 @@ fn histogram(values: &[f64], width: f64) -> Vec<f64> {
     counts
 }
 
-fn not_writable(path: &PathBuf, err: rerun::sink::FileSinkError) -> RecordError {
+fn not_writable(path: &Path, err: rerun::sink::FileSinkError) -> RecordError {
     let source = match err {
         rerun::sink::FileSinkError::CreateFile { source, .. } => source,
         other => std::io::Error::other(other.to_string()),
     };
-    RecordError::NotWritable { path: path.clone(), source }
+    RecordError::NotWritable { path: path.to_owned(), source }
 }
 
 #[cfg(test)]
