@@ -19,15 +19,19 @@ impl Recorder {
     /// "ZMP" (Fig. 16), "ANFFOPID internals", and with `include_optimizers` the convergence
     /// curves and torque histograms (Figs. 7–8). Call it after the episodes were opened,
     /// since the joint tabs use their joint names.
+    /// A recording without episodes (`roots` empty) gets only the optimiser tab.
     pub fn send_blueprint(&self, roots: &[&str], include_optimizers: bool) -> Result<()> {
-        let mut tabs: Vec<ContainerLike> = vec![walk_tab(roots)];
-        for kind in ["error", "torque"] {
-            for joints in self.joint_names.chunks(JOINTS_PER_TAB) {
-                tabs.push(joint_tab(roots, joints, kind));
+        let mut tabs: Vec<ContainerLike> = Vec::new();
+        if !roots.is_empty() {
+            tabs.push(walk_tab(roots));
+            for kind in ["error", "torque"] {
+                for joints in self.joint_names.chunks(JOINTS_PER_TAB) {
+                    tabs.push(joint_tab(roots, joints, kind));
+                }
             }
+            tabs.push(zmp_tab(roots));
+            tabs.push(internals_tab(roots));
         }
-        tabs.push(zmp_tab(roots));
-        tabs.push(internals_tab(roots));
         if include_optimizers {
             tabs.push(optimizer_tab(&self.optimizers));
         }
