@@ -8,7 +8,7 @@ use crate::model::{Data, Model};
 use crate::spatial::{ArticulatedInertia, Force, Motion};
 
 /// Forward dynamics by Featherstone's articulated-body algorithm: the accelerations `v̇`
-/// solving `M v̇ + b + D v = τ + Σ Jᵢᵀ fᵢ` — the paper's eq. 9/11 without ever forming
+/// solving `M v̇ + b + D v = τ + Σ Jᵢᵀ fᵢ` — the paper's eqs. 9–11 (eq. 10's F̂ = R⁻¹τ is the τ part) without ever forming
 /// `R(q)⁻¹`. `tau` has length `nv` (its 6 base entries are a wrench applied to the base,
 /// normally zero); `f_ext` is world-frame about the world origin, one per link, or `&[]`.
 /// Stored in `data.ddq`; does not allocate.

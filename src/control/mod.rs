@@ -36,7 +36,9 @@ pub struct ControlInput<'a> {
     pub q: &'a [f64],
     /// Measured joint rates (rad/s).
     pub v: &'a [f64],
-    /// Desired joint angles (rad).
+    /// Desired joint angles (rad). Every controller's joint error is e = q_des − q: eq. 14's
+    /// e(Ω_i) = Ω_if − Ω_is with the gait plan's angle as the final and the measured angle as the
+    /// present one.
     pub q_des: &'a [f64],
     /// Desired joint rates (rad/s).
     pub v_des: &'a [f64],
