@@ -166,6 +166,12 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A closed pipe (`gaitlab model | head`) ends the program quietly, as for any Unix tool,
+    // instead of a panic in println!.
+    // SAFETY: setting a signal's disposition to its default before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => e.exit(), // --help, --version
