@@ -77,7 +77,8 @@ fn ctrl_c_leaves_a_valid_recording() {
     let back = read_back(&rrd).unwrap();
     let knee = back.scalars("pid/joints/l_knee/torque");
     assert!(knee.len() > 100, "only {} samples survived", knee.len());
-    assert!(knee.len() < 60_000, "the run was not interrupted");
+    let full = (600_000 / gaitlab::app::simulate::RECORD_EVERY) as usize;
+    assert!(knee.len() < full, "the run was not interrupted ({} of {full} samples)", knee.len());
     verify_if_possible(&rrd);
 }
 
