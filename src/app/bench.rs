@@ -35,7 +35,7 @@ pub struct BenchReport {
     pub aba_us: f64,
     /// µs per controller step (all 18 joints), PID.
     pub pid_step_us: f64,
-    /// µs per controller step, ANFFOPID (256-sample fractional memory).
+    /// µs per controller step, ANFFOPID (1024-sample fractional memory).
     pub anffopid_step_us: f64,
     /// µs per controller step, MCIWO-NN.
     pub mciwo_nn_step_us: f64,
