@@ -166,7 +166,8 @@ fn recording_cost(model: &Model, terrain: &crate::terrain::Terrain, gait: &crate
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let (mut plain, mut recorded) = ([f64::INFINITY; 2], [f64::INFINITY; 2]);
     let min2 = |a: [f64; 2], b: [f64; 2]| [a[0].min(b[0]), a[1].min(b[1])];
-    for _ in 0..3 {
+    // Interleaved, best of 7: this VM's timing noise reaches ±30 % on a single 0.5 s run.
+    for _ in 0..7 {
         let t0 = (thread_cpu_s(), Instant::now());
         episode(model, terrain, gait, kind, &kind.preset(), &config, 0, None, false, None)?;
         plain = min2(plain, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
