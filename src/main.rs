@@ -156,6 +156,12 @@ enum Command {
         /// First optimiser seed (run r uses seed + r).
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Start a Rerun viewer and stream the recordings to it instead of writing them.
+        #[arg(long, conflicts_with = "connect")]
+        spawn: bool,
+        /// Stream the recordings to a running Rerun viewer (default URL when none is given).
+        #[arg(long, num_args = 0..=1, default_missing_value = "")]
+        connect: Option<String>,
     },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
@@ -221,8 +227,9 @@ fn main() -> ExitCode {
             let sink = record.sink().or_else(|| Some(app::Sink::File("recordings/compare.rrd".into())));
             app::compare(&app::CompareOptions { terrains: terrain, sink, metrics }).map(drop)
         }
-        Some(Command::Reproduce { preset, out, seed }) => {
-            preset.parse().and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed }).map(drop))
+        Some(Command::Reproduce { preset, out, seed, spawn, connect }) => {
+            let live = RecordArgs { out: None, spawn, connect }.sink();
+            preset.parse().and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed, live }).map(drop))
         }
         Some(Command::Bench { json }) => app::bench(json),
     };

@@ -31,6 +31,9 @@ pub struct ReproduceOptions {
     pub out: PathBuf,
     /// First optimiser seed (run r uses seed + r).
     pub seed: u64,
+    /// A live viewer to stream every recording to instead of writing `.rrd` files into `out`
+    /// (`Sink::Spawn` or `Sink::Connect`; `None` or a file sink: files in `out`).
+    pub live: Option<Sink>,
 }
 
 /// One of the paper's claims and whether this run supports it.
@@ -87,9 +90,10 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
     let start = Instant::now();
     check_writable_dir(&o.out)?;
     println!("== optimiser comparison (Figs. 7–8), preset {:?} ==", o.preset);
-    let report = optimizers(&OptimizersOptions { preset: o.preset, runs: None, out: o.out.clone(), seed: o.seed, sink: None })?;
+    let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
+    let report = optimizers(&OptimizersOptions { preset: o.preset, runs: None, out: o.out.clone(), seed: o.seed, sink: live.clone() })?;
     println!("\n== ANFFOPID vs MCIWO-NN on the three terrains (Figs. 9–16) ==");
-    let (walks, episodes) = run_walks(&o.out)?;
+    let (walks, episodes) = run_walks(&o.out, live.as_ref())?;
     draw_figures(&o.out, &report, &walks)?;
     let claims = check_claims(&report, &episodes);
     write_json(&o.out.join("metrics.json"), &episodes)?;
@@ -101,8 +105,9 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
     Ok(ReproduceSummary { out: o.out.clone(), files, claims, episodes, seconds })
 }
 
-/// Both controllers on every shipped terrain, each terrain recorded into `dir/<terrain>.rrd`.
-fn run_walks(dir: &Path) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
+/// Both controllers on every shipped terrain, each terrain recorded into `dir/<terrain>.rrd`
+/// (or streamed to `live`).
+fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
     let model = load_model(None)?;
     let params: Vec<Vec<f64>> = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
     let mut walks = Vec::new();
@@ -110,7 +115,8 @@ fn run_walks(dir: &Path) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
     for (name, _) in TERRAINS {
         let terrain = load_terrain(Path::new(name))?;
         let plan = plan_for(&terrain)?;
-        let mut rec = Recorder::new(Sink::File(dir.join(format!("{name}.rrd"))), "gaitlab", &format!("reproduce {name}"))?;
+        let sink = live.cloned().unwrap_or_else(|| Sink::File(dir.join(format!("{name}.rrd"))));
+        let mut rec = Recorder::new(sink, "gaitlab", &format!("reproduce {name}"))?;
         log_world(&rec, &terrain)?;
         let mut runs = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
