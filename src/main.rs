@@ -8,7 +8,11 @@ use clap::{Args, Parser, Subcommand};
 use gaitlab::app;
 
 #[derive(Parser)]
-#[command(name = "gaitlab", version, about = "ANFFOPID vs MCIWO-NN on an 18-DOF biped: simulate, train, compare, reproduce")]
+#[command(
+    name = "gaitlab",
+    version,
+    about = "ANFFOPID vs MCIWO-NN on an 18-DOF biped: simulate, train, compare, reproduce"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -215,12 +219,32 @@ fn main() -> ExitCode {
                 command: std::env::args().collect::<Vec<_>>().join(" "),
             })
         }
-        Some(Command::Optimizers { preset, runs, out, seed, benchmark, function, dim, population, iterations, record }) => {
+        Some(Command::Optimizers {
+            preset,
+            runs,
+            out,
+            seed,
+            benchmark,
+            function,
+            dim,
+            population,
+            iterations,
+            record,
+        }) => {
             if benchmark {
-                app::benchmarks(&app::BenchmarkOptions { function, dim, runs: runs.unwrap_or(10), population, iterations, seed })
+                app::benchmarks(&app::BenchmarkOptions {
+                    function,
+                    dim,
+                    runs: runs.unwrap_or(10),
+                    population,
+                    iterations,
+                    seed,
+                })
             } else {
                 let sink = record.sink();
-                preset.parse().and_then(|preset| app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink }).map(drop))
+                preset.parse().and_then(|preset| {
+                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink }).map(drop)
+                })
             }
         }
         Some(Command::Compare { terrain, metrics, record }) => {
@@ -229,7 +253,9 @@ fn main() -> ExitCode {
         }
         Some(Command::Reproduce { preset, out, seed, spawn, connect }) => {
             let live = RecordArgs { out: None, spawn, connect }.sink();
-            preset.parse().and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed, live }).map(drop))
+            preset
+                .parse()
+                .and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed, live }).map(drop))
         }
         Some(Command::Bench { json }) => app::bench(json),
     };

@@ -5,8 +5,16 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn gaitlab(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn scratch(name: &str, text: &str) -> PathBuf {
@@ -87,9 +95,19 @@ fn bad_weights_files() {
     let short = scratch("short.json", r#"{"controller": "anffopid", "param_count": 2, "values": [1.0, 2.0]}"#);
     fails_with(&["simulate", "--controller", "anffopid", "--weights", short.to_str().unwrap()], &["short.json", "470"]);
     let other = scratch("other.json", &std::fs::read_to_string("assets/weights/mciwo-nn.json").unwrap());
-    fails_with(&["simulate", "--controller", "anffopid", "--weights", other.to_str().unwrap()], &["other.json", "mciwo-nn"]);
+    fails_with(
+        &["simulate", "--controller", "anffopid", "--weights", other.to_str().unwrap()],
+        &["other.json", "mciwo-nn"],
+    );
     let text = std::fs::read_to_string("assets/weights/anffopid.json").unwrap();
-    let nan = scratch("nan.json", &text.replacen("\"values\": [\n    ", "\"values\": [\n    null, ", 1).replacen(r#""param_count": 470"#, r#""param_count": 471"#, 1));
+    let nan = scratch(
+        "nan.json",
+        &text.replacen("\"values\": [\n    ", "\"values\": [\n    null, ", 1).replacen(
+            r#""param_count": 470"#,
+            r#""param_count": 471"#,
+            1,
+        ),
+    );
     fails_with(&["simulate", "--controller", "anffopid", "--weights", nan.to_str().unwrap()], &["nan.json"]);
     fails_with(&["simulate", "--controller", "anffopid", "--weights", "no/such.json"], &["no/such.json"]);
 }

@@ -2,8 +2,8 @@
 //! conservation laws in free flight, loading and error cases.
 
 use gaitlab::algorithm::{
-    aba, center_of_mass, crba, difference, forward_kinematics, integrate, kinetic_energy, momentum,
-    nonlinear_effects, potential_energy, rnea, rnea_with_forces,
+    aba, center_of_mass, crba, difference, forward_kinematics, integrate, kinetic_energy, momentum, nonlinear_effects,
+    potential_energy, rnea, rnea_with_forces,
 };
 use gaitlab::model::{Data, Model, ModelError, ModelOptions, Shape};
 use gaitlab::spatial::Force;
@@ -94,21 +94,11 @@ fn relative_error(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
 fn biped_has_spec_structure() {
     let model = biped();
     assert_eq!(model.joint_names(), SPEC_JOINTS);
-    assert_eq!(
-        (model.nq(), model.nv(), model.njoints(), model.nlinks()),
-        (25, 24, 18, 19)
-    );
+    assert_eq!((model.nq(), model.nv(), model.njoints(), model.nlinks()), (25, 24, 18, 19));
     assert_eq!(model.links[0].name, "torso");
-    assert!(
-        (model.total_mass() - 3.12).abs() < 1e-12,
-        "{}",
-        model.total_mass()
-    );
+    assert!((model.total_mass() - 3.12).abs() < 1e-12, "{}", model.total_mass());
     for (j, joint) in model.joints.iter().enumerate() {
-        assert!(
-            model.links[j + 1].parent.is_some_and(|p| p <= j),
-            "parents come first"
-        );
+        assert!(model.links[j + 1].parent.is_some_and(|p| p <= j), "parents come first");
         assert_eq!((joint.limits.effort, joint.limits.velocity), (4.1, 4.8));
         assert_eq!((joint.damping, joint.armature), (0.05, 0.011));
     }
@@ -119,9 +109,7 @@ fn biped_has_spec_structure() {
     assert!(model.links.iter().all(|l| !l.shapes.is_empty()));
     // Torso inertia: solid box 0.10 × 0.16 × 0.22, 1.2 kg, at (0, 0, 0.10).
     let torso = &model.links[0].inertia;
-    assert!(
-        (torso.rotational[(0, 0)] - 1.2 * (0.16f64.powi(2) + 0.22f64.powi(2)) / 12.0).abs() < 1e-12
-    );
+    assert!((torso.rotational[(0, 0)] - 1.2 * (0.16f64.powi(2) + 0.22f64.powi(2)) / 12.0).abs() < 1e-12);
     assert_eq!(torso.com, Vector3::new(0.0, 0.0, 0.10));
 }
 
@@ -133,23 +121,16 @@ fn sole_is_a_quarter_metre_below_the_hips_at_zero_pose() {
     for (name, y) in [("l_foot", 0.05), ("r_foot", -0.05)] {
         let i = model.link_index(name).unwrap();
         let sole = &model.links[i].shapes[0];
-        let Shape::Cuboid { half_extents } = sole.shape else {
-            panic!("sole is a box")
-        };
+        let Shape::Cuboid { half_extents } = sole.shape else { panic!("sole is a box") };
         assert!((half_extents - Vector3::new(0.0635, 0.04, 0.005)).norm() < 1e-15);
         let bottom = data.omi[i] * sole.placement * nalgebra::Point3::new(0.0, 0.0, -0.005);
-        assert!(
-            (bottom.coords - Vector3::new(0.0, y, -0.25)).norm() < 1e-12,
-            "{bottom}"
-        );
+        assert!((bottom.coords - Vector3::new(0.0, y, -0.25)).norm() < 1e-12, "{bottom}");
     }
     // Cylinders follow parry's convention (axis = local y of the placement): the thigh's axis
     // must come out vertical in the world at zero pose.
     let thigh = model.link_index("l_thigh").unwrap();
     let shape = &model.links[thigh].shapes[0];
-    assert!(
-        matches!(shape.shape, Shape::Cylinder { half_height, .. } if (half_height - 0.055).abs() < 1e-15)
-    );
+    assert!(matches!(shape.shape, Shape::Cylinder { half_height, .. } if (half_height - 0.055).abs() < 1e-15));
     let axis = (data.omi[thigh] * shape.placement) * Vector3::y();
     assert!((axis.abs() - Vector3::z()).norm() < 1e-12, "{axis}");
 }
@@ -163,9 +144,7 @@ fn knee_flexion_moves_the_ankle_backward_and_up() {
     let mut q = model.neutral_configuration();
     q[7 + model.joint_index("l_knee").unwrap()] = 0.5;
     forward_kinematics(&model, &mut data, &q);
-    let ankle = data.omi[model.link_index("l_ankle_link").unwrap()]
-        .translation
-        .vector;
+    let ankle = data.omi[model.link_index("l_ankle_link").unwrap()].translation.vector;
     let expected = Vector3::new(-0.11 * 0.5f64.sin(), 0.05, -0.11 - 0.11 * 0.5f64.cos());
     assert!((ankle - expected).norm() < 1e-12, "{ankle}");
 }
@@ -229,19 +208,9 @@ fn mass_matrix_is_symmetric_positive_definite_and_gives_kinetic_energy() {
 }
 
 /// State derivative of the free-flying robot with zero torque, and the damping power.
-fn derivative(
-    model: &Model,
-    data: &mut Data,
-    q: &DVector<f64>,
-    v: &DVector<f64>,
-) -> (DVector<f64>, f64) {
+fn derivative(model: &Model, data: &mut Data, q: &DVector<f64>, v: &DVector<f64>) -> (DVector<f64>, f64) {
     let tau = DVector::zeros(model.nv());
-    let power: f64 = model
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(j, jt)| jt.damping * v[6 + j].powi(2))
-        .sum();
+    let power: f64 = model.joints.iter().enumerate().map(|(j, jt)| jt.damping * v[6 + j].powi(2)).sum();
     (aba(model, data, q, v, &tau, &[]).clone(), power)
 }
 
@@ -266,11 +235,7 @@ fn rk4_step(
     let (a4, p4) = derivative(model, data, &q4, &v4);
     let v_mean = (v + &v2 * 2.0 + &v3 * 2.0 + &v4) / 6.0;
     let a_mean = (a1 + a2 * 2.0 + a3 * 2.0 + a4) / 6.0;
-    (
-        integrate(model, q, &v_mean, dt),
-        v + a_mean * dt,
-        w + (p1 + 2.0 * p2 + 2.0 * p3 + p4) / 6.0 * dt,
-    )
+    (integrate(model, q, &v_mean, dt), v + a_mean * dt, w + (p1 + 2.0 * p2 + 2.0 * p3 + p4) / 6.0 * dt)
 }
 
 /// Initial tumbling state used by the free-flight tests.
@@ -419,18 +384,12 @@ fn urdf_errors_have_the_right_variant_and_message() {
         <joint name="j" type="revolute"><parent link="a"/><child link="hollow"/>
           <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
     let err = load_err(no_inertia);
-    assert!(
-        matches!(err, ModelError::InvalidInertia { ref link, .. } if link == "hollow"),
-        "{err}"
-    );
+    assert!(matches!(err, ModelError::InvalidInertia { ref link, .. } if link == "hollow"), "{err}");
     assert!(err.to_string().contains("`hollow`"), "{err}");
 
     let prismatic = no_inertia.replace("revolute", "prismatic");
     let err = load_err(&prismatic);
-    assert!(
-        matches!(err, ModelError::UnsupportedJoint { ref kind, .. } if kind == "prismatic"),
-        "{err}"
-    );
+    assert!(matches!(err, ModelError::UnsupportedJoint { ref kind, .. } if kind == "prismatic"), "{err}");
 
     let two_roots = r#"<robot name="x"><link name="a"/><link name="b"/></robot>"#;
     let err = load_err(two_roots);
@@ -447,13 +406,7 @@ fn timing_of_aba_rnea_crba() {
     let mut data = Data::new(&model);
     let mut rng = Rng(7);
     let states: Vec<_> = (0..64)
-        .map(|_| {
-            (
-                rng.configuration(&model),
-                rng.vector(model.nv(), 2.0),
-                rng.vector(model.nv(), 4.0),
-            )
-        })
+        .map(|_| (rng.configuration(&model), rng.vector(model.nv(), 2.0), rng.vector(model.nv(), 4.0)))
         .collect();
     let iterations = 200_000;
     let time = |name: &str, data: &mut Data, f: &dyn Fn(&mut Data, &State) -> f64| {
@@ -468,13 +421,7 @@ fn timing_of_aba_rnea_crba() {
         let us = start.elapsed().as_secs_f64() * 1e6 / iterations as f64;
         println!("{name}: {us:.2} µs per call (sink {sink:.3e})");
     };
-    time("aba ", &mut data, &|d, (q, v, t)| {
-        aba(&model, d, q, v, t, &[])[7]
-    });
-    time("rnea", &mut data, &|d, (q, v, a)| {
-        rnea(&model, d, q, v, a)[7]
-    });
-    time("crba", &mut data, &|d, (q, _, _)| {
-        crba(&model, d, q)[(7, 7)]
-    });
+    time("aba ", &mut data, &|d, (q, v, t)| aba(&model, d, q, v, t, &[])[7]);
+    time("rnea", &mut data, &|d, (q, v, a)| rnea(&model, d, q, v, a)[7]);
+    time("crba", &mut data, &|d, (q, _, _)| crba(&model, d, q)[(7, 7)]);
 }

@@ -19,20 +19,27 @@ fn joint_limits(geom: &LegGeometry) -> [(f64, f64); 18] {
 const VELOCITY_LIMIT: f64 = 4.8;
 
 fn terrain(name: &str) -> Terrain {
-    Terrain::from_toml_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("terrains").join(format!("{name}.toml"))).unwrap()
+    Terrain::from_toml_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("terrains").join(format!("{name}.toml")))
+        .unwrap()
 }
 
 fn planned(name: &str) -> (Terrain, GaitPlan) {
     let t = terrain(name);
     let start = std::time::Instant::now();
     let p = plan(&t, &GaitParams::default(), &LegGeometry::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
-    eprintln!("{name}: plan() took {:.1} ms, duration {:.2} s, {} steps", start.elapsed().as_secs_f64() * 1e3, p.duration(), p.footsteps().len());
+    eprintln!(
+        "{name}: plan() took {:.1} ms, duration {:.2} s, {} steps",
+        start.elapsed().as_secs_f64() * 1e3,
+        p.duration(),
+        p.footsteps().len()
+    );
     (t, p)
 }
 
 /// Number of changes of the tread index along the footsteps.
 fn tread_changes(t: &Terrain, p: &GaitPlan) -> usize {
-    let idx: Vec<usize> = p.footsteps().iter().map(|f| t.tread_at(f.pose.translation.x, f.pose.translation.y).unwrap().index).collect();
+    let idx: Vec<usize> =
+        p.footsteps().iter().map(|f| t.tread_at(f.pose.translation.x, f.pose.translation.y).unwrap().index).collect();
     idx.windows(2).filter(|w| w[0] != w[1]).count()
 }
 
@@ -43,13 +50,15 @@ fn step_counts_and_footholds() {
     assert!(flat.footsteps().len() >= 8);
     for name in ["stairs-up", "stairs-down"] {
         let (t, p) = planned(name);
-        let risers: Vec<usize> = p.footsteps().iter().map(|f| t.tread_at(f.pose.translation.x, 0.0).unwrap().index).collect();
+        let risers: Vec<usize> =
+            p.footsteps().iter().map(|f| t.tread_at(f.pose.translation.x, 0.0).unwrap().index).collect();
         let first_visit: std::collections::BTreeSet<usize> = risers.iter().copied().collect();
         assert!(first_visit.len() >= 5, "{name}: visits treads {risers:?}");
         assert!(tread_changes(&t, &p) >= 4);
         for f in p.footsteps() {
             let tr = t.tread_at(f.pose.translation.x, f.pose.translation.y).unwrap();
-            let (x0, x1) = (f.pose.translation.x - 0.5 * geom.foot_length, f.pose.translation.x + 0.5 * geom.foot_length);
+            let (x0, x1) =
+                (f.pose.translation.x - 0.5 * geom.foot_length, f.pose.translation.x + 0.5 * geom.foot_length);
             assert!(tr.x_min < x0 && x1 < tr.x_max, "{name}: foot [{x0}, {x1}] not on tread {tr:?}");
             assert!((f.pose.translation.z - tr.z).abs() < 1e-12);
         }
@@ -64,7 +73,8 @@ fn zmp_inside_support_polygon_ik_and_continuity() {
     for name in ["flat", "stairs-up", "stairs-down"] {
         let (_, p) = planned(name);
         let n = (p.duration() * 1000.0).floor() as usize;
-        let (mut worst_zmp, mut worst_back, mut max_jump, mut max_rate) = (f64::INFINITY, f64::INFINITY, 0.0f64, 0.0f64);
+        let (mut worst_zmp, mut worst_back, mut max_jump, mut max_rate) =
+            (f64::INFINITY, f64::INFINITY, 0.0f64, 0.0f64);
         let mut prev = p.sample(0.0);
         let h = 0.005;
         for i in 0..=n {
@@ -83,7 +93,11 @@ fn zmp_inside_support_polygon_ik_and_continuity() {
                 leg_ik(&geom, side, &s.torso, &foot).unwrap_or_else(|e| panic!("{name} t={t}: {e}"));
             }
             for j in 0..18 {
-                assert!(limits[j].0 <= s.q_des[j] && s.q_des[j] <= limits[j].1, "{name} t={t} joint {j} = {}", s.q_des[j]);
+                assert!(
+                    limits[j].0 <= s.q_des[j] && s.q_des[j] <= limits[j].1,
+                    "{name} t={t} joint {j} = {}",
+                    s.q_des[j]
+                );
                 max_jump = max_jump.max((s.q_des[j] - prev.q_des[j]).abs());
                 max_rate = max_rate.max(s.v_des[j].abs());
             }

@@ -24,28 +24,10 @@ fn sphere_tolerance(kind: OptimizerKind) -> f64 {
 }
 
 fn sphere_run(kind: OptimizerKind, shifted: bool, seed: u64) -> (Problem, RunResult) {
-    let problem = Problem::new(
-        Benchmark {
-            function: TestFunction::Sphere,
-            shifted,
-        },
-        10,
-        seed,
-    )
-    .unwrap();
+    let problem = Problem::new(Benchmark { function: TestFunction::Sphere, shifted }, 10, seed).unwrap();
     let objective = |x: &[f64]| problem.cost(x);
-    let result = run(
-        kind,
-        &objective,
-        &problem.bounds(),
-        Budget {
-            population: 30,
-            iterations: 300,
-        },
-        seed,
-        None,
-    )
-    .unwrap();
+    let result =
+        run(kind, &objective, &problem.bounds(), Budget { population: 30, iterations: 300 }, seed, None).unwrap();
     (problem, result)
 }
 
@@ -70,33 +52,18 @@ fn every_optimizer_finds_the_sphere_optimum_plain_and_shifted() {
 fn same_seed_is_bit_identical_on_one_and_two_threads() {
     let problem = Problem::new("shifted-rastrigin".parse().unwrap(), 12, 4).unwrap();
     let objective = |x: &[f64]| problem.cost(x);
-    let budget = Budget {
-        population: 17,
-        iterations: 40,
-    };
+    let budget = Budget { population: 17, iterations: 40 };
     for kind in OptimizerKind::ALL {
         let with_threads = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            pool.install(|| run(kind, &objective, &problem.bounds(), budget, 99, None))
-                .unwrap()
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| run(kind, &objective, &problem.bounds(), budget, 99, None)).unwrap()
         };
         let (one, two) = (with_threads(1), with_threads(2));
-        let bits = |r: &RunResult| {
-            r.best_per_iteration
-                .iter()
-                .map(|v| v.to_bits())
-                .collect::<Vec<u64>>()
-        };
+        let bits = |r: &RunResult| r.best_per_iteration.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
         assert_eq!(bits(&one), bits(&two), "{kind}");
         assert_eq!(one, two, "{kind}");
         let other_seed = run(kind, &objective, &problem.bounds(), budget, 100, None).unwrap();
-        assert_ne!(
-            one.evaluations, other_seed.evaluations,
-            "{kind}: the seed must matter"
-        );
+        assert_ne!(one.evaluations, other_seed.evaluations, "{kind}: the seed must matter");
     }
 }
 
@@ -110,10 +77,7 @@ fn budgets_are_exact_and_histories_consistent() {
                 count.fetch_add(1, Ordering::Relaxed);
                 x.iter().map(|v| (v - 1.0).abs()).sum::<f64>()
             };
-            let budget = Budget {
-                population,
-                iterations,
-            };
+            let budget = Budget { population, iterations };
             let progress_calls = AtomicUsize::new(0);
             let progress = |iteration: usize, best: f64| {
                 assert_eq!(iteration, progress_calls.fetch_add(1, Ordering::Relaxed));
@@ -121,37 +85,18 @@ fn budgets_are_exact_and_histories_consistent() {
             };
             let result = run(kind, &objective, &bounds, budget, 5, Some(&progress)).unwrap();
             let label = format!("{kind} {population}x{iterations}");
-            assert_eq!(
-                count.load(Ordering::Relaxed),
-                population * iterations,
-                "{label}"
-            );
+            assert_eq!(count.load(Ordering::Relaxed), population * iterations, "{label}");
             assert_eq!(result.evaluations.len(), population * iterations, "{label}");
             assert_eq!(result.best_per_iteration.len(), iterations, "{label}");
-            assert_eq!(
-                progress_calls.load(Ordering::Relaxed),
-                iterations,
-                "{label}"
-            );
-            assert!(
-                result.best_per_iteration.windows(2).all(|w| w[1] <= w[0]),
-                "{label}"
-            );
-            let min = result
-                .evaluations
-                .iter()
-                .copied()
-                .fold(f64::INFINITY, f64::min);
+            assert_eq!(progress_calls.load(Ordering::Relaxed), iterations, "{label}");
+            assert!(result.best_per_iteration.windows(2).all(|w| w[1] <= w[0]), "{label}");
+            let min = result.evaluations.iter().copied().fold(f64::INFINITY, f64::min);
             assert_eq!(result.best_cost, min, "{label}");
             assert_eq!(*result.best_per_iteration.last().unwrap(), min, "{label}");
             // best_per_iteration[k] is the minimum over the first (k + 1) batches.
             for (k, &best) in result.best_per_iteration.iter().enumerate() {
                 let prefix = &result.evaluations[..(k + 1) * population];
-                assert_eq!(
-                    best,
-                    prefix.iter().copied().fold(f64::INFINITY, f64::min),
-                    "{label} k={k}"
-                );
+                assert_eq!(best, prefix.iter().copied().fold(f64::INFINITY, f64::min), "{label} k={k}");
             }
         }
     }
@@ -169,23 +114,9 @@ fn non_finite_costs_are_treated_as_infinite() {
         }
     };
     for kind in OptimizerKind::ALL {
-        let result = run(
-            kind,
-            &objective,
-            &bounds,
-            Budget {
-                population: 20,
-                iterations: 60,
-            },
-            1,
-            None,
-        )
-        .unwrap();
+        let result = run(kind, &objective, &bounds, Budget { population: 20, iterations: 60 }, 1, None).unwrap();
         assert!(result.evaluations.iter().all(|c| !c.is_nan()), "{kind}");
-        assert!(
-            result.evaluations.contains(&f64::INFINITY),
-            "{kind}: the NaN half was never sampled?"
-        );
+        assert!(result.evaluations.contains(&f64::INFINITY), "{kind}: the NaN half was never sampled?");
         assert!(result.best_cost < 1e-2, "{kind}: {}", result.best_cost);
     }
 }
@@ -194,56 +125,20 @@ fn non_finite_costs_are_treated_as_infinite() {
 fn invalid_inputs_are_errors() {
     let objective = |x: &[f64]| x[0];
     let ok = Bounds::uniform(2, 0.0, 1.0).unwrap();
-    let budget = Budget {
-        population: 4,
-        iterations: 3,
-    };
+    let budget = Budget { population: 4, iterations: 3 };
     for kind in OptimizerKind::ALL {
-        let bad = Bounds {
-            lower: vec![0.0, 2.0],
-            upper: vec![1.0, 1.0],
-        };
-        assert!(matches!(
-            run(kind, &objective, &bad, budget, 0, None),
-            Err(OptimError::InvalidBounds { dim: 1, .. })
-        ));
-        let empty = Bounds {
-            lower: vec![],
-            upper: vec![],
-        };
-        assert_eq!(
-            run(kind, &objective, &empty, budget, 0, None),
-            Err(OptimError::EmptyBounds)
-        );
-        let zero_pop = Budget {
-            population: 0,
-            iterations: 3,
-        };
-        assert_eq!(
-            run(kind, &objective, &ok, zero_pop, 0, None),
-            Err(OptimError::ZeroPopulation)
-        );
-        let zero_it = Budget {
-            population: 4,
-            iterations: 0,
-        };
-        assert_eq!(
-            run(kind, &objective, &ok, zero_it, 0, None),
-            Err(OptimError::ZeroIterations)
-        );
+        let bad = Bounds { lower: vec![0.0, 2.0], upper: vec![1.0, 1.0] };
+        assert!(matches!(run(kind, &objective, &bad, budget, 0, None), Err(OptimError::InvalidBounds { dim: 1, .. })));
+        let empty = Bounds { lower: vec![], upper: vec![] };
+        assert_eq!(run(kind, &objective, &empty, budget, 0, None), Err(OptimError::EmptyBounds));
+        let zero_pop = Budget { population: 0, iterations: 3 };
+        assert_eq!(run(kind, &objective, &ok, zero_pop, 0, None), Err(OptimError::ZeroPopulation));
+        let zero_it = Budget { population: 4, iterations: 0 };
+        assert_eq!(run(kind, &objective, &ok, zero_it, 0, None), Err(OptimError::ZeroIterations));
     }
-    let message = run(
-        OptimizerKind::Pso,
-        &objective,
-        &Bounds {
-            lower: vec![1.0],
-            upper: vec![f64::NAN],
-        },
-        budget,
-        0,
-        None,
-    )
-    .unwrap_err()
-    .to_string();
+    let message =
+        run(OptimizerKind::Pso, &objective, &Bounds { lower: vec![1.0], upper: vec![f64::NAN] }, budget, 0, None)
+            .unwrap_err()
+            .to_string();
     assert!(message.contains("dimension 0"), "{message}");
 }

@@ -55,7 +55,14 @@ fn stand(terrain_name: &str, dx: f64, dz: f64, seconds: f64) -> (f64, f64, f64, 
     let mut sink: f64 = 0.0;
     let mut lowest: f64 = 0.0;
     for _ in 0..(seconds * 1000.0) as usize {
-        let input = ControlInput { t: state.t, dt: 1e-3, q: &state.q.as_slice()[7..], v: &state.v.as_slice()[6..], q_des: &q_des, v_des: &zeros };
+        let input = ControlInput {
+            t: state.t,
+            dt: 1e-3,
+            q: &state.q.as_slice()[7..],
+            v: &state.v.as_slice()[6..],
+            q_des: &q_des,
+            v_des: &zeros,
+        };
         ctl.torques(&input, &mut tau);
         plant.step(&mut state, &tau);
         sink = plant.contacts().iter().map(|c| c.depth).fold(sink, f64::max);

@@ -22,12 +22,22 @@ fn torque(c: usize, j: usize, i: usize) -> f64 {
 
 fn write_synthetic(path: &Path, with_blueprint: bool) {
     let mut rec = Recorder::new(Sink::File(path.to_owned()), "gaitlab test", "synthetic").unwrap();
-    let boxes: Vec<_> = (0..3).map(|k| (Vector3::new(0.16 * k as f64, 0.0, 0.015 * k as f64), Vector3::new(0.08, 0.3, 0.015 * (k + 1) as f64))).collect();
+    let boxes: Vec<_> = (0..3)
+        .map(|k| {
+            (Vector3::new(0.16 * k as f64, 0.0, 0.015 * k as f64), Vector3::new(0.08, 0.3, 0.015 * (k + 1) as f64))
+        })
+        .collect();
     rec.terrain(&boxes).unwrap();
     rec.reference_line(&[Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.6, 0.0, 0.0)]).unwrap();
     let shapes = vec![
-        vec![LinkShape::Cuboid { local: Isometry3::translation(0.0, 0.0, 0.1), half_extents: Vector3::new(0.05, 0.08, 0.11) }],
-        vec![LinkShape::Cylinder { local: Isometry3::translation(0.0, 0.0, -0.055), radius: 0.02, half_length: 0.055 }, LinkShape::Sphere { local: Isometry3::identity(), radius: 0.025 }],
+        vec![LinkShape::Cuboid {
+            local: Isometry3::translation(0.0, 0.0, 0.1),
+            half_extents: Vector3::new(0.05, 0.08, 0.11),
+        }],
+        vec![
+            LinkShape::Cylinder { local: Isometry3::translation(0.0, 0.0, -0.055), radius: 0.02, half_length: 0.055 },
+            LinkShape::Sphere { local: Isometry3::identity(), radius: 0.025 },
+        ],
     ];
     for (c, root) in ROOTS.iter().enumerate() {
         let mut ep = rec.episode(root, &LINKS, &shapes, &JOINTS).unwrap();
@@ -36,7 +46,12 @@ fn write_synthetic(path: &Path, with_blueprint: bool) {
             let t = 0.01 * i as f64;
             let x = 0.3 * t;
             let poses = [Isometry3::translation(x, y, 0.3), Isometry3::translation(x, y + 0.05, 0.12)];
-            let poly = [Vector3::new(x - 0.06, y - 0.04, 0.0), Vector3::new(x + 0.06, y - 0.04, 0.0), Vector3::new(x + 0.06, y + 0.04, 0.0), Vector3::new(x - 0.06, y + 0.04, 0.0)];
+            let poly = [
+                Vector3::new(x - 0.06, y - 0.04, 0.0),
+                Vector3::new(x + 0.06, y - 0.04, 0.0),
+                Vector3::new(x + 0.06, y + 0.04, 0.0),
+                Vector3::new(x - 0.06, y + 0.04, 0.0),
+            ];
             let zmp = Vector3::new(x + 0.01, y, 0.0);
             ep.frame(t, &poses, &Vector3::new(x, y, 0.25), (i % 20 != 0).then_some(&zmp), &zmp, &poly).unwrap();
             let tau = [torque(c, 0, i), torque(c, 1, i)];
@@ -65,7 +80,18 @@ fn synthetic_recording_reads_back_bit_for_bit() {
     write_synthetic(&path, true);
     let back = read_back(&path).unwrap();
     assert!(back.has_blueprint);
-    for entity in ["world/terrain", "world/reference_line", "anffopid/robot/torso", "mciwo_nn/robot/l_shank/shapes/1", "anffopid/feet/markers", "anffopid/zmp/x_max", "mciwo_nn/metrics", "optimizers/isma/best_cost", "optimizers/pso/torque", "top/mciwo_nn/feet"] {
+    for entity in [
+        "world/terrain",
+        "world/reference_line",
+        "anffopid/robot/torso",
+        "mciwo_nn/robot/l_shank/shapes/1",
+        "anffopid/feet/markers",
+        "anffopid/zmp/x_max",
+        "mciwo_nn/metrics",
+        "optimizers/isma/best_cost",
+        "optimizers/pso/torque",
+        "top/mciwo_nn/feet",
+    ] {
         assert!(back.entity_paths.contains(entity), "{entity} missing from {:?}", back.entity_paths);
     }
     for (c, root) in ROOTS.iter().enumerate() {
@@ -107,7 +133,12 @@ fn rerun_cli_verifies_the_file() {
     let path = out("verify.rrd");
     write_synthetic(&path, true);
     match Command::new("rerun").args(["rrd", "verify"]).arg(&path).output() {
-        Ok(o) => assert!(o.status.success(), "rerun rrd verify: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr)),
+        Ok(o) => assert!(
+            o.status.success(),
+            "rerun rrd verify: {}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        ),
         Err(_) => println!("note: `rerun` not on PATH, skipping `rerun rrd verify`"),
     }
 }

@@ -40,7 +40,17 @@ fn a_recording_reads_back_and_matches_its_metrics() {
     let m: EpisodeMetrics = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let back = read_back(&rrd).unwrap();
     assert!(back.has_blueprint);
-    for e in ["world/terrain", "world/reference_line", "anffopid/robot/torso", "anffopid/robot/l_foot", "anffopid/feet/markers", "anffopid/zmp/measured", "anffopid/support_polygon", "anffopid/com", "anffopid/metrics"] {
+    for e in [
+        "world/terrain",
+        "world/reference_line",
+        "anffopid/robot/torso",
+        "anffopid/robot/l_foot",
+        "anffopid/feet/markers",
+        "anffopid/zmp/measured",
+        "anffopid/support_polygon",
+        "anffopid/com",
+        "anffopid/metrics",
+    ] {
         assert!(back.entity_paths.contains(e), "missing {e}: {:?}", back.entity_paths);
     }
     // Joint signals at 50 Hz: 150 samples of 3 s; their peak cannot exceed the episode's.
@@ -54,7 +64,11 @@ fn a_recording_reads_back_and_matches_its_metrics() {
     // The RMS of the logged knee error is the metric's, subsampled.
     let err = back.scalars("anffopid/joints/l_knee/error");
     let rms = (err.iter().map(|(_, e)| e * e).sum::<f64>() / err.len() as f64).sqrt();
-    assert!((rms - m.rms_joint_error_rad[3]).abs() < 0.1 * m.rms_joint_error_rad[3], "{rms} vs {}", m.rms_joint_error_rad[3]);
+    assert!(
+        (rms - m.rms_joint_error_rad[3]).abs() < 0.1 * m.rms_joint_error_rad[3],
+        "{rms} vs {}",
+        m.rms_joint_error_rad[3]
+    );
     // ANFFOPID internals: 36 firing strengths summing to 1 and 12 gains.
     let firing: f64 = (0..36).map(|k| back.scalars(&format!("anffopid/anffopid/firing/{k}"))[0].1).sum();
     assert!((firing - 1.0).abs() < 1e-6, "firing strengths sum to {firing}");
@@ -86,7 +100,15 @@ fn ctrl_c_leaves_a_valid_recording() {
 fn same_seed_same_metrics() {
     let run = |name: &str| {
         let json = temp(name);
-        simulate(&SimulateOptions { terrain: "stairs-down".into(), controller: "mciwo-nn".into(), duration: Some(2.0), seed: 3, metrics: Some(json.clone()), ..Default::default() }).unwrap();
+        simulate(&SimulateOptions {
+            terrain: "stairs-down".into(),
+            controller: "mciwo-nn".into(),
+            duration: Some(2.0),
+            seed: 3,
+            metrics: Some(json.clone()),
+            ..Default::default()
+        })
+        .unwrap();
         std::fs::read_to_string(json).unwrap()
     };
     assert_eq!(run("a.json"), run("b.json"));

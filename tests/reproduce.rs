@@ -26,7 +26,8 @@ fn out_dir() -> PathBuf {
 #[test]
 fn quick_preset_writes_every_figure_metric_and_claim() {
     let out = out_dir();
-    let summary = reproduce(&ReproduceOptions { preset: Preset::Quick, out: out.clone(), seed: 1, live: None }).expect("reproduce runs");
+    let summary = reproduce(&ReproduceOptions { preset: Preset::Quick, out: out.clone(), seed: 1, live: None })
+        .expect("reproduce runs");
 
     for f in FIGURES {
         let bytes = std::fs::read(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
@@ -47,7 +48,9 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
         assert!(report.contains(c.statement), "report.md lacks the claim `{}`", c.statement);
     }
 
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).expect("metrics.json")).expect("metrics.json parses");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).expect("metrics.json"))
+            .expect("metrics.json parses");
     let episodes = json.as_array().expect("an array of episodes");
     assert_eq!(episodes.len(), 6, "3 terrains × 2 controllers");
     let csv = std::fs::read_to_string(out.join("metrics.csv")).expect("metrics.csv");

@@ -60,14 +60,19 @@ fn mciwo_nn_down_the_stairs() {
 fn isma_on_the_shifted_sphere() {
     let problem = Problem::new("shifted-sphere".parse().unwrap(), 5, 0).unwrap();
     let objective = |x: &[f64]| problem.cost(x);
-    let r = run(OptimizerKind::Isma, &objective, &problem.bounds(), Budget { population: 8, iterations: 10 }, 42, None).unwrap();
-    insta::assert_json_snapshot!(round(serde_json::json!({ "best_cost": r.best_cost, "best_per_iteration": r.best_per_iteration })));
+    let r = run(OptimizerKind::Isma, &objective, &problem.bounds(), Budget { population: 8, iterations: 10 }, 42, None)
+        .unwrap();
+    insta::assert_json_snapshot!(round(
+        serde_json::json!({ "best_cost": r.best_cost, "best_per_iteration": r.best_per_iteration })
+    ));
 }
 
 #[test]
 fn quick_optimizer_comparison_on_anffopid() {
     let walks = Walks::load(&["flat".into()]).unwrap();
     let cost = walks.cost(ControllerKind::Anffopid, Some(1.5));
-    let report = compare_optimizers(&cost, &OptimizerKind::ALL, Budget { population: 3, iterations: 2 }, 2, 7, &|_, _| {}).unwrap();
+    let report =
+        compare_optimizers(&cost, &OptimizerKind::ALL, Budget { population: 3, iterations: 2 }, 2, 7, &|_, _| {})
+            .unwrap();
     insta::assert_json_snapshot!(round(serde_json::to_value(&report).unwrap()));
 }

@@ -22,7 +22,13 @@ fn assert_completes(m: &EpisodeMetrics) {
     assert!(
         !m.fell && m.route_completed && m.footsteps_completed == m.footsteps_planned,
         "{} on {} (seed {}): fell {:?}, {} of {} footsteps, route completed {}",
-        m.controller, m.terrain, m.seed, m.fall_reason, m.footsteps_completed, m.footsteps_planned, m.route_completed
+        m.controller,
+        m.terrain,
+        m.seed,
+        m.fall_reason,
+        m.footsteps_completed,
+        m.footsteps_planned,
+        m.route_completed
     );
 }
 

@@ -1,8 +1,8 @@
 use nalgebra::{DVector, Vector6};
 
 use super::kinematics::{
-    check_external_forces, joint_motion, joint_projection, local_external_force, parent,
-    root_gravity, update_placements, update_velocities,
+    check_external_forces, joint_motion, joint_projection, local_external_force, parent, root_gravity,
+    update_placements, update_velocities,
 };
 use crate::model::{Data, Model};
 use crate::spatial::{ArticulatedInertia, Force, Motion};
@@ -28,12 +28,7 @@ pub fn aba<'a>(
     f_ext: &[Force],
 ) -> &'a DVector<f64> {
     let nv = model.nv();
-    assert_eq!(
-        tau.len(),
-        nv,
-        "tau has length {}, model nv is {nv}",
-        tau.len()
-    );
+    assert_eq!(tau.len(), nv, "tau has length {}, model nv is {nv}", tau.len());
     check_external_forces(model, f_ext);
     update_placements(model, data, q);
     update_velocities(model, data, Some(v));
@@ -43,8 +38,7 @@ pub fn aba<'a>(
     for i in 0..model.nlinks() {
         let inertia = &model.links[i].inertia;
         data.ia[i] = ArticulatedInertia::from(inertia);
-        data.f[i] = data.v[i].cross_force(&inertia.mul_motion(&data.v[i]))
-            - local_external_force(data, f_ext, i);
+        data.f[i] = data.v[i].cross_force(&inertia.mul_motion(&data.v[i])) - local_external_force(data, f_ext, i);
     }
     // Pass 2 (leaves to root): project across each joint and accumulate in the parent.
     for i in (1..model.nlinks()).rev() {
@@ -57,9 +51,8 @@ pub fn aba<'a>(
         let inv_d = 1.0 / d;
         let mut ia = data.ia[i];
         ia.subtract_outer(&u, inv_d);
-        let bias = data.f[i]
-            + ia.mul_motion(&data.c[i])
-            + Force::new(u.linear * (uu * inv_d), u.angular * (uu * inv_d));
+        let bias =
+            data.f[i] + ia.mul_motion(&data.c[i]) + Force::new(u.linear * (uu * inv_d), u.angular * (uu * inv_d));
         let p = parent(model, i);
         data.ia[p] += ia.transformed(&data.limi[i]);
         data.f[p] += data.limi[i].act_force(&bias);
@@ -77,9 +70,7 @@ pub fn aba<'a>(
             None => Vector6::repeat(f64::NAN),
         };
         data.a[0] = Motion::from_vector(&a0);
-        data.ddq
-            .fixed_rows_mut::<6>(0)
-            .copy_from(&(data.a[0] + gravity).to_vector());
+        data.ddq.fixed_rows_mut::<6>(0).copy_from(&(data.a[0] + gravity).to_vector());
     } else {
         data.a[0] = -gravity;
     }
@@ -87,9 +78,7 @@ pub fn aba<'a>(
     for i in 1..model.nlinks() {
         let j = i - 1;
         let a = data.limi[i].act_inv_motion(&data.a[parent(model, i)]) + data.c[i];
-        let qdd =
-            (data.uu[j] - data.u[j].linear.dot(&a.linear) - data.u[j].angular.dot(&a.angular))
-                / data.d[j];
+        let qdd = (data.uu[j] - data.u[j].linear.dot(&a.linear) - data.u[j].angular.dot(&a.angular)) / data.d[j];
         data.a[i] = a + joint_motion(model, j, qdd);
         data.ddq[base_nv + j] = qdd;
     }
@@ -107,11 +96,7 @@ mod tests {
         // q̈ = R⁻¹ (τ − U q̇q̇ − V − D q̇) with the closed forms of eqs. 6–8.
         let model = two_link_arm();
         let mut data = Data::new(&model);
-        let (q, v, tau) = (
-            dvector![0.4, -0.9],
-            dvector![1.3, -0.6],
-            dvector![0.5, -0.2],
-        );
+        let (q, v, tau) = (dvector![0.4, -0.9], dvector![1.3, -0.6], dvector![0.5, -0.2]);
         let qdd = aba(&model, &mut data, &q, &v, &tau, &[]).clone();
         let (g, c2, s2) = (9.81, q[1].cos(), q[1].sin());
         let m = Matrix2::new(
@@ -128,18 +113,8 @@ mod tests {
             k * v[0] * v[0] + grav2,
         ) + Vector2::new(v[0], v[1]) * DAMPING;
         let expected = m.try_inverse().unwrap() * (Vector2::new(tau[0], tau[1]) - bias);
-        assert!(
-            (qdd[0] - expected[0]).abs() < 1e-12,
-            "{} vs {}",
-            qdd[0],
-            expected[0]
-        );
-        assert!(
-            (qdd[1] - expected[1]).abs() < 1e-12,
-            "{} vs {}",
-            qdd[1],
-            expected[1]
-        );
+        assert!((qdd[0] - expected[0]).abs() < 1e-12, "{} vs {}", qdd[0], expected[0]);
+        assert!((qdd[1] - expected[1]).abs() < 1e-12, "{} vs {}", qdd[1], expected[1]);
     }
 
     #[test]

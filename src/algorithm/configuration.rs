@@ -12,20 +12,8 @@ use crate::spatial::{skew, Se3};
 /// # Panics
 /// If `q` or `v` have the wrong length.
 pub fn integrate(model: &Model, q: &DVector<f64>, v: &DVector<f64>, dt: f64) -> DVector<f64> {
-    assert_eq!(
-        q.len(),
-        model.nq(),
-        "q has length {}, model nq is {}",
-        q.len(),
-        model.nq()
-    );
-    assert_eq!(
-        v.len(),
-        model.nv(),
-        "v has length {}, model nv is {}",
-        v.len(),
-        model.nv()
-    );
+    assert_eq!(q.len(), model.nq(), "q has length {}, model nq is {}", q.len(), model.nq());
+    assert_eq!(v.len(), model.nv(), "v has length {}, model nv is {}", v.len(), model.nv());
     let mut out = q.clone();
     let (bq, bv) = (model.base_nq(), model.base_nv());
     for (qi, vi) in out.as_mut_slice()[bq..].iter_mut().zip(&v.as_slice()[bv..]) {
@@ -51,37 +39,18 @@ pub fn integrate(model: &Model, q: &DVector<f64>, v: &DVector<f64>, dt: f64) -> 
 /// # Panics
 /// If `q0` or `q1` have the wrong length.
 pub fn difference(model: &Model, q0: &DVector<f64>, q1: &DVector<f64>) -> DVector<f64> {
-    assert_eq!(
-        q0.len(),
-        model.nq(),
-        "q0 has length {}, model nq is {}",
-        q0.len(),
-        model.nq()
-    );
-    assert_eq!(
-        q1.len(),
-        model.nq(),
-        "q1 has length {}, model nq is {}",
-        q1.len(),
-        model.nq()
-    );
+    assert_eq!(q0.len(), model.nq(), "q0 has length {}, model nq is {}", q0.len(), model.nq());
+    assert_eq!(q1.len(), model.nq(), "q1 has length {}, model nq is {}", q1.len(), model.nq());
     let mut v = DVector::zeros(model.nv());
     let (bq, bv) = (model.base_nq(), model.base_nv());
-    for ((vi, a), b) in v.as_mut_slice()[bv..]
-        .iter_mut()
-        .zip(&q0.as_slice()[bq..])
-        .zip(&q1.as_slice()[bq..])
-    {
+    for ((vi, a), b) in v.as_mut_slice()[bv..].iter_mut().zip(&q0.as_slice()[bq..]).zip(&q1.as_slice()[bq..]) {
         *vi = b - a;
     }
     if model.is_floating_base() {
         let delta: Se3 = base_placement(q0).inverse() * base_placement(q1);
         let rotation = nalgebra::Rotation3::from_matrix_unchecked(delta.rotation);
         let omega = rotation.scaled_axis();
-        let linear = left_jacobian(&omega)
-            .try_inverse()
-            .unwrap_or_else(Matrix3::identity)
-            * delta.translation;
+        let linear = left_jacobian(&omega).try_inverse().unwrap_or_else(Matrix3::identity) * delta.translation;
         v.fixed_rows_mut::<3>(0).copy_from(&linear);
         v.fixed_rows_mut::<3>(3).copy_from(&omega);
     }
@@ -97,10 +66,7 @@ fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
         (0.5 - theta2 / 24.0, 1.0 / 6.0 - theta2 / 120.0)
     } else {
         let theta = theta2.sqrt();
-        (
-            (1.0 - theta.cos()) / theta2,
-            (theta - theta.sin()) / (theta2 * theta),
-        )
+        ((1.0 - theta.cos()) / theta2, (theta - theta.sin()) / (theta2 * theta))
     };
     let k = skew(phi);
     Matrix3::identity() + k * a + k * k * b
@@ -122,9 +88,7 @@ mod tests {
             let phi = Vector3::new(1e-5, -2e-5, 3e-5);
             let t: f64 = phi.norm();
             let k = skew(&phi);
-            Matrix3::identity()
-                + k * ((1.0 - t.cos()) / (t * t))
-                + k * k * ((t - t.sin()) / t.powi(3))
+            Matrix3::identity() + k * ((1.0 - t.cos()) / (t * t)) + k * k * ((t - t.sin()) / t.powi(3))
         };
         assert!((small - exact).norm() < 1e-9);
     }

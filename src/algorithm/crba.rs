@@ -89,9 +89,7 @@ mod tests {
         q[0] = 5.0; // the base block is in the base frame: translation must not matter
         let m = crba(&model, &mut data, &q);
         let expected = model.links[0].inertia.to_matrix();
-        assert!(
-            (m - nalgebra::DMatrix::from_column_slice(6, 6, expected.as_slice())).norm() < 1e-15
-        );
+        assert!((m - nalgebra::DMatrix::from_column_slice(6, 6, expected.as_slice())).norm() < 1e-15);
         assert_eq!(m[(0, 0)], 3.0);
     }
 }

@@ -15,12 +15,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &DVector<f64>) -> Vecto
 
 /// `Σ mᵢ cᵢ` in the world frame, from `data.oxi`.
 fn weighted_com(model: &Model, data: &Data) -> Vector3<f64> {
-    model
-        .links
-        .iter()
-        .zip(&data.oxi)
-        .map(|(link, x)| x.transform_point(&link.inertia.com) * link.inertia.mass)
-        .sum()
+    model.links.iter().zip(&data.oxi).map(|(link, x)| x.transform_point(&link.inertia.com) * link.inertia.mass).sum()
 }
 
 /// Kinetic energy `½ vᵀ M(q) v` (J): the links' `½ vᵢ · Iᵢ vᵢ` plus the rotors'
@@ -31,12 +26,7 @@ fn weighted_com(model: &Model, data: &Data) -> Vector3<f64> {
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &DVector<f64>, v: &DVector<f64>) -> f64 {
     update_placements(model, data, q);
     update_velocities(model, data, Some(v));
-    let links: f64 = model
-        .links
-        .iter()
-        .zip(&data.v)
-        .map(|(link, vi)| vi.dot(&link.inertia.mul_motion(vi)))
-        .sum();
+    let links: f64 = model.links.iter().zip(&data.v).map(|(link, vi)| vi.dot(&link.inertia.mul_motion(vi))).sum();
     let rotors: f64 = model
         .joints
         .iter()
@@ -75,12 +65,7 @@ pub fn momentum(model: &Model, data: &mut Data, q: &DVector<f64>, v: &DVector<f6
 
 /// Centroidal momentum: [`momentum`] with the angular part taken about the centre of mass
 /// (world axes).
-pub fn centroidal_momentum(
-    model: &Model,
-    data: &mut Data,
-    q: &DVector<f64>,
-    v: &DVector<f64>,
-) -> Force {
+pub fn centroidal_momentum(model: &Model, data: &mut Data, q: &DVector<f64>, v: &DVector<f64>) -> Force {
     let h = momentum(model, data, q, v);
     let com = weighted_com(model, data) / model.total_mass();
     Force::new(h.linear, h.angular - com.cross(&h.linear))

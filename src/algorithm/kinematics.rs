@@ -38,10 +38,7 @@ pub fn point_velocity(data: &Data, link: usize, p: &Vector3<f64>) -> Vector3<f64
 /// quaternion is normalised here so a slightly drifted `q` still gives a rotation.
 pub(crate) fn base_placement(q: &DVector<f64>) -> Se3 {
     let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]));
-    Se3::new(
-        *quat.to_rotation_matrix().matrix(),
-        Vector3::new(q[0], q[1], q[2]),
-    )
+    Se3::new(*quat.to_rotation_matrix().matrix(), Vector3::new(q[0], q[1], q[2]))
 }
 
 /// Rotation by `angle` about the unit `axis` (Rodrigues: `cos 1 + sin [a]× + (1 − cos) a aᵀ`).
@@ -65,18 +62,8 @@ fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 
 /// Fills `data.limi` (placement in the parent) and `data.oxi` (in the world) for `q`.
 pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
-    assert_eq!(
-        q.len(),
-        model.nq(),
-        "q has length {}, model nq is {}",
-        q.len(),
-        model.nq()
-    );
-    let root = if model.is_floating_base() {
-        base_placement(q)
-    } else {
-        Se3::identity()
-    };
+    assert_eq!(q.len(), model.nq(), "q has length {}, model nq is {}", q.len(), model.nq());
+    let root = if model.is_floating_base() { base_placement(q) } else { Se3::identity() };
     data.limi[0] = root;
     data.oxi[0] = root;
     let q_joints = &q.as_slice()[model.base_nq()..];
@@ -97,18 +84,8 @@ pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: Option<&DVect
         data.c.fill(Motion::zero());
         return;
     };
-    assert_eq!(
-        v.len(),
-        model.nv(),
-        "v has length {}, model nv is {}",
-        v.len(),
-        model.nv()
-    );
-    data.v[0] = if model.is_floating_base() {
-        base_motion(v)
-    } else {
-        Motion::zero()
-    };
+    assert_eq!(v.len(), model.nv(), "v has length {}, model nv is {}", v.len(), model.nv());
+    data.v[0] = if model.is_floating_base() { base_motion(v) } else { Motion::zero() };
     data.c[0] = Motion::zero();
     for j in 0..model.njoints() {
         let i = j + 1;
@@ -122,10 +99,7 @@ pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: Option<&DVect
 /// The base block `[linear; angular]` of a `v`-like vector as a motion.
 #[inline]
 pub(crate) fn base_motion(v: &DVector<f64>) -> Motion {
-    Motion::new(
-        Vector3::new(v[0], v[1], v[2]),
-        Vector3::new(v[3], v[4], v[5]),
-    )
+    Motion::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]))
 }
 
 /// Joint `j`'s motion subspace times a rate: `S q̇ = [0; axis q̇]` in the child frame.
@@ -168,10 +142,7 @@ pub(crate) fn check_external_forces(model: &Model, f_ext: &[Force]) {
 /// The gravity field as a spatial acceleration in the root frame, `[Rᵀ g; 0]`.
 #[inline]
 pub(crate) fn root_gravity(model: &Model, data: &Data) -> Motion {
-    Motion::new(
-        data.oxi[0].rotation.tr_mul(&model.gravity),
-        Vector3::zeros(),
-    )
+    Motion::new(data.oxi[0].rotation.tr_mul(&model.gravity), Vector3::zeros())
 }
 
 #[cfg(test)]

@@ -1,8 +1,8 @@
 use nalgebra::DVector;
 
 use super::kinematics::{
-    base_motion, check_external_forces, joint_motion, joint_projection, local_external_force,
-    parent, root_gravity, update_placements, update_velocities,
+    base_motion, check_external_forces, joint_motion, joint_projection, local_external_force, parent, root_gravity,
+    update_placements, update_velocities,
 };
 use crate::model::{Data, Model};
 use crate::spatial::{Force, Motion};
@@ -80,11 +80,7 @@ fn inverse_dynamics<'a>(
 
     // Forward pass: accelerations offset by gravity's (a − a_g), so that gravity enters as
     // the fictitious upward acceleration of the root and no per-link weight is needed.
-    let root_accel = if model.is_floating_base() {
-        a.map_or(Motion::zero(), base_motion)
-    } else {
-        Motion::zero()
-    };
+    let root_accel = if model.is_floating_base() { a.map_or(Motion::zero(), base_motion) } else { Motion::zero() };
     data.a[0] = root_accel - root_gravity(model, data);
     for i in 0..model.nlinks() {
         if i > 0 {
@@ -95,24 +91,20 @@ fn inverse_dynamics<'a>(
         }
         let inertia = &model.links[i].inertia;
         let momentum = inertia.mul_motion(&data.v[i]);
-        data.f[i] = inertia.mul_motion(&data.a[i]) + data.v[i].cross_force(&momentum)
-            - local_external_force(data, f_ext, i);
+        data.f[i] =
+            inertia.mul_motion(&data.a[i]) + data.v[i].cross_force(&momentum) - local_external_force(data, f_ext, i);
     }
     // Backward pass: project each link's force on its joint, pass it to the parent.
     for i in (1..model.nlinks()).rev() {
         let j = i - 1;
         let joint = &model.joints[j];
         let k = base_nv + j;
-        data.tau[k] = joint_projection(model, j, &data.f[i])
-            + joint.armature * accel(k)
-            + joint.damping * rate(k);
+        data.tau[k] = joint_projection(model, j, &data.f[i]) + joint.armature * accel(k) + joint.damping * rate(k);
         let to_parent = data.limi[i].act_force(&data.f[i]);
         data.f[parent(model, i)] += to_parent;
     }
     if model.is_floating_base() {
-        data.tau
-            .fixed_rows_mut::<6>(0)
-            .copy_from(&data.f[0].to_vector());
+        data.tau.fixed_rows_mut::<6>(0).copy_from(&data.f[0].to_vector());
     }
     &data.tau
 }

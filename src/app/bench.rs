@@ -16,12 +16,12 @@ use rayon::prelude::*;
 use super::inputs::{build_controller, load_model, load_terrain};
 use super::simulate::{episode, log_world, plan_for};
 use super::train::Walks;
-use crate::optim::{self, Bounds, Budget, OptimizerKind};
-use crate::record::{Recorder, Sink};
 use crate::algorithm::{aba, crba, rnea};
 use crate::control::params::ControllerKind;
 use crate::control::ControlInput;
 use crate::model::{Data, Model};
+use crate::optim::{self, Bounds, Budget, OptimizerKind};
+use crate::record::{Recorder, Sink};
 use crate::sim::{run_episode, EpisodeConfig};
 
 /// The benchmark results (`gaitlab bench --json`).
@@ -111,7 +111,14 @@ pub fn run() -> Result<BenchReport> {
         let mut t = 0.0;
         Ok(time_us(20_000, || {
             t += 1e-3;
-            let input = ControlInput { t, dt: 1e-3, q: &q.as_slice()[nb.0..], v: &v.as_slice()[nb.1..], q_des: &q_des, v_des: &zeros };
+            let input = ControlInput {
+                t,
+                dt: 1e-3,
+                q: &q.as_slice()[nb.0..],
+                v: &v.as_slice()[nb.1..],
+                q_des: &q_des,
+                v_des: &zeros,
+            };
             c.torques(&input, &mut out);
             black_box(&out);
         }))
@@ -154,7 +161,11 @@ pub fn run() -> Result<BenchReport> {
 
 /// Wall time of a 60 s PID episode with and without a file recording; the size of the
 /// recording's first 10 s (the size of a 10 s walk).
-fn recording_cost(model: &Model, terrain: &crate::terrain::Terrain, gait: &crate::gait::GaitPlan) -> Result<(f64, f64, u64)> {
+fn recording_cost(
+    model: &Model,
+    terrain: &crate::terrain::Terrain,
+    gait: &crate::gait::GaitPlan,
+) -> Result<(f64, f64, u64)> {
     let kind = ControllerKind::Pid;
     let config = EpisodeConfig { duration: Some(60.0), ..Default::default() };
     let path = std::env::temp_dir().join(format!("gaitlab-bench-{}.rrd", std::process::id()));
@@ -228,9 +239,15 @@ pub fn bench(json: bool) -> Result<()> {
     println!("PID step        {:8.2} µs", r.pid_step_us);
     println!("ANFFOPID step   {:8.2} µs   (target ≤ 10)", r.anffopid_step_us);
     println!("MCIWO-NN step   {:8.2} µs", r.mciwo_nn_step_us);
-    println!("standing sim    {:8.0} steps/s (target ≥ 100000), real-time factor {:.0}", r.steps_per_second, r.real_time_factor);
+    println!(
+        "standing sim    {:8.0} steps/s (target ≥ 100000), real-time factor {:.0}",
+        r.steps_per_second, r.real_time_factor
+    );
     println!("recording       {:8.1} % of a 60 s episode's simulation-thread time (target ≤ 10 %); {:.1} % wall; a 10 s walk's file: {:.1} MB", 100.0 * r.recording_overhead, 100.0 * r.recording_wall_overhead, r.recording_bytes_10s as f64 / 1e6);
-    println!("training batch  {:8.1} % parallel efficiency on 2 threads (target ≥ 90 %)", 100.0 * r.parallel_efficiency_2_threads);
+    println!(
+        "training batch  {:8.1} % parallel efficiency on 2 threads (target ≥ 90 %)",
+        100.0 * r.parallel_efficiency_2_threads
+    );
     println!("ISMA overhead   {:8.3} % of an iteration's evaluations (target < 1 %)", 100.0 * r.optimizer_overhead);
     Ok(())
 }

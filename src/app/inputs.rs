@@ -46,9 +46,7 @@ pub fn load_terrain(arg: &Path) -> Result<Terrain> {
     let stem = name.strip_prefix("terrains/").unwrap_or(&name).trim_end_matches(".toml");
     match TERRAINS.iter().find(|(n, _)| *n == stem) {
         Some((_, text)) => Ok(Terrain::from_toml_str(text)?),
-        None => bail!(
-            "terrain `{name}`: no such file, and not a built-in terrain (flat, stairs-up, stairs-down)"
-        ),
+        None => bail!("terrain `{name}`: no such file, and not a built-in terrain (flat, stairs-up, stairs-down)"),
     }
 }
 

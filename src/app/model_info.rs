@@ -77,10 +77,16 @@ pub fn model(urdf: Option<&Path>, json: bool) -> Result<()> {
         return Ok(());
     }
     println!("{}: {} actuated joints + {} base DOF (nq = {}, nv = {})", s.name, s.actuated_dof, s.base_dof, s.nq, s.nv);
-    println!("total mass {:.3} kg, centre of mass at the zero pose ({:.4}, {:.4}, {:.4}) m", s.total_mass_kg, s.com_at_zero_pose_m[0], s.com_at_zero_pose_m[1], s.com_at_zero_pose_m[2]);
+    println!(
+        "total mass {:.3} kg, centre of mass at the zero pose ({:.4}, {:.4}, {:.4}) m",
+        s.total_mass_kg, s.com_at_zero_pose_m[0], s.com_at_zero_pose_m[1], s.com_at_zero_pose_m[2]
+    );
     println!("{:>3}  {:<18} {:>16}  {:>7}", "q", "joint", "limits (rad)", "effort");
     for j in &s.joints {
-        println!("{:>3}  {:<18} [{:>6.2}, {:>5.2}]  {:>5.1} N·m", j.index, j.name, j.limits_rad[0], j.limits_rad[1], j.effort_nm);
+        println!(
+            "{:>3}  {:<18} [{:>6.2}, {:>5.2}]  {:>5.1} N·m",
+            j.index, j.name, j.limits_rad[0], j.limits_rad[1], j.effort_nm
+        );
     }
     Ok(())
 }

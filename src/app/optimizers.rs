@@ -58,9 +58,24 @@ impl Preset {
     pub fn spec(self) -> PresetSpec {
         let t = |names: &[&str]| names.iter().map(PathBuf::from).collect();
         match self {
-            Preset::Quick => PresetSpec { runs: 2, budget: Budget { population: 6, iterations: 4 }, terrains: t(&["flat"]), duration: Some(3.0) },
-            Preset::Default => PresetSpec { runs: 5, budget: Budget { population: 10, iterations: 10 }, terrains: t(&["flat"]), duration: None },
-            Preset::Paper => PresetSpec { runs: 30, budget: Budget { population: 30, iterations: 50 }, terrains: t(&["flat", "stairs-up", "stairs-down"]), duration: None },
+            Preset::Quick => PresetSpec {
+                runs: 2,
+                budget: Budget { population: 6, iterations: 4 },
+                terrains: t(&["flat"]),
+                duration: Some(3.0),
+            },
+            Preset::Default => PresetSpec {
+                runs: 5,
+                budget: Budget { population: 10, iterations: 10 },
+                terrains: t(&["flat"]),
+                duration: None,
+            },
+            Preset::Paper => PresetSpec {
+                runs: 30,
+                budget: Budget { population: 30, iterations: 50 },
+                terrains: t(&["flat", "stairs-up", "stairs-down"]),
+                duration: None,
+            },
         }
     }
 }
@@ -163,11 +178,17 @@ pub fn write_outputs(r: &ComparisonReport, dir: &Path, sink: Option<Sink>) -> Re
 /// The comparison as a terminal table.
 fn print_report(r: &ComparisonReport) {
     println!("\nANFFOPID trained by each optimiser: {} runs, budget {}×{}", r.runs, r.population, r.iterations);
-    println!("{:<8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>6}", "", "mean", "median", "std", "best", "worst", "torque N·m", "falls");
+    println!(
+        "{:<8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>6}",
+        "", "mean", "median", "std", "best", "worst", "torque N·m", "falls"
+    );
     for s in &r.summaries {
         let torque = crate::optim::stats::mean(&s.torque_per_run);
         let falls: usize = s.falls_per_run.iter().sum();
-        println!("{:<8} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>12.3} {:>6}", s.optimizer, s.mean, s.median, s.std, s.best, s.worst, torque, falls);
+        println!(
+            "{:<8} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>12.3} {:>6}",
+            s.optimizer, s.mean, s.median, s.std, s.best, s.worst, torque, falls
+        );
     }
     println!("\nrank-sum p-values (two-sided):");
     for t in &r.rank_sum {
@@ -211,7 +232,15 @@ pub fn benchmarks(o: &BenchmarkOptions) -> Result<()> {
     for b in list {
         for kind in OptimizerKind::ALL {
             let r = benchmark_report(kind, b, o.dim, o.runs, budget, o.seed)?;
-            println!("{:<22} {:<6} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}", b.to_string(), kind.name(), r.mean, r.std, r.best, r.worst);
+            println!(
+                "{:<22} {:<6} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}",
+                b.to_string(),
+                kind.name(),
+                r.mean,
+                r.std,
+                r.best,
+                r.worst
+            );
         }
     }
     Ok(())

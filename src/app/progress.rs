@@ -10,7 +10,9 @@ use crate::sim::{Frame, Observer};
 pub fn bar(len: u64, label: &str, unit: &str) -> ProgressBar {
     let pb = ProgressBar::new(len);
     let template = format!("{{prefix:>12}} [{{bar:30}}] {{pos}}/{{len}} {unit} ({{eta}})");
-    pb.set_style(ProgressStyle::with_template(&template).unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
+    pb.set_style(
+        ProgressStyle::with_template(&template).unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "),
+    );
     pb.set_prefix(label.to_owned());
     pb
 }

@@ -91,7 +91,13 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
     check_writable_dir(&o.out)?;
     println!("== optimiser comparison (Figs. 7–8), preset {:?} ==", o.preset);
     let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
-    let report = optimizers(&OptimizersOptions { preset: o.preset, runs: None, out: o.out.clone(), seed: o.seed, sink: live.clone() })?;
+    let report = optimizers(&OptimizersOptions {
+        preset: o.preset,
+        runs: None,
+        out: o.out.clone(),
+        seed: o.seed,
+        sink: live.clone(),
+    })?;
     println!("\n== ANFFOPID vs MCIWO-NN on the three terrains (Figs. 9–16) ==");
     let (walks, episodes) = run_walks(&o.out, live.as_ref())?;
     draw_figures(&o.out, &report, &walks)?;
@@ -121,7 +127,18 @@ fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeM
         let mut runs = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
             let mut trace = Trace::new(&model, RECORD_EVERY)?;
-            let m = episode(&model, &terrain, &plan, kind, x, &EpisodeConfig::default(), 0, Some(&mut rec), true, Some(&mut trace))?;
+            let m = episode(
+                &model,
+                &terrain,
+                &plan,
+                kind,
+                x,
+                &EpisodeConfig::default(),
+                0,
+                Some(&mut rec),
+                true,
+                Some(&mut trace),
+            )?;
             runs.push(Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace });
             episodes.push(m);
         }
@@ -144,7 +161,10 @@ fn draw_figures(dir: &Path, report: &ComparisonReport, walks: &[Walk]) -> Result
     figures::fig10_torques(&f10, walks)?;
     pb.inc(4);
     for (n, terrain, view, file) in TRAJECTORY_FIGURES {
-        let walk = walks.iter().find(|w| w.terrain.name == terrain).with_context(|| format!("no walk on terrain `{terrain}`"))?;
+        let walk = walks
+            .iter()
+            .find(|w| w.terrain.name == terrain)
+            .with_context(|| format!("no walk on terrain `{terrain}`"))?;
         match view {
             View::Side => figures::side_view(&dir.join(file), n, walk)?,
             View::Top => figures::top_view(&dir.join(file), n, walk)?,
@@ -172,20 +192,36 @@ fn fate(m: &EpisodeMetrics) -> String {
 }
 
 /// A claim that ANFFOPID has a lower `metric` than MCIWO-NN on every terrain.
-fn lower_on_every_terrain(figures: &'static str, statement: &'static str, episodes: &[EpisodeMetrics], unit: &str, metric: fn(&EpisodeMetrics) -> f64) -> Claim {
+fn lower_on_every_terrain(
+    figures: &'static str,
+    statement: &'static str,
+    episodes: &[EpisodeMetrics],
+    unit: &str,
+    metric: fn(&EpisodeMetrics) -> f64,
+) -> Claim {
     let mut holds = true;
     let mut evidence = String::new();
     for (t, a, b) in pairs(episodes) {
         let (x, y) = (metric(a), metric(b));
         holds &= x < y;
-        let _ = write!(evidence, "{t}: ANFFOPID {x:.4} vs MCIWO-NN {y:.4} {unit} ({}); ", if x < y { "lower" } else { "NOT lower" });
+        let _ = write!(
+            evidence,
+            "{t}: ANFFOPID {x:.4} vs MCIWO-NN {y:.4} {unit} ({}); ",
+            if x < y { "lower" } else { "NOT lower" }
+        );
     }
-    evidence.push_str("one unperturbed episode per pair, so no significance test; an episode that fell averages over a shorter walk.");
+    evidence.push_str(
+        "one unperturbed episode per pair, so no significance test; an episode that fell averages over a shorter walk.",
+    );
     Claim { figures, statement, holds, evidence }
 }
 
 /// "name median (p vs ISMA)" for each optimiser's `values`, and whether ISMA's median is lowest.
-fn isma_lowest(report: &ComparisonReport, unit: &str, values: fn(&crate::train::OptimizerSummary) -> &[f64]) -> (bool, String) {
+fn isma_lowest(
+    report: &ComparisonReport,
+    unit: &str,
+    values: fn(&crate::train::OptimizerSummary) -> &[f64],
+) -> (bool, String) {
     let isma = report.summaries.iter().find(|s| s.optimizer == "isma");
     let mut evidence = String::from("median over runs: ");
     for s in &report.summaries {
@@ -205,11 +241,39 @@ fn check_claims(report: &ComparisonReport, episodes: &[EpisodeMetrics]) -> Vec<C
     let (cost_holds, cost) = isma_lowest(report, "", |s| &s.best_costs);
     let (torque_holds, torque) = isma_lowest(report, " N·m", |s| &s.torque_per_run);
     vec![
-        Claim { figures: "Fig. 7", statement: "ISMA reaches the lowest cost of the five optimisers.", holds: cost_holds, evidence: format!("{cost} {}", report.verdict) },
-        Claim { figures: "Fig. 8", statement: "ISMA's controllers need the least joint torque.", holds: torque_holds, evidence: torque },
-        lower_on_every_terrain("Fig. 9", "ANFFOPID has lower joint errors than MCIWO-NN on every terrain.", episodes, "rad RMS leg error", |m| m.rms_leg_error_rad),
-        lower_on_every_terrain("Fig. 10", "ANFFOPID needs less joint torque than MCIWO-NN on every terrain.", episodes, "N·m mean |τ| legs", |m| m.mean_abs_leg_torque_nm),
-        lower_on_every_terrain("Figs. 12, 14, 15", "ANFFOPID's footsteps track the reference line better than MCIWO-NN's.", episodes, "m mean lateral deviation", |m| m.mean_lateral_deviation_m),
+        Claim {
+            figures: "Fig. 7",
+            statement: "ISMA reaches the lowest cost of the five optimisers.",
+            holds: cost_holds,
+            evidence: format!("{cost} {}", report.verdict),
+        },
+        Claim {
+            figures: "Fig. 8",
+            statement: "ISMA's controllers need the least joint torque.",
+            holds: torque_holds,
+            evidence: torque,
+        },
+        lower_on_every_terrain(
+            "Fig. 9",
+            "ANFFOPID has lower joint errors than MCIWO-NN on every terrain.",
+            episodes,
+            "rad RMS leg error",
+            |m| m.rms_leg_error_rad,
+        ),
+        lower_on_every_terrain(
+            "Fig. 10",
+            "ANFFOPID needs less joint torque than MCIWO-NN on every terrain.",
+            episodes,
+            "N·m mean |τ| legs",
+            |m| m.mean_abs_leg_torque_nm,
+        ),
+        lower_on_every_terrain(
+            "Figs. 12, 14, 15",
+            "ANFFOPID's footsteps track the reference line better than MCIWO-NN's.",
+            episodes,
+            "m mean lateral deviation",
+            |m| m.mean_lateral_deviation_m,
+        ),
         zmp_claim(episodes),
     ]
 }
@@ -219,16 +283,30 @@ fn check_claims(report: &ComparisonReport, episodes: &[EpisodeMetrics]) -> Vec<C
 fn zmp_claim(episodes: &[EpisodeMetrics]) -> Claim {
     // "Stays inside" allows 1 % of loaded steps outside: the measured ZMP jumps at every impact.
     let inside = episodes.iter().all(|m| m.zmp_inside_fraction >= 0.99);
-    let margin = |t: &str, c: &str| episodes.iter().find(|m| m.terrain == t && m.controller == c).map(|m| m.mean_zmp_margin_m);
+    let margin =
+        |t: &str, c: &str| episodes.iter().find(|m| m.terrain == t && m.controller == c).map(|m| m.mean_zmp_margin_m);
     let centred = CONTESTANTS.iter().all(|k| {
         let flat = margin("flat", k.name()).unwrap_or(f64::NEG_INFINITY);
         ["stairs-up", "stairs-down"].iter().all(|t| margin(t, k.name()).is_some_and(|m| flat > m))
     });
     let mut evidence = String::new();
     for m in episodes {
-        let _ = write!(evidence, "{} {}: inside {:.1} % of loaded steps, mean margin {:.1} mm, {}; ", m.terrain, m.controller, 100.0 * m.zmp_inside_fraction, 1000.0 * m.mean_zmp_margin_m, fate(m));
+        let _ = write!(
+            evidence,
+            "{} {}: inside {:.1} % of loaded steps, mean margin {:.1} mm, {}; ",
+            m.terrain,
+            m.controller,
+            100.0 * m.zmp_inside_fraction,
+            1000.0 * m.mean_zmp_margin_m,
+            fate(m)
+        );
     }
-    let _ = write!(evidence, "inside ≥ 99 % everywhere: {}; flat more centred than both stairs for both controllers: {}.", yes(inside), yes(centred));
+    let _ = write!(
+        evidence,
+        "inside ≥ 99 % everywhere: {}; flat more centred than both stairs for both controllers: {}.",
+        yes(inside),
+        yes(centred)
+    );
     Claim {
         figures: "Fig. 16",
         statement: "The ZMP stays inside the support polygon, closer to its centre on flat ground than on the stairs.",
@@ -257,16 +335,34 @@ fn metrics_csv(episodes: &[EpisodeMetrics]) -> String {
         let _ = writeln!(
             s,
             "{},{},{},\"{reason}\",{},{},{},{},{},{},{},{},{},{},{},{}",
-            m.terrain, m.controller, m.fell, m.sim_time_s, m.footsteps_completed, m.footsteps_planned, m.route_completed,
-            m.rms_leg_error_rad, m.mean_abs_leg_torque_nm, m.peak_torque_nm, m.zmp_inside_fraction, m.mean_zmp_margin_m,
-            m.min_zmp_margin_m, m.mean_lateral_deviation_m, m.mean_footstep_error_m
+            m.terrain,
+            m.controller,
+            m.fell,
+            m.sim_time_s,
+            m.footsteps_completed,
+            m.footsteps_planned,
+            m.route_completed,
+            m.rms_leg_error_rad,
+            m.mean_abs_leg_torque_nm,
+            m.peak_torque_nm,
+            m.zmp_inside_fraction,
+            m.mean_zmp_margin_m,
+            m.min_zmp_margin_m,
+            m.mean_lateral_deviation_m,
+            m.mean_footstep_error_m
         );
     }
     s
 }
 
 /// `report.md`: every claim with its verdict and numbers, the metrics, and the figures.
-fn report_markdown(o: &ReproduceOptions, r: &ComparisonReport, episodes: &[EpisodeMetrics], claims: &[Claim], seconds: f64) -> String {
+fn report_markdown(
+    o: &ReproduceOptions,
+    r: &ComparisonReport,
+    episodes: &[EpisodeMetrics],
+    claims: &[Claim],
+    seconds: f64,
+) -> String {
     let mut s = format!(
         "# gaitlab reproduce — paper section 6\n\nPreset `{:?}`: {} runs per optimiser, population {} × {} iterations, seed {}; \
          the controllers use the shipped weights on the whole walks. Wall-clock time {seconds:.1} s.\n\n## The paper's claims\n\n",
@@ -341,15 +437,17 @@ mod tests {
 
     #[test]
     fn a_claim_on_every_terrain_fails_when_one_terrain_contradicts_it() {
-        let mut eps: Vec<EpisodeMetrics> = TERRAINS
-            .iter()
-            .flat_map(|(t, _)| [episode(t, "anffopid", 0.01), episode(t, "mciwo-nn", 0.02)])
-            .collect();
+        let mut eps: Vec<EpisodeMetrics> =
+            TERRAINS.iter().flat_map(|(t, _)| [episode(t, "anffopid", 0.01), episode(t, "mciwo-nn", 0.02)]).collect();
         let claim = |e: &[EpisodeMetrics]| lower_on_every_terrain("Fig. 9", "", e, "rad", |m| m.rms_leg_error_rad);
         assert!(claim(&eps).holds);
         eps[4].rms_leg_error_rad = 0.03; // ANFFOPID on stairs-down
         let c = claim(&eps);
         assert!(!c.holds);
-        assert!(c.evidence.contains("stairs-down: ANFFOPID 0.0300 vs MCIWO-NN 0.0200 rad (NOT lower)"), "{}", c.evidence);
+        assert!(
+            c.evidence.contains("stairs-down: ANFFOPID 0.0300 vs MCIWO-NN 0.0200 rad (NOT lower)"),
+            "{}",
+            c.evidence
+        );
     }
 }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 
-use super::inputs::{build_controller, controller_kind, controller_params, load_model, load_terrain, duration};
+use super::inputs::{build_controller, controller_kind, controller_params, duration, load_model, load_terrain};
 use super::output::{check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
 use crate::control::params::ControllerKind;
@@ -83,7 +83,8 @@ pub fn episode(
     let mut controller = build_controller(model, kind, params)?;
     let stop = install_interrupt_flag()?;
     let steps = (config.duration.unwrap_or(gait.duration()) / config.dt).round() as u64;
-    let progress = show_progress.then(|| EpisodeProgress(bar(steps, &format!("{} {}", kind.name(), terrain.name), "steps")));
+    let progress =
+        show_progress.then(|| EpisodeProgress(bar(steps, &format!("{} {}", kind.name(), terrain.name), "steps")));
     let mut recorder = match rec {
         Some(r) => Some(EpisodeObserver::new(r, &root_of(kind), model, RECORD_EVERY)?),
         None => None,
@@ -118,7 +119,11 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     }
     let mut rec = match &o.sink {
         Some(sink) => {
-            let r = Recorder::new(sink.clone(), "gaitlab", &format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed))?;
+            let r = Recorder::new(
+                sink.clone(),
+                "gaitlab",
+                &format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed),
+            )?;
             log_world(&r, &terrain)?;
             Some(r)
         }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{controller_kind, load_model, load_terrain, duration};
+use super::inputs::{controller_kind, duration, load_model, load_terrain};
 use super::output::check_writable;
 use super::progress::bar;
 use super::simulate::plan_for;
@@ -117,7 +117,10 @@ pub fn train(o: &TrainOptions) -> Result<()> {
         extra: [
             ("population".to_string(), serde_json::json!(budget.population)),
             ("iterations".to_string(), serde_json::json!(budget.iterations)),
-            ("terrains".to_string(), serde_json::json!(walks.walks.iter().map(|(t, _)| t.name.clone()).collect::<Vec<_>>())),
+            (
+                "terrains".to_string(),
+                serde_json::json!(walks.walks.iter().map(|(t, _)| t.name.clone()).collect::<Vec<_>>()),
+            ),
             ("falls".to_string(), serde_json::json!(episodes.iter().filter(|m| m.fell).count())),
         ]
         .into_iter()
@@ -126,7 +129,12 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     ParamFile { controller: kind, values: res.best_x, provenance }
         .save(&o.out)
         .with_context(|| format!("saving {}", o.out.display()))?;
-    println!("best cost {:.4} after {} evaluations; weights written to {}", res.best_cost, res.evaluations.len(), o.out.display());
+    println!(
+        "best cost {:.4} after {} evaluations; weights written to {}",
+        res.best_cost,
+        res.evaluations.len(),
+        o.out.display()
+    );
     for m in &episodes {
         println!(
             "  {:<12} {}  RMS leg error {:.4} rad, mean |τ| legs {:.3} N·m, {} of {} footsteps",

@@ -37,11 +37,8 @@ pub fn measured_zmp(contacts: &[ContactPoint]) -> Option<Vector3<f64>> {
 
 /// Convex hull (counter-clockwise) of the loaded contact points projected on the ground plane.
 pub fn support_polygon(contacts: &[ContactPoint]) -> Vec<Vector2<f64>> {
-    let pts: Vec<Vector2<f64>> = contacts
-        .iter()
-        .filter(|c| c.force.z > LOADED_FORCE_N)
-        .map(|c| c.position.xy())
-        .collect();
+    let pts: Vec<Vector2<f64>> =
+        contacts.iter().filter(|c| c.force.z > LOADED_FORCE_N).map(|c| c.position.xy()).collect();
     polygon::convex_hull(&pts)
 }
 
@@ -74,14 +71,7 @@ mod tests {
     use super::*;
 
     fn cp(x: f64, y: f64, z: f64, f: Vector3<f64>) -> ContactPoint {
-        ContactPoint {
-            link: 0,
-            foot: 0,
-            position: Vector3::new(x, y, z),
-            normal: Vector3::z(),
-            depth: 1e-3,
-            force: f,
-        }
+        ContactPoint { link: 0, foot: 0, position: Vector3::new(x, y, z), normal: Vector3::z(), depth: 1e-3, force: f }
     }
 
     #[test]
@@ -100,10 +90,7 @@ mod tests {
     fn zmp_on_two_treads_accounts_for_horizontal_forces() {
         // Upper contact 0.03 m higher pushing forward 2 N: its moment about the lower plane
         // shifts the ZMP back by 0.03·2/20 = 3 mm.
-        let c = [
-            cp(0.0, 0.0, 0.0, Vector3::new(0.0, 0.0, 10.0)),
-            cp(0.2, 0.0, 0.03, Vector3::new(2.0, 0.0, 10.0)),
-        ];
+        let c = [cp(0.0, 0.0, 0.0, Vector3::new(0.0, 0.0, 10.0)), cp(0.2, 0.0, 0.03, Vector3::new(2.0, 0.0, 10.0))];
         let p = measured_zmp(&c).unwrap();
         assert!((p.x - (0.1 - 0.003)).abs() < 1e-15);
         assert_eq!(p.z, 0.0);

@@ -3,8 +3,8 @@
 use nalgebra::{Isometry3, Vector3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::{Pose, Rotation, Vector};
-use parry3d_f64::query::{self, ContactManifold};
 use parry3d_f64::query::details::contact_manifold_cuboid_cuboid;
+use parry3d_f64::query::{self, ContactManifold};
 use parry3d_f64::shape::{Cuboid, Shape, SharedShape};
 
 use super::force::{friction_force, normal_force, ContactParams};
@@ -64,10 +64,7 @@ pub struct ContactState {
 fn to_pose(iso: &Isometry3<f64>) -> Pose {
     let t = iso.translation.vector;
     let r = iso.rotation.coords; // (i, j, k, w)
-    Pose::from_parts(
-        Vector::new(t.x, t.y, t.z),
-        Rotation::from_xyzw(r.x, r.y, r.z, r.w),
-    )
+    Pose::from_parts(Vector::new(t.x, t.y, t.z), Rotation::from_xyzw(r.x, r.y, r.z, r.w))
 }
 
 fn to_na(v: Vector) -> Vector3<f64> {
@@ -115,9 +112,7 @@ impl ContactGeometry {
 
     /// A fresh contact state (no manifolds, no anchors).
     pub fn new_state(&self) -> ContactState {
-        ContactState {
-            manifolds: vec![ContactManifold::new(); self.feet.len() * self.boxes.len()],
-        }
+        ContactState { manifolds: vec![ContactManifold::new(); self.feet.len() * self.boxes.len()] }
     }
 
     /// The first non-foot body that touches the terrain, if any (a fall).
@@ -185,11 +180,7 @@ impl ContactGeometry {
                     let v_n = vel.dot(&normal);
                     let v_t = vel - normal * v_n;
                     let f_n = normal_force(params, depth, -v_n);
-                    let mut anchor = if pt.data.active {
-                        Vector3::from(pt.data.position)
-                    } else {
-                        position
-                    };
+                    let mut anchor = if pt.data.active { Vector3::from(pt.data.position) } else { position };
                     let f_t = if f_n > 0.0 {
                         friction_force(params, &position, &mut anchor, &v_t, &normal, friction, f_n)
                     } else {

@@ -85,19 +85,13 @@ impl Anffopid {
     }
 
     /// Builds from the 470-vector with an explicit eq. 12 gain and GL memory (samples).
-    pub fn new(
-        x: &[f64],
-        effort: &[f64],
-        gain: NonlinearGain,
-        memory: usize,
-    ) -> Result<Self, ControlError> {
+    pub fn new(x: &[f64], effort: &[f64], gain: NonlinearGain, memory: usize) -> Result<Self, ControlError> {
         check_params("anffopid", x, ANFFOPID_PARAM_COUNT)?;
         let (w1, rest) = x.split_at(NUM_RULES * NUM_COLUMNS);
         let (w2, orders) = rest.split_at(NUM_RULES);
         let (lambda, mu) = (orders[0], orders[1]);
         let fopid = Fopid::new(lambda, mu, memory)?;
-        let rule_gains =
-            std::array::from_fn(|c| std::array::from_fn(|k| G * w1[k * NUM_COLUMNS + c] * w2[k]));
+        let rule_gains = std::array::from_fn(|c| std::array::from_fn(|k| G * w1[k * NUM_COLUMNS + c] * w2[k]));
         Ok(Anffopid {
             w1: w1.to_vec(),
             w2: w2.to_vec(),
@@ -120,10 +114,7 @@ impl Anffopid {
     /// Parameters making every rule give the same gains: w1[k, 3g..3g+3] = (KP, KD, KI)_g / G,
     /// w2 = 1, so the scheduled gains equal `gains` whatever the errors (a plain FOPID).
     pub fn preset_with(gains: &[PidGains; NUM_GROUPS], lambda: f64, mu: f64) -> Vec<f64> {
-        let row: Vec<f64> = gains
-            .iter()
-            .flat_map(|g| [g.kp / G, g.kd / G, g.ki / G])
-            .collect();
+        let row: Vec<f64> = gains.iter().flat_map(|g| [g.kp / G, g.kd / G, g.ki / G]).collect();
         let mut x = row.repeat(NUM_RULES);
         x.extend(std::iter::repeat_n(1.0, NUM_RULES));
         x.extend([lambda, mu]);
@@ -132,11 +123,7 @@ impl Anffopid {
 
     /// The hand-set preset: group preset gains with λ = [`PRESET_LAMBDA`], μ = [`PRESET_MU`].
     pub fn preset() -> Vec<f64> {
-        Anffopid::preset_with(
-            &JointGroup::ALL.map(JointGroup::preset_gains),
-            PRESET_LAMBDA,
-            PRESET_MU,
-        )
+        Anffopid::preset_with(&JointGroup::ALL.map(JointGroup::preset_gains), PRESET_LAMBDA, PRESET_MU)
     }
 
     /// Bounds of the 470 parameters (see the module docs).
@@ -152,11 +139,7 @@ impl Anffopid {
     /// KP_g = Σ_k w_k·G·w1_{k,3g}·w2_k (and KD, KI from columns 3g+1, 3g+2).
     pub fn scheduled_gains(&self, w: &[f64; NUM_RULES]) -> [PidGains; NUM_GROUPS] {
         let k = |c: usize| infer(w, &self.rule_gains[c]);
-        std::array::from_fn(|g| PidGains {
-            kp: k(3 * g),
-            kd: k(3 * g + 1),
-            ki: k(3 * g + 2),
-        })
+        std::array::from_fn(|g| PidGains { kp: k(3 * g), kd: k(3 * g + 1), ki: k(3 * g + 2) })
     }
 
     /// Eqs. 18–21 literally: h_k = Σ_j w1_kj·w_k·x_j (18), Q = Σ_k w2_k·h_k (19), u = G·Q (20).
@@ -212,20 +195,13 @@ mod tests {
 
     /// Deterministic pseudo-random numbers in [0, 1) (64-bit LCG, top 53 bits).
     fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
+        *seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
         (*seed >> 11) as f64 / (1u64 << 53) as f64
     }
 
     fn random_controller(seed: &mut u64) -> Anffopid {
         let b = Anffopid::bounds();
-        let x: Vec<f64> = b
-            .lower
-            .iter()
-            .zip(&b.upper)
-            .map(|(l, u)| l + (u - l) * lcg(seed))
-            .collect();
+        let x: Vec<f64> = b.lower.iter().zip(&b.upper).map(|(l, u)| l + (u - l) * lcg(seed)).collect();
         Anffopid::from_params(&x, &[4.1; NUM_JOINTS]).unwrap()
     }
 
@@ -239,11 +215,7 @@ mod tests {
             let w = firing_strengths(&lambda);
             let gains = c.scheduled_gains(&w);
             for group in JointGroup::ALL {
-                let terms = Terms {
-                    p: lcg(&mut seed) - 0.5,
-                    d: 4.0 * lcg(&mut seed) - 2.0,
-                    i: lcg(&mut seed) - 0.5,
-                };
+                let terms = Terms { p: lcg(&mut seed) - 0.5, d: 4.0 * lcg(&mut seed) - 2.0, i: lcg(&mut seed) - 0.5 };
                 let literal = c.output_eq21(&w, &joint_inputs(group, &terms));
                 let fast = gains[group.index()].torque(&terms);
                 worst = worst.max((literal - fast).abs() / fast.abs().max(1.0));
@@ -282,24 +254,13 @@ mod tests {
         let (v, q_des, v_des) = ([0.0; 18], [0.0; 18], [0.0; 18]);
         let mut tau = [0.0; 18];
         for n in 0..400 {
-            let q: [f64; 18] =
-                std::array::from_fn(|i| 0.2 * ((n as f64) * h * 3.0 + i as f64).sin());
-            let input = ControlInput {
-                t: n as f64 * h,
-                dt: h,
-                q: &q,
-                v: &v,
-                q_des: &q_des,
-                v_des: &v_des,
-            };
+            let q: [f64; 18] = std::array::from_fn(|i| 0.2 * ((n as f64) * h * 3.0 + i as f64).sin());
+            let input = ControlInput { t: n as f64 * h, dt: h, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
             c.torques(&input, &mut tau);
             for j in 0..NUM_LEG_JOINTS {
                 let terms = fopid.terms(&mut states[j], gain.scaled(-q[j]), fopid.scales(h));
                 let want = LEG_GROUPS[j].preset_gains().torque(&terms);
-                assert!(
-                    (tau[j] - want).abs() < 1e-12 * want.abs().max(1.0),
-                    "step {n} joint {j}"
-                );
+                assert!((tau[j] - want).abs() < 1e-12 * want.abs().max(1.0), "step {n} joint {j}");
             }
         }
     }
@@ -314,10 +275,7 @@ mod tests {
         bad[ANFFOPID_PARAM_COUNT - 1] = 2.5;
         assert_eq!(
             Anffopid::from_params(&bad, &[4.1; NUM_JOINTS]),
-            Err(ControlError::FopidOrder {
-                name: "mu",
-                value: 2.5
-            })
+            Err(ControlError::FopidOrder { name: "mu", value: 2.5 })
         );
     }
 }

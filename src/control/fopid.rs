@@ -61,27 +61,17 @@ impl Fopid {
                 return Err(ControlError::FopidOrder { name, value });
             }
         }
-        Ok(Fopid {
-            derivative: GlOperator::new(mu, memory)?,
-            integral: GlOperator::new(-lambda, memory)?,
-        })
+        Ok(Fopid { derivative: GlOperator::new(mu, memory)?, integral: GlOperator::new(-lambda, memory)? })
     }
 
     /// A fresh (zero-memory) state for one joint.
     pub fn state(&self) -> FopidState {
-        FopidState {
-            derivative: self.derivative.history(),
-            integral: self.integral.history(),
-            initial: None,
-        }
+        FopidState { derivative: self.derivative.history(), integral: self.integral.history(), initial: None }
     }
 
     /// (h^(−μ), h^λ): the GL scales for step h, computed once per control step.
     pub fn scales(&self, h: f64) -> (f64, f64) {
-        (
-            h.powf(-self.derivative.order()),
-            h.powf(-self.integral.order()),
-        )
+        (h.powf(-self.derivative.order()), h.powf(-self.integral.order()))
     }
 
     /// Pushes the newest scaled error ė and returns (ė, D^μ ė, D^(−λ) ė), given [`Self::scales`].
@@ -129,11 +119,7 @@ mod tests {
         assert!((t.p - 0.118).abs() < 1e-15);
         assert!((t.d - 2.0).abs() < 1e-9);
         assert!((t.i - h * sum).abs() < 1e-15);
-        let g = PidGains {
-            kp: 10.0,
-            kd: 0.5,
-            ki: 3.0,
-        };
+        let g = PidGains { kp: 10.0, kd: 0.5, ki: 3.0 };
         assert!((g.torque(&t) - (1.18 + 1.0 + 3.0 * h * sum)).abs() < 1e-12);
     }
 
@@ -150,19 +136,7 @@ mod tests {
 
     #[test]
     fn orders_outside_zero_two_are_rejected() {
-        assert_eq!(
-            Fopid::new(0.0, 1.0, 8),
-            Err(ControlError::FopidOrder {
-                name: "lambda",
-                value: 0.0
-            })
-        );
-        assert_eq!(
-            Fopid::new(1.0, 2.0, 8),
-            Err(ControlError::FopidOrder {
-                name: "mu",
-                value: 2.0
-            })
-        );
+        assert_eq!(Fopid::new(0.0, 1.0, 8), Err(ControlError::FopidOrder { name: "lambda", value: 0.0 }));
+        assert_eq!(Fopid::new(1.0, 2.0, 8), Err(ControlError::FopidOrder { name: "mu", value: 2.0 }));
     }
 }

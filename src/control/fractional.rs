@@ -81,10 +81,7 @@ impl GlOperator {
 
     /// An empty (all-zero) history of matching length.
     pub fn history(&self) -> History {
-        History {
-            samples: vec![0.0; self.memory()],
-            head: 0,
-        }
+        History { samples: vec![0.0; self.memory()], head: 0 }
     }
 
     /// Unscaled GL sum Σ_j w_j·x_{n−j}; multiply by h^(−α) to get D^α x (lets callers compute the
@@ -105,11 +102,7 @@ impl GlOperator {
 impl History {
     /// Appends the newest sample, dropping the oldest.
     pub fn push(&mut self, x: f64) {
-        self.head = if self.head == 0 {
-            self.samples.len() - 1
-        } else {
-            self.head - 1
-        };
+        self.head = if self.head == 0 { self.samples.len() - 1 } else { self.head - 1 };
         self.samples[self.head] = x;
     }
 
@@ -140,12 +133,7 @@ pub fn short_memory_bound(order: f64, memory: usize, h: f64, bound: f64) -> f64 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0; 4];
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
     for (x, y) in ca.zip(cb) {
         for k in 0..4 {
             acc[k] += x[k] * y[k];
@@ -188,15 +176,9 @@ mod tests {
         let op = GlOperator::new(0.5, 4).unwrap();
         // w = 1, −0.5, −0.125, −0.0625
         assert_eq!(op.weights(), &[1.0, -0.5, -0.125, -0.0625]);
-        assert_eq!(
-            GlOperator::new(1.0, 4).unwrap().weights(),
-            &[1.0, -1.0, 0.0, 0.0]
-        );
+        assert_eq!(GlOperator::new(1.0, 4).unwrap().weights(), &[1.0, -1.0, 0.0, 0.0]);
         assert_eq!(GlOperator::new(0.0, 3).unwrap().weights(), &[1.0, 0.0, 0.0]);
-        assert_eq!(
-            GlOperator::new(-1.0, 3).unwrap().weights(),
-            &[1.0, 1.0, 1.0]
-        );
+        assert_eq!(GlOperator::new(-1.0, 3).unwrap().weights(), &[1.0, 1.0, 1.0]);
     }
 
     #[test]
@@ -232,19 +214,14 @@ mod tests {
                 let got = gl_at(order, 2048, h, n, |s| s.powf(k));
                 let want = power_closed_form(order, k, t);
                 let (rel, pred) = ((got - want) / want, -order * h * (k - order) / (2.0 * t));
-                assert!(
-                    (rel - pred).abs() < 0.05 * pred.abs() + 1e-6,
-                    "α={order} k={k}: {rel} vs {pred}"
-                );
+                assert!((rel - pred).abs() < 0.05 * pred.abs() + 1e-6, "α={order} k={k}: {rel} vs {pred}");
             }
             let got = gl_at(order, 2048, h, n, f64::sin);
             let want = sin_closed_form(order, t);
             assert!((got - want).abs() < 1e-3, "α={order} sin: {got} vs {want}");
         }
         // Hand value: D^0.5 t at t = 1 is 1/Γ(1.5) = 2/√π.
-        assert!(
-            (power_closed_form(0.5, 1.0, 1.0) - std::f64::consts::FRAC_2_SQRT_PI).abs() < 1e-14
-        );
+        assert!((power_closed_form(0.5, 1.0, 1.0) - std::f64::consts::FRAC_2_SQRT_PI).abs() < 1e-14);
     }
 
     #[test]
@@ -257,10 +234,7 @@ mod tests {
             let bound = short_memory_bound(order, DEFAULT_MEMORY, h, 1.0);
             let err = (got - want).abs();
             assert!(err < bound, "α={order}: error {err} above bound {bound}");
-            assert!(
-                err > 1e-3,
-                "α={order}: truncation should be visible, got {err}"
-            );
+            assert!(err > 1e-3, "α={order}: truncation should be visible, got {err}");
         }
         assert_eq!(short_memory_bound(1.0, DEFAULT_MEMORY, h, 1.0), 0.0);
         assert!((short_memory_bound(0.5, 256, 1e-3, 1.0) - 1.115_1).abs() < 1e-3);
@@ -292,10 +266,7 @@ mod tests {
 
     #[test]
     fn rejects_bad_order_and_memory() {
-        assert_eq!(
-            GlOperator::new(2.0, 8),
-            Err(ControlError::FractionalOrder(2.0))
-        );
+        assert_eq!(GlOperator::new(2.0, 8), Err(ControlError::FractionalOrder(2.0)));
         assert!(GlOperator::new(f64::NAN, 8).is_err());
         assert_eq!(GlOperator::new(0.5, 0), Err(ControlError::ZeroMemory));
     }

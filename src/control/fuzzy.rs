@@ -86,10 +86,7 @@ mod tests {
         assert_eq!(w[23], 1.0 / 12.0);
         let outputs: [f64; NUM_RULES] = std::array::from_fn(|k| k as f64);
         // Σ w_k·k = (0+3+…+33 except inputs 4, 7)/12 + (13+14)/24 + 23/12
-        let small: f64 = (0..12)
-            .filter(|j| *j != 4 && *j != 7)
-            .map(|j| 3.0 * j as f64)
-            .sum();
+        let small: f64 = (0..12).filter(|j| *j != 4 && *j != 7).map(|j| 3.0 * j as f64).sum();
         let want = small / 12.0 + 27.0 / 24.0 + 23.0 / 12.0;
         assert!((infer(&w, &outputs) - want).abs() < 1e-12);
     }

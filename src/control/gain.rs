@@ -37,12 +37,7 @@ impl Default for NonlinearGain {
     /// reading: the scaled error equals e for small errors and approaches 2e for |e| ≫ 0.5 rad,
     /// so the joint gains below keep their physical meaning near the reference.
     fn default() -> Self {
-        NonlinearGain {
-            k0: 1.0,
-            k1: 1.0,
-            k2: 2.0,
-            shape: GainShape::Magnitude,
-        }
+        NonlinearGain { k0: 1.0, k1: 1.0, k2: 2.0, shape: GainShape::Magnitude }
     }
 }
 
@@ -72,10 +67,7 @@ mod tests {
 
     #[test]
     fn eq12_at_zero_and_both_limits() {
-        let odd = NonlinearGain {
-            shape: GainShape::Odd,
-            ..Default::default()
-        };
+        let odd = NonlinearGain { shape: GainShape::Odd, ..Default::default() };
         let mag = NonlinearGain::default();
         for g in [odd, mag] {
             assert_eq!(g.gain(0.0), 1.0);
@@ -87,10 +79,7 @@ mod tests {
 
     #[test]
     fn eq12_tanh_form_matches_logistic_form_and_hand_value() {
-        let odd = NonlinearGain {
-            shape: GainShape::Odd,
-            ..Default::default()
-        };
+        let odd = NonlinearGain { shape: GainShape::Odd, ..Default::default() };
         for e in [-2.0, -0.3, 0.0, 0.1, 0.7, 3.0] {
             assert!((odd.gain(e) - logistic_form(&odd, e)).abs() < 1e-14);
         }
@@ -104,10 +93,7 @@ mod tests {
     #[test]
     fn magnitude_scaled_error_is_odd_literal_is_not() {
         let mag = NonlinearGain::default();
-        let odd = NonlinearGain {
-            shape: GainShape::Odd,
-            ..mag
-        };
+        let odd = NonlinearGain { shape: GainShape::Odd, ..mag };
         assert_eq!(mag.scaled(-0.2), -mag.scaled(0.2));
         assert!((odd.scaled(-0.2) + odd.scaled(0.2)).abs() > 0.07);
         assert!((mag.scaled(0.2) - 0.2 * (1.0 + 0.2f64.tanh())).abs() < 1e-15);

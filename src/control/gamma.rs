@@ -25,10 +25,7 @@ pub fn gamma(x: f64) -> f64 {
         PI / ((PI * x).sin() * gamma(1.0 - x))
     } else {
         let x = x - 1.0;
-        let a = COEFFS[1..]
-            .iter()
-            .enumerate()
-            .fold(COEFFS[0], |acc, (i, c)| acc + c / (x + i as f64 + 1.0));
+        let a = COEFFS[1..].iter().enumerate().fold(COEFFS[0], |acc, (i, c)| acc + c / (x + i as f64 + 1.0));
         let t = x + G + 0.5;
         (2.0 * PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
     }
@@ -56,10 +53,7 @@ mod tests {
         ];
         for (x, want) in cases {
             let got = gamma(x);
-            assert!(
-                ((got - want) / want).abs() < 1e-13,
-                "Γ({x}) = {got}, want {want}"
-            );
+            assert!(((got - want) / want).abs() < 1e-13, "Γ({x}) = {got}, want {want}");
         }
     }
 }

@@ -44,12 +44,8 @@ pub const LEG_GROUPS: [JointGroup; NUM_LEG_JOINTS] = {
 
 impl JointGroup {
     /// All groups in column order of eq. 23 (group g owns columns 3g..3g+2 of w1).
-    pub const ALL: [JointGroup; NUM_GROUPS] = [
-        JointGroup::HipPitch,
-        JointGroup::Knee,
-        JointGroup::AnklePitch,
-        JointGroup::FrontalYaw,
-    ];
+    pub const ALL: [JointGroup; NUM_GROUPS] =
+        [JointGroup::HipPitch, JointGroup::Knee, JointGroup::AnklePitch, JointGroup::FrontalYaw];
 
     /// Position g of the group in eq. 23 (its gains are columns 3g, 3g+1, 3g+2 of w1).
     pub fn index(self) -> usize {
@@ -81,26 +77,10 @@ impl JointGroup {
     /// (was 0.8) keeps the damping ratio of the stiffer loop.
     pub fn preset_gains(self) -> PidGains {
         match self {
-            JointGroup::HipPitch => PidGains {
-                kp: 40.0,
-                kd: 0.8,
-                ki: 20.0,
-            },
-            JointGroup::Knee => PidGains {
-                kp: 55.0,
-                kd: 1.2,
-                ki: 20.0,
-            },
-            JointGroup::AnklePitch => PidGains {
-                kp: 35.0,
-                kd: 0.6,
-                ki: 10.0,
-            },
-            JointGroup::FrontalYaw => PidGains {
-                kp: 45.0,
-                kd: 0.8,
-                ki: 20.0,
-            },
+            JointGroup::HipPitch => PidGains { kp: 40.0, kd: 0.8, ki: 20.0 },
+            JointGroup::Knee => PidGains { kp: 55.0, kd: 1.2, ki: 20.0 },
+            JointGroup::AnklePitch => PidGains { kp: 35.0, kd: 0.6, ki: 10.0 },
+            JointGroup::FrontalYaw => PidGains { kp: 45.0, kd: 0.8, ki: 20.0 },
         }
     }
 }

@@ -115,23 +115,13 @@ impl MciwoNn {
         let (w2, b2) = rest.split_at(NUM_OUTPUTS * NUM_HIDDEN);
         let hidden: [f64; NUM_HIDDEN] = std::array::from_fn(|h| {
             let row = &w1[h * NUM_LEG_JOINTS..(h + 1) * NUM_LEG_JOINTS];
-            (b1[h]
-                + row
-                    .iter()
-                    .zip(lambda)
-                    .map(|(w, l)| w * l / INPUT_SCALE)
-                    .sum::<f64>())
-            .tanh()
+            (b1[h] + row.iter().zip(lambda).map(|(w, l)| w * l / INPUT_SCALE).sum::<f64>()).tanh()
         });
         let out = |c: usize| {
             let row = &w2[c * NUM_HIDDEN..(c + 1) * NUM_HIDDEN];
             KMAX[c % 3] * sigmoid(b2[c] + row.iter().zip(&hidden).map(|(w, a)| w * a).sum::<f64>())
         };
-        std::array::from_fn(|g| PidGains {
-            kp: out(3 * g),
-            kd: out(3 * g + 1),
-            ki: out(3 * g + 2),
-        })
+        std::array::from_fn(|g| PidGains { kp: out(3 * g), kd: out(3 * g + 1), ki: out(3 * g + 2) })
     }
 }
 
@@ -147,18 +137,13 @@ impl Controller for MciwoNn {
     }
 
     fn torques(&mut self, input: &ControlInput, tau: &mut [f64]) {
-        let lambda: [f64; NUM_LEG_JOINTS] =
-            std::array::from_fn(|j| self.gain.scaled(input.q_des[j] - input.q[j]));
+        let lambda: [f64; NUM_LEG_JOINTS] = std::array::from_fn(|j| self.gain.scaled(input.q_des[j] - input.q[j]));
         let gains = self.scheduled_gains(&lambda);
         self.last = Some(Schedule { firing: None, gains });
         for j in 0..NUM_LEG_JOINTS {
             let prev = self.prev[j].replace(lambda[j]).unwrap_or(lambda[j]);
             self.integral[j] += input.dt * lambda[j];
-            let terms = Terms {
-                p: lambda[j],
-                d: (lambda[j] - prev) / input.dt,
-                i: self.integral[j],
-            };
+            let terms = Terms { p: lambda[j], d: (lambda[j] - prev) / input.dt, i: self.integral[j] };
             tau[j] = gains[LEG_GROUPS[j].index()].torque(&terms);
         }
         finish_step(input, tau, &self.effort);
@@ -176,11 +161,7 @@ mod tests {
     #[test]
     fn preset_outputs_the_group_gains_for_any_input() {
         let c = MciwoNn::from_params(&MciwoNn::preset(), &[4.1; NUM_JOINTS]).unwrap();
-        for lambda in [
-            [0.0; 12],
-            [0.3; 12],
-            std::array::from_fn(|j| 0.05 * j as f64 - 0.3),
-        ] {
+        for lambda in [[0.0; 12], [0.3; 12], std::array::from_fn(|j| 0.05 * j as f64 - 0.3)] {
             let gains = c.scheduled_gains(&lambda);
             for g in JointGroup::ALL {
                 let (got, want) = (gains[g.index()], g.preset_gains());
@@ -216,26 +197,13 @@ mod tests {
         let h = 1e-3;
         let k = JointGroup::Knee.preset_gains();
         q_des[3] = 0.05;
-        let input = ControlInput {
-            t: 0.0,
-            dt: h,
-            q: &q,
-            v: &v,
-            q_des: &q_des,
-            v_des: &v_des,
-        };
+        let input = ControlInput { t: 0.0, dt: h, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
         c.torques(&input, &mut tau);
         let l1 = g.scaled(0.05);
         assert!((tau[3] - (k.kp * l1 + k.ki * h * l1)).abs() < 1e-12); // no derivative kick
         let mut q_des2 = q_des;
         q_des2[3] = 0.055;
-        c.torques(
-            &ControlInput {
-                q_des: &q_des2,
-                ..input
-            },
-            &mut tau,
-        );
+        c.torques(&ControlInput { q_des: &q_des2, ..input }, &mut tau);
         let l2 = g.scaled(0.055);
         let want = k.kp * l2 + k.kd * (l2 - l1) / h + k.ki * h * (l1 + l2);
         assert!((tau[3] - want).abs() < 1e-12);

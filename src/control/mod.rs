@@ -73,14 +73,9 @@ pub struct Schedule {
 
 /// Checks and copies the 18 per-joint effort limits (N·m) a controller is built with.
 pub fn effort_limits(limits: &[f64]) -> Result<[f64; NUM_JOINTS], ControlError> {
-    let limits: [f64; NUM_JOINTS] = limits
-        .try_into()
-        .map_err(|_| ControlError::EffortLimitCount(limits.len()))?;
+    let limits: [f64; NUM_JOINTS] = limits.try_into().map_err(|_| ControlError::EffortLimitCount(limits.len()))?;
     if let Some(j) = limits.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
-        return Err(ControlError::EffortLimit {
-            joint: j,
-            value: limits[j],
-        });
+        return Err(ControlError::EffortLimit { joint: j, value: limits[j] });
     }
     Ok(limits)
 }
@@ -118,19 +113,10 @@ mod tests {
 
     #[test]
     fn effort_limits_reject_wrong_count_and_nonpositive() {
-        assert_eq!(
-            effort_limits(&[4.1; 17]),
-            Err(ControlError::EffortLimitCount(17))
-        );
+        assert_eq!(effort_limits(&[4.1; 17]), Err(ControlError::EffortLimitCount(17)));
         let mut l = [4.1; NUM_JOINTS];
         l[5] = 0.0;
-        assert_eq!(
-            effort_limits(&l),
-            Err(ControlError::EffortLimit {
-                joint: 5,
-                value: 0.0
-            })
-        );
+        assert_eq!(effort_limits(&l), Err(ControlError::EffortLimit { joint: 5, value: 0.0 }));
         assert!(effort_limits(&[4.1; NUM_JOINTS]).is_ok());
     }
 }

@@ -62,31 +62,17 @@ impl ParamBounds {
     /// True when every value lies within its bounds.
     pub fn contains(&self, x: &[f64]) -> bool {
         x.len() == self.len()
-            && x.iter()
-                .zip(self.lower.iter().zip(&self.upper))
-                .all(|(v, (lo, hi))| lo <= v && v <= hi)
+            && x.iter().zip(self.lower.iter().zip(&self.upper)).all(|(v, (lo, hi))| lo <= v && v <= hi)
     }
 }
 
 /// Checks a flat vector's length and finiteness before a controller reads it.
-pub fn check_params(
-    controller: &'static str,
-    x: &[f64],
-    expected: usize,
-) -> Result<(), ControlError> {
+pub fn check_params(controller: &'static str, x: &[f64], expected: usize) -> Result<(), ControlError> {
     if x.len() != expected {
-        return Err(ControlError::ParamCount {
-            controller,
-            expected,
-            found: x.len(),
-        });
+        return Err(ControlError::ParamCount { controller, expected, found: x.len() });
     }
     match x.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(ControlError::NonFiniteParam {
-            controller,
-            index,
-            value: x[index],
-        }),
+        Some(index) => Err(ControlError::NonFiniteParam { controller, index, value: x[index] }),
         None => Ok(()),
     }
 }
@@ -105,11 +91,7 @@ pub enum ControllerKind {
 
 impl ControllerKind {
     /// All kinds.
-    pub const ALL: [ControllerKind; 3] = [
-        ControllerKind::Anffopid,
-        ControllerKind::MciwoNn,
-        ControllerKind::Pid,
-    ];
+    pub const ALL: [ControllerKind; 3] = [ControllerKind::Anffopid, ControllerKind::MciwoNn, ControllerKind::Pid];
 
     /// Name used in files and on the command line ("anffopid", "mciwo-nn", "pid").
     pub fn name(self) -> &'static str {
@@ -273,48 +255,29 @@ impl ParamFile {
             values: self.values.iter().copied().map(Some).collect(),
             provenance: self.provenance.clone(),
         };
-        let json = serde_json::to_string_pretty(&raw).map_err(|source| ParamError::Json {
-            path: path.to_owned(),
-            source,
-        })?;
-        std::fs::write(path, json + "\n").map_err(|source| ParamError::Io {
-            path: path.to_owned(),
-            source,
-        })
+        let json =
+            serde_json::to_string_pretty(&raw).map_err(|source| ParamError::Json { path: path.to_owned(), source })?;
+        std::fs::write(path, json + "\n").map_err(|source| ParamError::Io { path: path.to_owned(), source })
     }
 
     /// Reads and validates a file for any controller kind.
     pub fn load(path: &Path) -> Result<ParamFile, ParamError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ParamError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|source| ParamError::Io { path: path.to_owned(), source })?;
         ParamFile::parse(path, &text)
     }
 
     /// Parses and validates the JSON text of a parameter file; `path` names it in errors
     /// (shipped weights compiled into the binary are parsed this way).
     pub fn parse(path: &Path, text: &str) -> Result<ParamFile, ParamError> {
-        let raw: RawParamFile = serde_json::from_str(text).map_err(|source| ParamError::Json {
-            path: path.to_owned(),
-            source,
-        })?;
+        let raw: RawParamFile =
+            serde_json::from_str(text).map_err(|source| ParamError::Json { path: path.to_owned(), source })?;
         let values = raw
             .values
             .iter()
             .enumerate()
-            .map(|(index, v)| {
-                v.filter(|x| x.is_finite()).ok_or(ParamError::NonFinite {
-                    path: path.to_owned(),
-                    index,
-                })
-            })
+            .map(|(index, v)| v.filter(|x| x.is_finite()).ok_or(ParamError::NonFinite { path: path.to_owned(), index }))
             .collect::<Result<Vec<f64>, _>>()?;
-        let file = ParamFile {
-            controller: raw.controller,
-            values,
-            provenance: raw.provenance,
-        };
+        let file = ParamFile { controller: raw.controller, values, provenance: raw.provenance };
         file.validate(path, raw.param_count)?;
         Ok(file)
     }
@@ -328,11 +291,7 @@ impl ParamFile {
     pub fn expecting(self, path: &Path, expected: ControllerKind) -> Result<ParamFile, ParamError> {
         let file = self;
         if file.controller != expected {
-            return Err(ParamError::WrongKind {
-                path: path.to_owned(),
-                expected,
-                found: file.controller,
-            });
+            return Err(ParamError::WrongKind { path: path.to_owned(), expected, found: file.controller });
         }
         Ok(file)
     }
@@ -342,19 +301,11 @@ impl ParamFile {
         let (kind, found) = (self.controller, self.values.len());
         for expected in [declared, kind.param_count()] {
             if found != expected {
-                return Err(ParamError::WrongLength {
-                    path: path.to_owned(),
-                    kind,
-                    expected,
-                    found,
-                });
+                return Err(ParamError::WrongLength { path: path.to_owned(), kind, expected, found });
             }
         }
         match self.values.iter().position(|v| !v.is_finite()) {
-            Some(index) => Err(ParamError::NonFinite {
-                path: path.to_owned(),
-                index,
-            }),
+            Some(index) => Err(ParamError::NonFinite { path: path.to_owned(), index }),
             None => Ok(()),
         }
     }
@@ -375,21 +326,14 @@ mod tests {
             assert!(b.lower.iter().zip(&b.upper).all(|(l, u)| l < u));
             assert_eq!(kind.name().parse::<ControllerKind>(), Ok(kind));
         }
-        assert_eq!(
-            "fopid".parse::<ControllerKind>(),
-            Err(ControlError::UnknownController("fopid".into()))
-        );
+        assert_eq!("fopid".parse::<ControllerKind>(), Err(ControlError::UnknownController("fopid".into())));
     }
 
     #[test]
     fn check_params_names_the_problem() {
         assert_eq!(
             check_params("pid", &[1.0; 3], 4),
-            Err(ControlError::ParamCount {
-                controller: "pid",
-                expected: 4,
-                found: 3
-            })
+            Err(ControlError::ParamCount { controller: "pid", expected: 4, found: 3 })
         );
         let e = check_params("pid", &[1.0, f64::INFINITY], 2).unwrap_err();
         assert_eq!(e.to_string(), "pid parameter 1 is not finite (inf)");

@@ -14,24 +14,13 @@ use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 /// differ between them. An arm swings 0.25 kg at ~0.08 m (≈ 0.2 N·m gravity torque) behind the
 /// 0.011 kg·m² rotor inertia: KP = 6 N·m/rad gives ~17 rad/s bandwidth and a 0.03 rad sag,
 /// KD = 0.3 N·m·s/rad (with 0.05 passive damping) a damping ratio of about 0.6.
-pub const ARM_GAINS: PidGains = PidGains {
-    kp: 6.0,
-    kd: 0.3,
-    ki: 0.0,
-};
+pub const ARM_GAINS: PidGains = PidGains { kp: 6.0, kd: 0.3, ki: 0.0 };
 
 /// Writes the arm PD torques τ_i = KP·(q_des − q) + KD·(v_des − v) for joints 12..17
 /// (unsaturated; the caller saturates all 18).
 pub fn arm_pd(input: &ControlInput, tau: &mut [f64]) {
-    for (t, i) in tau[NUM_LEG_JOINTS..NUM_JOINTS]
-        .iter_mut()
-        .zip(NUM_LEG_JOINTS..)
-    {
-        let terms = Terms {
-            p: input.q_des[i] - input.q[i],
-            d: input.v_des[i] - input.v[i],
-            i: 0.0,
-        };
+    for (t, i) in tau[NUM_LEG_JOINTS..NUM_JOINTS].iter_mut().zip(NUM_LEG_JOINTS..) {
+        let terms = Terms { p: input.q_des[i] - input.q[i], d: input.v_des[i] - input.v[i], i: 0.0 };
         *t = ARM_GAINS.torque(&terms);
     }
 }
@@ -51,21 +40,13 @@ pub struct Pid {
 impl Pid {
     /// A PID with the given per-leg-joint gains and 18 effort limits (N·m).
     pub fn new(gains: [PidGains; NUM_LEG_JOINTS], effort: &[f64]) -> Result<Self, ControlError> {
-        Ok(Pid {
-            gains,
-            effort: effort_limits(effort)?,
-            integral: [0.0; NUM_LEG_JOINTS],
-        })
+        Ok(Pid { gains, effort: effort_limits(effort)?, integral: [0.0; NUM_LEG_JOINTS] })
     }
 
     /// Builds from the flat vector [KP_0, KD_0, KI_0, …, KP_11, KD_11, KI_11].
     pub fn from_params(x: &[f64], effort: &[f64]) -> Result<Self, ControlError> {
         super::params::check_params("pid", x, PID_PARAM_COUNT)?;
-        let gains = std::array::from_fn(|j| PidGains {
-            kp: x[3 * j],
-            kd: x[3 * j + 1],
-            ki: x[3 * j + 2],
-        });
+        let gains = std::array::from_fn(|j| PidGains { kp: x[3 * j], kd: x[3 * j + 1], ki: x[3 * j + 2] });
         Pid::new(gains, effort)
     }
 
@@ -105,11 +86,7 @@ impl Controller for Pid {
         for (j, t) in tau[..NUM_LEG_JOINTS].iter_mut().enumerate() {
             let e = input.q_des[j] - input.q[j];
             self.integral[j] += e * input.dt;
-            let terms = Terms {
-                p: e,
-                d: input.v_des[j] - input.v[j],
-                i: self.integral[j],
-            };
+            let terms = Terms { p: e, d: input.v_des[j] - input.v[j], i: self.integral[j] };
             *t = self.gains[j].torque(&terms);
         }
         finish_step(input, tau, &self.effort);
@@ -129,14 +106,7 @@ mod tests {
         v_des[3] = 0.5;
         q[14] = -0.2; // elbow: arm PD pulls back to 0
         let mut tau = [0.0; 18];
-        let input = ControlInput {
-            t: 0.0,
-            dt: 1e-3,
-            q: &q,
-            v: &v,
-            q_des: &q_des,
-            v_des: &v_des,
-        };
+        let input = ControlInput { t: 0.0, dt: 1e-3, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
         pid.torques(&input, &mut tau);
         assert!((tau[3] - (k.kp * 0.05 + k.kd * 0.5 + k.ki * 0.05 * 1e-3)).abs() < 1e-12);
         assert!((tau[14] - 1.2).abs() < 1e-12);
@@ -145,11 +115,6 @@ mod tests {
         q2[14] = -1.0; // 6 N·m requested, saturated
         pid.torques(&ControlInput { q: &q2, ..input }, &mut tau);
         assert_eq!(tau[14], 4.1);
-        assert_eq!(
-            Pid::from_params(&pid.params(), &[4.1; 18])
-                .unwrap()
-                .params(),
-            Pid::preset()
-        );
+        assert_eq!(Pid::from_params(&pid.params(), &[4.1; 18]).unwrap().params(), Pid::preset());
     }
 }

@@ -57,7 +57,13 @@ impl RouteFrame {
 
 /// Sole pose at (x, y) with the route's yaw, on the surface under it; the whole sole rectangle
 /// must rest on one flat surface (checked at its corners).
-fn sole_on_terrain(terrain: &Terrain, geom: &LegGeometry, xy: Vector2<f64>, yaw: f64, index: usize) -> Result<Isometry3<f64>, GaitError> {
+fn sole_on_terrain(
+    terrain: &Terrain,
+    geom: &LegGeometry,
+    xy: Vector2<f64>,
+    yaw: f64,
+    index: usize,
+) -> Result<Isometry3<f64>, GaitError> {
     let rot = UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw);
     let z = terrain.height_at(xy.x, xy.y);
     if !z.is_finite() {
@@ -96,7 +102,8 @@ fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Res
     let climb = if stairs.direction == StairDirection::Up { stairs.rise } else { 0.0 };
     let rise_limit = hip_height - params.apex_clearance(climb) - shortest_vertical;
     if stairs.rise > rise_limit {
-        let reason = "h − apex clearance (ascent_step_height up, step_height down) − √(l_min² − (step_width − hip_offset_y)²), \
+        let reason =
+            "h − apex clearance (ascent_step_height up, step_height down) − √(l_min² − (step_width − hip_offset_y)²), \
             h = com_height − com_offset.z − sole_depth, \
             l_min = √(thigh² + shank² + 2·thigh·shank·cos(knee_max)) (swing foot lifted under the hip)";
         return Err(GaitError::RiseTooHigh { rise: stairs.rise, limit: rise_limit, reason });
@@ -191,7 +198,8 @@ mod tests {
 
     #[test]
     fn rise_limit_follows_the_leg_lengths() {
-        let stairs = Stairs { start_x: 0.15, rise: 0.03, tread: 0.16, width: 0.6, count: 4, direction: StairDirection::Up };
+        let stairs =
+            Stairs { start_x: 0.15, rise: 0.03, tread: 0.16, width: 0.6, count: 4, direction: StairDirection::Up };
         let (p, g) = (GaitParams::default(), LegGeometry::default());
         assert!(check_stairs(&stairs, &p, &g).is_ok());
         // Hand value: hip height 0.21 − 0.03 − 0.03 = 0.15; shortest leg at knee 2.3:

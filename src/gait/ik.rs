@@ -29,7 +29,8 @@ use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 /// Pose of the sole centre of `side` in the world for leg joint angles `q` (SPEC order: hip
 /// yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll) and the torso pose `torso`.
 pub fn leg_fk(geom: &LegGeometry, side: Side, torso: &Isometry3<f64>, q: &[f64; 6]) -> Isometry3<f64> {
-    let rot = |axis: Vector3<f64>, angle: f64| UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), angle);
+    let rot =
+        |axis: Vector3<f64>, angle: f64| UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), angle);
     let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
     let hip = torso * Isometry3::from_parts(Translation3::from(geom.hip_in_torso(side)), UnitQuaternion::identity());
     let thigh = hip * rot(z, q[0]) * rot(x, q[1]) * rot(y, q[2]);
@@ -44,7 +45,12 @@ pub fn leg_fk(geom: &LegGeometry, side: Side, torso: &Isometry3<f64>, q: &[f64; 
 /// # Errors
 /// [`IkError::OutOfReach`] if the ankle is farther from the hip than the straight leg,
 /// [`IkError::JointLimit`] naming the first joint outside `geom.leg_limits`.
-pub fn leg_ik(geom: &LegGeometry, side: Side, torso: &Isometry3<f64>, sole: &Isometry3<f64>) -> Result<[f64; 6], IkError> {
+pub fn leg_ik(
+    geom: &LegGeometry,
+    side: Side,
+    torso: &Isometry3<f64>,
+    sole: &Isometry3<f64>,
+) -> Result<[f64; 6], IkError> {
     let q = leg_ik_unlimited(geom, torso, sole, side)?;
     let names = &LEG_JOINT_NAMES[side.leg_offset() / 6];
     for ((&value, &(lo, hi)), &joint) in q.iter().zip(&geom.leg_limits).zip(names) {
@@ -57,7 +63,12 @@ pub fn leg_ik(geom: &LegGeometry, side: Side, torso: &Isometry3<f64>, sole: &Iso
 
 /// [`leg_ik`] without the joint-limit check (the planner uses it to see how far a swing foot
 /// must be tilted to keep the ankle in range).
-pub(crate) fn leg_ik_unlimited(geom: &LegGeometry, torso: &Isometry3<f64>, sole: &Isometry3<f64>, side: Side) -> Result<[f64; 6], IkError> {
+pub(crate) fn leg_ik_unlimited(
+    geom: &LegGeometry,
+    torso: &Isometry3<f64>,
+    sole: &Isometry3<f64>,
+    side: Side,
+) -> Result<[f64; 6], IkError> {
     let (a, b) = (geom.thigh, geom.shank);
     let hip = torso * nalgebra::Point3::from(geom.hip_in_torso(side));
     let ankle = sole * nalgebra::Point3::new(0.0, 0.0, geom.sole_depth);

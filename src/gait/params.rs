@@ -89,7 +89,11 @@ impl GaitParams {
     /// Swing apex clearance (m) of a swing that climbs `rise` (m): `ascent_step_height` when
     /// it goes up, `step_height` otherwise.
     pub fn apex_clearance(&self, rise: f64) -> f64 {
-        if rise > 1e-9 { self.ascent_step_height } else { self.step_height }
+        if rise > 1e-9 {
+            self.ascent_step_height
+        } else {
+            self.step_height
+        }
     }
 
     /// Double-support duration (s) without stairs.

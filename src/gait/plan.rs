@@ -93,7 +93,14 @@ fn set_arms(rows: &mut [Row], params: &GaitParams) {
     let gain = if max_spread > 1e-9 { params.arm_swing / max_spread } else { 0.0 };
     for row in rows {
         let s = gain * spread(&row.q);
-        row.q[12..18].copy_from_slice(&[-s, params.shoulder_roll, params.elbow, s, -params.shoulder_roll, params.elbow]);
+        row.q[12..18].copy_from_slice(&[
+            -s,
+            params.shoulder_roll,
+            params.elbow,
+            s,
+            -params.shoulder_roll,
+            params.elbow,
+        ]);
     }
 }
 
@@ -121,7 +128,10 @@ pub fn plan(terrain: &Terrain, params: &GaitParams, robot: &LegGeometry) -> Resu
         preview.track(&r, Vector3::new(r[0], 0.0, 0.0))
     };
     let (cx, cy) = (axis(0), axis(1));
-    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), terrain.route.direction().y.atan2(terrain.route.direction().x));
+    let yaw = UnitQuaternion::from_axis_angle(
+        &Vector3::z_axis(),
+        terrain.route.direction().y.atan2(terrain.route.direction().x),
+    );
     let mut rows = Vec::with_capacity(n);
     for (i, &t) in times.iter().enumerate() {
         let com = Vector3::new(cx[i].x, cy[i].x, timeline.base_z(t) + params.com_height);
@@ -147,7 +157,8 @@ pub fn plan(terrain: &Terrain, params: &GaitParams, robot: &LegGeometry) -> Resu
         let span = (b - a).max(1) as f64 * PREVIEW_DT;
         rows[i].v = std::array::from_fn(|j| (rows[b].q[j] - rows[a].q[j]) / span);
     }
-    let footsteps = steps.steps.iter().map(|s: &Step| Footstep { side: s.side, pose: s.to, time: s.touchdown }).collect();
+    let footsteps =
+        steps.steps.iter().map(|s: &Step| Footstep { side: s.side, pose: s.to, time: s.touchdown }).collect();
     let foot_size = Vector2::new(robot.foot_length, robot.foot_width);
     Ok(GaitPlan { rows, footsteps, swings, duration: steps.duration, foot_size })
 }

@@ -109,7 +109,8 @@ mod tests {
             let plan = plan_footsteps(&terrain, &params, &geom).unwrap();
             let mut worst = f64::INFINITY;
             for step in &plan.steps {
-                let swing = SwingTrajectory::new(step, params.apex_clearance(step.to.translation.z - step.from.translation.z));
+                let swing =
+                    SwingTrajectory::new(step, params.apex_clearance(step.to.translation.z - step.from.translation.z));
                 for i in 1..200 {
                     let t = step.lift_off + (step.touchdown - step.lift_off) * i as f64 / 200.0;
                     let pose = swing.pose(t);
@@ -136,10 +137,13 @@ mod tests {
             let half = 0.5 * geom.foot_length + params.nose_clearance;
             let mut worst = f64::INFINITY;
             for step in plan.steps.iter().filter(|s| s.from.translation.z != s.to.translation.z) {
-                let swing = SwingTrajectory::new(step, params.apex_clearance(step.to.translation.z - step.from.translation.z));
+                let swing =
+                    SwingTrajectory::new(step, params.apex_clearance(step.to.translation.z - step.from.translation.z));
                 for i in 0..=400 {
                     let p = swing.pose(step.lift_off + (step.touchdown - step.lift_off) * i as f64 / 400.0).translation;
-                    let ground = (0..=50).map(|k| terrain.height_at(p.x - half + 2.0 * half * k as f64 / 50.0, p.y)).fold(f64::NEG_INFINITY, f64::max);
+                    let ground = (0..=50)
+                        .map(|k| terrain.height_at(p.x - half + 2.0 * half * k as f64 / 50.0, p.y))
+                        .fold(f64::NEG_INFINITY, f64::max);
                     worst = worst.min(p.z - ground);
                 }
             }

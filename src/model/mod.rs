@@ -42,10 +42,7 @@ pub struct ModelOptions {
 
 impl Default for ModelOptions {
     fn default() -> Self {
-        Self {
-            armature: 0.011,
-            floating_base: true,
-        }
+        Self { armature: 0.011, floating_base: true }
     }
 }
 
@@ -109,15 +106,10 @@ pub struct Model {
 
 impl Model {
     /// Loads a model from a URDF file.
-    pub fn from_urdf_file(
-        path: impl AsRef<Path>,
-        options: &ModelOptions,
-    ) -> Result<Model, ModelError> {
+    pub fn from_urdf_file(path: impl AsRef<Path>, options: &ModelOptions) -> Result<Model, ModelError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|source| ModelError::Read { path: path.to_path_buf(), source })?;
         urdf::parse(&text, &format!("`{}`", path.display()), options)
     }
 

@@ -9,16 +9,9 @@ use crate::spatial::{Inertia, Se3};
 
 /// Parses URDF text; `origin` names the source in error messages.
 pub(super) fn parse(text: &str, origin: &str, options: &ModelOptions) -> Result<Model, ModelError> {
-    let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Malformed {
-        origin: origin.to_owned(),
-        message: e.to_string(),
-    })?;
-    Builder {
-        robot: &robot,
-        origin,
-        options,
-    }
-    .build()
+    let robot = urdf_rs::read_from_string(text)
+        .map_err(|e| ModelError::Malformed { origin: origin.to_owned(), message: e.to_string() })?;
+    Builder { robot: &robot, origin, options }.build()
 }
 
 /// How a URDF link reached in the depth-first walk attaches to the model.
@@ -28,11 +21,7 @@ enum Attach {
     /// Rigidly part of model link `link`, at `placement` in that link's frame (fixed joints).
     Merge { link: usize, placement: Se3 },
     /// Starts a new model link below `parent`, moved by `joint`.
-    NewLink {
-        parent: usize,
-        placement: Se3,
-        joint: Joint,
-    },
+    NewLink { parent: usize, placement: Se3, joint: Joint },
 }
 
 struct Builder<'a> {
@@ -55,12 +44,10 @@ impl Builder<'_> {
         let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
         for (j, joint) in robot.joints.iter().enumerate() {
             let lookup = |name: &str| {
-                index.get(name).copied().ok_or_else(|| {
-                    self.not_a_tree(format!(
-                        "joint `{}` refers to unknown link `{name}`",
-                        joint.name
-                    ))
-                })
+                index
+                    .get(name)
+                    .copied()
+                    .ok_or_else(|| self.not_a_tree(format!("joint `{}` refers to unknown link `{name}`", joint.name)))
             };
             let (parent, child) = (lookup(&joint.parent.link)?, lookup(&joint.child.link)?);
             if let Some(other) = parent_joint[child].replace(j) {
@@ -71,14 +58,9 @@ impl Builder<'_> {
             }
             children[parent].push(j);
         }
-        let roots: Vec<usize> = (0..robot.links.len())
-            .filter(|&i| parent_joint[i].is_none())
-            .collect();
+        let roots: Vec<usize> = (0..robot.links.len()).filter(|&i| parent_joint[i].is_none()).collect();
         let [root] = roots[..] else {
-            let names: Vec<&str> = roots
-                .iter()
-                .map(|&i| robot.links[i].name.as_str())
-                .collect();
+            let names: Vec<&str> = roots.iter().map(|&i| robot.links[i].name.as_str()).collect();
             return Err(self.not_a_tree(format!("expected exactly one root link, found {names:?}")));
         };
 
@@ -93,20 +75,10 @@ impl Builder<'_> {
             let source = &robot.links[urdf_link];
             let (link, placement) = match attach {
                 Attach::Merge { link, placement } => (link, placement),
-                Attach::Root => (
-                    push_link(&mut links, source, None, Se3::identity()),
-                    Se3::identity(),
-                ),
-                Attach::NewLink {
-                    parent,
-                    placement,
-                    joint,
-                } => {
+                Attach::Root => (push_link(&mut links, source, None, Se3::identity()), Se3::identity()),
+                Attach::NewLink { parent, placement, joint } => {
                     joints.push(joint);
-                    (
-                        push_link(&mut links, source, Some(parent), placement),
-                        Se3::identity(),
-                    )
+                    (push_link(&mut links, source, Some(parent), placement), Se3::identity())
                 }
             };
             self.merge_link(&mut links[link], source, &placement)?;
@@ -115,15 +87,8 @@ impl Builder<'_> {
                 let joint = &robot.joints[j];
                 let offset = placement * pose_to_se3(&joint.origin);
                 let attach = match self.actuated_joint(joint)? {
-                    None => Attach::Merge {
-                        link,
-                        placement: offset,
-                    },
-                    Some(joint) => Attach::NewLink {
-                        parent: link,
-                        placement: offset,
-                        joint,
-                    },
+                    None => Attach::Merge { link, placement: offset },
+                    Some(joint) => Attach::NewLink { parent: link, placement: offset, joint },
                 };
                 stack.push((index[joint.child.link.as_str()], attach));
             }
@@ -156,10 +121,7 @@ impl Builder<'_> {
     }
 
     fn not_a_tree(&self, problem: String) -> ModelError {
-        ModelError::NotATree {
-            origin: self.origin.to_owned(),
-            problem,
-        }
+        ModelError::NotATree { origin: self.origin.to_owned(), problem }
     }
 
     /// `None` for a fixed joint, the actuated joint for revolute/continuous, else an error.
@@ -189,32 +151,20 @@ impl Builder<'_> {
         Ok(Some(Joint {
             name: joint.name.clone(),
             axis: Unit::new_normalize(axis),
-            limits: JointLimits {
-                lower,
-                upper,
-                effort: joint.limit.effort,
-                velocity: joint.limit.velocity,
-            },
+            limits: JointLimits { lower, upper, effort: joint.limit.effort, velocity: joint.limit.velocity },
             damping: joint.dynamics.as_ref().map_or(0.0, |d| d.damping),
             armature: self.options.armature,
         }))
     }
 
     /// Adds a URDF link's inertia and collision shapes, placed at `placement`, to `link`.
-    fn merge_link(
-        &self,
-        link: &mut Link,
-        source: &urdf_rs::Link,
-        placement: &Se3,
-    ) -> Result<(), ModelError> {
+    fn merge_link(&self, link: &mut Link, source: &urdf_rs::Link, placement: &Se3) -> Result<(), ModelError> {
         let inertial = &source.inertial;
         let i = &inertial.inertia;
-        let tensor = Matrix3::new(
-            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
-        );
+        let tensor = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
         // URDF gives the tensor in the <inertial><origin> frame, whose origin is the COM.
-        let in_link = Inertia::new(inertial.mass.value, Vector3::zeros(), tensor)
-            .transformed(&pose_to_se3(&inertial.origin));
+        let in_link =
+            Inertia::new(inertial.mass.value, Vector3::zeros(), tensor).transformed(&pose_to_se3(&inertial.origin));
         link.inertia = link.inertia + in_link.transformed(placement);
         let iso = placement.to_isometry();
         for collision in &source.collision {
@@ -226,11 +176,7 @@ impl Builder<'_> {
     }
 
     /// The shape and the rotation from parry's axis convention to URDF's (cylinders: y → z).
-    fn shape(
-        &self,
-        link: &str,
-        geometry: &urdf_rs::Geometry,
-    ) -> Result<(Shape, Isometry3<f64>), ModelError> {
+    fn shape(&self, link: &str, geometry: &urdf_rs::Geometry) -> Result<(Shape, Isometry3<f64>), ModelError> {
         use urdf_rs::Geometry;
         let unsupported = |problem: String| ModelError::UnsupportedGeometry {
             origin: self.origin.to_owned(),
@@ -240,28 +186,17 @@ impl Builder<'_> {
         let positive = |values: &[f64]| values.iter().all(|v| v.is_finite() && *v > 0.0);
         let identity = Isometry3::identity();
         match geometry {
-            Geometry::Box { size } if positive(&size.0) => Ok((
-                Shape::Cuboid {
-                    half_extents: Vector3::from(size.0) / 2.0,
-                },
-                identity,
-            )),
+            Geometry::Box { size } if positive(&size.0) => {
+                Ok((Shape::Cuboid { half_extents: Vector3::from(size.0) / 2.0 }, identity))
+            }
             Geometry::Cylinder { radius, length } if positive(&[*radius, *length]) => {
                 let turn = Isometry3::rotation(Vector3::x() * FRAC_PI_2);
-                Ok((
-                    Shape::Cylinder {
-                        half_height: length / 2.0,
-                        radius: *radius,
-                    },
-                    turn,
-                ))
+                Ok((Shape::Cylinder { half_height: length / 2.0, radius: *radius }, turn))
             }
-            Geometry::Sphere { radius } if positive(&[*radius]) => {
-                Ok((Shape::Sphere { radius: *radius }, identity))
+            Geometry::Sphere { radius } if positive(&[*radius]) => Ok((Shape::Sphere { radius: *radius }, identity)),
+            Geometry::Box { .. } | Geometry::Cylinder { .. } | Geometry::Sphere { .. } => {
+                Err(unsupported(format!("non-positive dimensions in {geometry:?}")))
             }
-            Geometry::Box { .. } | Geometry::Cylinder { .. } | Geometry::Sphere { .. } => Err(
-                unsupported(format!("non-positive dimensions in {geometry:?}")),
-            ),
             Geometry::Capsule { .. } => Err(unsupported("capsule".to_owned())),
             Geometry::Mesh { filename, .. } => Err(unsupported(format!("mesh `{filename}`"))),
         }
@@ -269,19 +204,8 @@ impl Builder<'_> {
 }
 
 /// Appends an empty model link (its URDF contents are merged next) and returns its index.
-fn push_link(
-    links: &mut Vec<Link>,
-    source: &urdf_rs::Link,
-    parent: Option<usize>,
-    placement: Se3,
-) -> usize {
-    links.push(Link {
-        name: source.name.clone(),
-        parent,
-        placement,
-        inertia: Inertia::default(),
-        shapes: Vec::new(),
-    });
+fn push_link(links: &mut Vec<Link>, source: &urdf_rs::Link, parent: Option<usize>, placement: Se3) -> usize {
+    links.push(Link { name: source.name.clone(), parent, placement, inertia: Inertia::default(), shapes: Vec::new() });
     links.len() - 1
 }
 

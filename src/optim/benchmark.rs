@@ -82,19 +82,15 @@ impl TestFunction {
 
     /// The SMA paper's number, 1 … 13.
     pub fn number(self) -> usize {
-        Self::ALL
-            .iter()
-            .position(|&f| f == self)
-            .map_or(0, |i| i + 1)
+        Self::ALL.iter().position(|&f| f == self).map_or(0, |i| i + 1)
     }
 
     /// The standard search interval, the same in every dimension.
     pub fn domain(self) -> (f64, f64) {
         match self {
-            TestFunction::Sphere
-            | TestFunction::Schwefel12
-            | TestFunction::Schwefel221
-            | TestFunction::Step => (-100.0, 100.0),
+            TestFunction::Sphere | TestFunction::Schwefel12 | TestFunction::Schwefel221 | TestFunction::Step => {
+                (-100.0, 100.0)
+            }
             TestFunction::Schwefel222 => (-10.0, 10.0),
             TestFunction::Rosenbrock => (-30.0, 30.0),
             TestFunction::Quartic => (-1.28, 1.28),
@@ -140,23 +136,16 @@ impl TestFunction {
                 })
                 .sum(),
             TestFunction::Schwefel221 => x.iter().fold(0.0, |m, v| m.max(v.abs())),
-            TestFunction::Rosenbrock => x
-                .windows(2)
-                .map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (w[0] - 1.0).powi(2))
-                .sum(),
+            TestFunction::Rosenbrock => {
+                x.windows(2).map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (w[0] - 1.0).powi(2)).sum()
+            }
             TestFunction::Step => x.iter().map(|v| (v + 0.5).floor().powi(2)).sum(),
             TestFunction::Quartic => {
-                x.iter()
-                    .enumerate()
-                    .map(|(i, v)| (i + 1) as f64 * v.powi(4))
-                    .sum::<f64>()
+                x.iter().enumerate().map(|(i, v)| (i + 1) as f64 * v.powi(4)).sum::<f64>()
                     + quartic_noise(x, noise_seed)
             }
             TestFunction::Schwefel226 => x.iter().map(|v| -v * v.abs().sqrt().sin()).sum(),
-            TestFunction::Rastrigin => x
-                .iter()
-                .map(|v| v * v - 10.0 * (2.0 * PI * v).cos() + 10.0)
-                .sum(),
+            TestFunction::Rastrigin => x.iter().map(|v| v * v - 10.0 * (2.0 * PI * v).cos() + 10.0).sum(),
             TestFunction::Ackley => {
                 let square = x.iter().map(|v| v * v).sum::<f64>() / n;
                 let cosine = x.iter().map(|v| (2.0 * PI * v).cos()).sum::<f64>() / n;
@@ -164,27 +153,19 @@ impl TestFunction {
             }
             TestFunction::Griewank => {
                 let sum = x.iter().map(|v| v * v).sum::<f64>() / 4000.0;
-                let product: f64 = x
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| (v / ((i + 1) as f64).sqrt()).cos())
-                    .product();
+                let product: f64 = x.iter().enumerate().map(|(i, v)| (v / ((i + 1) as f64).sqrt()).cos()).product();
                 sum - product + 1.0
             }
             TestFunction::Penalized1 => {
                 let y: Vec<f64> = x.iter().map(|v| 1.0 + (v + 1.0) / 4.0).collect();
-                let inner: f64 = y
-                    .windows(2)
-                    .map(|w| (w[0] - 1.0).powi(2) * (1.0 + 10.0 * (PI * w[1]).sin().powi(2)))
-                    .sum();
+                let inner: f64 =
+                    y.windows(2).map(|w| (w[0] - 1.0).powi(2) * (1.0 + 10.0 * (PI * w[1]).sin().powi(2))).sum();
                 let last = y[y.len() - 1] - 1.0;
                 PI / n * (10.0 * (PI * y[0]).sin().powi(2) + inner + last * last) + penalty(x, 10.0)
             }
             TestFunction::Penalized2 => {
-                let inner: f64 = x
-                    .windows(2)
-                    .map(|w| (w[0] - 1.0).powi(2) * (1.0 + (3.0 * PI * w[1]).sin().powi(2)))
-                    .sum();
+                let inner: f64 =
+                    x.windows(2).map(|w| (w[0] - 1.0).powi(2) * (1.0 + (3.0 * PI * w[1]).sin().powi(2))).sum();
                 let last = x[x.len() - 1];
                 0.1 * ((3.0 * PI * x[0]).sin().powi(2)
                     + inner
@@ -202,15 +183,7 @@ const SCHWEFEL_226_MIN: f64 = 418.982_887_272_433_8;
 
 /// F12/F13's boundary penalty `Σ u(x_i, a, 100, 4)`, `u = 100(|x| − a)⁴` outside [−a, a], else 0.
 fn penalty(x: &[f64], a: f64) -> f64 {
-    x.iter()
-        .map(|v| {
-            if v.abs() > a {
-                100.0 * (v.abs() - a).powi(4)
-            } else {
-                0.0
-            }
-        })
-        .sum()
+    x.iter().map(|v| if v.abs() > a { 100.0 * (v.abs() - a).powi(4) } else { 0.0 }).sum()
 }
 
 /// F7's noise term in [0, 1): a hash of `noise_seed` and the bits of `x` (SplitMix64).
@@ -218,9 +191,7 @@ fn penalty(x: &[f64], a: f64) -> f64 {
 /// A pure function of the point rather than a shared generator, so that parallel evaluation in
 /// any order and any thread count gives the same costs.
 pub fn quartic_noise(x: &[f64], noise_seed: u64) -> f64 {
-    let hash = x
-        .iter()
-        .fold(splitmix64(noise_seed), |h, v| splitmix64(h ^ v.to_bits()));
+    let hash = x.iter().fold(splitmix64(noise_seed), |h, v| splitmix64(h ^ v.to_bits()));
     (hash >> 11) as f64 / (1u64 << 53) as f64
 }
 
@@ -303,11 +274,7 @@ impl Problem {
                 }
             })
             .collect();
-        Ok(Problem {
-            benchmark,
-            offset,
-            noise_seed,
-        })
+        Ok(Problem { benchmark, offset, noise_seed })
     }
 
     /// Number of dimensions.
@@ -318,20 +285,13 @@ impl Problem {
     /// The search box (the function's domain in every dimension).
     pub fn bounds(&self) -> Bounds {
         let (lower, upper) = self.benchmark.function.domain();
-        Bounds {
-            lower: vec![lower; self.dim()],
-            upper: vec![upper; self.dim()],
-        }
+        Bounds { lower: vec![lower; self.dim()], upper: vec![upper; self.dim()] }
     }
 
     /// The cost at `x`.
     pub fn cost(&self, x: &[f64]) -> f64 {
         let (lower, upper) = self.benchmark.function.domain();
-        let unshifted: Vec<f64> = x
-            .iter()
-            .zip(&self.offset)
-            .map(|(v, o)| (v - o).clamp(lower, upper))
-            .collect();
+        let unshifted: Vec<f64> = x.iter().zip(&self.offset).map(|(v, o)| (v - o).clamp(lower, upper)).collect();
         self.benchmark.function.value(&unshifted, self.noise_seed)
     }
 
@@ -394,8 +354,7 @@ pub fn benchmark_report(
         let problem = Problem::new(benchmark, dim, run_seed)?;
         optimum = problem.optimum_value();
         let objective = |x: &[f64]| problem.cost(x);
-        best_costs
-            .push(run(kind, &objective, &problem.bounds(), budget, run_seed, None)?.best_cost);
+        best_costs.push(run(kind, &objective, &problem.bounds(), budget, run_seed, None)?.best_cost);
     }
     Ok(BenchmarkReport {
         kind,
@@ -423,20 +382,13 @@ mod tests {
                 let problem = Problem::new(Benchmark { function, shifted }, 30, 11).unwrap();
                 let x = problem.optimum_x();
                 let bounds = problem.bounds();
-                assert!(x
-                    .iter()
-                    .zip(&bounds.lower)
-                    .zip(&bounds.upper)
-                    .all(|((v, lo), hi)| lo <= v && v <= hi));
+                assert!(x.iter().zip(&bounds.lower).zip(&bounds.upper).all(|((v, lo), hi)| lo <= v && v <= hi));
                 let expected = match function {
                     TestFunction::Quartic => quartic_noise(&vec![0.0; 30], 11),
                     _ => problem.optimum_value(),
                 };
                 let value = problem.cost(&x);
-                assert!(
-                    (value - expected).abs() < 1e-9,
-                    "{function:?} shifted={shifted}: {value} vs {expected}"
-                );
+                assert!((value - expected).abs() < 1e-9, "{function:?} shifted={shifted}: {value} vs {expected}");
             }
         }
     }
@@ -453,10 +405,7 @@ mod tests {
         assert!((TestFunction::Rastrigin.value(&[0.5], 0) - 20.25).abs() < 1e-12);
         assert!((TestFunction::Griewank.value(&[PI * 1000.0], 0) - PI * PI * 250.0).abs() < 1e-9);
         // Ackley at (1, 1): −20e^{−0.2} − e + 20 + e.
-        assert!(
-            (TestFunction::Ackley.value(&[1.0, 1.0], 0) - (20.0 - 20.0 * (-0.2f64).exp())).abs()
-                < 1e-12
-        );
+        assert!((TestFunction::Ackley.value(&[1.0, 1.0], 0) - (20.0 - 20.0 * (-0.2f64).exp())).abs() < 1e-12);
         assert_eq!(penalty(&[12.0, -3.0], 10.0), 1600.0);
         // F13 at x = (0): 0.1(0 + 1·(1 + 0)) = 0.1.
         assert!((TestFunction::Penalized2.value(&[0.0], 0) - 0.1).abs() < 1e-15);
@@ -483,13 +432,7 @@ mod tests {
     #[test]
     fn lookup_by_name_or_number_and_unknown_names_fail() {
         let b: Benchmark = "F9".parse().unwrap();
-        assert_eq!(
-            b,
-            Benchmark {
-                function: TestFunction::Rastrigin,
-                shifted: false
-            }
-        );
+        assert_eq!(b, Benchmark { function: TestFunction::Rastrigin, shifted: false });
         let b: Benchmark = "shifted-griewank".parse().unwrap();
         assert_eq!(b.to_string(), "shifted-griewank");
         assert_eq!(TestFunction::Penalized2.number(), 13);
@@ -500,39 +443,14 @@ mod tests {
 
     #[test]
     fn report_summarises_the_runs() {
-        let budget = Budget {
-            population: 10,
-            iterations: 20,
-        };
-        let report = benchmark_report(
-            OptimizerKind::Pso,
-            "sphere".parse().unwrap(),
-            3,
-            4,
-            budget,
-            1,
-        )
-        .unwrap();
+        let budget = Budget { population: 10, iterations: 20 };
+        let report = benchmark_report(OptimizerKind::Pso, "sphere".parse().unwrap(), 3, 4, budget, 1).unwrap();
         assert_eq!(report.best_costs.len(), 4);
-        assert_eq!(
-            report.best,
-            report
-                .best_costs
-                .iter()
-                .copied()
-                .fold(f64::INFINITY, f64::min)
-        );
+        assert_eq!(report.best, report.best_costs.iter().copied().fold(f64::INFINITY, f64::min));
         assert!(report.best <= report.median && report.median <= report.worst);
         assert!((report.mean - mean(&report.best_costs)).abs() < 1e-15);
         assert!(matches!(
-            benchmark_report(
-                OptimizerKind::Pso,
-                "sphere".parse().unwrap(),
-                3,
-                0,
-                budget,
-                1
-            ),
+            benchmark_report(OptimizerKind::Pso, "sphere".parse().unwrap(), 3, 0, budget, 1),
             Err(OptimError::ZeroRuns)
         ));
     }

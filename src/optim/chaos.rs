@@ -17,9 +17,7 @@ pub struct LogisticMap {
 impl LogisticMap {
     /// A map started at `x0` (reduced into (0, 1) and moved off the collapsing points).
     pub fn new(x0: f64) -> Self {
-        LogisticMap {
-            x: escape(x0.rem_euclid(1.0)),
-        }
+        LogisticMap { x: escape(x0.rem_euclid(1.0)) }
     }
 
     /// One step of the map, `4x(1 − x)`.
@@ -80,9 +78,6 @@ mod tests {
         let below = values.iter().filter(|&&x| x < 0.1).count() as f64 / n as f64;
         let expected = 2.0 / std::f64::consts::PI * 0.1_f64.sqrt().asin();
         assert!((mean - 0.5).abs() < 0.01, "mean {mean}");
-        assert!(
-            (below - expected).abs() < 0.01,
-            "P(x<0.1) = {below}, expected {expected}"
-        );
+        assert!((below - expected).abs() < 0.01, "P(x<0.1) = {below}, expected {expected}");
     }
 }

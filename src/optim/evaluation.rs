@@ -26,11 +26,7 @@ pub(crate) struct Tracker<'a> {
 
 impl<'a> Tracker<'a> {
     /// An empty record sized for `budget`.
-    pub(crate) fn new(
-        objective: &'a Objective<'a>,
-        progress: Option<&'a Progress<'a>>,
-        budget: Budget,
-    ) -> Self {
+    pub(crate) fn new(objective: &'a Objective<'a>, progress: Option<&'a Progress<'a>>, budget: Budget) -> Self {
         Tracker {
             objective,
             progress,
@@ -91,14 +87,7 @@ mod tests {
     #[test]
     fn non_finite_costs_become_infinite_and_never_win() {
         let objective = |x: &[f64]| if x[0] < 0.0 { f64::NAN } else { x[0] };
-        let mut tracker = Tracker::new(
-            &objective,
-            None,
-            Budget {
-                population: 3,
-                iterations: 1,
-            },
-        );
+        let mut tracker = Tracker::new(&objective, None, Budget { population: 3, iterations: 1 });
         let costs = tracker.evaluate(&[vec![-1.0], vec![2.0], vec![1.0]]);
         assert_eq!(costs, vec![f64::INFINITY, 2.0, 1.0]);
         assert_eq!(tracker.best_cost(), 1.0);
@@ -108,14 +97,7 @@ mod tests {
     #[test]
     fn all_infinite_batch_still_has_a_best_point() {
         let objective = |_: &[f64]| f64::INFINITY;
-        let mut tracker = Tracker::new(
-            &objective,
-            None,
-            Budget {
-                population: 2,
-                iterations: 1,
-            },
-        );
+        let mut tracker = Tracker::new(&objective, None, Budget { population: 2, iterations: 1 });
         tracker.evaluate(&[vec![5.0], vec![6.0]]);
         assert_eq!(tracker.best_x(), &[5.0]);
     }

@@ -40,10 +40,7 @@ pub(crate) fn sbx_beta(u: f64, eta: f64) -> f64 {
 /// SBX of two parent values with spread `beta`: children `½[(1 ± β)p1 + (1 ∓ β)p2]`, whose mean
 /// is the parents' mean.
 pub(crate) fn sbx(p1: f64, p2: f64, beta: f64) -> (f64, f64) {
-    (
-        0.5 * ((1.0 + beta) * p1 + (1.0 - beta) * p2),
-        0.5 * ((1.0 - beta) * p1 + (1.0 + beta) * p2),
-    )
+    (0.5 * ((1.0 + beta) * p1 + (1.0 - beta) * p2), 0.5 * ((1.0 - beta) * p1 + (1.0 + beta) * p2))
 }
 
 /// Polynomial mutation step `δ(u) ∈ [−1, 1]` (Deb & Goyal 1996), in units of the range:
@@ -59,10 +56,7 @@ pub(crate) fn polynomial_delta(u: f64, eta: f64) -> f64 {
 
 /// Index of the winner of a binary tournament (ties go to the first pick).
 fn tournament(costs: &[f64], rng: &mut OptimRng) -> usize {
-    let (i, j) = (
-        rng.random_range(0..costs.len()),
-        rng.random_range(0..costs.len()),
-    );
+    let (i, j) = (rng.random_range(0..costs.len()), rng.random_range(0..costs.len()));
     if costs[j] < costs[i] {
         j
     } else {
@@ -122,8 +116,7 @@ fn survive(
     let mut ranked: Vec<usize> = (0..parents.len()).collect();
     ranked.sort_by(|&i, &j| parent_costs[i].total_cmp(&parent_costs[j]));
     for &elite in ranked.iter().take(ELITES) {
-        let worst =
-            (0..child_costs.len()).max_by(|&i, &j| child_costs[i].total_cmp(&child_costs[j]));
+        let worst = (0..child_costs.len()).max_by(|&i, &j| child_costs[i].total_cmp(&child_costs[j]));
         if let Some(worst) = worst.filter(|&w| parent_costs[elite] < child_costs[w]) {
             children[worst].clone_from(&parents[elite]);
             child_costs[worst] = parent_costs[elite];
@@ -164,9 +157,7 @@ mod tests {
         let costs = [5.0, 1.0];
         let mut rng = <OptimRng as rand::SeedableRng>::seed_from_u64(3);
         // Only a (0, 0) draw returns 0; probability 1/4 per tournament.
-        let zeros = (0..4000)
-            .filter(|_| tournament(&costs, &mut rng) == 0)
-            .count();
+        let zeros = (0..4000).filter(|_| tournament(&costs, &mut rng) == 0).count();
         assert!((zeros as f64 / 4000.0 - 0.25).abs() < 0.03, "{zeros}");
     }
 
@@ -175,23 +166,13 @@ mod tests {
         let parents = vec![vec![1.0], vec![5.0], vec![6.0]];
         let children = vec![vec![7.0], vec![2.0], vec![9.0]];
         let costs = |xs: &[Vec<f64>]| xs.iter().map(|x| x[0]).collect::<Vec<f64>>();
-        let (next, next_costs) = survive(
-            parents.clone(),
-            &costs(&parents),
-            children.clone(),
-            costs(&children),
-        );
+        let (next, next_costs) = survive(parents.clone(), &costs(&parents), children.clone(), costs(&children));
         // Parent 1 replaces child 9, parent 5 replaces child 7; parent 6 is not an elite.
         assert_eq!(next_costs, vec![5.0, 2.0, 1.0]);
         assert_eq!(next, vec![vec![5.0], vec![2.0], vec![1.0]]);
         // Elites that are not cheaper than the worst child change nothing.
         let good_children = vec![vec![0.1], vec![0.2], vec![0.3]];
-        let (_, kept) = survive(
-            parents.clone(),
-            &costs(&parents),
-            good_children.clone(),
-            costs(&good_children),
-        );
+        let (_, kept) = survive(parents.clone(), &costs(&parents), good_children.clone(), costs(&good_children));
         assert_eq!(kept, vec![0.1, 0.2, 0.3]);
     }
 }

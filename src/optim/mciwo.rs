@@ -46,13 +46,7 @@ pub(crate) fn seed_counts(costs: &[f64], total: usize) -> Vec<usize> {
     let mut ranked: Vec<usize> = (0..m).collect();
     ranked.sort_by(|&i, &j| costs[i].total_cmp(&costs[j]));
     let raw: Vec<f64> = (0..m)
-        .map(|k| {
-            if m == 1 {
-                S_MAX
-            } else {
-                S_MIN + (S_MAX - S_MIN) * (m - 1 - k) as f64 / (m - 1) as f64
-            }
-        })
+        .map(|k| if m == 1 { S_MAX } else { S_MIN + (S_MAX - S_MIN) * (m - 1 - k) as f64 / (m - 1) as f64 })
         .collect();
     let sum: f64 = raw.iter().sum();
     let quota: Vec<f64> = raw.iter().map(|r| total as f64 * r / sum).collect();
@@ -83,35 +77,20 @@ pub(crate) fn modulated_sigma(sigma_t: f64, c: f64) -> f64 {
 }
 
 /// A seed of `parent`: `clamp(parent_j + σ·width_j·(2c − 1))` with one chaotic `c` per coordinate.
-pub(crate) fn disperse(
-    parent: &[f64],
-    sigma: f64,
-    bounds: &Bounds,
-    map: &mut LogisticMap,
-) -> Vec<f64> {
-    let mut seed: Vec<f64> = parent
-        .iter()
-        .enumerate()
-        .map(|(j, &p)| p + sigma * bounds.width(j) * (2.0 * map.next_value() - 1.0))
-        .collect();
+pub(crate) fn disperse(parent: &[f64], sigma: f64, bounds: &Bounds, map: &mut LogisticMap) -> Vec<f64> {
+    let mut seed: Vec<f64> =
+        parent.iter().enumerate().map(|(j, &p)| p + sigma * bounds.width(j) * (2.0 * map.next_value() - 1.0)).collect();
     bounds.clamp(&mut seed);
     seed
 }
 
 /// Competitive exclusion: the `keep` cheapest of weeds and seeds (stable: weeds first on ties).
-pub(crate) fn exclude(
-    mut points: Vec<Vec<f64>>,
-    costs: Vec<f64>,
-    keep: usize,
-) -> (Vec<Vec<f64>>, Vec<f64>) {
+pub(crate) fn exclude(mut points: Vec<Vec<f64>>, costs: Vec<f64>, keep: usize) -> (Vec<Vec<f64>>, Vec<f64>) {
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_by(|&i, &j| costs[i].total_cmp(&costs[j]));
     order.truncate(keep);
     let kept_costs = order.iter().map(|&i| costs[i]).collect();
-    let kept = order
-        .iter()
-        .map(|&i| std::mem::take(&mut points[i]))
-        .collect();
+    let kept = order.iter().map(|&i| std::mem::take(&mut points[i])).collect();
     (kept, kept_costs)
 }
 

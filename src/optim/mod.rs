@@ -58,9 +58,7 @@ pub enum OptimError {
         upper: usize,
     },
     /// A bound is not finite or `lower >= upper`.
-    #[error(
-        "invalid bounds in dimension {dim}: need finite lower < upper, got [{lower}, {upper}]"
-    )]
+    #[error("invalid bounds in dimension {dim}: need finite lower < upper, got [{lower}, {upper}]")]
     InvalidBounds {
         /// Index of the dimension.
         dim: usize,
@@ -128,10 +126,7 @@ impl Bounds {
     /// Checks the invariants of [`Bounds::new`] (the fields are public, so [`run`] re-checks).
     pub fn validate(&self) -> Result<(), OptimError> {
         if self.lower.len() != self.upper.len() {
-            return Err(OptimError::BoundsLength {
-                lower: self.lower.len(),
-                upper: self.upper.len(),
-            });
+            return Err(OptimError::BoundsLength { lower: self.lower.len(), upper: self.upper.len() });
         }
         if self.lower.is_empty() {
             return Err(OptimError::EmptyBounds);
@@ -164,9 +159,7 @@ impl Bounds {
 
     /// A point drawn uniformly in the box.
     pub(crate) fn sample(&self, rng: &mut OptimRng) -> Vec<f64> {
-        (0..self.dim())
-            .map(|j| self.lower[j] + rng.random::<f64>() * self.width(j))
-            .collect()
+        (0..self.dim()).map(|j| self.lower[j] + rng.random::<f64>() * self.width(j)).collect()
     }
 
     /// `count` points drawn uniformly in the box.
@@ -195,10 +188,7 @@ impl Budget {
         }
         self.population
             .checked_mul(self.iterations)
-            .ok_or(OptimError::BudgetOverflow {
-                population: self.population,
-                iterations: self.iterations,
-            })
+            .ok_or(OptimError::BudgetOverflow { population: self.population, iterations: self.iterations })
     }
 }
 
@@ -220,13 +210,8 @@ pub enum OptimizerKind {
 
 impl OptimizerKind {
     /// All kinds, in the paper's order of presentation.
-    pub const ALL: [OptimizerKind; 5] = [
-        OptimizerKind::Isma,
-        OptimizerKind::Sma,
-        OptimizerKind::Pso,
-        OptimizerKind::Ga,
-        OptimizerKind::Mciwo,
-    ];
+    pub const ALL: [OptimizerKind; 5] =
+        [OptimizerKind::Isma, OptimizerKind::Sma, OptimizerKind::Pso, OptimizerKind::Ga, OptimizerKind::Mciwo];
 
     /// The lowercase name of this kind.
     pub fn name(self) -> &'static str {
@@ -308,10 +293,7 @@ mod tests {
 
     #[test]
     fn kind_names_round_trip_and_unknown_is_an_error() {
-        for (kind, name) in OptimizerKind::ALL
-            .into_iter()
-            .zip(["isma", "sma", "pso", "ga", "mciwo"])
-        {
+        for (kind, name) in OptimizerKind::ALL.into_iter().zip(["isma", "sma", "pso", "ga", "mciwo"]) {
             assert_eq!(kind.to_string(), name);
             assert_eq!(name.parse::<OptimizerKind>(), Ok(kind));
         }
@@ -325,50 +307,18 @@ mod tests {
         assert!(Bounds::uniform(3, -1.0, 1.0).is_ok());
         assert_eq!(Bounds::uniform(0, -1.0, 1.0), Err(OptimError::EmptyBounds));
         let err = Bounds::new(vec![0.0, 1.0], vec![1.0, 1.0]).unwrap_err();
-        assert!(
-            matches!(err, OptimError::InvalidBounds { dim: 1, .. }),
-            "{err}"
-        );
+        assert!(matches!(err, OptimError::InvalidBounds { dim: 1, .. }), "{err}");
         assert!(Bounds::new(vec![f64::NAN], vec![1.0]).is_err());
         assert!(Bounds::new(vec![0.0], vec![f64::INFINITY]).is_err());
-        assert!(matches!(
-            Bounds::new(vec![0.0], vec![1.0, 2.0]),
-            Err(OptimError::BoundsLength { .. })
-        ));
+        assert!(matches!(Bounds::new(vec![0.0], vec![1.0, 2.0]), Err(OptimError::BoundsLength { .. })));
     }
 
     #[test]
     fn budget_rejects_zero_and_overflow() {
-        assert_eq!(
-            Budget {
-                population: 3,
-                iterations: 4
-            }
-            .evaluations(),
-            Ok(12)
-        );
-        assert_eq!(
-            Budget {
-                population: 0,
-                iterations: 4
-            }
-            .evaluations(),
-            Err(OptimError::ZeroPopulation)
-        );
-        assert_eq!(
-            Budget {
-                population: 3,
-                iterations: 0
-            }
-            .evaluations(),
-            Err(OptimError::ZeroIterations)
-        );
-        assert!(Budget {
-            population: usize::MAX,
-            iterations: 2
-        }
-        .evaluations()
-        .is_err());
+        assert_eq!(Budget { population: 3, iterations: 4 }.evaluations(), Ok(12));
+        assert_eq!(Budget { population: 0, iterations: 4 }.evaluations(), Err(OptimError::ZeroPopulation));
+        assert_eq!(Budget { population: 3, iterations: 0 }.evaluations(), Err(OptimError::ZeroIterations));
+        assert!(Budget { population: usize::MAX, iterations: 2 }.evaluations().is_err());
     }
 
     #[test]

@@ -38,14 +38,8 @@ pub(crate) fn run(tracker: &mut Tracker, bounds: &Bounds, budget: Budget, rng: &
     let (n, dim) = (budget.population, bounds.dim());
     let v_max: Vec<f64> = (0..dim).map(|j| V_MAX_FRACTION * bounds.width(j)).collect();
     let mut x = bounds.sample_population(n, rng);
-    let mut v: Vec<Vec<f64>> = (0..n)
-        .map(|_| {
-            v_max
-                .iter()
-                .map(|&m| m * (2.0 * rng.random::<f64>() - 1.0))
-                .collect()
-        })
-        .collect();
+    let mut v: Vec<Vec<f64>> =
+        (0..n).map(|_| v_max.iter().map(|&m| m * (2.0 * rng.random::<f64>() - 1.0)).collect()).collect();
     let mut pbest_cost = tracker.evaluate(&x);
     let mut pbest = x.clone();
     for t in 1..budget.iterations {
@@ -54,9 +48,7 @@ pub(crate) fn run(tracker: &mut Tracker, bounds: &Bounds, budget: Budget, rng: &
         for i in 0..n {
             for j in 0..dim {
                 let (r1, r2) = (rng.random::<f64>(), rng.random::<f64>());
-                let vij = w * v[i][j]
-                    + C1 * r1 * (pbest[i][j] - x[i][j])
-                    + C2 * r2 * (gbest[j] - x[i][j]);
+                let vij = w * v[i][j] + C1 * r1 * (pbest[i][j] - x[i][j]) + C2 * r2 * (gbest[j] - x[i][j]);
                 v[i][j] = vij.clamp(-v_max[j], v_max[j]);
                 let moved = x[i][j] + v[i][j];
                 x[i][j] = moved.clamp(bounds.lower[j], bounds.upper[j]);
@@ -91,32 +83,22 @@ mod tests {
     fn steps_never_exceed_the_velocity_clamp_and_points_stay_in_bounds() {
         // Record the points of each iteration and check the per-dimension step of each particle.
         let bounds = Bounds::new(vec![-1.0, 0.0], vec![1.0, 10.0]).unwrap();
-        let budget = Budget {
-            population: 8,
-            iterations: 20,
-        };
+        let budget = Budget { population: 8, iterations: 20 };
         let seen = std::sync::Mutex::new(Vec::new());
         // Call order inside a parallel batch is arbitrary: one thread keeps it in batch order.
         let objective = |x: &[f64]| {
             seen.lock().unwrap().push(x.to_vec());
             (x[0] - 0.3).powi(2) + (x[1] - 7.0).powi(2)
         };
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        pool.install(|| run_optimizer(OptimizerKind::Pso, &objective, &bounds, budget, 5, None))
-            .unwrap();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        pool.install(|| run_optimizer(OptimizerKind::Pso, &objective, &bounds, budget, 5, None)).unwrap();
         let points = seen.into_inner().unwrap();
         for (k, x) in points.iter().enumerate().skip(budget.population) {
             let prev = &points[k - budget.population];
             for j in 0..2 {
                 assert!(bounds.lower[j] <= x[j] && x[j] <= bounds.upper[j]);
                 let step = (x[j] - prev[j]).abs();
-                assert!(
-                    step <= V_MAX_FRACTION * bounds.width(j) + 1e-12,
-                    "step {step} in dim {j}"
-                );
+                assert!(step <= V_MAX_FRACTION * bounds.width(j) + 1e-12, "step {step} in dim {j}");
             }
         }
     }

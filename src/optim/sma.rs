@@ -45,11 +45,7 @@ impl PRule {
     pub(crate) fn p(self, cost: f64, destination: f64, rng: &mut OptimRng) -> f64 {
         // Equal costs (including two infinities, where the subtraction would give NaN) are at
         // distance 0.
-        let distance = if cost == destination {
-            0.0
-        } else {
-            (cost - destination).abs()
-        };
+        let distance = if cost == destination { 0.0 } else { (cost - destination).abs() };
         match self {
             PRule::Sma => distance.tanh(),
             PRule::Isma => {
@@ -98,11 +94,7 @@ pub(crate) fn weights(costs: &[f64], dim: usize, rng: &mut OptimRng) -> Vec<Vec<
     let mut w = vec![vec![0.0; dim]; n];
     for (rank, &i) in order.iter().enumerate() {
         let term = weight_term(best, worst, costs[i]);
-        let sign = if (rank as f64) < n as f64 / 2.0 {
-            1.0
-        } else {
-            -1.0
-        };
+        let sign = if (rank as f64) < n as f64 / 2.0 { 1.0 } else { -1.0 };
         for wij in &mut w[i] {
             *wij = 1.0 + sign * rng.random::<f64>() * term;
         }
@@ -118,13 +110,7 @@ fn sorted_order(costs: &[f64]) -> Vec<usize> {
 }
 
 /// Runs SMA or ISMA (selected by `rule`) for the whole budget.
-pub(crate) fn run(
-    rule: PRule,
-    tracker: &mut Tracker,
-    bounds: &Bounds,
-    budget: Budget,
-    rng: &mut OptimRng,
-) {
+pub(crate) fn run(rule: PRule, tracker: &mut Tracker, bounds: &Bounds, budget: Budget, rng: &mut OptimRng) {
     let (n, dim, max_t) = (budget.population, bounds.dim(), budget.iterations);
     let mut x = bounds.sample_population(n, rng);
     for iteration in 0..max_t {
@@ -142,18 +128,12 @@ pub(crate) fn run(
         for i in 0..n {
             if rng.random::<f64>() < Z {
                 let u = rng.random::<f64>();
-                x[i] = (0..dim)
-                    .map(|j| bounds.lower[j] + u * bounds.width(j))
-                    .collect();
+                x[i] = (0..dim).map(|j| bounds.lower[j] + u * bounds.width(j)).collect();
                 continue;
             }
             let p = rule.p(costs[i], df, rng);
-            let vb: Vec<f64> = (0..dim)
-                .map(|_| a * (2.0 * rng.random::<f64>() - 1.0))
-                .collect();
-            let vc: Vec<f64> = (0..dim)
-                .map(|_| b * (2.0 * rng.random::<f64>() - 1.0))
-                .collect();
+            let vb: Vec<f64> = (0..dim).map(|_| a * (2.0 * rng.random::<f64>() - 1.0)).collect();
+            let vc: Vec<f64> = (0..dim).map(|_| b * (2.0 * rng.random::<f64>() - 1.0)).collect();
             for j in 0..dim {
                 if rng.random::<f64>() < p {
                     let xa = x[rng.random_range(0..n)][j];
@@ -184,10 +164,7 @@ mod tests {
         // Infinite worst: finite costs get the limit 0, the infinite one 1.
         assert_eq!(weight_term(1.0, f64::INFINITY, 3.0), 0.0);
         assert!((weight_term(1.0, f64::INFINITY, f64::INFINITY) - 2.0_f64.log10()).abs() < 1e-15);
-        assert_eq!(
-            weight_term(f64::INFINITY, f64::INFINITY, f64::INFINITY),
-            0.0
-        );
+        assert_eq!(weight_term(f64::INFINITY, f64::INFINITY, f64::INFINITY), 0.0);
     }
 
     #[test]
@@ -211,10 +188,7 @@ mod tests {
         // The best agent's term is 0, so its weights are exactly 1; better half ≥ 1, worse ≤ 1.
         assert!(w[2].iter().all(|&v| v == 1.0));
         assert!(w[0].iter().all(|&v| v > 1.0 && v <= 1.0 + 2f64.log10()));
-        assert!(w[3]
-            .iter()
-            .chain(&w[1])
-            .all(|&v| v < 1.0 && v >= 1.0 - 2f64.log10()));
+        assert!(w[3].iter().chain(&w[1]).all(|&v| v < 1.0 && v >= 1.0 - 2f64.log10()));
     }
 
     #[test]
@@ -241,23 +215,13 @@ mod tests {
     fn isma_p_is_negative_about_half_the_time() {
         let mut rng = OptimRng::seed_from_u64(2);
         let draws = 20_000;
-        let ps: Vec<f64> = (0..draws)
-            .map(|_| PRule::Isma.p(3.0, 1.0, &mut rng))
-            .collect();
+        let ps: Vec<f64> = (0..draws).map(|_| PRule::Isma.p(3.0, 1.0, &mut rng)).collect();
         let negative = ps.iter().filter(|&&p| p < 0.0).count() as f64 / draws as f64;
         // Expected 1000/2001 = 0.49975; 4 standard deviations ≈ 0.014.
-        assert!(
-            (negative - 0.49975).abs() < 0.014,
-            "negative fraction {negative}"
-        );
+        assert!((negative - 0.49975).abs() < 0.014, "negative fraction {negative}");
         // |p| ≤ |S(i) − DF| = 2, and values are multiples of 2/1000.
-        assert!(ps
-            .iter()
-            .all(|&p| p.abs() <= 2.0 && ((p * 500.0).round() - p * 500.0).abs() < 1e-9));
-        assert!(
-            ps.iter().any(|&p| p > 1.0),
-            "eq. 28 is not limited to [−1, 1]"
-        );
+        assert!(ps.iter().all(|&p| p.abs() <= 2.0 && ((p * 500.0).round() - p * 500.0).abs() < 1e-9));
+        assert!(ps.iter().any(|&p| p > 1.0), "eq. 28 is not limited to [−1, 1]");
     }
 
     #[test]
@@ -266,10 +230,7 @@ mod tests {
         // with |vc·X| ≤ b·2 = 1 (b = 1/2 at t = 1 of T = 2), which the clamp maps to the lower
         // bound 1 in every coordinate; a restarted agent lies on the box diagonal at 1 + u > 1.
         let bounds = Bounds::uniform(4, 1.0, 2.0).unwrap();
-        let budget = Budget {
-            population: 200,
-            iterations: 2,
-        };
+        let budget = Budget { population: 200, iterations: 2 };
         let mut restarts = 0usize;
         let mut total = 0usize;
         for seed in 0..20 {
@@ -297,25 +258,10 @@ mod tests {
         let bounds = Bounds::new(vec![0.5, -2.0, 3.0], vec![1.0, -1.0, 4.0]).unwrap();
         for kind in [OptimizerKind::Sma, OptimizerKind::Isma] {
             let objective = |x: &[f64]| {
-                assert!(x
-                    .iter()
-                    .zip(&bounds.lower)
-                    .zip(&bounds.upper)
-                    .all(|((v, lo), hi)| lo <= v && v <= hi));
+                assert!(x.iter().zip(&bounds.lower).zip(&bounds.upper).all(|((v, lo), hi)| lo <= v && v <= hi));
                 x.iter().sum::<f64>()
             };
-            run_optimizer(
-                kind,
-                &objective,
-                &bounds,
-                Budget {
-                    population: 20,
-                    iterations: 30,
-                },
-                3,
-                None,
-            )
-            .unwrap();
+            run_optimizer(kind, &objective, &bounds, Budget { population: 20, iterations: 30 }, 3, None).unwrap();
         }
     }
 }

@@ -63,20 +63,12 @@ pub fn rank_sum_test(x: &[f64], y: &[f64]) -> Result<RankSum, OptimError> {
     }
     let (n1, n2) = (x.len() as f64, y.len() as f64);
     let n = n1 + n2;
-    let mut pooled: Vec<(f64, bool)> = x
-        .iter()
-        .map(|&v| (v, true))
-        .chain(y.iter().map(|&v| (v, false)))
-        .collect();
+    let mut pooled: Vec<(f64, bool)> = x.iter().map(|&v| (v, true)).chain(y.iter().map(|&v| (v, false))).collect();
     pooled.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (mut w, mut ties) = (0.0, 0.0);
     let mut start = 0;
     while start < pooled.len() {
-        let end = start
-            + pooled[start..]
-                .iter()
-                .take_while(|p| p.0 == pooled[start].0)
-                .count();
+        let end = start + pooled[start..].iter().take_while(|p| p.0 == pooled[start].0).count();
         // 1-based ranks start+1 ..= end share their mean.
         let mid_rank = (start + end + 1) as f64 / 2.0;
         w += mid_rank * pooled[start..end].iter().filter(|p| p.1).count() as f64;
@@ -87,25 +79,13 @@ pub fn rank_sum_test(x: &[f64], y: &[f64]) -> Result<RankSum, OptimError> {
     let expected = n1 * (n + 1.0) / 2.0;
     let variance = n1 * n2 / 12.0 * ((n + 1.0) - ties / (n * (n - 1.0)));
     if variance <= 0.0 {
-        return Ok(RankSum {
-            w,
-            z: 0.0,
-            p_value: 1.0,
-        });
+        return Ok(RankSum { w, z: 0.0, p_value: 1.0 });
     }
     let deviation = w - expected;
     // signum(0) is 1 in Rust, MATLAB's sign(0) is 0: no correction when W equals its mean.
-    let corrected = if deviation == 0.0 {
-        0.0
-    } else {
-        deviation - 0.5 * deviation.signum()
-    };
+    let corrected = if deviation == 0.0 { 0.0 } else { deviation - 0.5 * deviation.signum() };
     let z = corrected / variance.sqrt();
-    Ok(RankSum {
-        w,
-        z,
-        p_value: erfc(z.abs() / std::f64::consts::SQRT_2).min(1.0),
-    })
+    Ok(RankSum { w, z, p_value: erfc(z.abs() / std::f64::consts::SQRT_2).min(1.0) })
 }
 
 /// Complementary error function, Chebyshev fit of Numerical Recipes (`erfcc`, fractional error
@@ -119,8 +99,7 @@ pub fn erfc(x: f64) -> f64 {
                 + t * (0.096_784_18
                     + t * (-0.186_288_06
                         + t * (0.278_868_07
-                            + t * (-1.135_203_98
-                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+                            + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
     let value = t * poly.exp();
     if x >= 0.0 {
         value
@@ -153,11 +132,7 @@ mod tests {
             (2.0, 0.004_677_734_981_047_265),
             (3.0, 2.209_049_699_858_544e-5),
         ] {
-            assert!(
-                (erfc(x) - expected).abs() <= 1.2e-7 * expected,
-                "erfc({x}) = {}",
-                erfc(x)
-            );
+            assert!((erfc(x) - expected).abs() <= 1.2e-7 * expected, "erfc({x}) = {}", erfc(x));
             assert!((erfc(-x) - (2.0 - expected)).abs() <= 1.2e-7 * 2.0);
         }
     }
@@ -168,11 +143,7 @@ mod tests {
         let r = rank_sum_test(&[1.0, 2.0, 3.0, 4.0, 5.0], &[6.0, 7.0, 8.0, 9.0, 10.0]).unwrap();
         assert_eq!(r.w, 15.0);
         assert!((r.z - (-12.0 / (25.0_f64 * 11.0 / 12.0).sqrt())).abs() < 1e-12);
-        assert!(
-            (r.p_value - 0.012_185_780_355_344_818).abs() < 1e-8,
-            "{}",
-            r.p_value
-        );
+        assert!((r.p_value - 0.012_185_780_355_344_818).abs() < 1e-8, "{}", r.p_value);
     }
 
     #[test]
@@ -183,11 +154,7 @@ mod tests {
         let r = rank_sum_test(&[1.0, 2.0, 2.0, 3.0], &[2.0, 3.0, 4.0, 5.0]).unwrap();
         assert_eq!(r.w, 12.5);
         assert!((r.z - (-5.0 / (16.0_f64 / 12.0 * (9.0 - 30.0 / 56.0)).sqrt())).abs() < 1e-12);
-        assert!(
-            (r.p_value - 0.136_658_247_738_147_5).abs() < 1e-7,
-            "{}",
-            r.p_value
-        );
+        assert!((r.p_value - 0.136_658_247_738_147_5).abs() < 1e-7, "{}", r.p_value);
         // Swapping the samples flips z and keeps p.
         let s = rank_sum_test(&[2.0, 3.0, 4.0, 5.0], &[1.0, 2.0, 2.0, 3.0]).unwrap();
         assert!((s.z + r.z).abs() < 1e-12 && (s.p_value - r.p_value).abs() < 1e-15);
@@ -197,10 +164,7 @@ mod tests {
     fn rank_sum_edge_cases() {
         assert_eq!(rank_sum_test(&[1.0, 1.0], &[1.0]).unwrap().p_value, 1.0);
         assert_eq!(rank_sum_test(&[], &[1.0]), Err(OptimError::EmptySample));
-        assert_eq!(
-            rank_sum_test(&[f64::NAN], &[1.0]),
-            Err(OptimError::NanSample)
-        );
+        assert_eq!(rank_sum_test(&[f64::NAN], &[1.0]), Err(OptimError::NanSample));
         let r = rank_sum_test(&[f64::INFINITY, f64::INFINITY], &[1.0, 2.0]).unwrap();
         assert_eq!(r.w, 7.0);
     }

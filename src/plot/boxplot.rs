@@ -97,7 +97,8 @@ pub fn box_plot(area: &Area, title: &str, y_label: &str, groups: &[BoxGroup]) ->
         chart.draw_series(lines.into_iter().map(|l| PathElement::new(l, BLACK.stroke_width(2))))?;
         // Runs spread evenly across the box width so equal values stay distinguishable.
         let k = g.values.len().max(2) as f64 - 1.0;
-        let points = g.values.iter().enumerate().map(|(j, &v)| Circle::new((x - w / 2.0 + w * j as f64 / k, v), 4, c.filled()));
+        let points =
+            g.values.iter().enumerate().map(|(j, &v)| Circle::new((x - w / 2.0 + w * j as f64 / k, v), 4, c.filled()));
         chart.draw_series(points)?;
     }
     Ok(())

@@ -35,7 +35,12 @@ fn register_font() -> Result<(), PlotError> {
 }
 
 /// Draws a `size` PNG at `path`: white background, `title` on top, the rest left to `draw`.
-pub fn save(path: &Path, size: (u32, u32), title: &str, draw: impl FnOnce(&Area) -> Result<(), DrawError>) -> Result<(), PlotError> {
+pub fn save(
+    path: &Path,
+    size: (u32, u32),
+    title: &str,
+    draw: impl FnOnce(&Area) -> Result<(), DrawError>,
+) -> Result<(), PlotError> {
     register_font()?;
     let wrap = |e: DrawError| PlotError::Draw { path: path.display().to_string(), message: e.0 };
     let root = BitMapBackend::new(path, size).into_drawing_area();
@@ -93,7 +98,12 @@ impl Series {
     }
 
     /// A series whose `None` points are gaps (e.g. the ZMP in flight).
-    pub fn with_gaps(label: Option<String>, color: RGBColor, style: Style, points: impl IntoIterator<Item = Option<(f64, f64)>>) -> Self {
+    pub fn with_gaps(
+        label: Option<String>,
+        color: RGBColor,
+        style: Style,
+        points: impl IntoIterator<Item = Option<(f64, f64)>>,
+    ) -> Self {
         let mut segments = vec![Vec::new()];
         for p in points {
             match p {
@@ -127,7 +137,8 @@ pub struct Panel {
 
 /// The padded range of the values `v`; a flat or empty range is widened so axes stay valid.
 pub fn padded(v: impl Iterator<Item = f64>) -> Range<f64> {
-    let (lo, hi) = v.filter(|x| x.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)));
+    let (lo, hi) =
+        v.filter(|x| x.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)));
     if !lo.is_finite() {
         return -1.0..1.0;
     }
@@ -182,7 +193,11 @@ impl Panel {
     }
 }
 
-type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
 
 /// Draws one series; returns whether it added a legend entry.
 fn draw_series<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, s: &Series) -> Result<bool, DrawError> {
@@ -195,13 +210,18 @@ fn draw_series<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, s: &Series) -> Result<bool
             Style::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 5, c.stroke_width(2)))?,
             Style::Dots => chart.draw_series(pts.map(|p| Circle::new(p, 4, c.filled())))?,
             Style::Crosses => chart.draw_series(pts.map(|p| Cross::new(p, 5, c.stroke_width(2))))?,
-            Style::Squares => chart.draw_series(pts.map(|p| EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], c.stroke_width(1))))?,
+            Style::Squares => chart.draw_series(
+                pts.map(|p| EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], c.stroke_width(1))),
+            )?,
             Style::Fill => chart.draw_series(std::iter::once(Polygon::new(seg.clone(), c.mix(0.35).filled())))?,
         };
         if let (0, Some(label)) = (i, &s.label) {
             let ([a, b], stroke, r) = legend_parts(s.style, c);
             anno.label(label.as_str()).legend(move |p| {
-                EmptyElement::at(p) + PathElement::new(a.clone(), stroke) + PathElement::new(b.clone(), stroke) + Circle::new((10, 0), r, c.filled())
+                EmptyElement::at(p)
+                    + PathElement::new(a.clone(), stroke)
+                    + PathElement::new(b.clone(), stroke)
+                    + Circle::new((10, 0), r, c.filled())
             });
         }
     }
@@ -228,7 +248,12 @@ mod tests {
 
     #[test]
     fn gaps_split_a_series_into_segments() {
-        let s = Series::with_gaps(None, BLACK, Style::Line, [None, Some((0.0, 1.0)), Some((1.0, 2.0)), None, None, Some((3.0, 0.0))]);
+        let s = Series::with_gaps(
+            None,
+            BLACK,
+            Style::Line,
+            [None, Some((0.0, 1.0)), Some((1.0, 2.0)), None, None, Some((3.0, 0.0))],
+        );
         assert_eq!(s.segments, vec![vec![(0.0, 1.0), (1.0, 2.0)], vec![(3.0, 0.0)]]);
     }
 

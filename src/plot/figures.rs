@@ -56,7 +56,10 @@ pub fn fig07_convergence(path: &Path, r: &ComparisonReport) -> Result<(), PlotEr
         series.push(Series::new(None, c, Style::Dashed, curve(&s.median_curve)));
     }
     let panel = Panel {
-        title: format!("ANFFOPID trained by each optimiser, {} runs × population {}: solid = mean, dashed = median over runs", r.runs, r.population),
+        title: format!(
+            "ANFFOPID trained by each optimiser, {} runs × population {}: solid = mean, dashed = median over runs",
+            r.runs, r.population
+        ),
         x_label: "iteration".into(),
         y_label: "best cost J so far (dimensionless)".into(),
         series,
@@ -71,10 +74,16 @@ pub fn fig08_torque(path: &Path, r: &ComparisonReport) -> Result<(), PlotError> 
     let groups: Vec<BoxGroup> = r
         .summaries
         .iter()
-        .map(|s| BoxGroup { label: s.optimizer.to_uppercase(), color: color(color_of(&s.optimizer)), values: s.torque_per_run.clone() })
+        .map(|s| BoxGroup {
+            label: s.optimizer.to_uppercase(),
+            color: color(color_of(&s.optimizer)),
+            values: s.torque_per_run.clone(),
+        })
         .collect();
     let title = format!("best controller of each run ({} runs per optimiser)", r.runs);
-    save(path, SINGLE, "Fig. 8 — required joint torque per optimiser", |a| box_plot(a, &title, "mean |τ| of the leg joints (N·m)", &groups))
+    save(path, SINGLE, "Fig. 8 — required joint torque per optimiser", |a| {
+        box_plot(a, &title, "mean |τ| of the leg joints (N·m)", &groups)
+    })
 }
 
 impl Run {
@@ -91,12 +100,20 @@ impl Run {
 fn per_run(walk: &Walk, value: impl Fn(&Trace, usize) -> f64) -> Vec<Series> {
     walk.runs
         .iter()
-        .map(|r| Series::new(Some(r.label()), color(color_of(&r.root)), Style::Line, r.trace.series(|k| value(&r.trace, k))))
+        .map(|r| {
+            Series::new(Some(r.label()), color(color_of(&r.root)), Style::Line, r.trace.series(|k| value(&r.trace, k)))
+        })
         .collect()
 }
 
 /// A terrain × joint grid of `value(trace, sample, joint)` for Figs. 9–10.
-fn joint_grid(path: &Path, title: &str, y_label: &str, walks: &[Walk], value: fn(&Trace, usize, usize) -> f64) -> Result<(), PlotError> {
+fn joint_grid(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    walks: &[Walk],
+    value: fn(&Trace, usize, usize) -> f64,
+) -> Result<(), PlotError> {
     save(path, GRID, title, |area| {
         let cells = area.split_evenly((walks.len(), FIGURE_JOINTS.len()));
         for (row, walk) in walks.iter().enumerate() {
@@ -159,7 +176,12 @@ pub fn side_view(path: &Path, figure: u32, walk: &Walk) -> Result<(), PlotError>
                 series: vec![
                     terrain_profile(&walk.terrain, xr.clone(), zr.start),
                     Series::new(Some("torso".into()), c, Style::Line, xz(&run.trace.torso)),
-                    Series::new(Some("left ankle".into()), color(lighter(color_of(&run.root))), Style::Line, xz(&run.trace.feet[0])),
+                    Series::new(
+                        Some("left ankle".into()),
+                        color(lighter(color_of(&run.root))),
+                        Style::Line,
+                        xz(&run.trace.feet[0]),
+                    ),
                     Series::new(Some("right ankle".into()), GREY, Style::Dashed, xz(&run.trace.feet[1])),
                     Series::new(Some("touchdown (sole)".into()), c, Style::Dots, touch),
                 ],
@@ -191,7 +213,8 @@ fn box_outlines(t: &Terrain, x: &std::ops::Range<f64>, y: &std::ops::Range<f64>)
 /// each controller's foot markers (touchdowns).
 pub fn top_view(path: &Path, figure: u32, walk: &Walk) -> Result<(), PlotError> {
     let t = &walk.terrain;
-    let planned: Vec<(f64, f64)> = walk.plan.footsteps().iter().map(|s| (s.pose.translation.x, s.pose.translation.y)).collect();
+    let planned: Vec<(f64, f64)> =
+        walk.plan.footsteps().iter().map(|s| (s.pose.translation.x, s.pose.translation.y)).collect();
     let feet = walk.runs.iter().flat_map(|r| r.trace.touchdowns.iter().map(|(_, _, p)| (p.x, p.y)));
     let xs = planned.iter().copied().chain(feet.clone()).map(|p| p.0).chain([t.route.start.x, t.route.end.x]);
     let xr = padded(xs);
@@ -229,7 +252,12 @@ fn zmp_panel(walk: &Walk, axis: usize, legend: bool) -> Panel {
         let (c, tr) = (color_of(&run.root), &run.trace);
         let bound = |f: Bound| tr.t.iter().zip(&tr.support).map(move |(&t, b)| b.as_ref().map(|b| (t, f(b))));
         let [lo, hi]: [Bound; 2] = if axis == 0 { [|b| b.x_min, |b| b.x_max] } else { [|b| b.y_min, |b| b.y_max] };
-        series.push(Series::with_gaps(Some(format!("{} support bounds", label_of(&run.root))), color(lighter(c)), Style::Thin, bound(lo)));
+        series.push(Series::with_gaps(
+            Some(format!("{} support bounds", label_of(&run.root))),
+            color(lighter(c)),
+            Style::Thin,
+            bound(lo),
+        ));
         series.push(Series::with_gaps(None, color(lighter(c)), Style::Thin, bound(hi)));
         let zmp = tr.t.iter().zip(&tr.zmp).map(|(&t, z)| z.map(|z| (t, z[axis])));
         series.push(Series::with_gaps(Some(format!("{} ZMP", run.label())), color(c), Style::Line, zmp));

@@ -62,7 +62,8 @@ fn walk_tab(roots: &[&str]) -> ContainerLike {
     });
     let mut top_contents = vec![format!("+ {}", paths::TOP_TERRAIN), format!("+ {}", paths::TOP_REFERENCE_LINE)];
     top_contents.extend(roots.iter().map(|r| format!("+ {}", paths::top_feet(r))));
-    let top = Spatial2DView::new("top view: reference line and foot markers").with_origin("/top").with_contents(top_contents);
+    let top =
+        Spatial2DView::new("top view: reference line and foot markers").with_origin("/top").with_contents(top_contents);
     let metrics = roots.iter().map(|root| {
         TextDocumentView::new(format!("{} metrics", label_of(root))).with_origin(format!("{root}/metrics")).into()
     });
@@ -73,7 +74,10 @@ fn walk_tab(roots: &[&str]) -> ContainerLike {
 fn joint_tab(roots: &[&str], joints: &[String], kind: &str) -> ContainerLike {
     let views = joints.iter().map(|joint| {
         let suffix = format!("joints/{joint}/{kind}");
-        TimeSeriesView::new(format!("{joint} {kind}")).with_origin("/").with_contents(per_root(roots, &[&suffix])).into()
+        TimeSeriesView::new(format!("{joint} {kind}"))
+            .with_origin("/")
+            .with_contents(per_root(roots, &[&suffix]))
+            .into()
     });
     let name = format!("{kind}s {}..{}", joints[0], joints[joints.len() - 1]);
     Grid::new(views).with_grid_columns(2).with_name(name).into()
@@ -83,20 +87,33 @@ fn zmp_tab(roots: &[&str]) -> ContainerLike {
     let axis_view = |axis: &str| {
         let suffixes = [format!("zmp/{axis}"), format!("zmp/{axis}_min"), format!("zmp/{axis}_max")];
         let suffixes: Vec<&str> = suffixes.iter().map(String::as_str).collect();
-        TimeSeriesView::new(format!("ZMP {axis} and support bounds")).with_origin("/").with_contents(per_root(roots, &suffixes)).into()
+        TimeSeriesView::new(format!("ZMP {axis} and support bounds"))
+            .with_origin("/")
+            .with_contents(per_root(roots, &suffixes))
+            .into()
     };
     Vertical::new([axis_view("x"), axis_view("y")]).with_name("ZMP").into()
 }
 
 fn internals_tab(roots: &[&str]) -> ContainerLike {
-    let firing = TimeSeriesView::new("rule firing strengths").with_origin("/").with_contents(per_root(roots, &["anffopid/firing/**"]));
-    let gains = TimeSeriesView::new("scheduled gains").with_origin("/").with_contents(per_root(roots, &["anffopid/gains/**"]));
+    let firing = TimeSeriesView::new("rule firing strengths")
+        .with_origin("/")
+        .with_contents(per_root(roots, &["anffopid/firing/**"]));
+    let gains =
+        TimeSeriesView::new("scheduled gains").with_origin("/").with_contents(per_root(roots, &["anffopid/gains/**"]));
     Horizontal::new([firing.into(), gains.into()]).with_name("ANFFOPID internals").into()
 }
 
 fn optimizer_tab(optimizers: &[String]) -> ContainerLike {
-    let curves = TimeSeriesView::new("mean best cost vs iteration").with_origin(paths::OPTIMIZERS)
+    let curves = TimeSeriesView::new("mean best cost vs iteration")
+        .with_origin(paths::OPTIMIZERS)
         .with_contents([format!("+ {}/**", paths::OPTIMIZERS)]);
-    let bars = optimizers.iter().map(|name| BarChartView::new(format!("{} |τ| histogram (N·m)", name.to_uppercase())).with_origin(paths::torque(name)).into());
-    Horizontal::new([curves.into(), Grid::new(bars).with_name("torque distribution").into()]).with_name("optimisers").into()
+    let bars = optimizers.iter().map(|name| {
+        BarChartView::new(format!("{} |τ| histogram (N·m)", name.to_uppercase()))
+            .with_origin(paths::torque(name))
+            .into()
+    });
+    Horizontal::new([curves.into(), Grid::new(bars).with_name("torque distribution").into()])
+        .with_name("optimisers")
+        .into()
 }

@@ -64,7 +64,11 @@ impl EpisodeRecorder {
         send_static(&rec, &format!("{root}/zmp/planned"), &point_style(0.008, lighter(color)))?;
         send_static(&rec, &format!("{root}/feet/markers"), &point_style(0.008, color))?;
         send_static(&rec, &paths::top_feet(root), &Points2D::update_fields().with_radii([0.006]).with_colors([color]))?;
-        send_static(&rec, &format!("{root}/support_polygon"), &LineStrips3D::update_fields().with_colors([lighter(color)]))?;
+        send_static(
+            &rec,
+            &format!("{root}/support_polygon"),
+            &LineStrips3D::update_fields().with_colors([lighter(color)]),
+        )?;
         let zmp_series = ZMP_KINDS
             .iter()
             .map(|kind| {
@@ -175,10 +179,14 @@ impl EpisodeRecorder {
         self.markers.push(vec3(position));
         let time = || [TimeColumn::new_duration_secs(SIM_TIME, [t])];
         let columns = Points3D::update_fields().with_positions(self.markers.clone()).columns([self.markers.len()]);
-        self.rec.send_columns(format!("{}/feet/markers", self.root), time(), columns.map_err(RecordError::rerun)?).map_err(RecordError::rerun)?;
+        self.rec
+            .send_columns(format!("{}/feet/markers", self.root), time(), columns.map_err(RecordError::rerun)?)
+            .map_err(RecordError::rerun)?;
         let top: Vec<[f32; 2]> = self.markers.iter().map(|p| [p[0], -p[1]]).collect();
         let columns = Points2D::update_fields().with_positions(top).columns([self.markers.len()]);
-        self.rec.send_columns(paths::top_feet(&self.root), time(), columns.map_err(RecordError::rerun)?).map_err(RecordError::rerun)
+        self.rec
+            .send_columns(paths::top_feet(&self.root), time(), columns.map_err(RecordError::rerun)?)
+            .map_err(RecordError::rerun)
     }
 
     /// Logs the episode's metrics as a markdown document at `<root>/metrics`.
@@ -212,17 +220,23 @@ impl EpisodeRecorder {
                 rec.send_columns(path.as_str(), time(), columns).map_err(RecordError::rerun)?;
             }
             let send_points = |path: String, points: Vec<[f32; 3]>, lengths: Vec<usize>| -> Result<()> {
-                let columns = Points3D::update_fields().with_positions(points).columns(lengths).map_err(RecordError::rerun)?;
+                let columns =
+                    Points3D::update_fields().with_positions(points).columns(lengths).map_err(RecordError::rerun)?;
                 rec.send_columns(path, time(), columns).map_err(RecordError::rerun)
             };
             let ones = vec![1; self.frame_t.len()];
             send_points(format!("{}/com", self.root), self.com.drain(..).collect(), ones.clone())?;
             send_points(format!("{}/zmp/planned", self.root), self.zmp_planned.drain(..).collect(), ones)?;
             let lengths: Vec<usize> = self.zmp_measured.iter().map(|p| p.is_some() as usize).collect();
-            send_points(format!("{}/zmp/measured", self.root), self.zmp_measured.drain(..).flatten().collect(), lengths)?;
+            send_points(
+                format!("{}/zmp/measured", self.root),
+                self.zmp_measured.drain(..).flatten().collect(),
+                lengths,
+            )?;
             let lengths: Vec<usize> = self.polygons.iter().map(|p| !p.is_empty() as usize).collect();
             let strips: Vec<Vec<[f32; 3]>> = self.polygons.drain(..).filter(|p| !p.is_empty()).collect();
-            let columns = LineStrips3D::update_fields().with_strips(strips).columns(lengths).map_err(RecordError::rerun)?;
+            let columns =
+                LineStrips3D::update_fields().with_strips(strips).columns(lengths).map_err(RecordError::rerun)?;
             rec.send_columns(format!("{}/support_polygon", self.root), time(), columns).map_err(RecordError::rerun)?;
             self.frame_t.clear();
         }

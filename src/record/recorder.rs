@@ -4,14 +4,17 @@ use std::fs::OpenOptions;
 use std::path::Path;
 
 use nalgebra::Vector3;
-use rerun::{BarChart, Boxes3D, FillMode, LineStrips2D, LineStrips3D, RecordingStream, RecordingStreamBuilder, TimeColumn, ViewCoordinates};
+use rerun::{
+    BarChart, Boxes3D, FillMode, LineStrips2D, LineStrips3D, RecordingStream, RecordingStreamBuilder, TimeColumn,
+    ViewCoordinates,
+};
 
 use super::chunks::send_static;
 use super::episode::EpisodeRecorder;
 use super::error::{RecordError, Result};
 use super::paths;
 use super::series::{send_scalars, series_style, ITERATION};
-use super::shapes::{LinkShape, vec3};
+use super::shapes::{vec3, LinkShape};
 use super::sink::Sink;
 use super::stable_ids::StableIdSink;
 use super::style::{color_of, REFERENCE, TERRAIN};
@@ -72,10 +75,15 @@ impl Recorder {
     /// did not exist. Call it before a long run that records only at the end.
     pub fn check_writable(path: &Path) -> Result<()> {
         let existed = path.exists();
-        OpenOptions::new().write(true).create(true).truncate(false).open(path)
+        OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
             .map_err(|err| RecordError::NotWritable { path: path.to_owned(), source: err })?;
         if !existed {
-            std::fs::remove_file(path).map_err(|err| RecordError::NotWritable { path: path.to_owned(), source: err })?;
+            std::fs::remove_file(path)
+                .map_err(|err| RecordError::NotWritable { path: path.to_owned(), source: err })?;
         }
         Ok(())
     }
@@ -89,7 +97,13 @@ impl Recorder {
     /// Starts recording one controller's episode under `root` (e.g. `anffopid`): logs the
     /// links' shapes (`shapes[i]` belongs to `link_names[i]`, in the link frame) and declares
     /// the joints whose signals [`EpisodeRecorder::joints`] will receive.
-    pub fn episode(&mut self, root: &str, link_names: &[&str], shapes: &[Vec<LinkShape>], joint_names: &[&str]) -> Result<EpisodeRecorder> {
+    pub fn episode(
+        &mut self,
+        root: &str,
+        link_names: &[&str],
+        shapes: &[Vec<LinkShape>],
+        joint_names: &[&str],
+    ) -> Result<EpisodeRecorder> {
         for joint in joint_names {
             if !self.joint_names.iter().any(|j| j == joint) {
                 self.joint_names.push((*joint).to_owned());
@@ -101,9 +115,12 @@ impl Recorder {
     /// Logs the terrain's boxes `(center, half_extents)` statically, in 3D and as outlines in
     /// the top view.
     pub fn terrain(&self, boxes: &[(Vector3<f64>, Vector3<f64>)]) -> Result<()> {
-        let solid = Boxes3D::from_centers_and_half_sizes(boxes.iter().map(|(c, _)| vec3(c)), boxes.iter().map(|(_, h)| vec3(h)))
-            .with_colors([TERRAIN])
-            .with_fill_mode(FillMode::Solid);
+        let solid = Boxes3D::from_centers_and_half_sizes(
+            boxes.iter().map(|(c, _)| vec3(c)),
+            boxes.iter().map(|(_, h)| vec3(h)),
+        )
+        .with_colors([TERRAIN])
+        .with_fill_mode(FillMode::Solid);
         send_static(&self.rec, paths::TERRAIN, &solid)?;
         let outlines = boxes.iter().map(|(c, h)| {
             let corner = |sx: f64, sy: f64| top_xy(&Vector3::new(c.x + sx * h.x, c.y + sy * h.y, 0.0));
@@ -114,7 +131,13 @@ impl Recorder {
 
     /// Logs the reference line (the route the robot should follow), cyan, in 3D and top view.
     pub fn reference_line(&self, points: &[Vector3<f64>]) -> Result<()> {
-        send_static(&self.rec, paths::REFERENCE_LINE, &LineStrips3D::new([points.iter().map(vec3).collect::<Vec<_>>()]).with_colors([REFERENCE]).with_radii([0.003]))?;
+        send_static(
+            &self.rec,
+            paths::REFERENCE_LINE,
+            &LineStrips3D::new([points.iter().map(vec3).collect::<Vec<_>>()])
+                .with_colors([REFERENCE])
+                .with_radii([0.003]),
+        )?;
         let top: Vec<[f32; 2]> = points.iter().map(top_xy).collect();
         send_static(&self.rec, paths::TOP_REFERENCE_LINE, &LineStrips2D::new([top]).with_colors([REFERENCE]))
     }

@@ -79,8 +79,6 @@ pub(crate) fn series_style(name: &str, color: Rgba, width: f32) -> SeriesLines {
 
 /// Sends `values` as one scalar column chunk on `time`.
 pub(crate) fn send_scalars(rec: &RecordingStream, path: &str, time: TimeColumn, values: &[f64]) -> Result<()> {
-    let columns = Scalars::new(values.iter().copied())
-        .columns_of_unit_batches()
-        .map_err(RecordError::rerun)?;
+    let columns = Scalars::new(values.iter().copied()).columns_of_unit_batches().map_err(RecordError::rerun)?;
     rec.send_columns(path, [time], columns).map_err(RecordError::rerun)
 }

@@ -47,23 +47,15 @@ pub(crate) fn quat(iso: &Isometry3<f64>) -> Quaternion {
 }
 
 /// Logs `shape` statically at `path` (a child of the link's transform entity).
-pub(crate) fn log_shape(
-    rec: &rerun::RecordingStream,
-    path: &str,
-    shape: &LinkShape,
-    color: Rgba,
-) -> Result<()> {
+pub(crate) fn log_shape(rec: &rerun::RecordingStream, path: &str, shape: &LinkShape, color: Rgba) -> Result<()> {
     match shape {
         LinkShape::Cuboid { local, half_extents } => send_static(
             rec,
             path,
-            &Boxes3D::from_centers_and_half_sizes(
-                [vec3(&local.translation.vector)],
-                [vec3(half_extents)],
-            )
-            .with_quaternions([quat(local)])
-            .with_colors([color])
-            .with_fill_mode(FillMode::Solid),
+            &Boxes3D::from_centers_and_half_sizes([vec3(&local.translation.vector)], [vec3(half_extents)])
+                .with_quaternions([quat(local)])
+                .with_colors([color])
+                .with_fill_mode(FillMode::Solid),
         ),
         LinkShape::Cylinder { local, radius, half_length } => send_static(
             rec,
@@ -77,12 +69,9 @@ pub(crate) fn log_shape(
         LinkShape::Sphere { local, radius } => send_static(
             rec,
             path,
-            &Ellipsoids3D::from_centers_and_radii(
-                [vec3(&local.translation.vector)],
-                [*radius as f32],
-            )
-            .with_colors([color])
-            .with_fill_mode(FillMode::Solid),
+            &Ellipsoids3D::from_centers_and_radii([vec3(&local.translation.vector)], [*radius as f32])
+                .with_colors([color])
+                .with_fill_mode(FillMode::Solid),
         ),
     }
 }

@@ -43,8 +43,7 @@ impl StableIdSink {
     fn renumber(&self, msg: &ArrowMsg) -> Option<ArrowMsg> {
         let chunk = Chunk::from_arrow_msg(msg).ok()?;
         let first = self.reserve(chunk.num_rows() as u64 + 1);
-        let row_ids: Vec<RowId> =
-            (1..=chunk.num_rows() as u128).map(|i| RowId::from_u128(first + i)).collect();
+        let row_ids: Vec<RowId> = (1..=chunk.num_rows() as u128).map(|i| RowId::from_u128(first + i)).collect();
         let renumbered = Chunk::from_native_row_ids(
             ChunkId::from_u128(first),
             chunk.entity_path().clone(),

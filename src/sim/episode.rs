@@ -127,11 +127,7 @@ pub fn run_episode(
     let sole_offset = sole_offsets(model, &foot_links);
     let route_normal = route_normal(terrain);
     let planned: [Vec<(Vector3<f64>, f64)>; 2] = [Side::Left, Side::Right].map(|side| {
-        plan.footsteps()
-            .iter()
-            .filter(|s| s.side == side)
-            .map(|s| (s.pose.translation.vector, s.time))
-            .collect()
+        plan.footsteps().iter().filter(|s| s.side == side).map(|s| (s.pose.translation.vector, s.time)).collect()
     });
     let mut phases = [FootPhase::default(); 2];
     let mut matched: [Vec<bool>; 2] = [vec![false; planned[0].len()], vec![false; planned[1].len()]];

@@ -154,7 +154,11 @@ impl MetricsAccumulator {
             footsteps_planned: header.footsteps_planned,
             footsteps_completed: self.touchdowns(),
             route_completed: header.route_completed,
-            zmp_inside_fraction: if self.loaded_steps == 0 { 0.0 } else { self.inside_steps as f64 / self.loaded_steps as f64 },
+            zmp_inside_fraction: if self.loaded_steps == 0 {
+                0.0
+            } else {
+                self.inside_steps as f64 / self.loaded_steps as f64
+            },
             min_zmp_margin_m: if self.min_margin.is_finite() { self.min_margin } else { 0.0 },
             mean_zmp_margin_m: if self.margin_steps == 0 { 0.0 } else { self.sum_margin / self.margin_steps as f64 },
             mean_lateral_deviation_m: mean(&self.lateral),

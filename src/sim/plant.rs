@@ -47,7 +47,13 @@ pub struct Plant<'m> {
 impl<'m> Plant<'m> {
     /// A plant for `model` on `terrain` with time step `dt` (s); the links named in `feet`
     /// (the biped's: [`FEET`]) carry contact forces through their box soles.
-    pub fn new(model: &'m Model, terrain: &Terrain, params: ContactParams, dt: f64, feet: &[&str]) -> Result<Self, String> {
+    pub fn new(
+        model: &'m Model,
+        terrain: &Terrain,
+        params: ContactParams,
+        dt: f64,
+        feet: &[&str],
+    ) -> Result<Self, String> {
         let bodies = contact_bodies(model, feet)?;
         Ok(Self {
             model,

@@ -20,11 +20,7 @@ pub struct ArticulatedInertia {
 impl From<&Inertia> for ArticulatedInertia {
     fn from(i: &Inertia) -> Self {
         let mc = skew(&i.com) * i.mass;
-        Self {
-            ll: Matrix3::from_diagonal_element(i.mass),
-            la: -mc,
-            aa: i.rotational - mc * skew(&i.com),
-        }
+        Self { ll: Matrix3::from_diagonal_element(i.mass), la: -mc, aa: i.rotational - mc * skew(&i.com) }
     }
 }
 
@@ -32,10 +28,7 @@ impl ArticulatedInertia {
     /// The product `Iᴬ m`.
     #[inline]
     pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force::new(
-            self.ll * m.linear + self.la * m.angular,
-            self.la.tr_mul(&m.linear) + self.aa * m.angular,
-        )
+        Force::new(self.ll * m.linear + self.la * m.angular, self.la.tr_mul(&m.linear) + self.aa * m.angular)
     }
 
     /// Rank-one downdate `Iᴬ − u uᵀ / d`, the projection across a one-DOF joint with
@@ -72,8 +65,7 @@ impl ArticulatedInertia {
         let mut out = Matrix6::zeros();
         out.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.ll);
         out.fixed_view_mut::<3, 3>(0, 3).copy_from(&self.la);
-        out.fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&self.la.transpose());
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&self.la.transpose());
         out.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.aa);
         out
     }
@@ -104,10 +96,7 @@ mod tests {
         // Make it non-rigid-body like, as after a joint projection.
         let u = ia.mul_motion(&Motion::new(Vector3::zeros(), Vector3::y()));
         ia.subtract_outer(&u, 0.5 / u.angular.y);
-        let x = Se3::new(
-            *Rotation3::from_euler_angles(0.2, -0.4, 0.9).matrix(),
-            Vector3::new(0.1, -0.3, 0.25),
-        );
+        let x = Se3::new(*Rotation3::from_euler_angles(0.2, -0.4, 0.9).matrix(), Vector3::new(0.1, -0.3, 0.25));
         // Dense reference: X* I X⁻¹ with X the motion transform of `x`.
         let mut xm = Matrix6::zeros();
         for k in 0..6 {

@@ -23,18 +23,14 @@ impl Inertia {
     /// Builds an inertia from mass, centre of mass and rotational inertia about the COM.
     #[inline]
     pub const fn new(mass: f64, com: Vector3<f64>, rotational: Matrix3<f64>) -> Self {
-        Self {
-            mass,
-            com,
-            rotational,
-        }
+        Self { mass, com, rotational }
     }
 
     /// True when the mass is positive and finite and `I_c` is symmetric positive definite,
     /// i.e. the body can be accelerated by finite forces.
     pub fn is_physical(&self) -> bool {
-        let symmetric = (self.rotational - self.rotational.transpose()).norm()
-            <= 1e-12 * self.rotational.norm().max(1e-300);
+        let symmetric =
+            (self.rotational - self.rotational.transpose()).norm() <= 1e-12 * self.rotational.norm().max(1e-300);
         self.mass.is_finite()
             && self.mass > 0.0
             && self.com.iter().all(|c| c.is_finite())
@@ -47,20 +43,13 @@ impl Inertia {
     #[inline]
     pub fn mul_motion(&self, v: &Motion) -> Force {
         let linear = (v.linear - self.com.cross(&v.angular)) * self.mass;
-        Force::new(
-            linear,
-            self.rotational * v.angular + self.com.cross(&linear),
-        )
+        Force::new(linear, self.rotational * v.angular + self.com.cross(&linear))
     }
 
     /// The same inertia expressed in frame A, given the body frame's placement `ᴬX_B`.
     #[inline]
     pub fn transformed(&self, x: &Se3) -> Inertia {
-        Inertia::new(
-            self.mass,
-            x.transform_point(&self.com),
-            x.rotation * self.rotational * x.rotation.transpose(),
-        )
+        Inertia::new(self.mass, x.transform_point(&self.com), x.rotation * self.rotational * x.rotation.transpose())
     }
 
     /// The dense 6×6 spatial inertia, `[linear; angular]` ordering.
@@ -70,8 +59,7 @@ impl Inertia {
         out.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(self.mass);
         out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-mc));
         out.fixed_view_mut::<3, 3>(3, 0).copy_from(&mc);
-        out.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&(self.rotational - mc * skew(&self.com)));
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&(self.rotational - mc * skew(&self.com)));
         out
     }
 }
@@ -109,9 +97,7 @@ mod tests {
         Inertia::new(
             1.7,
             Vector3::new(0.1, -0.2, 0.3),
-            Matrix3::new(
-                0.03, 0.001, -0.002, 0.001, 0.02, 0.0005, -0.002, 0.0005, 0.025,
-            ),
+            Matrix3::new(0.03, 0.001, -0.002, 0.001, 0.02, 0.0005, -0.002, 0.0005, 0.025),
         )
     }
 
@@ -121,19 +107,13 @@ mod tests {
         let v = Motion::new(Vector3::new(0.4, -1.0, 0.2), Vector3::new(1.0, 0.5, -2.0));
         let dense = i.to_matrix() * v.to_vector();
         assert!((i.mul_motion(&v).to_vector() - dense).norm() < 1e-14);
-        assert!(
-            i.to_matrix().cholesky().is_some(),
-            "spatial inertia must be SPD"
-        );
+        assert!(i.to_matrix().cholesky().is_some(), "spatial inertia must be SPD");
     }
 
     #[test]
     fn transformed_inertia_gives_same_kinetic_energy() {
         let i = sample();
-        let x = Se3::new(
-            *Rotation3::from_euler_angles(0.5, 0.1, -0.9).matrix(),
-            Vector3::new(0.3, 0.0, -0.4),
-        );
+        let x = Se3::new(*Rotation3::from_euler_angles(0.5, 0.1, -0.9).matrix(), Vector3::new(0.3, 0.0, -0.4));
         let v_b = Motion::new(Vector3::new(0.4, -1.0, 0.2), Vector3::new(1.0, 0.5, -2.0));
         let v_a = x.act_motion(&v_b);
         let e_b = v_b.dot(&i.mul_motion(&v_b));
@@ -149,10 +129,7 @@ mod tests {
         let s = a + b;
         assert_eq!(s.mass, 2.0);
         assert_eq!(s.com, Vector3::zeros());
-        assert_eq!(
-            s.rotational,
-            Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0))
-        );
+        assert_eq!(s.rotational, Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0)));
         assert!(!s.is_physical(), "a rod of points has a singular inertia");
         assert!(sample().is_physical());
     }

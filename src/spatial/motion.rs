@@ -37,14 +37,7 @@ impl Motion {
     /// Flattens to `[linear; angular]`.
     #[inline]
     pub fn to_vector(&self) -> Vector6<f64> {
-        Vector6::new(
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-        )
+        Vector6::new(self.linear.x, self.linear.y, self.linear.z, self.angular.x, self.angular.y, self.angular.z)
     }
 
     /// Motion cross product `self ×ₘ other` (rate of change of `other` seen from a frame moving
@@ -61,10 +54,7 @@ impl Motion {
     /// gyroscopic/Coriolis force of a body with twist `v`.
     #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
-        Force::new(
-            self.angular.cross(&f.linear),
-            self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
-        )
+        Force::new(self.angular.cross(&f.linear), self.angular.cross(&f.angular) + self.linear.cross(&f.linear))
     }
 
     /// Power `self · f` of a force acting on this motion.

@@ -27,10 +27,7 @@ impl Se3 {
     /// Builds a transform from a rotation matrix (assumed orthonormal) and a translation.
     #[inline]
     pub const fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
-        Self {
-            rotation,
-            translation,
-        }
+        Self { rotation, translation }
     }
 
     /// The identity transform.
@@ -41,19 +38,13 @@ impl Se3 {
 
     /// Converts from a nalgebra isometry.
     pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
-        Self::new(
-            *iso.rotation.to_rotation_matrix().matrix(),
-            iso.translation.vector,
-        )
+        Self::new(*iso.rotation.to_rotation_matrix().matrix(), iso.translation.vector)
     }
 
     /// Converts to a nalgebra isometry (re-orthonormalising through the quaternion).
     pub fn to_isometry(&self) -> Isometry3<f64> {
         let rotation = Rotation3::from_matrix_unchecked(self.rotation);
-        Isometry3::from_parts(
-            Translation3::from(self.translation),
-            UnitQuaternion::from_rotation_matrix(&rotation),
-        )
+        Isometry3::from_parts(Translation3::from(self.translation), UnitQuaternion::from_rotation_matrix(&rotation))
     }
 
     /// The inverse transform `ᴮX_A`.
@@ -73,20 +64,14 @@ impl Se3 {
     #[inline]
     pub fn act_motion(&self, m: &Motion) -> Motion {
         let angular = self.rotation * m.angular;
-        Motion::new(
-            self.rotation * m.linear + self.translation.cross(&angular),
-            angular,
-        )
+        Motion::new(self.rotation * m.linear + self.translation.cross(&angular), angular)
     }
 
     /// Expresses in B a motion given in A (inverse of [`Se3::act_motion`]).
     #[inline]
     pub fn act_inv_motion(&self, m: &Motion) -> Motion {
         let linear = m.linear - self.translation.cross(&m.angular);
-        Motion::new(
-            self.rotation.tr_mul(&linear),
-            self.rotation.tr_mul(&m.angular),
-        )
+        Motion::new(self.rotation.tr_mul(&linear), self.rotation.tr_mul(&m.angular))
     }
 
     /// Expresses in A (about A's origin) a force given in B: `f_A = R f_B`,
@@ -94,20 +79,14 @@ impl Se3 {
     #[inline]
     pub fn act_force(&self, f: &Force) -> Force {
         let linear = self.rotation * f.linear;
-        Force::new(
-            linear,
-            self.rotation * f.angular + self.translation.cross(&linear),
-        )
+        Force::new(linear, self.rotation * f.angular + self.translation.cross(&linear))
     }
 
     /// Expresses in B a force given in A (inverse of [`Se3::act_force`]).
     #[inline]
     pub fn act_inv_force(&self, f: &Force) -> Force {
         let angular = f.angular - self.translation.cross(&f.linear);
-        Force::new(
-            self.rotation.tr_mul(&f.linear),
-            self.rotation.tr_mul(&angular),
-        )
+        Force::new(self.rotation.tr_mul(&f.linear), self.rotation.tr_mul(&angular))
     }
 }
 
@@ -116,10 +95,7 @@ impl Mul for Se3 {
     /// Composition `ᴬX_B · ᴮX_C = ᴬX_C`.
     #[inline]
     fn mul(self, rhs: Se3) -> Se3 {
-        Se3::new(
-            self.rotation * rhs.rotation,
-            self.rotation * rhs.translation + self.translation,
-        )
+        Se3::new(self.rotation * rhs.rotation, self.rotation * rhs.translation + self.translation)
     }
 }
 
@@ -159,10 +135,7 @@ mod tests {
     #[test]
     fn composition_matches_isometry() {
         let a = sample();
-        let b = Se3::new(
-            *Rotation3::from_euler_angles(-1.0, 0.2, 0.4).matrix(),
-            Vector3::new(-0.1, 0.3, 0.0),
-        );
+        let b = Se3::new(*Rotation3::from_euler_angles(-1.0, 0.2, 0.4).matrix(), Vector3::new(-0.1, 0.3, 0.0));
         let iso = a.to_isometry() * b.to_isometry();
         let p = Vector3::new(0.3, 0.1, -0.8);
         let d = (a * b).transform_point(&p) - iso.transform_point(&p.into()).coords;

@@ -71,15 +71,14 @@ impl Terrain {
     /// Loads and validates a terrain file; errors name the file.
     pub fn from_toml_file(path: &Path) -> Result<Terrain, TerrainError> {
         let in_file = |error| TerrainError::InFile { path: path.to_path_buf(), error: Box::new(error) };
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| TerrainError::Io { path: path.to_path_buf(), source })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|source| TerrainError::Io { path: path.to_path_buf(), source })?;
         Self::from_toml_str(&text).map_err(in_file)
     }
 
     /// Parses and validates terrain TOML text (unknown keys are errors).
     pub fn from_toml_str(s: &str) -> Result<Terrain, TerrainError> {
-        let raw: schema::TerrainToml =
-            toml::from_str(s).map_err(|e| TerrainError::Parse(e.message().to_owned()))?;
+        let raw: schema::TerrainToml = toml::from_str(s).map_err(|e| TerrainError::Parse(e.message().to_owned()))?;
         raw.validate()
     }
 

@@ -77,10 +77,7 @@ impl TerrainToml {
             for (axis, s) in b.size.iter().enumerate() {
                 positive(&format!("boxes[{i}].size[{axis}]"), *s)?;
             }
-            boxes.push(TerrainBox {
-                center: Vector3::from(b.center),
-                half_extents: Vector3::from(b.size) * 0.5,
-            });
+            boxes.push(TerrainBox { center: Vector3::from(b.center), half_extents: Vector3::from(b.size) * 0.5 });
         }
         let stairs = self.stairs.map(StairsToml::validate).transpose()?;
         if let Some(s) = &stairs {
@@ -93,7 +90,10 @@ impl TerrainToml {
             return Err(TerrainError::invalid("route", "start and end must differ"));
         }
         if route.length() > MAX_ROUTE_M {
-            return Err(TerrainError::invalid("route", format!("is {:.0} m long, at most {MAX_ROUTE_M} m", route.length())));
+            return Err(TerrainError::invalid(
+                "route",
+                format!("is {:.0} m long, at most {MAX_ROUTE_M} m", route.length()),
+            ));
         }
         Ok(Terrain { name: self.name, friction: self.friction, boxes, stairs, route })
     }

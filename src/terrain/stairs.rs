@@ -66,11 +66,7 @@ impl Stairs {
         }
         let riser = |k: usize| self.start_x + k as f64 * self.tread;
         let x_min = if index == 0 { self.start_x - LANDING_LENGTH } else { riser(index - 1) };
-        let x_max = if index == self.count {
-            riser(self.count - 1) + LANDING_LENGTH
-        } else {
-            riser(index)
-        };
+        let x_max = if index == self.count { riser(self.count - 1) + LANDING_LENGTH } else { riser(index) };
         let level = match self.direction {
             StairDirection::Up => index,
             StairDirection::Down => self.count - index,
@@ -84,9 +80,7 @@ impl Stairs {
         if y.abs() > 0.5 * self.width {
             return None;
         }
-        self.treads()
-            .filter(|t| t.x_min <= x && x <= t.x_max)
-            .max_by(|a, b| a.z.total_cmp(&b.z))
+        self.treads().filter(|t| t.x_min <= x && x <= t.x_max).max_by(|a, b| a.z.total_cmp(&b.z))
     }
 
     /// All surfaces in order along +x.

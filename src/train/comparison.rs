@@ -141,11 +141,8 @@ pub fn compare_optimizers(
             });
         }
     }
-    let best_by_median = summaries
-        .iter()
-        .min_by(|a, b| a.median.total_cmp(&b.median))
-        .map(|s| s.optimizer.clone())
-        .unwrap_or_default();
+    let best_by_median =
+        summaries.iter().min_by(|a, b| a.median.total_cmp(&b.median)).map(|s| s.optimizer.clone()).unwrap_or_default();
     let verdict = verdict(&summaries, &rank_sum, &best_by_median);
     Ok(ComparisonReport {
         controller: cost.kind.name().to_string(),
