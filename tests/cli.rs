@@ -64,11 +64,14 @@ fn missing_and_malformed_files() {
     fails_with(&["simulate", "--terrain", toml.to_str().unwrap()], &["bad.toml"]);
 }
 
+/// A stair terrain TOML with the given rise, tread, step count and route end x.
+fn stairs_toml(rise: &str, tread: &str, count: &str, end: &str) -> String {
+    format!("name = \"s\"\nfriction = 0.8\n[stairs]\nstart_x = 0.15\nrise = {rise}\ntread = {tread}\nwidth = 0.6\ncount = {count}\ndirection = \"up\"\n[route]\nstart = [0.0, 0.0]\nend = [{end}, 0.0]\n")
+}
+
 #[test]
 fn impossible_terrains() {
-    let stairs = |rise: &str, tread: &str| {
-        format!("name = \"s\"\nfriction = 0.8\n[stairs]\nstart_x = 0.15\nrise = {rise}\ntread = {tread}\nwidth = 0.6\ncount = 4\ndirection = \"up\"\n[route]\nstart = [0.0, 0.0]\nend = [0.75, 0.0]\n")
-    };
+    let stairs = |rise: &str, tread: &str| stairs_toml(rise, tread, "4", "0.75");
     let neg = scratch("neg.toml", &stairs("-0.02", "0.14"));
     fails_with(&["simulate", "--terrain", neg.to_str().unwrap()], &["rise"]);
     let zero = scratch("zero.toml", &stairs("0.02", "0.0"));
@@ -123,9 +126,7 @@ fn unwritable_outputs_fail_before_simulating() {
 
 #[test]
 fn absurd_sizes_are_refused_not_crashed_on() {
-    let stairs = |count: &str, end: &str| {
-        format!("name = \"s\"\nfriction = 0.8\n[stairs]\nstart_x = 0.15\nrise = 0.02\ntread = 0.14\nwidth = 0.6\ncount = {count}\ndirection = \"up\"\n[route]\nstart = [0.0, 0.0]\nend = [{end}, 0.0]\n")
-    };
+    let stairs = |count: &str, end: &str| stairs_toml("0.02", "0.14", count, end);
     let many = scratch("many.toml", &stairs("1000000000000", "0.75"));
     fails_with(&["simulate", "--terrain", many.to_str().unwrap()], &["stairs.count"]);
     let far = scratch("far.toml", &stairs("4", "1e300"));

@@ -155,7 +155,10 @@ pub fn run_episode(
         for ((e, qd), q) in err.iter_mut().zip(&sample.q_des).zip(input.q) {
             *e = qd - q;
         }
-        let q_start = state.q.clone();
+        // The pre-step configuration is kept only for a step the observer will look at: a
+        // clone of q every step would be an allocation on the hot path for nothing.
+        let wants_frame = observer.as_deref().is_some_and(|o| o.wants_frame(state.step));
+        let q_start = wants_frame.then(|| state.q.clone());
         plant.step(&mut state, &tau);
         acc.step(&tau, &err);
 
@@ -188,22 +191,20 @@ pub fn run_episode(
                 }
             }
         }
-        if let Some(o) = observer.as_deref_mut() {
-            if o.wants_frame(state.step - 1) {
-                let com = crate::algorithm::center_of_mass(model, &mut data, &q_start);
-                o.frame(&Frame {
-                    t,
-                    step: state.step - 1,
-                    q: &q_start,
-                    tau: &tau,
-                    sample: &sample,
-                    link_poses: plant.link_poses(),
-                    contacts,
-                    balance: &balance,
-                    com,
-                    schedule: controller.schedule(),
-                });
-            }
+        if let (Some(o), Some(q_start)) = (observer.as_deref_mut(), &q_start) {
+            let com = crate::algorithm::center_of_mass(model, &mut data, q_start);
+            o.frame(&Frame {
+                t,
+                step: state.step - 1,
+                q: q_start,
+                tau: &tau,
+                sample: &sample,
+                link_poses: plant.link_poses(),
+                contacts,
+                balance: &balance,
+                com,
+                schedule: controller.schedule(),
+            });
         }
         fall = detect_fall(&plant, &state, terrain, &config.fall);
         if fall.is_some() {
