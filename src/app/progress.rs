@@ -22,7 +22,7 @@ pub struct EpisodeProgress(pub ProgressBar);
 
 impl Observer for EpisodeProgress {
     fn wants_frame(&self, step: u64) -> bool {
-        step % 200 == 0
+        step.is_multiple_of(200)
     }
 
     fn frame(&mut self, frame: &Frame) {

@@ -90,7 +90,7 @@ impl Trace {
 
 impl Observer for Trace {
     fn wants_frame(&self, step: u64) -> bool {
-        step % self.every == 0
+        step.is_multiple_of(self.every)
     }
 
     fn frame(&mut self, f: &Frame) {

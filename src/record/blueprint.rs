@@ -35,10 +35,12 @@ impl Recorder {
         if include_optimizers {
             tabs.push(optimizer_tab(&self.optimizers));
         }
-        Blueprint::new(Tabs::new(tabs))
-            .with_auto_views(false)
-            .send(&self.rec, BlueprintActivation { make_active: true, make_default: true })
-            .map_err(RecordError::rerun)
+        let blueprint = Blueprint::new(Tabs::new(tabs)).with_auto_views(false);
+        self.out.post(Box::new(move |rec| {
+            blueprint
+                .send(rec, BlueprintActivation { make_active: true, make_default: true })
+                .map_err(RecordError::rerun)
+        }))
     }
 }
 

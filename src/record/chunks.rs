@@ -5,16 +5,16 @@
 //! chunks are forwarded unchanged and in call order, which [`super::stable_ids`] relies on.
 
 use rerun::log::Chunk;
-use rerun::{AsComponents, RecordingStream, TimePoint};
+use rerun::{AsComponents, TimePoint};
 
 use super::error::{RecordError, Result};
+use super::outbox::Outbox;
 
 /// Logs `archetype` statically (on every timeline) at `path` as one chunk.
-pub(crate) fn send_static(rec: &RecordingStream, path: &str, archetype: &dyn AsComponents) -> Result<()> {
+pub(crate) fn send_static(out: &Outbox, path: &str, archetype: &dyn AsComponents) -> Result<()> {
     let chunk = Chunk::builder(path)
         .with_archetype_auto_row(TimePoint::default(), archetype)
         .build()
         .map_err(RecordError::rerun)?;
-    rec.send_chunk(chunk);
-    Ok(())
+    out.send_chunk(chunk)
 }

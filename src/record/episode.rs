@@ -1,14 +1,20 @@
 //! Recording of one episode (one controller root): poses, balance, joints, markers, metrics.
+//!
+//! The simulation thread only appends to a [`Batch`]; every `flush_every` seconds the batch is
+//! handed whole to the recorder's sending thread ([`super::outbox`]), which turns it into one
+//! column chunk per entity.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use nalgebra::{Isometry3, Vector3};
 use rerun::{LineStrips3D, Points2D, Points3D, Quaternion, RecordingStream, TextDocument, TimeColumn, Transform3D};
 
 use super::chunks::send_static;
 use super::error::{RecordError, Result};
+use super::outbox::Outbox;
 use super::paths;
-use super::series::{Series, TimedSeries, SIM_TIME};
+use super::series::{declare, send_scalars, sim_time, TimedSeries, SIM_TIME};
 use super::shapes::{log_shape, quat, vec3, LinkShape};
 use super::style::{color_of, label_of, lighter};
 
@@ -17,25 +23,47 @@ const JOINT_KINDS: [&str; 4] = ["error", "torque", "q", "q_des"];
 /// The ZMP scalars of Fig. 16: position and the support polygon's bounding box.
 const ZMP_KINDS: [&str; 6] = ["x", "y", "x_min", "x_max", "y_min", "y_max"];
 
-/// Buffers one controller's episode and sends it in column chunks every `flush_every` seconds
-/// of simulated time (and on [`finish`](Self::finish) or drop).
-pub struct EpisodeRecorder {
-    rec: RecordingStream,
+/// Entity paths of one episode, shared with the sending thread.
+struct EntityPaths {
     root: String,
-    link_paths: Vec<String>,
-    flush_every: f64,
-    last_flush: f64,
+    links: Vec<String>,
+    /// `zmp/<kind>` in [`ZMP_KINDS`] order.
+    zmp: Vec<String>,
+    /// `joints/<joint>/<kind>`, joint-major, [`JOINT_KINDS`] order within a joint.
+    joints: Vec<String>,
+}
+
+/// Samples buffered between two sends. Per-frame values are stored frame-major in flat
+/// vectors (one push per value, no allocation per frame once the capacity is reached).
+#[derive(Default)]
+struct Batch {
     frame_t: Vec<f64>,
-    translations: Vec<Vec<[f32; 3]>>,
-    rotations: Vec<Vec<Quaternion>>,
+    /// Per frame, one entry per link.
+    translations: Vec<[f32; 3]>,
+    rotations: Vec<Quaternion>,
     com: Vec<[f32; 3]>,
     zmp_measured: Vec<Option<[f32; 3]>>,
     zmp_planned: Vec<[f32; 3]>,
-    polygons: Vec<Vec<[f32; 3]>>,
+    /// Closed support polygons, concatenated; `polygon_lengths[i]` points belong to frame `i`.
+    polygon_points: Vec<[f32; 3]>,
+    polygon_lengths: Vec<usize>,
+    /// Frames with a measured ZMP and their [`ZMP_KINDS`] values (frame-major).
     zmp_t: Vec<f64>,
-    zmp_series: Vec<Series>,
+    zmp_values: Vec<f64>,
+    /// Joint-signal times and values in [`EntityPaths::joints`] order (frame-major).
     joint_t: Vec<f64>,
-    joint_series: Vec<Series>,
+    joint_values: Vec<f64>,
+    extra: Vec<(String, TimedSeries)>,
+}
+
+/// Buffers one controller's episode and sends it in column chunks every `flush_every` seconds
+/// of simulated time (and on [`finish`](Self::finish) or drop).
+pub struct EpisodeRecorder {
+    out: Outbox,
+    paths: Arc<EntityPaths>,
+    flush_every: f64,
+    last_flush: f64,
+    batch: Batch,
     extra: BTreeMap<String, TimedSeries>,
     markers: Vec<[f32; 3]>,
 }
@@ -43,7 +71,7 @@ pub struct EpisodeRecorder {
 impl EpisodeRecorder {
     /// Logs the static parts (link shapes, styles) and returns an empty buffer.
     pub(crate) fn new(
-        rec: RecordingStream,
+        out: Outbox,
         root: &str,
         link_names: &[&str],
         shapes: &[Vec<LinkShape>],
@@ -55,52 +83,43 @@ impl EpisodeRecorder {
         let label = label_of(root);
         for (link, link_shapes) in link_names.iter().zip(shapes) {
             for (i, shape) in link_shapes.iter().enumerate() {
-                log_shape(&rec, &paths::link_shape(root, link, i), shape, color)?;
+                log_shape(&out, &paths::link_shape(root, link, i), shape, color)?;
             }
         }
         let point_style = |radius: f32, c| Points3D::update_fields().with_radii([radius]).with_colors([c]);
-        send_static(&rec, &format!("{root}/com"), &point_style(0.012, color))?;
-        send_static(&rec, &format!("{root}/zmp/measured"), &point_style(0.010, [220, 20, 60, 255]))?;
-        send_static(&rec, &format!("{root}/zmp/planned"), &point_style(0.008, lighter(color)))?;
-        send_static(&rec, &format!("{root}/feet/markers"), &point_style(0.008, color))?;
-        send_static(&rec, &paths::top_feet(root), &Points2D::update_fields().with_radii([0.006]).with_colors([color]))?;
+        send_static(&out, &format!("{root}/com"), &point_style(0.012, color))?;
+        send_static(&out, &format!("{root}/zmp/measured"), &point_style(0.010, [220, 20, 60, 255]))?;
+        send_static(&out, &format!("{root}/zmp/planned"), &point_style(0.008, lighter(color)))?;
+        send_static(&out, &format!("{root}/feet/markers"), &point_style(0.008, color))?;
+        send_static(&out, &paths::top_feet(root), &Points2D::update_fields().with_radii([0.006]).with_colors([color]))?;
         send_static(
-            &rec,
+            &out,
             &format!("{root}/support_polygon"),
             &LineStrips3D::update_fields().with_colors([lighter(color)]),
         )?;
-        let zmp_series = ZMP_KINDS
-            .iter()
-            .map(|kind| {
-                let shade = if kind.len() == 1 { color } else { lighter(color) };
-                Series::new(&rec, format!("{root}/zmp/{kind}"), &format!("{label} zmp {kind}"), shade)
-            })
-            .collect::<Result<_>>()?;
-        let joint_series = joint_names
-            .iter()
-            .flat_map(|joint| JOINT_KINDS.iter().map(move |kind| (joint, kind)))
-            .map(|(joint, kind)| {
-                let shade = if *kind == "q_des" { lighter(color) } else { color };
-                Series::new(&rec, paths::joint(root, joint, kind), &format!("{label} {joint} {kind}"), shade)
-            })
-            .collect::<Result<_>>()?;
+        let mut zmp = Vec::new();
+        for kind in ZMP_KINDS {
+            let path = format!("{root}/zmp/{kind}");
+            let shade = if kind.len() == 1 { color } else { lighter(color) };
+            declare(&out, &path, &format!("{label} zmp {kind}"), shade)?;
+            zmp.push(path);
+        }
+        let mut joints = Vec::new();
+        for joint in joint_names {
+            for kind in JOINT_KINDS {
+                let path = paths::joint(root, joint, kind);
+                let shade = if kind == "q_des" { lighter(color) } else { color };
+                declare(&out, &path, &format!("{label} {joint} {kind}"), shade)?;
+                joints.push(path);
+            }
+        }
+        let links = link_names.iter().map(|l| paths::link(root, l)).collect();
         Ok(Self {
-            rec,
-            root: root.to_owned(),
-            link_paths: link_names.iter().map(|l| paths::link(root, l)).collect(),
+            out,
+            paths: Arc::new(EntityPaths { root: root.to_owned(), links, zmp, joints }),
             flush_every,
             last_flush: f64::NEG_INFINITY,
-            frame_t: Vec::new(),
-            translations: vec![Vec::new(); link_names.len()],
-            rotations: vec![Vec::new(); link_names.len()],
-            com: Vec::new(),
-            zmp_measured: Vec::new(),
-            zmp_planned: Vec::new(),
-            polygons: Vec::new(),
-            zmp_t: Vec::new(),
-            zmp_series,
-            joint_t: Vec::new(),
-            joint_series,
+            batch: Batch::default(),
             extra: BTreeMap::new(),
             markers: Vec::new(),
         })
@@ -119,26 +138,22 @@ impl EpisodeRecorder {
         zmp_planned: &Vector3<f64>,
         support_polygon: &[Vector3<f64>],
     ) -> Result<()> {
-        check_len("link poses", self.link_paths.len(), link_poses.len())?;
-        self.frame_t.push(t);
-        for ((tr, rot), pose) in self.translations.iter_mut().zip(&mut self.rotations).zip(link_poses) {
-            tr.push(vec3(&pose.translation.vector));
-            rot.push(quat(pose));
+        check_len("link poses", self.paths.links.len(), link_poses.len())?;
+        let b = &mut self.batch;
+        b.frame_t.push(t);
+        for pose in link_poses {
+            b.translations.push(vec3(&pose.translation.vector));
+            b.rotations.push(quat(pose));
         }
-        self.com.push(vec3(com));
-        self.zmp_measured.push(zmp_measured.map(vec3));
-        self.zmp_planned.push(vec3(zmp_planned));
-        let mut strip: Vec<[f32; 3]> = support_polygon.iter().map(vec3).collect();
-        if let Some(&first) = strip.first() {
-            strip.push(first);
-        }
-        self.polygons.push(strip);
+        b.com.push(vec3(com));
+        b.zmp_measured.push(zmp_measured.map(vec3));
+        b.zmp_planned.push(vec3(zmp_planned));
+        b.polygon_points.extend(support_polygon.iter().chain(support_polygon.first()).map(vec3));
+        b.polygon_lengths.push(if support_polygon.is_empty() { 0 } else { support_polygon.len() + 1 });
         if let (Some(zmp), Some(first)) = (zmp_measured, support_polygon.first()) {
             let (lo, hi) = support_polygon.iter().fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-            self.zmp_t.push(t);
-            for (series, v) in self.zmp_series.iter_mut().zip([zmp.x, zmp.y, lo.x, hi.x, lo.y, hi.y]) {
-                series.push(v);
-            }
+            b.zmp_t.push(t);
+            b.zmp_values.extend([zmp.x, zmp.y, lo.x, hi.x, lo.y, hi.y]);
         }
         self.maybe_flush(t)
     }
@@ -146,15 +161,13 @@ impl EpisodeRecorder {
     /// Records the joint-space signals at `t`: tracking error, torque, angle and desired angle,
     /// one value per joint in the order given to the episode.
     pub fn joints(&mut self, t: f64, error: &[f64], tau: &[f64], q: &[f64], q_des: &[f64]) -> Result<()> {
-        let n = self.joint_series.len() / JOINT_KINDS.len();
+        let n = self.paths.joints.len() / JOINT_KINDS.len();
         for (what, values) in [("joint errors", error), ("joint torques", tau), ("q", q), ("q_des", q_des)] {
             check_len(what, n, values.len())?;
         }
-        self.joint_t.push(t);
-        for (j, group) in self.joint_series.chunks_exact_mut(JOINT_KINDS.len()).enumerate() {
-            for (series, values) in group.iter_mut().zip([error, tau, q, q_des]) {
-                series.push(values[j]);
-            }
+        self.batch.joint_t.push(t);
+        for j in 0..n {
+            self.batch.joint_values.extend([error[j], tau[j], q[j], q_des[j]]);
         }
         self.maybe_flush(t)
     }
@@ -163,10 +176,14 @@ impl EpisodeRecorder {
     /// `anffopid/gains/kp/knee`).
     pub fn scalar(&mut self, t: f64, path_suffix: &str, value: f64) -> Result<()> {
         if !self.extra.contains_key(path_suffix) {
-            let path = format!("{}/{path_suffix}", self.root);
-            let name = format!("{} {path_suffix}", label_of(&self.root));
-            let series = TimedSeries::new(&self.rec, path, &name, color_of(&self.root))?;
-            self.extra.insert(path_suffix.to_owned(), series);
+            let root = &self.paths.root;
+            declare(
+                &self.out,
+                &format!("{root}/{path_suffix}"),
+                &format!("{} {path_suffix}", label_of(root)),
+                color_of(root),
+            )?;
+            self.extra.insert(path_suffix.to_owned(), TimedSeries::default());
         }
         if let Some(series) = self.extra.get_mut(path_suffix) {
             series.push(t, value);
@@ -177,21 +194,23 @@ impl EpisodeRecorder {
     /// Adds a touchdown position to the foot markers (3D and top view; markers accumulate).
     pub fn foot_marker(&mut self, t: f64, position: &Vector3<f64>) -> Result<()> {
         self.markers.push(vec3(position));
-        let time = || [TimeColumn::new_duration_secs(SIM_TIME, [t])];
-        let columns = Points3D::update_fields().with_positions(self.markers.clone()).columns([self.markers.len()]);
-        self.rec
-            .send_columns(format!("{}/feet/markers", self.root), time(), columns.map_err(RecordError::rerun)?)
-            .map_err(RecordError::rerun)?;
-        let top: Vec<[f32; 2]> = self.markers.iter().map(|p| [p[0], -p[1]]).collect();
-        let columns = Points2D::update_fields().with_positions(top).columns([self.markers.len()]);
-        self.rec
-            .send_columns(paths::top_feet(&self.root), time(), columns.map_err(RecordError::rerun)?)
-            .map_err(RecordError::rerun)
+        let (markers, paths) = (self.markers.clone(), Arc::clone(&self.paths));
+        self.out.post(Box::new(move |rec| {
+            let time = || [TimeColumn::new_duration_secs(SIM_TIME, [t])];
+            let top: Vec<[f32; 2]> = markers.iter().map(|p| [p[0], -p[1]]).collect();
+            let n = markers.len();
+            let columns = Points3D::update_fields().with_positions(markers).columns([n]);
+            rec.send_columns(format!("{}/feet/markers", paths.root), time(), columns.map_err(RecordError::rerun)?)
+                .map_err(RecordError::rerun)?;
+            let columns = Points2D::update_fields().with_positions(top).columns([n]);
+            rec.send_columns(paths::top_feet(&paths.root), time(), columns.map_err(RecordError::rerun)?)
+                .map_err(RecordError::rerun)
+        }))
     }
 
     /// Logs the episode's metrics as a markdown document at `<root>/metrics`.
     pub fn metrics_markdown(&self, markdown: &str) -> Result<()> {
-        send_static(&self.rec, &format!("{}/metrics", self.root), &TextDocument::from_markdown(markdown))
+        send_static(&self.out, &format!("{}/metrics", self.paths.root), &TextDocument::from_markdown(markdown))
     }
 
     /// Sends everything still buffered.
@@ -207,14 +226,66 @@ impl EpisodeRecorder {
         Ok(())
     }
 
+    /// Hands the batch to the sending thread; the next one starts with the same capacity.
     fn send_buffers(&mut self) -> Result<()> {
-        let rec = &self.rec;
+        let next = self.batch.empty_like();
+        let mut batch = std::mem::replace(&mut self.batch, next);
+        for (suffix, series) in &mut self.extra {
+            if !series.times.is_empty() {
+                batch.extra.push((format!("{}/{suffix}", self.paths.root), std::mem::take(series)));
+            }
+        }
+        if batch.is_empty() {
+            return Ok(());
+        }
+        let paths = Arc::clone(&self.paths);
+        self.out.post(Box::new(move |rec| batch.send(rec, &paths)))
+    }
+}
+
+impl Drop for EpisodeRecorder {
+    /// An episode that ends early (error, interrupt) still keeps its buffered samples.
+    fn drop(&mut self) {
+        if let Err(err) = self.send_buffers() {
+            eprintln!("gaitlab: episode {}: {err}", self.paths.root);
+        }
+    }
+}
+
+impl Batch {
+    /// An empty batch with the capacity of `self`.
+    fn empty_like(&self) -> Self {
+        Self {
+            frame_t: Vec::with_capacity(self.frame_t.len()),
+            translations: Vec::with_capacity(self.translations.len()),
+            rotations: Vec::with_capacity(self.rotations.len()),
+            com: Vec::with_capacity(self.com.len()),
+            zmp_measured: Vec::with_capacity(self.zmp_measured.len()),
+            zmp_planned: Vec::with_capacity(self.zmp_planned.len()),
+            polygon_points: Vec::with_capacity(self.polygon_points.len()),
+            polygon_lengths: Vec::with_capacity(self.polygon_lengths.len()),
+            zmp_t: Vec::with_capacity(self.zmp_t.len()),
+            zmp_values: Vec::with_capacity(self.zmp_values.len()),
+            joint_t: Vec::with_capacity(self.joint_t.len()),
+            joint_values: Vec::with_capacity(self.joint_values.len()),
+            extra: Vec::new(),
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.frame_t.is_empty() && self.joint_t.is_empty() && self.extra.is_empty()
+    }
+
+    /// One column chunk per entity (runs on the sending thread).
+    fn send(self, rec: &RecordingStream, paths: &EntityPaths) -> Result<()> {
+        let root = &paths.root;
         if !self.frame_t.is_empty() {
-            let time = || [TimeColumn::new_duration_secs(SIM_TIME, self.frame_t.iter().copied())];
-            for ((path, tr), rot) in self.link_paths.iter().zip(&mut self.translations).zip(&mut self.rotations) {
+            let time = || [sim_time(&self.frame_t)];
+            let n = paths.links.len();
+            for (l, path) in paths.links.iter().enumerate() {
                 let columns = Transform3D::update_fields()
-                    .with_many_translation(tr.drain(..))
-                    .with_many_quaternion(rot.drain(..))
+                    .with_many_translation(self.translations.iter().skip(l).step_by(n).copied())
+                    .with_many_quaternion(self.rotations.iter().skip(l).step_by(n).copied())
                     .columns_of_unit_batches()
                     .map_err(RecordError::rerun)?;
                 rec.send_columns(path.as_str(), time(), columns).map_err(RecordError::rerun)?;
@@ -225,43 +296,36 @@ impl EpisodeRecorder {
                 rec.send_columns(path, time(), columns).map_err(RecordError::rerun)
             };
             let ones = vec![1; self.frame_t.len()];
-            send_points(format!("{}/com", self.root), self.com.drain(..).collect(), ones.clone())?;
-            send_points(format!("{}/zmp/planned", self.root), self.zmp_planned.drain(..).collect(), ones)?;
+            send_points(format!("{root}/com"), self.com, ones.clone())?;
+            send_points(format!("{root}/zmp/planned"), self.zmp_planned, ones)?;
             let lengths: Vec<usize> = self.zmp_measured.iter().map(|p| p.is_some() as usize).collect();
-            send_points(
-                format!("{}/zmp/measured", self.root),
-                self.zmp_measured.drain(..).flatten().collect(),
-                lengths,
-            )?;
-            let lengths: Vec<usize> = self.polygons.iter().map(|p| !p.is_empty() as usize).collect();
-            let strips: Vec<Vec<[f32; 3]>> = self.polygons.drain(..).filter(|p| !p.is_empty()).collect();
+            send_points(format!("{root}/zmp/measured"), self.zmp_measured.into_iter().flatten().collect(), lengths)?;
+            let mut points = self.polygon_points.into_iter();
+            let strips: Vec<Vec<[f32; 3]>> =
+                self.polygon_lengths.iter().filter(|&&n| n > 0).map(|&n| points.by_ref().take(n).collect()).collect();
+            let lengths: Vec<usize> = self.polygon_lengths.iter().map(|&n| (n > 0) as usize).collect();
             let columns =
                 LineStrips3D::update_fields().with_strips(strips).columns(lengths).map_err(RecordError::rerun)?;
-            rec.send_columns(format!("{}/support_polygon", self.root), time(), columns).map_err(RecordError::rerun)?;
-            self.frame_t.clear();
+            rec.send_columns(format!("{root}/support_polygon"), time(), columns).map_err(RecordError::rerun)?;
         }
-        for series in &mut self.zmp_series {
-            series.send(rec, &self.zmp_t)?;
-        }
-        self.zmp_t.clear();
-        for series in &mut self.joint_series {
-            series.send(rec, &self.joint_t)?;
-        }
-        self.joint_t.clear();
-        for series in self.extra.values_mut() {
-            series.send(rec)?;
+        send_strided(rec, &paths.zmp, &self.zmp_t, &self.zmp_values)?;
+        send_strided(rec, &paths.joints, &self.joint_t, &self.joint_values)?;
+        for (path, series) in &self.extra {
+            send_scalars(rec, path, sim_time(&series.times), &series.values)?;
         }
         Ok(())
     }
 }
 
-impl Drop for EpisodeRecorder {
-    /// An episode that ends early (error, interrupt) still keeps its buffered samples.
-    fn drop(&mut self) {
-        if let Err(err) = self.send_buffers() {
-            eprintln!("gaitlab: episode {}: {err}", self.root);
-        }
+/// Sends frame-major `values` (one per path per time) as one scalar chunk per path.
+fn send_strided(rec: &RecordingStream, paths: &[String], times: &[f64], values: &[f64]) -> Result<()> {
+    let mut column = Vec::with_capacity(times.len());
+    for (k, path) in paths.iter().enumerate() {
+        column.clear();
+        column.extend(values.iter().skip(k).step_by(paths.len()));
+        send_scalars(rec, path, sim_time(times), &column)?;
     }
+    Ok(())
 }
 
 fn check_len(what: &'static str, expected: usize, got: usize) -> Result<()> {

@@ -37,6 +37,7 @@ mod episode;
 mod error;
 mod interrupt;
 mod observer;
+mod outbox;
 pub mod paths;
 mod read_back;
 mod recorder;

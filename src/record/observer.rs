@@ -99,7 +99,7 @@ impl EpisodeObserver {
 
 impl Observer for EpisodeObserver {
     fn wants_frame(&self, step: u64) -> bool {
-        self.error.is_none() && step % self.every == 0
+        self.error.is_none() && step.is_multiple_of(self.every)
     }
 
     fn frame(&mut self, f: &Frame) {

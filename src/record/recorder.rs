@@ -5,13 +5,13 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 use rerun::{
-    BarChart, Boxes3D, FillMode, LineStrips2D, LineStrips3D, RecordingStream, RecordingStreamBuilder, TimeColumn,
-    ViewCoordinates,
+    BarChart, Boxes3D, FillMode, LineStrips2D, LineStrips3D, RecordingStreamBuilder, TimeColumn, ViewCoordinates,
 };
 
 use super::chunks::send_static;
 use super::episode::EpisodeRecorder;
 use super::error::{RecordError, Result};
+use super::outbox::{Outbox, Worker};
 use super::paths;
 use super::series::{send_scalars, series_style, ITERATION};
 use super::shapes::{vec3, LinkShape};
@@ -21,9 +21,9 @@ use super::style::{color_of, REFERENCE, TERRAIN};
 
 /// Seconds of simulated time between two bulk sends of an episode's buffers.
 ///
-/// Each flush costs one Rerun chunk per entity (~100 entities, tens of µs each), so the
-/// interval sets the recording's overhead: 0.5 s cost 115 % of a walk's simulation time,
-/// 5 s costs ~15 %. Ctrl-C and errors still flush everything (see `EpisodeRecorder`'s `Drop`);
+/// Each flush costs one Rerun chunk per entity (~100 entities, ~15 µs each, on the
+/// recorder's own thread), so the interval sets the recording's overhead: 0.5 s cost 115 % of
+/// a walk's simulation time when the chunks were built on the simulation thread. Ctrl-C and errors still flush everything (see `EpisodeRecorder`'s `Drop`);
 /// only a hard kill can lose the last ≤ 5 s of simulation.
 pub const DEFAULT_FLUSH_INTERVAL: f64 = 5.0;
 
@@ -33,7 +33,9 @@ pub const TORQUE_BIN: f64 = 0.1;
 
 /// One recording (one `.rrd` file or one viewer stream) with the layout of [`super`].
 pub struct Recorder {
-    pub(crate) rec: RecordingStream,
+    /// Owns the stream; everything is sent through it, in call order.
+    worker: Worker,
+    pub(crate) out: Outbox,
     pub(crate) joint_names: Vec<String>,
     pub(crate) optimizers: Vec<String>,
     flush_every: f64,
@@ -67,8 +69,10 @@ impl Recorder {
             Sink::Connect(Some(url)) => builder.connect_grpc_opts(url).map_err(RecordError::rerun)?,
         };
         rec.set_log_time_enabled(false);
-        send_static(&rec, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
-        Ok(Self { rec, joint_names: Vec::new(), optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
+        let worker = Worker::spawn(rec)?;
+        let out = worker.outbox().clone();
+        send_static(&out, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
+        Ok(Self { worker, out, joint_names: Vec::new(), optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
     }
 
     /// Checks that `path` can be created and written, without leaving a file behind if it
@@ -109,7 +113,7 @@ impl Recorder {
                 self.joint_names.push((*joint).to_owned());
             }
         }
-        EpisodeRecorder::new(self.rec.clone(), root, link_names, shapes, joint_names, self.flush_every)
+        EpisodeRecorder::new(self.out.clone(), root, link_names, shapes, joint_names, self.flush_every)
     }
 
     /// Logs the terrain's boxes `(center, half_extents)` statically, in 3D and as outlines in
@@ -121,25 +125,25 @@ impl Recorder {
         )
         .with_colors([TERRAIN])
         .with_fill_mode(FillMode::Solid);
-        send_static(&self.rec, paths::TERRAIN, &solid)?;
+        send_static(&self.out, paths::TERRAIN, &solid)?;
         let outlines = boxes.iter().map(|(c, h)| {
             let corner = |sx: f64, sy: f64| top_xy(&Vector3::new(c.x + sx * h.x, c.y + sy * h.y, 0.0));
             vec![corner(-1., -1.), corner(1., -1.), corner(1., 1.), corner(-1., 1.), corner(-1., -1.)]
         });
-        send_static(&self.rec, paths::TOP_TERRAIN, &LineStrips2D::new(outlines).with_colors([[120, 120, 120, 255]]))
+        send_static(&self.out, paths::TOP_TERRAIN, &LineStrips2D::new(outlines).with_colors([[120, 120, 120, 255]]))
     }
 
     /// Logs the reference line (the route the robot should follow), cyan, in 3D and top view.
     pub fn reference_line(&self, points: &[Vector3<f64>]) -> Result<()> {
         send_static(
-            &self.rec,
+            &self.out,
             paths::REFERENCE_LINE,
             &LineStrips3D::new([points.iter().map(vec3).collect::<Vec<_>>()])
                 .with_colors([REFERENCE])
                 .with_radii([0.003]),
         )?;
         let top: Vec<[f32; 2]> = points.iter().map(top_xy).collect();
-        send_static(&self.rec, paths::TOP_REFERENCE_LINE, &LineStrips2D::new([top]).with_colors([REFERENCE]))
+        send_static(&self.out, paths::TOP_REFERENCE_LINE, &LineStrips2D::new([top]).with_colors([REFERENCE]))
     }
 
     /// Logs an optimiser's mean best-so-far cost per iteration (Fig. 7) on the `iteration`
@@ -147,9 +151,12 @@ impl Recorder {
     pub fn optimizer_curve(&mut self, name: &str, mean_best_cost: &[f64]) -> Result<()> {
         self.note_optimizer(name);
         let path = paths::best_cost(name);
-        send_static(&self.rec, &path, &series_style(&name.to_uppercase(), color_of(name), 2.0))?;
-        let time = TimeColumn::new_sequence(ITERATION, 0..mean_best_cost.len() as i64);
-        send_scalars(&self.rec, &path, time, mean_best_cost)
+        send_static(&self.out, &path, &series_style(&name.to_uppercase(), color_of(name), 2.0))?;
+        let values = mean_best_cost.to_vec();
+        self.out.post(Box::new(move |rec| {
+            let time = TimeColumn::new_sequence(ITERATION, 0..values.len() as i64);
+            send_scalars(rec, &path, time, &values)
+        }))
     }
 
     /// Logs the distribution of required joint torques of an optimiser (Fig. 8) as a histogram
@@ -162,19 +169,17 @@ impl Recorder {
         let counts = histogram(torques, TORQUE_BIN);
         let centers: Vec<f64> = (0..counts.len()).map(|i| (i as f64 + 0.5) * TORQUE_BIN).collect();
         let chart = BarChart::new(counts).with_abscissa(centers).with_color(color_of(name));
-        send_static(&self.rec, &paths::torque(name), &chart)
+        send_static(&self.out, &paths::torque(name), &chart)
     }
 
     /// Sends everything logged so far to the sink (the file is valid up to this point).
     pub fn flush(&self) -> Result<()> {
-        self.rec.flush_blocking().map_err(RecordError::rerun)
+        self.out.flush()
     }
 
     /// Flushes and closes the sink; for files this writes the footer (chunk index).
-    pub fn finish(self) -> Result<()> {
-        self.flush()?;
-        self.rec.disconnect();
-        Ok(())
+    pub fn finish(mut self) -> Result<()> {
+        self.worker.close()
     }
 
     fn note_optimizer(&mut self, name: &str) {

@@ -47,10 +47,10 @@ pub(crate) fn quat(iso: &Isometry3<f64>) -> Quaternion {
 }
 
 /// Logs `shape` statically at `path` (a child of the link's transform entity).
-pub(crate) fn log_shape(rec: &rerun::RecordingStream, path: &str, shape: &LinkShape, color: Rgba) -> Result<()> {
+pub(crate) fn log_shape(out: &super::outbox::Outbox, path: &str, shape: &LinkShape, color: Rgba) -> Result<()> {
     match shape {
         LinkShape::Cuboid { local, half_extents } => send_static(
-            rec,
+            out,
             path,
             &Boxes3D::from_centers_and_half_sizes([vec3(&local.translation.vector)], [vec3(half_extents)])
                 .with_quaternions([quat(local)])
@@ -58,7 +58,7 @@ pub(crate) fn log_shape(rec: &rerun::RecordingStream, path: &str, shape: &LinkSh
                 .with_fill_mode(FillMode::Solid),
         ),
         LinkShape::Cylinder { local, radius, half_length } => send_static(
-            rec,
+            out,
             path,
             &Cylinders3D::from_lengths_and_radii([2.0 * *half_length as f32], [*radius as f32])
                 .with_centers([vec3(&local.translation.vector)])
@@ -67,7 +67,7 @@ pub(crate) fn log_shape(rec: &rerun::RecordingStream, path: &str, shape: &LinkSh
                 .with_fill_mode(FillMode::Solid),
         ),
         LinkShape::Sphere { local, radius } => send_static(
-            rec,
+            out,
             path,
             &Ellipsoids3D::from_centers_and_radii([vec3(&local.translation.vector)], [*radius as f32])
                 .with_colors([color])

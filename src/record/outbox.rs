@@ -1,0 +1,151 @@
+//! The recorder's sending thread: Arrow columns are built and handed to the SDK off the
+//! simulation thread.
+//!
+//! Building a chunk and passing it to the SDK costs ~15 µs (row ids, Arrow arrays, a wake-up
+//! of the SDK's thread); an episode sends ~100 chunks per flush. On the simulation thread that
+//! was half of the recording's cost. The simulation thread now only moves its buffers into a
+//! [`Job`]; one worker runs the jobs in the order they were posted, so the file's chunk order
+//! (and with [`super::stable_ids`] its ids) stays a function of what was logged.
+
+use std::sync::mpsc::{self, Receiver, SyncSender};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+
+use rerun::log::Chunk;
+use rerun::RecordingStream;
+
+use super::error::{RecordError, Result};
+
+/// Work for the sending thread.
+pub(crate) type Job = Box<dyn FnOnce(&RecordingStream) -> Result<()> + Send>;
+
+/// Jobs in flight before `post` blocks: a flush posts ~100 jobs, so a slow sink slows the
+/// simulation instead of growing memory without bound.
+const QUEUE: usize = 1024;
+
+enum Message {
+    Run(Job),
+    /// Flush the stream and report the outcome (and the first error of any job) back.
+    Flush(SyncSender<Result<()>>),
+    /// End the thread; later posts fail.
+    Stop,
+}
+
+/// Cheap handle for posting jobs; clones share one worker.
+#[derive(Clone)]
+pub(crate) struct Outbox {
+    tx: SyncSender<Message>,
+    /// The first job error's text, so that posters learn of it before the next flush.
+    failed: Arc<Mutex<Option<String>>>,
+}
+
+/// The worker thread that owns the [`RecordingStream`]; joining it disconnects the stream.
+pub(crate) struct Worker {
+    outbox: Option<Outbox>,
+    handle: Option<JoinHandle<RecordingStream>>,
+}
+
+impl Worker {
+    /// Moves `rec` to a new thread and returns the thread with its first [`Outbox`].
+    pub(crate) fn spawn(rec: RecordingStream) -> Result<Self> {
+        let (tx, rx) = mpsc::sync_channel(QUEUE);
+        let failed = Arc::new(Mutex::new(None));
+        let worker_failed = Arc::clone(&failed);
+        let handle = std::thread::Builder::new()
+            .name("gaitlab-recorder".into())
+            .spawn(move || run(rec, rx, &worker_failed))
+            .map_err(|err| RecordError::Rerun(format!("cannot start the recording thread: {err}")))?;
+        Ok(Self { outbox: Some(Outbox { tx, failed }), handle: Some(handle) })
+    }
+
+    /// The handle for posting jobs.
+    pub(crate) fn outbox(&self) -> &Outbox {
+        self.outbox.as_ref().expect("the outbox lives until the worker is closed")
+    }
+
+    /// Runs every posted job, flushes, and stops the thread; the stream is disconnected (for
+    /// files: the footer is written). Returns the first error of any job or of the flush.
+    pub(crate) fn close(&mut self) -> Result<()> {
+        let flushed = match &self.outbox {
+            Some(outbox) => outbox.flush(),
+            None => Ok(()),
+        };
+        // An explicit stop, not the last sender's drop: a handle kept past its recorder (an
+        // `EpisodeRecorder`) must not keep the thread, and so this join, waiting.
+        if let Some(outbox) = self.outbox.take() {
+            outbox.tx.send(Message::Stop).ok();
+        }
+        if let Some(handle) = self.handle.take() {
+            let rec = handle.join().map_err(|_| RecordError::Rerun("the recording thread panicked".into()))?;
+            rec.disconnect();
+        }
+        flushed
+    }
+}
+
+impl Drop for Worker {
+    /// A recorder dropped on an error path still writes what it has.
+    fn drop(&mut self) {
+        if let Err(err) = self.close() {
+            eprintln!("gaitlab: recording: {err}");
+        }
+    }
+}
+
+impl Outbox {
+    /// Queues `job`; fails at once if an earlier job failed, so callers stop early.
+    pub(crate) fn post(&self, job: Job) -> Result<()> {
+        if let Some(message) = self.failed.lock().ok().and_then(|e| e.clone()) {
+            return Err(RecordError::Rerun(message));
+        }
+        self.tx.send(Message::Run(job)).map_err(|_| closed())
+    }
+
+    /// Queues a finished chunk.
+    pub(crate) fn send_chunk(&self, chunk: Chunk) -> Result<()> {
+        self.post(Box::new(move |rec| {
+            rec.send_chunk(chunk);
+            Ok(())
+        }))
+    }
+
+    /// Waits until every job posted so far ran and the sink has written it.
+    pub(crate) fn flush(&self) -> Result<()> {
+        let (tx, rx) = mpsc::sync_channel(1);
+        self.tx.send(Message::Flush(tx)).map_err(|_| closed())?;
+        rx.recv().map_err(|_| closed())?
+    }
+}
+
+fn run(rec: RecordingStream, rx: Receiver<Message>, failed: &Mutex<Option<String>>) -> RecordingStream {
+    let mut first_error: Option<RecordError> = None;
+    for message in rx {
+        match message {
+            Message::Run(job) => {
+                if let Err(err) = job(&rec) {
+                    if first_error.is_none() {
+                        if let Ok(mut slot) = failed.lock() {
+                            *slot = Some(err.to_string());
+                        }
+                        first_error = Some(err);
+                    }
+                }
+            }
+            Message::Flush(reply) => {
+                let flushed = rec.flush_blocking().map_err(RecordError::rerun);
+                let outcome = match first_error.take() {
+                    Some(err) => Err(err),
+                    None => flushed,
+                };
+                // The poster may have given up waiting; nothing to report to then.
+                reply.send(outcome).ok();
+            }
+            Message::Stop => break,
+        }
+    }
+    rec
+}
+
+fn closed() -> RecordError {
+    RecordError::Rerun("the recording was already finished".into())
+}
