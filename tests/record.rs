@@ -56,7 +56,8 @@ fn write_synthetic(path: &Path, with_blueprint: bool) {
             ep.frame(t, &poses, &Vector3::new(x, y, 0.25), (i % 20 != 0).then_some(&zmp), &zmp, &poly).unwrap();
             let tau = [torque(c, 0, i), torque(c, 1, i)];
             ep.joints(t, &[0.01, -0.02], &tau, &[0.1, 0.2], &[0.11, 0.18]).unwrap();
-            ep.scalar(t, "anffopid/firing/0", 0.5 + 0.1 * c as f64).unwrap();
+            ep.scalars(t, "schedule/firing", &["rule a", "rule b"], &[0.5 + 0.1 * c as f64, 0.5 - 0.1 * c as f64])
+                .unwrap();
             if i % 25 == 0 {
                 ep.foot_marker(t, &Vector3::new(x, y + 0.05, 0.0)).unwrap();
             }

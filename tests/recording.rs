@@ -54,10 +54,11 @@ fn a_recording_reads_back_and_matches_its_metrics() {
         assert!(back.entity_paths.contains(e), "missing {e}: {:?}", back.entity_paths);
     }
     // Joint signals at 50 Hz: 150 samples of 3 s; their peak cannot exceed the episode's.
+    let tau_rows = (m.sim_steps / gaitlab::app::simulate::RECORD_EVERY) as usize;
     let mut peak: f64 = 0.0;
     for j in ["l_hip_pitch", "l_knee", "r_knee", "l_ankle_roll"] {
         let tau = back.scalars(&format!("anffopid/joints/{j}/torque"));
-        assert_eq!(tau.len() as u64, m.sim_steps / gaitlab::app::simulate::RECORD_EVERY, "{j}");
+        assert_eq!(tau.len(), tau_rows, "{j}");
         peak = tau.iter().fold(peak, |p, (_, v)| p.max(v.abs()));
     }
     assert!(peak <= m.peak_torque_nm && peak > 0.5 * m.peak_torque_nm, "{peak} vs {}", m.peak_torque_nm);
@@ -69,10 +70,17 @@ fn a_recording_reads_back_and_matches_its_metrics() {
         "{rms} vs {}",
         m.rms_joint_error_rad[3]
     );
-    // ANFFOPID internals: 36 firing strengths summing to 1 and 12 gains.
-    let firing: f64 = (0..36).map(|k| back.scalars(&format!("anffopid/anffopid/firing/{k}"))[0].1).sum();
-    assert!((firing - 1.0).abs() < 1e-6, "firing strengths sum to {firing}");
-    assert!(!back.scalars("anffopid/anffopid/gains/kp/knee").is_empty());
+    // Gain schedule: 36 firing strengths summing to 1 in every row, 4 groups' gains.
+    let firing = back.scalar_rows("anffopid/schedule/firing");
+    assert_eq!(firing.len(), tau_rows, "one row per logged frame");
+    for (t, w) in &firing {
+        assert_eq!(w.len(), 36);
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-6, "firing strengths at {t} sum to {}", w.iter().sum::<f64>());
+    }
+    for gain in ["kp", "ki", "kd"] {
+        let rows = back.scalar_rows(&format!("anffopid/schedule/gains/{gain}"));
+        assert!(rows.len() == tau_rows && rows.iter().all(|(_, g)| g.len() == 4), "{gain}");
+    }
     verify_if_possible(&rrd);
 }
 

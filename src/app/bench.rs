@@ -179,6 +179,9 @@ fn recording_cost(
     let min2 = |a: [f64; 2], b: [f64; 2]| [a[0].min(b[0]), a[1].min(b[1])];
     // Interleaved, best of 7: this VM's timing noise reaches ±30 % on a single 0.5 s run.
     for _ in 0..7 {
+        // A new file each time: truncating the previous 9 MB file costs the file system 5–10 ms,
+        // which is not the recording's doing (and a fresh output path does not pay it).
+        std::fs::remove_file(&path).ok();
         let t0 = (thread_cpu_s(), Instant::now());
         episode(model, terrain, gait, kind, &kind.preset(), &config, 0, None, false, None)?;
         plain = min2(plain, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);

@@ -16,7 +16,7 @@ const JOINTS_PER_TAB: usize = 6;
 impl Recorder {
     /// Sends the layout: tab "walk" (the roots' 3D views side by side, the top view and the
     /// metrics; Figs. 11–15), joint error and torque tabs overlaying the roots (Figs. 9–10),
-    /// "ZMP" (Fig. 16), "ANFFOPID internals", and with `include_optimizers` the convergence
+    /// "ZMP" (Fig. 16), "gain schedule" (ANFFOPID's firing strengths, both controllers' gains), and with `include_optimizers` the convergence
     /// curves and torque histograms (Figs. 7–8). Call it after the episodes were opened,
     /// since the joint tabs use their joint names.
     /// A recording without episodes (`roots` empty) gets only the optimiser tab.
@@ -57,7 +57,7 @@ fn walk_tab(roots: &[&str]) -> ContainerLike {
                 "+ world/**".to_owned(),
                 format!("+ {root}/**"),
                 format!("- {root}/joints/**"),
-                format!("- {root}/anffopid/**"),
+                format!("- {root}/schedule/**"),
                 format!("- {root}/metrics"),
             ])
             .into()
@@ -98,12 +98,16 @@ fn zmp_tab(roots: &[&str]) -> ContainerLike {
 }
 
 fn internals_tab(roots: &[&str]) -> ContainerLike {
-    let firing = TimeSeriesView::new("rule firing strengths")
+    let firing = TimeSeriesView::new("ANFFOPID rule firing strengths (eq. 17)")
         .with_origin("/")
-        .with_contents(per_root(roots, &["anffopid/firing/**"]));
-    let gains =
-        TimeSeriesView::new("scheduled gains").with_origin("/").with_contents(per_root(roots, &["anffopid/gains/**"]));
-    Horizontal::new([firing.into(), gains.into()]).with_name("ANFFOPID internals").into()
+        .with_contents(per_root(roots, &["schedule/firing"]));
+    let gains = ["kp", "ki", "kd"].map(|gain| {
+        TimeSeriesView::new(format!("scheduled {gain} per joint group"))
+            .with_origin("/")
+            .with_contents(per_root(roots, &[&format!("schedule/gains/{gain}")]))
+            .into()
+    });
+    Horizontal::new([firing.into(), Vertical::new(gains).into()]).with_name("gain schedule").into()
 }
 
 fn optimizer_tab(optimizers: &[String]) -> ContainerLike {

@@ -8,7 +8,9 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Vector3};
-use rerun::{LineStrips3D, Points2D, Points3D, Quaternion, RecordingStream, TextDocument, TimeColumn, Transform3D};
+use rerun::{
+    LineStrips3D, Points2D, Points3D, Quaternion, RecordingStream, SeriesLines, TextDocument, TimeColumn, Transform3D,
+};
 
 use super::chunks::send_static;
 use super::error::{RecordError, Result};
@@ -172,21 +174,20 @@ impl EpisodeRecorder {
         self.maybe_flush(t)
     }
 
-    /// Records any other scalar at `<root>/<path_suffix>` (e.g. `anffopid/firing/3`,
-    /// `anffopid/gains/kp/knee`).
-    pub fn scalar(&mut self, t: f64, path_suffix: &str, value: f64) -> Result<()> {
+    /// Records a row of scalars at `<root>/<path_suffix>`, one plotted line per instance
+    /// (e.g. `schedule/firing`, 36 rules). `names` label the lines; they are declared on the
+    /// first call and every later row must have as many values.
+    pub fn scalars(&mut self, t: f64, path_suffix: &str, names: &[&str], values: &[f64]) -> Result<()> {
         if !self.extra.contains_key(path_suffix) {
-            let root = &self.paths.root;
-            declare(
-                &self.out,
-                &format!("{root}/{path_suffix}"),
-                &format!("{} {path_suffix}", label_of(root)),
-                color_of(root),
-            )?;
-            self.extra.insert(path_suffix.to_owned(), TimedSeries::default());
+            let label = label_of(&self.paths.root);
+            let names: Vec<String> = names.iter().map(|n| format!("{label} {n}")).collect();
+            let style = SeriesLines::new().with_names(names).with_widths([1.5]);
+            send_static(&self.out, &format!("{}/{path_suffix}", self.paths.root), &style)?;
+            self.extra.insert(path_suffix.to_owned(), TimedSeries::new(values.len()));
         }
         if let Some(series) = self.extra.get_mut(path_suffix) {
-            series.push(t, value);
+            check_len("scalars", series.width, values.len())?;
+            series.push(t, values);
         }
         self.maybe_flush(t)
     }
@@ -232,7 +233,7 @@ impl EpisodeRecorder {
         let mut batch = std::mem::replace(&mut self.batch, next);
         for (suffix, series) in &mut self.extra {
             if !series.times.is_empty() {
-                batch.extra.push((format!("{}/{suffix}", self.paths.root), std::mem::take(series)));
+                batch.extra.push((format!("{}/{suffix}", self.paths.root), series.take()));
             }
         }
         if batch.is_empty() {
@@ -311,7 +312,7 @@ impl Batch {
         send_strided(rec, &paths.zmp, &self.zmp_t, &self.zmp_values)?;
         send_strided(rec, &paths.joints, &self.joint_t, &self.joint_values)?;
         for (path, series) in &self.extra {
-            send_scalars(rec, path, sim_time(&series.times), &series.values)?;
+            series.send(rec, path)?;
         }
         Ok(())
     }

@@ -22,8 +22,8 @@
 //! | `<ctl>/zmp/{x,y}` | Scalars | sim_time | measured ZMP (Fig. 16) |
 //! | `<ctl>/zmp/{x_min,x_max,y_min,y_max}` | Scalars | sim_time | support polygon bounds (Fig. 16) |
 //! | `<ctl>/joints/<joint>/{error,torque,q,q_des}` | Scalars | sim_time | joint signals (Figs. 9–10) |
-//! | `<ctl>/anffopid/firing/<k>` | Scalars | sim_time | normalised rule firing strengths (eq. 17) |
-//! | `<ctl>/anffopid/gains/{kp,ki,kd}/<group>` | Scalars | sim_time | scheduled gains (eq. 23) |
+//! | `<ctl>/schedule/firing` | Scalars ×36 | sim_time | normalised rule firing strengths (eq. 17), ANFFOPID; instance 3j + m = leg joint j, term m |
+//! | `<ctl>/schedule/gains/{kp,ki,kd}` | Scalars ×4 | sim_time | scheduled gains of the joint groups (eq. 23; MCIWO-NN's network output) |
 //! | `<ctl>/metrics` | TextDocument | static | markdown table of episode metrics |
 //! | `optimizers/<name>/best_cost` | Scalars | iteration | mean best-so-far cost (Fig. 7) |
 //! | `optimizers/<name>/torque` | BarChart | static | histogram of \|τ\| (Fig. 8) |

@@ -7,6 +7,7 @@ use super::error::Result;
 use super::recorder::Recorder;
 use super::shapes::LinkShape;
 use crate::control::group::JointGroup;
+use crate::control::NUM_LEG_JOINTS;
 use crate::gait::Side;
 use crate::model::{Model, Shape};
 use crate::sim::{Frame, Observer};
@@ -23,6 +24,8 @@ pub struct EpisodeObserver {
     error: Option<super::RecordError>,
     err_buf: Vec<f64>,
     support: Vec<Vector3<f64>>,
+    /// Rule k = 3j + m of [`crate::control::fuzzy`]: leg joint j, term m.
+    rule_names: Vec<String>,
 }
 
 /// The model's collision shapes as recording shapes, per link.
@@ -56,7 +59,19 @@ impl EpisodeObserver {
         let links: Vec<&str> = model.links.iter().map(|l| l.name.as_str()).collect();
         let joints = model.joint_names();
         let rec = recorder.episode(root, &links, &link_shapes(model), &joints)?;
-        Ok(Self { rec, every: every.max(1), error: None, err_buf: vec![0.0; joints.len()], support: Vec::new() })
+        let rule_names = joints
+            .iter()
+            .take(NUM_LEG_JOINTS)
+            .flat_map(|j| ["small", "medium", "large"].map(|term| format!("{j} {term}")))
+            .collect();
+        Ok(Self {
+            rec,
+            every: every.max(1),
+            error: None,
+            err_buf: vec![0.0; joints.len()],
+            support: Vec::new(),
+            rule_names,
+        })
     }
 
     /// Writes the metrics table and flushes; returns the first recording error, if any.
@@ -82,15 +97,13 @@ impl EpisodeObserver {
         self.rec.joints(f.t, &self.err_buf, f.tau, q, &f.sample.q_des)?;
         if let Some(s) = &f.schedule {
             if let Some(firing) = &s.firing {
-                for (k, w) in firing.iter().enumerate() {
-                    self.rec.scalar(f.t, &format!("anffopid/firing/{k}"), *w)?;
-                }
+                let names: Vec<&str> = self.rule_names.iter().map(String::as_str).collect();
+                self.rec.scalars(f.t, "schedule/firing", &names, firing)?;
             }
-            for (g, gains) in JointGroup::ALL.iter().zip(&s.gains) {
-                let name = g.name();
-                self.rec.scalar(f.t, &format!("anffopid/gains/kp/{name}"), gains.kp)?;
-                self.rec.scalar(f.t, &format!("anffopid/gains/kd/{name}"), gains.kd)?;
-                self.rec.scalar(f.t, &format!("anffopid/gains/ki/{name}"), gains.ki)?;
+            let groups = JointGroup::ALL.map(JointGroup::name);
+            for (gain, pick) in [("kp", 0), ("ki", 1), ("kd", 2)] {
+                let values = s.gains.map(|g| [g.kp, g.ki, g.kd][pick]);
+                self.rec.scalars(f.t, &format!("schedule/gains/{gain}"), &groups, &values)?;
             }
         }
         Ok(())

@@ -18,14 +18,21 @@ pub struct ReadBack {
     pub entity_paths: BTreeSet<String>,
     /// Whether a blueprint store is present.
     pub has_blueprint: bool,
-    /// Scalar samples per entity: `(time in the chunk's first timeline, in ns or steps, value)`.
-    scalars: BTreeMap<String, Vec<(i64, f64)>>,
+    /// Scalar rows per entity: `(time in the chunk's first timeline, in ns or steps, values of
+    /// the instances)`.
+    scalars: BTreeMap<String, Vec<(i64, Vec<f64>)>>,
 }
 
 impl ReadBack {
     /// The scalar samples logged at `entity` (e.g. `anffopid/joints/l_knee/torque`), sorted by
-    /// time; empty if the entity has none.
+    /// time; the first instance of multi-instance rows; empty if the entity has none.
     pub fn scalars(&self, entity: &str) -> Vec<(i64, f64)> {
+        self.scalar_rows(entity).into_iter().map(|(t, v)| (t, v.first().copied().unwrap_or(f64::NAN))).collect()
+    }
+
+    /// All instances of the scalar rows at `entity` (e.g. the 36 of `anffopid/schedule/firing`),
+    /// sorted by time.
+    pub fn scalar_rows(&self, entity: &str) -> Vec<(i64, Vec<f64>)> {
         self.scalars.get(entity).cloned().unwrap_or_default()
     }
 }
@@ -49,8 +56,8 @@ pub fn read_back(path: &Path) -> Result<ReadBack> {
         let entity = chunk.entity_path().to_string().trim_start_matches('/').to_owned();
         if let Some(timeline) = chunk.timelines().keys().min().copied() {
             let times = chunk.iter_component_indices(timeline, scalar_component).map(|(t, _)| t.as_i64());
-            let values = chunk.iter_slices::<f64>(scalar_component).map(|v| v.first().copied().unwrap_or(f64::NAN));
-            let samples: Vec<(i64, f64)> = times.zip(values).collect();
+            let values = chunk.iter_slices::<f64>(scalar_component).map(|v| v.to_vec());
+            let samples: Vec<(i64, Vec<f64>)> = times.zip(values).collect();
             if !samples.is_empty() {
                 out.scalars.entry(entity.clone()).or_default().extend(samples);
             }

@@ -21,18 +21,40 @@ pub(crate) fn declare(out: &Outbox, path: &str, name: &str, color: Rgba) -> Resu
     send_static(out, path, &series_style(name, color, 1.5))
 }
 
-/// Samples of one scalar entity at irregular times (for scalars a frame may or may not have).
+/// Samples of one multi-instance scalar entity (one line per instance) at irregular times.
 #[derive(Debug, Default)]
 pub(crate) struct TimedSeries {
     pub(crate) times: Vec<f64>,
+    /// `width` values per time, time-major.
     pub(crate) values: Vec<f64>,
+    pub(crate) width: usize,
 }
 
 impl TimedSeries {
-    /// Appends one sample at time `t`.
-    pub(crate) fn push(&mut self, t: f64, value: f64) {
+    /// An empty series of `width` instances.
+    pub(crate) fn new(width: usize) -> Self {
+        Self { times: Vec::new(), values: Vec::new(), width }
+    }
+
+    /// Appends one row at time `t` (`values.len()` must be the width).
+    pub(crate) fn push(&mut self, t: f64, values: &[f64]) {
         self.times.push(t);
-        self.values.push(value);
+        self.values.extend_from_slice(values);
+    }
+
+    /// Sends the rows as one chunk (nothing if empty).
+    pub(crate) fn send(&self, rec: &RecordingStream, path: &str) -> Result<()> {
+        if self.times.is_empty() {
+            return Ok(());
+        }
+        let lengths = vec![self.width; self.times.len()];
+        let columns = Scalars::new(self.values.iter().copied()).columns(lengths).map_err(RecordError::rerun)?;
+        rec.send_columns(path, [sim_time(&self.times)], columns).map_err(RecordError::rerun)
+    }
+
+    /// Moves the rows out, keeping the width.
+    pub(crate) fn take(&mut self) -> Self {
+        Self { times: std::mem::take(&mut self.times), values: std::mem::take(&mut self.values), width: self.width }
     }
 }
 
