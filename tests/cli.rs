@@ -133,3 +133,20 @@ fn absurd_sizes_are_refused_not_crashed_on() {
     fails_with(&["simulate", "--terrain", far.to_str().unwrap()], &["route.end"]);
     fails_with(&["simulate", "--duration", "1e300"], &["--duration"]);
 }
+
+#[test]
+fn an_absent_viewer_fails_before_any_work() {
+    // A port nobody listens on: bind one, note it, release it.
+    let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+    fails_with(&["simulate", "--connect", &url], &["cannot reach a Rerun viewer", &url]);
+    fails_with(&["compare", "--connect", "http://not-a-viewer"], &["not a viewer URL"]);
+    // The optimiser comparison records only at its end: the check must come first.
+    let dir = std::env::temp_dir().join(format!("gaitlab-cli-viewer-{}", std::process::id()));
+    let dir = dir.to_str().unwrap();
+    let (ok, out, err) = gaitlab(&["optimizers", "--preset", "quick", "--out", dir, "--connect", &url]);
+    assert!(!ok && err.contains("cannot reach a Rerun viewer"), "{err}");
+    assert!(out.is_empty(), "work started before the viewer check: {out}");
+    let (ok, out, err) = gaitlab(&["reproduce", "--preset", "quick", "--out", dir, "--connect", &url]);
+    assert!(!ok && err.contains("cannot reach a Rerun viewer") && out.is_empty(), "{out}{err}");
+}

@@ -52,9 +52,7 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
         })
         .collect();
     for s in sinks.iter().flatten() {
-        if let Sink::File(p) = s {
-            check_writable(p)?;
-        }
+        s.check()?;
     }
     if let Some(p) = &o.metrics {
         check_writable(p)?;

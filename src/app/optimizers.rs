@@ -105,6 +105,9 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<ComparisonReport> {
         spec.runs = r;
     }
     check_writable_dir(&o.out)?;
+    if let Some(sink) = &o.sink {
+        sink.check()?;
+    }
     let walks = Walks::load(&spec.terrains)?;
     let cost = walks.cost(ControllerKind::Anffopid, spec.duration);
     let kinds = OptimizerKind::ALL;

@@ -89,8 +89,11 @@ enum View {
 pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
     let start = Instant::now();
     check_writable_dir(&o.out)?;
-    println!("== optimiser comparison (Figs. 7–8), preset {:?} ==", o.preset);
     let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
+    if let Some(sink) = &live {
+        sink.check()?;
+    }
+    println!("== optimiser comparison (Figs. 7–8), preset {:?} ==", o.preset);
     let report = optimizers(&OptimizersOptions {
         preset: o.preset,
         runs: None,

@@ -117,6 +117,9 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     if let Some(p) = &o.metrics {
         check_writable(p)?;
     }
+    if let Some(sink) = &o.sink {
+        sink.check()?;
+    }
     let mut rec = match &o.sink {
         Some(sink) => {
             let r = Recorder::new(

@@ -31,6 +31,9 @@ pub enum RecordError {
         /// Length that was passed.
         got: usize,
     },
+    /// The live viewer of `--spawn`/`--connect` is not there.
+    #[error("{0}")]
+    Viewer(String),
     /// The Rerun SDK refused to create the stream or serialise a batch.
     #[error("rerun: {0}")]
     Rerun(String),

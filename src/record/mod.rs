@@ -55,4 +55,4 @@ pub use read_back::{read_back, ReadBack};
 pub use recorder::{Recorder, DEFAULT_FLUSH_INTERVAL, TORQUE_BIN};
 pub use series::{ITERATION, SIM_TIME};
 pub use shapes::LinkShape;
-pub use sink::Sink;
+pub use sink::{Sink, DEFAULT_VIEWER_URL};
