@@ -29,6 +29,10 @@ pub struct ContactGeometry {
     boxes: Vec<(Pose, Cuboid, Aabb)>,
     bodies: Vec<ContactBody>,
     feet: Vec<usize>,
+    /// Per body: bounding sphere (centre in the link frame, radius). Its box is a cheap
+    /// broad phase for [`Self::non_foot_touch`]: parry computes a cylinder's AABB from six
+    /// support-map queries, which was a fifth of a walking step's time.
+    spheres: Vec<(Vector3<f64>, f64)>,
 }
 
 /// A contact point with its force, for the episode's metrics and the recording.
@@ -97,7 +101,15 @@ impl ContactGeometry {
                 feet.push(i);
             }
         }
-        Ok(Self { boxes, bodies, feet })
+        let spheres = bodies
+            .iter()
+            .map(|b| {
+                let sphere = b.shape.compute_local_bounding_sphere();
+                (b.local * nalgebra::Point3::from(to_na(sphere.center())), sphere.radius())
+            })
+            .map(|(c, r)| (c.coords, r))
+            .collect();
+        Ok(Self { boxes, bodies, feet, spheres })
     }
 
     /// The collision bodies, in the order given to [`ContactGeometry::new`].
@@ -119,9 +131,10 @@ impl ContactGeometry {
     ///
     /// `link_pose[l]` is link `l`'s world placement.
     pub fn non_foot_touch(&self, link_pose: &[Isometry3<f64>]) -> Option<usize> {
-        for body in self.bodies.iter().filter(|b| !b.is_foot) {
+        for (body, (center, radius)) in self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot) {
+            let c = link_pose[body.link] * nalgebra::Point3::from(*center);
+            let aabb = Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(*radius));
             let pose = to_pose(&(link_pose[body.link] * body.local));
-            let aabb = body.shape.compute_aabb(&pose);
             for (bpose, cuboid, baabb) in &self.boxes {
                 if !aabb.intersects(baabb) {
                     continue;
@@ -199,5 +212,42 @@ impl ContactGeometry {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A floor (top at z = 0) and a lying cylinder (radius 0.02, along y) on link 0.
+    fn geometry() -> ContactGeometry {
+        let terrain = Terrain::from_toml_str(
+            "name = \"t\"\nfriction = 0.8\n[[boxes]]\ncenter = [0.0, 0.0, -0.05]\nsize = [1.0, 1.0, 0.1]\n\
+             [route]\nstart = [0.0, 0.0]\nend = [0.3, 0.0]\n",
+        )
+        .unwrap();
+        let body = ContactBody {
+            link: 0,
+            local: Isometry3::translation(0.0, 0.0, 0.01),
+            shape: SharedShape::cylinder(0.05, 0.02),
+            is_foot: false,
+        };
+        ContactGeometry::new(&terrain, vec![body]).unwrap()
+    }
+
+    #[test]
+    fn a_non_foot_body_touching_the_floor_is_found_and_one_above_it_is_not() {
+        let g = geometry();
+        // Axis at z = 0.01 + h: the cylinder's lowest line is at h - 0.01.
+        assert_eq!(g.non_foot_touch(&[Isometry3::translation(0.0, 0.0, 0.005)]), Some(0));
+        assert_eq!(g.non_foot_touch(&[Isometry3::translation(0.0, 0.0, 0.0115)]), None);
+        // Stood up on its end (parry's y axis turned to z; the offset then points along -y),
+        // the half height 0.05 matters, not the radius.
+        let upright = Isometry3::new(Vector3::new(0.0, 0.0, 0.045), Vector3::x() * std::f64::consts::FRAC_PI_2);
+        assert_eq!(g.non_foot_touch(&[upright]), Some(0));
+        let upright = Isometry3::new(Vector3::new(0.0, 0.0, 0.055), Vector3::x() * std::f64::consts::FRAC_PI_2);
+        assert_eq!(g.non_foot_touch(&[upright]), None);
+        // Far off the floor's side: the broad phase alone rejects it.
+        assert_eq!(g.non_foot_touch(&[Isometry3::translation(2.0, 0.0, 0.0)]), None);
     }
 }
