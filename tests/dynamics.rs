@@ -2,8 +2,8 @@
 //! conservation laws in free flight, loading and error cases.
 
 use gaitlab::algorithm::{
-    aba, center_of_mass, crba, difference, forward_kinematics, integrate, kinetic_energy, momentum, nonlinear_effects,
-    potential_energy, rnea, rnea_with_forces,
+    aba, aba_after_kinematics, center_of_mass, crba, difference, forward_kinematics, forward_kinematics_velocity,
+    integrate, kinetic_energy, momentum, nonlinear_effects, potential_energy, rnea, rnea_with_forces,
 };
 use gaitlab::model::{Data, Model, ModelError, ModelOptions, Shape};
 use gaitlab::spatial::Force;
@@ -167,6 +167,10 @@ fn aba_matches_crba_solve_with_external_forces() {
         let expected = m.cholesky().expect("M is SPD").solve(&(&tau - bias));
         let qdd = aba(&model, &mut data, &q, &v, &tau, &f).clone();
         worst = worst.max(relative_error(&qdd, &expected));
+        // The simulator's path: kinematics first (for the contacts), then ABA without them.
+        let mut fresh = Data::new(&model);
+        forward_kinematics_velocity(&model, &mut fresh, &q, &v);
+        assert_eq!(aba_after_kinematics(&model, &mut fresh, &v, &tau, &f), &qdd, "not bit-identical to aba");
     }
     println!("ABA vs CRBA+Cholesky worst relative error {worst:e}");
     assert!(worst < 1e-9, "{worst:e}");

@@ -87,7 +87,8 @@ fn synthetic_recording_reads_back_bit_for_bit() {
         "anffopid/robot/torso",
         "mciwo_nn/robot/l_shank/shapes/1",
         "anffopid/feet/markers",
-        "anffopid/zmp/x_max",
+        "anffopid/zmp/x",
+        "mciwo_nn/joints/l_knee/angle",
         "mciwo_nn/metrics",
         "optimizers/isma/best_cost",
         "optimizers/pso/torque",
@@ -103,8 +104,20 @@ fn synthetic_recording_reads_back_bit_for_bit() {
             assert_eq!(v.to_bits(), torque(c, 1, i).to_bits(), "{root} sample {i}");
         }
     }
-    // Flight frames (every 20th) have no ZMP, so Fig. 16's series skips them.
-    assert_eq!(back.scalars("anffopid/zmp/x").len(), 95);
+    // Flight frames (every 20th) have no ZMP, so Fig. 16's series skips them; each row holds
+    // the ZMP's x and the polygon's x bounds.
+    let zmp_x = back.scalar_rows("mciwo_nn/zmp/x");
+    assert_eq!(zmp_x.len(), 95);
+    let (t_ns, row) = &zmp_x[0];
+    let x = 0.3 * (*t_ns as f64 * 1e-9);
+    assert!(
+        (row[0] - (x + 0.01)).abs() < 1e-12
+            && (row[1] - (x - 0.06)).abs() < 1e-12
+            && (row[2] - (x + 0.06)).abs() < 1e-12,
+        "{row:?}"
+    );
+    // Angle rows: (q, q_des) of the synthetic second joint.
+    assert!(back.scalar_rows("anffopid/joints/l_knee/angle").iter().all(|(_, r)| r == &[0.2, 0.18]));
     assert_eq!(back.scalars("optimizers/isma/best_cost").iter().map(|s| s.1).collect::<Vec<_>>(), [3.0, 2.0, 1.5, 1.2]);
 }
 

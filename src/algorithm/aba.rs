@@ -27,11 +27,28 @@ pub fn aba<'a>(
     tau: &DVector<f64>,
     f_ext: &[Force],
 ) -> &'a DVector<f64> {
-    let nv = model.nv();
-    assert_eq!(tau.len(), nv, "tau has length {}, model nv is {nv}", tau.len());
-    check_external_forces(model, f_ext);
     update_placements(model, data, q);
     update_velocities(model, data, Some(v));
+    aba_after_kinematics(model, data, v, tau, f_ext)
+}
+
+/// [`aba`] for a `data` that already holds the kinematics of `(q, v)`, from
+/// [`super::forward_kinematics_velocity`]: a simulator that needs the link poses and twists
+/// for its contacts anyway saves the second kinematic pass (a fifth of ABA's time).
+///
+/// # Panics
+/// As [`aba`], for `v`, `tau` and `f_ext`.
+pub fn aba_after_kinematics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    v: &DVector<f64>,
+    tau: &DVector<f64>,
+    f_ext: &[Force],
+) -> &'a DVector<f64> {
+    let nv = model.nv();
+    assert_eq!(tau.len(), nv, "tau has length {}, model nv is {nv}", tau.len());
+    assert_eq!(v.len(), nv, "v has length {}, model nv is {nv}", v.len());
+    check_external_forces(model, f_ext);
     let base_nv = model.base_nv();
 
     // Pass 1: rigid-body inertias and bias forces p = v ×* I v − f_ext.

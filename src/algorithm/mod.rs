@@ -21,7 +21,7 @@ mod energy;
 mod kinematics;
 mod rnea;
 
-pub use aba::aba;
+pub use aba::{aba, aba_after_kinematics};
 pub use configuration::{difference, integrate};
 pub use crba::crba;
 pub use energy::{center_of_mass, centroidal_momentum, kinetic_energy, momentum, potential_energy};

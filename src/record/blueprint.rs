@@ -36,9 +36,9 @@ impl Recorder {
             tabs.push(optimizer_tab(&self.optimizers));
         }
         let blueprint = Blueprint::new(Tabs::new(tabs)).with_auto_views(false);
-        self.out.post(Box::new(move |rec| {
+        self.out.post(Box::new(move |e| {
             blueprint
-                .send(rec, BlueprintActivation { make_active: true, make_default: true })
+                .send(e.rec(), BlueprintActivation { make_active: true, make_default: true })
                 .map_err(RecordError::rerun)
         }))
     }
@@ -87,11 +87,9 @@ fn joint_tab(roots: &[&str], joints: &[String], kind: &str) -> ContainerLike {
 
 fn zmp_tab(roots: &[&str]) -> ContainerLike {
     let axis_view = |axis: &str| {
-        let suffixes = [format!("zmp/{axis}"), format!("zmp/{axis}_min"), format!("zmp/{axis}_max")];
-        let suffixes: Vec<&str> = suffixes.iter().map(String::as_str).collect();
         TimeSeriesView::new(format!("ZMP {axis} and support bounds"))
             .with_origin("/")
-            .with_contents(per_root(roots, &suffixes))
+            .with_contents(per_root(roots, &[&format!("zmp/{axis}")]))
             .into()
     };
     Vertical::new([axis_view("x"), axis_view("y")]).with_name("ZMP").into()

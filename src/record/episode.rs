@@ -8,31 +8,31 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Vector3};
-use rerun::{
-    LineStrips3D, Points2D, Points3D, Quaternion, RecordingStream, SeriesLines, TextDocument, TimeColumn, Transform3D,
-};
+use rerun::{LineStrips3D, Points2D, Points3D, Quaternion, SeriesLines, TextDocument, TimeColumn, Transform3D};
 
 use super::chunks::send_static;
 use super::error::{RecordError, Result};
-use super::outbox::Outbox;
+use super::outbox::{Emitter, Outbox};
 use super::paths;
-use super::series::{declare, send_scalars, sim_time, TimedSeries, SIM_TIME};
+use super::series::{send_rows, sim_time, TimedSeries, SIM_TIME};
 use super::shapes::{log_shape, quat, vec3, LinkShape};
 use super::style::{color_of, label_of, lighter};
 
-/// The four per-joint series, in the order of [`EpisodeRecorder::joints`]'s arguments.
-const JOINT_KINDS: [&str; 4] = ["error", "torque", "q", "q_des"];
-/// The ZMP scalars of Fig. 16: position and the support polygon's bounding box.
-const ZMP_KINDS: [&str; 6] = ["x", "y", "x_min", "x_max", "y_min", "y_max"];
+/// Per joint: entity name and the lines it holds, in the order of [`EpisodeRecorder::joints`]'s
+/// arguments (angle and desired angle share one plot, so they share one entity).
+const JOINT_SERIES: [(&str, &[&str]); 3] = [("error", &["error"]), ("torque", &["torque"]), ("angle", &["q", "q_des"])];
+/// The ZMP scalars of Fig. 16 per axis: position and the support polygon's bounds.
+const ZMP_SERIES: [(&str, &[&str]); 2] = [("x", &["x", "x_min", "x_max"]), ("y", &["y", "y_min", "y_max"])];
 
 /// Entity paths of one episode, shared with the sending thread.
 struct EntityPaths {
     root: String,
     links: Vec<String>,
-    /// `zmp/<kind>` in [`ZMP_KINDS`] order.
-    zmp: Vec<String>,
-    /// `joints/<joint>/<kind>`, joint-major, [`JOINT_KINDS`] order within a joint.
-    joints: Vec<String>,
+    /// `zmp/<axis>` with its number of lines, in [`ZMP_SERIES`] order.
+    zmp: Vec<(String, usize)>,
+    /// `joints/<joint>/<kind>` with its number of lines, joint-major, [`JOINT_SERIES`] order
+    /// within a joint.
+    joints: Vec<(String, usize)>,
 }
 
 /// Samples buffered between two sends. Per-frame values are stored frame-major in flat
@@ -49,7 +49,7 @@ struct Batch {
     /// Closed support polygons, concatenated; `polygon_lengths[i]` points belong to frame `i`.
     polygon_points: Vec<[f32; 3]>,
     polygon_lengths: Vec<usize>,
-    /// Frames with a measured ZMP and their [`ZMP_KINDS`] values (frame-major).
+    /// Frames with a measured ZMP and their [`ZMP_SERIES`] values (frame-major).
     zmp_t: Vec<f64>,
     zmp_values: Vec<f64>,
     /// Joint-signal times and values in [`EntityPaths::joints`] order (frame-major).
@@ -99,20 +99,23 @@ impl EpisodeRecorder {
             &format!("{root}/support_polygon"),
             &LineStrips3D::update_fields().with_colors([lighter(color)]),
         )?;
-        let mut zmp = Vec::new();
-        for kind in ZMP_KINDS {
-            let path = format!("{root}/zmp/{kind}");
-            let shade = if kind.len() == 1 { color } else { lighter(color) };
-            declare(&out, &path, &format!("{label} zmp {kind}"), shade)?;
-            zmp.push(path);
-        }
+        // Lines of one entity: the first in the root's colour, the others (bounds, desired
+        // angle) lighter.
+        let declare = |path: &str, label_prefix: &str, lines: &[&str]| -> Result<(String, usize)> {
+            let names: Vec<String> = lines.iter().map(|l| format!("{label} {label_prefix}{l}")).collect();
+            let colors: Vec<_> = (0..lines.len()).map(|i| if i == 0 { color } else { lighter(color) }).collect();
+            let style = SeriesLines::new().with_names(names).with_colors(colors).with_widths([1.5]);
+            send_static(&out, path, &style)?;
+            Ok((path.to_owned(), lines.len()))
+        };
+        let zmp = ZMP_SERIES
+            .iter()
+            .map(|(axis, lines)| declare(&format!("{root}/zmp/{axis}"), "zmp ", lines))
+            .collect::<Result<_>>()?;
         let mut joints = Vec::new();
         for joint in joint_names {
-            for kind in JOINT_KINDS {
-                let path = paths::joint(root, joint, kind);
-                let shade = if kind == "q_des" { lighter(color) } else { color };
-                declare(&out, &path, &format!("{label} {joint} {kind}"), shade)?;
-                joints.push(path);
+            for (kind, lines) in JOINT_SERIES {
+                joints.push(declare(&paths::joint(root, joint, kind), &format!("{joint} "), lines)?);
             }
         }
         let links = link_names.iter().map(|l| paths::link(root, l)).collect();
@@ -155,7 +158,7 @@ impl EpisodeRecorder {
         if let (Some(zmp), Some(first)) = (zmp_measured, support_polygon.first()) {
             let (lo, hi) = support_polygon.iter().fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
             b.zmp_t.push(t);
-            b.zmp_values.extend([zmp.x, zmp.y, lo.x, hi.x, lo.y, hi.y]);
+            b.zmp_values.extend([zmp.x, lo.x, hi.x, zmp.y, lo.y, hi.y]);
         }
         self.maybe_flush(t)
     }
@@ -163,7 +166,7 @@ impl EpisodeRecorder {
     /// Records the joint-space signals at `t`: tracking error, torque, angle and desired angle,
     /// one value per joint in the order given to the episode.
     pub fn joints(&mut self, t: f64, error: &[f64], tau: &[f64], q: &[f64], q_des: &[f64]) -> Result<()> {
-        let n = self.paths.joints.len() / JOINT_KINDS.len();
+        let n = self.paths.joints.len() / JOINT_SERIES.len();
         for (what, values) in [("joint errors", error), ("joint torques", tau), ("q", q), ("q_des", q_des)] {
             check_len(what, n, values.len())?;
         }
@@ -196,16 +199,14 @@ impl EpisodeRecorder {
     pub fn foot_marker(&mut self, t: f64, position: &Vector3<f64>) -> Result<()> {
         self.markers.push(vec3(position));
         let (markers, paths) = (self.markers.clone(), Arc::clone(&self.paths));
-        self.out.post(Box::new(move |rec| {
+        self.out.post(Box::new(move |e| {
             let time = || [TimeColumn::new_duration_secs(SIM_TIME, [t])];
             let top: Vec<[f32; 2]> = markers.iter().map(|p| [p[0], -p[1]]).collect();
             let n = markers.len();
             let columns = Points3D::update_fields().with_positions(markers).columns([n]);
-            rec.send_columns(format!("{}/feet/markers", paths.root), time(), columns.map_err(RecordError::rerun)?)
-                .map_err(RecordError::rerun)?;
+            e.send_columns(&format!("{}/feet/markers", paths.root), time(), columns.map_err(RecordError::rerun)?)?;
             let columns = Points2D::update_fields().with_positions(top).columns([n]);
-            rec.send_columns(paths::top_feet(&paths.root), time(), columns.map_err(RecordError::rerun)?)
-                .map_err(RecordError::rerun)
+            e.send_columns(&paths::top_feet(&paths.root), time(), columns.map_err(RecordError::rerun)?)
         }))
     }
 
@@ -240,7 +241,7 @@ impl EpisodeRecorder {
             return Ok(());
         }
         let paths = Arc::clone(&self.paths);
-        self.out.post(Box::new(move |rec| batch.send(rec, &paths)))
+        self.out.post(Box::new(move |e| batch.send(e, &paths)))
     }
 }
 
@@ -278,7 +279,7 @@ impl Batch {
     }
 
     /// One column chunk per entity (runs on the sending thread).
-    fn send(self, rec: &RecordingStream, paths: &EntityPaths) -> Result<()> {
+    fn send(self, e: &mut Emitter, paths: &EntityPaths) -> Result<()> {
         let root = &paths.root;
         if !self.frame_t.is_empty() {
             let time = || [sim_time(&self.frame_t)];
@@ -289,12 +290,12 @@ impl Batch {
                     .with_many_quaternion(self.rotations.iter().skip(l).step_by(n).copied())
                     .columns_of_unit_batches()
                     .map_err(RecordError::rerun)?;
-                rec.send_columns(path.as_str(), time(), columns).map_err(RecordError::rerun)?;
+                e.send_columns(path, time(), columns)?;
             }
-            let send_points = |path: String, points: Vec<[f32; 3]>, lengths: Vec<usize>| -> Result<()> {
+            let mut send_points = |path: String, points: Vec<[f32; 3]>, lengths: Vec<usize>| -> Result<()> {
                 let columns =
                     Points3D::update_fields().with_positions(points).columns(lengths).map_err(RecordError::rerun)?;
-                rec.send_columns(path, time(), columns).map_err(RecordError::rerun)
+                e.send_columns(&path, time(), columns)
             };
             let ones = vec![1; self.frame_t.len()];
             send_points(format!("{root}/com"), self.com, ones.clone())?;
@@ -307,24 +308,28 @@ impl Batch {
             let lengths: Vec<usize> = self.polygon_lengths.iter().map(|&n| (n > 0) as usize).collect();
             let columns =
                 LineStrips3D::update_fields().with_strips(strips).columns(lengths).map_err(RecordError::rerun)?;
-            rec.send_columns(format!("{root}/support_polygon"), time(), columns).map_err(RecordError::rerun)?;
+            e.send_columns(&format!("{root}/support_polygon"), time(), columns)?;
         }
-        send_strided(rec, &paths.zmp, &self.zmp_t, &self.zmp_values)?;
-        send_strided(rec, &paths.joints, &self.joint_t, &self.joint_values)?;
+        send_strided(e, &paths.zmp, &self.zmp_t, &self.zmp_values)?;
+        send_strided(e, &paths.joints, &self.joint_t, &self.joint_values)?;
         for (path, series) in &self.extra {
-            series.send(rec, path)?;
+            series.send(e, path)?;
         }
         Ok(())
     }
 }
 
-/// Sends frame-major `values` (one per path per time) as one scalar chunk per path.
-fn send_strided(rec: &RecordingStream, paths: &[String], times: &[f64], values: &[f64]) -> Result<()> {
-    let mut column = Vec::with_capacity(times.len());
-    for (k, path) in paths.iter().enumerate() {
+/// Sends frame-major `values` (per time, each path's lines in turn) as one scalar chunk per
+/// path.
+fn send_strided(e: &mut Emitter, paths: &[(String, usize)], times: &[f64], values: &[f64]) -> Result<()> {
+    let stride: usize = paths.iter().map(|(_, width)| width).sum();
+    let mut offset = 0;
+    let mut column: Vec<f64> = Vec::with_capacity(times.len() * 3);
+    for (path, width) in paths {
         column.clear();
-        column.extend(values.iter().skip(k).step_by(paths.len()));
-        send_scalars(rec, path, sim_time(times), &column)?;
+        column.extend(values.chunks_exact(stride).flat_map(|row| &row[offset..offset + width]));
+        send_rows(e, path, times, &column, *width)?;
+        offset += width;
     }
     Ok(())
 }

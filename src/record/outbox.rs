@@ -11,13 +11,57 @@ use std::sync::mpsc::{self, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
-use rerun::log::Chunk;
-use rerun::RecordingStream;
+use rerun::external::re_types_core::{SerializedComponentBatch, SerializedComponentColumn};
+use rerun::log::{Chunk, ChunkComponents};
+use rerun::{RecordingStream, TimeColumn, TimePoint};
 
 use super::error::{RecordError, Result};
+use super::stable_ids::Ids;
 
 /// Work for the sending thread.
-pub(crate) type Job = Box<dyn FnOnce(&RecordingStream) -> Result<()> + Send>;
+pub(crate) type Job = Box<dyn FnOnce(&mut Emitter) -> Result<()> + Send>;
+
+/// What a [`Job`] sends through: the stream and the id source, both owned by the worker.
+pub(crate) struct Emitter {
+    rec: RecordingStream,
+    ids: Ids,
+}
+
+impl Emitter {
+    /// The stream, for what is not a chunk (the blueprint).
+    pub(crate) fn rec(&self) -> &RecordingStream {
+        &self.rec
+    }
+
+    /// Sends the columns as one chunk (`RecordingStream::send_columns` with our ids).
+    pub(crate) fn send_columns(
+        &mut self,
+        path: &str,
+        indexes: impl IntoIterator<Item = TimeColumn>,
+        columns: impl IntoIterator<Item = SerializedComponentColumn>,
+    ) -> Result<()> {
+        let indexes: rerun::external::nohash_hasher::IntMap<_, _> =
+            indexes.into_iter().map(|col| (*col.timeline().name(), col)).collect();
+        let components: ChunkComponents = columns.into_iter().map(|c| (c.descriptor, c.list_array)).collect();
+        let rows = indexes.values().next().map_or(0, |col| col.num_rows());
+        let (chunk_id, row_ids) = self.ids.chunk(rows);
+        let chunk = Chunk::from_native_row_ids(chunk_id, path.into(), Some(true), &row_ids, indexes, components)
+            .map_err(RecordError::rerun)?;
+        self.rec.send_chunk(chunk);
+        Ok(())
+    }
+
+    /// Sends one static row.
+    pub(crate) fn send_static(&mut self, path: &str, batches: Vec<SerializedComponentBatch>) -> Result<()> {
+        let (chunk_id, row_ids) = self.ids.chunk(1);
+        let chunk = Chunk::builder_with_id(chunk_id, path)
+            .with_serialized_batches(row_ids[0], TimePoint::default(), batches)
+            .build()
+            .map_err(RecordError::rerun)?;
+        self.rec.send_chunk(chunk);
+        Ok(())
+    }
+}
 
 /// Jobs in flight before `post` blocks: a flush posts ~100 jobs, so a slow sink slows the
 /// simulation instead of growing memory without bound.
@@ -42,18 +86,19 @@ pub(crate) struct Outbox {
 /// The worker thread that owns the [`RecordingStream`]; joining it disconnects the stream.
 pub(crate) struct Worker {
     outbox: Option<Outbox>,
-    handle: Option<JoinHandle<RecordingStream>>,
+    handle: Option<JoinHandle<Emitter>>,
 }
 
 impl Worker {
-    /// Moves `rec` to a new thread and returns the thread with its first [`Outbox`].
-    pub(crate) fn spawn(rec: RecordingStream) -> Result<Self> {
+    /// Moves `rec` to a new thread and returns the thread with its first [`Outbox`]. With
+    /// `stable_ids` chunks and rows are numbered from a counter (see [`super::stable_ids`]).
+    pub(crate) fn spawn(rec: RecordingStream, stable_ids: bool) -> Result<Self> {
         let (tx, rx) = mpsc::sync_channel(QUEUE);
         let failed = Arc::new(Mutex::new(None));
         let worker_failed = Arc::clone(&failed);
         let handle = std::thread::Builder::new()
             .name("gaitlab-recorder".into())
-            .spawn(move || run(rec, rx, &worker_failed))
+            .spawn(move || run(Emitter { rec, ids: Ids::new(stable_ids) }, rx, &worker_failed))
             .map_err(|err| RecordError::Rerun(format!("cannot start the recording thread: {err}")))?;
         Ok(Self { outbox: Some(Outbox { tx, failed }), handle: Some(handle) })
     }
@@ -76,8 +121,8 @@ impl Worker {
             outbox.tx.send(Message::Stop).ok();
         }
         if let Some(handle) = self.handle.take() {
-            let rec = handle.join().map_err(|_| RecordError::Rerun("the recording thread panicked".into()))?;
-            rec.disconnect();
+            let emitter = handle.join().map_err(|_| RecordError::Rerun("the recording thread panicked".into()))?;
+            emitter.rec.disconnect();
         }
         flushed
     }
@@ -101,12 +146,10 @@ impl Outbox {
         self.tx.send(Message::Run(job)).map_err(|_| closed())
     }
 
-    /// Queues a finished chunk.
-    pub(crate) fn send_chunk(&self, chunk: Chunk) -> Result<()> {
-        self.post(Box::new(move |rec| {
-            rec.send_chunk(chunk);
-            Ok(())
-        }))
+    /// Queues one static row at `path`.
+    pub(crate) fn send_static(&self, path: &str, batches: Vec<SerializedComponentBatch>) -> Result<()> {
+        let path = path.to_owned();
+        self.post(Box::new(move |e| e.send_static(&path, batches)))
     }
 
     /// Waits until every job posted so far ran and the sink has written it.
@@ -117,12 +160,12 @@ impl Outbox {
     }
 }
 
-fn run(rec: RecordingStream, rx: Receiver<Message>, failed: &Mutex<Option<String>>) -> RecordingStream {
+fn run(mut e: Emitter, rx: Receiver<Message>, failed: &Mutex<Option<String>>) -> Emitter {
     let mut first_error: Option<RecordError> = None;
     for message in rx {
         match message {
             Message::Run(job) => {
-                if let Err(err) = job(&rec) {
+                if let Err(err) = job(&mut e) {
                     if first_error.is_none() {
                         if let Ok(mut slot) = failed.lock() {
                             *slot = Some(err.to_string());
@@ -132,7 +175,7 @@ fn run(rec: RecordingStream, rx: Receiver<Message>, failed: &Mutex<Option<String
                 }
             }
             Message::Flush(reply) => {
-                let flushed = rec.flush_blocking().map_err(RecordError::rerun);
+                let flushed = e.rec.flush_blocking().map_err(RecordError::rerun);
                 let outcome = match first_error.take() {
                     Some(err) => Err(err),
                     None => flushed,
@@ -143,7 +186,7 @@ fn run(rec: RecordingStream, rx: Receiver<Message>, failed: &Mutex<Option<String
             Message::Stop => break,
         }
     }
-    rec
+    e
 }
 
 fn closed() -> RecordError {

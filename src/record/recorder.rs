@@ -57,6 +57,7 @@ impl Recorder {
             .send_properties(true)
             .recording_name(recording_id)
             .recording_started(0i64);
+        let stable_ids = matches!(sink, Sink::File(_));
         let rec = match sink {
             Sink::File(path) => {
                 let file = rerun::sink::FileSink::new(path.clone()).map_err(|err| not_writable(&path, err))?;
@@ -69,7 +70,7 @@ impl Recorder {
             Sink::Connect(Some(url)) => builder.connect_grpc_opts(url).map_err(RecordError::rerun)?,
         };
         rec.set_log_time_enabled(false);
-        let worker = Worker::spawn(rec)?;
+        let worker = Worker::spawn(rec, stable_ids)?;
         let out = worker.outbox().clone();
         send_static(&out, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
         Ok(Self { worker, out, joint_names: Vec::new(), optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
@@ -153,9 +154,9 @@ impl Recorder {
         let path = paths::best_cost(name);
         send_static(&self.out, &path, &series_style(&name.to_uppercase(), color_of(name), 2.0))?;
         let values = mean_best_cost.to_vec();
-        self.out.post(Box::new(move |rec| {
+        self.out.post(Box::new(move |e| {
             let time = TimeColumn::new_sequence(ITERATION, 0..values.len() as i64);
-            send_scalars(rec, &path, time, &values)
+            send_scalars(e, &path, time, &values)
         }))
     }
 

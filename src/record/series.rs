@@ -4,22 +4,16 @@
 //! step has ~10 µs to spare for recording. Buffering and sending one column chunk every few
 //! seconds amortises the cost to a vector push.
 
-use rerun::{RecordingStream, Scalars, SeriesLines, TimeColumn};
+use rerun::{Scalars, SeriesLines, TimeColumn};
 
-use super::chunks::send_static;
 use super::error::{RecordError, Result};
-use super::outbox::Outbox;
+use super::outbox::Emitter;
 use super::style::Rgba;
 
 /// Name of the episode timeline (duration, seconds of simulated time).
 pub const SIM_TIME: &str = "sim_time";
 /// Name of the optimiser timeline (sequence, one step per iteration).
 pub const ITERATION: &str = "iteration";
-
-/// Logs the line style of the series at `path` once, statically.
-pub(crate) fn declare(out: &Outbox, path: &str, name: &str, color: Rgba) -> Result<()> {
-    send_static(out, path, &series_style(name, color, 1.5))
-}
 
 /// Samples of one multi-instance scalar entity (one line per instance) at irregular times.
 #[derive(Debug, Default)]
@@ -43,13 +37,8 @@ impl TimedSeries {
     }
 
     /// Sends the rows as one chunk (nothing if empty).
-    pub(crate) fn send(&self, rec: &RecordingStream, path: &str) -> Result<()> {
-        if self.times.is_empty() {
-            return Ok(());
-        }
-        let lengths = vec![self.width; self.times.len()];
-        let columns = Scalars::new(self.values.iter().copied()).columns(lengths).map_err(RecordError::rerun)?;
-        rec.send_columns(path, [sim_time(&self.times)], columns).map_err(RecordError::rerun)
+    pub(crate) fn send(&self, e: &mut Emitter, path: &str) -> Result<()> {
+        send_rows(e, path, &self.times, &self.values, self.width)
     }
 
     /// Moves the rows out, keeping the width.
@@ -64,12 +53,24 @@ pub(crate) fn series_style(name: &str, color: Rgba, width: f32) -> SeriesLines {
 }
 
 /// Sends `values` as one scalar column chunk on `time` (nothing if empty).
-pub(crate) fn send_scalars(rec: &RecordingStream, path: &str, time: TimeColumn, values: &[f64]) -> Result<()> {
+pub(crate) fn send_scalars(e: &mut Emitter, path: &str, time: TimeColumn, values: &[f64]) -> Result<()> {
     if values.is_empty() {
         return Ok(());
     }
     let columns = Scalars::new(values.iter().copied()).columns_of_unit_batches().map_err(RecordError::rerun)?;
-    rec.send_columns(path, [time], columns).map_err(RecordError::rerun)
+    e.send_columns(path, [time], columns)
+}
+
+/// Sends `values` (`width` lines per time, time-major) at `times` as one chunk of
+/// multi-instance scalars (nothing if empty).
+pub(crate) fn send_rows(e: &mut Emitter, path: &str, times: &[f64], values: &[f64], width: usize) -> Result<()> {
+    if times.is_empty() {
+        return Ok(());
+    }
+    let columns = Scalars::new(values.iter().copied())
+        .columns(std::iter::repeat_n(width, times.len()))
+        .map_err(RecordError::rerun)?;
+    e.send_columns(path, [sim_time(times)], columns)
 }
 
 /// The `sim_time` column of `times` (seconds).

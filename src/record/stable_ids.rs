@@ -1,12 +1,16 @@
-//! A file sink that replaces Rerun's time-based ids by a counter, so files are reproducible.
+//! Counter-based chunk and row ids, so that files are reproducible.
 //!
 //! Rerun stamps every chunk, row and store-info message with a TUID (wall-clock nanoseconds plus
 //! a random per-thread increment). Two runs with the same inputs would therefore never produce the
-//! same bytes. This sink renumbers them in message order before they reach the [`FileSink`]:
-//! ids stay unique and increasing (the store relies on row order for "latest wins"), and the
-//! file depends only on what was logged. The SDK's send order is deterministic because the
-//! recorder only sends whole chunks (`send_columns`/`send_chunk`), which the batcher forwards
-//! unchanged and in order.
+//! same bytes. For files, the recorder's sending thread numbers its chunks and rows from a counter
+//! ([`Ids`]) in the order the jobs were posted, which depends only on what was logged. The few
+//! messages the SDK makes itself (store info, recording properties, the blueprint) are renumbered
+//! by [`StableIdSink`] in a second id range, in the order they reach the file. Ids stay unique and
+//! increasing per range (the store relies on row order for "latest wins" within an entity, and no
+//! entity has chunks from both ranges).
+//!
+//! Live viewers keep the SDK's TUIDs: a viewer that receives the same recording twice (a rerun of
+//! a command) must not take the second run's rows for duplicates of the first's.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
@@ -15,12 +19,45 @@ use rerun::external::re_log_types::{ArrowMsg, LogMsg};
 use rerun::log::{Chunk, ChunkId, RowId};
 use rerun::sink::{FileSink, LogSink, SinkFlushError};
 
-/// Fixed "time" half of every id: 2020-01-01T00:00:00Z in nanoseconds.
+/// Fixed "time" half of the recorder's ids: 2020-01-01T00:00:00Z in nanoseconds.
 ///
 /// Only its constancy matters; a plausible date keeps the ids readable in `rerun rrd print`.
 const EPOCH_NANOS: u64 = 1_577_836_800_000_000_000;
+/// "Time" half of the ids [`StableIdSink`] gives the SDK's own messages: one nanosecond later,
+/// so the two ranges never meet.
+const SDK_EPOCH_NANOS: u64 = EPOCH_NANOS + 1;
 
-/// [`FileSink`] wrapper that renumbers chunk, row and store-info ids.
+fn id(epoch: u64, n: u64) -> u128 {
+    ((epoch as u128) << 64) | n as u128
+}
+
+/// Id source of the sending thread: a counter for files, fresh TUIDs for live viewers.
+pub(crate) struct Ids {
+    next: Option<u64>,
+}
+
+impl Ids {
+    /// Counter ids (`stable`) or the SDK's TUIDs.
+    pub(crate) fn new(stable: bool) -> Self {
+        Self { next: stable.then_some(1) }
+    }
+
+    /// Ids for one chunk of `rows` rows.
+    pub(crate) fn chunk(&mut self, rows: usize) -> (ChunkId, Vec<RowId>) {
+        match &mut self.next {
+            Some(next) => {
+                let first = *next;
+                *next += rows as u64 + 1;
+                let rows = (1..=rows as u64).map(|i| RowId::from_u128(id(EPOCH_NANOS, first + i))).collect();
+                (ChunkId::from_u128(id(EPOCH_NANOS, first)), rows)
+            }
+            None => (ChunkId::new(), (0..rows).map(|_| RowId::new()).collect()),
+        }
+    }
+}
+
+/// [`FileSink`] wrapper that renumbers the SDK's own chunks and store-info messages, passing the
+/// recorder's (already counter-numbered) chunks through untouched.
 pub(crate) struct StableIdSink {
     inner: FileSink,
     next: AtomicU64,
@@ -32,10 +69,9 @@ impl StableIdSink {
         Self { inner, next: AtomicU64::new(1) }
     }
 
-    /// Reserves `n` consecutive ids and returns the first.
+    /// Reserves `n` consecutive ids of the SDK range and returns the first.
     fn reserve(&self, n: u64) -> u128 {
-        let first = self.next.fetch_add(n, Ordering::Relaxed);
-        ((EPOCH_NANOS as u128) << 64) | first as u128
+        id(SDK_EPOCH_NANOS, self.next.fetch_add(n, Ordering::Relaxed))
     }
 
     /// Rewrites one chunk's ids; a chunk that cannot be decoded is passed on untouched
@@ -64,11 +100,11 @@ impl LogSink for StableIdSink {
                 info.row_id = *RowId::from_u128(self.reserve(1));
                 LogMsg::SetStoreInfo(info)
             }
-            LogMsg::ArrowMsg(store_id, arrow) => {
+            LogMsg::ArrowMsg(store_id, arrow) if (arrow.chunk_id.as_u128() >> 64) as u64 != EPOCH_NANOS => {
                 let arrow = self.renumber(&arrow).unwrap_or(arrow);
                 LogMsg::ArrowMsg(store_id, arrow)
             }
-            other @ LogMsg::BlueprintActivationCommand(_) => other,
+            other => other,
         };
         self.inner.send(msg);
     }

@@ -3,7 +3,7 @@
 use nalgebra::{DVector, Isometry3, Vector3};
 use parry3d_f64::shape::SharedShape;
 
-use crate::algorithm::{aba, forward_kinematics_velocity, integrate, point_velocity};
+use crate::algorithm::{aba_after_kinematics, forward_kinematics_velocity, integrate, point_velocity};
 use crate::contact::{ContactBody, ContactGeometry, ContactParams, ContactPoint, ContactState};
 use crate::model::{Data, Model, Shape};
 use crate::spatial::Force;
@@ -122,7 +122,7 @@ impl<'m> Plant<'m> {
         }
         let nb = model.base_nv();
         self.tau.as_mut_slice()[nb..].copy_from_slice(tau_joints);
-        let ddq = aba(model, &mut self.data, &state.q, &state.v, &self.tau, &self.f_ext);
+        let ddq = aba_after_kinematics(model, &mut self.data, &state.v, &self.tau, &self.f_ext);
         state.v.axpy(self.dt, ddq, 1.0);
         state.q = integrate(model, &state.q, &state.v, self.dt);
         state.t += self.dt;
