@@ -16,15 +16,16 @@ const JOINTS_PER_TAB: usize = 6;
 impl Recorder {
     /// Sends the layout: tab "walk" (the roots' 3D views side by side, the top view and the
     /// metrics; Figs. 11–15), joint error and torque tabs overlaying the roots (Figs. 9–10),
-    /// "ZMP" (Fig. 16), "gain schedule" (ANFFOPID's firing strengths, both controllers' gains), and with `include_optimizers` the convergence
-    /// curves and torque histograms (Figs. 7–8). Call it after the episodes were opened,
-    /// since the joint tabs use their joint names.
+    /// joint angle tabs (q against q_des), "ZMP" (Fig. 16), "gain schedule" (ANFFOPID's firing
+    /// strengths, both controllers' gains), and with `include_optimizers` the convergence curves
+    /// and torque histograms (Figs. 7–8). Call it after the episodes were opened, since the
+    /// joint tabs use their joint names.
     /// A recording without episodes (`roots` empty) gets only the optimiser tab.
     pub fn send_blueprint(&self, roots: &[&str], include_optimizers: bool) -> Result<()> {
         let mut tabs: Vec<ContainerLike> = Vec::new();
         if !roots.is_empty() {
             tabs.push(walk_tab(roots));
-            for kind in ["error", "torque"] {
+            for kind in ["error", "torque", "angle"] {
                 for joints in self.joint_names.chunks(JOINTS_PER_TAB) {
                     tabs.push(joint_tab(roots, joints, kind));
                 }
