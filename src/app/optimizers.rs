@@ -171,8 +171,10 @@ pub fn write_outputs(r: &ComparisonReport, dir: &Path, sink: Option<Sink>) -> Re
     let mut rec = Recorder::new(sink, "gaitlab", "optimizers")?;
     for s in &r.summaries {
         rec.optimizer_curve(&s.optimizer, &s.mean_curve)?;
-        rec.torque_distribution(&s.optimizer, &s.torque_per_run)?;
     }
+    let torques: Vec<(&str, &[f64])> =
+        r.summaries.iter().map(|s| (s.optimizer.as_str(), &s.torque_per_run[..])).collect();
+    rec.torque_distributions(&torques)?;
     rec.send_blueprint(&[], true)?;
     rec.finish()?;
     Ok(())

@@ -25,7 +25,7 @@
 //! | `<ctl>/schedule/gains/{kp,ki,kd}` | Scalars ×4 | sim_time | scheduled gains of the joint groups (eq. 23; MCIWO-NN's network output) |
 //! | `<ctl>/metrics` | TextDocument | static | markdown table of episode metrics |
 //! | `optimizers/<name>/best_cost` | Scalars | iteration | mean best-so-far cost (Fig. 7) |
-//! | `optimizers/<name>/torque` | BarChart | static | histogram of \|τ\| (Fig. 8) |
+//! | `optimizers/<name>/torque` | BarChart | static | histogram of the runs' mean \|τ\|, bins shared by all optimisers (Fig. 8) |
 //!
 //! Colours are fixed per name (see [`style`]): ANFFOPID/ISMA orange, MCIWO-NN/MCIWO blue,
 //! PID grey, reference cyan.
@@ -51,7 +51,7 @@ pub use error::{RecordError, Result};
 pub use interrupt::install_interrupt_flag;
 pub use observer::{link_shapes, EpisodeObserver};
 pub use read_back::{read_back, ReadBack};
-pub use recorder::{Recorder, DEFAULT_FLUSH_INTERVAL, TORQUE_BIN};
+pub use recorder::{Recorder, DEFAULT_FLUSH_INTERVAL, TORQUE_BINS};
 pub use series::{ITERATION, SIM_TIME};
 pub use shapes::LinkShape;
 pub use sink::{Sink, DEFAULT_VIEWER_URL};

@@ -23,13 +23,17 @@ use super::style::{color_of, REFERENCE, TERRAIN};
 ///
 /// Each flush costs one Rerun chunk per entity (~100 entities, ~15 µs each, on the
 /// recorder's own thread), so the interval sets the recording's overhead: 0.5 s cost 115 % of
-/// a walk's simulation time when the chunks were built on the simulation thread. Ctrl-C and errors still flush everything (see `EpisodeRecorder`'s `Drop`);
-/// only a hard kill can lose the last ≤ 5 s of simulation.
+/// a walk's simulation time when the chunks were built on the simulation thread. Ctrl-C and
+/// errors still flush everything (see `EpisodeRecorder`'s `Drop`); only a hard kill can lose
+/// the last ≤ 5 s of simulation.
 pub const DEFAULT_FLUSH_INTERVAL: f64 = 5.0;
 
-/// Bin width of the torque histograms (N·m): 1/41 of the 4.1 N·m effort limit would be
-/// too fine for 30 runs, 0.1 N·m gives ~40 bins over the actuator range.
-pub const TORQUE_BIN: f64 = 0.1;
+/// Bins of the torque histograms, over the range of every optimiser's values together.
+///
+/// A fixed width does not fit: the per-run mean |τ| of the best controllers spans a few
+/// hundredths of a N·m around 0.4, so 0.1 N·m bins put every run in one bar. Twelve bins
+/// resolve 30 runs and stay comparable because all optimisers share them.
+pub const TORQUE_BINS: usize = 12;
 
 /// One recording (one `.rrd` file or one viewer stream) with the layout of [`super`].
 pub struct Recorder {
@@ -160,17 +164,20 @@ impl Recorder {
         }))
     }
 
-    /// Logs the distribution of required joint torques of an optimiser (Fig. 8) as a histogram
-    /// of |τ| with [`TORQUE_BIN`]-wide bins from 0, at `optimizers/<name>/torque`.
+    /// Logs the distribution of required joint torques per optimiser (Fig. 8) as histograms of
+    /// |τ| at `optimizers/<name>/torque`, all on the same [`TORQUE_BINS`] bins spanning every
+    /// optimiser's values, so that the bars compare. `runs` pairs a name with its values.
     ///
-    /// Rerun 0.36 has no box-plot view; a histogram with a shared bin width shows the same
-    /// spread (and the shape, which a box plot hides). The abscissa is the bin centre in N·m.
-    pub fn torque_distribution(&mut self, name: &str, torques: &[f64]) -> Result<()> {
-        self.note_optimizer(name);
-        let counts = histogram(torques, TORQUE_BIN);
-        let centers: Vec<f64> = (0..counts.len()).map(|i| (i as f64 + 0.5) * TORQUE_BIN).collect();
-        let chart = BarChart::new(counts).with_abscissa(centers).with_color(color_of(name));
-        send_static(&self.out, &paths::torque(name), &chart)
+    /// Rerun 0.36 has no box-plot view; histograms on shared bins show the same spread (and
+    /// the shape, which a box plot hides). The abscissa is the bin centre in N·m.
+    pub fn torque_distributions(&mut self, runs: &[(&str, &[f64])]) -> Result<()> {
+        let bins = Bins::spanning(runs.iter().flat_map(|(_, v)| v.iter().map(|x| x.abs())), TORQUE_BINS);
+        for (name, torques) in runs {
+            self.note_optimizer(name);
+            let chart = BarChart::new(bins.counts(torques)).with_abscissa(bins.centers()).with_color(color_of(name));
+            send_static(&self.out, &paths::torque(name), &chart)?;
+        }
+        Ok(())
     }
 
     /// Sends everything logged so far to the sink (the file is valid up to this point).
@@ -195,17 +202,46 @@ fn top_xy(p: &Vector3<f64>) -> [f32; 2] {
     [p.x as f32, -p.y as f32]
 }
 
-/// Counts of |value| per bin `[i·width, (i+1)·width)`; non-finite values are skipped.
-fn histogram(values: &[f64], width: f64) -> Vec<f64> {
-    let mut counts: Vec<f64> = Vec::new();
-    for v in values.iter().map(|v| v.abs()).filter(|v| v.is_finite()) {
-        let bin = (v / width) as usize;
-        if counts.len() <= bin {
-            counts.resize(bin + 1, 0.0);
+/// Equal-width histogram bins `[lo + i·width, lo + (i+1)·width)`, the last one closed.
+#[derive(Debug, PartialEq)]
+struct Bins {
+    lo: f64,
+    width: f64,
+    n: usize,
+}
+
+impl Bins {
+    /// `n` bins from the smallest to the largest finite value (a degenerate range gets a
+    /// width of 1 % of the value, or 1 if it is 0, so a single value still has a bar).
+    fn spanning(values: impl Iterator<Item = f64>, n: usize) -> Self {
+        let (lo, hi) =
+            values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+        if lo > hi {
+            return Self { lo: 0.0, width: 1.0, n };
         }
-        counts[bin] += 1.0;
+        let span = if hi > lo {
+            hi - lo
+        } else if lo != 0.0 {
+            0.01 * lo.abs() * n as f64
+        } else {
+            n as f64
+        };
+        Self { lo, width: span / n as f64, n }
     }
-    counts
+
+    /// Counts of |value| per bin; non-finite values are skipped.
+    fn counts(&self, values: &[f64]) -> Vec<f64> {
+        let mut counts = vec![0.0; self.n];
+        for v in values.iter().map(|v| v.abs()).filter(|v| v.is_finite()) {
+            let bin = (((v - self.lo) / self.width).max(0.0) as usize).min(self.n - 1);
+            counts[bin] += 1.0;
+        }
+        counts
+    }
+
+    fn centers(&self) -> Vec<f64> {
+        (0..self.n).map(|i| self.lo + (i as f64 + 0.5) * self.width).collect()
+    }
 }
 
 fn not_writable(path: &Path, err: rerun::sink::FileSinkError) -> RecordError {
@@ -218,10 +254,25 @@ fn not_writable(path: &Path, err: rerun::sink::FileSinkError) -> RecordError {
 
 #[cfg(test)]
 mod tests {
-    use super::histogram;
+    use super::Bins;
 
     #[test]
-    fn histogram_counts_magnitudes_per_bin() {
-        assert_eq!(histogram(&[0.05, -0.05, 0.25, f64::NAN], 0.1), vec![2.0, 0.0, 1.0]);
+    fn bins_span_the_magnitudes_and_count_each_once() {
+        let values = [0.4, -0.425, 0.5, f64::NAN, 0.45];
+        let bins = Bins::spanning(values.iter().map(|v| v.abs()), 5);
+        assert_eq!(bins.n, 5);
+        assert!((bins.lo - 0.4).abs() < 1e-15 && (bins.width - 0.02).abs() < 1e-15);
+        // 0.4 and 0.425 in bins 0 and 1, 0.45 in bin 2, the maximum 0.5 in the last bin.
+        assert_eq!(bins.counts(&values), vec![1.0, 1.0, 1.0, 0.0, 1.0]);
+        let c = bins.centers();
+        assert!((c[0] - 0.41).abs() < 1e-12 && (c[4] - 0.49).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_single_value_still_gets_a_bar() {
+        let bins = Bins::spanning([2.0].into_iter(), 4);
+        assert_eq!(bins.counts(&[2.0]).iter().sum::<f64>(), 1.0);
+        assert!(bins.width > 0.0);
+        assert!(Bins::spanning(std::iter::empty(), 3).width > 0.0);
     }
 }
