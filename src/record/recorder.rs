@@ -174,7 +174,11 @@ impl Recorder {
         let bins = Bins::spanning(runs.iter().flat_map(|(_, v)| v.iter().map(|x| x.abs())), TORQUE_BINS);
         for (name, torques) in runs {
             self.note_optimizer(name);
-            let chart = BarChart::new(bins.counts(torques)).with_abscissa(bins.centers()).with_color(color_of(name));
+            // The SDK's default bar width is 1 x-unit, which would pile every bar on the others.
+            let chart = BarChart::new(bins.counts(torques))
+                .with_abscissa(bins.centers())
+                .with_widths(vec![bins.width as f32; bins.n])
+                .with_color(color_of(name));
             send_static(&self.out, &paths::torque(name), &chart)?;
         }
         Ok(())
