@@ -88,6 +88,7 @@ fn test_state(model: &Model) -> (DVector<f64>, DVector<f64>, DVector<f64>) {
 
 /// Runs all benchmarks.
 pub fn run() -> Result<BenchReport> {
+    let pb = super::progress::bar(4, "bench", "parts");
     let model = load_model(None)?;
     let mut data = Data::new(&model);
     let (q, v, tau) = test_state(&model);
@@ -126,6 +127,7 @@ pub fn run() -> Result<BenchReport> {
     let pid_step_us = controller_us(ControllerKind::Pid)?;
     let anffopid_step_us = controller_us(ControllerKind::Anffopid)?;
     let mciwo_nn_step_us = controller_us(ControllerKind::MciwoNn)?;
+    pb.inc(1);
 
     // Standing: the plan's first second holds the initial pose.
     let terrain = load_terrain(std::path::Path::new("flat"))?;
@@ -140,8 +142,11 @@ pub fn run() -> Result<BenchReport> {
         let el = t0.elapsed().as_secs_f64() / m.sim_steps as f64;
         best = best.min(el);
     }
+    pb.inc(1);
     let (recording_overhead, recording_wall_overhead, recording_bytes_10s) = recording_cost(&model, &terrain, &gait)?;
+    pb.inc(1);
     let (parallel_efficiency_2_threads, optimizer_overhead) = training_cost()?;
+    pb.finish_and_clear();
     Ok(BenchReport {
         rnea_us,
         crba_us,
