@@ -36,7 +36,7 @@ struct EntityPaths {
 }
 
 /// Samples buffered between two sends. Per-frame values are stored frame-major in flat
-/// vectors (one push per value, no allocation per frame once the capacity is reached).
+/// vectors (one push per value, no allocation per frame).
 #[derive(Default)]
 struct Batch {
     frame_t: Vec<f64>,
@@ -228,10 +228,10 @@ impl EpisodeRecorder {
         Ok(())
     }
 
-    /// Hands the batch to the sending thread; the next one starts with the same capacity.
+    /// Hands the batch to the sending thread (the next one grows again: a few reallocations
+    /// per flush, nothing next to the chunks' cost).
     fn send_buffers(&mut self) -> Result<()> {
-        let next = self.batch.empty_like();
-        let mut batch = std::mem::replace(&mut self.batch, next);
+        let mut batch = std::mem::take(&mut self.batch);
         for (suffix, series) in &mut self.extra {
             if !series.times.is_empty() {
                 batch.extra.push((format!("{}/{suffix}", self.paths.root), series.take()));
@@ -255,25 +255,6 @@ impl Drop for EpisodeRecorder {
 }
 
 impl Batch {
-    /// An empty batch with the capacity of `self`.
-    fn empty_like(&self) -> Self {
-        Self {
-            frame_t: Vec::with_capacity(self.frame_t.len()),
-            translations: Vec::with_capacity(self.translations.len()),
-            rotations: Vec::with_capacity(self.rotations.len()),
-            com: Vec::with_capacity(self.com.len()),
-            zmp_measured: Vec::with_capacity(self.zmp_measured.len()),
-            zmp_planned: Vec::with_capacity(self.zmp_planned.len()),
-            polygon_points: Vec::with_capacity(self.polygon_points.len()),
-            polygon_lengths: Vec::with_capacity(self.polygon_lengths.len()),
-            zmp_t: Vec::with_capacity(self.zmp_t.len()),
-            zmp_values: Vec::with_capacity(self.zmp_values.len()),
-            joint_t: Vec::with_capacity(self.joint_t.len()),
-            joint_values: Vec::with_capacity(self.joint_values.len()),
-            extra: Vec::new(),
-        }
-    }
-
     fn is_empty(&self) -> bool {
         self.frame_t.is_empty() && self.joint_t.is_empty() && self.extra.is_empty()
     }
