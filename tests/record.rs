@@ -69,7 +69,7 @@ fn write_synthetic(path: &Path, with_blueprint: bool) {
     rec.optimizer_curve("pso", &[3.0, 2.5, 2.2, 2.0]).unwrap();
     rec.torque_distributions(&[("isma", &[0.5, 0.7, 1.2, -0.4]), ("pso", &[0.9, 1.7, 2.2, -1.4])]).unwrap();
     if with_blueprint {
-        rec.send_blueprint(&ROOTS, true).unwrap();
+        rec.send_blueprint(&ROOTS, &JOINTS, true).unwrap();
     }
     rec.finish().unwrap();
 }

@@ -14,14 +14,14 @@ use serde::Serialize;
 use rayon::prelude::*;
 
 use super::inputs::{build_controller, load_model, load_terrain};
-use super::simulate::{episode, log_world, plan_for};
+use super::simulate::{episode, open_recording, plan_for};
 use super::train::Walks;
 use crate::algorithm::{aba, crba, rnea};
 use crate::control::params::ControllerKind;
 use crate::control::ControlInput;
 use crate::model::{Data, Model};
 use crate::optim::{self, Bounds, Budget, OptimizerKind};
-use crate::record::{Recorder, Sink};
+use crate::record::Sink;
 use crate::sim::{run_episode, EpisodeConfig};
 
 /// The benchmark results (`gaitlab bench --json`).
@@ -174,8 +174,7 @@ fn recording_cost(
     let kind = ControllerKind::Pid;
     let config = EpisodeConfig { duration: Some(60.0), ..Default::default() };
     let path = std::env::temp_dir().join(format!("gaitlab-bench-{}.rrd", std::process::id()));
-    let mut rec = Recorder::new(Sink::File(path.clone()), "gaitlab", "bench")?;
-    log_world(&rec, terrain)?;
+    let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
     let short = EpisodeConfig { duration: Some(10.0), ..config };
     episode(model, terrain, gait, kind, &kind.preset(), &short, 0, Some(&mut rec), false, None)?;
     rec.finish()?;
@@ -191,8 +190,7 @@ fn recording_cost(
         episode(model, terrain, gait, kind, &kind.preset(), &config, 0, None, false, None)?;
         plain = min2(plain, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
         let t0 = (thread_cpu_s(), Instant::now());
-        let mut rec = Recorder::new(Sink::File(path.clone()), "gaitlab", "bench")?;
-        log_world(&rec, terrain)?;
+        let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
         episode(model, terrain, gait, kind, &kind.preset(), &config, 0, Some(&mut rec), false, None)?;
         rec.finish()?;
         recorded = min2(recorded, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);

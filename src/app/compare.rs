@@ -6,9 +6,9 @@ use anyhow::Result;
 
 use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
 use super::output::{check_writable, metrics_markdown, write_json};
-use super::simulate::{episode, log_world, plan_for, root_of};
+use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ControllerKind;
-use crate::record::{Recorder, Sink};
+use crate::record::Sink;
 use crate::sim::{EpisodeConfig, EpisodeMetrics};
 
 /// The two controllers the paper compares, in its order.
@@ -61,22 +61,13 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
     let mut all = Vec::new();
     for (terrain, sink) in terrains.iter().zip(sinks) {
         let gait = plan_for(terrain)?;
-        let mut rec = match &sink {
-            Some(s) => {
-                let r = Recorder::new(s.clone(), "gaitlab", &format!("compare {}", terrain.name))?;
-                log_world(&r, terrain)?;
-                Some(r)
-            }
-            None => None,
-        };
+        let name = format!("compare {}", terrain.name);
+        let mut rec = sink.as_ref().map(|s| open_recording(s, &name, &model, terrain, &CONTESTANTS)).transpose()?;
         let mut rows = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
             rows.push(episode(&model, terrain, &gait, kind, x, &config, 0, rec.as_mut(), true, None)?);
         }
         if let Some(r) = rec {
-            // After the episodes: the blueprint's joint tabs list the joints they logged.
-            let roots: Vec<String> = CONTESTANTS.iter().map(|&k| root_of(k)).collect();
-            r.send_blueprint(&roots.iter().map(String::as_str).collect::<Vec<_>>(), false)?;
             r.finish()?;
         }
         println!("\n## {}\n", terrain.name);

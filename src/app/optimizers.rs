@@ -175,7 +175,7 @@ pub fn write_outputs(r: &ComparisonReport, dir: &Path, sink: Option<Sink>) -> Re
     let torques: Vec<(&str, &[f64])> =
         r.summaries.iter().map(|s| (s.optimizer.as_str(), &s.torque_per_run[..])).collect();
     rec.torque_distributions(&torques)?;
-    rec.send_blueprint(&[], true)?;
+    rec.send_blueprint(&[], &[], true)?;
     rec.finish()?;
     Ok(())
 }

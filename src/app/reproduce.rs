@@ -14,11 +14,11 @@ use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
 use super::optimizers::{optimizers, OptimizersOptions, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
 use super::progress::bar;
-use super::simulate::{episode, log_world, plan_for, root_of, RECORD_EVERY};
+use super::simulate::{episode, open_recording, plan_for, root_of, RECORD_EVERY};
 use crate::optim::stats::{median, rank_sum_test};
 use crate::plot::figures::{self, Run, Walk};
 use crate::plot::Trace;
-use crate::record::{Recorder, Sink};
+use crate::record::Sink;
 use crate::sim::{EpisodeConfig, EpisodeMetrics};
 use crate::train::ComparisonReport;
 
@@ -125,8 +125,7 @@ fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeM
         let terrain = load_terrain(Path::new(name))?;
         let plan = plan_for(&terrain)?;
         let sink = live.cloned().unwrap_or_else(|| Sink::File(dir.join(format!("{name}.rrd"))));
-        let mut rec = Recorder::new(sink, "gaitlab", &format!("reproduce {name}"))?;
-        log_world(&rec, &terrain)?;
+        let mut rec = open_recording(&sink, &format!("reproduce {name}"), &model, &terrain, &CONTESTANTS)?;
         let mut runs = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
             let mut trace = Trace::new(&model, RECORD_EVERY)?;
@@ -145,9 +144,6 @@ fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeM
             runs.push(Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace });
             episodes.push(m);
         }
-        // After the episodes: the blueprint's joint tabs list the joints they logged.
-        let roots = CONTESTANTS.map(root_of);
-        rec.send_blueprint(&roots.each_ref().map(String::as_str), false)?;
         rec.finish()?;
         walks.push(Walk { terrain, plan, runs });
     }

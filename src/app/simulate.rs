@@ -48,8 +48,26 @@ pub fn root_of(kind: ControllerKind) -> String {
     kind.name().replace('-', "_")
 }
 
+/// Opens a recording named `name` for episodes of `kinds` on `terrain`: the terrain and its
+/// reference line (static) and the blueprint, first, so the file or viewer is laid out even
+/// if the run is cut short.
+pub fn open_recording(
+    sink: &Sink,
+    name: &str,
+    model: &Model,
+    terrain: &Terrain,
+    kinds: &[ControllerKind],
+) -> Result<Recorder> {
+    let rec = Recorder::new(sink.clone(), "gaitlab", name)?;
+    log_world(&rec, terrain)?;
+    let roots: Vec<String> = kinds.iter().map(|&k| root_of(k)).collect();
+    let roots: Vec<&str> = roots.iter().map(String::as_str).collect();
+    rec.send_blueprint(&roots, &model.joint_names(), false)?;
+    Ok(rec)
+}
+
 /// Logs the terrain and its reference line (static) into `rec`.
-pub fn log_world(rec: &Recorder, terrain: &Terrain) -> Result<()> {
+fn log_world(rec: &Recorder, terrain: &Terrain) -> Result<()> {
     let boxes: Vec<_> = terrain.boxes.iter().map(|b| (b.center, b.half_extents)).collect();
     rec.terrain(&boxes)?;
     let (s, e) = (terrain.route.start, terrain.route.end);
@@ -120,23 +138,11 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     if let Some(sink) = &o.sink {
         sink.check()?;
     }
-    let mut rec = match &o.sink {
-        Some(sink) => {
-            let r = Recorder::new(
-                sink.clone(),
-                "gaitlab",
-                &format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed),
-            )?;
-            log_world(&r, &terrain)?;
-            Some(r)
-        }
-        None => None,
-    };
+    let name = format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed);
+    let mut rec = o.sink.as_ref().map(|s| open_recording(s, &name, &model, &terrain, &[kind])).transpose()?;
     let config = EpisodeConfig { duration: o.duration, ..Default::default() };
     let m = episode(&model, &terrain, &gait, kind, &params, &config, o.seed, rec.as_mut(), true, None)?;
     if let Some(r) = rec {
-        // After the episode: the blueprint's joint tabs list the joints it logged.
-        r.send_blueprint(&[&root_of(kind)], false)?;
         r.finish()?;
     }
     print!("{}", metrics_markdown(&[&m]));

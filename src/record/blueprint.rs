@@ -18,16 +18,19 @@ impl Recorder {
     /// metrics; Figs. 11–15), joint error and torque tabs overlaying the roots (Figs. 9–10),
     /// joint angle tabs (q against q_des), "ZMP" (Fig. 16), "gain schedule" (ANFFOPID's firing
     /// strengths, both controllers' gains), and with `include_optimizers` the convergence curves
-    /// and torque histograms (Figs. 7–8). Call it after the episodes were opened, since the
-    /// joint tabs use their joint names.
-    /// A recording without episodes (`roots` empty) gets only the optimiser tab.
-    pub fn send_blueprint(&self, roots: &[&str], include_optimizers: bool) -> Result<()> {
+    /// and torque histograms (Figs. 7–8), whose bars are those logged before this call.
+    /// `joints` names the joints of the roots' episodes (one tab per six). A recording without
+    /// episodes (`roots` empty) gets only the optimiser tab.
+    ///
+    /// Send it before the episodes: a live viewer is laid out from the start, and a file cut
+    /// short by a crash still opens laid out.
+    pub fn send_blueprint(&self, roots: &[&str], joints: &[&str], include_optimizers: bool) -> Result<()> {
         let mut tabs: Vec<ContainerLike> = Vec::new();
         if !roots.is_empty() {
             tabs.push(walk_tab(roots));
             for kind in ["error", "torque", "angle"] {
-                for joints in self.joint_names.chunks(JOINTS_PER_TAB) {
-                    tabs.push(joint_tab(roots, joints, kind));
+                for group in joints.chunks(JOINTS_PER_TAB) {
+                    tabs.push(joint_tab(roots, group, kind));
                 }
             }
             tabs.push(zmp_tab(roots));
@@ -74,7 +77,7 @@ fn walk_tab(roots: &[&str]) -> ContainerLike {
     Vertical::new([Horizontal::new(views_3d).into(), bottom.into()]).with_name("walk").into()
 }
 
-fn joint_tab(roots: &[&str], joints: &[String], kind: &str) -> ContainerLike {
+fn joint_tab(roots: &[&str], joints: &[&str], kind: &str) -> ContainerLike {
     let views = joints.iter().map(|joint| {
         let suffix = format!("joints/{joint}/{kind}");
         TimeSeriesView::new(format!("{joint} {kind}"))

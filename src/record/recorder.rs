@@ -40,7 +40,6 @@ pub struct Recorder {
     /// Owns the stream; everything is sent through it, in call order.
     worker: Worker,
     pub(crate) out: Outbox,
-    pub(crate) joint_names: Vec<String>,
     pub(crate) optimizers: Vec<String>,
     flush_every: f64,
 }
@@ -77,7 +76,7 @@ impl Recorder {
         let worker = Worker::spawn(rec, stable_ids)?;
         let out = worker.outbox().clone();
         send_static(&out, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
-        Ok(Self { worker, out, joint_names: Vec::new(), optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
+        Ok(Self { worker, out, optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
     }
 
     /// Checks that `path` can be created and written, without leaving a file behind if it
@@ -113,11 +112,6 @@ impl Recorder {
         shapes: &[Vec<LinkShape>],
         joint_names: &[&str],
     ) -> Result<EpisodeRecorder> {
-        for joint in joint_names {
-            if !self.joint_names.iter().any(|j| j == joint) {
-                self.joint_names.push((*joint).to_owned());
-            }
-        }
         EpisodeRecorder::new(self.out.clone(), root, link_names, shapes, joint_names, self.flush_every)
     }
 
