@@ -133,7 +133,7 @@ impl EpisodeRecorder {
     /// Records one visual frame at simulated time `t`: world poses of the links (in the order
     /// given to [`crate::record::Recorder::episode`]), CoM, measured ZMP (`None` in flight),
     /// planned ZMP and the support polygon (counter-clockwise vertices, closed here). Also feeds
-    /// the Fig. 16 scalars `zmp/{x,y}` and the polygon's bounds `zmp/{x,y}_{min,max}`.
+    /// the Fig. 16 series `zmp/{x,y}`: the measured ZMP with the polygon's bounds on that axis.
     pub fn frame(
         &mut self,
         t: f64,
@@ -182,6 +182,7 @@ impl EpisodeRecorder {
     /// first call and every later row must have as many values.
     pub fn scalars(&mut self, t: f64, path_suffix: &str, names: &[&str], values: &[f64]) -> Result<()> {
         if !self.extra.contains_key(path_suffix) {
+            check_len("scalar names", values.len(), names.len())?;
             let label = label_of(&self.paths.root);
             let names: Vec<String> = names.iter().map(|n| format!("{label} {n}")).collect();
             let style = SeriesLines::new().with_names(names).with_widths([1.5]);

@@ -2,7 +2,7 @@
 //! simulation thread.
 //!
 //! Building a chunk and passing it to the SDK costs ~15 µs (row ids, Arrow arrays, a wake-up
-//! of the SDK's thread); an episode sends ~100 chunks per flush. On the simulation thread that
+//! of the SDK's thread); an episode sends ~80 chunks per flush. On the simulation thread that
 //! was half of the recording's cost. The simulation thread now only moves its buffers into a
 //! [`Job`]; one worker runs the jobs in the order they were posted, so the file's chunk order
 //! (and with [`super::stable_ids`] its ids) stays a function of what was logged.
@@ -63,7 +63,7 @@ impl Emitter {
     }
 }
 
-/// Jobs in flight before `post` blocks: a flush posts ~100 jobs, so a slow sink slows the
+/// Jobs in flight before `post` blocks: opening an episode posts ~100 static rows, so a slow sink slows the
 /// simulation instead of growing memory without bound.
 const QUEUE: usize = 1024;
 
@@ -90,9 +90,9 @@ pub(crate) struct Worker {
 }
 
 impl Worker {
-    /// Moves `rec` to a new thread and returns the thread with its first [`Outbox`]. With
+    /// Moves `rec` to a new thread and returns the thread with an [`Outbox`] for it. With
     /// `stable_ids` chunks and rows are numbered from a counter (see [`super::stable_ids`]).
-    pub(crate) fn spawn(rec: RecordingStream, stable_ids: bool) -> Result<Self> {
+    pub(crate) fn spawn(rec: RecordingStream, stable_ids: bool) -> Result<(Self, Outbox)> {
         let (tx, rx) = mpsc::sync_channel(QUEUE);
         let failed = Arc::new(Mutex::new(None));
         let worker_failed = Arc::clone(&failed);
@@ -100,12 +100,8 @@ impl Worker {
             .name("gaitlab-recorder".into())
             .spawn(move || run(Emitter { rec, ids: Ids::new(stable_ids) }, rx, &worker_failed))
             .map_err(|err| RecordError::Rerun(format!("cannot start the recording thread: {err}")))?;
-        Ok(Self { outbox: Some(Outbox { tx, failed }), handle: Some(handle) })
-    }
-
-    /// The handle for posting jobs.
-    pub(crate) fn outbox(&self) -> &Outbox {
-        self.outbox.as_ref().expect("the outbox lives until the worker is closed")
+        let outbox = Outbox { tx, failed };
+        Ok((Self { outbox: Some(outbox.clone()), handle: Some(handle) }, outbox))
     }
 
     /// Runs every posted job, flushes, and stops the thread; the stream is disconnected (for

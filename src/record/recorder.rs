@@ -73,8 +73,7 @@ impl Recorder {
             Sink::Connect(Some(url)) => builder.connect_grpc_opts(url).map_err(RecordError::rerun)?,
         };
         rec.set_log_time_enabled(false);
-        let worker = Worker::spawn(rec, stable_ids)?;
-        let out = worker.outbox().clone();
+        let (worker, out) = Worker::spawn(rec, stable_ids)?;
         send_static(&out, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
         Ok(Self { worker, out, optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
     }
