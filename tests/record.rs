@@ -186,3 +186,19 @@ fn bench_frame_and_joints() {
     rec.finish().unwrap();
     println!("frame (19 links): {frame_us:.2} µs/call, joints (18 joints): {joints_us:.2} µs/call (incl. periodic bulk sends)");
 }
+
+#[test]
+fn sinks_are_checked_before_use() {
+    // A listening socket is all `--connect` needs up front; a closed port is refused.
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let url = format!("rerun+http://127.0.0.1:{}/proxy", listener.local_addr().unwrap().port());
+    Sink::Connect(Some(url.clone())).check().unwrap();
+    drop(listener);
+    let err = Sink::Connect(Some(url.clone())).check().unwrap_err().to_string();
+    assert!(err.contains("cannot reach a Rerun viewer") && err.contains(&url), "{err}");
+    let err = Sink::Connect(Some("rerun+http://[::1/proxy".into())).check().unwrap_err().to_string();
+    assert!(err.contains("not a viewer URL"), "{err}");
+    Sink::File(out("check.rrd")).check().unwrap();
+    assert!(!out("check.rrd").exists(), "the check must not leave a file behind");
+    assert!(Sink::File(PathBuf::from("/proc/x/y.rrd")).check().is_err());
+}
