@@ -79,7 +79,8 @@ fn synthetic_recording_reads_back_bit_for_bit() {
     let path = out("synthetic.rrd");
     write_synthetic(&path, true);
     let back = read_back(&path).unwrap();
-    assert!(back.has_blueprint);
+    // This file sends its layout last, after the episodes.
+    assert!(back.has_blueprint && !back.blueprint_before_data);
     for entity in [
         "world/terrain",
         "world/reference_line",

@@ -39,7 +39,7 @@ fn a_recording_reads_back_and_matches_its_metrics() {
     .unwrap();
     let m: EpisodeMetrics = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let back = read_back(&rrd).unwrap();
-    assert!(back.has_blueprint);
+    assert!(back.has_blueprint && back.blueprint_before_data, "the layout must come first");
     for e in [
         "world/terrain",
         "world/reference_line",

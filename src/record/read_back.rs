@@ -18,6 +18,8 @@ pub struct ReadBack {
     pub entity_paths: BTreeSet<String>,
     /// Whether a blueprint store is present.
     pub has_blueprint: bool,
+    /// Whether the blueprint came before any temporal data (so a file cut short is laid out).
+    pub blueprint_before_data: bool,
     /// Scalar rows per entity: `(time in the chunk's first timeline, in ns or steps, values of
     /// the instances)`.
     scalars: BTreeMap<String, Vec<(i64, Vec<f64>)>>,
@@ -44,15 +46,18 @@ pub fn read_back(path: &Path) -> Result<ReadBack> {
     let messages = DecoderApp::decode_eager(BufReader::new(file)).map_err(|err| unreadable(err.to_string()))?;
     let scalar_component = Scalars::descriptor_scalars().component;
     let mut out = ReadBack::default();
+    let mut seen_temporal = false;
     for msg in messages {
         let LogMsg::ArrowMsg(store_id, arrow) = msg.map_err(|err| unreadable(err.to_string()))? else {
             continue;
         };
         if store_id.kind() == StoreKind::Blueprint {
+            out.blueprint_before_data |= !out.has_blueprint && !seen_temporal;
             out.has_blueprint = true;
             continue;
         }
         let chunk = Chunk::from_arrow_msg(&arrow).map_err(|err| unreadable(err.to_string()))?;
+        seen_temporal |= !chunk.is_static();
         let entity = chunk.entity_path().to_string().trim_start_matches('/').to_owned();
         if let Some(timeline) = chunk.timelines().keys().min().copied() {
             let times = chunk.iter_component_indices(timeline, scalar_component).map(|(t, _)| t.as_i64());
