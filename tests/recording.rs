@@ -121,3 +121,31 @@ fn same_seed_same_metrics() {
     };
     assert_eq!(run("a.json"), run("b.json"));
 }
+
+#[test]
+fn same_seed_same_recording() {
+    let record = |name: &str| {
+        let rrd = temp(name);
+        simulate(&SimulateOptions {
+            terrain: "stairs-up".into(),
+            controller: "anffopid".into(),
+            duration: Some(6.0),
+            seed: 2,
+            sink: Some(Sink::File(rrd.clone())),
+            ..Default::default()
+        })
+        .unwrap();
+        rrd
+    };
+    let (a, b) = (record("same_a.rrd"), record("same_b.rrd"));
+    let (ra, rb) = (read_back(&a).unwrap(), read_back(&b).unwrap());
+    assert_eq!(ra.entity_paths, rb.entity_paths);
+    for entity in &ra.entity_paths {
+        assert_eq!(ra.scalar_rows(entity), rb.scalar_rows(entity), "{entity}");
+    }
+    // All of the content, transforms included, as Rerun itself compares it.
+    match Command::new("rerun").args(["rrd", "compare"]).arg(&a).arg(&b).output() {
+        Ok(out) => assert!(out.status.success(), "rerun rrd compare: {}", String::from_utf8_lossy(&out.stderr)),
+        Err(_) => eprintln!("note: `rerun` not on PATH, skipping `rerun rrd compare`"),
+    }
+}
