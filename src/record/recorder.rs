@@ -21,11 +21,11 @@ use super::style::{color_of, REFERENCE, TERRAIN};
 
 /// Seconds of simulated time between two bulk sends of an episode's buffers.
 ///
-/// Each flush costs one Rerun chunk per entity (~100 entities, ~15 µs each, on the
-/// recorder's own thread), so the interval sets the recording's overhead: 0.5 s cost 115 % of
-/// a walk's simulation time when the chunks were built on the simulation thread. Ctrl-C and
-/// errors still flush everything (see `EpisodeRecorder`'s `Drop`); only a hard kill can lose
-/// the last ≤ 5 s of simulation.
+/// Each flush costs one Rerun chunk per entity (~80 entities; the SDK's encoding and the file's
+/// chunk index cost tens of µs per chunk, whatever its length), so short intervals are dear:
+/// 0.5 s cost 115 % of a walk's simulation time. Longer than 5 s gains little (the last batch
+/// and the index are written at the end anyway) and risks more: Ctrl-C and errors still flush
+/// everything (see `EpisodeRecorder`'s `Drop`), but a hard kill loses the last interval.
 pub const DEFAULT_FLUSH_INTERVAL: f64 = 5.0;
 
 /// Bins of the torque histograms, over the range of every optimiser's values together.
