@@ -249,7 +249,12 @@ pub fn bench(json: bool) -> Result<()> {
         "standing sim    {:8.0} steps/s (target ≥ 100000), real-time factor {:.0}",
         r.steps_per_second, r.real_time_factor
     );
-    println!("recording       {:8.1} % of a 60 s episode's simulation-thread time (target ≤ 10 %); {:.1} % wall; a 10 s walk's file: {:.1} MB", 100.0 * r.recording_overhead, 100.0 * r.recording_wall_overhead, r.recording_bytes_10s as f64 / 1e6);
+    println!(
+        "recording       {:8.1} % of a 60 s episode's wall time (target ≤ 10 %); {:.1} % of its simulation-thread time; a 10 s walk's file: {:.1} MB",
+        100.0 * r.recording_wall_overhead,
+        100.0 * r.recording_overhead,
+        r.recording_bytes_10s as f64 / 1e6
+    );
     println!(
         "training batch  {:8.1} % parallel efficiency on 2 threads (target ≥ 90 %)",
         100.0 * r.parallel_efficiency_2_threads

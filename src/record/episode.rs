@@ -64,7 +64,9 @@ pub struct EpisodeRecorder {
     out: Outbox,
     paths: Arc<EntityPaths>,
     flush_every: f64,
-    last_flush: f64,
+    /// Time of the last send; the first sample starts the clock, so the first batch is a
+    /// full interval rather than one row per entity.
+    last_flush: Option<f64>,
     batch: Batch,
     extra: BTreeMap<String, TimedSeries>,
     markers: Vec<[f32; 3]>,
@@ -123,7 +125,7 @@ impl EpisodeRecorder {
             out,
             paths: Arc::new(EntityPaths { root: root.to_owned(), links, zmp, joints }),
             flush_every,
-            last_flush: f64::NEG_INFINITY,
+            last_flush: None,
             batch: Batch::default(),
             extra: BTreeMap::new(),
             markers: Vec::new(),
@@ -222,9 +224,10 @@ impl EpisodeRecorder {
     }
 
     fn maybe_flush(&mut self, t: f64) -> Result<()> {
-        if t - self.last_flush >= self.flush_every {
+        let since = *self.last_flush.get_or_insert(t);
+        if t - since >= self.flush_every {
             self.send_buffers()?;
-            self.last_flush = t;
+            self.last_flush = Some(t);
         }
         Ok(())
     }

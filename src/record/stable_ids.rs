@@ -4,8 +4,10 @@
 //! a random per-thread increment). Two runs with the same inputs would therefore never produce the
 //! same bytes. For files, the recorder's sending thread numbers its chunks and rows from a counter
 //! ([`Ids`]) in the order the jobs were posted, which depends only on what was logged. The few
-//! messages the SDK makes itself (store info, recording properties, the blueprint) are renumbered
-//! by [`StableIdSink`] in a second id range, in the order they reach the file. Ids stay unique and
+//! messages the SDK makes itself for the recording (store info, recording properties) are
+//! renumbered by [`StableIdSink`] in a second id range, in the order they reach the file. The
+//! blueprint is not: its view and container ids are random UUIDs of the SDK, so the blueprint
+//! part of a file differs between runs whatever its chunk ids. Ids stay unique and
 //! increasing per range (the store relies on row order for "latest wins" within an entity, and no
 //! entity has chunks from both ranges).
 //!
@@ -18,6 +20,7 @@ use std::time::Duration;
 use rerun::external::re_log_types::{ArrowMsg, LogMsg};
 use rerun::log::{Chunk, ChunkId, RowId};
 use rerun::sink::{FileSink, LogSink, SinkFlushError};
+use rerun::StoreKind;
 
 /// Fixed "time" half of the recorder's ids: 2020-01-01T00:00:00Z in nanoseconds.
 ///
@@ -100,7 +103,12 @@ impl LogSink for StableIdSink {
                 info.row_id = *RowId::from_u128(self.reserve(1));
                 LogMsg::SetStoreInfo(info)
             }
-            LogMsg::ArrowMsg(store_id, arrow) if (arrow.chunk_id.as_u128() >> 64) as u64 != EPOCH_NANOS => {
+            // The blueprint is left alone: the SDK gives its views and containers random ids,
+            // so it cannot be reproducible, and renumbering its ~140 chunks only costs time.
+            LogMsg::ArrowMsg(store_id, arrow)
+                if store_id.kind() != StoreKind::Blueprint
+                    && (arrow.chunk_id.as_u128() >> 64) as u64 != EPOCH_NANOS =>
+            {
                 let arrow = self.renumber(&arrow).unwrap_or(arrow);
                 LogMsg::ArrowMsg(store_id, arrow)
             }
