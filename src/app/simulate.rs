@@ -8,6 +8,7 @@ use super::inputs::{build_controller, controller_kind, controller_params, durati
 use super::output::{check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
 use crate::control::params::ControllerKind;
+use crate::control::NUM_LEG_JOINTS;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
 use crate::model::Model;
 use crate::record::{install_interrupt_flag, EpisodeObserver, Recorder, Sink};
@@ -62,7 +63,10 @@ pub fn open_recording(
     log_world(&rec, terrain)?;
     let roots: Vec<String> = kinds.iter().map(|&k| root_of(k)).collect();
     let roots: Vec<&str> = roots.iter().map(String::as_str).collect();
-    rec.send_blueprint(&roots, &model.joint_names(), false)?;
+    // Tabs for the leg joints only: every controller drives the arms with the same PD, so their
+    // plots compare nothing, and each view costs the file two chunks (the arms stay logged).
+    let joints = model.joint_names();
+    rec.send_blueprint(&roots, &joints[..NUM_LEG_JOINTS.min(joints.len())], false)?;
     Ok(rec)
 }
 
