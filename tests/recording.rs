@@ -105,39 +105,23 @@ fn ctrl_c_leaves_a_valid_recording() {
 }
 
 #[test]
-fn same_seed_same_metrics() {
-    let run = |name: &str| {
-        let json = temp(name);
-        simulate(&SimulateOptions {
-            terrain: "stairs-down".into(),
-            controller: "mciwo-nn".into(),
-            duration: Some(2.0),
-            seed: 3,
-            metrics: Some(json.clone()),
-            ..Default::default()
-        })
-        .unwrap();
-        std::fs::read_to_string(json).unwrap()
-    };
-    assert_eq!(run("a.json"), run("b.json"));
-}
-
-#[test]
-fn same_seed_same_recording() {
+fn same_seed_same_metrics_and_recording() {
     let record = |name: &str| {
-        let rrd = temp(name);
+        let (rrd, json) = (temp(&format!("{name}.rrd")), temp(&format!("{name}.json")));
         simulate(&SimulateOptions {
             terrain: "stairs-up".into(),
             controller: "anffopid".into(),
             duration: Some(6.0),
             seed: 2,
+            metrics: Some(json.clone()),
             sink: Some(Sink::File(rrd.clone())),
             ..Default::default()
         })
         .unwrap();
-        rrd
+        (rrd, std::fs::read_to_string(json).unwrap())
     };
-    let (a, b) = (record("same_a.rrd"), record("same_b.rrd"));
+    let ((a, metrics_a), (b, metrics_b)) = (record("same_a"), record("same_b"));
+    assert_eq!(metrics_a, metrics_b, "metrics differ bit for bit");
     let (ra, rb) = (read_back(&a).unwrap(), read_back(&b).unwrap());
     assert_eq!(ra.entity_paths, rb.entity_paths);
     for entity in &ra.entity_paths {
