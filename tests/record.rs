@@ -55,7 +55,7 @@ fn write_synthetic(path: &Path, with_blueprint: bool) {
             let zmp = Vector3::new(x + 0.01, y, 0.0);
             ep.frame(t, &poses, &Vector3::new(x, y, 0.25), (i % 20 != 0).then_some(&zmp), &zmp, &poly).unwrap();
             let tau = [torque(c, 0, i), torque(c, 1, i)];
-            ep.joints(t, &[0.01, -0.02], &tau, &[0.1, 0.2], &[0.11, 0.18]).unwrap();
+            ep.joints(t, &[0.01, -0.02], &tau).unwrap();
             ep.scalars(t, "schedule/firing", &["rule a", "rule b"], &[0.5 + 0.1 * c as f64, 0.5 - 0.1 * c as f64])
                 .unwrap();
             if i % 25 == 0 {
@@ -88,7 +88,7 @@ fn synthetic_recording_reads_back_bit_for_bit() {
         "mciwo_nn/robot/l_shank/shapes/1",
         "anffopid/feet/markers",
         "anffopid/zmp/x",
-        "mciwo_nn/joints/l_knee/angle",
+        "mciwo_nn/joints/l_knee/error",
         "mciwo_nn/metrics",
         "optimizers/isma/best_cost",
         "optimizers/pso/torque",
@@ -116,8 +116,7 @@ fn synthetic_recording_reads_back_bit_for_bit() {
             && (row[2] - (x + 0.06)).abs() < 1e-12,
         "{row:?}"
     );
-    // Angle rows: (q, q_des) of the synthetic second joint.
-    assert!(back.scalar_rows("anffopid/joints/l_knee/angle").iter().all(|(_, r)| r == &[0.2, 0.18]));
+    assert!(back.scalar_rows("anffopid/joints/l_knee/error").iter().all(|(_, r)| r == &[-0.02]));
     assert_eq!(back.scalars("optimizers/isma/best_cost").iter().map(|s| s.1).collect::<Vec<_>>(), [3.0, 2.0, 1.5, 1.2]);
 }
 
@@ -180,7 +179,7 @@ fn bench_frame_and_joints() {
     let v = [0.1; 18];
     let start = std::time::Instant::now();
     for i in 0..n {
-        ep.joints(20.0 + 0.001 * i as f64, &v, &v, &v, &v).unwrap();
+        ep.joints(20.0 + 0.001 * i as f64, &v, &v).unwrap();
     }
     let joints_us = start.elapsed().as_secs_f64() * 1e6 / n as f64;
     ep.finish().unwrap();

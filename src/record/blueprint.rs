@@ -16,7 +16,7 @@ const JOINTS_PER_TAB: usize = 6;
 impl Recorder {
     /// Sends the layout: tab "walk" (the roots' 3D views side by side, the top view and the
     /// metrics; Figs. 11–15), joint error and torque tabs overlaying the roots (Figs. 9–10),
-    /// joint angle tabs (q against q_des), "ZMP" (Fig. 16), "gain schedule" (ANFFOPID's firing
+    /// "ZMP" (Fig. 16), "gain schedule" (ANFFOPID's firing
     /// strengths, both controllers' gains), and with `include_optimizers` the convergence curves
     /// and torque histograms (Figs. 7–8), whose bars are those logged before this call.
     /// `joints` names the joints of the roots' episodes (one tab per six). A recording without
@@ -28,7 +28,7 @@ impl Recorder {
         let mut tabs: Vec<ContainerLike> = Vec::new();
         if !roots.is_empty() {
             tabs.push(walk_tab(roots));
-            for kind in ["error", "torque", "angle"] {
+            for kind in ["error", "torque"] {
                 for group in joints.chunks(JOINTS_PER_TAB) {
                     tabs.push(joint_tab(roots, group, kind));
                 }

@@ -19,8 +19,9 @@ use super::shapes::{log_shape, quat, vec3, LinkShape};
 use super::style::{color_of, label_of, lighter};
 
 /// Per joint: entity name and the lines it holds, in the order of [`EpisodeRecorder::joints`]'s
-/// arguments (angle and desired angle share one plot, so they share one entity).
-const JOINT_SERIES: [(&str, &[&str]); 3] = [("error", &["error"]), ("torque", &["torque"]), ("angle", &["q", "q_des"])];
+/// arguments. Joint angles are not logged: the 3D view shows the pose, the error its distance
+/// from the plan, and 18 more entities per flush put recording over its 10 % budget.
+const JOINT_SERIES: [(&str, &[&str]); 2] = [("error", &["error"]), ("torque", &["torque"])];
 /// The ZMP scalars of Fig. 16 per axis: position and the support polygon's bounds.
 const ZMP_SERIES: [(&str, &[&str]); 2] = [("x", &["x", "x_min", "x_max"]), ("y", &["y", "y_min", "y_max"])];
 
@@ -101,8 +102,7 @@ impl EpisodeRecorder {
             &format!("{root}/support_polygon"),
             &LineStrips3D::update_fields().with_colors([lighter(color)]),
         )?;
-        // Lines of one entity: the first in the root's colour, the others (bounds, desired
-        // angle) lighter.
+        // Lines of one entity: the first in the root's colour, the others (bounds) lighter.
         let declare = |path: &str, label_prefix: &str, lines: &[&str]| -> Result<(String, usize)> {
             let names: Vec<String> = lines.iter().map(|l| format!("{label} {label_prefix}{l}")).collect();
             let colors: Vec<_> = (0..lines.len()).map(|i| if i == 0 { color } else { lighter(color) }).collect();
@@ -165,16 +165,15 @@ impl EpisodeRecorder {
         self.maybe_flush(t)
     }
 
-    /// Records the joint-space signals at `t`: tracking error, torque, angle and desired angle,
-    /// one value per joint in the order given to the episode.
-    pub fn joints(&mut self, t: f64, error: &[f64], tau: &[f64], q: &[f64], q_des: &[f64]) -> Result<()> {
+    /// Records the joint-space signals at `t`: tracking error (q_des − q) and torque, one value
+    /// per joint in the order given to the episode.
+    pub fn joints(&mut self, t: f64, error: &[f64], tau: &[f64]) -> Result<()> {
         let n = self.paths.joints.len() / JOINT_SERIES.len();
-        for (what, values) in [("joint errors", error), ("joint torques", tau), ("q", q), ("q_des", q_des)] {
-            check_len(what, n, values.len())?;
-        }
+        check_len("joint errors", n, error.len())?;
+        check_len("joint torques", n, tau.len())?;
         self.batch.joint_t.push(t);
-        for j in 0..n {
-            self.batch.joint_values.extend([error[j], tau[j], q[j], q_des[j]]);
+        for (e, t) in error.iter().zip(tau) {
+            self.batch.joint_values.extend([e, t]);
         }
         self.maybe_flush(t)
     }

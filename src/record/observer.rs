@@ -94,7 +94,7 @@ impl EpisodeObserver {
         for ((e, qd), qi) in self.err_buf.iter_mut().zip(&f.sample.q_des).zip(q) {
             *e = qd - qi;
         }
-        self.rec.joints(f.t, &self.err_buf, f.tau, q, &f.sample.q_des)?;
+        self.rec.joints(f.t, &self.err_buf, f.tau)?;
         if let Some(s) = &f.schedule {
             if let Some(firing) = &s.firing {
                 let names: Vec<&str> = self.rule_names.iter().map(String::as_str).collect();

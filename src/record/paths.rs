@@ -21,7 +21,7 @@ pub fn link_shape(root: &str, link_name: &str, index: usize) -> String {
     format!("{}/shapes/{index}", link(root, link_name))
 }
 
-/// One scalar entity of one joint; `kind` is `error`, `torque` or `angle` (q and q_des).
+/// One scalar entity of one joint; `kind` is `error` or `torque`.
 pub fn joint(root: &str, joint: &str, kind: &str) -> String {
     format!("{root}/joints/{joint}/{kind}")
 }
