@@ -221,7 +221,12 @@ fn training_cost() -> Result<(f64, f64)> {
         pool.install(|| batch.par_iter().map(|x| cost.cost(x)).collect::<Vec<_>>());
         Ok(t0.elapsed().as_secs_f64())
     };
-    let (t1, t2) = (time_batch(1)?, time_batch(2)?);
+    // Best of 3 interleaved: one noisy second on this VM read 60 % or 130 %.
+    let (mut t1, mut t2) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..3 {
+        t1 = t1.min(time_batch(1)?);
+        t2 = t2.min(time_batch(2)?);
+    }
     let per_eval = t1 / batch.len() as f64;
     let b = kind.bounds();
     let bounds = Bounds::new(b.lower, b.upper)?;
