@@ -107,7 +107,7 @@ fn set_arms(rows: &mut [Row], params: &GaitParams) {
 /// Plans a walk over `terrain`'s route.
 ///
 /// The CoM follows ZMP preview control in x and y with a constant height `com_height` above
-/// the rear foot's surface ([`Timeline::base_z`]); the LIPM ignores the vertical acceleration
+/// the rear foot's surface (`Timeline::base_z`); the LIPM ignores the vertical acceleration
 /// of the CoM climbing a riser (a 0.025 m min-jerk rise over one swing and double support,
 /// 1.2 s, peaks at ≈ 0.1 m/s², 1 % of g; the tests bound its effect). The torso is
 /// upright with the route's yaw, at CoM − R·`com_offset`.

@@ -34,7 +34,7 @@ fn blend(tau: f64, (a, b): (f64, f64)) -> f64 {
 ///
 /// Level steps: the sole rises to the apex during the first half and descends during the second
 /// while moving horizontally the whole time. Steps between surfaces of different heights use
-/// the overlapping segments of [`STAIR_UP`]: on ascent the foot is above the next tread before
+/// the overlapping segments of `STAIR_UP`: on ascent the foot is above the next tread before
 /// it reaches the riser; on descent it is past the stair nose before it goes down. The apex is
 /// `step_height` above the higher of the two surfaces.
 #[derive(Debug, Clone, PartialEq)]
