@@ -144,7 +144,7 @@ fn arms_get_the_same_pd_from_every_controller() {
     }
 }
 
-/// `cargo test --release --test ctrl -- --ignored --nocapture timing`
+/// `cargo test --release --test controllers -- --ignored --nocapture timing`
 #[test]
 #[ignore]
 fn timing_per_step() {
