@@ -147,3 +147,56 @@ fn bad_stairs_are_rejected_by_the_planner() {
         other => panic!("tread 0.10: {:?}", other.map(|p| p.duration())),
     }
 }
+
+/// The planned motion is dynamically consistent for the whole robot, not only for the LIPM: the
+/// multi-body ZMP of (q_des, its rates and accelerations), from RNEA on the floating-base model,
+/// stays inside the stance sole in every single-support sample. So a simulated foot that rolls
+/// onto its edge does so because tracking departs from the plan, not because the plan asks it.
+#[test]
+fn planned_motion_has_its_multibody_zmp_on_the_stance_sole() {
+    use gaitlab::algorithm::{difference, rnea};
+    use gaitlab::gait::preview::PREVIEW_DT;
+    use gaitlab::gait::Support;
+    use gaitlab::model::{Data, Model, ModelOptions};
+    use nalgebra::{DVector, Vector2, Vector3};
+
+    let model = Model::from_urdf_str(include_str!("../assets/biped.urdf"), &ModelOptions::default()).unwrap();
+    let mut data = Data::new(&model);
+    for name in ["flat", "stairs-up", "stairs-down"] {
+        let (_, plan) = planned(name);
+        let q_at = |k: i64| {
+            let s = plan.sample(k as f64 * PREVIEW_DT);
+            let (p, r) = (s.torso.translation.vector, s.torso.rotation.coords);
+            let q = DVector::from_iterator(25, p.iter().chain(r.iter()).copied().chain(s.q_des));
+            (q, s)
+        };
+        // Central differences on the plan's own 5 ms knots (it interpolates linearly between).
+        let (mut worst, mut samples) = (f64::INFINITY, 0);
+        for k in 2..(plan.duration() / PREVIEW_DT) as i64 - 2 {
+            let ((q0, _), (q1, s), (q2, _)) = (q_at(k - 1), q_at(k), q_at(k + 1));
+            if s.support == Support::Double {
+                continue;
+            }
+            let v0 = difference(&model, &q0, &q1) / PREVIEW_DT;
+            let v1 = difference(&model, &q1, &q2) / PREVIEW_DT;
+            let a = (&v1 - &v0) / PREVIEW_DT;
+            let tau = rnea(&model, &mut data, &q1, &(0.5 * (&v0 + &v1)), &a).clone();
+            // The base wrench RNEA asks for is what the ground must supply: to the world, then
+            // about the stance sole's plane.
+            let rot = s.torso.rotation;
+            let f = rot * Vector3::new(tau[0], tau[1], tau[2]);
+            let sole = if s.support == Support::Left { s.left_foot } else { s.right_foot };
+            let lever = s.torso.translation.vector - Vector3::new(0.0, 0.0, sole.translation.z);
+            let n = rot * Vector3::new(tau[3], tau[4], tau[5]) + lever.cross(&f);
+            let zmp = Vector2::new(-n.y / f.z, n.x / f.z);
+            worst = worst.min(signed_distance(&s.support_polygon(), zmp));
+            samples += 1;
+        }
+        println!("{name}: {samples} single-support samples, smallest ZMP margin {:.1} mm", 1e3 * worst);
+        assert!(
+            samples > 500 && worst > 0.0,
+            "{name}: planned multi-body ZMP leaves the sole by {:.1} mm",
+            -1e3 * worst
+        );
+    }
+}
