@@ -188,3 +188,44 @@ fn run(mut e: Emitter, rx: Receiver<Message>, failed: &Mutex<Option<String>>) ->
 fn closed() -> RecordError {
     RecordError::Rerun("the recording was already finished".into())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn worker() -> (Worker, Outbox) {
+        let (rec, _storage) = rerun::RecordingStreamBuilder::new("outbox_test").memory().unwrap();
+        Worker::spawn(rec, true).unwrap()
+    }
+
+    #[test]
+    fn jobs_run_in_posting_order() {
+        let (mut w, out) = worker();
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        for i in 0..50 {
+            let seen = Arc::clone(&seen);
+            out.post(Box::new(move |_| {
+                seen.lock().unwrap().push(i);
+                Ok(())
+            }))
+            .unwrap();
+        }
+        out.flush().unwrap();
+        assert_eq!(*seen.lock().unwrap(), (0..50).collect::<Vec<_>>());
+        w.close().unwrap();
+    }
+
+    #[test]
+    fn a_failed_job_is_reported_to_later_posts_and_to_the_flush() {
+        let (mut w, out) = worker();
+        out.post(Box::new(|_| Err(RecordError::Rerun("boom".into())))).unwrap();
+        let flushed = out.flush().unwrap_err().to_string();
+        assert!(flushed.contains("boom"), "{flushed}");
+        let posted = out.post(Box::new(|_| Ok(()))).unwrap_err().to_string();
+        assert!(posted.contains("boom"), "{posted}");
+        w.close().unwrap();
+        // After close, posts fail instead of queueing forever.
+        let late = out.post(Box::new(|_| Ok(()))).unwrap_err().to_string();
+        assert!(late.contains("boom") || late.contains("already finished"), "{late}");
+    }
+}

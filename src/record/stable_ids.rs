@@ -125,3 +125,18 @@ impl LogSink for StableIdSink {
         true
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counter_ids_number_chunks_and_rows_in_order() {
+        let mut ids = Ids::new(true);
+        let (c1, r1) = ids.chunk(2);
+        let (c2, r2) = ids.chunk(1);
+        let n = |x: u128| x as u64;
+        assert_eq!((n(c1.as_u128()), r1.iter().map(|r| n(r.as_u128())).collect::<Vec<_>>()), (1, vec![2, 3]));
+        assert_eq!((n(c2.as_u128()), n(r2[0].as_u128())), (4, 5));
+    }
+}
