@@ -43,7 +43,10 @@ impl Recorder {
         self.out.post(Box::new(move |e| {
             blueprint
                 .send(e.rec(), BlueprintActivation { make_active: true, make_default: true })
-                .map_err(RecordError::rerun)
+                .map_err(RecordError::rerun)?;
+            // The SDK sends the blueprint's messages past its chunk batcher, so chunks sent next
+            // could overtake them; waiting here keeps the file's order the call order.
+            e.rec().flush_blocking().map_err(RecordError::rerun)
         }))
     }
 }
