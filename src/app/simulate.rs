@@ -63,8 +63,7 @@ pub fn open_recording(
     log_world(&rec, terrain)?;
     let roots: Vec<String> = kinds.iter().map(|&k| root_of(k)).collect();
     let roots: Vec<&str> = roots.iter().map(String::as_str).collect();
-    // Tabs for the leg joints only: every controller drives the arms with the same PD, so their
-    // plots compare nothing, and each view costs the file two chunks (the arms stay logged).
+    // Tabs for the leg joints, the ones whose signals `EpisodeObserver` logs.
     let joints = model.joint_names();
     rec.send_blueprint(&roots, &joints[..NUM_LEG_JOINTS.min(joints.len())], false)?;
     Ok(rec)

@@ -20,7 +20,7 @@
 //! | `<ctl>/zmp/measured`, `<ctl>/zmp/planned` | Points3D | sim_time | ZMP (measured empty in flight) |
 //! | `<ctl>/support_polygon` | LineStrips3D | sim_time | closed support polygon |
 //! | `<ctl>/zmp/{x,y}` | Scalars ×3 | sim_time | measured ZMP and the support polygon's bounds along the axis (Fig. 16) |
-//! | `<ctl>/joints/<joint>/{error,torque}` | Scalars | sim_time | tracking error q_des − q and torque (Figs. 9–10) |
+//! | `<ctl>/joints/<joint>/{error,torque}` | Scalars | sim_time | tracking error q_des − q and torque, leg joints (Figs. 9–10) |
 //! | `<ctl>/schedule/firing` | Scalars ×36 | sim_time | normalised rule firing strengths (eq. 17), ANFFOPID; instance 3j + m = leg joint j, term m |
 //! | `<ctl>/schedule/gains/{kp,ki,kd}` | Scalars ×4 | sim_time | scheduled gains of the joint groups (eq. 23; MCIWO-NN's network output) |
 //! | `<ctl>/metrics` | TextDocument | static | markdown table of episode metrics |

@@ -26,6 +26,8 @@ pub struct EpisodeObserver {
     support: Vec<Vector3<f64>>,
     /// Rule k = 3j + m of [`crate::control::fuzzy`]: leg joint j, term m.
     rule_names: Vec<String>,
+    /// How many joints (from the first) get error and torque series.
+    logged: usize,
 }
 
 /// The model's collision shapes as recording shapes, per link.
@@ -58,7 +60,10 @@ impl EpisodeObserver {
     pub fn new(recorder: &mut Recorder, root: &str, model: &Model, every: u64) -> Result<Self> {
         let links: Vec<&str> = model.links.iter().map(|l| l.name.as_str()).collect();
         let joints = model.joint_names();
-        let rec = recorder.episode(root, &links, &link_shapes(model), &joints)?;
+        // Joint signals of the legs only (Figs. 9–10 are the legs'): every controller drives
+        // the arms with the same PD, and each series costs a chunk per flush.
+        let logged = NUM_LEG_JOINTS.min(joints.len());
+        let rec = recorder.episode(root, &links, &link_shapes(model), &joints[..logged])?;
         let rule_names = joints
             .iter()
             .take(NUM_LEG_JOINTS)
@@ -69,6 +74,7 @@ impl EpisodeObserver {
             every: every.max(1),
             error: None,
             err_buf: vec![0.0; joints.len()],
+            logged,
             support: Vec::new(),
             rule_names,
         })
@@ -94,7 +100,7 @@ impl EpisodeObserver {
         for ((e, qd), qi) in self.err_buf.iter_mut().zip(&f.sample.q_des).zip(q) {
             *e = qd - qi;
         }
-        self.rec.joints(f.t, &self.err_buf, f.tau)?;
+        self.rec.joints(f.t, &self.err_buf[..self.logged], &f.tau[..self.logged])?;
         if let Some(s) = &f.schedule {
             if let Some(firing) = &s.firing {
                 let names: Vec<&str> = self.rule_names.iter().map(String::as_str).collect();
