@@ -181,11 +181,11 @@ impl EpisodeRecorder {
     /// Records a row of scalars at `<root>/<path_suffix>`, one plotted line per instance
     /// (e.g. `schedule/firing`, 36 rules). `names` label the lines; they are declared on the
     /// first call and every later row must have as many values.
-    pub fn scalars(&mut self, t: f64, path_suffix: &str, names: &[&str], values: &[f64]) -> Result<()> {
+    pub fn scalars(&mut self, t: f64, path_suffix: &str, names: &[impl AsRef<str>], values: &[f64]) -> Result<()> {
         if !self.extra.contains_key(path_suffix) {
             check_len("scalar names", values.len(), names.len())?;
             let label = label_of(&self.paths.root);
-            let names: Vec<String> = names.iter().map(|n| format!("{label} {n}")).collect();
+            let names: Vec<String> = names.iter().map(|n| format!("{label} {}", n.as_ref())).collect();
             let style = SeriesLines::new().with_names(names).with_widths([1.5]);
             send_static(&self.out, &format!("{}/{path_suffix}", self.paths.root), &style)?;
             self.extra.insert(path_suffix.to_owned(), TimedSeries::new(values.len()));
@@ -312,7 +312,7 @@ fn send_strided(e: &mut Emitter, paths: &[(String, usize)], times: &[f64], value
     for (path, width) in paths {
         column.clear();
         column.extend(values.chunks_exact(stride).flat_map(|row| &row[offset..offset + width]));
-        send_rows(e, path, times, &column, *width)?;
+        send_rows(e, path, sim_time(times), &column, *width)?;
         offset += width;
     }
     Ok(())

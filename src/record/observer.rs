@@ -26,8 +26,6 @@ pub struct EpisodeObserver {
     support: Vec<Vector3<f64>>,
     /// Rule k = 3j + m of [`crate::control::fuzzy`]: leg joint j, term m.
     rule_names: Vec<String>,
-    /// How many joints (from the first) get error and torque series.
-    logged: usize,
 }
 
 /// The model's collision shapes as recording shapes, per link.
@@ -69,15 +67,7 @@ impl EpisodeObserver {
             .take(NUM_LEG_JOINTS)
             .flat_map(|j| ["small", "medium", "large"].map(|term| format!("{j} {term}")))
             .collect();
-        Ok(Self {
-            rec,
-            every: every.max(1),
-            error: None,
-            err_buf: vec![0.0; joints.len()],
-            logged,
-            support: Vec::new(),
-            rule_names,
-        })
+        Ok(Self { rec, every: every.max(1), error: None, err_buf: vec![0.0; logged], support: Vec::new(), rule_names })
     }
 
     /// Writes the metrics table and flushes; returns the first recording error, if any.
@@ -95,21 +85,20 @@ impl EpisodeObserver {
         self.support.extend(f.balance.polygon.iter().map(|p| Vector3::new(p.x, p.y, z)));
         let planned = Vector3::new(f.sample.zmp.x, f.sample.zmp.y, z);
         self.rec.frame(f.t, f.link_poses, &f.com, f.balance.zmp.as_ref(), &planned, &self.support)?;
-        let nb = f.q.len() - self.err_buf.len();
+        let nb = f.q.len() - f.tau.len();
         let q = &f.q.as_slice()[nb..];
         for ((e, qd), qi) in self.err_buf.iter_mut().zip(&f.sample.q_des).zip(q) {
             *e = qd - qi;
         }
-        self.rec.joints(f.t, &self.err_buf[..self.logged], &f.tau[..self.logged])?;
+        self.rec.joints(f.t, &self.err_buf, &f.tau[..self.err_buf.len()])?;
         if let Some(s) = &f.schedule {
             if let Some(firing) = &s.firing {
-                let names: Vec<&str> = self.rule_names.iter().map(String::as_str).collect();
-                self.rec.scalars(f.t, "schedule/firing", &names, firing)?;
+                self.rec.scalars(f.t, "schedule/firing", &self.rule_names, firing)?;
             }
             let groups = JointGroup::ALL.map(JointGroup::name);
-            for (gain, pick) in [("kp", 0), ("ki", 1), ("kd", 2)] {
+            for (path, pick) in [("schedule/gains/kp", 0), ("schedule/gains/ki", 1), ("schedule/gains/kd", 2)] {
                 let values = s.gains.map(|g| [g.kp, g.ki, g.kd][pick]);
-                self.rec.scalars(f.t, &format!("schedule/gains/{gain}"), &groups, &values)?;
+                self.rec.scalars(f.t, path, &groups, &values)?;
             }
         }
         Ok(())

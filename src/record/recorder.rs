@@ -13,7 +13,7 @@ use super::episode::EpisodeRecorder;
 use super::error::{RecordError, Result};
 use super::outbox::{Outbox, Worker};
 use super::paths;
-use super::series::{send_scalars, series_style, ITERATION};
+use super::series::{send_rows, series_style, ITERATION};
 use super::shapes::{vec3, LinkShape};
 use super::sink::Sink;
 use super::stable_ids::StableIdSink;
@@ -153,7 +153,7 @@ impl Recorder {
         let values = mean_best_cost.to_vec();
         self.out.post(Box::new(move |e| {
             let time = TimeColumn::new_sequence(ITERATION, 0..values.len() as i64);
-            send_scalars(e, &path, time, &values)
+            send_rows(e, &path, time, &values, 1)
         }))
     }
 

@@ -38,7 +38,7 @@ impl TimedSeries {
 
     /// Sends the rows as one chunk (nothing if empty).
     pub(crate) fn send(&self, e: &mut Emitter, path: &str) -> Result<()> {
-        send_rows(e, path, &self.times, &self.values, self.width)
+        send_rows(e, path, sim_time(&self.times), &self.values, self.width)
     }
 
     /// Moves the rows out, keeping the width.
@@ -52,25 +52,16 @@ pub(crate) fn series_style(name: &str, color: Rgba, width: f32) -> SeriesLines {
     SeriesLines::new().with_names([name]).with_colors([color]).with_widths([width])
 }
 
-/// Sends `values` as one scalar column chunk on `time` (nothing if empty).
-pub(crate) fn send_scalars(e: &mut Emitter, path: &str, time: TimeColumn, values: &[f64]) -> Result<()> {
+/// Sends `values` (`width` lines per row, row-major; one row per entry of `time`) as one chunk
+/// of scalars (nothing if empty).
+pub(crate) fn send_rows(e: &mut Emitter, path: &str, time: TimeColumn, values: &[f64], width: usize) -> Result<()> {
     if values.is_empty() {
         return Ok(());
     }
-    let columns = Scalars::new(values.iter().copied()).columns_of_unit_batches().map_err(RecordError::rerun)?;
-    e.send_columns(path, [time], columns)
-}
-
-/// Sends `values` (`width` lines per time, time-major) at `times` as one chunk of
-/// multi-instance scalars (nothing if empty).
-pub(crate) fn send_rows(e: &mut Emitter, path: &str, times: &[f64], values: &[f64], width: usize) -> Result<()> {
-    if times.is_empty() {
-        return Ok(());
-    }
     let columns = Scalars::new(values.iter().copied())
-        .columns(std::iter::repeat_n(width, times.len()))
+        .columns(std::iter::repeat_n(width, values.len() / width))
         .map_err(RecordError::rerun)?;
-    e.send_columns(path, [sim_time(times)], columns)
+    e.send_columns(path, [time], columns)
 }
 
 /// The `sim_time` column of `times` (seconds).
