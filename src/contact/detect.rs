@@ -134,11 +134,9 @@ impl ContactGeometry {
         for (body, (center, radius)) in self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot) {
             let c = link_pose[body.link] * nalgebra::Point3::from(*center);
             let aabb = Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(*radius));
-            let pose = to_pose(&(link_pose[body.link] * body.local));
-            for (bpose, cuboid, baabb) in &self.boxes {
-                if !aabb.intersects(baabb) {
-                    continue;
-                }
+            // The exact shape's pose only when the broad phase lets a box through (rarely).
+            for (bpose, cuboid, _) in self.boxes.iter().filter(|(_, _, b)| aabb.intersects(b)) {
+                let pose = to_pose(&(link_pose[body.link] * body.local));
                 let hit = query::intersection_test(&pose, body.shape.as_ref(), bpose, cuboid)
                     .map(|r| r.intersecting)
                     .unwrap_or(true);
