@@ -44,3 +44,4 @@ pub mod sim;
 pub mod spatial;
 pub mod terrain;
 pub mod train;
+pub mod writable;

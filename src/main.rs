@@ -18,12 +18,9 @@ struct Cli {
     command: Option<Command>,
 }
 
-/// Where a recording goes: a file, a spawned viewer, or a running viewer.
+/// A live viewer for the recordings: a spawned one or a running one.
 #[derive(Args, Clone, Default)]
-struct RecordArgs {
-    /// Write the Rerun recording to this `.rrd` file.
-    #[arg(long, conflicts_with_all = ["spawn", "connect"])]
-    out: Option<PathBuf>,
+struct LiveArgs {
     /// Start a Rerun viewer and stream to it.
     #[arg(long, conflicts_with = "connect")]
     spawn: bool,
@@ -32,14 +29,31 @@ struct RecordArgs {
     connect: Option<String>,
 }
 
-impl RecordArgs {
-    fn sink(self) -> Option<app::Sink> {
-        match (self.out, self.spawn, self.connect) {
+impl LiveArgs {
+    /// The sink: `file` if given, else the live viewer asked for, if any.
+    fn sink(self, file: Option<PathBuf>) -> Option<app::Sink> {
+        match (file, self.spawn, self.connect) {
             (Some(p), _, _) => Some(app::Sink::File(p)),
             (None, true, _) => Some(app::Sink::Spawn),
             (None, false, Some(url)) => Some(app::Sink::Connect((!url.is_empty()).then_some(url))),
             (None, false, None) => None,
         }
+    }
+}
+
+/// Where a recording goes: a file, a spawned viewer, or a running viewer.
+#[derive(Args, Clone, Default)]
+struct RecordArgs {
+    /// Write the Rerun recording to this `.rrd` file.
+    #[arg(long, conflicts_with_all = ["spawn", "connect"])]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    live: LiveArgs,
+}
+
+impl RecordArgs {
+    fn sink(self) -> Option<app::Sink> {
+        self.live.sink(self.out)
     }
 }
 
@@ -68,9 +82,10 @@ enum Command {
         /// Simulated time in seconds (default: the whole walk).
         #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
-        /// Seed of the initial-pose perturbation (0 = none).
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
+        /// Perturb the initial pose with this seed (every seed perturbs; default: the plan's
+        /// exact pose).
+        #[arg(long)]
+        seed: Option<u64>,
         /// Write the episode metrics as JSON to this file.
         #[arg(long)]
         metrics: Option<PathBuf>,
@@ -118,24 +133,26 @@ enum Command {
         /// First seed (run r uses seed + r).
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Run the benchmark functions instead of training ANFFOPID.
-        #[arg(long)]
+        /// Run the benchmark functions instead of training ANFFOPID (writes no files).
+        #[arg(long, conflicts_with_all = ["preset", "out", "rrd", "spawn", "connect"])]
         benchmark: bool,
         /// Benchmark function (e.g. rastrigin, shifted-f9; default: F1-F13 plain and shifted).
-        #[arg(long)]
+        #[arg(long, requires = "benchmark")]
         function: Option<String>,
         /// Benchmark dimension.
-        #[arg(long, default_value_t = 30)]
+        #[arg(long, default_value_t = 30, requires = "benchmark")]
         dim: usize,
         /// Benchmark population.
-        #[arg(long, default_value_t = 30)]
+        #[arg(long, default_value_t = 30, requires = "benchmark")]
         population: usize,
         /// Benchmark iterations.
-        #[arg(long, default_value_t = 500)]
+        #[arg(long, default_value_t = 500, requires = "benchmark")]
         iterations: usize,
-        /// Where the convergence recording goes (default: OUT/optimizers.rrd).
+        /// Write the convergence recording to this `.rrd` file (default: OUT/optimizers.rrd).
+        #[arg(long, conflicts_with_all = ["spawn", "connect"])]
+        rrd: Option<PathBuf>,
         #[command(flatten)]
-        record: RecordArgs,
+        live: LiveArgs,
     },
     /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
     Compare {
@@ -160,12 +177,9 @@ enum Command {
         /// First optimiser seed (run r uses seed + r).
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Start a Rerun viewer and stream the recordings to it instead of writing them.
-        #[arg(long, conflicts_with = "connect")]
-        spawn: bool,
-        /// Stream the recordings to a running Rerun viewer (default URL when none is given).
-        #[arg(long, num_args = 0..=1, default_missing_value = "")]
-        connect: Option<String>,
+        /// Stream the recordings to a viewer instead of writing them.
+        #[command(flatten)]
+        live: LiveArgs,
     },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
@@ -186,9 +200,16 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => e.exit(), // --help, --version
         Err(e) => {
-            // One line, like every other gaitlab error; `--help` has the usage.
+            // One line, like every other gaitlab error (clap's own lines up to its usage, joined,
+            // so that e.g. a missing argument's name stays); `--help` has the usage.
             let text = e.render().to_string();
-            eprintln!("{} (see `gaitlab --help`)", text.lines().next().unwrap_or("error: invalid arguments"));
+            let line: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:"))
+                .filter(|l| !l.is_empty() && !l.starts_with("tip:") && !l.starts_with("For more information"))
+                .collect();
+            eprintln!("{} (see `gaitlab --help`)", line.join(" "));
             return ExitCode::from(2);
         }
     };
@@ -229,7 +250,8 @@ fn main() -> ExitCode {
             dim,
             population,
             iterations,
-            record,
+            rrd,
+            live,
         }) => {
             if benchmark {
                 app::benchmarks(&app::BenchmarkOptions {
@@ -241,18 +263,18 @@ fn main() -> ExitCode {
                     seed,
                 })
             } else {
-                let sink = record.sink();
+                let sink = live.sink(rrd);
                 preset.parse().and_then(|preset| {
                     app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink }).map(drop)
                 })
             }
         }
         Some(Command::Compare { terrain, metrics, record }) => {
-            let sink = record.sink().or_else(|| Some(app::Sink::File("recordings/compare.rrd".into())));
+            let sink = record.sink().or_else(|| Some(app::Sink::File(app::compare::DEFAULT_RECORDING.into())));
             app::compare(&app::CompareOptions { terrains: terrain, sink, metrics }).map(drop)
         }
-        Some(Command::Reproduce { preset, out, seed, spawn, connect }) => {
-            let live = RecordArgs { out: None, spawn, connect }.sink();
+        Some(Command::Reproduce { preset, out, seed, live }) => {
+            let live = live.sink(None);
             preset
                 .parse()
                 .and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed, live }).map(drop))
@@ -261,9 +283,25 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is::<app::Interrupted>() => {
+            eprintln!("{e}");
+            ExitCode::from(app::INTERRUPTED_EXIT)
+        }
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", app::error_line(&e));
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    /// clap's own consistency checks (unique names, valid conflicts and requirements), which
+    /// otherwise only run, as a panic, when a debug build parses that subcommand.
+    #[test]
+    fn the_command_line_passes_claps_debug_checks() {
+        super::Cli::command().debug_assert();
     }
 }

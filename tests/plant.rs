@@ -67,7 +67,7 @@ fn stand(terrain_name: &str, dx: f64, dz: f64, seconds: f64) -> (f64, f64, f64, 
         plant.step(&mut state, &tau);
         sink = plant.contacts().iter().map(|c| c.depth).fold(sink, f64::max);
         lowest = lowest.min(state.q[2] - q0[2]);
-        assert!(plant.non_foot_touch().is_none());
+        assert!(plant.non_foot_touch(&state.q).is_none());
     }
     let drift = ((state.q[0] - q0[0]).powi(2) + (state.q[1] - q0[1]).powi(2)).sqrt();
     (sink, drift, base_tilt(&state.q), lowest)

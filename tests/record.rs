@@ -1,7 +1,9 @@
 //! Round trip of a synthetic recording through Rerun's decoder and CLI.
 
+mod common;
+
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use gaitlab::record::{read_back, LinkShape, Recorder, Sink};
 use nalgebra::{Isometry3, Vector3};
@@ -136,23 +138,33 @@ fn unwritable_path_fails_at_creation_naming_it() {
     for path in [PathBuf::from("/proc/x/y.rrd"), under_file.join("y.rrd")] {
         let err = Recorder::new(Sink::File(path.clone()), "gaitlab", "x").err().expect("must fail");
         assert!(err.to_string().contains(&*path.to_string_lossy()), "{err}");
-        let err = Recorder::check_writable(&path).unwrap_err();
+        let err = Sink::File(path.clone()).check().unwrap_err();
         assert!(err.to_string().contains(&*path.to_string_lossy()), "{err}");
     }
+}
+
+#[test]
+#[should_panic(expected = "CI is set")]
+fn in_ci_a_missing_cli_fails_the_test_instead_of_skipping_it() {
+    common::run_cli("gaitlab-no-such-cli", &[OsStr::new("rrd")], true);
+}
+
+#[test]
+fn outside_ci_a_missing_cli_is_skipped() {
+    assert!(common::run_cli("gaitlab-no-such-cli", &[OsStr::new("rrd")], false).is_none());
 }
 
 #[test]
 fn rerun_cli_verifies_the_file() {
     let path = out("verify.rrd");
     write_synthetic(&path, true);
-    match Command::new("rerun").args(["rrd", "verify"]).arg(&path).output() {
-        Ok(o) => assert!(
+    if let Some(o) = common::rerun_cli(&[OsStr::new("rrd"), OsStr::new("verify"), path.as_os_str()]) {
+        assert!(
             o.status.success(),
             "rerun rrd verify: {}{}",
             String::from_utf8_lossy(&o.stdout),
             String::from_utf8_lossy(&o.stderr)
-        ),
-        Err(_) => println!("note: `rerun` not on PATH, skipping `rerun rrd verify`"),
+        );
     }
 }
 

@@ -1,6 +1,9 @@
 //! Recordings as a reviewer gets them: read back with Rerun's own decoder, checked against the
 //! metrics file, valid for `rerun rrd verify`, and still valid after Ctrl-C.
 
+mod common;
+
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -14,14 +17,11 @@ fn temp(name: &str) -> PathBuf {
     dir.join(name)
 }
 
-/// `rerun rrd verify` on `path` when the viewer's CLI is installed (`pip install rerun-sdk`).
+/// `rerun rrd verify` on `path` (see [`common::rerun_cli`] for when it is skipped).
 fn verify_if_possible(path: &Path) {
-    match Command::new("rerun").args(["rrd", "verify"]).arg(path).output() {
-        Ok(out) => {
-            let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
-            assert!(out.status.success() && text.contains("verified without error"), "rerun rrd verify: {text}");
-        }
-        Err(_) => eprintln!("note: `rerun` not on PATH, skipping `rerun rrd verify`"),
+    if let Some(out) = common::rerun_cli(&[OsStr::new("rrd"), OsStr::new("verify"), path.as_os_str()]) {
+        let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success() && text.contains("verified without error"), "rerun rrd verify: {text}");
     }
 }
 
@@ -86,16 +86,20 @@ fn a_recording_reads_back_and_matches_its_metrics() {
 
 #[test]
 fn ctrl_c_leaves_a_valid_recording() {
-    let rrd = temp("interrupted.rrd");
+    let (rrd, json) = (temp("interrupted.rrd"), temp("interrupted.json"));
     let mut child = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
         .args(["simulate", "--terrain", "flat", "--duration", "600", "--out"])
         .arg(&rrd)
+        .arg("--metrics")
+        .arg(&json)
         .spawn()
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(1500));
     Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     let status = child.wait().unwrap();
-    assert!(status.code().is_some(), "killed by a signal instead of stopping: {status:?}");
+    assert_eq!(status.code(), Some(130), "Ctrl-C must stop the command with status 130: {status:?}");
+    let m: EpisodeMetrics = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(m.interrupted && m.sim_time_s < 600.0, "the metrics must say the episode was cut");
     let back = read_back(&rrd).unwrap();
     let knee = back.scalars("pid/joints/l_knee/torque");
     assert!(knee.len() > 100, "only {} samples survived", knee.len());
@@ -112,7 +116,7 @@ fn same_seed_same_metrics_and_recording() {
             terrain: "stairs-up".into(),
             controller: "anffopid".into(),
             duration: Some(6.0),
-            seed: 2,
+            seed: Some(2),
             metrics: Some(json.clone()),
             sink: Some(Sink::File(rrd.clone())),
             ..Default::default()
@@ -128,8 +132,7 @@ fn same_seed_same_metrics_and_recording() {
         assert_eq!(ra.scalar_rows(entity), rb.scalar_rows(entity), "{entity}");
     }
     // All of the content, transforms included, as Rerun itself compares it.
-    match Command::new("rerun").args(["rrd", "compare"]).arg(&a).arg(&b).output() {
-        Ok(out) => assert!(out.status.success(), "rerun rrd compare: {}", String::from_utf8_lossy(&out.stderr)),
-        Err(_) => eprintln!("note: `rerun` not on PATH, skipping `rerun rrd compare`"),
+    if let Some(out) = common::rerun_cli(&[OsStr::new("rrd"), OsStr::new("compare"), a.as_os_str(), b.as_os_str()]) {
+        assert!(out.status.success(), "rerun rrd compare: {}", String::from_utf8_lossy(&out.stderr));
     }
 }

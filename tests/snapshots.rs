@@ -30,7 +30,7 @@ fn round(v: Value) -> Value {
     }
 }
 
-fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: u64) -> Value {
+fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: Option<u64>) -> Value {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new(terrain)).unwrap();
     let plan = plan_for(&terrain).unwrap();
@@ -43,17 +43,17 @@ fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: u64) -> Valu
 
 #[test]
 fn pid_on_flat_ground() {
-    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, 0));
+    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, None));
 }
 
 #[test]
 fn anffopid_up_the_stairs() {
-    insta::assert_json_snapshot!(episode("stairs-up", ControllerKind::Anffopid, 3.0, 1));
+    insta::assert_json_snapshot!(episode("stairs-up", ControllerKind::Anffopid, 3.0, Some(1)));
 }
 
 #[test]
 fn mciwo_nn_down_the_stairs() {
-    insta::assert_json_snapshot!(episode("stairs-down", ControllerKind::MciwoNn, 3.0, 2));
+    insta::assert_json_snapshot!(episode("stairs-down", ControllerKind::MciwoNn, 3.0, Some(2)));
 }
 
 #[test]
@@ -72,7 +72,7 @@ fn quick_optimizer_comparison_on_anffopid() {
     let walks = Walks::load(&["flat".into()]).unwrap();
     let cost = walks.cost(ControllerKind::Anffopid, Some(1.5));
     let report =
-        compare_optimizers(&cost, &OptimizerKind::ALL, Budget { population: 3, iterations: 2 }, 2, 7, &|_, _| {})
+        compare_optimizers(&cost, &OptimizerKind::ALL, Budget { population: 3, iterations: 2 }, 2, 7, &|_, _| {}, &|| false)
             .unwrap();
     insta::assert_json_snapshot!(round(serde_json::to_value(&report).unwrap()));
 }

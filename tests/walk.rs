@@ -11,7 +11,7 @@ use gaitlab::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
 
 const TERRAINS: [&str; 3] = ["flat", "stairs-up", "stairs-down"];
 
-fn walk(model: &Model, terrain: &str, kind: ControllerKind, params: &[f64], seed: u64) -> EpisodeMetrics {
+fn walk(model: &Model, terrain: &str, kind: ControllerKind, params: &[f64], seed: Option<u64>) -> EpisodeMetrics {
     let terrain = load_terrain(Path::new(terrain)).unwrap();
     let plan = plan_for(&terrain).unwrap();
     let mut c = kind.build(params, &effort_limits(model)).unwrap();
@@ -21,7 +21,7 @@ fn walk(model: &Model, terrain: &str, kind: ControllerKind, params: &[f64], seed
 fn assert_completes(m: &EpisodeMetrics) {
     assert!(
         !m.fell && m.route_completed && m.footsteps_completed == m.footsteps_planned,
-        "{} on {} (seed {}): fell {:?}, {} of {} footsteps, route completed {}",
+        "{} on {} (seed {:?}): fell {:?}, {} of {} footsteps, route completed {}",
         m.controller,
         m.terrain,
         m.seed,
@@ -37,11 +37,11 @@ fn pid_walks_every_terrain_with_perturbed_starts() {
     let model = load_model(None).unwrap();
     let kind = ControllerKind::Pid;
     for terrain in TERRAINS {
-        for seed in 0..=5 {
+        for seed in std::iter::once(None).chain((1..=5).map(Some)) {
             let m = walk(&model, terrain, kind, &kind.preset(), seed);
             assert_completes(&m);
             // Measured: 0.74–0.94 of loaded steps (README); a drop below 0.7 is a regression.
-            assert!(m.zmp_inside_fraction > 0.7, "{terrain} seed {seed}: ZMP inside {}", m.zmp_inside_fraction);
+            assert!(m.zmp_inside_fraction > 0.7, "{terrain} seed {seed:?}: ZMP inside {}", m.zmp_inside_fraction);
         }
     }
 }
@@ -50,7 +50,7 @@ fn pid_walks_every_terrain_with_perturbed_starts() {
 fn hand_set_presets_walk_the_flat_route() {
     let model = load_model(None).unwrap();
     for kind in [ControllerKind::Anffopid, ControllerKind::MciwoNn] {
-        assert_completes(&walk(&model, "flat", kind, &kind.preset(), 0));
+        assert_completes(&walk(&model, "flat", kind, &kind.preset(), None));
     }
 }
 
@@ -60,7 +60,7 @@ fn shipped_weights_walk_every_terrain() {
     for kind in [ControllerKind::Anffopid, ControllerKind::MciwoNn] {
         let params = controller_params(kind, None).unwrap();
         for terrain in TERRAINS {
-            assert_completes(&walk(&model, terrain, kind, &params, 0));
+            assert_completes(&walk(&model, terrain, kind, &params, None));
         }
     }
 }

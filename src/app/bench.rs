@@ -138,7 +138,7 @@ pub fn run() -> Result<BenchReport> {
     for _ in 0..5 {
         let mut c = build_controller(&model, kind, &kind.preset())?;
         let t0 = Instant::now();
-        let m = run_episode(&model, &terrain, &gait, c.as_mut(), &config, 0, None, None).map_err(anyhow::Error::msg)?;
+        let m = run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, None)?;
         let el = t0.elapsed().as_secs_f64() / m.sim_steps as f64;
         best = best.min(el);
     }
@@ -176,7 +176,7 @@ fn recording_cost(
     let path = std::env::temp_dir().join(format!("gaitlab-bench-{}.rrd", std::process::id()));
     let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
     let short = EpisodeConfig { duration: Some(10.0), ..config };
-    episode(model, terrain, gait, kind, &kind.preset(), &short, 0, Some(&mut rec), false, None)?;
+    episode(model, terrain, gait, kind, &kind.preset(), &short, None, Some(&mut rec), false, None)?;
     rec.finish()?;
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let (mut plain, mut recorded) = ([f64::INFINITY; 2], [f64::INFINITY; 2]);
@@ -187,11 +187,11 @@ fn recording_cost(
         // which is not the recording's doing (and a fresh output path does not pay it).
         std::fs::remove_file(&path).ok();
         let t0 = (thread_cpu_s(), Instant::now());
-        episode(model, terrain, gait, kind, &kind.preset(), &config, 0, None, false, None)?;
+        episode(model, terrain, gait, kind, &kind.preset(), &config, None, None, false, None)?;
         plain = min2(plain, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
         let t0 = (thread_cpu_s(), Instant::now());
         let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
-        episode(model, terrain, gait, kind, &kind.preset(), &config, 0, Some(&mut rec), false, None)?;
+        episode(model, terrain, gait, kind, &kind.preset(), &config, None, Some(&mut rec), false, None)?;
         rec.finish()?;
         recorded = min2(recorded, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
     }

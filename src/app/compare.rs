@@ -2,14 +2,19 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
+use super::interrupt::Interrupted;
 use super::output::{check_writable, metrics_markdown, write_json};
 use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ControllerKind;
 use crate::record::Sink;
 use crate::sim::{EpisodeConfig, EpisodeMetrics};
+
+/// Where `gaitlab compare` records without `--out` (its folder is created, so the command runs
+/// from any folder).
+pub const DEFAULT_RECORDING: &str = "recordings/compare.rrd";
 
 /// The two controllers the paper compares, in its order.
 pub const CONTESTANTS: [ControllerKind; 2] = [ControllerKind::Anffopid, ControllerKind::MciwoNn];
@@ -36,7 +41,12 @@ pub fn per_terrain_path(base: &Path, name: &str, n: usize) -> PathBuf {
 }
 
 /// `gaitlab compare`: returns the metrics of every (terrain, controller) episode.
+///
+/// Ctrl-C stops the whole comparison: the episode in flight ends (its metrics say
+/// `interrupted`), its recording is finished, the metrics of the episodes run so far are
+/// written, no later episode runs, and it fails with [`Interrupted`].
 pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
+    super::interrupt::interrupt_flag()?;
     let model = load_model(None)?;
     let terrains = if o.terrains.is_empty() {
         TERRAINS.iter().map(|(n, _)| load_terrain(Path::new(n))).collect::<Result<Vec<_>>>()?
@@ -52,6 +62,12 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
         })
         .collect();
     for s in sinks.iter().flatten() {
+        if let Sink::File(p) = s {
+            if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("cannot create output folder `{}`", dir.display()))?;
+            }
+        }
         s.check()?;
     }
     if let Some(p) = &o.metrics {
@@ -65,7 +81,10 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
         let mut rec = sink.as_ref().map(|s| open_recording(s, &name, &model, terrain, &CONTESTANTS)).transpose()?;
         let mut rows = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
-            rows.push(episode(&model, terrain, &gait, kind, x, &config, 0, rec.as_mut(), true, None)?);
+            rows.push(episode(&model, terrain, &gait, kind, x, &config, None, rec.as_mut(), true, None)?);
+            if rows.iter().any(|m| m.interrupted) {
+                break;
+            }
         }
         if let Some(r) = rec {
             r.finish()?;
@@ -76,9 +95,20 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
             println!("recording: {} (open it with `rerun {}`)", p.display(), p.display());
         }
         all.extend(rows);
+        if all.iter().any(|m| m.interrupted) {
+            break;
+        }
     }
     if let Some(p) = &o.metrics {
         write_json(p, &all)?;
+    }
+    if all.iter().any(|m| m.interrupted) {
+        let planned = terrains.len() * CONTESTANTS.len();
+        return Err(Interrupted(format!(
+            "{} of {planned} episodes ran, the last one cut short; the files written say `interrupted`",
+            all.len()
+        ))
+        .into());
     }
     Ok(all)
 }

@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod compare;
 pub mod inputs;
+pub mod interrupt;
 pub mod model_info;
 pub mod optimizers;
 pub mod output;
@@ -14,9 +15,43 @@ pub mod train;
 
 pub use crate::record::Sink;
 pub use bench::bench;
+pub use interrupt::{Interrupted, INTERRUPTED_EXIT};
 pub use compare::{compare, default_run, CompareOptions};
 pub use model_info::model;
 pub use optimizers::{benchmarks, optimizers, BenchmarkOptions, OptimizersOptions, Preset};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceSummary};
 pub use simulate::{simulate, SimulateOptions};
 pub use train::{train, TrainOptions};
+
+/// The one-line message of a command's error: the context chain joined by `: `, each cause
+/// once. Typed errors that already print their cause (`cannot read …: No such file or
+/// directory`) also expose it as their `source()`, which anyhow's `{:#}` would print again.
+pub fn error_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !line.contains(&text) {
+            if !line.is_empty() {
+                line.push_str(": ");
+            }
+            line.push_str(&text);
+        }
+    }
+    line
+}
+
+#[cfg(test)]
+mod tests {
+
+    #[test]
+    fn each_cause_is_printed_once() {
+        let io = std::fs::read("/nonexistent/gaitlab.toml").unwrap_err();
+        let os = io.to_string();
+        let typed = crate::terrain::TerrainError::Io { path: "/nonexistent/gaitlab.toml".into(), source: io };
+        let e = anyhow::Error::new(typed).context("loading the terrain");
+        let line = super::error_line(&e);
+        assert_eq!(line.matches(&os).count(), 1, "{line}");
+        assert!(line.starts_with("loading the terrain: cannot read terrain file /nonexistent/gaitlab.toml"), "{line}");
+    }
+}
+

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 
+use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_writable_dir, write_json};
 use super::progress::bar;
 use super::train::{budget, Walks};
@@ -96,7 +97,11 @@ pub struct OptimizersOptions {
 }
 
 /// Runs the comparison and writes its files; returns the report.
+///
+/// Ctrl-C stops it after the iteration in flight: the runs completed so far are written (the
+/// report says `interrupted`), and it fails with [`Interrupted`].
 pub fn optimizers(o: &OptimizersOptions) -> Result<ComparisonReport> {
+    let flag = interrupt_flag()?;
     let mut spec = o.preset.spec();
     if let Some(r) = o.runs {
         if r == 0 {
@@ -131,10 +136,23 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<ComparisonReport> {
         pb.set_message(format!("{} run {}", k.name(), r + 1));
         pb.inc(if r == 0 && k == kinds[0] { 0 } else { 1 });
     };
-    let report = compare_optimizers(&cost, &kinds, spec.budget, spec.runs, o.seed, &progress)?;
+    let stop = || flag.load(std::sync::atomic::Ordering::Relaxed);
+    let report = compare_optimizers(&cost, &kinds, spec.budget, spec.runs, o.seed, &progress, &stop)?;
     pb.finish_and_clear();
+    if let Some(e) = cost.failure() {
+        bail!("the optimiser comparison stopped: {e}");
+    }
     write_outputs(&report, &o.out, o.sink.clone())?;
     print_report(&report);
+    if report.interrupted {
+        let done: usize = report.summaries.iter().map(|s| s.best_costs.len()).sum();
+        return Err(Interrupted(format!(
+            "{done} of {} optimiser runs completed; {} holds them and says `interrupted`",
+            spec.runs * kinds.len(),
+            o.out.join("report.json").display()
+        ))
+        .into());
+    }
     Ok(report)
 }
 

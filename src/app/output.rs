@@ -1,6 +1,5 @@
 //! Output files: checked for writability before any work starts, written whole.
 
-use std::fs::OpenOptions;
 use std::path::Path;
 
 use anyhow::{Context, Result};
@@ -11,16 +10,7 @@ use crate::sim::EpisodeMetrics;
 /// Fails (naming the path) unless `path` can be created or written. Runs before any simulation,
 /// so a typo in an output path costs nothing. An existing file is left as it is.
 pub fn check_writable(path: &Path) -> Result<()> {
-    let existed = path.exists();
-    OpenOptions::new()
-        .append(true)
-        .create(true)
-        .open(path)
-        .with_context(|| format!("cannot write output file `{}`", path.display()))?;
-    if !existed {
-        std::fs::remove_file(path).ok();
-    }
-    Ok(())
+    crate::writable::check_writable(path).with_context(|| format!("cannot write output file `{}`", path.display()))
 }
 
 /// Fails (naming the folder) unless `dir` exists or can be created and is writable.
@@ -45,7 +35,9 @@ pub fn metrics_markdown(episodes: &[&EpisodeMetrics]) -> String {
             None => "no".into(),
         }),
         ("route completed", |m| if m.route_completed { "yes".into() } else { "no".into() }),
-        ("simulated time (s)", |m| format!("{:.2}", m.sim_time_s)),
+        ("simulated time (s)", |m| {
+            format!("{:.2}{}", m.sim_time_s, if m.interrupted { " (interrupted)" } else { "" })
+        }),
         ("footsteps completed", |m| format!("{}/{}", m.footsteps_completed, m.footsteps_planned)),
         ("RMS leg joint error (rad)", |m| format!("{:.4}", m.rms_leg_error_rad)),
         ("RMS joint error, all (rad)", |m| format!("{:.4}", m.rms_joint_error_overall_rad)),

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use super::compare::CONTESTANTS;
 use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
+use super::interrupt::Interrupted;
 use super::optimizers::{optimizers, OptimizersOptions, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
 use super::progress::bar;
@@ -86,8 +87,13 @@ enum View {
 }
 
 /// `gaitlab reproduce`: runs everything, writes `out`, returns what was found.
+///
+/// Ctrl-C stops it as a whole: the optimiser run or episode in flight ends, the files written
+/// so far are finished and say `interrupted`, `report.md` says what is missing (no claim is
+/// checked, no figure drawn), nothing more runs, and it fails with [`Interrupted`].
 pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
     let start = Instant::now();
+    super::interrupt::interrupt_flag()?;
     check_writable_dir(&o.out)?;
     let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
     if let Some(sink) = &live {
@@ -100,9 +106,21 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
         out: o.out.clone(),
         seed: o.seed,
         sink: live.clone(),
-    })?;
+    })
+    .map_err(|e| interrupted_report(&o.out, e, "during the optimiser comparison (Figs. 7–8); no episode ran"))?;
     println!("\n== ANFFOPID vs MCIWO-NN on the three terrains (Figs. 9–16) ==");
     let (walks, episodes) = run_walks(&o.out, live.as_ref())?;
+    if episodes.iter().any(|m| m.interrupted) {
+        write_json(&o.out.join("metrics.json"), &episodes)?;
+        write_file(&o.out.join("metrics.csv"), &metrics_csv(&episodes))?;
+        let what = format!(
+            "during the episodes: {} of {} ran, the last one cut short (`metrics.json` says `interrupted`)",
+            episodes.len(),
+            TERRAINS.len() * CONTESTANTS.len()
+        );
+        let e = Interrupted(format!("`reproduce` stopped {what}"));
+        return Err(interrupted_report(&o.out, e.into(), &what));
+    }
     draw_figures(&o.out, &report, &walks)?;
     let claims = check_claims(&report, &episodes);
     write_json(&o.out.join("metrics.json"), &episodes)?;
@@ -128,6 +146,9 @@ fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeM
         let mut rec = open_recording(&sink, &format!("reproduce {name}"), &model, &terrain, &CONTESTANTS)?;
         let mut runs = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
+            if episodes.iter().any(|m: &EpisodeMetrics| m.interrupted) {
+                break;
+            }
             let mut trace = Trace::new(&model, RECORD_EVERY)?;
             let m = episode(
                 &model,
@@ -136,7 +157,7 @@ fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeM
                 kind,
                 x,
                 &EpisodeConfig::default(),
-                0,
+                None,
                 Some(&mut rec),
                 true,
                 Some(&mut trace),
@@ -146,8 +167,27 @@ fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeM
         }
         rec.finish()?;
         walks.push(Walk { terrain, plan, runs });
+        if episodes.iter().any(|m| m.interrupted) {
+            break;
+        }
     }
     Ok((walks, episodes))
+}
+
+/// For an [`Interrupted`] error `e`, writes a `report.md` into `dir` that says the run was
+/// interrupted `when` and checks no claim; returns `e` either way.
+fn interrupted_report(dir: &Path, e: anyhow::Error, when: &str) -> anyhow::Error {
+    if !e.is::<Interrupted>() {
+        return e;
+    }
+    let text = format!(
+        "# gaitlab reproduce — INTERRUPTED\n\nThis run was interrupted (Ctrl-C) {when}. No claim was checked and \
+         no figure drawn; the files in this folder are what had been written, complete as far as they go.\n"
+    );
+    match write_file(&dir.join("report.md"), &text) {
+        Ok(()) => e,
+        Err(w) => w.context(e.to_string()),
+    }
 }
 
 /// Writes Figs. 7–16 into `dir`.
@@ -424,7 +464,8 @@ mod tests {
         let header = MetricsHeader {
             controller: controller.into(),
             terrain: terrain.into(),
-            seed: 0,
+            seed: None,
+            interrupted: false,
             dt: 1e-3,
             fall_reason: None,
             diverged: false,

@@ -5,13 +5,14 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 
 use super::inputs::{build_controller, controller_kind, controller_params, duration, load_model, load_terrain};
+use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
 use crate::control::params::ControllerKind;
 use crate::control::NUM_LEG_JOINTS;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
 use crate::model::Model;
-use crate::record::{install_interrupt_flag, EpisodeObserver, Recorder, Sink};
+use crate::record::{EpisodeObserver, Recorder, Sink};
 use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics, Observer};
 use crate::terrain::Terrain;
 
@@ -26,8 +27,8 @@ pub struct SimulateOptions {
     pub weights: Option<PathBuf>,
     /// Simulated seconds (default: the whole plan).
     pub duration: Option<f64>,
-    /// Initial-pose perturbation seed (0 = none).
-    pub seed: u64,
+    /// Initial-pose perturbation seed (`None`: the plan's exact pose).
+    pub seed: Option<u64>,
     /// Metrics JSON output.
     pub metrics: Option<PathBuf>,
     /// Recording output.
@@ -87,7 +88,8 @@ fn log_world(rec: &Recorder, terrain: &Terrain) -> Result<()> {
 }
 
 /// Runs one episode, optionally recorded under `rec`, with a progress bar, and fed to `extra`
-/// (e.g. the figures' trace).
+/// (e.g. the figures' trace). Ctrl-C ends it early, with [`EpisodeMetrics::interrupted`] set:
+/// the caller finishes its files and stops.
 #[allow(clippy::too_many_arguments)]
 pub fn episode(
     model: &Model,
@@ -96,13 +98,13 @@ pub fn episode(
     kind: ControllerKind,
     params: &[f64],
     config: &EpisodeConfig,
-    seed: u64,
+    seed: Option<u64>,
     rec: Option<&mut Recorder>,
     show_progress: bool,
     extra: Option<&mut dyn Observer>,
 ) -> Result<EpisodeMetrics> {
     let mut controller = build_controller(model, kind, params)?;
-    let stop = install_interrupt_flag()?;
+    let stop = interrupt_flag()?;
     let steps = (config.duration.unwrap_or(gait.duration()) / config.dt).round() as u64;
     let progress =
         show_progress.then(|| EpisodeProgress(bar(steps, &format!("{} {}", kind.name(), terrain.name), "steps")));
@@ -112,8 +114,7 @@ pub fn episode(
     };
     let metrics = {
         let mut obs = (&mut recorder, (progress, extra));
-        let m = run_episode(model, terrain, gait, controller.as_mut(), config, seed, Some(&mut obs), Some(&stop))
-            .map_err(anyhow::Error::msg)?;
+        let m = run_episode(model, terrain, gait, controller.as_mut(), config, seed, Some(&mut obs), Some(&stop))?;
         if let Some(p) = &(obs.1).0 {
             p.0.finish_and_clear();
         }
@@ -125,8 +126,10 @@ pub fn episode(
     Ok(metrics)
 }
 
-/// `gaitlab simulate`.
+/// `gaitlab simulate`. Ctrl-C: the recording and metrics of the part that ran are written
+/// (the metrics say `interrupted`), then it fails with [`Interrupted`].
 pub fn simulate(o: &SimulateOptions) -> Result<()> {
+    interrupt_flag()?;
     let kind = controller_kind(&o.controller)?;
     if let Some(d) = o.duration {
         duration("--duration", d)?;
@@ -141,7 +144,8 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     if let Some(sink) = &o.sink {
         sink.check()?;
     }
-    let name = format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed);
+    let seed = o.seed.map_or("unperturbed".to_string(), |s| format!("seed {s}"));
+    let name = format!("simulate {} {} {seed}", kind.name(), terrain.name);
     let mut rec = o.sink.as_ref().map(|s| open_recording(s, &name, &model, &terrain, &[kind])).transpose()?;
     let config = EpisodeConfig { duration: o.duration, ..Default::default() };
     let m = episode(&model, &terrain, &gait, kind, &params, &config, o.seed, rec.as_mut(), true, None)?;
@@ -155,6 +159,9 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     }
     if let Some(Sink::File(p)) = &o.sink {
         println!("recording written to {} (open it with `rerun {}`)", p.display(), p.display());
+    }
+    if m.interrupted {
+        return Err(Interrupted(format!("the episode was cut at {:.2} s simulated; its files cover that part", m.sim_time_s)).into());
     }
     Ok(())
 }

@@ -5,13 +5,14 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 
 use super::inputs::{controller_kind, duration, load_model, load_terrain};
+use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::check_writable;
 use super::progress::bar;
 use super::simulate::plan_for;
 use crate::control::params::{ControllerKind, ParamFile, Provenance};
 use crate::gait::GaitPlan;
 use crate::model::Model;
-use crate::optim::{run, Bounds, Budget, OptimizerKind};
+use crate::optim::{run_until, Bounds, Budget, OptimizerKind};
 use crate::sim::EpisodeConfig;
 use crate::terrain::Terrain;
 use crate::train::TrainingCost;
@@ -68,12 +69,12 @@ impl Walks {
 
     /// The cost of `kind` over these walks.
     pub fn cost(&self, kind: ControllerKind, duration: Option<f64>) -> TrainingCost<'_> {
-        TrainingCost {
-            model: &self.model,
-            walks: self.walks.iter().map(|(t, p)| (t, p)).collect(),
+        TrainingCost::new(
+            &self.model,
+            self.walks.iter().map(|(t, p)| (t, p)).collect(),
             kind,
-            config: EpisodeConfig { duration, ..Default::default() },
-        }
+            EpisodeConfig { duration, ..Default::default() },
+        )
     }
 }
 
@@ -85,8 +86,14 @@ pub fn budget(population: usize, iterations: usize) -> Result<Budget> {
     Ok(Budget { population, iterations })
 }
 
-/// `gaitlab train`.
+/// The version of the code: the crate version and the git commit it was built from
+/// (`-dirty` when the tree had uncommitted changes), recorded in every weights file.
+pub const CODE_VERSION: &str = concat!("gaitlab ", env!("CARGO_PKG_VERSION"), " (git ", env!("GAITLAB_GIT_COMMIT"), ")");
+
+/// `gaitlab train`. Ctrl-C stops it after the iteration in flight: the best weights so far
+/// are written with `interrupted` in their provenance, and it fails with [`Interrupted`].
 pub fn train(o: &TrainOptions) -> Result<()> {
+    let stop = interrupt_flag()?;
     let kind = controller_kind(&o.controller)?;
     let optimizer: OptimizerKind = o.optimizer.parse()?;
     let budget = budget(o.population, o.iterations)?;
@@ -104,31 +111,52 @@ pub fn train(o: &TrainOptions) -> Result<()> {
         pb.set_message(format!("best {best:.4}"));
     };
     let objective = |x: &[f64]| cost.cost(x);
-    let res = run(optimizer, &objective, &bounds, budget, o.seed, Some(&progress))?;
+    let stop_if = || stop.load(std::sync::atomic::Ordering::Relaxed) || cost.failed();
+    let res = run_until(optimizer, &objective, &bounds, budget, o.seed, Some(&progress), &stop_if)?;
     pb.finish_and_clear();
-    let episodes = cost.episodes(&res.best_x).map_err(anyhow::Error::msg)?;
+    if let Some(e) = cost.failure() {
+        bail!("training stopped: {e}");
+    }
+    let done = res.best_per_iteration.len();
+    // An interrupted run simulates nothing more: its weights are not re-checked for falls.
+    let episodes = if res.stopped { Vec::new() } else { cost.episodes(&res.best_x)? };
+    let mut extra: std::collections::BTreeMap<String, serde_json::Value> = [
+        ("population".to_string(), serde_json::json!(budget.population)),
+        ("iterations".to_string(), serde_json::json!(budget.iterations)),
+        (
+            "terrains".to_string(),
+            serde_json::json!(walks.walks.iter().map(|(t, _)| t.name.clone()).collect::<Vec<_>>()),
+        ),
+    ]
+    .into_iter()
+    .collect();
+    if res.stopped {
+        extra.insert("interrupted".into(), serde_json::json!(true));
+        extra.insert("iterations_completed".into(), serde_json::json!(done));
+    } else {
+        extra.insert("falls".into(), serde_json::json!(episodes.iter().filter(|m| m.fell).count()));
+    }
     let provenance = Provenance {
         optimiser: Some(optimizer.name().to_string()),
         seed: Some(o.seed),
         budget: Some((budget.population * budget.iterations) as u64),
         cost: Some(res.best_cost),
-        code_version: Some(concat!("gaitlab ", env!("CARGO_PKG_VERSION")).to_string()),
+        code_version: Some(CODE_VERSION.to_string()),
         command: Some(o.command.clone()),
-        extra: [
-            ("population".to_string(), serde_json::json!(budget.population)),
-            ("iterations".to_string(), serde_json::json!(budget.iterations)),
-            (
-                "terrains".to_string(),
-                serde_json::json!(walks.walks.iter().map(|(t, _)| t.name.clone()).collect::<Vec<_>>()),
-            ),
-            ("falls".to_string(), serde_json::json!(episodes.iter().filter(|m| m.fell).count())),
-        ]
-        .into_iter()
-        .collect(),
+        extra,
     };
     ParamFile { controller: kind, values: res.best_x, provenance }
         .save(&o.out)
         .with_context(|| format!("saving {}", o.out.display()))?;
+    if res.stopped {
+        return Err(Interrupted(format!(
+            "training stopped after {done} of {} iterations; the best weights so far (cost {:.4}) are in {}, marked interrupted",
+            budget.iterations,
+            res.best_cost,
+            o.out.display()
+        ))
+        .into());
+    }
     println!(
         "best cost {:.4} after {} evaluations; weights written to {}",
         res.best_cost,

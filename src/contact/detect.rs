@@ -7,6 +7,7 @@ use parry3d_f64::query::details::contact_manifold_cuboid_cuboid;
 use parry3d_f64::query::{self, ContactManifold};
 use parry3d_f64::shape::{Cuboid, Shape, SharedShape};
 
+use super::error::ContactError;
 use super::force::{friction_force, normal_force, ContactParams};
 use crate::terrain::Terrain;
 
@@ -80,7 +81,7 @@ impl ContactGeometry {
     ///
     /// Feet must be cuboids (a sole plate), so that each foot–box pair yields a face–face
     /// manifold of up to four points.
-    pub fn new(terrain: &Terrain, bodies: Vec<ContactBody>) -> Result<Self, String> {
+    pub fn new(terrain: &Terrain, bodies: Vec<ContactBody>) -> Result<Self, ContactError> {
         let boxes = terrain
             .boxes
             .iter()
@@ -96,7 +97,7 @@ impl ContactGeometry {
         for (i, b) in bodies.iter().enumerate() {
             if b.is_foot {
                 if b.shape.as_cuboid().is_none() {
-                    return Err(format!("foot body on link {} is not a box", b.link));
+                    return Err(ContactError::FootNotABox { link: b.link });
                 }
                 feet.push(i);
             }

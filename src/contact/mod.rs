@@ -12,7 +12,9 @@
 //! [`ContactManifold`]: parry3d_f64::query::ContactManifold
 
 pub mod detect;
+mod error;
 pub mod force;
 
 pub use detect::{ContactBody, ContactGeometry, ContactPoint, ContactState};
+pub use error::ContactError;
 pub use force::ContactParams;

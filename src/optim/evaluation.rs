@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::{Budget, Objective, Progress, RunResult};
+use super::{Budget, Objective, Progress, RunResult, Stop};
 
 /// Maps a non-finite cost (NaN, ±inf) to `+inf` so that it never wins a comparison.
 pub(crate) fn sanitize(cost: f64) -> f64 {
@@ -18,6 +18,8 @@ pub(crate) fn sanitize(cost: f64) -> f64 {
 pub(crate) struct Tracker<'a> {
     objective: &'a Objective<'a>,
     progress: Option<&'a Progress<'a>>,
+    stop: &'a Stop<'a>,
+    stopped: bool,
     best_x: Vec<f64>,
     best_cost: f64,
     best_per_iteration: Vec<f64>,
@@ -26,10 +28,17 @@ pub(crate) struct Tracker<'a> {
 
 impl<'a> Tracker<'a> {
     /// An empty record sized for `budget`.
-    pub(crate) fn new(objective: &'a Objective<'a>, progress: Option<&'a Progress<'a>>, budget: Budget) -> Self {
+    pub(crate) fn new(
+        objective: &'a Objective<'a>,
+        progress: Option<&'a Progress<'a>>,
+        budget: Budget,
+        stop: &'a Stop<'a>,
+    ) -> Self {
         Tracker {
             objective,
             progress,
+            stop,
+            stopped: false,
             best_x: Vec::new(),
             best_cost: f64::INFINITY,
             best_per_iteration: Vec::with_capacity(budget.iterations),
@@ -59,6 +68,13 @@ impl<'a> Tracker<'a> {
         costs
     }
 
+    /// Whether the run must end before its next batch: asks the stop predicate (never before
+    /// the first batch, so a stopped run still has a best point); once true, stays true.
+    pub(crate) fn stopped(&mut self) -> bool {
+        self.stopped = self.stopped || (!self.best_x.is_empty() && (self.stop)());
+        self.stopped
+    }
+
     /// The best point evaluated so far (empty before the first batch).
     pub(crate) fn best_x(&self) -> &[f64] {
         &self.best_x
@@ -76,6 +92,7 @@ impl<'a> Tracker<'a> {
             best_cost: self.best_cost,
             best_per_iteration: self.best_per_iteration,
             evaluations: self.evaluations,
+            stopped: self.stopped,
         }
     }
 }
@@ -87,7 +104,7 @@ mod tests {
     #[test]
     fn non_finite_costs_become_infinite_and_never_win() {
         let objective = |x: &[f64]| if x[0] < 0.0 { f64::NAN } else { x[0] };
-        let mut tracker = Tracker::new(&objective, None, Budget { population: 3, iterations: 1 });
+        let mut tracker = Tracker::new(&objective, None, Budget { population: 3, iterations: 1 }, &|| false);
         let costs = tracker.evaluate(&[vec![-1.0], vec![2.0], vec![1.0]]);
         assert_eq!(costs, vec![f64::INFINITY, 2.0, 1.0]);
         assert_eq!(tracker.best_cost(), 1.0);
@@ -97,7 +114,7 @@ mod tests {
     #[test]
     fn all_infinite_batch_still_has_a_best_point() {
         let objective = |_: &[f64]| f64::INFINITY;
-        let mut tracker = Tracker::new(&objective, None, Budget { population: 2, iterations: 1 });
+        let mut tracker = Tracker::new(&objective, None, Budget { population: 2, iterations: 1 }, &|| false);
         tracker.evaluate(&[vec![5.0], vec![6.0]]);
         assert_eq!(tracker.best_x(), &[5.0]);
     }

@@ -93,6 +93,9 @@ pub(crate) fn run(tracker: &mut Tracker, bounds: &Bounds, budget: Budget, rng: &
     let mut population = bounds.sample_population(n, rng);
     let mut costs = tracker.evaluate(&population);
     for _ in 1..budget.iterations {
+        if tracker.stopped() {
+            break;
+        }
         let mut children = Vec::with_capacity(n + 1);
         while children.len() < n {
             let a = tournament(&costs, rng);

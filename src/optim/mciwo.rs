@@ -102,6 +102,9 @@ pub(crate) fn run(tracker: &mut Tracker, bounds: &Bounds, budget: Budget, rng: &
     let mut map = LogisticMap::new(rng.random::<f64>());
     let t_max = budget.iterations - 1;
     for t in 1..budget.iterations {
+        if tracker.stopped() {
+            break;
+        }
         let sigma_t = sigma(t, t_max);
         let mut seeds = Vec::with_capacity(n);
         for (weed, count) in colony.iter().zip(seed_counts(&costs, n)) {

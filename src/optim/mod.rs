@@ -19,6 +19,10 @@
 //! - **Non-finite costs** (NaN, ±inf) count as `+inf`: such a point is never preferred to a finite
 //!   one, and NaN cannot poison comparisons. [`RunResult::evaluations`] stores the sanitised cost.
 //! - **Bounds.** Every evaluated point lies inside the bounds (each algorithm clamps).
+//! - **Stopping early.** [`run_until`] asks a stop predicate before each iteration after the
+//!   first; once it says stop, nothing more is evaluated and the result (best so far, the
+//!   iterations that ran) says [`RunResult::stopped`]. Ctrl-C and a systemic error in the
+//!   objective (a bad terrain) use it.
 //! - Nothing is tuned per problem: every algorithm uses the fixed constants documented in its file.
 
 pub mod benchmark;
@@ -253,8 +257,12 @@ pub struct RunResult {
     pub best_cost: f64,
     /// Best-so-far cost after each iteration (length = `Budget::iterations`, non-increasing).
     pub best_per_iteration: Vec<f64>,
-    /// Every evaluation's sanitised cost, in evaluation order (length = population × iterations).
+    /// Every evaluation's sanitised cost, in evaluation order (length = population × iterations
+    /// unless stopped early).
     pub evaluations: Vec<f64>,
+    /// Whether the stop predicate ended the run before its budget was spent.
+    #[serde(default)]
+    pub stopped: bool,
 }
 
 /// The objective: maps a point to a cost to minimise; called from several threads at once.
@@ -262,6 +270,9 @@ pub type Objective<'a> = dyn Fn(&[f64]) -> f64 + Sync + 'a;
 
 /// Observer called after each iteration with (iteration index from 0, best-so-far cost).
 pub type Progress<'a> = dyn Fn(usize, f64) + Sync + 'a;
+
+/// Asked before every iteration after the first: `true` ends the run there.
+pub type Stop<'a> = dyn Fn() -> bool + Sync + 'a;
 
 /// Minimises `objective` over `bounds` with the optimiser `kind`, using exactly
 /// `budget.population × budget.iterations` evaluations and the random stream of `seed`.
@@ -273,10 +284,24 @@ pub fn run(
     seed: u64,
     progress: Option<&Progress>,
 ) -> Result<RunResult, OptimError> {
+    run_until(kind, objective, bounds, budget, seed, progress, &|| false)
+}
+
+/// [`run`], ended early (after the iteration in flight, never before the first) once `stop`
+/// returns `true`; the evaluations made are exactly those of [`run`]'s first iterations.
+pub fn run_until(
+    kind: OptimizerKind,
+    objective: &Objective,
+    bounds: &Bounds,
+    budget: Budget,
+    seed: u64,
+    progress: Option<&Progress>,
+    stop: &Stop,
+) -> Result<RunResult, OptimError> {
     bounds.validate()?;
     budget.evaluations()?;
     let mut rng = OptimRng::seed_from_u64(seed);
-    let mut tracker = evaluation::Tracker::new(objective, progress, budget);
+    let mut tracker = evaluation::Tracker::new(objective, progress, budget, stop);
     match kind {
         OptimizerKind::Isma => sma::run(sma::PRule::Isma, &mut tracker, bounds, budget, &mut rng),
         OptimizerKind::Sma => sma::run(sma::PRule::Sma, &mut tracker, bounds, budget, &mut rng),
@@ -319,6 +344,24 @@ mod tests {
         assert_eq!(Budget { population: 0, iterations: 4 }.evaluations(), Err(OptimError::ZeroPopulation));
         assert_eq!(Budget { population: 3, iterations: 0 }.evaluations(), Err(OptimError::ZeroIterations));
         assert!(Budget { population: usize::MAX, iterations: 2 }.evaluations().is_err());
+    }
+
+    #[test]
+    fn a_stopped_run_keeps_the_iterations_that_ran_and_their_best() {
+        let bounds = Bounds::uniform(3, -1.0, 1.0).unwrap();
+        let budget = Budget { population: 5, iterations: 8 };
+        let objective = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+        for kind in OptimizerKind::ALL {
+            let full = run(kind, &objective, &bounds, budget, 4, None).unwrap();
+            let calls = std::sync::atomic::AtomicUsize::new(0);
+            // Says stop from its third question on: iterations 0, 1, 2 run.
+            let stop = || calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst) >= 2;
+            let part = run_until(kind, &objective, &bounds, budget, 4, None, &stop).unwrap();
+            assert!(part.stopped && !full.stopped, "{kind}");
+            assert_eq!(part.best_per_iteration, full.best_per_iteration[..3], "{kind}");
+            assert_eq!(part.evaluations, full.evaluations[..15], "{kind}");
+            assert_eq!(part.best_cost, part.best_per_iteration[2], "{kind}");
+        }
     }
 
     #[test]

@@ -43,6 +43,9 @@ pub(crate) fn run(tracker: &mut Tracker, bounds: &Bounds, budget: Budget, rng: &
     let mut pbest_cost = tracker.evaluate(&x);
     let mut pbest = x.clone();
     for t in 1..budget.iterations {
+        if tracker.stopped() {
+            break;
+        }
         let w = inertia(t, budget.iterations);
         let gbest = tracker.best_x().to_vec();
         for i in 0..n {

@@ -34,7 +34,6 @@ mod blueprint;
 mod chunks;
 mod episode;
 mod error;
-mod interrupt;
 mod observer;
 mod outbox;
 pub mod paths;
@@ -48,7 +47,6 @@ pub mod style;
 
 pub use episode::EpisodeRecorder;
 pub use error::{RecordError, Result};
-pub use interrupt::install_interrupt_flag;
 pub use observer::{link_shapes, EpisodeObserver};
 pub use read_back::{read_back, ReadBack};
 pub use recorder::{Recorder, DEFAULT_FLUSH_INTERVAL, TORQUE_BINS};

@@ -1,6 +1,5 @@
 //! The recording stream of one run: sink setup, static scene, optimiser results.
 
-use std::fs::OpenOptions;
 use std::path::Path;
 
 use nalgebra::Vector3;
@@ -49,8 +48,9 @@ impl Recorder {
     ///
     /// `application_id` may contain letters, digits, `_`, `-`, space, `[]`, `:`. A fixed
     /// `recording_id` lets separate files of one experiment merge in the viewer. Files get no
-    /// wall-clock data (no `log_time`, fixed start time) and renumbered ids, so they are
-    /// byte-reproducible.
+    /// wall-clock data (no `log_time`, fixed start time) and renumbered ids, so the same inputs
+    /// give the same content (`rerun rrd compare`); the bytes still differ where the SDK's
+    /// blueprint ids and footer index order do.
     pub fn new(sink: Sink, application_id: &str, recording_id: &str) -> Result<Self> {
         let app_id = rerun::ApplicationId::try_from(application_id.to_owned())
             .map_err(|err| RecordError::Rerun(format!("invalid application id {application_id:?}: {err}")))?;
@@ -76,23 +76,6 @@ impl Recorder {
         let (worker, out) = Worker::spawn(rec, stable_ids)?;
         send_static(&out, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
         Ok(Self { worker, out, optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
-    }
-
-    /// Checks that `path` can be created and written, without leaving a file behind if it
-    /// did not exist. Call it before a long run that records only at the end.
-    pub fn check_writable(path: &Path) -> Result<()> {
-        let existed = path.exists();
-        OpenOptions::new()
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(path)
-            .map_err(|err| RecordError::NotWritable { path: path.to_owned(), source: err })?;
-        if !existed {
-            std::fs::remove_file(path)
-                .map_err(|err| RecordError::NotWritable { path: path.to_owned(), source: err })?;
-        }
-        Ok(())
     }
 
     /// Changes how often (simulated seconds) episodes opened afterwards send their buffers.

@@ -7,7 +7,6 @@ use std::time::Duration;
 use rerun::external::re_uri::RedapUri;
 
 use super::error::{RecordError, Result};
-use super::recorder::Recorder;
 
 /// The viewer address `--connect` uses without a URL (the SDK's default).
 pub const DEFAULT_VIEWER_URL: &str = "rerun+http://127.0.0.1:9876/proxy";
@@ -19,7 +18,9 @@ const CONNECT_TIMEOUT: Duration = Duration::from_secs(2);
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Sink {
     /// A `.rrd` file, created eagerly (so an unwritable path fails before anything runs) and
-    /// written with deterministic ids (same inputs → same bytes).
+    /// written with deterministic ids, so the same inputs give the same content (`rerun rrd
+    /// compare`); not always the same bytes (the SDK's footer index order and blueprint ids
+    /// vary).
     File(PathBuf),
     /// Spawn a Rerun viewer from `PATH` and stream to it.
     Spawn,
@@ -36,7 +37,8 @@ impl Sink {
     /// final flush waits for it forever.
     pub fn check(&self) -> Result<()> {
         match self {
-            Sink::File(path) => Recorder::check_writable(path),
+            Sink::File(path) => crate::writable::check_writable(path)
+                .map_err(|source| RecordError::NotWritable { path: path.clone(), source }),
             Sink::Spawn => on_path("rerun").then_some(()).ok_or_else(|| {
                 RecordError::Viewer("--spawn needs the `rerun` viewer on PATH (pip install rerun-sdk==0.36.3)".into())
             }),

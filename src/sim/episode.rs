@@ -6,6 +6,7 @@ use nalgebra::{DVector, Isometry3, Vector2, Vector3};
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+use super::error::SimError;
 use super::fall::{FallCriteria, FallReason};
 use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader};
 use super::plant::{base_tilt, Plant, SimState, FEET};
@@ -29,9 +30,27 @@ pub struct EpisodeConfig {
     pub contact: ContactParams,
     /// Fall thresholds.
     pub fall: FallCriteria,
-    /// Half-width (rad) of the uniform noise added to every joint of the initial pose when the
-    /// seed is non-zero.
+    /// Half-width (rad) of the uniform noise added to every joint of the initial pose when a
+    /// seed is given (see [`run_episode`]).
     pub perturbation: f64,
+}
+
+impl EpisodeConfig {
+    /// Checks the settings' domains: a finite positive `dt`, a finite non-negative duration
+    /// and perturbation.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |what: &str, x: f64| SimError::Config(format!("{what} = {x}"));
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(bad("dt", self.dt));
+        }
+        if let Some(d) = self.duration.filter(|d| !(d.is_finite() && *d >= 0.0)) {
+            return Err(bad("duration", d));
+        }
+        if !(self.perturbation.is_finite() && self.perturbation >= 0.0) {
+            return Err(bad("perturbation", self.perturbation));
+        }
+        Ok(())
+    }
 }
 
 impl Default for EpisodeConfig {
@@ -103,8 +122,10 @@ struct FootPhase {
 
 /// Runs one episode and returns its metrics.
 ///
-/// `seed` perturbs the initial pose (0 = none). `stop`, when set by another thread (Ctrl-C),
-/// ends the episode early, reported as completed steps so far. The controller is reset first.
+/// `seed`, when given, perturbs the initial pose (uniform noise of `config.perturbation` on
+/// every joint; every seed, 0 included, perturbs); `None` starts from the plan's exact pose.
+/// `stop`, when set by another thread (Ctrl-C), ends the episode early: the metrics cover the
+/// steps taken and say `interrupted`. The controller is reset first.
 #[allow(clippy::too_many_arguments)]
 pub fn run_episode(
     model: &Model,
@@ -112,10 +133,11 @@ pub fn run_episode(
     plan: &GaitPlan,
     controller: &mut dyn Controller,
     config: &EpisodeConfig,
-    seed: u64,
+    seed: Option<u64>,
     mut observer: Option<&mut dyn Observer>,
     stop: Option<&AtomicBool>,
-) -> Result<EpisodeMetrics, String> {
+) -> Result<EpisodeMetrics, SimError> {
+    config.validate()?;
     let mut plant = Plant::new(model, terrain, config.contact, config.dt, &FEET)?;
     let mut state = initial_state(&plant, plan, config, seed);
     let duration = config.duration.unwrap_or(plan.duration());
@@ -135,10 +157,12 @@ pub fn run_episode(
     let mut tau = vec![0.0; nj];
     let mut err = vec![0.0; nj];
     let mut fall = None;
+    let mut interrupted = false;
     let mut data = crate::model::Data::new(model);
 
     for _ in 0..n_steps {
         if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            interrupted = true;
             break;
         }
         let t = state.t;
@@ -206,7 +230,7 @@ pub fn run_episode(
                 schedule: controller.schedule(),
             });
         }
-        fall = detect_fall(&plant, &state, terrain, &config.fall);
+        fall = detect_fall(&mut plant, &state, terrain, &config.fall);
         if fall.is_some() {
             break;
         }
@@ -222,6 +246,7 @@ pub fn run_episode(
         controller: controller.name().to_string(),
         terrain: terrain.name.clone(),
         seed,
+        interrupted,
         dt: config.dt,
         diverged: matches!(fall, Some(FallReason::Diverged { .. })),
         fall_reason: fall,
@@ -230,10 +255,10 @@ pub fn run_episode(
     }))
 }
 
-/// The plan's initial pose, perturbed by `seed`, at rest.
-fn initial_state(plant: &Plant, plan: &GaitPlan, config: &EpisodeConfig, seed: u64) -> SimState {
+/// The plan's initial pose, perturbed by `seed` if given, at rest.
+fn initial_state(plant: &Plant, plan: &GaitPlan, config: &EpisodeConfig, seed: Option<u64>) -> SimState {
     let mut q = DVector::from_row_slice(&plan.initial_q());
-    if seed != 0 {
+    if let Some(seed) = seed {
         let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
         let nb = plant.model().base_nq();
         for qi in q.as_mut_slice()[nb..].iter_mut() {
@@ -263,13 +288,13 @@ fn route_normal(terrain: &Terrain) -> Vector2<f64> {
     Vector2::new(-d.y, d.x)
 }
 
-/// A fall or divergence after the step, if any.
-fn detect_fall(plant: &Plant, state: &SimState, terrain: &Terrain, c: &FallCriteria) -> Option<FallReason> {
+/// A fall or divergence of the state after the step (its configuration, not the step's
+/// start), if any.
+fn detect_fall(plant: &mut Plant, state: &SimState, terrain: &Terrain, c: &FallCriteria) -> Option<FallReason> {
     if !state.q.iter().chain(state.v.iter()).all(|x| x.is_finite()) {
         return Some(FallReason::Diverged { step: state.step });
     }
-    let ground = terrain.height_at(state.q[0], state.q[1]);
-    let height = state.q[2] - if ground.is_finite() { ground } else { 0.0 };
+    let height = state.q[2] - terrain.ground_below(state.q[0], state.q[1]);
     if height < c.min_base_height {
         return Some(FallReason::BaseTooLow { height_m: height });
     }
@@ -277,7 +302,8 @@ fn detect_fall(plant: &Plant, state: &SimState, terrain: &Terrain, c: &FallCrite
     if tilt > c.max_tilt {
         return Some(FallReason::Tilt { angle_rad: tilt });
     }
-    plant.non_foot_touch().map(|l| FallReason::LinkContact { link: plant.model().links[l].name.clone() })
+    let link = plant.non_foot_touch(&state.q)?;
+    Some(FallReason::LinkContact { link: plant.model().links[link].name.clone() })
 }
 
 /// Two observers fed from one episode (e.g. a recorder and a progress bar).
@@ -330,5 +356,98 @@ impl<O: Observer> Observer for Option<O> {
         if let Some(o) = self {
             o.touchdown(t, side, position);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::inputs::{load_model, load_terrain};
+    use crate::control::params::ControllerKind;
+    use crate::gait::{plan, GaitParams, LegGeometry};
+    use std::path::Path;
+
+    fn setup(terrain: &str) -> (Model, Terrain, GaitPlan) {
+        let model = load_model(None).unwrap();
+        let terrain = load_terrain(Path::new(terrain)).unwrap();
+        let gait = plan(&terrain, &GaitParams::default(), &LegGeometry::default()).unwrap();
+        (model, terrain, gait)
+    }
+
+    #[test]
+    fn the_fall_check_looks_at_the_state_after_the_step_not_its_start() {
+        let (model, terrain, gait) = setup("flat");
+        let mut plant = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &FEET).unwrap();
+        let mut q = DVector::from_row_slice(&gait.initial_q());
+        q[2] += 1.0; // high in the air: the step's start touches nothing
+        let mut state = plant.state_at(q);
+        plant.step(&mut state, &[0.0; 18]);
+        // Then the robot is put with its torso origin at the floor: only the link check counts.
+        state.q[2] = 0.02;
+        let only_links = FallCriteria { min_base_height: f64::NEG_INFINITY, max_tilt: f64::INFINITY };
+        let fall = detect_fall(&mut plant, &state, &terrain, &only_links);
+        assert!(matches!(fall, Some(FallReason::LinkContact { .. })), "{fall:?}");
+    }
+
+    #[test]
+    fn off_the_terrain_the_base_height_is_measured_from_its_floor_level_not_zero() {
+        let (model, _, _) = setup("flat");
+        // One raised platform with its top at 0.3 m.
+        let terrain = Terrain::from_toml_str(
+            "name = \"r\"\nfriction = 0.8\n[[boxes]]\ncenter = [0.0, 0.0, 0.2]\nsize = [1.0, 1.0, 0.2]\n\
+             [route]\nstart = [0.0, 0.0]\nend = [0.3, 0.0]\n",
+        )
+        .unwrap();
+        let mut plant = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &FEET).unwrap();
+        let mut q = DVector::zeros(model.nq());
+        q[6] = 1.0; // upright
+        q[0] = 5.0; // far off the platform, 0.38 m up: 0.08 m below its top's 0.12 m limit
+        q[2] = 0.38;
+        let state = plant.state_at(q);
+        let fall = detect_fall(&mut plant, &state, &terrain, &FallCriteria::default());
+        assert!(matches!(fall, Some(FallReason::BaseTooLow { height_m }) if (height_m - 0.08).abs() < 1e-12), "{fall:?}");
+    }
+
+    #[test]
+    fn no_seed_is_the_exact_initial_pose_and_seed_zero_perturbs() {
+        let (model, terrain, gait) = setup("flat");
+        let plant = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &FEET).unwrap();
+        let config = EpisodeConfig::default();
+        let exact = DVector::from_row_slice(&gait.initial_q());
+        assert_eq!(initial_state(&plant, &gait, &config, None).q, exact);
+        let zero = initial_state(&plant, &gait, &config, Some(0)).q;
+        let largest = (zero - &exact).amax();
+        assert!(largest > 0.0 && largest <= config.perturbation, "{largest}");
+    }
+
+    #[test]
+    fn impossible_settings_and_a_missing_foot_are_typed_errors() {
+        let (model, terrain, gait) = setup("flat");
+        let kind = ControllerKind::Pid;
+        let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
+        let mut c = kind.build(&kind.preset(), &effort).unwrap();
+        let config = EpisodeConfig { dt: 0.0, ..Default::default() };
+        let err = run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, None).unwrap_err();
+        assert_eq!(err, SimError::Config("dt = 0".into()));
+        let config = EpisodeConfig { duration: Some(f64::NAN), ..Default::default() };
+        assert!(matches!(run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, None), Err(SimError::Config(_))));
+        let err = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &["l_heel"]).err().unwrap();
+        assert_eq!(err, SimError::MissingFoot { foot: "l_heel".into() });
+        let err = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &["l_thigh"]).err().unwrap();
+        assert!(matches!(err, SimError::FootShape { .. }), "{err}");
+    }
+
+    #[test]
+    fn an_interrupted_episode_says_so() {
+        let (model, terrain, gait) = setup("flat");
+        let kind = ControllerKind::Pid;
+        let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
+        let mut c = kind.build(&kind.preset(), &effort).unwrap();
+        let stop = AtomicBool::new(true);
+        let config = EpisodeConfig { duration: Some(0.1), ..Default::default() };
+        let m = run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, Some(&stop)).unwrap();
+        assert!(m.interrupted && m.sim_steps == 0 && !m.route_completed);
+        let m = run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, None).unwrap();
+        assert!(!m.interrupted && m.sim_steps == 100);
     }
 }

@@ -45,7 +45,11 @@ pub struct FallCriteria {
     /// Minimum torso-origin height above the terrain below it (m). The hip sits ≈ 0.21 m above
     /// the sole when walking; 0.12 m means the legs have folded.
     pub min_base_height: f64,
-    /// Maximum torso tilt from vertical (rad).
+    /// Maximum torso tilt from vertical (rad). 45° by default: the plan keeps the torso
+    /// upright, and at 45° the torso's own centre of mass (0.1 m above the hips) lies 7 cm
+    /// off the hips' vertical, more than the sole's 6.4 cm half-length, which ankle torque
+    /// cannot bring back: the robot is falling. A tighter limit would call recoverable wobbles
+    /// falls; a looser one only simulates the fall for longer before ending the episode.
     pub max_tilt: f64,
 }
 

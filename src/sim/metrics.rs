@@ -11,8 +11,11 @@ pub struct EpisodeMetrics {
     pub controller: String,
     /// Terrain name from its TOML file.
     pub terrain: String,
-    /// Seed of the initial-pose perturbation (0 = none).
-    pub seed: u64,
+    /// Seed of the initial-pose perturbation (`null`: unperturbed).
+    pub seed: Option<u64>,
+    /// Whether Ctrl-C cut the episode short (its other fields cover the part that ran).
+    #[serde(default)]
+    pub interrupted: bool,
     /// Whether the episode ended in a fall.
     pub fell: bool,
     /// Why it fell (absent if it did not).
@@ -31,7 +34,7 @@ pub struct EpisodeMetrics {
     pub peak_torque_nm: f64,
     /// Mean over steps of the 12 leg joints' |τ| (N·m): the paper's "required torque".
     pub mean_abs_leg_torque_nm: f64,
-    /// Root mean square of q_des − q over the episode, per joint (rad), SPEC joint order.
+    /// Root mean square of q_des − q over the episode, per joint (rad), in the model's joint order (`gaitlab model`).
     pub rms_joint_error_rad: Vec<f64>,
     /// Root mean square of q_des − q over the episode and the 12 leg joints (rad).
     pub rms_leg_error_rad: f64,
@@ -139,6 +142,7 @@ impl MetricsAccumulator {
             controller: header.controller,
             terrain: header.terrain,
             seed: header.seed,
+            interrupted: header.interrupted,
             fell: header.fall_reason.is_some(),
             fall_reason: header.fall_reason,
             diverged: header.diverged,
@@ -175,8 +179,10 @@ pub struct MetricsHeader {
     pub controller: String,
     /// Terrain name.
     pub terrain: String,
-    /// Perturbation seed.
-    pub seed: u64,
+    /// Perturbation seed (`None`: unperturbed).
+    pub seed: Option<u64>,
+    /// Whether the episode was interrupted.
+    pub interrupted: bool,
     /// Time step (s).
     pub dt: f64,
     /// Why the episode fell, if it did.

@@ -3,7 +3,10 @@
 use nalgebra::{DVector, Isometry3, Vector3};
 use parry3d_f64::shape::SharedShape;
 
-use crate::algorithm::{aba_after_kinematics, forward_kinematics_velocity, integrate, point_velocity};
+use super::error::SimError;
+use crate::algorithm::{
+    aba_after_kinematics, forward_kinematics, forward_kinematics_velocity, integrate, point_velocity,
+};
 use crate::contact::{ContactBody, ContactGeometry, ContactParams, ContactPoint, ContactState};
 use crate::model::{Data, Model, Shape};
 use crate::spatial::Force;
@@ -35,6 +38,9 @@ pub struct SimState {
 pub struct Plant<'m> {
     model: &'m Model,
     data: Data,
+    /// Link placements of the state after the last step, for the fall check (kept apart from
+    /// `data`, whose placements are the step's start, as [`Plant::link_poses`] promises).
+    after: Data,
     geometry: ContactGeometry,
     params: ContactParams,
     friction: f64,
@@ -53,11 +59,12 @@ impl<'m> Plant<'m> {
         params: ContactParams,
         dt: f64,
         feet: &[&str],
-    ) -> Result<Self, String> {
+    ) -> Result<Self, SimError> {
         let bodies = contact_bodies(model, feet)?;
         Ok(Self {
             model,
             data: Data::new(model),
+            after: Data::new(model),
             geometry: ContactGeometry::new(terrain, bodies)?,
             params,
             friction: terrain.friction,
@@ -98,9 +105,11 @@ impl<'m> Plant<'m> {
         &self.contacts
     }
 
-    /// The first non-foot link touching the terrain at the last step's start, if any.
-    pub fn non_foot_touch(&self) -> Option<usize> {
-        self.geometry.non_foot_touch(&self.data.omi)
+    /// The first non-foot link touching the terrain at configuration `q` (the state after the
+    /// last step, when checking for a fall), if any.
+    pub fn non_foot_touch(&mut self, q: &DVector<f64>) -> Option<usize> {
+        forward_kinematics(self.model, &mut self.after, q);
+        self.geometry.non_foot_touch(&self.after.omi)
     }
 
     /// One step with joint torques `tau_joints` (length `njoints`).
@@ -133,7 +142,7 @@ impl<'m> Plant<'m> {
 /// The robot's collision bodies for contact: first the feet's soles in `feet` order (so that a
 /// [`ContactPoint::foot`] index is an index into `feet`), one box each, then every other
 /// link's shapes.
-fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, String> {
+fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, SimError> {
     let parry = |s: &Shape| match *s {
         Shape::Cuboid { half_extents: h } => SharedShape::cuboid(h.x, h.y, h.z),
         Shape::Cylinder { half_height, radius } => SharedShape::cylinder(half_height, radius),
@@ -141,12 +150,15 @@ fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, Stri
     };
     let mut bodies = Vec::new();
     for &foot in feet {
-        let link = model.link_index(foot).ok_or_else(|| format!("the model has no link `{foot}`"))?;
+        let link = model.link_index(foot).ok_or_else(|| SimError::MissingFoot { foot: foot.to_string() })?;
         match model.links[link].shapes.as_slice() {
             [s] if matches!(s.shape, Shape::Cuboid { .. }) => {
                 bodies.push(ContactBody { link, local: s.placement, shape: parry(&s.shape), is_foot: true })
             }
-            _ => return Err(format!("link `{foot}` needs exactly one collision box (its sole)")),
+            shapes => {
+                let boxes = shapes.iter().filter(|s| matches!(s.shape, Shape::Cuboid { .. })).count();
+                return Err(SimError::FootShape { foot: foot.to_string(), shapes: shapes.len(), boxes });
+            }
         }
     }
     for (link, l) in model.links.iter().enumerate().filter(|(_, l)| !feet.contains(&l.name.as_str())) {

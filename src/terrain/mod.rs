@@ -92,6 +92,15 @@ impl Terrain {
         self.top_z_at(x, y).unwrap_or(f64::NEG_INFINITY)
     }
 
+    /// The ground a body above (x, y) can fall to: the highest top face over the point, or, off
+    /// every box, the terrain's lowest top face (its floor level; there is nothing below, so a
+    /// body there is as low as it can stand anywhere). −∞ only for a terrain without boxes.
+    pub fn ground_below(&self, x: f64, y: f64) -> f64 {
+        self.top_z_at(x, y)
+            .or_else(|| self.boxes.iter().map(TerrainBox::top_z).reduce(f64::min))
+            .unwrap_or(f64::NEG_INFINITY)
+    }
+
     /// The stair surface (index and x-range) under (x, y); `None` without stairs or off them.
     pub fn tread_at(&self, x: f64, y: f64) -> Option<Tread> {
         self.stairs.as_ref().and_then(|s| s.tread_at(x, y))
@@ -126,6 +135,22 @@ end = [0.73, 0.0]
         assert!((t.height_at(0.7, 0.0) - 0.12).abs() < 1e-12);
         assert_eq!(t.height_at(0.3, 1.0), f64::NEG_INFINITY);
         assert_eq!(t.tread_at(0.5, 0.0).unwrap().index, 3);
+    }
+
+    #[test]
+    fn ground_below_is_the_top_face_or_off_the_terrain_its_floor_level() {
+        let t = Terrain::from_toml_str(STAIRS).unwrap();
+        assert!((t.ground_below(0.7, 0.0) - 0.12).abs() < 1e-12);
+        assert_eq!(t.ground_below(0.7, 5.0), 0.0);
+        // Raised platforms (tops at 0.3 and 0.5): off them, the lowest top, not a fixed 0.
+        let raised = Terrain::from_toml_str(
+            "name = \"r\"\nfriction = 0.8\n[[boxes]]\ncenter = [0.0, 0.0, 0.2]\nsize = [1.0, 1.0, 0.2]\n\
+             [[boxes]]\ncenter = [2.0, 0.0, 0.4]\nsize = [1.0, 1.0, 0.2]\n\
+             [route]\nstart = [0.0, 0.0]\nend = [0.3, 0.0]\n",
+        )
+        .unwrap();
+        assert!((raised.ground_below(2.0, 0.0) - 0.5).abs() < 1e-12);
+        assert!((raised.ground_below(0.0, 5.0) - 0.3).abs() < 1e-12);
     }
 
     fn err(s: &str) -> String {

@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use super::cost::TrainingCost;
 use crate::optim::stats::{mean, median, rank_sum_test, std_dev};
-use crate::optim::{run, Bounds, Budget, OptimError, OptimizerKind};
+use crate::optim::{run_until, Bounds, Budget, OptimError, OptimizerKind, Stop};
 
 /// One optimiser's results over all runs.
 #[derive(Clone, Debug, Serialize)]
@@ -74,6 +74,9 @@ pub struct ComparisonReport {
     pub best_by_median: String,
     /// Plain-language verdict on the paper's claim that ISMA beats the others.
     pub verdict: String,
+    /// Whether the comparison was stopped early: then the summaries hold the runs completed
+    /// before (the run in flight is left out), and later optimisers are missing.
+    pub interrupted: bool,
 }
 
 /// Per-iteration statistic across runs.
@@ -82,7 +85,9 @@ fn across(curves: &[Vec<f64>], stat: fn(&[f64]) -> f64) -> Vec<f64> {
     (0..n).map(|i| stat(&curves.iter().map(|c| c[i]).collect::<Vec<_>>())).collect()
 }
 
-/// Runs the comparison. `progress(optimizer, run)` is called as each run starts.
+/// Runs the comparison. `progress(optimizer, run)` is called as each run starts. Once `stop`
+/// (Ctrl-C) or a systemic error of the cost ([`TrainingCost::failed`]) says stop, the run in
+/// flight ends after its iteration and nothing more runs: the report is `interrupted`.
 pub fn compare_optimizers(
     cost: &TrainingCost,
     optimizers: &[OptimizerKind],
@@ -90,11 +95,14 @@ pub fn compare_optimizers(
     runs: usize,
     seed: u64,
     progress: &(dyn Fn(OptimizerKind, usize) + Sync),
+    stop: &Stop,
 ) -> Result<ComparisonReport, OptimError> {
     let b = cost.kind.bounds();
     let bounds = Bounds::new(b.lower, b.upper)?;
     let objective = |x: &[f64]| cost.cost(x);
+    let stop = || stop() || cost.failed();
     let mut summaries = Vec::new();
+    let mut interrupted = false;
     for &kind in optimizers {
         let mut curves = Vec::new();
         let mut best_x = Vec::new();
@@ -103,7 +111,11 @@ pub fn compare_optimizers(
         let mut falls_per_run = Vec::new();
         for r in 0..runs {
             progress(kind, r);
-            let res = run(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None)?;
+            let res = run_until(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None, &stop)?;
+            if res.stopped {
+                interrupted = true;
+                break;
+            }
             // A best point that cannot be simulated (never seen: it was evaluated) shows as NaN.
             let episodes = cost.episodes(&res.best_x).unwrap_or_default();
             let n = episodes.len() as f64;
@@ -113,20 +125,25 @@ pub fn compare_optimizers(
             curves.push(res.best_per_iteration);
             best_x.push(res.best_x);
         }
-        summaries.push(OptimizerSummary {
-            optimizer: kind.name().to_string(),
-            mean: mean(&best_costs),
-            median: median(&best_costs),
-            std: if runs > 1 { std_dev(&best_costs) } else { 0.0 },
-            best: best_costs.iter().copied().fold(f64::INFINITY, f64::min),
-            worst: best_costs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            mean_curve: across(&curves, mean),
-            median_curve: across(&curves, median),
-            best_costs,
-            torque_per_run,
-            falls_per_run,
-            best_x,
-        });
+        if !best_costs.is_empty() {
+            summaries.push(OptimizerSummary {
+                optimizer: kind.name().to_string(),
+                mean: mean(&best_costs),
+                median: median(&best_costs),
+                std: if best_costs.len() > 1 { std_dev(&best_costs) } else { 0.0 },
+                best: best_costs.iter().copied().fold(f64::INFINITY, f64::min),
+                worst: best_costs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                mean_curve: across(&curves, mean),
+                median_curve: across(&curves, median),
+                best_costs,
+                torque_per_run,
+                falls_per_run,
+                best_x,
+            });
+        }
+        if interrupted {
+            break;
+        }
     }
     let mut rank_sum = Vec::new();
     for (i, a) in summaries.iter().enumerate() {
@@ -143,7 +160,10 @@ pub fn compare_optimizers(
     }
     let best_by_median =
         summaries.iter().min_by(|a, b| a.median.total_cmp(&b.median)).map(|s| s.optimizer.clone()).unwrap_or_default();
-    let verdict = verdict(&summaries, &rank_sum, &best_by_median);
+    let mut verdict = verdict(&summaries, &rank_sum, &best_by_median);
+    if interrupted {
+        verdict = format!("INTERRUPTED: only the runs completed before the stop are counted. {verdict}");
+    }
     Ok(ComparisonReport {
         controller: cost.kind.name().to_string(),
         population: budget.population,
@@ -154,6 +174,7 @@ pub fn compare_optimizers(
         rank_sum,
         best_by_median,
         verdict,
+        interrupted,
     })
 }
 

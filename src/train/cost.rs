@@ -11,11 +11,26 @@
 //! walk lost, so that a late fall still loses to any plausible walk and falling earlier costs
 //! more. The same J, budget and seeds serve every controller and every optimiser.
 
+use std::sync::OnceLock;
+
 use crate::control::params::ControllerKind;
+use crate::control::ControlError;
 use crate::gait::GaitPlan;
 use crate::model::Model;
-use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
+use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics, SimError};
 use crate::terrain::Terrain;
+
+/// Why a θ could not be scored.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CostError {
+    /// θ is outside the controller's domain: that candidate costs +∞, the run goes on.
+    #[error("parameters outside the controller's domain: {0}")]
+    Params(#[from] ControlError),
+    /// The episode cannot be set up whatever θ is (the terrain, the model, the settings): the
+    /// training run must stop.
+    #[error("training episodes cannot run: {0}")]
+    Systemic(#[from] SimError),
+}
 
 /// Weights (w_e per rad, w_τ per N·m, c_f, w_f) of the cost terms; see the module docs.
 pub const COST_WEIGHTS: (f64, f64, f64, f64) = (100.0, 0.1, 5.0, 10.0);
@@ -27,8 +42,8 @@ pub fn cost_of(m: &EpisodeMetrics, planned_s: f64) -> f64 {
     we * m.rms_leg_error_rad + wt * m.mean_abs_leg_torque_nm + fall
 }
 
-/// Everything needed to evaluate J(θ) for one controller kind: immutable, shared by the
-/// parallel evaluations.
+/// Everything needed to evaluate J(θ) for one controller kind: shared by the parallel
+/// evaluations, immutable but for the first systemic error met (see [`TrainingCost::failure`]).
 pub struct TrainingCost<'a> {
     /// The robot.
     pub model: &'a Model,
@@ -38,23 +53,39 @@ pub struct TrainingCost<'a> {
     pub kind: ControllerKind,
     /// Episode settings (its `duration`, when set, shortens every walk).
     pub config: EpisodeConfig,
+    failure: OnceLock<SimError>,
 }
 
-impl TrainingCost<'_> {
-    /// The episodes of θ, one per terrain (unperturbed, seed 0).
-    pub fn episodes(&self, theta: &[f64]) -> Result<Vec<EpisodeMetrics>, String> {
+impl<'a> TrainingCost<'a> {
+    /// The cost of `kind` on `walks` with episode settings `config`.
+    pub fn new(
+        model: &'a Model,
+        walks: Vec<(&'a Terrain, &'a GaitPlan)>,
+        kind: ControllerKind,
+        config: EpisodeConfig,
+    ) -> Self {
+        Self { model, walks, kind, config, failure: OnceLock::new() }
+    }
+
+    /// The episodes of θ, one per terrain (unperturbed).
+    pub fn episodes(&self, theta: &[f64]) -> Result<Vec<EpisodeMetrics>, CostError> {
         let effort: Vec<f64> = self.model.joints.iter().map(|j| j.limits.effort).collect();
         self.walks
             .iter()
             .map(|(terrain, plan)| {
-                let mut c = self.kind.build(theta, &effort).map_err(|e| e.to_string())?;
-                run_episode(self.model, terrain, plan, c.as_mut(), &self.config, 0, None, None)
+                let mut c = self.kind.build(theta, &effort)?;
+                Ok(run_episode(self.model, terrain, plan, c.as_mut(), &self.config, None, None, None)?)
             })
             .collect()
     }
 
-    /// J(θ); a θ that cannot even be built (outside the controller's domain) costs +∞.
+    /// J(θ). A θ that cannot even be built (outside the controller's domain) costs +∞; so does
+    /// every θ after a systemic error, which is kept for [`TrainingCost::failure`] (optimisers
+    /// stop on it, see [`TrainingCost::failed`]).
     pub fn cost(&self, theta: &[f64]) -> f64 {
+        if self.failed() {
+            return f64::INFINITY;
+        }
         match self.episodes(theta) {
             Ok(ms) => {
                 let n = ms.len().max(1) as f64;
@@ -64,8 +95,22 @@ impl TrainingCost<'_> {
                     .sum::<f64>()
                     / n
             }
-            Err(_) => f64::INFINITY,
+            Err(CostError::Params(_)) => f64::INFINITY,
+            Err(CostError::Systemic(e)) => {
+                let _ = self.failure.set(e);
+                f64::INFINITY
+            }
         }
+    }
+
+    /// Whether a systemic error was met: a training run's stop predicate.
+    pub fn failed(&self) -> bool {
+        self.failure.get().is_some()
+    }
+
+    /// The first systemic error met, if any: no candidate could be scored after it.
+    pub fn failure(&self) -> Option<&SimError> {
+        self.failure.get()
     }
 }
 
@@ -73,13 +118,17 @@ impl TrainingCost<'_> {
 mod tests {
     use super::*;
     use crate::sim::metrics::{MetricsAccumulator, MetricsHeader};
+    use crate::app::inputs::{load_model, load_terrain};
+    use crate::app::simulate::plan_for;
+    use crate::optim::{run_until, Bounds, Budget, OptimizerKind};
     use crate::sim::FallReason;
 
     fn metrics(rms: f64, tau: f64, fell_at: Option<f64>) -> EpisodeMetrics {
         let mut m = MetricsAccumulator::new(18).finish(MetricsHeader {
             controller: "pid".into(),
             terrain: "flat".into(),
-            seed: 0,
+            seed: None,
+            interrupted: false,
             dt: 1e-3,
             fall_reason: fell_at.map(|_| FallReason::Tilt { angle_rad: 1.0 }),
             diverged: false,
@@ -106,4 +155,26 @@ mod tests {
         let late_fall = cost_of(&metrics(0.001, 0.0, Some(9.99)), 10.0);
         assert!(sloppy_walk < late_fall, "{sloppy_walk} vs {late_fall}");
     }
+
+    #[test]
+    fn a_systemic_error_stops_the_training_run_after_its_first_iteration() {
+        let model = load_model(None).unwrap();
+        let terrain = load_terrain(std::path::Path::new("flat")).unwrap();
+        let plan = plan_for(&terrain).unwrap();
+        // An impossible setting fails every episode whatever θ is.
+        let config = EpisodeConfig { dt: -1e-3, duration: Some(0.05), ..Default::default() };
+        let cost = TrainingCost::new(&model, vec![(&terrain, &plan)], ControllerKind::Pid, config);
+        let b = ControllerKind::Pid.bounds();
+        let bounds = Bounds::new(b.lower, b.upper).unwrap();
+        let budget = Budget { population: 4, iterations: 50 };
+        let res = run_until(OptimizerKind::Pso, &|x| cost.cost(x), &bounds, budget, 1, None, &|| cost.failed()).unwrap();
+        assert!(res.stopped);
+        assert_eq!(res.evaluations.len(), 4, "only the first iteration ran");
+        assert!(matches!(cost.failure(), Some(SimError::Config(_))), "{:?}", cost.failure());
+        // A θ outside the domain is no systemic error.
+        let ok = TrainingCost::new(&model, vec![(&terrain, &plan)], ControllerKind::Pid, EpisodeConfig::default());
+        assert_eq!(ok.cost(&[f64::NAN; 3]), f64::INFINITY);
+        assert!(!ok.failed());
+    }
 }
+

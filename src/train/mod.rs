@@ -4,4 +4,4 @@ pub mod comparison;
 pub mod cost;
 
 pub use comparison::{compare_optimizers, ComparisonReport, OptimizerSummary};
-pub use cost::{cost_of, TrainingCost, COST_WEIGHTS};
+pub use cost::{cost_of, CostError, TrainingCost, COST_WEIGHTS};

@@ -1,0 +1,109 @@
+//! Ctrl-C as a user presses it: SIGINT to the real binary stops the whole command, finishes the
+//! files in flight (they read back), marks what is incomplete and exits with status 130.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command};
+use std::time::{Duration, Instant};
+
+use gaitlab::control::params::ParamFile;
+use gaitlab::record::read_back;
+use gaitlab::sim::EpisodeMetrics;
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gaitlab-int-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// Starts `gaitlab args` in `dir`.
+fn start(args: &[&str], dir: &Path) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(args).current_dir(dir).spawn().unwrap()
+}
+
+/// Sends SIGINT after `after`, then returns the exit code, which must be 130 within 60 s.
+fn interrupt(mut child: Child, after: Duration) -> i32 {
+    std::thread::sleep(after);
+    assert!(child.try_wait().unwrap().is_none(), "the command ended before Ctrl-C: make it longer");
+    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let t0 = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let code = status.code().expect("killed by the signal instead of stopping");
+            assert_eq!(code, 130, "exit status after Ctrl-C");
+            return code;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(60), "still running 60 s after Ctrl-C");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn ctrl_c_stops_compare_marks_its_metrics_and_exits_130() {
+    let dir = temp("compare");
+    std::fs::create_dir_all(&dir).unwrap();
+    let child = start(&["compare", "--metrics", "m.json", "--out", "c.rrd"], &dir);
+    interrupt(child, Duration::from_millis(1500));
+    let metrics: Vec<EpisodeMetrics> = serde_json::from_str(&std::fs::read_to_string(dir.join("m.json")).unwrap()).unwrap();
+    assert!(!metrics.is_empty() && metrics.len() < 6, "{} episodes", metrics.len());
+    let last = metrics.last().unwrap();
+    assert!(last.interrupted && !last.route_completed, "the cut episode must say so");
+    assert!(metrics[..metrics.len() - 1].iter().all(|m| !m.interrupted));
+    // The episodes before were whole walks, not runs of 0 s after a sticky flag.
+    assert!(metrics[..metrics.len() - 1].iter().all(|m| m.sim_time_s > 5.0));
+    // Only the terrains that started have files, each one finished and readable.
+    let files: Vec<PathBuf> = ["flat", "stairs-up", "stairs-down"]
+        .iter()
+        .map(|t| dir.join(format!("c-{t}.rrd")))
+        .filter(|p| p.exists())
+        .collect();
+    assert_eq!(files.len(), metrics.len().div_ceil(2));
+    for f in files {
+        read_back(&f).unwrap();
+    }
+}
+
+#[test]
+fn ctrl_c_stops_train_writes_the_best_weights_so_far_and_exits_130() {
+    let dir = temp("train");
+    std::fs::create_dir_all(&dir).unwrap();
+    let args = [
+        "train", "--controller", "pid", "--optimizer", "pso", "--terrain", "flat", "--population", "4",
+        "--iterations", "100000", "--duration", "0.5", "--out", "w.json",
+    ];
+    interrupt(start(&args, &dir), Duration::from_millis(2000));
+    let file = ParamFile::load(&dir.join("w.json")).unwrap();
+    let p = &file.provenance;
+    assert_eq!(p.extra.get("interrupted"), Some(&serde_json::json!(true)), "{p:?}");
+    let done = p.extra["iterations_completed"].as_u64().unwrap();
+    assert!((1..100_000).contains(&done), "{done} iterations");
+    assert!(p.cost.unwrap().is_finite());
+    assert!(p.code_version.as_deref().unwrap().contains("(git "), "{p:?}");
+}
+
+#[test]
+fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
+    let dir = temp("optimizers");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&dir).unwrap();
+    let child = start(&["optimizers", "--preset", "quick", "--out", out.to_str().unwrap()], &dir);
+    interrupt(child, Duration::from_millis(2500));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["interrupted"], true);
+    let runs: usize = report["summaries"].as_array().unwrap().iter().map(|s| s["best_costs"].as_array().unwrap().len()).sum();
+    assert!(runs < 10, "{runs} runs of 10 completed after Ctrl-C");
+    read_back(&out.join("optimizers.rrd")).unwrap();
+}
+
+#[test]
+fn ctrl_c_stops_reproduce_and_its_report_says_what_is_missing() {
+    let dir = temp("reproduce");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&dir).unwrap();
+    let child = start(&["reproduce", "--preset", "quick", "--out", out.to_str().unwrap()], &dir);
+    interrupt(child, Duration::from_millis(2500));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("INTERRUPTED") && report.contains("No claim was checked"), "{report}");
+    // Nothing ran after the stop: no figure was drawn.
+    assert!(!out.join("fig09_errors.png").exists());
+}
