@@ -150,3 +150,58 @@ fn an_absent_viewer_fails_before_any_work() {
     let (ok, out, err) = gaitlab(&["reproduce", "--preset", "quick", "--out", dir, "--connect", &url]);
     assert!(!ok && err.contains("cannot reach a Rerun viewer") && out.is_empty(), "{out}{err}");
 }
+
+#[test]
+fn benchmark_mode_refuses_the_comparison_flags_instead_of_ignoring_them() {
+    for flag in [&["--preset", "quick"][..], &["--out", "/tmp/x"], &["--rrd", "/tmp/x.rrd"], &["--spawn"], &["--connect"]] {
+        let args: Vec<&str> = ["optimizers", "--benchmark"].iter().chain(flag).copied().collect();
+        fails_with(&args, &["--benchmark", flag[0]]);
+    }
+    // And the benchmark's own flags need --benchmark.
+    fails_with(&["optimizers", "--function", "sphere"], &["required", "--benchmark"]);
+    fails_with(&["optimizers", "--dim", "5"], &["required", "--benchmark"]);
+}
+
+#[test]
+fn optimizers_takes_an_output_folder_and_a_recording_file_under_two_names() {
+    let (ok, out, _) = gaitlab(&["optimizers", "--help"]);
+    assert!(ok);
+    assert_eq!(out.matches("--out <OUT>").count(), 1, "{out}");
+    assert_eq!(out.matches("--rrd <RRD>").count(), 1, "{out}");
+}
+
+#[test]
+fn compare_runs_from_any_folder_and_creates_its_recordings_folder() {
+    let dir = std::env::temp_dir().join(format!("gaitlab-cli-elsewhere-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(dir.join("recordings")).ok();
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(["compare", "--terrain", "flat"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("recordings/compare.rrd").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_os_error_is_printed_once() {
+    // A folder given as a terrain file: it exists but cannot be read as one.
+    let dir = std::env::temp_dir();
+    let (ok, _, err) = gaitlab(&["simulate", "--terrain", dir.to_str().unwrap()]);
+    assert!(!ok);
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
+    let (ok, _, err) = gaitlab(&["model", "--urdf", "no/such.urdf"]);
+    assert!(!ok);
+    assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
+}
+
+#[test]
+fn an_impossible_inertia_is_one_line_naming_the_link() {
+    let urdf = scratch(
+        "impossible.urdf",
+        r#"<robot name="r"><link name="slab"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="5" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>"#,
+    );
+    fails_with(&["model", "--urdf", urdf.to_str().unwrap()], &["slab", "triangle inequality"]);
+}

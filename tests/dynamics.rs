@@ -391,6 +391,13 @@ fn urdf_errors_have_the_right_variant_and_message() {
     assert!(matches!(err, ModelError::InvalidInertia { ref link, .. } if link == "hollow"), "{err}");
     assert!(err.to_string().contains("`hollow`"), "{err}");
 
+    // Positive definite, but no rigid body has moments (1, 1, 5): I_x + I_y < I_z.
+    let impossible = r#"<robot name="x"><link name="a"><inertial><mass value="1"/>
+        <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="5"/></inertial></link></robot>"#;
+    let err = load_err(impossible);
+    assert!(matches!(err, ModelError::ImpossibleInertia { ref link, .. } if link == "a"), "{err}");
+    assert!(err.to_string().contains("triangle inequality") && !err.to_string().contains('\n'), "{err}");
+
     let prismatic = no_inertia.replace("revolute", "prismatic");
     let err = load_err(&prismatic);
     assert!(matches!(err, ModelError::UnsupportedJoint { ref kind, .. } if kind == "prismatic"), "{err}");

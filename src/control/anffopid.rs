@@ -33,11 +33,13 @@ use super::fractional::DEFAULT_MEMORY;
 use super::fuzzy::{firing_strengths, infer, NUM_RULES};
 use super::gain::NonlinearGain;
 use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
-use super::params::{check_params, ParamBounds};
+use super::bounds::{check_params, ParamBounds};
 use super::{effort_limits, finish_step, ControlError, ControlInput, Controller, Schedule};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 
-/// Output gain G of eq. 20.
+/// Output gain G of eq. 20. It only rescales the search box: every gain is G·w1·w2 and the w1
+/// bounds are `GAIN_MAX / G`, so any other G reaches exactly the same gains, hence the same
+/// set of controllers; G changes how w1 is written down, not what ANFFOPID can do.
 pub const G: f64 = 0.01;
 /// Columns of w1: (P, D, I) for each of the 4 groups.
 pub const NUM_COLUMNS: usize = 3 * NUM_GROUPS;

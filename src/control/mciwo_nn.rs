@@ -24,7 +24,7 @@
 use super::fopid::{PidGains, Terms};
 use super::gain::NonlinearGain;
 use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
-use super::params::{check_params, ParamBounds};
+use super::bounds::{check_params, ParamBounds};
 use super::{effort_limits, finish_step, ControlError, ControlInput, Controller, Schedule};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 
@@ -174,7 +174,8 @@ mod tests {
     #[test]
     fn forward_pass_by_hand() {
         // One hidden unit reading input 3 with weight 1: a = tanh(0.05/0.1) = tanh(0.5);
-        // knee KP output (c = 3) weight 2 from that unit, bias 0: KP = 40·σ(2·tanh 0.5).
+        // knee KP output (c = 3) weight 2 from that unit, bias 0: KP = GAIN_MAX.kp·σ(2·tanh 0.5)
+        // with GAIN_MAX.kp = 80 N·m/rad, and σ(0) = 1/2 of it for the units with no input.
         let mut x = vec![0.0; MCIWO_NN_PARAM_COUNT];
         x[3] = 1.0; // W1[0][3]
         x[NUM_HIDDEN * 12 + NUM_HIDDEN + 3 * NUM_HIDDEN] = 2.0; // W2[3][0]

@@ -1,12 +1,13 @@
 //! Joint-space controllers of the paper's sections 3–4 (ANFFOPID), its MCIWO-NN baseline and a
 //! plain PID, behind one [`Controller`] trait.
 //!
-//! All three controllers share: the 18-joint order of the spec (legs 0..11, arms 12..17), the
+//! All three controllers share: the 18-joint order (legs 0..11, arms 12..17), the
 //! fixed arm PD ([`pid::arm_pd`]), the four leg joint groups ([`group::JointGroup`]) and torque
 //! saturation at per-joint effort limits given at construction ([`saturate`]). They differ only
 //! in how the 12 leg torques are computed.
 
 pub mod anffopid;
+pub mod bounds;
 pub mod error;
 pub mod fopid;
 pub mod fractional;
@@ -21,7 +22,7 @@ pub mod pid;
 
 pub use error::ControlError;
 
-/// Number of actuated joints (spec order: 12 leg joints, then 6 arm joints).
+/// Number of actuated joints (joint order: 12 leg joints, then 6 arm joints).
 pub const NUM_JOINTS: usize = 18;
 /// Number of leg joints; their scaled errors are the paper's 12 network inputs.
 pub const NUM_LEG_JOINTS: usize = 12;

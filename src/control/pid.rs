@@ -6,7 +6,7 @@
 
 use super::fopid::{PidGains, Terms};
 use super::group::{GAIN_MAX, LEG_GROUPS};
-use super::params::ParamBounds;
+use super::bounds::ParamBounds;
 use super::{effort_limits, finish_step, ControlError, ControlInput, Controller};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 
@@ -45,7 +45,7 @@ impl Pid {
 
     /// Builds from the flat vector [KP_0, KD_0, KI_0, …, KP_11, KD_11, KI_11].
     pub fn from_params(x: &[f64], effort: &[f64]) -> Result<Self, ControlError> {
-        super::params::check_params("pid", x, PID_PARAM_COUNT)?;
+        super::bounds::check_params("pid", x, PID_PARAM_COUNT)?;
         let gains = std::array::from_fn(|j| PidGains { kp: x[3 * j], kd: x[3 * j + 1], ki: x[3 * j + 2] });
         Pid::new(gains, effort)
     }

@@ -7,7 +7,7 @@
 //! parent). Every non-root link is moved by exactly one actuated (revolute or continuous)
 //! joint, and joints are numbered in the same depth-first order, so joint `j` always moves link
 //! `j + 1`, and a parent always has a smaller index than its children. `assets/biped.urdf`
-//! lists its joints so that this order is the one of SPEC.md (left leg, right leg, left arm,
+//! lists its joints so that this order is the one of the crate docs (left leg, right leg, left arm,
 //! right arm).
 
 mod data;

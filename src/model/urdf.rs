@@ -103,11 +103,18 @@ impl Builder<'_> {
         // A welded root never moves, so it may be massless (e.g. a `world` link).
         let moving = usize::from(!self.options.floating_base);
         for link in links.iter().skip(moving) {
-            if !link.inertia.is_physical() {
+            if !link.inertia.is_positive_definite() {
                 return Err(ModelError::InvalidInertia {
                     origin: self.origin.to_owned(),
                     link: link.name.clone(),
                     mass: link.inertia.mass,
+                });
+            }
+            if !link.inertia.satisfies_triangle_inequality() {
+                return Err(ModelError::ImpossibleInertia {
+                    origin: self.origin.to_owned(),
+                    link: link.name.clone(),
+                    moments: link.inertia.principal_moments().into(),
                 });
             }
         }

@@ -84,8 +84,10 @@ pub(crate) fn weight_term(best: f64, worst: f64, f: f64) -> f64 {
     (ratio + 1.0).log10()
 }
 
-/// Weights `W[i][j]` (reference code, "Eq. 2.5") for the costs of one iteration: an agent of
-/// sorted rank `k` (0 = best) gets `1 + rand·term` if `k < N/2`, else `1 − rand·term`.
+/// Weights `W[i][j]` (reference code, "Eq. 2.5") for the costs of one iteration: the agent of
+/// sorted position `i` (1-based, 1 = best) gets `1 + rand·term` if `i ≤ N/2`, else
+/// `1 − rand·term`, as the MATLAB code's `if i<=(N/2)`; with an odd N the median agent is in
+/// the worse half.
 pub(crate) fn weights(costs: &[f64], dim: usize, rng: &mut OptimRng) -> Vec<Vec<f64>> {
     let n = costs.len();
     let order = sorted_order(costs);
@@ -94,7 +96,8 @@ pub(crate) fn weights(costs: &[f64], dim: usize, rng: &mut OptimRng) -> Vec<Vec<
     let mut w = vec![vec![0.0; dim]; n];
     for (rank, &i) in order.iter().enumerate() {
         let term = weight_term(best, worst, costs[i]);
-        let sign = if (rank as f64) < n as f64 / 2.0 { 1.0 } else { -1.0 };
+        // MATLAB's 1-based `i <= N/2` is `2 (rank + 1) <= N` for the 0-based rank.
+        let sign = if 2 * (rank + 1) <= n { 1.0 } else { -1.0 };
         for wij in &mut w[i] {
             *wij = 1.0 + sign * rng.random::<f64>() * term;
         }
@@ -114,6 +117,9 @@ pub(crate) fn run(rule: PRule, tracker: &mut Tracker, bounds: &Bounds, budget: B
     let (n, dim, max_t) = (budget.population, bounds.dim(), budget.iterations);
     let mut x = bounds.sample_population(n, rng);
     for iteration in 0..max_t {
+        if tracker.stopped() {
+            break;
+        }
         for agent in &mut x {
             bounds.clamp(agent);
         }
@@ -189,6 +195,17 @@ mod tests {
         assert!(w[2].iter().all(|&v| v == 1.0));
         assert!(w[0].iter().all(|&v| v > 1.0 && v <= 1.0 + 2f64.log10()));
         assert!(w[3].iter().chain(&w[1]).all(|&v| v < 1.0 && v >= 1.0 - 2f64.log10()));
+    }
+
+    #[test]
+    fn with_an_odd_population_the_median_agent_is_in_the_worse_half_as_in_the_matlab_code() {
+        // N = 5: MATLAB's `i <= N/2` (i = 1..5) gives + to i = 1, 2 and − to i = 3, the median.
+        let costs = [2.0, 0.0, 4.0, 1.0, 3.0]; // ranks: agent 1, 3, 0, 4, 2
+        let w = weights(&costs, 4, &mut OptimRng::seed_from_u64(3));
+        assert!(w[1].iter().all(|&v| v == 1.0)); // the best: term 0
+        assert!(w[3].iter().all(|&v| v > 1.0));
+        assert!(w[0].iter().all(|&v| v < 1.0), "median agent: {:?}", w[0]);
+        assert!(w[4].iter().chain(&w[2]).all(|&v| v < 1.0));
     }
 
     #[test]

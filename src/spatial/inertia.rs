@@ -27,8 +27,14 @@ impl Inertia {
     }
 
     /// True when the mass is positive and finite and `I_c` is symmetric positive definite,
-    /// i.e. the body can be accelerated by finite forces.
+    /// i.e. the body can be accelerated by finite forces, and a rigid body can have it
+    /// ([`Inertia::satisfies_triangle_inequality`]).
     pub fn is_physical(&self) -> bool {
+        self.is_positive_definite() && self.satisfies_triangle_inequality()
+    }
+
+    /// True when the mass is positive and finite and `I_c` is symmetric positive definite.
+    pub fn is_positive_definite(&self) -> bool {
         let symmetric =
             (self.rotational - self.rotational.transpose()).norm() <= 1e-12 * self.rotational.norm().max(1e-300);
         self.mass.is_finite()
@@ -36,6 +42,22 @@ impl Inertia {
             && self.com.iter().all(|c| c.is_finite())
             && symmetric
             && self.rotational.cholesky().is_some()
+    }
+
+    /// The principal moments of `I_c` (its eigenvalues), ascending.
+    pub fn principal_moments(&self) -> Vector3<f64> {
+        let mut m = self.rotational.symmetric_eigenvalues();
+        m.as_mut_slice().sort_by(f64::total_cmp);
+        m
+    }
+
+    /// Whether every principal moment is at most the sum of the other two: `I_xx = ∫(y² + z²) dm`
+    /// and its like make `I_a + I_b − I_c = 2∫c² dm ≥ 0` for any mass distribution, so a tensor
+    /// that breaks it (e.g. 1, 1, 5) belongs to no rigid body. A flat plate is the equality
+    /// case, so a relative 1e-9 of the trace is allowed for rounding.
+    pub fn satisfies_triangle_inequality(&self) -> bool {
+        let m = self.principal_moments();
+        m[0] + m[1] >= m[2] - 1e-9 * m.sum().abs()
     }
 
     /// Momentum `I v` of the body moving with twist `v`:
@@ -132,5 +154,21 @@ mod tests {
         assert_eq!(s.rotational, Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0)));
         assert!(!s.is_physical(), "a rod of points has a singular inertia");
         assert!(sample().is_physical());
+    }
+
+    #[test]
+    fn principal_moments_that_break_the_triangle_inequality_are_not_physical() {
+        let diag = |a, b, c| Inertia::new(1.0, Vector3::zeros(), Matrix3::from_diagonal(&Vector3::new(a, b, c)));
+        let impossible = diag(1.0, 1.0, 5.0);
+        assert!(impossible.is_positive_definite() && !impossible.satisfies_triangle_inequality());
+        assert!(!impossible.is_physical());
+        // A thin square plate (1, 1, 2) is the limit case; a box is inside.
+        assert!(diag(1.0, 1.0, 2.0).is_physical());
+        assert!(diag(0.0074, 0.00584, 0.00356).is_physical());
+        // Rotated, the same impossible tensor is still caught (the check uses eigenvalues).
+        let r = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+        let rotated = Inertia::new(1.0, Vector3::zeros(), r * impossible.rotational * r.transpose());
+        assert!(!rotated.satisfies_triangle_inequality());
+        assert!((rotated.principal_moments() - Vector3::new(1.0, 1.0, 5.0)).norm() < 1e-12);
     }
 }
