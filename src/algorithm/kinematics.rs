@@ -160,7 +160,7 @@ mod tests {
 
     #[test]
     fn pitch_of_a_leg_swings_the_foot_backward() {
-        // SPEC.md: R_y(θ) applied to (0, 0, −1) gives (−sin θ, 0, −cos θ).
+        // R_y(θ) applied to (0, 0, −1) gives (−sin θ, 0, −cos θ).
         let r = axis_rotation(&Vector3::y(), 0.4);
         let foot = r * Vector3::new(0.0, 0.0, -1.0);
         assert!((foot - Vector3::new(-(0.4f64).sin(), 0.0, -(0.4f64).cos())).norm() < 1e-15);

@@ -11,7 +11,7 @@ pub enum ControlError {
     /// An effort limit is not a positive finite torque.
     #[error("effort limit of joint {joint} must be positive and finite, got {value}")]
     EffortLimit {
-        /// Joint index (spec order).
+        /// Joint index (joint order).
         joint: usize,
         /// Offending value (N·m).
         value: f64,

@@ -12,13 +12,14 @@
 //! I term (below) was too weak to remove the stance knee's gravity sag, and ANFFOPID fell on the
 //! stairs where MCIWO-NN's unbounded integer-order integral did not. 1024 samples cost ≈ 7.5 µs
 //! for the 24 GL sums of the 12 leg joints (`gaitlab bench`), inside the 10 µs budget of one
-//! control step. The error figures below are for N = 256; the bound shrinks as L^(−α).
+//! control step.
 //!
 //! Short-memory error: for a derivative (α > 0) of a signal with |x| ≤ M, dropping the past
 //! beyond L = N·h changes the result by at most M·L^(−α)/|Γ(1−α)| ([`short_memory_bound`]):
-//! 0 for α = 1, 0.36·M for α = 0.9, 1.1·M for α = 0.5 at L = 0.256 s. Measured on sin t at
-//! t = 2 s (h = 1 ms, N = 256) against the closed form: error 0.28 for α = 0.9 and 0.63 for
-//! α = 0.5, i.e. low orders keep a long memory that 0.256 s cannot hold; with full memory the
+//! 0 for α = 1, 0.10·M for α = 0.9, 0.56·M for α = 0.5 at the default L = 1.024 s (0.36·M and
+//! 1.1·M at the former 0.256 s). Measured on sin t at t = 2 s (h = 1 ms) against the closed
+//! form: error 0.025 for α = 0.9 and 0.083 for α = 0.5 with N = 1024 (0.28 and 0.63 with
+//! N = 256: low orders keep a long memory that a short window cannot hold); with full memory the
 //! same error is below 1e-3 (first-order discretisation error only). For an integral (α < 0)
 //! the dropped tail does not vanish: the operator becomes a windowed integral over the last L
 //! seconds (a constant c saturates at ≈ c·L^(−α)/Γ(1−α) instead of growing as c·t^(−α)/Γ(1−α)),

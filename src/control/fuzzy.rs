@@ -14,6 +14,15 @@
 //! product over the 12 inputs in eq. 17 then reduces to one membership, and the normalisation is
 //! over the 36 nodes: w_k = μ_m(|λ_j|) / Σ_{k'} μ_{m'}(|λ_{j'}|). By the partition of unity the
 //! denominator is always 12, hence never zero. The fuzzy states of the paper are w_k·λ_j.
+//!
+//! Consequence: an additive scheduler. With the constant denominator, a scheduled gain
+//! Σ_k w_k·K_k = (1/12)·Σ_j Σ_m μ_m(|λ_j|)·K_{3j+m} is the mean over the 12 joints of one
+//! smooth function of each joint's own error: the rules cannot express an interaction ("knee
+//! LARGE and hip SMALL"), and one joint's error moves a gain by at most 1/12 of its range. The
+//! alternative, a grid rule base with eq. 17's product over all 12 inputs, needs 3¹² = 531 441
+//! rules (6.4 million w1 weights), against the paper's own count of 36 rules and 36 × 12 w1;
+//! so we keep the paper's 36 single-input rules and say what they amount to (README,
+//! "Decisions").
 
 use super::membership::{pimf, smf, zmf};
 use super::NUM_LEG_JOINTS;

@@ -32,7 +32,7 @@ pub const NUM_GROUPS: usize = 4;
 /// 0.05 rad of error, about twice the stiffest preset.
 pub const GAIN_MAX: PidGains = PidGains { kp: 80.0, kd: 2.0, ki: 80.0 };
 
-/// Group of each leg joint 0..11 in spec order (yaw, roll, pitch, knee, ankle pitch, ankle roll
+/// Group of each leg joint 0..11 in joint order (yaw, roll, pitch, knee, ankle pitch, ankle roll
 /// for the left leg, then the same for the right leg).
 pub const LEG_GROUPS: [JointGroup; NUM_LEG_JOINTS] = {
     use JointGroup::*;

@@ -1,4 +1,4 @@
-//! Leg geometry of the OP3-class biped (SPEC.md numbers) used by the IK and the planner.
+//! Leg geometry of the OP3-class biped (the numbers of `assets/biped.urdf`) used by the IK and the planner.
 use nalgebra::Vector3;
 
 /// Which leg (or foot, or arm).
@@ -27,7 +27,7 @@ impl Side {
         }
     }
 
-    /// Index of this leg's first joint in the SPEC joint order (0 left, 6 right).
+    /// Index of this leg's first joint in the joint order (0 left, 6 right).
     pub fn leg_offset(self) -> usize {
         match self {
             Side::Left => 0,
@@ -36,7 +36,7 @@ impl Side {
     }
 }
 
-/// Names of the six leg joints in SPEC order, per side.
+/// Names of the six leg joints in joint order, per side.
 pub const LEG_JOINT_NAMES: [[&str; 6]; 2] = [
     ["l_hip_yaw", "l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "l_ankle_roll"],
     ["r_hip_yaw", "r_hip_roll", "r_hip_pitch", "r_knee", "r_ankle_pitch", "r_ankle_roll"],
@@ -66,7 +66,7 @@ pub struct LegGeometry {
 }
 
 impl Default for LegGeometry {
-    /// SPEC.md numbers; `com_offset` (0, 0, 0.03) until the lead computes it from the model.
+    /// The numbers of `assets/biped.urdf`; `com_offset` (0, 0, 0.03) until the lead computes it from the model.
     fn default() -> Self {
         LegGeometry {
             hip_offset_y: 0.05,

@@ -1,6 +1,6 @@
 //! Analytic inverse kinematics of one 6-DOF leg and the matching forward kinematics.
 //!
-//! Chain (SPEC.md): hip yaw (z) → roll (x) → pitch (y) intersecting at the hip centre, knee
+//! Chain (`assets/biped.urdf`): hip yaw (z) → roll (x) → pitch (y) intersecting at the hip centre, knee
 //! pitch (y) after the thigh, ankle pitch (y) → roll (x) intersecting at the ankle after the
 //! shank, sole `sole_depth` below the ankle. Because the three hip axes and the two ankle axes
 //! intersect, the ankle-to-hip vector seen from the foot depends only on the knee and the two
@@ -18,15 +18,22 @@
 //!   (Eq. 1 as printed carries a stray `B1 cos β` factor on L; eq. 2, its stance-leg twin, does
 //!   not, and only that form satisfies A = B4 cos Ω4 + B3 cos Ω3, L = B4 sin Ω4 + B3 sin Ω3.)
 //!   We use atan2 forms that agree with the asin where it is defined (|Ω4| < π/2).
-//! - **Frontal plane** (no forward offset): with a lateral ankle offset f from the hip and the
-//!   vertical hip-to-ankle distance A, eq. 3 is hip roll = atan(f / A) and eq. 4 the ankle roll
-//!   of the same form (the paper's offsets f_w and 0.5 f_w are its particular stances); keeping
-//!   the foot flat makes the ankle roll equal to −hip roll.
+//! - **Frontal plane** (no forward offset): this does NOT follow eqs. 3–4 as printed. The paper
+//!   gives Ω2 = Ω8 = atan(f_w / A1) (hip roll, eq. 3) and Ω5 = Ω11 = atan(0.5 f_w / A2) (ankle
+//!   roll, eq. 4), with f_w the foot's width. Taken literally they cannot place a foot: (1) the
+//!   foot's width is not where the foot goes, so with f_w = 0.08 m and A ≈ 0.2 m every step
+//!   would get ≈ 22° of hip roll wherever it is planned; (2) the two factors (f_w, 0.5 f_w) and
+//!   heights (A1, A2) differ, so the ankle roll does not undo the hip roll and the sole ends up
+//!   tilted by ≈ 10° about x, against the flat foot (Ω6 = Ω12 = 0) assumed just before them;
+//!   (3) they give both legs the same angles, whatever each leg's stance. The geometry they
+//!   approximate is kept: with the lateral hip-to-ankle offset f that the footstep plan asks for
+//!   and the vertical hip-to-ankle distance A, hip roll = atan(f / A), and the flat foot makes
+//!   ankle roll = −hip roll (test `frontal_case_is_atan_of_the_lateral_offset_with_a_flat_foot`).
 use super::geometry::{LegGeometry, Side, LEG_JOINT_NAMES};
 use super::IkError;
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-/// Pose of the sole centre of `side` in the world for leg joint angles `q` (SPEC order: hip
+/// Pose of the sole centre of `side` in the world for leg joint angles `q` (joint order: hip
 /// yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll) and the torso pose `torso`.
 pub fn leg_fk(geom: &LegGeometry, side: Side, torso: &Isometry3<f64>, q: &[f64; 6]) -> Isometry3<f64> {
     let rot =
@@ -39,7 +46,7 @@ pub fn leg_fk(geom: &LegGeometry, side: Side, torso: &Isometry3<f64>, q: &[f64; 
     ankle * Translation3::new(0.0, 0.0, -geom.sole_depth)
 }
 
-/// Leg joint angles (SPEC order) that put the sole centre of `side` at `sole` with the torso at
+/// Leg joint angles (joint order) that put the sole centre of `side` at `sole` with the torso at
 /// `torso` (both world poses), knee bent forward (knee ≥ 0).
 ///
 /// # Errors
@@ -169,14 +176,14 @@ mod tests {
     }
 
     #[test]
-    fn frontal_case_matches_eqs_3_and_4() {
+    fn frontal_case_is_atan_of_the_lateral_offset_with_a_flat_foot() {
         let geom = LegGeometry::default();
         for &(f, a) in &[(0.02, 0.15), (-0.03, 0.18), (0.05, 0.13)] {
             let torso = upright(0.0, 0.0, 0.3, 0.0);
             let sole = upright(0.0, -0.05 + f, 0.3 - a - geom.sole_depth, 0.0);
             let q = leg_ik(&geom, Side::Right, &torso, &sole).unwrap();
-            let omega2 = (f / a).atan(); // eq. 3 (hip roll)
-            let omega5 = -(f / a).atan(); // eq. 4 form, flat foot: opposite to the hip roll
+            let omega2 = (f / a).atan(); // eq. 3's form, with the planned offset f (not f_w)
+            let omega5 = -(f / a).atan(); // flat foot: the ankle roll undoes the hip roll
             assert!((q[1] - omega2).abs() < 1e-12, "hip roll {} vs {}", q[1], omega2);
             assert!((q[5] - omega5).abs() < 1e-12, "ankle roll {} vs {}", q[5], omega5);
             assert!(q[0].abs() < 1e-12 && (q[2] + q[3] + q[4]).abs() < 1e-12);

@@ -24,9 +24,9 @@ pub struct Footstep {
 /// The planned state at one instant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaitSample {
-    /// Desired joint angles (rad), SPEC order.
+    /// Desired joint angles (rad), joint order.
     pub q_des: [f64; 18],
-    /// Desired joint rates (rad/s), SPEC order.
+    /// Desired joint rates (rad/s), joint order.
     pub v_des: [f64; 18],
     /// Planned CoM (world).
     pub com: Vector3<f64>,

@@ -19,7 +19,7 @@ pub const Q_ERROR: f64 = 1.0;
 /// Weight of the jerk increment: small, so the ZMP tracks closely (Kajita's 1e-6 relative to
 /// Q_e = 1).
 pub const R_INPUT: f64 = 1e-6;
-/// Standard gravity (m/s²), the SPEC's |g|.
+/// Standard gravity (m/s²), the model's |g|.
 pub const GRAVITY: f64 = 9.81;
 
 /// Preview controller for one axis (immutable gains).

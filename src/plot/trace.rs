@@ -7,7 +7,7 @@ use crate::gait::Side;
 use crate::model::Model;
 use crate::sim::{Frame, Observer};
 
-/// The paper's 12 inputs are the leg joints, indices 0..12 in SPEC order.
+/// The paper's 12 inputs are the leg joints, indices 0..12 in joint order.
 pub const LEG_JOINTS: usize = 12;
 
 /// Axis-aligned bounds (m) of the support polygon in the ground plane (Fig. 16).
@@ -48,9 +48,9 @@ pub struct Trace {
     links: [usize; 3],
     /// Sample times (s).
     pub t: Vec<f64>,
-    /// Leg joint errors q_des − q (rad), SPEC order.
+    /// Leg joint errors q_des − q (rad), joint order.
     pub error: Vec<[f64; LEG_JOINTS]>,
-    /// Leg joint torques (N·m), SPEC order.
+    /// Leg joint torques (N·m), joint order.
     pub torque: Vec<[f64; LEG_JOINTS]>,
     /// Torso (base link) origin, world (m).
     pub torso: Vec<Vector3<f64>>,

@@ -10,7 +10,7 @@ use super::paths;
 use super::recorder::Recorder;
 use super::style::label_of;
 
-/// Joints per plot tab (one leg, or both arms, in the SPEC's joint order).
+/// Joints per plot tab (one leg, or both arms, in the joint order).
 const JOINTS_PER_TAB: usize = 6;
 
 impl Recorder {
