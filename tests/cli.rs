@@ -153,7 +153,9 @@ fn an_absent_viewer_fails_before_any_work() {
 
 #[test]
 fn benchmark_mode_refuses_the_comparison_flags_instead_of_ignoring_them() {
-    for flag in [&["--preset", "quick"][..], &["--out", "/tmp/x"], &["--rrd", "/tmp/x.rrd"], &["--spawn"], &["--connect"]] {
+    for flag in
+        [&["--preset", "quick"][..], &["--out", "/tmp/x"], &["--rrd", "/tmp/x.rrd"], &["--spawn"], &["--connect"]]
+    {
         let args: Vec<&str> = ["optimizers", "--benchmark"].iter().chain(flag).copied().collect();
         fails_with(&args, &["--benchmark", flag[0]]);
     }

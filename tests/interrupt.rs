@@ -43,7 +43,8 @@ fn ctrl_c_stops_compare_marks_its_metrics_and_exits_130() {
     std::fs::create_dir_all(&dir).unwrap();
     let child = start(&["compare", "--metrics", "m.json", "--out", "c.rrd"], &dir);
     interrupt(child, Duration::from_millis(1500));
-    let metrics: Vec<EpisodeMetrics> = serde_json::from_str(&std::fs::read_to_string(dir.join("m.json")).unwrap()).unwrap();
+    let metrics: Vec<EpisodeMetrics> =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("m.json")).unwrap()).unwrap();
     assert!(!metrics.is_empty() && metrics.len() < 6, "{} episodes", metrics.len());
     let last = metrics.last().unwrap();
     assert!(last.interrupted && !last.route_completed, "the cut episode must say so");
@@ -67,8 +68,21 @@ fn ctrl_c_stops_train_writes_the_best_weights_so_far_and_exits_130() {
     let dir = temp("train");
     std::fs::create_dir_all(&dir).unwrap();
     let args = [
-        "train", "--controller", "pid", "--optimizer", "pso", "--terrain", "flat", "--population", "4",
-        "--iterations", "100000", "--duration", "0.5", "--out", "w.json",
+        "train",
+        "--controller",
+        "pid",
+        "--optimizer",
+        "pso",
+        "--terrain",
+        "flat",
+        "--population",
+        "4",
+        "--iterations",
+        "100000",
+        "--duration",
+        "0.5",
+        "--out",
+        "w.json",
     ];
     interrupt(start(&args, &dir), Duration::from_millis(2000));
     let file = ParamFile::load(&dir.join("w.json")).unwrap();
@@ -90,7 +104,8 @@ fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["interrupted"], true);
-    let runs: usize = report["summaries"].as_array().unwrap().iter().map(|s| s["best_costs"].as_array().unwrap().len()).sum();
+    let runs: usize =
+        report["summaries"].as_array().unwrap().iter().map(|s| s["best_costs"].as_array().unwrap().len()).sum();
     assert!(runs < 10, "{runs} runs of 10 completed after Ctrl-C");
     read_back(&out.join("optimizers.rrd")).unwrap();
 }

@@ -71,8 +71,15 @@ fn isma_on_the_shifted_sphere() {
 fn quick_optimizer_comparison_on_anffopid() {
     let walks = Walks::load(&["flat".into()]).unwrap();
     let cost = walks.cost(ControllerKind::Anffopid, Some(1.5));
-    let report =
-        compare_optimizers(&cost, &OptimizerKind::ALL, Budget { population: 3, iterations: 2 }, 2, 7, &|_, _| {}, &|| false)
-            .unwrap();
+    let report = compare_optimizers(
+        &cost,
+        &OptimizerKind::ALL,
+        Budget { population: 3, iterations: 2 },
+        2,
+        7,
+        &|_, _| {},
+        &|| false,
+    )
+    .unwrap();
     insta::assert_json_snapshot!(round(serde_json::to_value(&report).unwrap()));
 }

@@ -64,3 +64,18 @@ fn shipped_weights_walk_every_terrain() {
         }
     }
 }
+
+#[test]
+fn the_anffopid_preset_with_a_fractional_derivative_falls_on_flat_ground() {
+    // Why the preset's μ is 1 (control::anffopid::PRESET_MU): D^μ with μ < 1 remembers a
+    // second of past errors and lags the swing phase's error changes.
+    let model = load_model(None).unwrap();
+    let kind = ControllerKind::Anffopid;
+    let mut params = kind.preset();
+    let mu = params.len() - 1;
+    for order in [0.9, 0.95] {
+        params[mu] = order;
+        let m = walk(&model, "flat", kind, &params, None);
+        assert!(m.fell, "μ = {order}: {} of {} footsteps, no fall", m.footsteps_completed, m.footsteps_planned);
+    }
+}

@@ -15,8 +15,8 @@ pub mod train;
 
 pub use crate::record::Sink;
 pub use bench::bench;
-pub use interrupt::{Interrupted, INTERRUPTED_EXIT};
 pub use compare::{compare, default_run, CompareOptions};
+pub use interrupt::{Interrupted, INTERRUPTED_EXIT};
 pub use model_info::model;
 pub use optimizers::{benchmarks, optimizers, BenchmarkOptions, OptimizersOptions, Preset};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceSummary};
@@ -54,4 +54,3 @@ mod tests {
         assert!(line.starts_with("loading the terrain: cannot read terrain file /nonexistent/gaitlab.toml"), "{line}");
     }
 }
-

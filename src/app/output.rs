@@ -35,9 +35,7 @@ pub fn metrics_markdown(episodes: &[&EpisodeMetrics]) -> String {
             None => "no".into(),
         }),
         ("route completed", |m| if m.route_completed { "yes".into() } else { "no".into() }),
-        ("simulated time (s)", |m| {
-            format!("{:.2}{}", m.sim_time_s, if m.interrupted { " (interrupted)" } else { "" })
-        }),
+        ("simulated time (s)", |m| format!("{:.2}{}", m.sim_time_s, if m.interrupted { " (interrupted)" } else { "" })),
         ("footsteps completed", |m| format!("{}/{}", m.footsteps_completed, m.footsteps_planned)),
         ("RMS leg joint error (rad)", |m| format!("{:.4}", m.rms_leg_error_rad)),
         ("RMS joint error, all (rad)", |m| format!("{:.4}", m.rms_joint_error_overall_rad)),

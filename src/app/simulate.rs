@@ -161,7 +161,11 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
         println!("recording written to {} (open it with `rerun {}`)", p.display(), p.display());
     }
     if m.interrupted {
-        return Err(Interrupted(format!("the episode was cut at {:.2} s simulated; its files cover that part", m.sim_time_s)).into());
+        return Err(Interrupted(format!(
+            "the episode was cut at {:.2} s simulated; its files cover that part",
+            m.sim_time_s
+        ))
+        .into());
     }
     Ok(())
 }

@@ -88,7 +88,8 @@ pub fn budget(population: usize, iterations: usize) -> Result<Budget> {
 
 /// The version of the code: the crate version and the git commit it was built from
 /// (`-dirty` when the tree had uncommitted changes), recorded in every weights file.
-pub const CODE_VERSION: &str = concat!("gaitlab ", env!("CARGO_PKG_VERSION"), " (git ", env!("GAITLAB_GIT_COMMIT"), ")");
+pub const CODE_VERSION: &str =
+    concat!("gaitlab ", env!("CARGO_PKG_VERSION"), " (git ", env!("GAITLAB_GIT_COMMIT"), ")");
 
 /// `gaitlab train`. Ctrl-C stops it after the iteration in flight: the best weights so far
 /// are written with `interrupted` in their provenance, and it fails with [`Interrupted`].

@@ -28,12 +28,12 @@
 //! controller of the comparison shares. λ, μ ∈ [0.5, 1.5] (within half an order of the integer
 //! PID). Lower bounds of 0 exclude positive-feedback gains.
 
+use super::bounds::{check_params, ParamBounds};
 use super::fopid::{Fopid, FopidState, PidGains, Terms};
 use super::fractional::DEFAULT_MEMORY;
 use super::fuzzy::{firing_strengths, infer, NUM_RULES};
 use super::gain::NonlinearGain;
 use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
-use super::bounds::{check_params, ParamBounds};
 use super::{effort_limits, finish_step, ControlError, ControlInput, Controller, Schedule};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 
@@ -51,7 +51,8 @@ pub const ANFFOPID_PARAM_COUNT: usize = NUM_WEIGHTS + 2;
 pub const PRESET_LAMBDA: f64 = 0.9;
 /// Derivative order μ of the preset. An integer derivative: with μ = 0.9 (and 0.95) the
 /// preset falls on flat ground, because D^0.9 keeps 1 s of memory of past errors and lags the
-/// swing-phase error changes (see the README's results).
+/// swing-phase error changes (test
+/// `the_anffopid_preset_with_a_fractional_derivative_falls_on_flat_ground`).
 pub const PRESET_MU: f64 = 1.0;
 
 /// The ANFFOPID controller (legs) with the shared arm PD.

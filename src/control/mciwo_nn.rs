@@ -21,10 +21,10 @@
 //! Caputo offset) and the integral an unbounded running sum (GL order −1 with infinite memory),
 //! so the two controllers differ only in the gain scheduler and in the fractional orders/memory.
 
+use super::bounds::{check_params, ParamBounds};
 use super::fopid::{PidGains, Terms};
 use super::gain::NonlinearGain;
 use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
-use super::bounds::{check_params, ParamBounds};
 use super::{effort_limits, finish_step, ControlError, ControlInput, Controller, Schedule};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 

@@ -4,9 +4,9 @@
 //! velocity error v_des − v as its derivative signal and a running rectangle-rule integral, as a
 //! servo's own PID would. Its 12 leg joints have individual gains; the arms use [`arm_pd`].
 
+use super::bounds::ParamBounds;
 use super::fopid::{PidGains, Terms};
 use super::group::{GAIN_MAX, LEG_GROUPS};
-use super::bounds::ParamBounds;
 use super::{effort_limits, finish_step, ControlError, ControlInput, Controller};
 use super::{NUM_JOINTS, NUM_LEG_JOINTS};
 

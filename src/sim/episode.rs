@@ -405,7 +405,10 @@ mod tests {
         q[2] = 0.38;
         let state = plant.state_at(q);
         let fall = detect_fall(&mut plant, &state, &terrain, &FallCriteria::default());
-        assert!(matches!(fall, Some(FallReason::BaseTooLow { height_m }) if (height_m - 0.08).abs() < 1e-12), "{fall:?}");
+        assert!(
+            matches!(fall, Some(FallReason::BaseTooLow { height_m }) if (height_m - 0.08).abs() < 1e-12),
+            "{fall:?}"
+        );
     }
 
     #[test]
@@ -430,7 +433,10 @@ mod tests {
         let err = run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, None).unwrap_err();
         assert_eq!(err, SimError::Config("dt = 0".into()));
         let config = EpisodeConfig { duration: Some(f64::NAN), ..Default::default() };
-        assert!(matches!(run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, None), Err(SimError::Config(_))));
+        assert!(matches!(
+            run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, None),
+            Err(SimError::Config(_))
+        ));
         let err = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &["l_heel"]).err().unwrap();
         assert_eq!(err, SimError::MissingFoot { foot: "l_heel".into() });
         let err = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &["l_thigh"]).err().unwrap();

@@ -117,10 +117,10 @@ impl<'a> TrainingCost<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::metrics::{MetricsAccumulator, MetricsHeader};
     use crate::app::inputs::{load_model, load_terrain};
     use crate::app::simulate::plan_for;
     use crate::optim::{run_until, Bounds, Budget, OptimizerKind};
+    use crate::sim::metrics::{MetricsAccumulator, MetricsHeader};
     use crate::sim::FallReason;
 
     fn metrics(rms: f64, tau: f64, fell_at: Option<f64>) -> EpisodeMetrics {
@@ -167,7 +167,8 @@ mod tests {
         let b = ControllerKind::Pid.bounds();
         let bounds = Bounds::new(b.lower, b.upper).unwrap();
         let budget = Budget { population: 4, iterations: 50 };
-        let res = run_until(OptimizerKind::Pso, &|x| cost.cost(x), &bounds, budget, 1, None, &|| cost.failed()).unwrap();
+        let res =
+            run_until(OptimizerKind::Pso, &|x| cost.cost(x), &bounds, budget, 1, None, &|| cost.failed()).unwrap();
         assert!(res.stopped);
         assert_eq!(res.evaluations.len(), 4, "only the first iteration ran");
         assert!(matches!(cost.failure(), Some(SimError::Config(_))), "{:?}", cost.failure());
@@ -177,4 +178,3 @@ mod tests {
         assert!(!ok.failed());
     }
 }
-
