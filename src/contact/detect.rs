@@ -132,21 +132,43 @@ impl ContactGeometry {
     ///
     /// `link_pose[l]` is link `l`'s world placement.
     pub fn non_foot_touch(&self, link_pose: &[Isometry3<f64>]) -> Option<usize> {
-        for (body, (center, radius)) in self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot) {
-            let c = link_pose[body.link] * nalgebra::Point3::from(*center);
-            let aabb = Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(*radius));
-            // The exact shape's pose only when the broad phase lets a box through (rarely).
-            for (bpose, cuboid, _) in self.boxes.iter().filter(|(_, _, b)| aabb.intersects(b)) {
+        // The exact shape's pose only when the broad phase lets a box through (rarely).
+        self.broad_phase(link_pose, 0.0)
+            .find(|(body, (bpose, cuboid, _))| {
                 let pose = to_pose(&(link_pose[body.link] * body.local));
-                let hit = query::intersection_test(&pose, body.shape.as_ref(), bpose, cuboid)
+                query::intersection_test(&pose, body.shape.as_ref(), bpose, cuboid)
                     .map(|r| r.intersecting)
-                    .unwrap_or(true);
-                if hit {
-                    return Some(body.link);
+                    .unwrap_or(true)
+            })
+            .map(|(body, _)| body.link)
+    }
+
+    /// Whether some non-foot body comes within `margin` (m) of the terrain by the broad phase
+    /// (bounding spheres grown by `margin` against the boxes' bounding boxes): a cheap test that
+    /// rules out [`Self::non_foot_touch`] at any placement less than `margin` away.
+    pub fn non_foot_near(&self, link_pose: &[Isometry3<f64>], margin: f64) -> bool {
+        self.broad_phase(link_pose, margin).next().is_some()
+    }
+
+    /// (non-foot body, terrain box) pairs whose bounding sphere grown by `margin` and box
+    /// overlap.
+    fn broad_phase<'a>(
+        &'a self,
+        link_pose: &'a [Isometry3<f64>],
+        margin: f64,
+    ) -> impl Iterator<Item = (&'a ContactBody, &'a (Pose, Cuboid, Aabb))> + 'a {
+        self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot).flat_map(move |(body, (center, radius))| {
+            // A box's own AABB is cheap and much tighter than its sphere's (the ankle cubes'
+            // spheres reach within 4 mm of the sole); other shapes use the sphere.
+            let aabb = match body.shape.as_cuboid() {
+                Some(cuboid) => cuboid.compute_aabb(&to_pose(&(link_pose[body.link] * body.local))).loosened(margin),
+                None => {
+                    let c = link_pose[body.link] * nalgebra::Point3::from(*center);
+                    Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(radius + margin))
                 }
-            }
-        }
-        None
+            };
+            self.boxes.iter().filter(move |(_, _, b)| aabb.intersects(b)).map(move |pair| (body, pair))
+        })
     }
 
     /// Detects foot contacts and computes their forces, appending them to `out` (cleared first).
@@ -248,5 +270,10 @@ mod tests {
         assert_eq!(g.non_foot_touch(&[upright]), None);
         // Far off the floor's side: the broad phase alone rejects it.
         assert_eq!(g.non_foot_touch(&[Isometry3::translation(2.0, 0.0, 0.0)]), None);
+        // Near: within the margin of the floor's box (its top at 0; the sphere's radius is
+        // sqrt(0.05² + 0.02²) ≈ 0.0539 about z = 0.01 + h).
+        let at = |h: f64| [Isometry3::translation(0.0, 0.0, h)];
+        assert!(!g.non_foot_near(&at(0.05), 0.0) && g.non_foot_near(&at(0.05), 0.01));
+        assert!(!g.non_foot_near(&at(0.08), 0.01));
     }
 }

@@ -376,17 +376,22 @@ mod tests {
 
     #[test]
     fn the_fall_check_looks_at_the_state_after_the_step_not_its_start() {
-        let (model, terrain, gait) = setup("flat");
-        let mut plant = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &FEET).unwrap();
-        let mut q = DVector::from_row_slice(&gait.initial_q());
-        q[2] += 1.0; // high in the air: the step's start touches nothing
+        // A free 0.1 m cube, no feet: any touch of the floor is a link contact.
+        let urdf = r#"<robot name="cube"><link name="cube"><inertial><mass value="1"/>
+            <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/></inertial>
+            <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link></robot>"#;
+        let model = Model::from_urdf_str(urdf, &crate::model::ModelOptions::default()).unwrap();
+        let terrain = load_terrain(Path::new("flat")).unwrap();
+        let mut plant = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &[]).unwrap();
+        let mut q = DVector::zeros(7);
+        q[6] = 1.0;
+        q[2] = 0.053; // 3 mm above the floor at the step's start
         let mut state = plant.state_at(q);
-        plant.step(&mut state, &[0.0; 18]);
-        // Then the robot is put with its torso origin at the floor: only the link check counts.
-        state.q[2] = 0.02;
+        plant.step(&mut state, &[]);
+        state.q[2] = 0.049; // 1 mm into it after the step
         let only_links = FallCriteria { min_base_height: f64::NEG_INFINITY, max_tilt: f64::INFINITY };
         let fall = detect_fall(&mut plant, &state, &terrain, &only_links);
-        assert!(matches!(fall, Some(FallReason::LinkContact { .. })), "{fall:?}");
+        assert_eq!(fall, Some(FallReason::LinkContact { link: "cube".into() }));
     }
 
     #[test]

@@ -12,6 +12,10 @@ use crate::model::{Data, Model, Shape};
 use crate::spatial::Force;
 use crate::terrain::Terrain;
 
+/// Distance (m) from the terrain within which [`Plant::non_foot_touch`] looks at the current
+/// link placements rather than ruling a touch out from the step's start.
+pub const NEAR_TERRAIN_M: f64 = 0.005;
+
 /// Names of the links whose (box) soles carry contact forces.
 pub const FEET: [&str; 2] = ["l_foot", "r_foot"];
 
@@ -107,7 +111,15 @@ impl<'m> Plant<'m> {
 
     /// The first non-foot link touching the terrain at configuration `q` (the state after the
     /// last step, when checking for a fall), if any.
+    ///
+    /// The placements at `q` cost a kinematics pass (a tenth of a step), so they are computed
+    /// only when, at the step's start, some non-foot body was within [`NEAR_TERRAIN_M`] of the
+    /// terrain; a link farther away than that cannot touch it one step later unless it moves
+    /// faster than `NEAR_TERRAIN_M / dt` (5 m/s at 1 ms), and even then it is caught a step later.
     pub fn non_foot_touch(&mut self, q: &DVector<f64>) -> Option<usize> {
+        if !self.geometry.non_foot_near(&self.data.omi, NEAR_TERRAIN_M) {
+            return None;
+        }
         forward_kinematics(self.model, &mut self.after, q);
         self.geometry.non_foot_touch(&self.after.omi)
     }
