@@ -1,6 +1,9 @@
 //! Ctrl-C as a user presses it: SIGINT to the real binary stops the whole command, finishes the
 //! files in flight (they read back), marks what is incomplete and exits with status 130.
 
+mod common;
+
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command};
 use std::time::{Duration, Instant};
@@ -13,6 +16,15 @@ fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gaitlab-int-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
+}
+
+/// The file reads back and, where the `rerun` CLI is installed, passes `rerun rrd verify`
+/// (which wants the chunk index a finished file ends with).
+fn finished_recording(path: &Path) {
+    read_back(path).unwrap();
+    if let Some(out) = common::rerun_cli(&[OsStr::new("rrd"), OsStr::new("verify"), path.as_os_str()]) {
+        assert!(out.status.success(), "rerun rrd verify {}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+    }
 }
 
 /// Starts `gaitlab args` in `dir`.
@@ -59,7 +71,7 @@ fn ctrl_c_stops_compare_marks_its_metrics_and_exits_130() {
         .collect();
     assert_eq!(files.len(), metrics.len().div_ceil(2));
     for f in files {
-        read_back(&f).unwrap();
+        finished_recording(&f);
     }
 }
 
@@ -107,7 +119,7 @@ fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
     let runs: usize =
         report["summaries"].as_array().unwrap().iter().map(|s| s["best_costs"].as_array().unwrap().len()).sum();
     assert!(runs < 10, "{runs} runs of 10 completed after Ctrl-C");
-    read_back(&out.join("optimizers.rrd")).unwrap();
+    finished_recording(&out.join("optimizers.rrd"));
 }
 
 #[test]
