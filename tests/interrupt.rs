@@ -106,13 +106,21 @@ fn ctrl_c_stops_train_writes_the_best_weights_so_far_and_exits_130() {
     assert!(p.code_version.as_deref().unwrap().contains("(git "), "{p:?}");
 }
 
-#[test]
-fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
-    let dir = temp("optimizers");
+/// Runs `command --preset quick --out DIR` and interrupts it after 2.5 s; returns DIR.
+fn interrupted_quick(command: &str) -> PathBuf {
+    let dir = temp(command);
     let out = dir.join("out");
     std::fs::create_dir_all(&dir).unwrap();
-    let child = start(&["optimizers", "--preset", "quick", "--out", out.to_str().unwrap()], &dir);
-    interrupt(child, Duration::from_millis(2500));
+    interrupt(
+        start(&[command, "--preset", "quick", "--out", out.to_str().unwrap()], &dir),
+        Duration::from_millis(2500),
+    );
+    out
+}
+
+#[test]
+fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
+    let out = interrupted_quick("optimizers");
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["interrupted"], true);
@@ -124,11 +132,7 @@ fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
 
 #[test]
 fn ctrl_c_stops_reproduce_and_its_report_says_what_is_missing() {
-    let dir = temp("reproduce");
-    let out = dir.join("out");
-    std::fs::create_dir_all(&dir).unwrap();
-    let child = start(&["reproduce", "--preset", "quick", "--out", out.to_str().unwrap()], &dir);
-    interrupt(child, Duration::from_millis(2500));
+    let out = interrupted_quick("reproduce");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("INTERRUPTED") && report.contains("No claim was checked"), "{report}");
     // Nothing ran after the stop: no figure was drawn.

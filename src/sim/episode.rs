@@ -374,6 +374,11 @@ mod tests {
         (model, terrain, gait)
     }
 
+    fn pid(model: &Model) -> Box<dyn Controller> {
+        let kind = ControllerKind::Pid;
+        kind.build(&kind.preset(), &crate::app::inputs::effort_limits(model)).unwrap()
+    }
+
     #[test]
     fn the_fall_check_looks_at_the_state_after_the_step_not_its_start() {
         // A free 0.1 m cube, no feet: any touch of the floor is a link contact.
@@ -431,9 +436,7 @@ mod tests {
     #[test]
     fn impossible_settings_and_a_missing_foot_are_typed_errors() {
         let (model, terrain, gait) = setup("flat");
-        let kind = ControllerKind::Pid;
-        let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
-        let mut c = kind.build(&kind.preset(), &effort).unwrap();
+        let mut c = pid(&model);
         let config = EpisodeConfig { dt: 0.0, ..Default::default() };
         let err = run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, None).unwrap_err();
         assert_eq!(err, SimError::Config("dt = 0".into()));
@@ -451,9 +454,7 @@ mod tests {
     #[test]
     fn an_interrupted_episode_says_so() {
         let (model, terrain, gait) = setup("flat");
-        let kind = ControllerKind::Pid;
-        let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
-        let mut c = kind.build(&kind.preset(), &effort).unwrap();
+        let mut c = pid(&model);
         let stop = AtomicBool::new(true);
         let config = EpisodeConfig { duration: Some(0.1), ..Default::default() };
         let m = run_episode(&model, &terrain, &gait, c.as_mut(), &config, None, None, Some(&stop)).unwrap();
