@@ -8,7 +8,8 @@
 #      their weights are already in $RESULTS_DIR (delete them to retrain). Training both takes
 #      tens of minutes of CPU (see the README).
 # Environment: RESULTS_DIR (default recordings/results), POPULATION and ITERATIONS (default 30
-# and 50, the shipped weights' budget), README (default README.md; empty: print only).
+# and 50, the shipped weights' budget), README (default README.md; empty: print only), GAITLAB
+# (a gaitlab binary to use instead of building the release one).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir="${RESULTS_DIR:-recordings/results}"
@@ -16,8 +17,12 @@ population="${POPULATION:-30}"
 iterations="${ITERATIONS:-50}"
 readme="${README-README.md}"
 mkdir -p "$dir"
-cargo build --release --quiet
-bin=./target/release/gaitlab
+if [ -n "${GAITLAB:-}" ]; then
+    bin="$GAITLAB"
+else
+    cargo build --release --quiet
+    bin=./target/release/gaitlab
+fi
 
 $bin compare --metrics "$dir/shipped.json" --out "$dir/shipped.rrd" >/dev/null
 for pair in "anffopid mciwo" "mciwo-nn isma"; do
