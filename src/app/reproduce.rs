@@ -108,6 +108,10 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
         sink: live.clone(),
     })
     .map_err(|e| interrupted_report(&o.out, e, "during the optimiser comparison (Figs. 7–8); no episode ran"))?;
+    if super::interrupt::interrupted() {
+        let when = "after the optimiser comparison (Figs. 7–8, complete); no episode ran";
+        return Err(interrupted_report(&o.out, Interrupted(format!("`reproduce` stopped {when}")).into(), when));
+    }
     println!("\n== ANFFOPID vs MCIWO-NN on the three terrains (Figs. 9–16) ==");
     let (walks, episodes) = run_walks(&o.out, live.as_ref())?;
     if episodes.iter().any(|m| m.interrupted) {

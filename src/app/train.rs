@@ -119,8 +119,9 @@ pub fn train(o: &TrainOptions) -> Result<()> {
         bail!("training stopped: {e}");
     }
     let done = res.best_per_iteration.len();
-    // An interrupted run simulates nothing more: its weights are not re-checked for falls.
-    let episodes = if res.stopped { Vec::new() } else { cost.episodes(&res.best_x)? };
+    // After Ctrl-C nothing more is simulated: the weights are not re-checked for falls.
+    let cut = stop.load(std::sync::atomic::Ordering::Relaxed);
+    let episodes = if cut { Vec::new() } else { cost.episodes(&res.best_x)? };
     let mut extra: std::collections::BTreeMap<String, serde_json::Value> = [
         ("population".to_string(), serde_json::json!(budget.population)),
         ("iterations".to_string(), serde_json::json!(budget.iterations)),
@@ -134,7 +135,8 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     if res.stopped {
         extra.insert("interrupted".into(), serde_json::json!(true));
         extra.insert("iterations_completed".into(), serde_json::json!(done));
-    } else {
+    }
+    if !cut {
         extra.insert("falls".into(), serde_json::json!(episodes.iter().filter(|m| m.fell).count()));
     }
     let provenance = Provenance {
@@ -149,12 +151,13 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     ParamFile { controller: kind, values: res.best_x, provenance }
         .save(&o.out)
         .with_context(|| format!("saving {}", o.out.display()))?;
-    if res.stopped {
+    if cut {
         return Err(Interrupted(format!(
-            "training stopped after {done} of {} iterations; the best weights so far (cost {:.4}) are in {}, marked interrupted",
+            "training stopped after {done} of {} iterations; the best weights so far (cost {:.4}) are in {}{}",
             budget.iterations,
             res.best_cost,
-            o.out.display()
+            o.out.display(),
+            if res.stopped { ", marked interrupted" } else { " (its budget was spent; falls not re-checked)" }
         ))
         .into());
     }

@@ -110,6 +110,10 @@ pub fn compare_optimizers(
         let mut torque_per_run = Vec::new();
         let mut falls_per_run = Vec::new();
         for r in 0..runs {
+            if stop() {
+                interrupted = true;
+                break;
+            }
             progress(kind, r);
             let res = run_until(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None, &stop)?;
             if res.stopped {
