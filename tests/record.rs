@@ -5,6 +5,7 @@ use std::process::Command;
 
 use gaitlab::record::{read_back, LinkShape, Recorder, Sink};
 use nalgebra::{Isometry3, Vector3};
+use gaitlab::terrain::TerrainBox;
 
 const ROOTS: [&str; 2] = ["anffopid", "mciwo_nn"];
 const LINKS: [&str; 2] = ["torso", "l_shank"];
@@ -24,7 +25,10 @@ fn write_synthetic(path: &Path, with_blueprint: bool) {
     let mut rec = Recorder::new(Sink::File(path.to_owned()), "gaitlab test", "synthetic").unwrap();
     let boxes: Vec<_> = (0..3)
         .map(|k| {
-            (Vector3::new(0.16 * k as f64, 0.0, 0.015 * k as f64), Vector3::new(0.08, 0.3, 0.015 * (k + 1) as f64))
+            TerrainBox::axis_aligned(
+                Vector3::new(0.16 * k as f64, 0.0, 0.015 * k as f64),
+                Vector3::new(0.08, 0.3, 0.015 * (k + 1) as f64),
+            )
         })
         .collect();
     rec.terrain(&boxes).unwrap();

@@ -71,17 +71,9 @@ pub fn open_recording(
 
 /// Logs the terrain and its reference line (static) into `rec`.
 fn log_world(rec: &Recorder, terrain: &Terrain) -> Result<()> {
-    let boxes: Vec<_> = terrain.boxes.iter().map(|b| (b.center, b.half_extents)).collect();
-    rec.terrain(&boxes)?;
-    let (s, e) = (terrain.route.start, terrain.route.end);
-    let z = |x: f64, y: f64| terrain.top_z_at(x, y).unwrap_or(0.0) + 0.002;
-    let n = 50;
-    let line: Vec<_> = (0..=n)
-        .map(|i| {
-            let p = s + (e - s) * (i as f64 / n as f64);
-            nalgebra::Vector3::new(p.x, p.y, z(p.x, p.y))
-        })
-        .collect();
+    rec.terrain(&terrain.boxes)?;
+    // 2 mm above the surface so the line is not hidden in it.
+    let line: Vec<_> = terrain.route_profile(50).into_iter().map(|p| p + nalgebra::Vector3::z() * 0.002).collect();
     rec.reference_line(&line)?;
     Ok(())
 }

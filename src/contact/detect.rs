@@ -23,7 +23,7 @@ pub struct ContactBody {
     pub is_foot: bool,
 }
 
-/// The static part of contact: the terrain boxes and the robot's collision bodies.
+/// The static part of contact: the terrain boxes (oriented) and the robot's collision bodies.
 #[derive(Clone)]
 pub struct ContactGeometry {
     boxes: Vec<(Pose, Cuboid, Aabb)>,
@@ -85,7 +85,8 @@ impl ContactGeometry {
             .boxes
             .iter()
             .map(|b| {
-                let pose = Pose::from_translation(Vector::new(b.center.x, b.center.y, b.center.z));
+                // Tilted boxes (slopes) keep their rotation: parry's cuboids are oriented boxes.
+                let pose = to_pose(&Isometry3::from_parts(b.center.into(), b.rotation));
                 let h = b.half_extents;
                 let cuboid = Cuboid::new(Vector::new(h.x, h.y, h.z));
                 let aabb = cuboid.compute_aabb(&pose);

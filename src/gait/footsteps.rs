@@ -3,7 +3,8 @@
 //! Flat ground: an alternating walk whose footprints are `step_length` apart along the route,
 //! closed by a final step that brings the feet together. Stairs: a step-to gait (both feet on
 //! every tread: the lead foot steps onto the next tread, the trailing foot joins, the lead
-//! alternates) with the feet in the middle of each tread. Both start and end in double support.
+//! alternates) with the feet in the middle of each tread. Slopes and uneven floors: the flat
+//! walk with every sole resting on the terrain under it. All start and end in double support.
 use super::geometry::{LegGeometry, Side};
 use super::{GaitError, GaitParams};
 use crate::terrain::{StairDirection, Stairs, Terrain};
@@ -22,6 +23,12 @@ pub struct Step {
     pub lift_off: f64,
     /// Touchdown time (s).
     pub touchdown: f64,
+    /// Highest terrain (m) under the sole swept from `from` to `to` (≥ both sole heights): the
+    /// swing's apex clears it.
+    pub clear_z: f64,
+    /// Whether the swing goes from one stair tread to another (it then uses the stair profile
+    /// that keeps the sole clear of the nose, see `SwingTrajectory`).
+    pub riser: bool,
 }
 
 /// The footstep sequence: initial stance, the swings, total duration.
@@ -55,8 +62,52 @@ impl RouteFrame {
     }
 }
 
-/// Sole pose at (x, y) with the route's yaw, on the surface under it; the whole sole rectangle
-/// must rest on one flat surface (checked at its corners).
+/// Largest gap (m) a resting sole may leave above the terrain under it off stairs: a foot on an
+/// uneven floor rests on its highest patches and may bridge lower ones by this much (a larger
+/// difference is a step, and steps are walked as stairs, foot fully on a tread).
+pub const MAX_SOLE_GAP: f64 = 0.012;
+/// Sample points of the sole footprint along its length and across it (edges included):
+/// 8 mm × 20 mm apart on the 0.127 m × 0.08 m sole, finer than any generated patch.
+const SOLE_SAMPLES: (usize, usize) = (17, 5);
+
+/// Terrain samples under a horizontal footprint of the sole centred at `xy` with heading
+/// `yaw`: (forward offset u, height, forward gradient of the face) per point.
+fn footprint(
+    terrain: &Terrain,
+    geom: &LegGeometry,
+    xy: Vector2<f64>,
+    yaw: f64,
+    index: usize,
+) -> Result<Vec<(f64, f64, f64)>, GaitError> {
+    let (fwd, lat) = (Vector2::new(yaw.cos(), yaw.sin()), Vector2::new(-yaw.sin(), yaw.cos()));
+    let (nu, nv) = SOLE_SAMPLES;
+    let mut out = Vec::with_capacity(nu * nv);
+    for i in 0..nu {
+        let u = geom.foot_length * (i as f64 / (nu - 1) as f64 - 0.5);
+        for j in 0..nv {
+            let p = xy + fwd * u + lat * (geom.foot_width * (j as f64 / (nv - 1) as f64 - 0.5));
+            let surface = terrain
+                .surface_at(p.x, p.y)
+                .ok_or(GaitError::Footstep { index, x: xy.x, reason: "no terrain under the foot" })?;
+            let n = surface.normal;
+            out.push((u, surface.z, -(n.x * fwd.x + n.y * fwd.y) / n.z));
+        }
+    }
+    Ok(out)
+}
+
+/// Sole pose at (x, y) with the route's yaw, resting on the terrain under it.
+///
+/// The sole is pitched (about its lateral axis) by the gradient t and raised to the height z
+/// that minimise z subject to z + u·t ≥ h(u) at every sample: the pose a rigid sole settles in.
+/// t is searched between the gradients of the faces under the sole, so on one face the sole
+/// lies on it (flat on level ground, pitched on an incline); across the concave edge at the
+/// foot of an incline it rests on heel and toe, across the convex edge at its top on the face
+/// under its centre (where every pitch between the faces' rests on the edge alone, the
+/// centre's face is taken); on an uneven floor (level patches) it stays level on the highest
+/// patch.
+/// The sole must be fully on one surface on stairs, and bridge no gap over [`MAX_SOLE_GAP`]
+/// elsewhere.
 fn sole_on_terrain(
     terrain: &Terrain,
     geom: &LegGeometry,
@@ -64,18 +115,52 @@ fn sole_on_terrain(
     yaw: f64,
     index: usize,
 ) -> Result<Isometry3<f64>, GaitError> {
-    let rot = UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw);
-    let z = terrain.height_at(xy.x, xy.y);
-    if !z.is_finite() {
-        return Err(GaitError::Footstep { index, x: xy.x, reason: "no terrain under the foot" });
-    }
-    for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
-        let c = rot * nalgebra::Vector3::new(sx * 0.5 * geom.foot_length, sy * 0.5 * geom.foot_width, 0.0);
-        if (terrain.height_at(xy.x + c.x, xy.y + c.y) - z).abs() > 1e-9 {
-            return Err(GaitError::Footstep { index, x: xy.x, reason: "sole not fully on one surface" });
+    let samples = footprint(terrain, geom, xy, yaw, index)?;
+    let rest_z = |t: f64| samples.iter().map(|&(u, h, _)| h - u * t).fold(f64::NEG_INFINITY, f64::max);
+    let (mut lo, mut hi) =
+        samples.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s.2), hi.max(s.2)));
+    // rest_z is convex (a maximum of lines): ternary search down to 1e-12 in the gradient.
+    while hi - lo > 1e-12 {
+        let (a, b) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+        if rest_z(a) <= rest_z(b) {
+            hi = b;
+        } else {
+            lo = a;
         }
     }
+    let mut t = 0.5 * (lo + hi);
+    // A sole centred near a convex edge rests on the edge alone at any pitch between the two
+    // faces' (a plateau of rest_z): take the plane of the face under its centre.
+    let centre_gradient = samples[samples.len() / 2].2;
+    if rest_z(centre_gradient) <= rest_z(t) + 1e-12 {
+        t = centre_gradient;
+    }
+    let z = rest_z(t);
+    let gap = samples.iter().map(|&(u, h, _)| z + u * t - h).fold(0.0, f64::max);
+    let max_gap = if terrain.stairs.is_some() { 1e-9 } else { MAX_SOLE_GAP };
+    if gap > max_gap {
+        let reason = if terrain.stairs.is_some() {
+            "sole not fully on one surface"
+        } else {
+            "sole would bridge a step higher than MAX_SOLE_GAP"
+        };
+        return Err(GaitError::Footstep { index, x: xy.x, reason });
+    }
+    let rot = UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw)
+        * UnitQuaternion::from_axis_angle(&nalgebra::Vector3::y_axis(), -t.atan());
     Ok(Isometry3::from_parts(Translation3::new(xy.x, xy.y, z), rot))
+}
+
+/// Highest terrain (m) under the sole's footprint swept from `from` to `to`: what a swing
+/// between them must clear (a patch or the incline between the two footholds).
+fn swept_height(terrain: &Terrain, geom: &LegGeometry, from: &Isometry3<f64>, to: &Isometry3<f64>, yaw: f64) -> f64 {
+    let (a, b) = (from.translation.vector.xy(), to.translation.vector.xy());
+    let n = ((b - a).norm() / 0.005).ceil().max(1.0) as usize;
+    (0..=n)
+        .filter_map(|k| footprint(terrain, geom, a.lerp(&b, k as f64 / n as f64), yaw, 0).ok())
+        .flatten()
+        .map(|s| s.1)
+        .fold(from.translation.z.max(to.translation.z), f64::max)
 }
 
 /// Splits [a, b] into the fewest equal parts no longer than `max_gap`; returns the interior
@@ -139,15 +224,23 @@ fn stair_stations(stairs: &Stairs, start_x: f64, end_x: f64) -> Result<Vec<f64>,
 
 /// Plans the footsteps of `terrain`'s route.
 ///
+/// Stairs get the step-to gait; every other terrain (flat, slopes, uneven floors) the
+/// alternating walk, each sole resting on the terrain under it (see `sole_on_terrain`: pitched
+/// on an incline, on the highest patch of an uneven floor).
+///
 /// # Errors
 /// Stairs that are too high or too short ([`GaitError::RiseTooHigh`],
-/// [`GaitError::TreadTooShort`], [`GaitError::StrideTooLong`]), a route not along the
-/// stairs' +x, or a footprint not fully on one surface.
+/// [`GaitError::TreadTooShort`], [`GaitError::StrideTooLong`]), a route not along +x over
+/// stairs or a slope, or a footprint off the terrain, not on one tread, or bridging more than
+/// [`MAX_SOLE_GAP`].
 pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry) -> Result<FootstepPlan, GaitError> {
     params.validate()?;
     let route = &terrain.route;
     let frame = RouteFrame { start: route.start, dir: route.direction(), half_width: 0.5 * params.step_width };
     // Each entry: (swinging side, arc length of its touchdown).
+    if (terrain.slope.is_some() || terrain.stairs.is_some()) && (frame.dir.y.abs() > 1e-9 || frame.dir.x <= 0.0) {
+        return Err(GaitError::Route("must run along +x over stairs and slopes".into()));
+    }
     let swings: Vec<(Side, f64)> = match &terrain.stairs {
         None => {
             let n = (route.length() / params.step_length - 1e-9).ceil().max(1.0) as usize;
@@ -158,9 +251,6 @@ pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry
             w
         }
         Some(stairs) => {
-            if frame.dir.y.abs() > 1e-9 || frame.dir.x <= 0.0 {
-                return Err(GaitError::Route("must run along +x over stairs".into()));
-            }
             check_stairs(stairs, params, geom)?;
             let stations = stair_stations(stairs, route.start.x, route.end.x)?;
             let lead = |i: usize| if i.is_multiple_of(2) { Side::Left } else { Side::Right };
@@ -177,7 +267,16 @@ pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry
         let to = sole_on_terrain(terrain, geom, frame.foot_xy(s, side), yaw, k + 1)?;
         let slot = (side == Side::Right) as usize;
         let ds_start = params.stand_duration + k as f64 * t_step;
-        steps.push(Step { side, from: feet[slot], to, lift_off: ds_start + t_ds, touchdown: ds_start + t_step });
+        let from = feet[slot];
+        steps.push(Step {
+            side,
+            from,
+            to,
+            lift_off: ds_start + t_ds,
+            touchdown: ds_start + t_step,
+            clear_z: swept_height(terrain, geom, &from, &to, yaw),
+            riser: terrain.stairs.is_some() && (to.translation.z - from.translation.z).abs() > 1e-9,
+        });
         feet[slot] = to;
     }
     let duration = 2.0 * params.stand_duration + steps.len() as f64 * t_step;

@@ -1,6 +1,7 @@
 //! Swing-foot trajectories: piecewise quintic (minimum-jerk) segments between via points, each
 //! starting and ending at rest, so velocity and acceleration are zero at lift-off and touchdown.
 use super::footsteps::Step;
+use super::GaitParams;
 use nalgebra::{Isometry3, Translation3};
 
 /// Minimum-jerk blend 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1] (clamped outside): zero velocity and
@@ -32,11 +33,12 @@ fn blend(tau: f64, (a, b): (f64, f64)) -> f64 {
 
 /// The sole pose of one swing as a function of time.
 ///
-/// Level steps: the sole rises to the apex during the first half and descends during the second
-/// while moving horizontally the whole time. Steps between surfaces of different heights use
-/// the overlapping segments of `STAIR_UP`: on ascent the foot is above the next tread before
-/// it reaches the riser; on descent it is past the stair nose before it goes down. The apex is
-/// `step_height` above the higher of the two surfaces.
+/// Steps off stairs (flat, slopes, uneven floors): the sole rises to the apex during the first
+/// half and descends during the second while moving horizontally the whole time. Steps between
+/// stair treads use the overlapping segments of `STAIR_UP`: on ascent the foot is above the
+/// next tread before it reaches the riser; on descent it is past the stair nose before it goes
+/// down. The apex is the clearance above the highest terrain under the swept sole (the higher
+/// tread on stairs, the highest patch or the upper foothold's toe elsewhere).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SwingTrajectory {
     from: Isometry3<f64>,
@@ -48,16 +50,19 @@ pub struct SwingTrajectory {
 }
 
 impl SwingTrajectory {
-    /// The trajectory of `step` with the given apex clearance (m).
-    pub fn new(step: &Step, step_height: f64) -> Self {
-        let (z0, z1) = (step.from.translation.z, step.to.translation.z);
+    /// The trajectory of `step` with the apex clearance of `params` (`ascent_step_height` on a
+    /// riser going up, `step_height` otherwise) above the highest terrain swept
+    /// ([`Step::clear_z`]).
+    pub fn new(step: &Step, params: &GaitParams) -> Self {
+        let rise = step.to.translation.z - step.from.translation.z;
+        let clearance = if step.riser { params.apex_clearance(rise) } else { params.step_height };
         SwingTrajectory {
             from: step.from,
             to: step.to,
-            apex_z: z0.max(z1) + step_height,
+            apex_z: step.clear_z + clearance,
             lift_off: step.lift_off,
             touchdown: step.touchdown,
-            level: (z1 - z0).abs() < 1e-9,
+            level: !step.riser,
         }
     }
 
@@ -86,7 +91,7 @@ impl SwingTrajectory {
 mod tests {
     use super::*;
     use crate::gait::footsteps::plan_footsteps;
-    use crate::gait::{GaitParams, LegGeometry};
+    use crate::gait::LegGeometry;
     use crate::terrain::Terrain;
 
     #[test]
@@ -109,8 +114,7 @@ mod tests {
             let plan = plan_footsteps(&terrain, &params, &geom).unwrap();
             let mut worst = f64::INFINITY;
             for step in &plan.steps {
-                let swing =
-                    SwingTrajectory::new(step, params.apex_clearance(step.to.translation.z - step.from.translation.z));
+                let swing = SwingTrajectory::new(step, &params);
                 for i in 1..200 {
                     let t = step.lift_off + (step.touchdown - step.lift_off) * i as f64 / 200.0;
                     let pose = swing.pose(t);
@@ -137,8 +141,7 @@ mod tests {
             let half = 0.5 * geom.foot_length + params.nose_clearance;
             let mut worst = f64::INFINITY;
             for step in plan.steps.iter().filter(|s| s.from.translation.z != s.to.translation.z) {
-                let swing =
-                    SwingTrajectory::new(step, params.apex_clearance(step.to.translation.z - step.from.translation.z));
+                let swing = SwingTrajectory::new(step, &params);
                 for i in 0..=400 {
                     let p = swing.pose(step.lift_off + (step.touchdown - step.lift_off) * i as f64 / 400.0).translation;
                     let ground = (0..=50)

@@ -47,11 +47,7 @@ fn xy(pose: &Isometry3<f64>) -> Vector2<f64> {
 
 impl<'a> Timeline<'a> {
     pub(crate) fn new(plan: &'a FootstepPlan, params: &GaitParams) -> Self {
-        let swings = plan
-            .steps
-            .iter()
-            .map(|s| SwingTrajectory::new(s, params.apex_clearance(s.to.translation.z - s.from.translation.z)))
-            .collect();
+        let swings = plan.steps.iter().map(|s| SwingTrajectory::new(s, params)).collect();
         let mut tl = Timeline { plan, swings, double_support: plan.double_support, keys: Vec::new() };
         let mid = |f: [Isometry3<f64>; 2]| 0.5 * (xy(&f[0]) + xy(&f[1]));
         let mut keys = vec![mid(plan.start)];

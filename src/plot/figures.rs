@@ -195,16 +195,15 @@ pub fn side_view(path: &Path, figure: u32, walk: &Walk) -> Result<(), PlotError>
     })
 }
 
-/// The terrain boxes' outlines in the top view, clipped to `x` × `y`.
+/// The terrain boxes' top-face outlines in the top view, clipped to `x` × `y`.
 fn box_outlines(t: &Terrain, x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> Vec<Series> {
     let cx = |v: f64| v.clamp(x.start, x.end);
     let cy = |v: f64| v.clamp(y.start, y.end);
     t.boxes
         .iter()
         .map(|b| {
-            let (lo, hi) = (b.center - b.half_extents, b.center + b.half_extents);
-            let corners = [(lo.x, lo.y), (hi.x, lo.y), (hi.x, hi.y), (lo.x, hi.y), (lo.x, lo.y)];
-            Series::new(None, OUTLINE, Style::Thin, corners.iter().map(|&(a, b)| (cx(a), cy(b))).collect())
+            let c = b.top_corners();
+            Series::new(None, OUTLINE, Style::Thin, [c[0], c[1], c[2], c[3], c[0]].iter().map(|p| (cx(p.x), cy(p.y))).collect())
         })
         .collect()
 }

@@ -14,7 +14,8 @@ use super::error::{RecordError, Result};
 use super::outbox::{Outbox, Worker};
 use super::paths;
 use super::series::{send_rows, series_style, ITERATION};
-use super::shapes::{vec3, LinkShape};
+use super::shapes::{quat, vec3, LinkShape};
+use crate::terrain::TerrainBox;
 use super::sink::Sink;
 use super::stable_ids::StableIdSink;
 use super::style::{color_of, REFERENCE, TERRAIN};
@@ -114,19 +115,20 @@ impl Recorder {
         EpisodeRecorder::new(self.out.clone(), root, link_names, shapes, joint_names, self.flush_every)
     }
 
-    /// Logs the terrain's boxes `(center, half_extents)` statically, in 3D and as outlines in
-    /// the top view.
-    pub fn terrain(&self, boxes: &[(Vector3<f64>, Vector3<f64>)]) -> Result<()> {
+    /// Logs the terrain's boxes statically (tilted ones with their rotation), in 3D and as
+    /// outlines of their top faces in the top view.
+    pub fn terrain(&self, boxes: &[TerrainBox]) -> Result<()> {
         let solid = Boxes3D::from_centers_and_half_sizes(
-            boxes.iter().map(|(c, _)| vec3(c)),
-            boxes.iter().map(|(_, h)| vec3(h)),
+            boxes.iter().map(|b| vec3(&b.center)),
+            boxes.iter().map(|b| vec3(&b.half_extents)),
         )
+        .with_quaternions(boxes.iter().map(|b| quat(&nalgebra::Isometry3::from_parts(b.center.into(), b.rotation))))
         .with_colors([TERRAIN])
         .with_fill_mode(FillMode::Solid);
         send_static(&self.out, paths::TERRAIN, &solid)?;
-        let outlines = boxes.iter().map(|(c, h)| {
-            let corner = |sx: f64, sy: f64| top_xy(&Vector3::new(c.x + sx * h.x, c.y + sy * h.y, 0.0));
-            vec![corner(-1., -1.), corner(1., -1.), corner(1., 1.), corner(-1., 1.), corner(-1., -1.)]
+        let outlines = boxes.iter().map(|b| {
+            let c = b.top_corners();
+            [c[0], c[1], c[2], c[3], c[0]].iter().map(top_xy).collect::<Vec<_>>()
         });
         send_static(&self.out, paths::TOP_TERRAIN, &LineStrips2D::new(outlines).with_colors([[120, 120, 120, 255]]))
     }

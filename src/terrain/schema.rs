@@ -1,4 +1,6 @@
 //! The TOML schema of a terrain file and its validation into a [`Terrain`].
+use super::patches::{Patches, MAX_PATCHES, MAX_PATCH_HEIGHT};
+use super::slope::{Slope, MAX_SLOPE_DEG};
 use super::stairs::{StairDirection, Stairs};
 use super::{Route, Terrain, TerrainBox, TerrainError};
 use nalgebra::{Vector2, Vector3};
@@ -13,6 +15,8 @@ pub(super) struct TerrainToml {
     #[serde(default)]
     boxes: Vec<BoxToml>,
     stairs: Option<StairsToml>,
+    slope: Option<SlopeToml>,
+    patches: Option<PatchesToml>,
     route: RouteToml,
 }
 
@@ -32,6 +36,27 @@ struct StairsToml {
     width: f64,
     count: i64,
     direction: StairDirection,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SlopeToml {
+    start_x: f64,
+    length: f64,
+    angle_deg: f64,
+    width: f64,
+    direction: StairDirection,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PatchesToml {
+    /// Any TOML value, so that a float or a string gets an error naming the field.
+    seed: toml::Value,
+    size: f64,
+    height: [f64; 2],
+    extent_x: [f64; 2],
+    extent_y: [f64; 2],
 }
 
 #[derive(Deserialize)]
@@ -67,8 +92,17 @@ fn positive(field: &str, value: f64) -> Result<(), TerrainError> {
     }
 }
 
+/// A finite `[min, max]` pair with min < max (`strict`) or min ≤ max.
+fn interval(field: &str, [lo, hi]: [f64; 2], strict: bool) -> Result<(), TerrainError> {
+    finite(field, &[lo, hi])?;
+    match lo < hi || (!strict && lo == hi) {
+        true => Ok(()),
+        false => Err(TerrainError::invalid(field, format!("must be [min, max] with min {} max, got [{lo}, {hi}]", if strict { "<" } else { "≤" }))),
+    }
+}
+
 impl TerrainToml {
-    /// Checks every field and builds the terrain (stair boxes appended after explicit boxes).
+    /// Checks every field and builds the terrain (generated boxes appended after explicit ones).
     pub(super) fn validate(self) -> Result<Terrain, TerrainError> {
         positive("friction", self.friction)?;
         let mut boxes = Vec::with_capacity(self.boxes.len());
@@ -77,12 +111,18 @@ impl TerrainToml {
             for (axis, s) in b.size.iter().enumerate() {
                 positive(&format!("boxes[{i}].size[{axis}]"), *s)?;
             }
-            boxes.push(TerrainBox { center: Vector3::from(b.center), half_extents: Vector3::from(b.size) * 0.5 });
+            boxes.push(TerrainBox::axis_aligned(Vector3::from(b.center), Vector3::from(b.size) * 0.5));
+        }
+        let kinds = [self.stairs.is_some(), self.slope.is_some(), self.patches.is_some()];
+        if kinds.iter().filter(|&&k| k).count() > 1 {
+            return Err(TerrainError::invalid("stairs/slope/patches", "at most one generated kind per terrain"));
         }
         let stairs = self.stairs.map(StairsToml::validate).transpose()?;
-        if let Some(s) = &stairs {
-            boxes.extend(s.boxes());
-        }
+        let slope = self.slope.map(SlopeToml::validate).transpose()?;
+        let patches = self.patches.map(PatchesToml::validate).transpose()?;
+        boxes.extend(stairs.iter().flat_map(Stairs::boxes));
+        boxes.extend(slope.iter().flat_map(Slope::boxes));
+        boxes.extend(patches.iter().flat_map(Patches::boxes));
         finite("route.start", &self.route.start)?;
         finite("route.end", &self.route.end)?;
         let route = Route { start: Vector2::from(self.route.start), end: Vector2::from(self.route.end) };
@@ -95,7 +135,7 @@ impl TerrainToml {
                 format!("is {:.0} m long, at most {MAX_ROUTE_M} m", route.length()),
             ));
         }
-        Ok(Terrain { name: self.name, friction: self.friction, boxes, stairs, route })
+        Ok(Terrain { name: self.name, friction: self.friction, boxes, stairs, slope, patches, route })
     }
 }
 
@@ -116,5 +156,136 @@ impl StairsToml {
             count: self.count as usize,
             direction: self.direction,
         })
+    }
+}
+
+impl SlopeToml {
+    fn validate(self) -> Result<Slope, TerrainError> {
+        finite("slope.start_x", &[self.start_x])?;
+        positive("slope.length", self.length)?;
+        positive("slope.width", self.width)?;
+        let a = self.angle_deg;
+        if !(a.is_finite() && a > 0.0 && a <= MAX_SLOPE_DEG) {
+            let reason = format!("must be in (0, {MAX_SLOPE_DEG}] degrees (use `direction` for down), got {a}");
+            return Err(TerrainError::invalid("slope.angle_deg", reason));
+        }
+        let slope = Slope {
+            start_x: self.start_x,
+            length: self.length,
+            angle: a.to_radians(),
+            width: self.width,
+            direction: self.direction,
+        };
+        finite("slope.length", &[slope.rise()])?;
+        Ok(slope)
+    }
+}
+
+impl PatchesToml {
+    fn validate(self) -> Result<Patches, TerrainError> {
+        let seed = match &self.seed {
+            toml::Value::Integer(s) if *s >= 0 => *s as u64,
+            other => {
+                let reason = format!("must be a non-negative integer, got {other}");
+                return Err(TerrainError::invalid("patches.seed", reason));
+            }
+        };
+        positive("patches.size", self.size)?;
+        if self.size < 0.01 {
+            return Err(TerrainError::invalid("patches.size", format!("must be ≥ 0.01 m, got {}", self.size)));
+        }
+        interval("patches.height", self.height, false)?;
+        if self.height.iter().any(|h| h.abs() > MAX_PATCH_HEIGHT) {
+            let reason = format!("must be within ±{MAX_PATCH_HEIGHT} m (larger steps are stairs)");
+            return Err(TerrainError::invalid("patches.height", reason));
+        }
+        interval("patches.extent_x", self.extent_x, true)?;
+        interval("patches.extent_y", self.extent_y, true)?;
+        let patches = Patches {
+            seed,
+            size: self.size,
+            height_min: self.height[0],
+            height_max: self.height[1],
+            extent_x: self.extent_x,
+            extent_y: self.extent_y,
+        };
+        let (nx, ny) = patches.counts();
+        if nx.saturating_mul(ny) > MAX_PATCHES {
+            let reason = format!("{nx} × {ny} patches, at most {MAX_PATCHES}: make them larger or the extent smaller");
+            return Err(TerrainError::invalid("patches.size", reason));
+        }
+        Ok(patches)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::err;
+
+    const SLOPE: &str = r#"
+name = "s"
+friction = 0.8
+[slope]
+start_x = 0.2
+length = 0.6
+angle_deg = 5.0
+width = 0.6
+direction = "up"
+[route]
+start = [0.0, 0.0]
+end = [1.0, 0.0]
+"#;
+
+    const PATCHES: &str = r#"
+name = "p"
+friction = 0.8
+[patches]
+seed = 7
+size = 0.08
+height = [0.0, 0.004]
+extent_x = [-0.3, 1.0]
+extent_y = [-0.2, 0.2]
+[route]
+start = [0.0, 0.0]
+end = [0.6, 0.0]
+"#;
+
+    #[test]
+    fn slope_fields_are_checked_and_named() {
+        assert!(super::super::Terrain::from_toml_str(SLOPE).is_ok());
+        for bad in ["angle_deg = 0.0", "angle_deg = -5.0", "angle_deg = 50.0", "angle_deg = nan", "angle_deg = inf"] {
+            let e = err(&SLOPE.replace("angle_deg = 5.0", bad));
+            assert!(e.contains("slope.angle_deg") && !e.contains('\n'), "{bad}: {e}");
+        }
+        assert!(err(&SLOPE.replace("length = 0.6", "length = -1.0")).contains("slope.length"));
+        assert!(err(&SLOPE.replace("width = 0.6", "width = 0.0")).contains("slope.width"));
+        assert!(err(&SLOPE.replace("start_x = 0.2", "start_x = 1e9")).contains("slope.start_x"));
+        assert!(err(&SLOPE.replace("direction = \"up\"", "direction = \"sideways\"")).contains("sideways"));
+    }
+
+    #[test]
+    fn patch_fields_are_checked_and_named() {
+        assert_eq!(super::super::Terrain::from_toml_str(PATCHES).unwrap().boxes.len(), 17 * 5);
+        let cases = [
+            ("seed = 7", "seed = 7.5", "patches.seed"),
+            ("seed = 7", "seed = -1", "patches.seed"),
+            ("seed = 7", "seed = \"x\"", "patches.seed"),
+            ("size = 0.08", "size = 0.0", "patches.size"),
+            ("size = 0.08", "size = 0.001", "patches.size"),
+            ("size = 0.08", "size = nan", "patches.size"),
+            ("height = [0.0, 0.004]", "height = [0.0, 0.5]", "patches.height"),
+            ("height = [0.0, 0.004]", "height = [0.004, 0.0]", "patches.height"),
+            ("height = [0.0, 0.004]", "height = [nan, 0.0]", "patches.height"),
+            ("extent_x = [-0.3, 1.0]", "extent_x = [1.0, -0.3]", "patches.extent_x"),
+            ("extent_y = [-0.2, 0.2]", "extent_y = [-0.2, inf]", "patches.extent_y"),
+        ];
+        for (from, to, field) in cases {
+            let e = err(&PATCHES.replace(from, to));
+            assert!(e.contains(field) && !e.contains('\n'), "{to}: {e}");
+        }
+        let many = PATCHES.replace("size = 0.08", "size = 0.01").replace("[-0.2, 0.2]", "[-5.0, 5.0]");
+        assert!(err(&many).contains("at most 10000"));
+        let both = format!("{PATCHES}\n[slope]\nstart_x = 0.2\nlength = 0.6\nangle_deg = 5.0\nwidth = 0.6\ndirection = \"up\"\n");
+        assert!(err(&both).contains("at most one"));
     }
 }

@@ -8,7 +8,7 @@ pub const LANDING_LENGTH: f64 = 0.5;
 /// z (m) of the bottom face of every generated box: boxes are solid, with no gaps under treads.
 pub const BOX_BOTTOM_Z: f64 = -0.1;
 
-/// Whether the staircase rises or descends when walked along +x.
+/// Whether a staircase or a slope rises or descends when walked along +x.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StairDirection {
@@ -93,10 +93,10 @@ impl Stairs {
         self.treads()
             .map(|t| {
                 let half_z = 0.5 * (t.z - BOX_BOTTOM_Z);
-                TerrainBox {
-                    center: Vector3::new(t.x_mid(), 0.0, t.z - half_z),
-                    half_extents: Vector3::new(0.5 * (t.x_max - t.x_min), 0.5 * self.width, half_z),
-                }
+                TerrainBox::axis_aligned(
+                    Vector3::new(t.x_mid(), 0.0, t.z - half_z),
+                    Vector3::new(0.5 * (t.x_max - t.x_min), 0.5 * self.width, half_z),
+                )
             })
             .collect()
     }
