@@ -70,7 +70,8 @@ fn zmp_inside_support_polygon_ik_and_continuity() {
     let geom = LegGeometry::default();
     let limits = joint_limits(&geom);
     let z_c = GaitParams::default().com_height;
-    for name in ["flat", "stairs-up", "stairs-down"] {
+    let unseen = gaitlab::app::inputs::UNSEEN_TERRAINS.map(|(n, _)| n);
+    for name in ["flat", "stairs-up", "stairs-down"].into_iter().chain(unseen) {
         let (_, p) = planned(name);
         let n = (p.duration() * 1000.0).floor() as usize;
         let (mut worst_zmp, mut worst_back, mut max_jump, mut max_rate) =
@@ -92,12 +93,8 @@ fn zmp_inside_support_polygon_ik_and_continuity() {
                 let foot = if side == Side::Left { s.left_foot } else { s.right_foot };
                 leg_ik(&geom, side, &s.torso, &foot).unwrap_or_else(|e| panic!("{name} t={t}: {e}"));
             }
-            for j in 0..18 {
-                assert!(
-                    limits[j].0 <= s.q_des[j] && s.q_des[j] <= limits[j].1,
-                    "{name} t={t} joint {j} = {}",
-                    s.q_des[j]
-                );
+            for (j, lim) in limits.iter().enumerate() {
+                assert!(lim.0 <= s.q_des[j] && s.q_des[j] <= lim.1, "{name} t={t} joint {j} = {}", s.q_des[j]);
                 max_jump = max_jump.max((s.q_des[j] - prev.q_des[j]).abs());
                 max_rate = max_rate.max(s.v_des[j].abs());
             }

@@ -4,8 +4,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use gaitlab::record::{read_back, LinkShape, Recorder, Sink};
-use nalgebra::{Isometry3, Vector3};
 use gaitlab::terrain::TerrainBox;
+use nalgebra::{Isometry3, Vector3};
 
 const ROOTS: [&str; 2] = ["anffopid", "mciwo_nn"];
 const LINKS: [&str; 2] = ["torso", "l_shank"];

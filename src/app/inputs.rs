@@ -22,6 +22,20 @@ pub const TERRAINS: [(&str, &str); 3] = [
     ("stairs-down", include_str!("../../terrains/stairs-down.toml")),
 ];
 
+/// The shipped unseen terrains (held-out evaluation, issue 11's "terrain" family): slopes,
+/// an uneven floor and stairs other than the paper's. Not in the paper's default set of
+/// `compare`/`reproduce`; every one is walked by the PID baseline (tests/terrains.rs).
+pub const UNSEEN_TERRAINS: [(&str, &str); 8] = [
+    ("slope-up-3", include_str!("../../terrains/slope-up-3.toml")),
+    ("slope-up-5", include_str!("../../terrains/slope-up-5.toml")),
+    ("slope-up-7", include_str!("../../terrains/slope-up-7.toml")),
+    ("slope-down-5", include_str!("../../terrains/slope-down-5.toml")),
+    ("uneven-4mm", include_str!("../../terrains/uneven-4mm.toml")),
+    ("stairs-up-r20-t150", include_str!("../../terrains/stairs-up-r20-t150.toml")),
+    ("stairs-up-r30-t140", include_str!("../../terrains/stairs-up-r30-t140.toml")),
+    ("stairs-down-r20-t150", include_str!("../../terrains/stairs-down-r20-t150.toml")),
+];
+
 /// The shipped trained weights by controller (written by `gaitlab train`, see the README).
 pub const WEIGHTS: [(ControllerKind, &str, &str); 2] = [
     (ControllerKind::Anffopid, "assets/weights/anffopid.json", include_str!("../../assets/weights/anffopid.json")),
@@ -37,16 +51,21 @@ pub fn load_model(urdf: Option<&Path>) -> Result<Model> {
     })
 }
 
-/// A terrain from a TOML file, or a shipped terrain by name (`flat`, `stairs-up`, `stairs-down`).
+/// A terrain from a TOML file, or a shipped terrain by name ([`TERRAINS`] and
+/// [`UNSEEN_TERRAINS`]).
 pub fn load_terrain(arg: &Path) -> Result<Terrain> {
     if arg.exists() {
         return Ok(Terrain::from_toml_file(arg)?);
     }
     let name = arg.to_string_lossy();
     let stem = name.strip_prefix("terrains/").unwrap_or(&name).trim_end_matches(".toml");
-    match TERRAINS.iter().find(|(n, _)| *n == stem) {
+    let mut shipped = TERRAINS.iter().chain(&UNSEEN_TERRAINS);
+    match shipped.find(|(n, _)| *n == stem) {
         Some((_, text)) => Ok(Terrain::from_toml_str(text)?),
-        None => bail!("terrain `{name}`: no such file, and not a built-in terrain (flat, stairs-up, stairs-down)"),
+        None => {
+            let names: Vec<&str> = TERRAINS.iter().chain(&UNSEEN_TERRAINS).map(|(n, _)| *n).collect();
+            bail!("terrain `{name}`: no such file, and not a built-in terrain ({})", names.join(", "))
+        }
     }
 }
 

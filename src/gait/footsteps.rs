@@ -86,9 +86,11 @@ fn footprint(
         let u = geom.foot_length * (i as f64 / (nu - 1) as f64 - 0.5);
         for j in 0..nv {
             let p = xy + fwd * u + lat * (geom.foot_width * (j as f64 / (nv - 1) as f64 - 0.5));
-            let surface = terrain
-                .surface_at(p.x, p.y)
-                .ok_or(GaitError::Footstep { index, x: xy.x, reason: "no terrain under the foot" })?;
+            let surface = terrain.surface_at(p.x, p.y).ok_or(GaitError::Footstep {
+                index,
+                x: xy.x,
+                reason: "no terrain under the foot",
+            })?;
             let n = surface.normal;
             out.push((u, surface.z, -(n.x * fwd.x + n.y * fwd.y) / n.z));
         }

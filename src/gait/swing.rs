@@ -69,6 +69,12 @@ impl SwingTrajectory {
     /// Sole pose at time `t` (clamped to the swing interval).
     pub fn pose(&self, t: f64) -> Isometry3<f64> {
         let tau = ((t - self.lift_off) / (self.touchdown - self.lift_off)).clamp(0.0, 1.0);
+        // Exactly the footholds at the ends (the slerp between two pitches rounds).
+        match tau {
+            0.0 => return self.from,
+            1.0 => return self.to,
+            _ => {}
+        }
         let (z0, z1) = (self.from.translation.z, self.to.translation.z);
         let (horizontal, z) = if self.level {
             let z = if tau < 0.5 {
@@ -104,11 +110,13 @@ mod tests {
         assert_eq!((min_jerk(-1.0), min_jerk(2.0)), (0.0, 1.0));
     }
 
-    /// The sole never goes more than 5 mm below the terrain under any of its corners.
+    /// The sole never goes more than 5 mm below the terrain under any of its corners, on the
+    /// paper's terrains and the unseen ones (patch edges, slope edges).
     #[test]
     fn sole_stays_above_terrain_on_all_terrains() {
         let (params, geom) = (GaitParams::default(), LegGeometry::default());
-        for name in ["flat", "stairs-up", "stairs-down"] {
+        let unseen = crate::app::inputs::UNSEEN_TERRAINS.map(|(n, _)| n);
+        for name in ["flat", "stairs-up", "stairs-down"].iter().chain(&unseen) {
             let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("terrains/{name}.toml"));
             let terrain = Terrain::from_toml_file(&path).unwrap();
             let plan = plan_footsteps(&terrain, &params, &geom).unwrap();

@@ -105,8 +105,14 @@ impl<'a> Timeline<'a> {
             let stance = self.feet(s.lift_off)[slot(s.side.other())];
             let dir = xy(&s.to) - xy(&s.from);
             let ahead = |a: &Isometry3<f64>, b: &Isometry3<f64>| (xy(a) - xy(b)).dot(&dir) > 1e-9;
-            let before = if ahead(&stance, &s.from) { s.from.translation.z } else { stance.translation.z };
-            let after = if ahead(&s.to, &stance) { stance.translation.z } else { s.to.translation.z };
+            let (before, after) = if s.riser {
+                (
+                    if ahead(&stance, &s.from) { s.from.translation.z } else { stance.translation.z },
+                    if ahead(&s.to, &stance) { stance.translation.z } else { s.to.translation.z },
+                )
+            } else {
+                (0.5 * (stance.translation.z + s.from.translation.z), 0.5 * (stance.translation.z + s.to.translation.z))
+            };
             z += (after - before) * min_jerk((t - s.lift_off) / (s.touchdown + self.double_support - s.lift_off));
         }
         z

@@ -203,7 +203,12 @@ fn box_outlines(t: &Terrain, x: &std::ops::Range<f64>, y: &std::ops::Range<f64>)
         .iter()
         .map(|b| {
             let c = b.top_corners();
-            Series::new(None, OUTLINE, Style::Thin, [c[0], c[1], c[2], c[3], c[0]].iter().map(|p| (cx(p.x), cy(p.y))).collect())
+            Series::new(
+                None,
+                OUTLINE,
+                Style::Thin,
+                [c[0], c[1], c[2], c[3], c[0]].iter().map(|p| (cx(p.x), cy(p.y))).collect(),
+            )
         })
         .collect()
 }

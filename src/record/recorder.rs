@@ -15,10 +15,10 @@ use super::outbox::{Outbox, Worker};
 use super::paths;
 use super::series::{send_rows, series_style, ITERATION};
 use super::shapes::{quat, vec3, LinkShape};
-use crate::terrain::TerrainBox;
 use super::sink::Sink;
 use super::stable_ids::StableIdSink;
 use super::style::{color_of, REFERENCE, TERRAIN};
+use crate::terrain::TerrainBox;
 
 /// Seconds of simulated time between two bulk sends of an episode's buffers.
 ///

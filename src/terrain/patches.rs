@@ -41,7 +41,8 @@ impl Patches {
     pub fn boxes(&self) -> Vec<TerrainBox> {
         let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(self.seed);
         let (nx, ny) = self.counts();
-        let edges = |[lo, hi]: [f64; 2], i: usize| (lo + i as f64 * self.size, (lo + (i + 1) as f64 * self.size).min(hi));
+        let edges =
+            |[lo, hi]: [f64; 2], i: usize| (lo + i as f64 * self.size, (lo + (i + 1) as f64 * self.size).min(hi));
         let mut boxes = Vec::with_capacity(nx * ny);
         for j in 0..ny {
             let (y0, y1) = edges(self.extent_y, j);
@@ -78,7 +79,9 @@ mod tests {
         let tops: Vec<f64> = boxes.iter().map(|b| b.center.z + b.half_extents.z).collect();
         assert!(tops.iter().all(|&z| (-0.004..=0.006).contains(&z)));
         // Not all equal: the floor is uneven.
-        assert!(tops.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - tops.iter().cloned().fold(1.0, f64::min) > 0.005);
+        assert!(
+            tops.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - tops.iter().cloned().fold(1.0, f64::min) > 0.005
+        );
         let last = boxes[10];
         assert!((last.center.x + last.half_extents.x - 1.05).abs() < 1e-12, "last column cut to the extent");
         assert!((last.center.z - last.half_extents.z - BOX_BOTTOM_Z).abs() < 1e-12);

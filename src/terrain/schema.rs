@@ -43,6 +43,8 @@ struct StairsToml {
 struct SlopeToml {
     start_x: f64,
     length: f64,
+    #[serde(default)]
+    transition: f64,
     angle_deg: f64,
     width: f64,
     direction: StairDirection,
@@ -97,7 +99,10 @@ fn interval(field: &str, [lo, hi]: [f64; 2], strict: bool) -> Result<(), Terrain
     finite(field, &[lo, hi])?;
     match lo < hi || (!strict && lo == hi) {
         true => Ok(()),
-        false => Err(TerrainError::invalid(field, format!("must be [min, max] with min {} max, got [{lo}, {hi}]", if strict { "<" } else { "≤" }))),
+        false => Err(TerrainError::invalid(
+            field,
+            format!("must be [min, max] with min {} max, got [{lo}, {hi}]", if strict { "<" } else { "≤" }),
+        )),
     }
 }
 
@@ -164,6 +169,10 @@ impl SlopeToml {
         finite("slope.start_x", &[self.start_x])?;
         positive("slope.length", self.length)?;
         positive("slope.width", self.width)?;
+        finite("slope.transition", &[self.transition])?;
+        if self.transition < 0.0 {
+            return Err(TerrainError::invalid("slope.transition", format!("must be ≥ 0, got {}", self.transition)));
+        }
         let a = self.angle_deg;
         if !(a.is_finite() && a > 0.0 && a <= MAX_SLOPE_DEG) {
             let reason = format!("must be in (0, {MAX_SLOPE_DEG}] degrees (use `direction` for down), got {a}");
@@ -172,6 +181,7 @@ impl SlopeToml {
         let slope = Slope {
             start_x: self.start_x,
             length: self.length,
+            transition: self.transition,
             angle: a.to_radians(),
             width: self.width,
             direction: self.direction,
@@ -259,6 +269,7 @@ end = [0.6, 0.0]
         }
         assert!(err(&SLOPE.replace("length = 0.6", "length = -1.0")).contains("slope.length"));
         assert!(err(&SLOPE.replace("width = 0.6", "width = 0.0")).contains("slope.width"));
+        assert!(err(&SLOPE.replace("width = 0.6", "width = 0.6\ntransition = -0.1")).contains("slope.transition"));
         assert!(err(&SLOPE.replace("start_x = 0.2", "start_x = 1e9")).contains("slope.start_x"));
         assert!(err(&SLOPE.replace("direction = \"up\"", "direction = \"sideways\"")).contains("sideways"));
     }
@@ -285,7 +296,9 @@ end = [0.6, 0.0]
         }
         let many = PATCHES.replace("size = 0.08", "size = 0.01").replace("[-0.2, 0.2]", "[-5.0, 5.0]");
         assert!(err(&many).contains("at most 10000"));
-        let both = format!("{PATCHES}\n[slope]\nstart_x = 0.2\nlength = 0.6\nangle_deg = 5.0\nwidth = 0.6\ndirection = \"up\"\n");
+        let both = format!(
+            "{PATCHES}\n[slope]\nstart_x = 0.2\nlength = 0.6\nangle_deg = 5.0\nwidth = 0.6\ndirection = \"up\"\n"
+        );
         assert!(err(&both).contains("at most one"));
     }
 }
