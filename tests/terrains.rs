@@ -15,9 +15,9 @@ use gaitlab::gait::{plan, GaitError, GaitParams, IkError, LegGeometry, Side};
 use gaitlab::sim::{run_episode, EpisodeConfig};
 use gaitlab::terrain::Terrain;
 
-/// The PID preset on one terrain and seed: completes every footstep, no fall, ends within the
-/// route tolerance.
-fn pid_walks(name: &str, seed: u64) {
+/// The PID preset on one terrain, unperturbed (`None`) or from a perturbed start: completes
+/// every footstep, no fall, ends within the route tolerance.
+fn pid_walks(name: &str, seed: Option<u64>) {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new(name)).unwrap();
     let gait = plan_for(&terrain).unwrap();
@@ -26,7 +26,7 @@ fn pid_walks(name: &str, seed: u64) {
     let m = run_episode(&model, &terrain, &gait, c.as_mut(), &EpisodeConfig::default(), seed, None, None).unwrap();
     assert!(
         !m.fell && m.route_completed && m.footsteps_completed == m.footsteps_planned,
-        "{name} seed {seed}: fell {:?}, {} of {} footsteps, route completed {}",
+        "{name} seed {seed:?}: fell {:?}, {} of {} footsteps, route completed {}",
         m.fall_reason,
         m.footsteps_completed,
         m.footsteps_planned,
@@ -38,7 +38,7 @@ macro_rules! pid_walk_tests {
     ($($test:ident => $name:literal),* $(,)?) => {$(
         #[test]
         fn $test() {
-            for seed in 0..=2 {
+            for seed in [None, Some(1), Some(2)] {
                 pid_walks($name, seed);
             }
         }

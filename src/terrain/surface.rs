@@ -58,6 +58,11 @@ impl TerrainBox {
         Some(Surface { z: -enter, normal: self.rotation * n })
     }
 
+    /// Lowest point (m) of the box's top face: its height on an axis-aligned box.
+    pub fn top_z(&self) -> f64 {
+        self.top_corners().iter().map(|c| c.z).fold(f64::INFINITY, f64::min)
+    }
+
     /// Corners of the box's top face (its local +z face), world frame, counter-clockwise seen
     /// from above: what the recorder's and the figures' top views outline.
     pub fn top_corners(&self) -> [Vector3<f64>; 4] {
