@@ -289,6 +289,56 @@ pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry
 mod tests {
     use super::*;
 
+    fn terrain(toml: &str) -> Terrain {
+        Terrain::from_toml_str(&format!(
+            "name = \"t\"\nfriction = 0.8\n{toml}\n[route]\nstart = [0.0, 0.0]\nend = [0.5, 0.0]\n"
+        ))
+        .unwrap()
+    }
+
+    /// Resting poses at the edges of a 5° incline without transitions (from x = 0.2, so its
+    /// foot is a concave edge at 0.2 and its top a convex one at 0.5), hand values.
+    #[test]
+    fn soles_rest_on_heel_and_toe_or_on_the_face_under_their_centre() {
+        let t = terrain("[slope]\nstart_x = 0.2\nlength = 0.3\nangle_deg = 5.0\nwidth = 0.6\ndirection = \"up\"");
+        let (g, geom) = (5f64.to_radians().tan(), LegGeometry::default());
+        let half = 0.5 * geom.foot_length;
+        let pitch_of = |p: &Isometry3<f64>| {
+            let x = p.rotation * nalgebra::Vector3::x();
+            x.z / x.xy().norm()
+        };
+        // Centred on the concave edge: heel on the landing, toe on the incline (0.0635·tan 5°
+        // up): gradient tan 5° / 2, centre 0.0635·tan 5° / 2 high.
+        let p = sole_on_terrain(&t, &geom, Vector2::new(0.2, 0.05), 0.0, 1).unwrap();
+        assert!((pitch_of(&p) - 0.5 * g).abs() < 1e-9 && (p.translation.z - 0.5 * half * g).abs() < 1e-9, "{p}");
+        // Fully on the incline: its gradient, on its surface.
+        let p = sole_on_terrain(&t, &geom, Vector2::new(0.35, 0.05), 0.0, 1).unwrap();
+        assert!((pitch_of(&p) - g).abs() < 1e-12 && (p.translation.z - 0.15 * g).abs() < 1e-12);
+        // 25 mm after the convex edge, on the platform: level, its heel overhanging the incline.
+        let p = sole_on_terrain(&t, &geom, Vector2::new(0.525, 0.05), 0.0, 1).unwrap();
+        assert!(pitch_of(&p).abs() < 1e-12 && (p.translation.z - 0.3 * g).abs() < 1e-12);
+        // 25 mm before it, on the incline: the incline's pitch.
+        let p = sole_on_terrain(&t, &geom, Vector2::new(0.475, 0.05), 0.0, 1).unwrap();
+        assert!((pitch_of(&p) - g).abs() < 1e-12 && (p.translation.z - 0.275 * g).abs() < 1e-12);
+    }
+
+    /// Off stairs a sole may bridge up to `MAX_SOLE_GAP` below it; a 20 mm block under its toe
+    /// is a step, refused.
+    #[test]
+    fn a_sole_bridges_small_gaps_only() {
+        let geom = LegGeometry::default();
+        let floor =
+            "[[boxes]]\ncenter = [0.0, 0.0, -0.05]\nsize = [2.0, 1.0, 0.1]\n[[boxes]]\ncenter = [0.1, 0.0, 0.0]";
+        let low = terrain(&format!("{floor}\nsize = [0.1, 0.2, 0.01]"));
+        let p = sole_on_terrain(&low, &geom, Vector2::new(0.0, 0.0), 0.0, 1).unwrap();
+        assert!((p.translation.z - 0.005).abs() < 1e-12 && p.rotation.angle() < 1e-12);
+        let high = terrain(&format!("{floor}\nsize = [0.1, 0.2, 0.04]"));
+        match sole_on_terrain(&high, &geom, Vector2::new(0.0, 0.0), 0.0, 1) {
+            Err(GaitError::Footstep { reason, .. }) => assert!(reason.contains("MAX_SOLE_GAP")),
+            other => panic!("{other:?}"),
+        }
+    }
+
     #[test]
     fn split_is_even_and_bounded() {
         let p = split(0.0, 0.2, 0.16);
