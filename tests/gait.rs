@@ -70,7 +70,8 @@ fn zmp_inside_support_polygon_ik_and_continuity() {
     let geom = LegGeometry::default();
     let limits = joint_limits(&geom);
     let z_c = GaitParams::default().com_height;
-    for name in ["flat", "stairs-up", "stairs-down"] {
+    let unseen = gaitlab::app::inputs::UNSEEN_TERRAINS.map(|(n, _)| n);
+    for name in ["flat", "stairs-up", "stairs-down"].into_iter().chain(unseen) {
         let (_, p) = planned(name);
         let n = (p.duration() * 1000.0).floor() as usize;
         let (mut worst_zmp, mut worst_back, mut max_jump, mut max_rate) =

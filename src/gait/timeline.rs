@@ -47,11 +47,7 @@ fn xy(pose: &Isometry3<f64>) -> Vector2<f64> {
 
 impl<'a> Timeline<'a> {
     pub(crate) fn new(plan: &'a FootstepPlan, params: &GaitParams) -> Self {
-        let swings = plan
-            .steps
-            .iter()
-            .map(|s| SwingTrajectory::new(s, params.apex_clearance(s.to.translation.z - s.from.translation.z)))
-            .collect();
+        let swings = plan.steps.iter().map(|s| SwingTrajectory::new(s, params)).collect();
         let mut tl = Timeline { plan, swings, double_support: plan.double_support, keys: Vec::new() };
         let mid = |f: [Isometry3<f64>; 2]| 0.5 * (xy(&f[0]) + xy(&f[1]));
         let mut keys = vec![mid(plan.start)];
@@ -103,14 +99,26 @@ impl<'a> Timeline<'a> {
     /// stands on the higher tread (stairs down), the most ankle dorsiflexion. Following the
     /// lower foot instead lowered the CoM while the rear foot was still on the higher tread
     /// and drove its ankle pitch past −1.2 rad.
+    ///
+    /// Off stairs (slopes, uneven floors) the surface is the mean of the two feet's, blended
+    /// over the same window: the CoM then rides the incline midway between the feet. Measured
+    /// with the PID baseline walking 1 m down a 5° incline with no edges (footholds 8.7 mm
+    /// apart in height), seeds 0–2: the rear-foot rule ended 1 of 3 runs more than 5 cm off the
+    /// route end, the mean none (mean footstep error 15–22 mm against 18–31 mm).
     pub(crate) fn base_z(&self, t: f64) -> f64 {
         let mut z = self.plan.start[0].translation.z.min(self.plan.start[1].translation.z);
         for s in &self.plan.steps {
             let stance = self.feet(s.lift_off)[slot(s.side.other())];
             let dir = xy(&s.to) - xy(&s.from);
             let ahead = |a: &Isometry3<f64>, b: &Isometry3<f64>| (xy(a) - xy(b)).dot(&dir) > 1e-9;
-            let before = if ahead(&stance, &s.from) { s.from.translation.z } else { stance.translation.z };
-            let after = if ahead(&s.to, &stance) { stance.translation.z } else { s.to.translation.z };
+            let (before, after) = if s.riser {
+                (
+                    if ahead(&stance, &s.from) { s.from.translation.z } else { stance.translation.z },
+                    if ahead(&s.to, &stance) { stance.translation.z } else { s.to.translation.z },
+                )
+            } else {
+                (0.5 * (stance.translation.z + s.from.translation.z), 0.5 * (stance.translation.z + s.to.translation.z))
+            };
             z += (after - before) * min_jerk((t - s.lift_off) / (s.touchdown + self.double_support - s.lift_off));
         }
         z
