@@ -40,6 +40,8 @@ pub mod model;
 pub mod optim;
 pub mod plot;
 pub mod record;
+pub mod sensing;
+pub mod servo;
 pub mod sim;
 pub mod spatial;
 pub mod terrain;

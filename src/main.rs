@@ -43,6 +43,23 @@ impl RecordArgs {
     }
 }
 
+/// The plant and the stabiliser.
+#[derive(Args, Clone)]
+struct PlantArgs {
+    /// Plant: real (servo envelopes, joint stops, sensors, latency) or ideal (the paper's).
+    #[arg(long, default_value = "real")]
+    plant: String,
+    /// Balance stabiliser: on or off.
+    #[arg(long, default_value = "on")]
+    balance: String,
+}
+
+impl PlantArgs {
+    fn choice(&self) -> anyhow::Result<app::PlantChoice> {
+        app::PlantChoice::parse(&self.plant, &self.balance)
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Print the robot model: joints in coordinate order, DOF, mass, centre of mass.
@@ -75,6 +92,15 @@ enum Command {
         #[arg(long)]
         metrics: Option<PathBuf>,
         #[command(flatten)]
+        plant: PlantArgs,
+        /// Servo table (TOML; default: the shipped assets/servos.toml).
+        #[arg(long)]
+        servos: Option<PathBuf>,
+        /// Sensing-to-actuation latency in seconds, a whole number of 1 ms control periods
+        /// (real plant; default 0.001).
+        #[arg(long, allow_negative_numbers = true)]
+        latency: Option<f64>,
+        #[command(flatten)]
         record: RecordArgs,
     },
     /// Train a controller's parameters with an optimiser.
@@ -103,6 +129,8 @@ enum Command {
         /// Weights file to write (JSON).
         #[arg(long)]
         out: PathBuf,
+        #[command(flatten)]
+        plant: PlantArgs,
     },
     /// The optimiser comparison (Figs. 7-8), or the optimisers on benchmark functions.
     Optimizers {
@@ -146,6 +174,8 @@ enum Command {
         #[arg(long)]
         metrics: Option<PathBuf>,
         #[command(flatten)]
+        plant: PlantArgs,
+        #[command(flatten)]
         record: RecordArgs,
     },
     /// Reproduce the paper's section 6: Figs. 7-16 as PNGs, metrics, recordings and a report
@@ -166,6 +196,8 @@ enum Command {
         /// Stream the recordings to a running Rerun viewer (default URL when none is given).
         #[arg(long, num_args = 0..=1, default_missing_value = "")]
         connect: Option<String>,
+        #[command(flatten)]
+        plant: PlantArgs,
     },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
@@ -195,28 +227,36 @@ fn main() -> ExitCode {
     let result = match cli.command {
         None => app::default_run(),
         Some(Command::Model { urdf, json }) => app::model(urdf.as_deref(), json),
-        Some(Command::Simulate { terrain, controller, weights, duration, seed, metrics, record }) => {
-            app::simulate(&app::SimulateOptions {
-                terrain,
-                controller,
-                weights,
-                duration,
-                seed,
-                metrics,
-                sink: record.sink(),
+        Some(Command::Simulate { terrain, controller, weights, duration, seed, metrics, plant, servos, latency, record }) => {
+            plant.choice().and_then(|plant| {
+                app::simulate(&app::SimulateOptions {
+                    terrain,
+                    controller,
+                    weights,
+                    duration,
+                    seed,
+                    metrics,
+                    sink: record.sink(),
+                    plant,
+                    servos,
+                    latency,
+                })
             })
         }
-        Some(Command::Train { controller, optimizer, terrain, population, iterations, seed, duration, out }) => {
-            app::train(&app::TrainOptions {
-                controller,
-                optimizer,
-                terrains: terrain,
-                population,
-                iterations,
-                seed,
-                duration,
-                out,
-                command: std::env::args().collect::<Vec<_>>().join(" "),
+        Some(Command::Train { controller, optimizer, terrain, population, iterations, seed, duration, out, plant }) => {
+            plant.choice().and_then(|plant| {
+                app::train(&app::TrainOptions {
+                    controller,
+                    optimizer,
+                    terrains: terrain,
+                    population,
+                    iterations,
+                    seed,
+                    duration,
+                    out,
+                    command: std::env::args().collect::<Vec<_>>().join(" "),
+                    plant,
+                })
             })
         }
         Some(Command::Optimizers {
@@ -243,19 +283,24 @@ fn main() -> ExitCode {
             } else {
                 let sink = record.sink();
                 preset.parse().and_then(|preset| {
-                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink }).map(drop)
+                    let plant = app::PlantChoice::default();
+                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink, plant }).map(drop)
                 })
             }
         }
-        Some(Command::Compare { terrain, metrics, record }) => {
+        Some(Command::Compare { terrain, metrics, plant, record }) => {
             let sink = record.sink().or_else(|| Some(app::Sink::File("recordings/compare.rrd".into())));
-            app::compare(&app::CompareOptions { terrains: terrain, sink, metrics }).map(drop)
+            plant.choice().and_then(|plant| {
+                app::compare(&app::CompareOptions { terrains: terrain, sink, metrics, plant }).map(drop)
+            })
         }
-        Some(Command::Reproduce { preset, out, seed, spawn, connect }) => {
+        Some(Command::Reproduce { preset, out, seed, spawn, connect, plant }) => {
             let live = RecordArgs { out: None, spawn, connect }.sink();
-            preset
-                .parse()
-                .and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed, live }).map(drop))
+            plant.choice().and_then(|plant| {
+                preset.parse().and_then(|preset| {
+                    app::reproduce(&app::ReproduceOptions { preset, out, seed, live, plant }).map(drop)
+                })
+            })
         }
         Some(Command::Bench { json }) => app::bench(json),
     };

@@ -92,9 +92,9 @@ fn zmp_inside_support_polygon_ik_and_continuity() {
                 let foot = if side == Side::Left { s.left_foot } else { s.right_foot };
                 leg_ik(&geom, side, &s.torso, &foot).unwrap_or_else(|e| panic!("{name} t={t}: {e}"));
             }
-            for j in 0..18 {
+            for (j, &(lo, hi)) in limits.iter().enumerate().take(18) {
                 assert!(
-                    limits[j].0 <= s.q_des[j] && s.q_des[j] <= limits[j].1,
+                    lo <= s.q_des[j] && s.q_des[j] <= hi,
                     "{name} t={t} joint {j} = {}",
                     s.q_des[j]
                 );

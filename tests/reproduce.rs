@@ -26,7 +26,7 @@ fn out_dir() -> PathBuf {
 #[test]
 fn quick_preset_writes_every_figure_metric_and_claim() {
     let out = out_dir();
-    let summary = reproduce(&ReproduceOptions { preset: Preset::Quick, out: out.clone(), seed: 1, live: None })
+    let summary = reproduce(&ReproduceOptions { preset: Preset::Quick, out: out.clone(), seed: 1, live: None, plant: Default::default() })
         .expect("reproduce runs");
 
     for f in FIGURES {

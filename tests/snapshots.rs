@@ -10,7 +10,8 @@ use gaitlab::app::train::Walks;
 use gaitlab::control::params::ControllerKind;
 use gaitlab::optim::benchmark::Problem;
 use gaitlab::optim::{run, Budget, OptimizerKind};
-use gaitlab::sim::{run_episode, EpisodeConfig};
+use gaitlab::app::PlantChoice;
+use gaitlab::sim::{Episode, PlantKind};
 use gaitlab::train::compare_optimizers;
 use serde_json::Value;
 
@@ -30,30 +31,39 @@ fn round(v: Value) -> Value {
     }
 }
 
-fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: u64) -> Value {
+/// The paper's plant without the stabiliser: these snapshots predate the real plant, and must
+/// not move when it changes.
+const IDEAL: PlantChoice = PlantChoice { plant: PlantKind::Ideal, balance: false };
+
+fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: u64, plant: PlantChoice) -> Value {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new(terrain)).unwrap();
     let plan = plan_for(&terrain).unwrap();
     let params = kind.preset();
     let mut c = kind.build(&params, &effort_limits(&model)).unwrap();
-    let config = EpisodeConfig { duration: Some(seconds), ..Default::default() };
-    let m = run_episode(&model, &terrain, &plan, c.as_mut(), &config, seed, None, None).unwrap();
+    let config = plant.config(Some(seconds));
+    let m = Episode::new(&model, &terrain, &plan, &config).unwrap().run(c.as_mut(), seed, &mut (), None).unwrap();
     round(serde_json::to_value(m).unwrap())
 }
 
 #[test]
 fn pid_on_flat_ground() {
-    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, 0));
+    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, 0, IDEAL));
+}
+
+#[test]
+fn pid_on_flat_ground_real_plant_stabilised() {
+    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, 3, PlantChoice::default()));
 }
 
 #[test]
 fn anffopid_up_the_stairs() {
-    insta::assert_json_snapshot!(episode("stairs-up", ControllerKind::Anffopid, 3.0, 1));
+    insta::assert_json_snapshot!(episode("stairs-up", ControllerKind::Anffopid, 3.0, 1, IDEAL));
 }
 
 #[test]
 fn mciwo_nn_down_the_stairs() {
-    insta::assert_json_snapshot!(episode("stairs-down", ControllerKind::MciwoNn, 3.0, 2));
+    insta::assert_json_snapshot!(episode("stairs-down", ControllerKind::MciwoNn, 3.0, 2, IDEAL));
 }
 
 #[test]
@@ -70,7 +80,7 @@ fn isma_on_the_shifted_sphere() {
 #[test]
 fn quick_optimizer_comparison_on_anffopid() {
     let walks = Walks::load(&["flat".into()]).unwrap();
-    let cost = walks.cost(ControllerKind::Anffopid, Some(1.5));
+    let cost = walks.cost(ControllerKind::Anffopid, Some(1.5), IDEAL);
     let report =
         compare_optimizers(&cost, &OptimizerKind::ALL, Budget { population: 3, iterations: 2 }, 2, 7, &|_, _| {})
             .unwrap();

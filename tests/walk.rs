@@ -7,7 +7,7 @@ use gaitlab::app::inputs::{controller_params, effort_limits, load_model, load_te
 use gaitlab::app::simulate::plan_for;
 use gaitlab::control::params::ControllerKind;
 use gaitlab::model::Model;
-use gaitlab::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
+use gaitlab::sim::{Episode, EpisodeConfig, EpisodeMetrics};
 
 const TERRAINS: [&str; 3] = ["flat", "stairs-up", "stairs-down"];
 
@@ -15,7 +15,8 @@ fn walk(model: &Model, terrain: &str, kind: ControllerKind, params: &[f64], seed
     let terrain = load_terrain(Path::new(terrain)).unwrap();
     let plan = plan_for(&terrain).unwrap();
     let mut c = kind.build(params, &effort_limits(model)).unwrap();
-    run_episode(model, &terrain, &plan, c.as_mut(), &EpisodeConfig::default(), seed, None, None).unwrap()
+    let config = EpisodeConfig::default();
+    Episode::new(model, &terrain, &plan, &config).unwrap().run(c.as_mut(), seed, &mut (), None).unwrap()
 }
 
 fn assert_completes(m: &EpisodeMetrics) {

@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use rayon::prelude::*;
 
-use super::inputs::{build_controller, load_model, load_terrain};
+use super::inputs::{build_controller, load_model, load_terrain, PlantChoice};
 use super::simulate::{episode, open_recording, plan_for};
 use super::train::Walks;
 use crate::algorithm::{aba, crba, rnea};
@@ -22,7 +22,7 @@ use crate::control::ControlInput;
 use crate::model::{Data, Model};
 use crate::optim::{self, Bounds, Budget, OptimizerKind};
 use crate::record::Sink;
-use crate::sim::{run_episode, EpisodeConfig};
+use crate::sim::{Episode, EpisodeConfig, PlantKind};
 
 /// The benchmark results (`gaitlab bench --json`).
 #[derive(Debug, Serialize)]
@@ -39,8 +39,13 @@ pub struct BenchReport {
     pub anffopid_step_us: f64,
     /// µs per controller step, MCIWO-NN.
     pub mciwo_nn_step_us: f64,
-    /// Simulation steps per second of a standing episode (PID, flat floor, no recording).
+    /// Simulation steps per second of a standing episode (PID, flat floor, no recording) on
+    /// the real plant with the stabiliser (the default).
     pub steps_per_second: f64,
+    /// The same on the ideal plant without the stabiliser.
+    pub steps_per_second_ideal: f64,
+    /// What realism and the stabiliser cost: 1 − (ideal step time / real step time).
+    pub realism_cost: f64,
     /// Simulated seconds per wall-clock second of that episode.
     pub real_time_factor: f64,
     /// Extra CPU time of the simulation thread when a 60 s episode (the walk, then standing)
@@ -133,14 +138,18 @@ pub fn run() -> Result<BenchReport> {
     let terrain = load_terrain(std::path::Path::new("flat"))?;
     let gait = plan_for(&terrain)?;
     let config = EpisodeConfig { duration: Some(1.0), ..Default::default() };
+    let ideal = PlantChoice { plant: PlantKind::Ideal, balance: false }.config(Some(1.0));
     let kind = ControllerKind::Pid;
-    let mut best = f64::INFINITY;
+    // Interleaved, best of 5 each: the real plant with its stabiliser against the ideal one.
+    let (mut best, mut best_ideal) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..5 {
-        let mut c = build_controller(&model, kind, &kind.preset())?;
-        let t0 = Instant::now();
-        let m = run_episode(&model, &terrain, &gait, c.as_mut(), &config, 0, None, None).map_err(anyhow::Error::msg)?;
-        let el = t0.elapsed().as_secs_f64() / m.sim_steps as f64;
-        best = best.min(el);
+        for (cfg, best) in [(&config, &mut best), (&ideal, &mut best_ideal)] {
+            let mut c = build_controller(&model, kind, &kind.preset())?;
+            let ep = Episode::new(&model, &terrain, &gait, cfg).map_err(anyhow::Error::msg)?;
+            let t0 = Instant::now();
+            let m = ep.run(c.as_mut(), 0, &mut (), None).map_err(anyhow::Error::msg)?;
+            *best = best.min(t0.elapsed().as_secs_f64() / m.sim_steps as f64);
+        }
     }
     pb.inc(1);
     let (recording_overhead, recording_wall_overhead, recording_bytes_10s) = recording_cost(&model, &terrain, &gait)?;
@@ -155,6 +164,8 @@ pub fn run() -> Result<BenchReport> {
         anffopid_step_us,
         mciwo_nn_step_us,
         steps_per_second: 1.0 / best,
+        steps_per_second_ideal: 1.0 / best_ideal,
+        realism_cost: 1.0 - best_ideal / best,
         real_time_factor: config.dt / best,
         recording_overhead,
         recording_wall_overhead,
@@ -176,7 +187,9 @@ fn recording_cost(
     let path = std::env::temp_dir().join(format!("gaitlab-bench-{}.rrd", std::process::id()));
     let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
     let short = EpisodeConfig { duration: Some(10.0), ..config };
-    episode(model, terrain, gait, kind, &kind.preset(), &short, 0, Some(&mut rec), false, None)?;
+    let (ep, ep_short) = (Episode::new(model, terrain, gait, &config), Episode::new(model, terrain, gait, &short));
+    let (ep, ep_short) = (ep.map_err(anyhow::Error::msg)?, ep_short.map_err(anyhow::Error::msg)?);
+    episode(&ep_short, kind, &kind.preset(), 0, Some(&mut rec), false, None)?;
     rec.finish()?;
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let (mut plain, mut recorded) = ([f64::INFINITY; 2], [f64::INFINITY; 2]);
@@ -187,11 +200,11 @@ fn recording_cost(
         // which is not the recording's doing (and a fresh output path does not pay it).
         std::fs::remove_file(&path).ok();
         let t0 = (thread_cpu_s(), Instant::now());
-        episode(model, terrain, gait, kind, &kind.preset(), &config, 0, None, false, None)?;
+        episode(&ep, kind, &kind.preset(), 0, None, false, None)?;
         plain = min2(plain, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
         let t0 = (thread_cpu_s(), Instant::now());
         let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
-        episode(model, terrain, gait, kind, &kind.preset(), &config, 0, Some(&mut rec), false, None)?;
+        episode(&ep, kind, &kind.preset(), 0, Some(&mut rec), false, None)?;
         rec.finish()?;
         recorded = min2(recorded, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
     }
@@ -212,7 +225,7 @@ fn thread_cpu_s() -> f64 {
 /// ISMA's overhead per iteration relative to evaluating its population.
 fn training_cost() -> Result<(f64, f64)> {
     let walks = Walks::load(&[std::path::PathBuf::from("flat")])?;
-    let cost = walks.cost(ControllerKind::Anffopid, Some(2.0));
+    let cost = walks.cost(ControllerKind::Anffopid, Some(2.0), PlantChoice::default());
     let kind = ControllerKind::Anffopid;
     let batch: Vec<Vec<f64>> = (0..8).map(|_| kind.preset()).collect();
     let time_batch = |threads: usize| -> Result<f64> {
@@ -253,6 +266,11 @@ pub fn bench(json: bool) -> Result<()> {
     println!(
         "standing sim    {:8.0} steps/s (target ≥ 100000), real-time factor {:.0}",
         r.steps_per_second, r.real_time_factor
+    );
+    println!(
+        "  ideal plant   {:8.0} steps/s without the stabiliser: realism costs {:.1} % (target ≤ 15 %)",
+        r.steps_per_second_ideal,
+        100.0 * r.realism_cost
     );
     println!(
         "recording       {:8.1} % of a 60 s episode's wall time (target ≤ 10 %); {:.1} % of its simulation-thread time; a 10 s walk's file: {:.1} MB",

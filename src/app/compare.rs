@@ -4,12 +4,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
-use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
+use super::inputs::{controller_params, load_model, load_terrain, PlantChoice, TERRAINS};
 use super::output::{check_writable, metrics_markdown, write_json};
 use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ControllerKind;
 use crate::record::Sink;
-use crate::sim::{EpisodeConfig, EpisodeMetrics};
+use crate::sim::{Episode, EpisodeMetrics};
 
 /// The two controllers the paper compares, in its order.
 pub const CONTESTANTS: [ControllerKind; 2] = [ControllerKind::Anffopid, ControllerKind::MciwoNn];
@@ -24,6 +24,8 @@ pub struct CompareOptions {
     pub sink: Option<Sink>,
     /// Metrics JSON output (all episodes).
     pub metrics: Option<PathBuf>,
+    /// Plant and stabiliser.
+    pub plant: PlantChoice,
 }
 
 /// The file of terrain `name` when `base` is given for `n` terrains.
@@ -57,15 +59,16 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
     if let Some(p) = &o.metrics {
         check_writable(p)?;
     }
-    let config = EpisodeConfig::default();
+    let config = o.plant.config(None);
     let mut all = Vec::new();
     for (terrain, sink) in terrains.iter().zip(sinks) {
         let gait = plan_for(terrain)?;
+        let ep = Episode::new(&model, terrain, &gait, &config).map_err(anyhow::Error::msg)?;
         let name = format!("compare {}", terrain.name);
         let mut rec = sink.as_ref().map(|s| open_recording(s, &name, &model, terrain, &CONTESTANTS)).transpose()?;
         let mut rows = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
-            rows.push(episode(&model, terrain, &gait, kind, x, &config, 0, rec.as_mut(), true, None)?);
+            rows.push(episode(&ep, kind, x, 0, rec.as_mut(), true, None)?);
         }
         if let Some(r) = rec {
             r.finish()?;
@@ -91,6 +94,7 @@ pub fn default_run() -> Result<()> {
         terrains: Vec::new(),
         sink: Some(Sink::File(dir.join("compare.rrd"))),
         metrics: Some(dir.join("compare-metrics.json")),
+        plant: PlantChoice::default(),
     })?;
     println!("\nOpen all three together: rerun recordings/compare-*.rrd");
     Ok(())

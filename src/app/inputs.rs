@@ -10,6 +10,8 @@ use anyhow::{bail, Context, Result};
 use crate::control::params::{ControllerKind, ParamFile};
 use crate::control::Controller;
 use crate::model::{Model, ModelOptions};
+use crate::servo::ServoTable;
+use crate::sim::{EpisodeConfig, PlantKind};
 use crate::terrain::Terrain;
 
 /// The shipped biped, `assets/biped.urdf`.
@@ -89,4 +91,56 @@ pub fn duration(what: &str, x: f64) -> Result<f64> {
         bail!("{what} must be a number of seconds in (0, {MAX_DURATION_S}], got {x}");
     }
     Ok(x)
+}
+
+/// The plant and stabiliser chosen on the command line (`--plant real|ideal`,
+/// `--balance on|off`); default: the real plant with the stabiliser on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PlantChoice {
+    /// Real or ideal plant.
+    pub plant: PlantKind,
+    /// Whether the stabiliser is on.
+    pub balance: bool,
+}
+
+impl Default for PlantChoice {
+    fn default() -> Self {
+        Self { plant: PlantKind::Real, balance: true }
+    }
+}
+
+impl PlantChoice {
+    /// Parses `--plant` and `--balance` values.
+    pub fn parse(plant: &str, balance: &str) -> Result<Self> {
+        let plant = plant.parse::<PlantKind>().map_err(|e| anyhow::anyhow!("--plant: {e}"))?;
+        let balance = match balance {
+            "on" => true,
+            "off" => false,
+            other => bail!("--balance: unknown value `{other}` (expected on or off)"),
+        };
+        Ok(Self { plant, balance })
+    }
+
+    /// The default episode settings with this plant and stabiliser, and `duration`.
+    pub fn config(self, duration: Option<f64>) -> EpisodeConfig {
+        let mut config = EpisodeConfig { duration, balance: self.balance, ..Default::default() };
+        config.plant.kind = self.plant;
+        config
+    }
+
+    /// Its entries in a weights file's provenance.
+    pub fn provenance(self) -> [(String, serde_json::Value); 2] {
+        [
+            ("plant".to_string(), serde_json::json!(self.plant.name())),
+            ("balance".to_string(), serde_json::json!(self.balance)),
+        ]
+    }
+}
+
+/// A servo table from `path`, or the shipped one (`assets/servos.toml`).
+pub fn load_servos(path: Option<&Path>) -> Result<ServoTable> {
+    Ok(match path {
+        Some(p) => ServoTable::from_toml_file(p).with_context(|| format!("servo table {}", p.display()))?,
+        None => ServoTable::shipped(),
+    })
 }

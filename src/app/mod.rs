@@ -15,6 +15,7 @@ pub mod train;
 pub use crate::record::Sink;
 pub use bench::bench;
 pub use compare::{compare, default_run, CompareOptions};
+pub use inputs::PlantChoice;
 pub use model_info::model;
 pub use optimizers::{benchmarks, optimizers, BenchmarkOptions, OptimizersOptions, Preset};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceSummary};

@@ -10,6 +10,7 @@ use anyhow::{bail, Context, Result};
 
 use super::output::{check_writable_dir, write_json};
 use super::progress::bar;
+use super::inputs::PlantChoice;
 use super::train::{budget, Walks};
 use crate::control::params::ControllerKind;
 use crate::optim::benchmark::{benchmark_report, Benchmark, TestFunction};
@@ -93,6 +94,8 @@ pub struct OptimizersOptions {
     pub seed: u64,
     /// Where the recording goes (default: `OUT/optimizers.rrd`).
     pub sink: Option<Sink>,
+    /// Plant and stabiliser of the training episodes.
+    pub plant: PlantChoice,
 }
 
 /// Runs the comparison and writes its files; returns the report.
@@ -109,7 +112,7 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<ComparisonReport> {
         sink.check()?;
     }
     let walks = Walks::load(&spec.terrains)?;
-    let cost = walks.cost(ControllerKind::Anffopid, spec.duration);
+    let cost = walks.cost(ControllerKind::Anffopid, spec.duration, o.plant);
     let kinds = OptimizerKind::ALL;
 
     // Expected time from one timed evaluation of the preset controller.

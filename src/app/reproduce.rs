@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::compare::CONTESTANTS;
-use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
+use super::inputs::{controller_params, load_model, load_terrain, PlantChoice, TERRAINS};
 use super::optimizers::{optimizers, OptimizersOptions, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
 use super::progress::bar;
@@ -19,7 +19,7 @@ use crate::optim::stats::{median, rank_sum_test};
 use crate::plot::figures::{self, Run, Walk};
 use crate::plot::Trace;
 use crate::record::Sink;
-use crate::sim::{EpisodeConfig, EpisodeMetrics};
+use crate::sim::{Episode, EpisodeMetrics};
 use crate::train::ComparisonReport;
 
 /// Options of `gaitlab reproduce`.
@@ -34,6 +34,8 @@ pub struct ReproduceOptions {
     /// A live viewer to stream every recording to instead of writing `.rrd` files into `out`
     /// (`Sink::Spawn` or `Sink::Connect`; `None` or a file sink: files in `out`).
     pub live: Option<Sink>,
+    /// Plant and stabiliser of every episode (walks and training).
+    pub plant: PlantChoice,
 }
 
 /// One of the paper's claims and whether this run supports it.
@@ -100,9 +102,10 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
         out: o.out.clone(),
         seed: o.seed,
         sink: live.clone(),
+        plant: o.plant,
     })?;
     println!("\n== ANFFOPID vs MCIWO-NN on the three terrains (Figs. 9–16) ==");
-    let (walks, episodes) = run_walks(&o.out, live.as_ref())?;
+    let (walks, episodes) = run_walks(&o.out, live.as_ref(), o.plant)?;
     draw_figures(&o.out, &report, &walks)?;
     let claims = check_claims(&report, &episodes);
     write_json(&o.out.join("metrics.json"), &episodes)?;
@@ -116,7 +119,7 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
 
 /// Both controllers on every shipped terrain, each terrain recorded into `dir/<terrain>.rrd`
 /// (or streamed to `live`).
-fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
+fn run_walks(dir: &Path, live: Option<&Sink>, plant: PlantChoice) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
     let model = load_model(None)?;
     let params: Vec<Vec<f64>> = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
     let mut walks = Vec::new();
@@ -129,18 +132,8 @@ fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeM
         let mut runs = Vec::new();
         for (&kind, x) in CONTESTANTS.iter().zip(&params) {
             let mut trace = Trace::new(&model, RECORD_EVERY)?;
-            let m = episode(
-                &model,
-                &terrain,
-                &plan,
-                kind,
-                x,
-                &EpisodeConfig::default(),
-                0,
-                Some(&mut rec),
-                true,
-                Some(&mut trace),
-            )?;
+            let ep = Episode::new(&model, &terrain, &plan, &plant.config(None)).map_err(anyhow::Error::msg)?;
+            let m = episode(&ep, kind, x, 0, Some(&mut rec), true, Some(&mut trace))?;
             runs.push(Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace });
             episodes.push(m);
         }
@@ -430,6 +423,8 @@ mod tests {
             diverged: false,
             footsteps_planned: 0,
             route_completed: true,
+            plant: Default::default(),
+            balance: true,
         };
         EpisodeMetrics { rms_leg_error_rad: rms, ..MetricsAccumulator::new(18).finish(header) }
     }

@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 
-use super::inputs::{build_controller, controller_kind, controller_params, duration, load_model, load_terrain};
+use super::inputs::{
+    build_controller, controller_kind, controller_params, duration, load_model, load_servos, load_terrain, PlantChoice,
+};
 use super::output::{check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
 use crate::control::params::ControllerKind;
@@ -12,7 +14,7 @@ use crate::control::NUM_LEG_JOINTS;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
 use crate::model::Model;
 use crate::record::{install_interrupt_flag, EpisodeObserver, Recorder, Sink};
-use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics, Observer};
+use crate::sim::{Episode, EpisodeMetrics, Observer};
 use crate::terrain::Terrain;
 
 /// Options of `gaitlab simulate`.
@@ -32,6 +34,12 @@ pub struct SimulateOptions {
     pub metrics: Option<PathBuf>,
     /// Recording output.
     pub sink: Option<Sink>,
+    /// Plant and stabiliser.
+    pub plant: PlantChoice,
+    /// Servo table file (default: the shipped `assets/servos.toml`).
+    pub servos: Option<PathBuf>,
+    /// Sensing-to-actuation latency (s) of the real plant (default: one 1 ms control period).
+    pub latency: Option<f64>,
 }
 
 /// Poses and joint signals are recorded every this many steps: 50 Hz at 1 ms, 30 samples of a
@@ -86,34 +94,29 @@ fn log_world(rec: &Recorder, terrain: &Terrain) -> Result<()> {
     Ok(())
 }
 
-/// Runs one episode, optionally recorded under `rec`, with a progress bar, and fed to `extra`
-/// (e.g. the figures' trace).
-#[allow(clippy::too_many_arguments)]
+/// Runs `ep` with controller `kind` of parameters `params`, optionally recorded under `rec`,
+/// with a progress bar, and fed to `extra` (e.g. the figures' trace).
 pub fn episode(
-    model: &Model,
-    terrain: &Terrain,
-    gait: &GaitPlan,
+    ep: &Episode,
     kind: ControllerKind,
     params: &[f64],
-    config: &EpisodeConfig,
     seed: u64,
     rec: Option<&mut Recorder>,
     show_progress: bool,
     extra: Option<&mut dyn Observer>,
 ) -> Result<EpisodeMetrics> {
+    let model = ep.model();
     let mut controller = build_controller(model, kind, params)?;
     let stop = install_interrupt_flag()?;
-    let steps = (config.duration.unwrap_or(gait.duration()) / config.dt).round() as u64;
-    let progress =
-        show_progress.then(|| EpisodeProgress(bar(steps, &format!("{} {}", kind.name(), terrain.name), "steps")));
+    let label = format!("{} {}", kind.name(), ep.terrain().name);
+    let progress = show_progress.then(|| EpisodeProgress(bar(ep.steps(), &label, "steps")));
     let mut recorder = match rec {
         Some(r) => Some(EpisodeObserver::new(r, &root_of(kind), model, RECORD_EVERY)?),
         None => None,
     };
     let metrics = {
         let mut obs = (&mut recorder, (progress, extra));
-        let m = run_episode(model, terrain, gait, controller.as_mut(), config, seed, Some(&mut obs), Some(&stop))
-            .map_err(anyhow::Error::msg)?;
+        let m = ep.run(controller.as_mut(), seed, &mut obs, Some(&stop)).map_err(anyhow::Error::msg)?;
         if let Some(p) = &(obs.1).0 {
             p.0.finish_and_clear();
         }
@@ -141,10 +144,16 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     if let Some(sink) = &o.sink {
         sink.check()?;
     }
+    let mut config = o.plant.config(o.duration);
+    if let Some(l) = o.latency {
+        config.plant.timing.latency_s = l;
+    }
+    let ep = Episode::new(&model, &terrain, &gait, &config)
+        .map_err(anyhow::Error::msg)?
+        .with_servo_table(&load_servos(o.servos.as_deref())?)?;
     let name = format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed);
     let mut rec = o.sink.as_ref().map(|s| open_recording(s, &name, &model, &terrain, &[kind])).transpose()?;
-    let config = EpisodeConfig { duration: o.duration, ..Default::default() };
-    let m = episode(&model, &terrain, &gait, kind, &params, &config, o.seed, rec.as_mut(), true, None)?;
+    let m = episode(&ep, kind, &params, o.seed, rec.as_mut(), true, None)?;
     if let Some(r) = rec {
         r.finish()?;
     }

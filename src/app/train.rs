@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{controller_kind, duration, load_model, load_terrain};
+use super::inputs::{controller_kind, duration, load_model, load_terrain, PlantChoice};
 use super::output::check_writable;
 use super::progress::bar;
 use super::simulate::plan_for;
@@ -12,7 +12,6 @@ use crate::control::params::{ControllerKind, ParamFile, Provenance};
 use crate::gait::GaitPlan;
 use crate::model::Model;
 use crate::optim::{run, Bounds, Budget, OptimizerKind};
-use crate::sim::EpisodeConfig;
 use crate::terrain::Terrain;
 use crate::train::TrainingCost;
 
@@ -37,6 +36,8 @@ pub struct TrainOptions {
     pub out: PathBuf,
     /// The command line, recorded in the weights file.
     pub command: String,
+    /// Plant and stabiliser of the training episodes.
+    pub plant: PlantChoice,
 }
 
 /// The robot, terrains and plans of a training cost, loaded once.
@@ -66,13 +67,14 @@ impl Walks {
         Ok(Walks { model: load_model(None)?, walks })
     }
 
-    /// The cost of `kind` over these walks.
-    pub fn cost(&self, kind: ControllerKind, duration: Option<f64>) -> TrainingCost<'_> {
+    /// The cost of `kind` over these walks, each episode `duration` s long (default: the whole
+    /// walk) on `plant`.
+    pub fn cost(&self, kind: ControllerKind, duration: Option<f64>, plant: PlantChoice) -> TrainingCost<'_> {
         TrainingCost {
             model: &self.model,
             walks: self.walks.iter().map(|(t, p)| (t, p)).collect(),
             kind,
-            config: EpisodeConfig { duration, ..Default::default() },
+            config: plant.config(duration),
         }
     }
 }
@@ -95,7 +97,7 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     }
     check_writable(&o.out)?;
     let walks = Walks::load(&o.terrains)?;
-    let cost = walks.cost(kind, o.duration);
+    let cost = walks.cost(kind, o.duration, o.plant);
     let b = kind.bounds();
     let bounds = Bounds::new(b.lower, b.upper)?;
     let pb = bar(budget.iterations as u64, &format!("{} {}", optimizer.name(), kind.name()), "iterations");
@@ -122,8 +124,13 @@ pub fn train(o: &TrainOptions) -> Result<()> {
                 serde_json::json!(walks.walks.iter().map(|(t, _)| t.name.clone()).collect::<Vec<_>>()),
             ),
             ("falls".to_string(), serde_json::json!(episodes.iter().filter(|m| m.fell).count())),
+            (
+                "training_episodes".to_string(),
+                serde_json::json!(episodes.iter().map(|m| serde_json::json!({"terrain": m.terrain, "seed": m.seed})).collect::<Vec<_>>()),
+            ),
         ]
         .into_iter()
+        .chain(o.plant.provenance())
         .collect(),
     };
     ParamFile { controller: kind, values: res.best_x, provenance }

@@ -1,5 +1,8 @@
-//! Balance measures from the measured contact forces: ZMP, support polygon, balance margin.
+//! Balance: measures from the contact forces (ZMP, support polygon, balance margin) and the
+//! stabiliser that every joint controller shares.
 
+pub mod stabilizer;
 pub mod zmp;
 
-pub use zmp::{measured_zmp, support_polygon, Balance};
+pub use stabilizer::{Correction, Stabilizer, StabilizerGains};
+pub use zmp::{measured_zmp, support_polygon, zmp_of_forces, Balance};

@@ -97,7 +97,7 @@ impl Observer for Trace {
         let nb = f.q.len() - f.tau.len();
         let q = &f.q.as_slice()[nb..];
         self.t.push(f.t);
-        self.error.push(std::array::from_fn(|j| f.sample.q_des[j] - q[j]));
+        self.error.push(std::array::from_fn(|j| f.q_ref[j] - q[j]));
         self.torque.push(std::array::from_fn(|j| f.tau[j]));
         let [torso, left, right] = self.links.map(|l| f.link_poses[l].translation.vector);
         self.torso.push(torso);

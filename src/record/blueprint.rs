@@ -65,6 +65,7 @@ fn walk_tab(roots: &[&str]) -> ContainerLike {
                 format!("+ {root}/**"),
                 format!("- {root}/joints/**"),
                 format!("- {root}/schedule/**"),
+                format!("- {root}/stabilizer/**"),
                 format!("- {root}/metrics"),
             ])
             .into()
@@ -99,7 +100,14 @@ fn zmp_tab(roots: &[&str]) -> ContainerLike {
             .with_contents(per_root(roots, &[&format!("zmp/{axis}")]))
             .into()
     };
-    Vertical::new([axis_view("x"), axis_view("y")]).with_name("ZMP").into()
+    let stabilizer = |title: &str, suffix: &str| {
+        TimeSeriesView::new(title.to_owned()).with_origin("/").with_contents(per_root(roots, &[suffix])).into()
+    };
+    let corrections = Horizontal::new([
+        stabilizer("stabiliser: torso reference shift (m)", paths::STABILIZER_TORSO),
+        stabilizer("stabiliser: its measured ZMP (m)", paths::STABILIZER_ZMP),
+    ]);
+    Vertical::new([axis_view("x"), axis_view("y"), corrections.into()]).with_name("ZMP").into()
 }
 
 fn internals_tab(roots: &[&str]) -> ContainerLike {

@@ -22,8 +22,10 @@ use super::style::{color_of, label_of, lighter};
 /// arguments. Joint angles are not logged: the 3D view shows the pose, the error its distance
 /// from the plan, and 18 more entities per flush put recording over its 10 % budget.
 const JOINT_SERIES: [(&str, &[&str]); 2] = [("error", &["error"]), ("torque", &["torque"])];
-/// The ZMP scalars of Fig. 16 per axis: position and the support polygon's bounds.
-const ZMP_SERIES: [(&str, &[&str]); 2] = [("x", &["x", "x_min", "x_max"]), ("y", &["y", "y_min", "y_max"])];
+/// The ZMP scalars of Fig. 16 per axis: measured position, the support polygon's bounds and
+/// the planned position.
+const ZMP_SERIES: [(&str, &[&str]); 2] =
+    [("x", &["x", "x_min", "x_max", "x_planned"]), ("y", &["y", "y_min", "y_max", "y_planned"])];
 
 /// Entity paths of one episode, shared with the sending thread.
 struct EntityPaths {
@@ -135,7 +137,8 @@ impl EpisodeRecorder {
     /// Records one visual frame at simulated time `t`: world poses of the links (in the order
     /// given to [`crate::record::Recorder::episode`]), CoM, measured ZMP (`None` in flight),
     /// planned ZMP and the support polygon (counter-clockwise vertices, closed here). Also feeds
-    /// the Fig. 16 series `zmp/{x,y}`: the measured ZMP with the polygon's bounds on that axis.
+    /// the Fig. 16 series `zmp/{x,y}`: the measured ZMP with the polygon's bounds on that axis
+    /// and the planned ZMP.
     pub fn frame(
         &mut self,
         t: f64,
@@ -160,7 +163,8 @@ impl EpisodeRecorder {
         if let (Some(zmp), Some(first)) = (zmp_measured, support_polygon.first()) {
             let (lo, hi) = support_polygon.iter().fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
             b.zmp_t.push(t);
-            b.zmp_values.extend([zmp.x, lo.x, hi.x, zmp.y, lo.y, hi.y]);
+            let p = zmp_planned;
+            b.zmp_values.extend([zmp.x, lo.x, hi.x, p.x, zmp.y, lo.y, hi.y, p.y]);
         }
         self.maybe_flush(t)
     }

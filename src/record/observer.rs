@@ -4,6 +4,7 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::episode::EpisodeRecorder;
 use super::error::Result;
+use super::paths;
 use super::recorder::Recorder;
 use super::shapes::LinkShape;
 use crate::control::group::JointGroup;
@@ -87,10 +88,16 @@ impl EpisodeObserver {
         self.rec.frame(f.t, f.link_poses, &f.com, f.balance.zmp.as_ref(), &planned, &self.support)?;
         let nb = f.q.len() - f.tau.len();
         let q = &f.q.as_slice()[nb..];
-        for ((e, qd), qi) in self.err_buf.iter_mut().zip(&f.sample.q_des).zip(q) {
+        for ((e, qd), qi) in self.err_buf.iter_mut().zip(f.q_ref).zip(q) {
             *e = qd - qi;
         }
         self.rec.joints(f.t, &self.err_buf, &f.tau[..self.err_buf.len()])?;
+        if let Some(c) = f.correction {
+            self.rec.scalars(f.t, paths::STABILIZER_TORSO, &["torso Δx", "torso Δy"], &[c.torso.x, c.torso.y])?;
+            if let Some(p) = c.zmp {
+                self.rec.scalars(f.t, paths::STABILIZER_ZMP, &["stabiliser ZMP x", "stabiliser ZMP y"], &[p.x, p.y])?;
+            }
+        }
         if let Some(s) = &f.schedule {
             if let Some(firing) = &s.firing {
                 self.rec.scalars(f.t, "schedule/firing", &self.rule_names, firing)?;

@@ -10,6 +10,10 @@ pub const TOP_TERRAIN: &str = "top/terrain";
 pub const TOP_REFERENCE_LINE: &str = "top/reference_line";
 /// Root of the optimiser entities.
 pub const OPTIMIZERS: &str = "optimizers";
+/// Stabiliser's horizontal torso reference shift, under a controller's root.
+pub const STABILIZER_TORSO: &str = "stabilizer/torso";
+/// The ZMP the stabiliser measured, under a controller's root.
+pub const STABILIZER_ZMP: &str = "stabilizer/zmp";
 
 /// Transform entity of one link.
 pub fn link(root: &str, link: &str) -> String {

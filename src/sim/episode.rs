@@ -1,27 +1,40 @@
 //! One episode: a controller tracks a gait plan on a terrain until the plan ends or it falls.
+//!
+//! An [`Episode`] is built once from the model, terrain, plan and settings, and run with a
+//! controller, a seed and an observer. Each step: the [`ControlLoop`] (sensors, stabiliser,
+//! joint controller, bus latency) gives the commanded torques, the [`Plant`] (servo envelopes,
+//! joint stops, contacts, dynamics) advances the state, and the metrics, touchdowns and fall
+//! check look at the result.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use nalgebra::{DVector, Isometry3, Vector2, Vector3};
+use nalgebra::{DVector, Isometry3, Point3, Vector2};
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+use super::control_loop::ControlLoop;
 use super::fall::{FallCriteria, FallReason};
+use super::limits::JointStops;
 use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader};
+use super::observer::{Frame, Observer};
 use super::plant::{base_tilt, Plant, SimState, FEET};
-use crate::balance::Balance;
-use crate::contact::{ContactParams, ContactPoint};
-use crate::control::{ControlInput, Controller, Schedule};
-use crate::gait::{GaitPlan, GaitSample, Side};
+use super::realism::{PlantConfig, PlantKind};
+use super::touchdown::Touchdowns;
+use crate::balance::{Balance, Stabilizer, StabilizerGains};
+use crate::contact::ContactParams;
+use crate::control::Controller;
+use crate::gait::{GaitPlan, LegGeometry};
 use crate::model::Model;
+use crate::sensing::Sensors;
+use crate::servo::{Servo, ServoTable};
 use crate::terrain::Terrain;
 
 /// Settings of an episode that are not the robot, the terrain or the controller.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeConfig {
-    /// Simulation and control time step (s). 1 ms: the contact springs (ω ≈ 100 rad/s) and the
-    /// joint servos (ω ≈ 40 rad/s with the reflected rotor inertia) are resolved ≥ 60 steps a
-    /// period.
+    /// Simulation time step (s). 1 ms: the contact springs (ω ≈ 100 rad/s), the joint servos
+    /// (ω ≈ 40 rad/s with the reflected rotor inertia) and the joint stops (ω ≤ 430 rad/s) are
+    /// resolved.
     pub dt: f64,
     /// Simulated time (s); `None` runs the whole plan.
     pub duration: Option<f64>,
@@ -32,6 +45,23 @@ pub struct EpisodeConfig {
     /// Half-width (rad) of the uniform noise added to every joint of the initial pose when the
     /// seed is non-zero.
     pub perturbation: f64,
+    /// The plant: real (default) or ideal, with its timing and sensing.
+    pub plant: PlantConfig,
+    /// Whether the balance stabiliser corrects the references (default on).
+    pub balance: bool,
+    /// A push on the torso during the episode (none by default).
+    pub push: Option<Push>,
+}
+
+/// A constant force on the torso origin for a while: a disturbance to recover from.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Push {
+    /// Start (s).
+    pub start_s: f64,
+    /// Duration (s).
+    pub duration_s: f64,
+    /// World force (N).
+    pub force: [f64; 3],
 }
 
 impl Default for EpisodeConfig {
@@ -42,219 +72,232 @@ impl Default for EpisodeConfig {
             contact: ContactParams::default(),
             fall: FallCriteria::default(),
             perturbation: 0.02,
+            plant: PlantConfig::default(),
+            balance: true,
+            push: None,
         }
     }
 }
 
-/// Everything an observer (the recorder) may look at after a step.
-pub struct Frame<'a> {
-    /// Simulated time at the start of the step (s).
-    pub t: f64,
-    /// Step index.
-    pub step: u64,
-    /// Configuration at the start of the step.
-    pub q: &'a DVector<f64>,
-    /// Joint torques applied during the step (N·m).
-    pub tau: &'a [f64],
-    /// The plan at `t`.
-    pub sample: &'a GaitSample,
-    /// Link world placements at `t`.
-    pub link_poses: &'a [Isometry3<f64>],
-    /// Contact points and forces during the step.
-    pub contacts: &'a [ContactPoint],
-    /// Measured balance at `t`.
-    pub balance: &'a Balance,
-    /// Measured centre of mass at `t` (only computed when an observer asks, see
-    /// [`Observer::wants_frame`]).
-    pub com: Vector3<f64>,
-    /// The controller's gain schedule at this step, if it has one.
-    pub schedule: Option<Schedule>,
+/// An episode ready to run: everything but the controller, the seed and the observer.
+pub struct Episode<'a> {
+    model: &'a Model,
+    terrain: &'a Terrain,
+    plan: &'a GaitPlan,
+    config: EpisodeConfig,
+    servos: Vec<Servo>,
+    stops: JointStops,
+    /// (simulation steps per control period, latency in periods) of the real plant.
+    timing: (u64, usize),
+    feet: [(usize, Point3<f64>); 2],
 }
 
-/// Receives the episode as it runs (the recorder implements it).
-pub trait Observer {
-    /// Whether the observer wants a full [`Frame`] at this step (it may subsample).
-    fn wants_frame(&self, step: u64) -> bool;
-    /// A full frame.
-    fn frame(&mut self, frame: &Frame);
-    /// A foot touched down at `position` (sole centre, world) at time `t`.
-    fn touchdown(&mut self, t: f64, side: Side, position: Vector3<f64>);
-}
-
-/// Load (N) above which a foot counts as landed; below [`LIFT_N`] it counts as in the air.
-const LAND_N: f64 = 8.0;
-const LIFT_N: f64 = 1.0;
-/// A touchdown needs this much time in the air first (s), so that the settling of the initial
-/// pose and brief unloadings while standing are not counted as steps.
-const MIN_SWING_S: f64 = 0.1;
-
-/// A touchdown is the planned footstep of its foot whose planned time is nearest, if that is
-/// within this many seconds (a quarter of the 2.4 s between one foot's stair touchdowns and
-/// below half the 1.2 s on flat ground) and not matched yet. Matching by time, not by order,
-/// keeps one extra touch (a heel that bounces, a re-landing) from shifting every later match by
-/// a stride.
-const MATCH_WINDOW_S: f64 = 0.5;
-
-/// Per-foot touchdown detection with hysteresis.
-#[derive(Clone, Copy, Default)]
-struct FootPhase {
-    airborne_since: Option<f64>,
-}
-
-/// Runs one episode and returns its metrics.
-///
-/// `seed` perturbs the initial pose (0 = none). `stop`, when set by another thread (Ctrl-C),
-/// ends the episode early, reported as completed steps so far. The controller is reset first.
-#[allow(clippy::too_many_arguments)]
-pub fn run_episode(
-    model: &Model,
-    terrain: &Terrain,
-    plan: &GaitPlan,
-    controller: &mut dyn Controller,
-    config: &EpisodeConfig,
-    seed: u64,
-    mut observer: Option<&mut dyn Observer>,
-    stop: Option<&AtomicBool>,
-) -> Result<EpisodeMetrics, String> {
-    let mut plant = Plant::new(model, terrain, config.contact, config.dt, &FEET)?;
-    let mut state = initial_state(&plant, plan, config, seed);
-    let duration = config.duration.unwrap_or(plan.duration());
-    let n_steps = (duration / config.dt).round() as u64;
-    let nj = model.njoints();
-    controller.reset();
-
-    let foot_links: Vec<usize> = FEET.iter().filter_map(|f| model.link_index(f)).collect();
-    let sole_offset = sole_offsets(model, &foot_links);
-    let route_normal = route_normal(terrain);
-    let planned: [Vec<(Vector3<f64>, f64)>; 2] = [Side::Left, Side::Right].map(|side| {
-        plan.footsteps().iter().filter(|s| s.side == side).map(|s| (s.pose.translation.vector, s.time)).collect()
-    });
-    let mut phases = [FootPhase::default(); 2];
-    let mut matched: [Vec<bool>; 2] = [vec![false; planned[0].len()], vec![false; planned[1].len()]];
-    let mut acc = MetricsAccumulator::new(nj);
-    let mut tau = vec![0.0; nj];
-    let mut err = vec![0.0; nj];
-    let mut fall = None;
-    let mut data = crate::model::Data::new(model);
-
-    for _ in 0..n_steps {
-        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-            break;
-        }
-        let t = state.t;
-        let sample = plan.sample(t);
-        let input = ControlInput {
-            t,
-            dt: config.dt,
-            q: &state.q.as_slice()[model.base_nq()..],
-            v: &state.v.as_slice()[model.base_nv()..],
-            q_des: &sample.q_des,
-            v_des: &sample.v_des,
+impl<'a> Episode<'a> {
+    /// An episode of `model` walking `plan` on `terrain`, with the shipped servo table.
+    pub fn new(model: &'a Model, terrain: &'a Terrain, plan: &'a GaitPlan, config: &EpisodeConfig) -> Result<Self, String> {
+        let servos = ServoTable::shipped().servos_for(model).map_err(|e| e.to_string())?;
+        let timing = config.plant.timing.in_steps(config.dt).map_err(|e| e.to_string())?;
+        config.plant.sensing.validate().map_err(|e| e.to_string())?;
+        let foot = |name: &str| -> Result<(usize, Point3<f64>), String> {
+            let link = model.link_index(name).ok_or_else(|| format!("the model has no link `{name}`"))?;
+            Ok((link, sole_offset(model, link)))
         };
-        controller.torques(&input, &mut tau);
-        for ((e, qd), q) in err.iter_mut().zip(&sample.q_des).zip(input.q) {
-            *e = qd - q;
-        }
-        // The pre-step configuration is kept only for a step the observer will look at: a
-        // clone of q every step would be an allocation on the hot path for nothing.
-        let wants_frame = observer.as_deref().is_some_and(|o| o.wants_frame(state.step));
-        let q_start = wants_frame.then(|| state.q.clone());
-        plant.step(&mut state, &tau);
-        acc.step(&tau, &err);
+        Ok(Self {
+            model,
+            terrain,
+            plan,
+            config: *config,
+            servos,
+            stops: JointStops::new(model),
+            timing,
+            feet: [foot(FEET[0])?, foot(FEET[1])?],
+        })
+    }
 
-        let contacts = plant.contacts();
-        let balance = Balance::from_contacts(contacts);
-        if balance.zmp.is_some() {
-            acc.balance(balance.margin);
-        }
-        acc.sink(contacts.iter().map(|c| c.depth).fold(0.0, f64::max));
-        for (side_idx, phase) in phases.iter_mut().enumerate() {
-            let load: f64 = contacts.iter().filter(|c| c.foot == side_idx).map(|c| c.force.z).sum();
-            if load < LIFT_N {
-                phase.airborne_since.get_or_insert(t);
-            } else if load > LAND_N && phase.airborne_since.take().is_some_and(|t0| t - t0 >= MIN_SWING_S) {
-                let link = foot_links[side_idx];
-                let pos = (plant.link_poses()[link] * sole_offset[side_idx]).coords;
-                let side = if side_idx == 0 { Side::Left } else { Side::Right };
-                let nearest = planned[side_idx]
-                    .iter()
-                    .enumerate()
-                    .filter(|(k, (_, tp))| !matched[side_idx][*k] && (tp - t).abs() < MATCH_WINDOW_S)
-                    .min_by(|a, b| (a.1 .1 - t).abs().total_cmp(&(b.1 .1 - t).abs()));
-                if let Some((k, &(target, _))) = nearest {
-                    matched[side_idx][k] = true;
-                    let lateral = (pos - target).xy().dot(&route_normal).abs();
-                    acc.touchdown(lateral, (pos - target).xy().norm());
+    /// The robot.
+    pub fn model(&self) -> &'a Model {
+        self.model
+    }
+
+    /// The terrain.
+    pub fn terrain(&self) -> &'a Terrain {
+        self.terrain
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &EpisodeConfig {
+        &self.config
+    }
+
+    /// Simulation steps the whole episode takes (without a fall).
+    pub fn steps(&self) -> u64 {
+        (self.config.duration.unwrap_or(self.plan.duration()) / self.config.dt).round() as u64
+    }
+
+    /// The same episode with the servos of `table`.
+    pub fn with_servo_table(mut self, table: &ServoTable) -> Result<Self, crate::servo::ServoError> {
+        self.servos = table.servos_for(self.model)?;
+        Ok(self)
+    }
+
+    /// Runs the episode and returns its metrics.
+    ///
+    /// `seed` perturbs the initial pose (0 = none) and seeds the sensor noise. `stop`, when set
+    /// by another thread (Ctrl-C), ends the episode early, reported as completed steps so far.
+    /// The controller is reset first.
+    pub fn run(
+        &self,
+        controller: &mut dyn Controller,
+        seed: u64,
+        observer: &mut dyn Observer,
+        stop: Option<&AtomicBool>,
+    ) -> Result<EpisodeMetrics, String> {
+        let (model, config) = (self.model, &self.config);
+        let real = config.plant.kind == PlantKind::Real;
+        let mut plant = Plant::new(model, self.terrain, config.contact, config.dt, &FEET)?;
+        let (sensors, (period_steps, latency)) = if real {
+            plant = plant.with_servos(self.servos.clone()).with_stops(self.stops.clone());
+            let resolution = self.servos.iter().map(|s| s.encoder_resolution).collect();
+            let period = self.timing.0 as f64 * config.dt;
+            (Sensors::real(resolution, period, config.plant.sensing, seed), self.timing)
+        } else {
+            (Sensors::exact(), (1, 0))
+        };
+        let stabilizer = config.balance.then(|| Stabilizer::new(StabilizerGains::default(), LegGeometry::default()));
+        let mut control = ControlLoop::new(controller, sensors, stabilizer, period_steps, config.dt, latency);
+        let mut state = self.initial_state(&plant, seed);
+        let duration = config.duration.unwrap_or(self.plan.duration());
+        let n_steps = self.steps();
+        let (nq0, nv0, nj) = (model.base_nq(), model.base_nv(), model.njoints());
+
+        let mut touchdowns = Touchdowns::new(self.plan, route_normal(self.terrain));
+        let mut acc = MetricsAccumulator::new(nj);
+        let mut err = vec![0.0; nj];
+        let mut v_start = vec![0.0; nj];
+        let mut fall = None;
+        let mut data = crate::model::Data::new(model);
+
+        for _ in 0..n_steps {
+            if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                break;
+            }
+            let t = state.t;
+            if let Some(p) = &config.push {
+                let on = (p.start_s..p.start_s + p.duration_s).contains(&t);
+                plant.set_push(on.then(|| nalgebra::Vector3::from(p.force)));
+            }
+            let sample = self.plan.sample(t);
+            let soles = self.feet.map(|(link, p)| plant.link_poses()[link] * Isometry3::translation(p.x, p.y, p.z));
+            control.update(&sample, &state, plant.contacts(), &soles);
+            for (((e, r), q), (vs, v)) in err
+                .iter_mut()
+                .zip(control.reference())
+                .zip(&state.q.as_slice()[nq0..])
+                .zip(v_start.iter_mut().zip(&state.v.as_slice()[nv0..]))
+            {
+                *e = r - q;
+                *vs = *v;
+            }
+            // The pre-step configuration is kept only for a step the observer will look at: a
+            // clone of q every step would be an allocation on the hot path for nothing.
+            let q_start = observer.wants_frame(state.step).then(|| state.q.clone());
+            plant.step(&mut state, control.command());
+            let applied = plant.applied();
+            acc.step(applied, &err);
+            self.realism(&mut acc, &state, applied, &v_start, real);
+
+            let contacts = plant.contacts();
+            let balance = Balance::from_contacts(contacts);
+            if let Some(zmp) = balance.zmp {
+                acc.balance(balance.margin);
+                acc.zmp_gap((zmp.xy() - sample.zmp).norm());
+            }
+            acc.sink(contacts.iter().map(|c| c.depth).fold(0.0, f64::max));
+            let centres = self.feet.map(|(link, p)| plant.link_poses()[link] * p);
+            for td in touchdowns.update(t, contacts, &centres) {
+                if let Some((lateral, distance)) = td.error {
+                    acc.touchdown(lateral, distance);
                 }
-                if let Some(o) = observer.as_deref_mut() {
-                    o.touchdown(t, side, pos);
-                }
+                observer.touchdown(t, td.side, td.position);
+            }
+            if let Some(q_start) = &q_start {
+                let com = crate::algorithm::center_of_mass(model, &mut data, q_start);
+                observer.frame(&Frame {
+                    t,
+                    step: state.step - 1,
+                    q: q_start,
+                    tau: applied,
+                    sample: &sample,
+                    q_ref: control.reference(),
+                    correction: control.correction(),
+                    link_poses: plant.link_poses(),
+                    contacts,
+                    balance: &balance,
+                    com,
+                    schedule: control.controller().schedule(),
+                });
+            }
+            fall = detect_fall(&plant, &state, self.terrain, &config.fall);
+            if fall.is_some() {
+                break;
             }
         }
-        if let (Some(o), Some(q_start)) = (observer.as_deref_mut(), &q_start) {
-            let com = crate::algorithm::center_of_mass(model, &mut data, q_start);
-            o.frame(&Frame {
-                t,
-                step: state.step - 1,
-                q: q_start,
-                tau: &tau,
-                sample: &sample,
-                link_poses: plant.link_poses(),
-                contacts,
-                balance: &balance,
-                com,
-                schedule: controller.schedule(),
-            });
-        }
-        fall = detect_fall(&plant, &state, terrain, &config.fall);
-        if fall.is_some() {
-            break;
-        }
+
+        let end = self.plan.sample(duration);
+        let torso_end = state.q.fixed_rows::<2>(0).into_owned();
+        let completed = fall.is_none()
+            && state.step >= n_steps
+            && duration >= self.plan.duration()
+            && (torso_end - end.torso.translation.vector.xy()).norm() < 0.05;
+        Ok(acc.finish(MetricsHeader {
+            controller: control.controller().name().to_string(),
+            terrain: self.terrain.name.clone(),
+            seed,
+            dt: config.dt,
+            diverged: matches!(fall, Some(FallReason::Diverged { .. })),
+            fall_reason: fall,
+            footsteps_planned: self.plan.footsteps().len(),
+            route_completed: completed,
+            plant: config.plant.kind,
+            balance: config.balance,
+        }))
     }
 
-    let end = plan.sample(duration);
-    let torso_end = state.q.fixed_rows::<2>(0).into_owned();
-    let completed = fall.is_none()
-        && state.step >= n_steps
-        && duration >= plan.duration()
-        && (torso_end - end.torso.translation.vector.xy()).norm() < 0.05;
-    Ok(acc.finish(MetricsHeader {
-        controller: controller.name().to_string(),
-        terrain: terrain.name.clone(),
-        seed,
-        dt: config.dt,
-        diverged: matches!(fall, Some(FallReason::Diverged { .. })),
-        fall_reason: fall,
-        footsteps_planned: plan.footsteps().len(),
-        route_completed: completed,
-    }))
-}
-
-/// The plan's initial pose, perturbed by `seed`, at rest.
-fn initial_state(plant: &Plant, plan: &GaitPlan, config: &EpisodeConfig, seed: u64) -> SimState {
-    let mut q = DVector::from_row_slice(&plan.initial_q());
-    if seed != 0 {
-        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
-        let nb = plant.model().base_nq();
-        for qi in q.as_mut_slice()[nb..].iter_mut() {
-            *qi += rng.random_range(-config.perturbation..=config.perturbation);
+    /// The plan's initial pose, perturbed by `seed`, at rest.
+    fn initial_state(&self, plant: &Plant, seed: u64) -> SimState {
+        let mut q = DVector::from_row_slice(&self.plan.initial_q());
+        if seed != 0 {
+            let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+            let p = self.config.perturbation;
+            for qi in q.as_mut_slice()[self.model.base_nq()..].iter_mut() {
+                *qi += rng.random_range(-p..=p);
+            }
         }
+        plant.state_at(q)
     }
-    plant.state_at(q)
+
+    /// The realism metrics of a step: joint-limit overshoot (on either plant), joint speed,
+    /// and the independent check that the applied torques, at the speeds they were clamped at,
+    /// lie in the servos' envelopes.
+    fn realism(&self, acc: &mut MetricsAccumulator, state: &SimState, applied: &[f64], v_start: &[f64], real: bool) {
+        let (nq0, nv0) = (self.model.base_nq(), self.model.base_nv());
+        let q = &state.q.as_slice()[nq0..];
+        let overshoot = q.iter().enumerate().map(|(j, &x)| self.stops.overshoot(j, x)).fold(0.0, f64::max);
+        let speed = state.v.as_slice()[nv0..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let violated =
+            real && self.servos.iter().zip(applied.iter().zip(v_start)).any(|(s, (&tau, &w))| s.exceeds(tau, w));
+        acc.realism(overshoot, speed, violated);
+    }
 }
 
-/// Sole centre of each foot in its link frame (the centre of its collision box's bottom face).
-fn sole_offsets(model: &Model, feet: &[usize]) -> Vec<nalgebra::Point3<f64>> {
-    feet.iter()
-        .map(|&l| {
-            let s = &model.links[l].shapes[0];
-            let h = match s.shape {
-                crate::model::Shape::Cuboid { half_extents } => half_extents.z,
-                _ => 0.0,
-            };
-            s.placement * nalgebra::Point3::new(0.0, 0.0, -h)
-        })
-        .collect()
+/// Sole centre of a foot link in its frame (the centre of its collision box's bottom face).
+fn sole_offset(model: &Model, link: usize) -> Point3<f64> {
+    let Some(s) = model.links[link].shapes.first() else { return Point3::origin() };
+    let h = match s.shape {
+        crate::model::Shape::Cuboid { half_extents } => half_extents.z,
+        _ => 0.0,
+    };
+    s.placement * Point3::new(0.0, 0.0, -h)
 }
 
 /// Unit normal of the terrain's reference line in the ground plane (pointing left).
@@ -278,57 +321,4 @@ fn detect_fall(plant: &Plant, state: &SimState, terrain: &Terrain, c: &FallCrite
         return Some(FallReason::Tilt { angle_rad: tilt });
     }
     plant.non_foot_touch().map(|l| FallReason::LinkContact { link: plant.model().links[l].name.clone() })
-}
-
-/// Two observers fed from one episode (e.g. a recorder and a progress bar).
-impl<A: Observer, B: Observer> Observer for (A, B) {
-    fn wants_frame(&self, step: u64) -> bool {
-        self.0.wants_frame(step) || self.1.wants_frame(step)
-    }
-
-    fn frame(&mut self, frame: &Frame) {
-        if self.0.wants_frame(frame.step) {
-            self.0.frame(frame);
-        }
-        if self.1.wants_frame(frame.step) {
-            self.1.frame(frame);
-        }
-    }
-
-    fn touchdown(&mut self, t: f64, side: Side, position: Vector3<f64>) {
-        self.0.touchdown(t, side, position);
-        self.1.touchdown(t, side, position);
-    }
-}
-
-impl<O: Observer + ?Sized> Observer for &mut O {
-    fn wants_frame(&self, step: u64) -> bool {
-        (**self).wants_frame(step)
-    }
-
-    fn frame(&mut self, frame: &Frame) {
-        (**self).frame(frame);
-    }
-
-    fn touchdown(&mut self, t: f64, side: Side, position: Vector3<f64>) {
-        (**self).touchdown(t, side, position);
-    }
-}
-
-impl<O: Observer> Observer for Option<O> {
-    fn wants_frame(&self, step: u64) -> bool {
-        self.as_ref().is_some_and(|o| o.wants_frame(step))
-    }
-
-    fn frame(&mut self, frame: &Frame) {
-        if let Some(o) = self {
-            o.frame(frame);
-        }
-    }
-
-    fn touchdown(&mut self, t: f64, side: Side, position: Vector3<f64>) {
-        if let Some(o) = self {
-            o.touchdown(t, side, position);
-        }
-    }
 }

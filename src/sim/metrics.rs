@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::fall::FallReason;
+use super::realism::PlantKind;
 
 /// What one episode measured. Every field is documented because the JSON is a published output.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,7 +32,9 @@ pub struct EpisodeMetrics {
     pub peak_torque_nm: f64,
     /// Mean over steps of the 12 leg joints' |τ| (N·m): the paper's "required torque".
     pub mean_abs_leg_torque_nm: f64,
-    /// Root mean square of q_des − q over the episode, per joint (rad), SPEC joint order.
+    /// Root mean square of q_des − q over the episode, per joint (rad), SPEC joint order. q_des
+    /// is the reference the joint controllers tracked (the plan's, plus the stabiliser's
+    /// correction when it is on) and q the true angle.
     pub rms_joint_error_rad: Vec<f64>,
     /// Root mean square of q_des − q over the episode and the 12 leg joints (rad).
     pub rms_leg_error_rad: f64,
@@ -58,6 +61,20 @@ pub struct EpisodeMetrics {
     pub mean_footstep_error_m: f64,
     /// Deepest penetration of any foot contact (m): the compliance of the contact model.
     pub max_foot_sink_m: f64,
+    /// The plant simulated: `real` (servos, stops, sensors, latency) or `ideal` (the paper's).
+    pub plant: PlantKind,
+    /// Whether the balance stabiliser corrected the references.
+    pub balance: bool,
+    /// Farthest any joint went past a URDF position limit (rad), on either plant.
+    pub joint_limit_overshoot_max_rad: f64,
+    /// Largest |joint rate| of any joint at any step (rad/s).
+    pub peak_joint_speed_rad_s: f64,
+    /// Steps where some applied torque lay outside its servo's torque–speed envelope (real
+    /// plant; 0 by construction, checked independently of the clamp).
+    pub torque_envelope_violations: u64,
+    /// Root mean square over loaded steps of the distance between the measured and the planned
+    /// ZMP (m, ground plane).
+    pub zmp_planned_gap_rms_m: f64,
 }
 
 /// Running sums that become [`EpisodeMetrics`].
@@ -76,6 +93,11 @@ pub struct MetricsAccumulator {
     lateral: Vec<f64>,
     footstep_error: Vec<f64>,
     max_sink: f64,
+    max_overshoot: f64,
+    peak_speed: f64,
+    envelope_violations: u64,
+    gap_steps: u64,
+    sum_sq_gap: f64,
 }
 
 impl MetricsAccumulator {
@@ -123,6 +145,20 @@ impl MetricsAccumulator {
         self.max_sink = self.max_sink.max(depth);
     }
 
+    /// Adds one step's largest joint-limit overshoot (rad), largest |joint rate| (rad/s), and
+    /// whether an applied torque left its envelope.
+    pub fn realism(&mut self, overshoot: f64, speed: f64, envelope_violated: bool) {
+        self.max_overshoot = self.max_overshoot.max(overshoot);
+        self.peak_speed = self.peak_speed.max(speed);
+        self.envelope_violations += u64::from(envelope_violated);
+    }
+
+    /// Adds one loaded step's distance between measured and planned ZMP (m).
+    pub fn zmp_gap(&mut self, gap: f64) {
+        self.gap_steps += 1;
+        self.sum_sq_gap += gap * gap;
+    }
+
     /// Number of touchdowns so far.
     pub fn touchdowns(&self) -> usize {
         self.lateral.len()
@@ -164,6 +200,16 @@ impl MetricsAccumulator {
             mean_lateral_deviation_m: mean(&self.lateral),
             mean_footstep_error_m: mean(&self.footstep_error),
             max_foot_sink_m: self.max_sink,
+            plant: header.plant,
+            balance: header.balance,
+            joint_limit_overshoot_max_rad: self.max_overshoot,
+            peak_joint_speed_rad_s: self.peak_speed,
+            torque_envelope_violations: self.envelope_violations,
+            zmp_planned_gap_rms_m: if self.gap_steps == 0 {
+                0.0
+            } else {
+                (self.sum_sq_gap / self.gap_steps as f64).sqrt()
+            },
         }
     }
 }
@@ -187,4 +233,8 @@ pub struct MetricsHeader {
     pub footsteps_planned: usize,
     /// Whether the route was completed.
     pub route_completed: bool,
+    /// The plant simulated.
+    pub plant: PlantKind,
+    /// Whether the stabiliser was on.
+    pub balance: bool,
 }

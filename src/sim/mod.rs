@@ -1,11 +1,24 @@
-//! The episode: plant, controller and gait plan stepped together, with metrics and falls.
+//! The episode: plant, control loop and gait plan stepped together, with metrics and falls.
+//!
+//! One concept a module: [`plant`] (dynamics, contacts, servo envelopes), [`limits`] (joint
+//! stops), [`latency`] (control period and bus latency), [`control_loop`] (sensors →
+//! stabiliser → joint controller → bus), [`touchdown`], [`fall`], [`metrics`], [`observer`] and
+//! [`episode`], which steps them together.
 
+pub mod control_loop;
+pub mod episode;
 pub mod fall;
+pub mod latency;
+pub mod limits;
 pub mod metrics;
+pub mod observer;
 pub mod plant;
+pub mod realism;
+pub mod touchdown;
 
+pub use episode::{Episode, EpisodeConfig, Push};
 pub use fall::{FallCriteria, FallReason};
 pub use metrics::{EpisodeMetrics, MetricsAccumulator};
+pub use observer::{Frame, Observer};
 pub use plant::{Plant, SimState};
-pub mod episode;
-pub use episode::{run_episode, EpisodeConfig, Frame, Observer};
+pub use realism::{PlantConfig, PlantKind};

@@ -5,7 +5,9 @@ use parry3d_f64::shape::SharedShape;
 
 use crate::algorithm::{aba_after_kinematics, forward_kinematics_velocity, integrate, point_velocity};
 use crate::contact::{ContactBody, ContactGeometry, ContactParams, ContactPoint, ContactState};
+use super::limits::JointStops;
 use crate::model::{Data, Model, Shape};
+use crate::servo::Servo;
 use crate::spatial::Force;
 use crate::terrain::Terrain;
 
@@ -29,6 +31,10 @@ pub struct SimState {
 
 /// Advances a [`SimState`] by semi-implicit (symplectic) Euler steps of `dt`.
 ///
+/// The idealised plant (the paper's) applies the commanded torques as they are. The servo-real
+/// plant ([`Plant::with_servos`], [`Plant::with_stops`]) clamps each into its servo's
+/// torque–speed envelope at the true joint speed and adds the joints' mechanical stops.
+///
 /// Semi-implicit Euler (`v ← v + v̇ dt`, then `q ← q ⊕ v dt`) is the integrator of MuJoCo's
 /// default and of most penalty-contact simulators: first order, but it keeps energy bounded for
 /// the stiff contact springs where explicit Euler gains energy, at one ABA per step.
@@ -42,6 +48,10 @@ pub struct Plant<'m> {
     contacts: Vec<ContactPoint>,
     f_ext: Vec<Force>,
     tau: DVector<f64>,
+    servos: Option<Vec<Servo>>,
+    stops: Option<JointStops>,
+    applied: Vec<f64>,
+    push: Option<Vector3<f64>>,
 }
 
 impl<'m> Plant<'m> {
@@ -65,7 +75,42 @@ impl<'m> Plant<'m> {
             contacts: Vec::new(),
             f_ext: vec![Force::zero(); model.nlinks()],
             tau: DVector::zeros(model.nv()),
+            servos: None,
+            stops: None,
+            applied: vec![0.0; model.njoints()],
+            push: None,
         })
+    }
+
+    /// The plant with a servo per joint (joint order): torques are clamped into their
+    /// torque–speed envelopes. `servos` must have one entry per joint.
+    pub fn with_servos(mut self, servos: Vec<Servo>) -> Self {
+        assert_eq!(servos.len(), self.model.njoints(), "one servo per joint");
+        self.servos = Some(servos);
+        self
+    }
+
+    /// The plant with mechanical stops at the joints' position limits.
+    pub fn with_stops(mut self, stops: JointStops) -> Self {
+        self.stops = Some(stops);
+        self
+    }
+
+    /// Sets a horizontal push (world force, N) on the root link's origin for the next steps;
+    /// `None` ends it.
+    pub fn set_push(&mut self, force: Option<Vector3<f64>>) {
+        self.push = force;
+    }
+
+    /// The servos, for the servo-real plant.
+    pub fn servos(&self) -> Option<&[Servo]> {
+        self.servos.as_deref()
+    }
+
+    /// The joint torques the servos applied in the last step (N·m), after the envelope; the
+    /// stops' torques are not included.
+    pub fn applied(&self) -> &[f64] {
+        &self.applied
     }
 
     /// The model.
@@ -103,7 +148,7 @@ impl<'m> Plant<'m> {
         self.geometry.non_foot_touch(&self.data.omi)
     }
 
-    /// One step with joint torques `tau_joints` (length `njoints`).
+    /// One step with commanded joint torques `tau_joints` (length `njoints`).
     pub fn step(&mut self, state: &mut SimState, tau_joints: &[f64]) {
         let model = self.model;
         forward_kinematics_velocity(model, &mut self.data, &state.q, &state.v);
@@ -120,8 +165,25 @@ impl<'m> Plant<'m> {
         for c in &self.contacts {
             self.f_ext[c.link] += Force::at_point(&c.position, &c.force);
         }
+        if let Some(f) = &self.push {
+            self.f_ext[0] += Force::at_point(&self.data.omi[0].translation.vector, f);
+        }
         let nb = model.base_nv();
-        self.tau.as_mut_slice()[nb..].copy_from_slice(tau_joints);
+        let (nq0, v_joints) = (model.base_nq(), &state.v.as_slice()[nb..]);
+        match &self.servos {
+            Some(servos) => {
+                for ((a, s), (&t, &w)) in self.applied.iter_mut().zip(servos).zip(tau_joints.iter().zip(v_joints)) {
+                    *a = s.apply(t, w);
+                }
+            }
+            None => self.applied.copy_from_slice(tau_joints),
+        }
+        self.tau.as_mut_slice()[nb..].copy_from_slice(&self.applied);
+        if let Some(stops) = &self.stops {
+            for (j, t) in self.tau.as_mut_slice()[nb..].iter_mut().enumerate() {
+                *t += stops.torque(j, state.q[nq0 + j], v_joints[j]);
+            }
+        }
         let ddq = aba_after_kinematics(model, &mut self.data, &state.v, &self.tau, &self.f_ext);
         state.v.axpy(self.dt, ddq, 1.0);
         state.q = integrate(model, &state.q, &state.v, self.dt);

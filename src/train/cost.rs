@@ -14,7 +14,7 @@
 use crate::control::params::ControllerKind;
 use crate::gait::GaitPlan;
 use crate::model::Model;
-use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
+use crate::sim::{Episode, EpisodeConfig, EpisodeMetrics};
 use crate::terrain::Terrain;
 
 /// Weights (w_e per rad, w_τ per N·m, c_f, w_f) of the cost terms; see the module docs.
@@ -48,7 +48,7 @@ impl TrainingCost<'_> {
             .iter()
             .map(|(terrain, plan)| {
                 let mut c = self.kind.build(theta, &effort).map_err(|e| e.to_string())?;
-                run_episode(self.model, terrain, plan, c.as_mut(), &self.config, 0, None, None)
+                Episode::new(self.model, terrain, plan, &self.config)?.run(c.as_mut(), 0, &mut (), None)
             })
             .collect()
     }
@@ -85,6 +85,8 @@ mod tests {
             diverged: false,
             footsteps_planned: 1,
             route_completed: fell_at.is_none(),
+            plant: Default::default(),
+            balance: true,
         });
         m.rms_leg_error_rad = rms;
         m.mean_abs_leg_torque_nm = tau;

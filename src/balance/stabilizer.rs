@@ -1,0 +1,172 @@
+//! The balance stabiliser shared by every joint controller: it corrects the gait plan's joint
+//! references from the sensed foot forces, joint angles and torso attitude, upstream of the
+//! joint controllers, which still only track references.
+//!
+//! It is the CoM–ZMP controller of the LIPM-tracking stabiliser of Kajita et al., "Biped
+//! walking stabilization based on linear inverted pendulum tracking" (IROS 2010, §III; the law
+//! is Choi et al.'s, IEEE T-RO 23(6), 2007): the torso's horizontal reference moves by Δ with
+//!
+//! `Δ̇ = k_zmp·(p − p_ref) − k_com·(c − c_ref)`,
+//!
+//! where p is the ZMP measured by the foot force sensors and c − c_ref the CoM error relative
+//! to the planned stance feet, estimated from the encoders (leg kinematics) and the IMU
+//! (attitude): `c − sole = R_imu·(c_torso − sole_torso(q))`, with c_torso the plan's CoM in the
+//! torso frame. Each planned stance foot's centre of pressure is placed on its planned sole
+//! (the robot knows its feet only relative to itself); a foot that lands early is still on its
+//! swing path in the plan, so it counts for p where it is and not for the CoM error. On the LIPM
+//! `p = c − c̈/ω²` the error e = c − c_ref obeys `(k_zmp/ω²)·ë + ė + (k_com − k_zmp)·e = 0`,
+//! stable for `k_com > k_zmp > 0`.
+//!
+//! The corrected torso pose and the planned soles go through the plan's analytic leg IK
+//! ([`crate::gait::ik`]); the stabiliser adds the difference to the planned references, and
+//! leaves the planned rates and the arms alone.
+//!
+//! Kajita's other two parts were tried and left out: foot damping control (ankle roll/pitch
+//! references from each foot's CoP error, D = 1.5 N·m·s/rad, T = 0.2 s) made all three
+//! controllers fall going down the stairs (30 of 30 episodes, seeds 0–9), and IMU torso-posture
+//! feedback (k = 2 and 5 /s) left the PID preset's falls going down the stairs as they were
+//! (2 of 10 either way, in an earlier version of this controller).
+
+use nalgebra::{Isometry3, Point3, Translation3, Vector2};
+
+use crate::gait::{ik, GaitSample, LegGeometry, Side, Support};
+use crate::sensing::Readings;
+
+/// Gains and limits of the stabiliser (one set for every controller).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StabilizerGains {
+    /// k_zmp (1/s): torso reference velocity per metre of ZMP error.
+    pub k_zmp: f64,
+    /// k_com (1/s): torso reference velocity per metre of CoM error.
+    pub k_com: f64,
+    /// Largest horizontal torso correction (m).
+    pub torso_max: f64,
+    /// A foot with less normal force (N) counts neither for the ZMP nor for the CoM estimate.
+    pub min_load: f64,
+}
+
+impl Default for StabilizerGains {
+    /// k_com = 12 /s is above ω = √(g/0.21 m) ≈ 6.8 /s and k_zmp = 4 /s below it, as Choi et
+    /// al. ask; chosen among (k_zmp, k_com) ∈ {2…6} × {8…16} on seeds 1–3 of the PID preset
+    /// (the weakest tracker). Δ is capped at 3 cm, a quarter of the foot's length.
+    fn default() -> Self {
+        Self { k_zmp: 4.0, k_com: 12.0, torso_max: 0.03, min_load: 5.0 }
+    }
+}
+
+/// What the stabiliser did at its last period (logged to the recordings).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Correction {
+    /// Horizontal torso correction Δ (world x, y, m).
+    pub torso: Vector2<f64>,
+    /// The measured ZMP it used (world x, y), if a foot was loaded.
+    pub zmp: Option<Vector2<f64>>,
+    /// Added to the 12 leg joints' references (rad).
+    pub dq: [f64; 12],
+}
+
+/// The stabiliser's state.
+#[derive(Clone, Debug)]
+pub struct Stabilizer {
+    gains: StabilizerGains,
+    geom: LegGeometry,
+    last: Correction,
+}
+
+impl Stabilizer {
+    /// A stabiliser with `gains` for legs of geometry `geom`.
+    pub fn new(gains: StabilizerGains, geom: LegGeometry) -> Self {
+        Self { gains, geom, last: Correction::default() }
+    }
+
+    /// Back to no correction.
+    pub fn reset(&mut self) {
+        self.last = Correction::default();
+    }
+
+    /// The last correction.
+    pub fn correction(&self) -> &Correction {
+        &self.last
+    }
+
+    /// One control period of `period` s: updates the correction from `sensed` against the plan
+    /// `sample` and adds it to the leg references in `q_des`.
+    pub fn correct(&mut self, sample: &GaitSample, sensed: &Readings, period: f64, q_des: &mut [f64; 18]) {
+        let g = self.gains;
+        let soles = [sample.left_foot, sample.right_foot];
+        let stance = match sample.support {
+            Support::Left => [true, false],
+            Support::Right => [false, true],
+            Support::Double => [true, true],
+        };
+        let loads = sensed.feet.map(|f| if f.cop.is_some() && f.force.z > g.min_load { f.force.z } else { 0.0 });
+        let c = &mut self.last;
+        c.zmp = measured_zmp(sensed, &soles, &stance, &loads);
+        let stance_load: f64 = (0..2).filter(|&s| stance[s]).map(|s| loads[s]).sum();
+        if let (Some(zmp), true) = (c.zmp, stance_load > 0.0) {
+            let com_in_torso = sample.torso.inverse_transform_point(&Point3::from(sample.com)).coords;
+            let mut com_err = Vector2::zeros();
+            for side in (0..2).filter(|&s| stance[s] && loads[s] > 0.0) {
+                let leg = side_of(side);
+                let o = leg.leg_offset();
+                let q_leg: [f64; 6] = sensed.q[o..o + 6].try_into().expect("6 leg joints");
+                let sole_in_torso = ik::leg_fk(&self.geom, leg, &Isometry3::identity(), &q_leg);
+                let sensed_rel = sensed.imu.orientation * (com_in_torso - sole_in_torso.translation.vector);
+                let planned_rel = sample.com - soles[side].translation.vector;
+                com_err += loads[side] / stance_load * (sensed_rel - planned_rel).xy();
+            }
+            let next = c.torso + (g.k_zmp * (zmp - sample.zmp) - g.k_com * com_err) * period;
+            c.torso = if next.norm() > g.torso_max { next * (g.torso_max / next.norm()) } else { next };
+        }
+
+        let shift = Translation3::new(c.torso.x, c.torso.y, 0.0);
+        let torso = Isometry3::from_parts(shift * sample.torso.translation, sample.torso.rotation);
+        for (side, sole) in soles.iter().enumerate() {
+            let leg = side_of(side);
+            let dq = &mut c.dq[6 * side..6 * side + 6];
+            match (ik::leg_ik(&self.geom, leg, &sample.torso, sole), ik::leg_ik(&self.geom, leg, &torso, sole)) {
+                (Ok(base), Ok(corrected)) => {
+                    for (k, d) in dq.iter_mut().enumerate() {
+                        *d = corrected[k] - base[k];
+                        q_des[leg.leg_offset() + k] += *d;
+                    }
+                }
+                // Out of reach or past a limit: this leg keeps the plan's references.
+                _ => dq.fill(0.0),
+            }
+        }
+    }
+}
+
+/// The ZMP of the loaded feet's centres of pressure, weighted by their loads: a planned stance
+/// foot's on its planned sole, any other foot's where it is.
+fn measured_zmp(
+    sensed: &Readings,
+    soles: &[Isometry3<f64>; 2],
+    stance: &[bool; 2],
+    loads: &[f64; 2],
+) -> Option<Vector2<f64>> {
+    let total: f64 = loads.iter().sum();
+    if total <= 0.0 {
+        return None;
+    }
+    let mut zmp = Vector2::zeros();
+    for side in (0..2).filter(|&s| loads[s] > 0.0) {
+        let f = &sensed.feet[side];
+        let p = match (stance[side], f.cop_sole, f.cop) {
+            (true, Some(cop), _) => (soles[side] * Point3::new(cop.x, cop.y, 0.0)).coords.xy(),
+            (_, _, Some(cop)) => cop.xy(),
+            _ => continue,
+        };
+        zmp += loads[side] / total * p;
+    }
+    Some(zmp)
+}
+
+fn side_of(index: usize) -> Side {
+    if index == 0 {
+        Side::Left
+    } else {
+        Side::Right
+    }
+}
