@@ -35,7 +35,7 @@ fn round(v: Value) -> Value {
 /// not move when it changes.
 const IDEAL: PlantChoice = PlantChoice { plant: PlantKind::Ideal, balance: false };
 
-fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: u64, plant: PlantChoice) -> Value {
+fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: Option<u64>, plant: PlantChoice) -> Value {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new(terrain)).unwrap();
     let plan = plan_for(&terrain).unwrap();
@@ -48,22 +48,22 @@ fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: u64, plant: 
 
 #[test]
 fn pid_on_flat_ground() {
-    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, 0, IDEAL));
+    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, None, IDEAL));
 }
 
 #[test]
 fn pid_on_flat_ground_real_plant_stabilised() {
-    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, 3, PlantChoice::default()));
+    insta::assert_json_snapshot!(episode("flat", ControllerKind::Pid, 3.0, Some(3), PlantChoice::default()));
 }
 
 #[test]
 fn anffopid_up_the_stairs() {
-    insta::assert_json_snapshot!(episode("stairs-up", ControllerKind::Anffopid, 3.0, 1, IDEAL));
+    insta::assert_json_snapshot!(episode("stairs-up", ControllerKind::Anffopid, 3.0, Some(1), IDEAL));
 }
 
 #[test]
 fn mciwo_nn_down_the_stairs() {
-    insta::assert_json_snapshot!(episode("stairs-down", ControllerKind::MciwoNn, 3.0, 2, IDEAL));
+    insta::assert_json_snapshot!(episode("stairs-down", ControllerKind::MciwoNn, 3.0, Some(2), IDEAL));
 }
 
 #[test]
@@ -81,8 +81,15 @@ fn isma_on_the_shifted_sphere() {
 fn quick_optimizer_comparison_on_anffopid() {
     let walks = Walks::load(&["flat".into()]).unwrap();
     let cost = walks.cost(ControllerKind::Anffopid, Some(1.5), IDEAL);
-    let report =
-        compare_optimizers(&cost, &OptimizerKind::ALL, Budget { population: 3, iterations: 2 }, 2, 7, &|_, _| {})
-            .unwrap();
+    let report = compare_optimizers(
+        &cost,
+        &OptimizerKind::ALL,
+        Budget { population: 3, iterations: 2 },
+        2,
+        7,
+        &|_, _| {},
+        &|| false,
+    )
+    .unwrap();
     insta::assert_json_snapshot!(round(serde_json::to_value(&report).unwrap()));
 }

@@ -145,9 +145,9 @@ pub fn run() -> Result<BenchReport> {
     for _ in 0..5 {
         for (cfg, best) in [(&config, &mut best), (&ideal, &mut best_ideal)] {
             let mut c = build_controller(&model, kind, &kind.preset())?;
-            let ep = Episode::new(&model, &terrain, &gait, cfg).map_err(anyhow::Error::msg)?;
+            let ep = Episode::new(&model, &terrain, &gait, cfg)?;
             let t0 = Instant::now();
-            let m = ep.run(c.as_mut(), 0, &mut (), None).map_err(anyhow::Error::msg)?;
+            let m = ep.run(c.as_mut(), None, &mut (), None)?;
             *best = best.min(t0.elapsed().as_secs_f64() / m.sim_steps as f64);
         }
     }
@@ -187,9 +187,8 @@ fn recording_cost(
     let path = std::env::temp_dir().join(format!("gaitlab-bench-{}.rrd", std::process::id()));
     let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
     let short = EpisodeConfig { duration: Some(10.0), ..config };
-    let (ep, ep_short) = (Episode::new(model, terrain, gait, &config), Episode::new(model, terrain, gait, &short));
-    let (ep, ep_short) = (ep.map_err(anyhow::Error::msg)?, ep_short.map_err(anyhow::Error::msg)?);
-    episode(&ep_short, kind, &kind.preset(), 0, Some(&mut rec), false, None)?;
+    let (ep, ep_short) = (Episode::new(model, terrain, gait, &config)?, Episode::new(model, terrain, gait, &short)?);
+    episode(&ep_short, kind, &kind.preset(), None, Some(&mut rec), false, None)?;
     rec.finish()?;
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let (mut plain, mut recorded) = ([f64::INFINITY; 2], [f64::INFINITY; 2]);
@@ -200,11 +199,11 @@ fn recording_cost(
         // which is not the recording's doing (and a fresh output path does not pay it).
         std::fs::remove_file(&path).ok();
         let t0 = (thread_cpu_s(), Instant::now());
-        episode(&ep, kind, &kind.preset(), 0, None, false, None)?;
+        episode(&ep, kind, &kind.preset(), None, None, false, None)?;
         plain = min2(plain, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
         let t0 = (thread_cpu_s(), Instant::now());
         let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
-        episode(&ep, kind, &kind.preset(), 0, Some(&mut rec), false, None)?;
+        episode(&ep, kind, &kind.preset(), None, Some(&mut rec), false, None)?;
         rec.finish()?;
         recorded = min2(recorded, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
     }

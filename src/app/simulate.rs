@@ -7,13 +7,14 @@ use anyhow::{Context, Result};
 use super::inputs::{
     build_controller, controller_kind, controller_params, duration, load_model, load_servos, load_terrain, PlantChoice,
 };
+use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
 use crate::control::params::ControllerKind;
 use crate::control::NUM_LEG_JOINTS;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
 use crate::model::Model;
-use crate::record::{install_interrupt_flag, EpisodeObserver, Recorder, Sink};
+use crate::record::{EpisodeObserver, Recorder, Sink};
 use crate::sim::{Episode, EpisodeMetrics, Observer};
 use crate::terrain::Terrain;
 
@@ -28,8 +29,8 @@ pub struct SimulateOptions {
     pub weights: Option<PathBuf>,
     /// Simulated seconds (default: the whole plan).
     pub duration: Option<f64>,
-    /// Initial-pose perturbation seed (0 = none).
-    pub seed: u64,
+    /// Initial-pose perturbation seed (`None`: the plan's exact pose).
+    pub seed: Option<u64>,
     /// Metrics JSON output.
     pub metrics: Option<PathBuf>,
     /// Recording output.
@@ -95,19 +96,20 @@ fn log_world(rec: &Recorder, terrain: &Terrain) -> Result<()> {
 }
 
 /// Runs `ep` with controller `kind` of parameters `params`, optionally recorded under `rec`,
-/// with a progress bar, and fed to `extra` (e.g. the figures' trace).
+/// with a progress bar, and fed to `extra` (e.g. the figures' trace). Ctrl-C ends it early,
+/// with [`EpisodeMetrics::interrupted`] set: the caller finishes its files and stops.
 pub fn episode(
     ep: &Episode,
     kind: ControllerKind,
     params: &[f64],
-    seed: u64,
+    seed: Option<u64>,
     rec: Option<&mut Recorder>,
     show_progress: bool,
     extra: Option<&mut dyn Observer>,
 ) -> Result<EpisodeMetrics> {
     let model = ep.model();
     let mut controller = build_controller(model, kind, params)?;
-    let stop = install_interrupt_flag()?;
+    let stop = interrupt_flag()?;
     let label = format!("{} {}", kind.name(), ep.terrain().name);
     let progress = show_progress.then(|| EpisodeProgress(bar(ep.steps(), &label, "steps")));
     let mut recorder = match rec {
@@ -116,7 +118,7 @@ pub fn episode(
     };
     let metrics = {
         let mut obs = (&mut recorder, (progress, extra));
-        let m = ep.run(controller.as_mut(), seed, &mut obs, Some(&stop)).map_err(anyhow::Error::msg)?;
+        let m = ep.run(controller.as_mut(), seed, &mut obs, Some(&stop))?;
         if let Some(p) = &(obs.1).0 {
             p.0.finish_and_clear();
         }
@@ -128,8 +130,10 @@ pub fn episode(
     Ok(metrics)
 }
 
-/// `gaitlab simulate`.
+/// `gaitlab simulate`. Ctrl-C: the recording and metrics of the part that ran are written
+/// (the metrics say `interrupted`), then it fails with [`Interrupted`].
 pub fn simulate(o: &SimulateOptions) -> Result<()> {
+    interrupt_flag()?;
     let kind = controller_kind(&o.controller)?;
     if let Some(d) = o.duration {
         duration("--duration", d)?;
@@ -148,10 +152,9 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     if let Some(l) = o.latency {
         config.plant.timing.latency_s = l;
     }
-    let ep = Episode::new(&model, &terrain, &gait, &config)
-        .map_err(anyhow::Error::msg)?
-        .with_servo_table(&load_servos(o.servos.as_deref())?)?;
-    let name = format!("simulate {} {} seed {}", kind.name(), terrain.name, o.seed);
+    let ep = Episode::new(&model, &terrain, &gait, &config)?.with_servo_table(&load_servos(o.servos.as_deref())?)?;
+    let seed = o.seed.map_or("unperturbed".to_string(), |s| format!("seed {s}"));
+    let name = format!("simulate {} {} {seed}", kind.name(), terrain.name);
     let mut rec = o.sink.as_ref().map(|s| open_recording(s, &name, &model, &terrain, &[kind])).transpose()?;
     let m = episode(&ep, kind, &params, o.seed, rec.as_mut(), true, None)?;
     if let Some(r) = rec {
@@ -164,6 +167,13 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     }
     if let Some(Sink::File(p)) = &o.sink {
         println!("recording written to {} (open it with `rerun {}`)", p.display(), p.display());
+    }
+    if m.interrupted {
+        return Err(Interrupted(format!(
+            "the episode was cut at {:.2} s simulated; its files cover that part",
+            m.sim_time_s
+        ))
+        .into());
     }
     Ok(())
 }

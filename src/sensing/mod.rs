@@ -71,7 +71,7 @@ impl SensingParams {
 }
 
 /// Invalid sensing parameters.
-#[derive(Debug, thiserror::Error, PartialEq)]
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum SensingError {
     /// A noise level is negative or not finite.
     #[error("sensing: `{field}` must be a finite number ≥ 0, got {value}")]

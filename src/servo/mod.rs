@@ -14,7 +14,7 @@ use std::path::PathBuf;
 pub const SERVOS_TOML: &str = include_str!("../../assets/servos.toml");
 
 /// Why a servo table was rejected: one line naming the file, the servo or joint, and the field.
-#[derive(Debug, thiserror::Error, PartialEq)]
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum ServoError {
     /// The file could not be read.
     #[error("cannot read servo table {path}: {reason}")]

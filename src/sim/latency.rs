@@ -33,7 +33,7 @@ impl Default for ControlTiming {
 }
 
 /// Invalid control timing.
-#[derive(Debug, thiserror::Error, PartialEq)]
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum TimingError {
     /// The period is not a whole positive number of simulation steps.
     #[error("control period {period_s} s must be a whole number (≥ 1) of {dt} s simulation steps")]

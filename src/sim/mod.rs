@@ -7,6 +7,7 @@
 
 pub mod control_loop;
 pub mod episode;
+mod error;
 pub mod fall;
 pub mod latency;
 pub mod limits;
@@ -17,6 +18,7 @@ pub mod realism;
 pub mod touchdown;
 
 pub use episode::{Episode, EpisodeConfig, Push};
+pub use error::SimError;
 pub use fall::{FallCriteria, FallReason};
 pub use metrics::{EpisodeMetrics, MetricsAccumulator};
 pub use observer::{Frame, Observer};
