@@ -207,3 +207,21 @@ fn an_impossible_inertia_is_one_line_naming_the_link() {
     );
     fails_with(&["model", "--urdf", urdf.to_str().unwrap()], &["slab", "triangle inequality"]);
 }
+
+#[test]
+fn bad_plant_inputs_name_the_field() {
+    let shipped = include_str!("../assets/servos.toml");
+    let torque = scratch("torque.toml", &shipped.replace("stall_torque_nm = 4.1", "stall_torque_nm = 0"));
+    fails_with(&["simulate", "--servos", torque.to_str().unwrap()], &["servos.xm430-w350.stall_torque_nm"]);
+    let speed = scratch("speed.toml", &shipped.replace("no_load_speed_rpm = 46.0", "no_load_speed_rpm = inf"));
+    fails_with(&["simulate", "--servos", speed.to_str().unwrap()], &["no_load_speed_rpm"]);
+    let unknown = scratch("unknown.toml", &format!("{shipped}l_tail = \"xm430-w350\"\n"));
+    fails_with(&["simulate", "--servos", unknown.to_str().unwrap()], &["joints.l_tail"]);
+    let missing = scratch("missing.toml", &shipped.replace("l_knee = \"xm430-w350\"\n", ""));
+    fails_with(&["simulate", "--servos", missing.to_str().unwrap()], &["l_knee", "no entry"]);
+    fails_with(&["simulate", "--servos", "/nonexistent/servos.toml"], &["/nonexistent/servos.toml"]);
+    fails_with(&["simulate", "--latency", "-0.001"], &["latency", "≥ 0"]);
+    fails_with(&["simulate", "--latency", "0.0005"], &["latency"]);
+    fails_with(&["simulate", "--plant", "perfect"], &["--plant", "perfect"]);
+    fails_with(&["compare", "--balance", "maybe"], &["--balance", "maybe"]);
+}

@@ -28,8 +28,9 @@ pub fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
 /// A markdown table of the headline metrics, one column per episode.
 pub fn metrics_markdown(episodes: &[&EpisodeMetrics]) -> String {
     type Row = (&'static str, fn(&EpisodeMetrics) -> String);
-    let rows: [Row; 13] = [
+    let rows: [Row; 18] = [
         ("terrain", |m| m.terrain.clone()),
+        ("plant, stabiliser", |m| format!("{}, {}", m.plant.name(), if m.balance { "on" } else { "off" })),
         ("fell", |m| match &m.fall_reason {
             Some(r) => format!("yes: {r}"),
             None => "no".into(),
@@ -43,6 +44,10 @@ pub fn metrics_markdown(episodes: &[&EpisodeMetrics]) -> String {
         ("peak abs τ (N·m)", |m| format!("{:.2}", m.peak_torque_nm)),
         ("ZMP inside support polygon", |m| format!("{:.1} %", 100.0 * m.zmp_inside_fraction)),
         ("min ZMP margin (mm)", |m| format!("{:.1}", 1000.0 * m.min_zmp_margin_m)),
+        ("mean ZMP margin (mm)", |m| format!("{:.1}", 1000.0 * m.mean_zmp_margin_m)),
+        ("RMS measured − planned ZMP (mm)", |m| format!("{:.1}", 1000.0 * m.zmp_planned_gap_rms_m)),
+        ("peak joint speed (rad/s)", |m| format!("{:.2}", m.peak_joint_speed_rad_s)),
+        ("joint limit overshoot (rad)", |m| format!("{:.4}", m.joint_limit_overshoot_max_rad)),
         ("mean lateral deviation (mm)", |m| format!("{:.1}", 1000.0 * m.mean_lateral_deviation_m)),
         ("mean footstep error (mm)", |m| format!("{:.1}", 1000.0 * m.mean_footstep_error_m)),
     ];
