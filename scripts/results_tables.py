@@ -62,14 +62,19 @@ def main(results, readme):
     for c in ("anffopid", "mciwo-nn"):
         row = [f"{cells[(c, o)][0]:.3f} ({cells[(c, o)][1]})" for o in ("isma", "mciwo")]
         out.append(f"| {NAMES[c]} | {row[0]} | {row[1]} |")
-    text = "\n".join(out) + "\n"
+    write_between(readme, BEGIN, END, "\n".join(out) + "\n")
+
+
+def write_between(readme, begin, end, text):
+    """Replaces the text between the markers `begin` and `end` of `readme`; prints it if
+    `readme` is empty."""
     if not readme:
         print(text, end="")
         return
     path = Path(readme)
     doc = path.read_text()
-    start, end = doc.index(BEGIN) + len(BEGIN), doc.index(END)
-    path.write_text(doc[:start] + "\n" + text + doc[end:])
+    start, stop = doc.index(begin) + len(begin), doc.index(end)
+    path.write_text(doc[:start] + "\n" + text + doc[stop:])
     print(f"tables written into {readme}")
 
 

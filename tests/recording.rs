@@ -81,6 +81,14 @@ fn a_recording_reads_back_and_matches_its_metrics() {
         let rows = back.scalar_rows(&format!("anffopid/schedule/gains/{gain}"));
         assert!(rows.len() == tau_rows && rows.iter().all(|(_, g)| g.len() == 4), "{gain}");
     }
+    // The stabiliser's torso shift, every logged frame, within its 3 cm cap; the ZMP series
+    // carry the planned ZMP beside the measured one and the support bounds.
+    let shift = back.scalar_rows("anffopid/stabilizer/torso");
+    assert_eq!(shift.len(), tau_rows);
+    assert!(shift.iter().all(|(_, d)| d.len() == 2 && d[0].hypot(d[1]) <= 0.03 + 1e-12));
+    assert!(shift.iter().any(|(_, d)| d[0].hypot(d[1]) > 1e-4), "the stabiliser did something");
+    assert!(!back.scalar_rows("anffopid/stabilizer/zmp").is_empty());
+    assert!(back.scalar_rows("anffopid/zmp/y").iter().all(|(_, v)| v.len() == 4));
     verify_if_possible(&rrd);
 }
 

@@ -16,8 +16,11 @@ const TERRAINS: [&str; 3] = ["flat", "stairs-up", "stairs-down"];
 const CONTROLLERS: [ControllerKind; 3] = [ControllerKind::Pid, ControllerKind::Anffopid, ControllerKind::MciwoNn];
 
 /// Episodes that miss a target, measured and reported in the README's known gaps (controller,
-/// terrain, seed); every other episode must meet every target.
-const KNOWN_SHORTFALLS: &[(&str, &str, u64)] = &[];
+/// terrain, seed); every other episode must meet every target. All are the hand-set PID
+/// preset's: it falls going down the stairs from three of the ten starts (tilt, at 5.2 and
+/// 12.4 s), and on flat ground from seed 5 its torso ends more than 5 cm from the route's end.
+const KNOWN_SHORTFALLS: &[(&str, &str, u64)] =
+    &[("pid", "flat", 5), ("pid", "stairs-down", 4), ("pid", "stairs-down", 5), ("pid", "stairs-down", 9)];
 
 fn walk(model: &Model, terrain: &str, kind: ControllerKind, seed: Option<u64>, plant: PlantChoice) -> EpisodeMetrics {
     let terrain = load_terrain(Path::new(terrain)).unwrap();
