@@ -5,4 +5,4 @@ pub mod stabilizer;
 pub mod zmp;
 
 pub use stabilizer::{Correction, Stabilizer, StabilizerGains};
-pub use zmp::{measured_zmp, support_polygon, zmp_of_forces, Balance};
+pub use zmp::{measured_zmp, support_polygon, Balance};

@@ -20,23 +20,17 @@ pub const LOADED_FORCE_N: f64 = 0.5;
 
 /// The ZMP (see the module docs) of the contacts, or `None` when nothing is loaded.
 pub fn measured_zmp(contacts: &[ContactPoint]) -> Option<Vector3<f64>> {
-    zmp_of_forces(contacts.iter().map(|c| (c.position, c.force)))
-}
-
-/// The ZMP of forces `(point, force)` (world frame), counting those whose normal part exceeds
-/// [`LOADED_FORCE_N`]: the formula of the module docs. `None` when nothing is loaded.
-pub fn zmp_of_forces(forces: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)> + Clone) -> Option<Vector3<f64>> {
-    let loaded = || forces.clone().filter(|(_, f)| f.z > LOADED_FORCE_N);
-    let z0 = loaded().map(|(p, _)| p.z).fold(f64::INFINITY, f64::min);
+    let loaded = || contacts.iter().filter(|c| c.force.z > LOADED_FORCE_N);
+    let z0 = loaded().map(|c| c.position.z).fold(f64::INFINITY, f64::min);
     if !z0.is_finite() {
         return None;
     }
     let (mut sx, mut sy, mut fz) = (0.0, 0.0, 0.0);
-    for (p, f) in loaded() {
-        let dz = p.z - z0;
-        sx += p.x * f.z - dz * f.x;
-        sy += p.y * f.z - dz * f.y;
-        fz += f.z;
+    for c in loaded() {
+        let dz = c.position.z - z0;
+        sx += c.position.x * c.force.z - dz * c.force.x;
+        sy += c.position.y * c.force.z - dz * c.force.y;
+        fz += c.force.z;
     }
     Some(Vector3::new(sx / fz, sy / fz, z0))
 }

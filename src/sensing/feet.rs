@@ -1,10 +1,9 @@
-//! Foot force sensing: each foot's net contact force and centre of pressure, and the measured
-//! ZMP of both feet.
+//! Foot force sensing: each foot's net contact force and centre of pressure.
 
 use nalgebra::{Isometry3, Point3, Vector2, Vector3};
 
 use super::Noise;
-use crate::balance::zmp::{zmp_of_forces, LOADED_FORCE_N};
+use crate::balance::zmp::LOADED_FORCE_N;
 use crate::contact::ContactPoint;
 
 /// Number of feet.
@@ -40,12 +39,6 @@ impl FootReading {
     }
 }
 
-/// The ZMP of the feet's net forces applied at their centres of pressure (the formula of
-/// [`crate::balance::zmp`] with one point per foot).
-pub fn zmp(feet: &[FootReading]) -> Option<Vector3<f64>> {
-    zmp_of_forces(feet.iter().filter_map(|f| f.cop.map(|p| (p, f.force))))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -56,15 +49,15 @@ mod tests {
     }
 
     #[test]
-    fn sensed_zmp_equals_the_contact_zmp_on_flat_ground() {
+    fn each_foot_reads_its_own_force_and_centre_of_pressure() {
         let c = [cp(0, 0.0, 0.1, 10.0), cp(0, 0.1, 0.1, 30.0), cp(1, 0.0, -0.1, 20.0), cp(1, 0.05, -0.1, 20.0)];
         let mut noise = Noise::new(1);
         let sole = Isometry3::translation(0.05, 0.1, 0.0);
         let feet = [FootReading::of(&c, 0, &sole, 0.0, &mut noise), FootReading::of(&c, 1, &sole, 0.0, &mut noise)];
         assert!((feet[0].cop.unwrap() - Vector3::new(0.075, 0.1, 0.0)).norm() < 1e-15);
         assert!((feet[0].cop_sole.unwrap() - Vector2::new(0.025, 0.0)).norm() < 1e-15);
-        let truth = crate::balance::measured_zmp(&c).unwrap();
-        assert!((zmp(&feet).unwrap() - truth).norm() < 1e-15);
+        assert_eq!(feet[1].force, Vector3::new(0.0, 0.0, 40.0));
+        assert!((feet[1].cop.unwrap() - Vector3::new(0.025, -0.1, 0.0)).norm() < 1e-15);
         let none = FootReading::of(&c, 5, &sole, 0.0, &mut noise);
         assert!(none.cop.is_none() && none.force == Vector3::zeros());
     }

@@ -4,7 +4,7 @@
 //! - [`encoder`]: angles quantised to one count (2π/4096 for the XM430), rates estimated from
 //!   the counts over a window, as a servo does.
 //! - [`imu`]: torso orientation and body-frame angular rate.
-//! - [`feet`]: each foot's net force and centre of pressure, and the measured ZMP from them.
+//! - [`feet`]: each foot's net force and centre of pressure.
 //!
 //! Noise levels are parameters ([`SensingParams`]), 0 by default; noise is Gaussian, drawn from
 //! a generator seeded by the episode seed, so a run is reproducible bit for bit.
@@ -19,7 +19,7 @@ pub use feet::{FootReading, FEET_COUNT};
 pub use imu::ImuReading;
 pub use noise::Noise;
 
-use nalgebra::{DVector, Isometry3, Vector3};
+use nalgebra::{DVector, Isometry3};
 use serde::{Deserialize, Serialize};
 
 use crate::contact::ContactPoint;
@@ -103,11 +103,6 @@ impl Readings {
     /// Zeroed readings for `n` joints.
     pub fn new(n: usize) -> Self {
         Self { q: vec![0.0; n], v: vec![0.0; n], imu: ImuReading::default(), feet: Default::default() }
-    }
-
-    /// The measured ZMP from the foot sensors (see [`feet::zmp`]).
-    pub fn zmp(&self) -> Option<Vector3<f64>> {
-        feet::zmp(&self.feet)
     }
 }
 

@@ -113,11 +113,6 @@ impl<'m> Plant<'m> {
         self.push = force;
     }
 
-    /// The servos, for the servo-real plant.
-    pub fn servos(&self) -> Option<&[Servo]> {
-        self.servos.as_deref()
-    }
-
     /// The joint torques the servos applied in the last step (N·m), after the envelope; the
     /// stops' torques are not included.
     pub fn applied(&self) -> &[f64] {
