@@ -44,8 +44,11 @@ pub struct BenchReport {
     pub steps_per_second: f64,
     /// The same on the ideal plant without the stabiliser.
     pub steps_per_second_ideal: f64,
-    /// What realism and the stabiliser cost: 1 − (ideal step time / real step time).
+    /// What the real plant costs (servo envelopes, stops, sensing, latency; stabiliser off):
+    /// 1 − (ideal step time / real step time), in the thread's CPU time.
     pub realism_cost: f64,
+    /// What the stabiliser adds on the real plant: 1 − (step time off / step time on).
+    pub stabilizer_cost: f64,
     /// Simulated seconds per wall-clock second of that episode.
     pub real_time_factor: f64,
     /// Extra CPU time of the simulation thread when a 60 s episode (the walk, then standing)
@@ -139,16 +142,21 @@ pub fn run() -> Result<BenchReport> {
     let gait = plan_for(&terrain)?;
     let config = EpisodeConfig { duration: Some(1.0), ..Default::default() };
     let ideal = PlantChoice { plant: PlantKind::Ideal, balance: false }.config(Some(1.0));
+    let unstabilised = PlantChoice { plant: PlantKind::Real, balance: false }.config(Some(1.0));
     let kind = ControllerKind::Pid;
-    // Interleaved, best of 5 each: the real plant with its stabiliser against the ideal one.
-    let (mut best, mut best_ideal) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..5 {
-        for (cfg, best) in [(&config, &mut best), (&ideal, &mut best_ideal)] {
+    // Interleaved, best of 9 each: the real plant with and without its stabiliser and the ideal
+    // plant, in wall time and in the thread's CPU time (the ratios from CPU time, which other
+    // processes on a shared machine disturb less).
+    let (mut best, mut best_ideal, mut best_off) = ([f64::INFINITY; 2], [f64::INFINITY; 2], [f64::INFINITY; 2]);
+    for _ in 0..9 {
+        for (cfg, best) in [(&config, &mut best), (&ideal, &mut best_ideal), (&unstabilised, &mut best_off)] {
             let mut c = build_controller(&model, kind, &kind.preset())?;
             let ep = Episode::new(&model, &terrain, &gait, cfg)?;
-            let t0 = Instant::now();
+            let t0 = (Instant::now(), thread_cpu_s());
             let m = ep.run(c.as_mut(), None, &mut (), None)?;
-            *best = best.min(t0.elapsed().as_secs_f64() / m.sim_steps as f64);
+            let steps = m.sim_steps as f64;
+            best[0] = best[0].min(t0.0.elapsed().as_secs_f64() / steps);
+            best[1] = best[1].min((thread_cpu_s() - t0.1) / steps);
         }
     }
     pb.inc(1);
@@ -163,10 +171,11 @@ pub fn run() -> Result<BenchReport> {
         pid_step_us,
         anffopid_step_us,
         mciwo_nn_step_us,
-        steps_per_second: 1.0 / best,
-        steps_per_second_ideal: 1.0 / best_ideal,
-        realism_cost: 1.0 - best_ideal / best,
-        real_time_factor: config.dt / best,
+        steps_per_second: 1.0 / best[0],
+        steps_per_second_ideal: 1.0 / best_ideal[0],
+        realism_cost: 1.0 - best_ideal[1] / best_off[1],
+        stabilizer_cost: 1.0 - best_off[1] / best[1],
+        real_time_factor: config.dt / best[0],
         recording_overhead,
         recording_wall_overhead,
         recording_bytes_10s,
@@ -267,9 +276,10 @@ pub fn bench(json: bool) -> Result<()> {
         r.steps_per_second, r.real_time_factor
     );
     println!(
-        "  ideal plant   {:8.0} steps/s without the stabiliser: realism costs {:.1} % (target ≤ 15 %)",
+        "  ideal plant   {:8.0} steps/s; the real plant costs {:.1} % of the ideal one's speed (target ≤ 15 %), the stabiliser {:.1} % more",
         r.steps_per_second_ideal,
-        100.0 * r.realism_cost
+        100.0 * r.realism_cost,
+        100.0 * r.stabilizer_cost
     );
     println!(
         "recording       {:8.1} % of a 60 s episode's wall time (target ≤ 10 %); {:.1} % of its simulation-thread time; a 10 s walk's file: {:.1} MB",
