@@ -1,6 +1,9 @@
 //! Ctrl-C as a user presses it: SIGINT to the real binary stops the whole command, finishes the
 //! files in flight (they read back), marks what is incomplete and exits with status 130.
 
+mod common;
+
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command};
 use std::time::{Duration, Instant};
@@ -13,6 +16,15 @@ fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gaitlab-int-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
+}
+
+/// The file reads back and, where the `rerun` CLI is installed, passes `rerun rrd verify`
+/// (which wants the chunk index a finished file ends with).
+fn finished_recording(path: &Path) {
+    read_back(path).unwrap();
+    if let Some(out) = common::rerun_cli(&[OsStr::new("rrd"), OsStr::new("verify"), path.as_os_str()]) {
+        assert!(out.status.success(), "rerun rrd verify {}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+    }
 }
 
 /// Starts `gaitlab args` in `dir`.
@@ -59,7 +71,7 @@ fn ctrl_c_stops_compare_marks_its_metrics_and_exits_130() {
         .collect();
     assert_eq!(files.len(), metrics.len().div_ceil(2));
     for f in files {
-        read_back(&f).unwrap();
+        finished_recording(&f);
     }
 }
 
@@ -94,29 +106,33 @@ fn ctrl_c_stops_train_writes_the_best_weights_so_far_and_exits_130() {
     assert!(p.code_version.as_deref().unwrap().contains("(git "), "{p:?}");
 }
 
-#[test]
-fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
-    let dir = temp("optimizers");
+/// Runs `command --preset quick --out DIR` and interrupts it after 2.5 s; returns DIR.
+fn interrupted_quick(command: &str) -> PathBuf {
+    let dir = temp(command);
     let out = dir.join("out");
     std::fs::create_dir_all(&dir).unwrap();
-    let child = start(&["optimizers", "--preset", "quick", "--out", out.to_str().unwrap()], &dir);
-    interrupt(child, Duration::from_millis(2500));
+    interrupt(
+        start(&[command, "--preset", "quick", "--out", out.to_str().unwrap()], &dir),
+        Duration::from_millis(2500),
+    );
+    out
+}
+
+#[test]
+fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
+    let out = interrupted_quick("optimizers");
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["interrupted"], true);
     let runs: usize =
         report["summaries"].as_array().unwrap().iter().map(|s| s["best_costs"].as_array().unwrap().len()).sum();
     assert!(runs < 10, "{runs} runs of 10 completed after Ctrl-C");
-    read_back(&out.join("optimizers.rrd")).unwrap();
+    finished_recording(&out.join("optimizers.rrd"));
 }
 
 #[test]
 fn ctrl_c_stops_reproduce_and_its_report_says_what_is_missing() {
-    let dir = temp("reproduce");
-    let out = dir.join("out");
-    std::fs::create_dir_all(&dir).unwrap();
-    let child = start(&["reproduce", "--preset", "quick", "--out", out.to_str().unwrap()], &dir);
-    interrupt(child, Duration::from_millis(2500));
+    let out = interrupted_quick("reproduce");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("INTERRUPTED") && report.contains("No claim was checked"), "{report}");
     // Nothing ran after the stop: no figure was drawn.

@@ -370,6 +370,11 @@ mod tests {
         (model, terrain, gait)
     }
 
+    fn pid(model: &Model) -> Box<dyn Controller> {
+        let kind = ControllerKind::Pid;
+        kind.build(&kind.preset(), &crate::app::inputs::effort_limits(model)).unwrap()
+    }
+
     #[test]
     fn the_fall_check_looks_at_the_state_after_the_step_not_its_start() {
         // A free 0.1 m cube, no feet: any touch of the floor is a link contact.
@@ -446,9 +451,7 @@ mod tests {
     #[test]
     fn an_interrupted_episode_says_so() {
         let (model, terrain, gait) = setup("flat");
-        let kind = ControllerKind::Pid;
-        let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
-        let mut c = kind.build(&kind.preset(), &effort).unwrap();
+        let mut c = pid(&model);
         let stop = AtomicBool::new(true);
         let config = EpisodeConfig { duration: Some(0.1), ..Default::default() };
         let episode = Episode::new(&model, &terrain, &gait, &config).unwrap();
