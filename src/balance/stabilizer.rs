@@ -170,3 +170,70 @@ fn side_of(index: usize) -> Side {
         Side::Right
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::{plan, GaitParams};
+    use crate::sensing::FootReading;
+    use nalgebra::Vector3;
+
+    /// A single-support instant of the flat walk, sensed exactly as planned except for the ZMP,
+    /// put `offset` away from the planned one on the stance (left) sole.
+    fn single_support(offset: Vector2<f64>) -> (GaitSample, Readings) {
+        let terrain = crate::app::inputs::load_terrain(std::path::Path::new("flat")).unwrap();
+        let geom = LegGeometry::default();
+        let gait = plan(&terrain, &GaitParams::default(), &geom).unwrap();
+        let t = (0..2000).map(|k| k as f64 * 5e-3).find(|&t| gait.support(t) == Support::Left).unwrap() + 0.1;
+        let sample = gait.sample(t);
+        let mut sensed = Readings::new(18);
+        let o = Side::Left.leg_offset();
+        let left = ik::leg_ik(&geom, Side::Left, &sample.torso, &sample.left_foot).unwrap();
+        sensed.q[o..o + 6].copy_from_slice(&left);
+        sensed.imu.orientation = sample.torso.rotation;
+        let p = sample.zmp + offset;
+        let cop = sample.left_foot.inverse_transform_point(&Point3::new(p.x, p.y, sample.left_foot.translation.z));
+        sensed.feet[0] = FootReading {
+            force: Vector3::new(0.0, 0.0, 30.0),
+            cop: Some(Vector3::new(p.x, p.y, 0.0)),
+            cop_sole: Some(cop.coords.xy()),
+        };
+        (sample, sensed)
+    }
+
+    #[test]
+    fn no_error_no_correction() {
+        let (sample, sensed) = single_support(Vector2::zeros());
+        let mut s = Stabilizer::new(StabilizerGains::default(), LegGeometry::default());
+        let mut q = sample.q_des;
+        s.correct(&sample, &sensed, 1e-3, &mut q);
+        assert!(s.correction().torso.norm() < 1e-9, "{}", s.correction().torso);
+        assert!(q.iter().zip(&sample.q_des).all(|(a, b)| (a - b).abs() < 1e-9));
+    }
+
+    /// One period of Δ̇ = k_zmp·(p − p_ref) − k_com·(c − c_ref) with a 1 cm ZMP error and no CoM
+    /// error: Δ = k_zmp · 0.01 m · T; the corrected leg references move the torso by Δ relative
+    /// to the stance sole (leg forward kinematics).
+    #[test]
+    fn a_zmp_error_moves_the_torso_reference_by_the_law() {
+        let offset = Vector2::new(0.01, -0.005);
+        let (sample, sensed) = single_support(offset);
+        let g = StabilizerGains::default();
+        let geom = LegGeometry::default();
+        let mut s = Stabilizer::new(g, geom.clone());
+        let mut q = sample.q_des;
+        let dt = 1e-3;
+        s.correct(&sample, &sensed, dt, &mut q);
+        let d = s.correction().torso;
+        let expect = g.k_zmp * offset * dt;
+        assert!((d - expect).norm() < 1e-3 * expect.norm(), "{d} vs {expect}");
+        let o = Side::Left.leg_offset();
+        let before: [f64; 6] = sensed.q[o..o + 6].try_into().unwrap();
+        let after: [f64; 6] = std::array::from_fn(|k| before[k] + s.correction().dq[k]);
+        let fk = |q: &[f64; 6]| ik::leg_fk(&geom, Side::Left, &sample.torso, q).translation.vector;
+        // The sole stays where it is when the torso moves by Δ: in the old torso frame it moves
+        // by −Δ.
+        let moved = fk(&after) - fk(&before);
+        assert!((moved.xy() + d).norm() < 1e-9, "{moved} vs {d}");
+    }
+}
