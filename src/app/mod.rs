@@ -16,6 +16,7 @@ pub mod train;
 pub use crate::record::Sink;
 pub use bench::bench;
 pub use compare::{compare, default_run, CompareOptions};
+pub use inputs::PlantChoice;
 pub use interrupt::{Interrupted, INTERRUPTED_EXIT};
 pub use model_info::model;
 pub use optimizers::{benchmarks, optimizers, BenchmarkOptions, OptimizersOptions, Preset};

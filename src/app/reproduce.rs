@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::compare::CONTESTANTS;
-use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
+use super::inputs::{controller_params, load_model, load_terrain, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::optimizers::{optimizers, OptimizersOptions, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
@@ -20,7 +20,7 @@ use crate::optim::stats::{median, rank_sum_test};
 use crate::plot::figures::{self, Run, Walk};
 use crate::plot::Trace;
 use crate::record::Sink;
-use crate::sim::{EpisodeConfig, EpisodeMetrics};
+use crate::sim::{Episode, EpisodeMetrics};
 use crate::train::ComparisonReport;
 
 /// Options of `gaitlab reproduce`.
@@ -35,6 +35,8 @@ pub struct ReproduceOptions {
     /// A live viewer to stream every recording to instead of writing `.rrd` files into `out`
     /// (`Sink::Spawn` or `Sink::Connect`; `None` or a file sink: files in `out`).
     pub live: Option<Sink>,
+    /// Plant and stabiliser of every episode (walks and training).
+    pub plant: PlantChoice,
 }
 
 /// One of the paper's claims and whether this run supports it.
@@ -106,6 +108,7 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
         out: o.out.clone(),
         seed: o.seed,
         sink: live.clone(),
+        plant: o.plant,
     })
     .map_err(|e| interrupted_report(&o.out, e, "during the optimiser comparison (Figs. 7–8); no episode ran"))?;
     if super::interrupt::interrupted() {
@@ -113,7 +116,7 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
         return Err(interrupted_report(&o.out, Interrupted(format!("`reproduce` stopped {when}")).into(), when));
     }
     println!("\n== ANFFOPID vs MCIWO-NN on the three terrains (Figs. 9–16) ==");
-    let (walks, episodes) = run_walks(&o.out, live.as_ref())?;
+    let (walks, episodes) = run_walks(&o.out, live.as_ref(), o.plant)?;
     if episodes.iter().any(|m| m.interrupted) {
         write_json(&o.out.join("metrics.json"), &episodes)?;
         write_file(&o.out.join("metrics.csv"), &metrics_csv(&episodes))?;
@@ -138,7 +141,7 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
 
 /// Both controllers on every shipped terrain, each terrain recorded into `dir/<terrain>.rrd`
 /// (or streamed to `live`).
-fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
+fn run_walks(dir: &Path, live: Option<&Sink>, plant: PlantChoice) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
     let model = load_model(None)?;
     let params: Vec<Vec<f64>> = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
     let mut walks = Vec::new();
@@ -154,18 +157,8 @@ fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeM
                 break;
             }
             let mut trace = Trace::new(&model, RECORD_EVERY)?;
-            let m = episode(
-                &model,
-                &terrain,
-                &plan,
-                kind,
-                x,
-                &EpisodeConfig::default(),
-                None,
-                Some(&mut rec),
-                true,
-                Some(&mut trace),
-            )?;
+            let ep = Episode::new(&model, &terrain, &plan, &plant.config(None))?;
+            let m = episode(&ep, kind, x, None, Some(&mut rec), true, Some(&mut trace))?;
             runs.push(Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace });
             episodes.push(m);
         }
@@ -475,6 +468,8 @@ mod tests {
             diverged: false,
             footsteps_planned: 0,
             route_completed: true,
+            plant: Default::default(),
+            balance: true,
         };
         EpisodeMetrics { rms_leg_error_rad: rms, ..MetricsAccumulator::new(18).finish(header) }
     }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{controller_kind, duration, load_model, load_terrain};
+use super::inputs::{controller_kind, duration, load_model, load_terrain, PlantChoice};
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::check_writable;
 use super::progress::bar;
@@ -13,8 +13,8 @@ use crate::control::params::{ControllerKind, ParamFile, Provenance};
 use crate::gait::GaitPlan;
 use crate::model::Model;
 use crate::optim::{run_until, Bounds, Budget, OptimizerKind};
-use crate::sim::EpisodeConfig;
 use crate::terrain::Terrain;
+use crate::train::cost::TRAINING_SEED;
 use crate::train::TrainingCost;
 
 /// Options of `gaitlab train`.
@@ -38,6 +38,8 @@ pub struct TrainOptions {
     pub out: PathBuf,
     /// The command line, recorded in the weights file.
     pub command: String,
+    /// Plant and stabiliser of the training episodes.
+    pub plant: PlantChoice,
 }
 
 /// The robot, terrains and plans of a training cost, loaded once.
@@ -67,14 +69,10 @@ impl Walks {
         Ok(Walks { model: load_model(None)?, walks })
     }
 
-    /// The cost of `kind` over these walks.
-    pub fn cost(&self, kind: ControllerKind, duration: Option<f64>) -> TrainingCost<'_> {
-        TrainingCost::new(
-            &self.model,
-            self.walks.iter().map(|(t, p)| (t, p)).collect(),
-            kind,
-            EpisodeConfig { duration, ..Default::default() },
-        )
+    /// The cost of `kind` over these walks, each episode `duration` s long (default: the whole
+    /// walk) on `plant`.
+    pub fn cost(&self, kind: ControllerKind, duration: Option<f64>, plant: PlantChoice) -> TrainingCost<'_> {
+        TrainingCost::new(&self.model, self.walks.iter().map(|(t, p)| (t, p)).collect(), kind, plant.config(duration))
     }
 }
 
@@ -103,7 +101,7 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     }
     check_writable(&o.out)?;
     let walks = Walks::load(&o.terrains)?;
-    let cost = walks.cost(kind, o.duration);
+    let cost = walks.cost(kind, o.duration, o.plant);
     let b = kind.bounds();
     let bounds = Bounds::new(b.lower, b.upper)?;
     let pb = bar(budget.iterations as u64, &format!("{} {}", optimizer.name(), kind.name()), "iterations");
@@ -129,8 +127,19 @@ pub fn train(o: &TrainOptions) -> Result<()> {
             "terrains".to_string(),
             serde_json::json!(walks.walks.iter().map(|(t, _)| t.name.clone()).collect::<Vec<_>>()),
         ),
+        // The episodes J(θ) was computed on: one per terrain, unperturbed (seed null), so that
+        // evaluations on seeds 0, 1, … never reuse a training episode.
+        (
+            "training_episodes".to_string(),
+            serde_json::json!(walks
+                .walks
+                .iter()
+                .map(|(t, _)| serde_json::json!({ "terrain": t.name, "seed": TRAINING_SEED }))
+                .collect::<Vec<_>>()),
+        ),
     ]
     .into_iter()
+    .chain(o.plant.provenance())
     .collect();
     if res.stopped {
         extra.insert("interrupted".into(), serde_json::json!(true));

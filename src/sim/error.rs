@@ -29,4 +29,13 @@ pub enum SimError {
     /// An episode setting outside its domain.
     #[error("invalid episode setting: {0}")]
     Config(String),
+    /// The control period or latency does not fit the time step.
+    #[error(transparent)]
+    Timing(#[from] super::latency::TimingError),
+    /// A sensing parameter outside its domain.
+    #[error(transparent)]
+    Sensing(#[from] crate::sensing::SensingError),
+    /// The servo table does not fit the model.
+    #[error(transparent)]
+    Servo(#[from] crate::servo::ServoError),
 }

@@ -17,7 +17,7 @@ use crate::control::params::ControllerKind;
 use crate::control::ControlError;
 use crate::gait::GaitPlan;
 use crate::model::Model;
-use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics, SimError};
+use crate::sim::{Episode, EpisodeConfig, EpisodeMetrics, SimError};
 use crate::terrain::Terrain;
 
 /// Why a θ could not be scored.
@@ -31,6 +31,10 @@ pub enum CostError {
     #[error("training episodes cannot run: {0}")]
     Systemic(#[from] SimError),
 }
+
+/// The initial-pose seed of every training episode: none, the plan's exact pose. Evaluations
+/// use seeds (0, 1, …), so no evaluation episode is a training episode.
+pub const TRAINING_SEED: Option<u64> = None;
 
 /// Weights (w_e per rad, w_τ per N·m, c_f, w_f) of the cost terms; see the module docs.
 pub const COST_WEIGHTS: (f64, f64, f64, f64) = (100.0, 0.1, 5.0, 10.0);
@@ -74,7 +78,7 @@ impl<'a> TrainingCost<'a> {
             .iter()
             .map(|(terrain, plan)| {
                 let mut c = self.kind.build(theta, &effort)?;
-                Ok(run_episode(self.model, terrain, plan, c.as_mut(), &self.config, None, None, None)?)
+                Ok(Episode::new(self.model, terrain, plan, &self.config)?.run(c.as_mut(), TRAINING_SEED, &mut (), None)?)
             })
             .collect()
     }
@@ -134,6 +138,8 @@ mod tests {
             diverged: false,
             footsteps_planned: 1,
             route_completed: fell_at.is_none(),
+            plant: Default::default(),
+            balance: true,
         });
         m.rms_leg_error_rad = rms;
         m.mean_abs_leg_torque_nm = tau;
