@@ -33,6 +33,7 @@
 pub mod algorithm;
 pub mod app;
 pub mod balance;
+pub mod batch;
 pub mod contact;
 pub mod control;
 pub mod gait;

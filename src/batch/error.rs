@@ -1,0 +1,164 @@
+//! Errors of the batch framework; each names the file, unit or argument at fault.
+
+use std::path::PathBuf;
+
+/// What can go wrong cutting, running, storing or merging units.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    /// `--shard` is not `I/N` with integers `0 ≤ I < N`.
+    #[error("--shard `{given}`: {why} (expected I/N with 0 ≤ I < N, e.g. 0/4)")]
+    BadShard {
+        /// What the user wrote.
+        given: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
+    /// A unit id with characters a file name should not have.
+    #[error("unit id `{0}` is not made of lowercase letters, digits and `-`")]
+    BadUnitId(String),
+    /// Reading, writing or listing a file or folder failed.
+    #[error("{action} `{}`: {source}", path.display())]
+    Io {
+        /// What was being done (`cannot write`, …).
+        action: &'static str,
+        /// The file or folder.
+        path: PathBuf,
+        /// The system's reason.
+        source: std::io::Error,
+    },
+    /// A file in `units/` that is not a gaitlab unit file.
+    #[error("`{}` is not a gaitlab unit file: {message}", path.display())]
+    NotAUnit {
+        /// The file.
+        path: PathBuf,
+        /// Why it does not parse.
+        message: String,
+    },
+    /// A unit's outcome does not survive its own file (it would merge into something else).
+    #[error("unit `{unit}` does not read back as it was written: {message}")]
+    NotExact {
+        /// The unit.
+        unit: String,
+        /// What differs.
+        message: String,
+    },
+    /// The folder has no unit files at all.
+    #[error("`{}` holds no gaitlab unit files (expected {}/units/*.json, written by a run with --shard or by any batch command)", dir.display(), dir.display())]
+    NoUnits {
+        /// The folder.
+        dir: PathBuf,
+    },
+    /// Units of two experiments (command, preset, seed or settings) in one folder.
+    #[error("`{}` mixes units of two experiments: `{a}` ({}) and `{b}` ({}); use one folder per experiment", dir.display(), file_a.display(), file_b.display())]
+    MixedExperiments {
+        /// The folder.
+        dir: PathBuf,
+        /// One experiment.
+        a: String,
+        /// A file of it.
+        file_a: PathBuf,
+        /// The other experiment.
+        b: String,
+        /// A file of it.
+        file_b: PathBuf,
+    },
+    /// Units made by two code versions in one folder.
+    #[error("`{}` mixes units of two code versions: `{a}` ({}) and `{b}` ({}); rerun those units with one build", dir.display(), file_a.display(), file_b.display())]
+    MixedVersions {
+        /// The folder.
+        dir: PathBuf,
+        /// One version.
+        a: String,
+        /// A file of it.
+        file_a: PathBuf,
+        /// The other version.
+        b: String,
+        /// A file of it.
+        file_b: PathBuf,
+    },
+    /// The folder holds units of another experiment than the one asked for (`--resume`, or a
+    /// new run into a used folder).
+    #[error("`{}` holds units of `{found}` made by `{found_version}` ({}), not of `{wanted}` made by `{wanted_version}`: use another --out, or remove {}", dir.display(), file.display(), dir.join("units").display())]
+    Foreign {
+        /// The folder.
+        dir: PathBuf,
+        /// The experiment found.
+        found: String,
+        /// Its code version.
+        found_version: String,
+        /// One of its files.
+        file: PathBuf,
+        /// The experiment of this run.
+        wanted: String,
+        /// This build's code version.
+        wanted_version: String,
+    },
+    /// A unit file whose id the experiment does not have.
+    #[error("`{}` is unit `{unit}`, which experiment `{experiment}` does not have", file.display())]
+    UnknownUnit {
+        /// The file.
+        file: PathBuf,
+        /// Its unit id.
+        unit: String,
+        /// The experiment.
+        experiment: String,
+    },
+    /// Units not finished yet.
+    #[error("`{}` lacks {count} of {total} units of `{experiment}`: {names}; run the shards that own them (or the command with --resume)", dir.display())]
+    Missing {
+        /// The folder.
+        dir: PathBuf,
+        /// The experiment.
+        experiment: String,
+        /// How many are missing.
+        count: usize,
+        /// How many it has in all.
+        total: usize,
+        /// The first missing ids, comma-separated.
+        names: String,
+    },
+    /// Two files of the same unit with different outcomes.
+    #[error("unit `{unit}` has two files that disagree: `{}` and `{}`", a.display(), b.display())]
+    Disagree {
+        /// The unit.
+        unit: String,
+        /// One file.
+        a: PathBuf,
+        /// The other.
+        b: PathBuf,
+    },
+    /// A unit file names an artifact that is not there.
+    #[error("unit `{unit}` lists the file `{}`, which is missing", path.display())]
+    MissingArtifact {
+        /// The unit.
+        unit: String,
+        /// The artifact's path.
+        path: PathBuf,
+    },
+    /// Computing a unit failed.
+    #[error("unit `{unit}`: {source}")]
+    Unit {
+        /// The unit.
+        unit: String,
+        /// Why.
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// Ctrl-C or SIGTERM stopped the run between units.
+    #[error("interrupted: {done} of {total} units of this run finished and saved, {left} left (rerun with --resume to continue)")]
+    Interrupted {
+        /// Units finished by this run.
+        done: usize,
+        /// Units this run had to do.
+        total: usize,
+        /// Units not done.
+        left: usize,
+    },
+}
+
+impl BatchError {
+    /// An [`BatchError::Io`] error.
+    pub(crate) fn io(action: &'static str, path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
+        let path = path.into();
+        move |source| BatchError::Io { action, path, source }
+    }
+}
