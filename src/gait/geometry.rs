@@ -1,8 +1,10 @@
 //! Leg geometry of the OP3-class biped (SPEC.md numbers) used by the IK and the planner.
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 /// Which leg (or foot, or arm).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Side {
     /// +y side.
     Left,

@@ -1,6 +1,7 @@
 //! An episode's time series for the figures, collected by a [`crate::sim::Observer`].
 
 use nalgebra::{Vector2, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::PlotError;
 use crate::gait::Side;
@@ -11,7 +12,7 @@ use crate::sim::{Frame, Observer};
 pub const LEG_JOINTS: usize = 12;
 
 /// Axis-aligned bounds (m) of the support polygon in the ground plane (Fig. 16).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SupportBounds {
     /// Smallest x of a polygon vertex.
     pub x_min: f64,
@@ -41,7 +42,11 @@ impl SupportBounds {
 ///
 /// Sampling at a reduced rate keeps the episode loop fast: only every `every`-th step pays for
 /// a copy, and 100 Hz still resolves a 0.6 s step cycle in the figures.
-#[derive(Clone, Debug)]
+///
+/// A trace is serialisable (vectors as arrays), so that a batch unit can store the walk it
+/// simulated and a merge can draw the figures from it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(from = "TraceRecord", into = "TraceRecord")]
 pub struct Trace {
     every: u64,
     /// Link indices of the torso and the left and right feet.
@@ -85,6 +90,59 @@ impl Trace {
     /// `(t, f(k))` for every sample `k`: one plottable series.
     pub fn series(&self, f: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
         self.t.iter().enumerate().map(|(k, &t)| (t, f(k))).collect()
+    }
+}
+
+/// [`Trace`] on disk: nalgebra's vectors as arrays (nalgebra is built without serde).
+#[derive(Serialize, Deserialize)]
+struct TraceRecord {
+    every: u64,
+    links: [usize; 3],
+    t: Vec<f64>,
+    error: Vec<[f64; LEG_JOINTS]>,
+    torque: Vec<[f64; LEG_JOINTS]>,
+    torso: Vec<[f64; 3]>,
+    feet: [Vec<[f64; 3]>; 2],
+    zmp: Vec<Option<[f64; 2]>>,
+    support: Vec<Option<SupportBounds>>,
+    touchdowns: Vec<(f64, Side, [f64; 3])>,
+}
+
+impl From<Trace> for TraceRecord {
+    fn from(tr: Trace) -> Self {
+        let points = |v: Vec<Vector3<f64>>| v.into_iter().map(|p| p.into()).collect();
+        let [left, right] = tr.feet;
+        TraceRecord {
+            every: tr.every,
+            links: tr.links,
+            t: tr.t,
+            error: tr.error,
+            torque: tr.torque,
+            torso: points(tr.torso),
+            feet: [points(left), points(right)],
+            zmp: tr.zmp.into_iter().map(|z| z.map(Into::into)).collect(),
+            support: tr.support,
+            touchdowns: tr.touchdowns.into_iter().map(|(t, side, p)| (t, side, p.into())).collect(),
+        }
+    }
+}
+
+impl From<TraceRecord> for Trace {
+    fn from(r: TraceRecord) -> Self {
+        let points = |v: Vec<[f64; 3]>| v.into_iter().map(Vector3::from).collect();
+        let [left, right] = r.feet;
+        Trace {
+            every: r.every.max(1),
+            links: r.links,
+            t: r.t,
+            error: r.error,
+            torque: r.torque,
+            torso: points(r.torso),
+            feet: [points(left), points(right)],
+            zmp: r.zmp.into_iter().map(|z| z.map(Vector2::from)).collect(),
+            support: r.support,
+            touchdowns: r.touchdowns.into_iter().map(|(t, side, p)| (t, side, Vector3::from(p))).collect(),
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! The paper's optimiser comparison (section 6, Figs. 7–8): every optimiser trains the same
 //! controller on the same cost with the same budget and the same seeds, `runs` times.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::cost::TrainingCost;
 use crate::optim::stats::{mean, median, rank_sum_test, std_dev};
@@ -82,7 +82,57 @@ fn across(curves: &[Vec<f64>], stat: fn(&[f64]) -> f64) -> Vec<f64> {
     (0..n).map(|i| stat(&curves.iter().map(|c| c[i]).collect::<Vec<_>>())).collect()
 }
 
-/// Runs the comparison. `progress(optimizer, run)` is called as each run starts.
+/// One run of one optimiser: a unit of the comparison, computed on its own (by any shard) and
+/// stored exactly (`crate::batch::exact`: a best cost can be +∞, a torque NaN).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunOutcome {
+    /// The optimiser.
+    pub optimizer: OptimizerKind,
+    /// Run index r (its seed is the comparison's seed + r).
+    pub run: usize,
+    /// Best cost reached.
+    #[serde(with = "crate::batch::exact")]
+    pub best_cost: f64,
+    /// Best-so-far cost after each iteration.
+    #[serde(with = "crate::batch::exact::vec")]
+    pub best_per_iteration: Vec<f64>,
+    /// The best parameter vector.
+    #[serde(with = "crate::batch::exact::vec")]
+    pub best_x: Vec<f64>,
+    /// Mean |τ| of the leg joints (N·m) of the best controller over its episodes.
+    #[serde(with = "crate::batch::exact")]
+    pub torque: f64,
+    /// Falls of the best controller, summed over its episodes.
+    pub falls: usize,
+}
+
+/// Run `r` of optimiser `kind` on `cost` with the comparison's `budget` and first `seed`.
+pub fn optimizer_run(
+    cost: &TrainingCost,
+    kind: OptimizerKind,
+    budget: Budget,
+    seed: u64,
+    r: usize,
+) -> Result<RunOutcome, OptimError> {
+    let b = cost.kind.bounds();
+    let bounds = Bounds::new(b.lower, b.upper)?;
+    let objective = |x: &[f64]| cost.cost(x);
+    let res = run(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None)?;
+    // A best point that cannot be simulated (never seen: it was evaluated) shows as NaN.
+    let episodes = cost.episodes(&res.best_x).unwrap_or_default();
+    let n = episodes.len() as f64;
+    Ok(RunOutcome {
+        optimizer: kind,
+        run: r,
+        best_cost: res.best_cost,
+        best_per_iteration: res.best_per_iteration,
+        best_x: res.best_x,
+        torque: episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n,
+        falls: episodes.iter().filter(|m| m.fell).count(),
+    })
+}
+
+/// Runs the comparison in this process. `progress(optimizer, run)` is called as each run starts.
 pub fn compare_optimizers(
     cost: &TrainingCost,
     optimizers: &[OptimizerKind],
@@ -91,28 +141,33 @@ pub fn compare_optimizers(
     seed: u64,
     progress: &(dyn Fn(OptimizerKind, usize) + Sync),
 ) -> Result<ComparisonReport, OptimError> {
-    let b = cost.kind.bounds();
-    let bounds = Bounds::new(b.lower, b.upper)?;
-    let objective = |x: &[f64]| cost.cost(x);
-    let mut summaries = Vec::new();
+    let mut outcomes = Vec::new();
     for &kind in optimizers {
-        let mut curves = Vec::new();
-        let mut best_x = Vec::new();
-        let mut best_costs = Vec::new();
-        let mut torque_per_run = Vec::new();
-        let mut falls_per_run = Vec::new();
         for r in 0..runs {
             progress(kind, r);
-            let res = run(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None)?;
-            // A best point that cannot be simulated (never seen: it was evaluated) shows as NaN.
-            let episodes = cost.episodes(&res.best_x).unwrap_or_default();
-            let n = episodes.len() as f64;
-            torque_per_run.push(episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n);
-            falls_per_run.push(episodes.iter().filter(|m| m.fell).count());
-            best_costs.push(res.best_cost);
-            curves.push(res.best_per_iteration);
-            best_x.push(res.best_x);
+            outcomes.push(optimizer_run(cost, kind, budget, seed, r)?);
         }
+    }
+    summarise(cost.kind.name(), optimizers, budget, runs, seed, &outcomes)
+}
+
+/// The comparison from its runs (in any order; the batch layer checks that each optimiser has
+/// runs `0..runs`): statistics per optimiser, in the order of `optimizers`, and the rank-sum
+/// test of every pair.
+pub fn summarise(
+    controller: &str,
+    optimizers: &[OptimizerKind],
+    budget: Budget,
+    runs: usize,
+    seed: u64,
+    outcomes: &[RunOutcome],
+) -> Result<ComparisonReport, OptimError> {
+    let mut summaries = Vec::new();
+    for &kind in optimizers {
+        let mut mine: Vec<&RunOutcome> = outcomes.iter().filter(|o| o.optimizer == kind).collect();
+        mine.sort_by_key(|o| o.run);
+        let best_costs: Vec<f64> = mine.iter().map(|o| o.best_cost).collect();
+        let curves: Vec<Vec<f64>> = mine.iter().map(|o| o.best_per_iteration.clone()).collect();
         summaries.push(OptimizerSummary {
             optimizer: kind.name().to_string(),
             mean: mean(&best_costs),
@@ -123,9 +178,9 @@ pub fn compare_optimizers(
             mean_curve: across(&curves, mean),
             median_curve: across(&curves, median),
             best_costs,
-            torque_per_run,
-            falls_per_run,
-            best_x,
+            torque_per_run: mine.iter().map(|o| o.torque).collect(),
+            falls_per_run: mine.iter().map(|o| o.falls).collect(),
+            best_x: mine.iter().map(|o| o.best_x.clone()).collect(),
         });
     }
     let mut rank_sum = Vec::new();
@@ -145,7 +200,7 @@ pub fn compare_optimizers(
         summaries.iter().min_by(|a, b| a.median.total_cmp(&b.median)).map(|s| s.optimizer.clone()).unwrap_or_default();
     let verdict = verdict(&summaries, &rank_sum, &best_by_median);
     Ok(ComparisonReport {
-        controller: cost.kind.name().to_string(),
+        controller: controller.to_string(),
         population: budget.population,
         iterations: budget.iterations,
         runs,

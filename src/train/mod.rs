@@ -3,5 +3,5 @@
 pub mod comparison;
 pub mod cost;
 
-pub use comparison::{compare_optimizers, ComparisonReport, OptimizerSummary};
+pub use comparison::{compare_optimizers, optimizer_run, summarise, ComparisonReport, OptimizerSummary, RunOutcome};
 pub use cost::{cost_of, TrainingCost, COST_WEIGHTS};
