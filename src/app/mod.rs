@@ -4,19 +4,27 @@
 pub mod bench;
 pub mod compare;
 pub mod inputs;
+pub mod merge;
 pub mod model_info;
+pub mod optimizer_runs;
 pub mod optimizers;
 pub mod output;
 pub mod progress;
 pub mod reproduce;
+pub mod reproduce_units;
 pub mod simulate;
+pub mod slurm;
 pub mod train;
+pub mod units;
 
 pub use crate::record::Sink;
 pub use bench::bench;
 pub use compare::{compare, default_run, CompareOptions};
+pub use merge::{merge, MergeOptions};
 pub use model_info::model;
 pub use optimizers::{benchmarks, optimizers, BenchmarkOptions, OptimizersOptions, Preset};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceSummary};
 pub use simulate::{simulate, SimulateOptions};
+pub use slurm::{slurm, SlurmJob, SlurmOptions};
 pub use train::{train, TrainOptions};
+pub use units::BatchOptions;

@@ -4,18 +4,18 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
-use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 
+use super::optimizer_runs::OptimizerRuns;
 use super::output::{check_writable_dir, write_json};
-use super::progress::bar;
-use super::train::{budget, Walks};
-use crate::control::params::ControllerKind;
+use super::train::budget;
+use super::units::{run_units, BatchOptions};
+use crate::batch::UnitId;
 use crate::optim::benchmark::{benchmark_report, Benchmark, TestFunction};
 use crate::optim::{Budget, OptimizerKind};
 use crate::record::{Recorder, Sink};
-use crate::train::{compare_optimizers, ComparisonReport};
+use crate::train::{ComparisonReport, RunOutcome};
 
 /// Size presets of the experiments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,6 +26,17 @@ pub enum Preset {
     Default,
     /// The paper's size (30 runs, 30 × 50 evaluations, all three terrains): hours.
     Paper,
+}
+
+impl Preset {
+    /// The name `--preset` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Quick => "quick",
+            Preset::Default => "default",
+            Preset::Paper => "paper",
+        }
+    }
 }
 
 impl FromStr for Preset {
@@ -93,47 +104,40 @@ pub struct OptimizersOptions {
     pub seed: u64,
     /// Where the recording goes (default: `OUT/optimizers.rrd`).
     pub sink: Option<Sink>,
+    /// `--shard` and `--resume`.
+    pub batch: BatchOptions,
 }
 
-/// Runs the comparison and writes its files; returns the report.
-pub fn optimizers(o: &OptimizersOptions) -> Result<ComparisonReport> {
-    let mut spec = o.preset.spec();
-    if let Some(r) = o.runs {
-        if r == 0 {
-            bail!("--runs must be at least 1");
-        }
-        spec.runs = r;
-    }
+/// Runs the comparison (one unit file per optimiser run in `OUT/units`) and writes its files;
+/// returns the report. With `--shard`, runs that shard's units only and returns `None`.
+pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
     check_writable_dir(&o.out)?;
     if let Some(sink) = &o.sink {
         sink.check()?;
     }
-    let walks = Walks::load(&spec.terrains)?;
-    let cost = walks.cost(ControllerKind::Anffopid, spec.duration);
-    let kinds = OptimizerKind::ALL;
-
-    // Expected time from one timed evaluation of the preset controller.
-    let t0 = Instant::now();
-    cost.cost(&ControllerKind::Anffopid.preset());
-    let per_eval = t0.elapsed().as_secs_f64();
-    let evals = spec.runs * kinds.len() * spec.budget.population * spec.budget.iterations;
-    let threads = rayon::current_num_threads() as f64;
+    let plan = OptimizerRuns::new("optimizers", o.preset, o.runs, o.seed)?;
+    let spec = plan.spec();
     println!(
-        "{} runs × {} optimisers × {}×{} evaluations = {evals} episodes-sets of ANFFOPID, about {:.0} s on {threads} threads",
+        "{} runs × {} optimisers × {}×{} evaluations of ANFFOPID, one unit per run",
         spec.runs,
-        kinds.len(),
+        OptimizerKind::ALL.len(),
         spec.budget.population,
         spec.budget.iterations,
-        evals as f64 * per_eval / threads
     );
-    let pb = bar((spec.runs * kinds.len()) as u64, "optimizers", "runs");
-    let progress = |k: OptimizerKind, r: usize| {
-        pb.set_message(format!("{} run {}", k.name(), r + 1));
-        pb.inc(if r == 0 && k == kinds[0] { 0 } else { 1 });
+    let threads = rayon::current_num_threads() as f64;
+    let seconds = |todo: &[&UnitId]| (todo.len() * plan.evaluations_per_run()) as f64 * plan.seconds_per_evaluation() / threads;
+    let Some(finished) = run_units(&plan, &o.out, o.batch, "optimizers", &seconds)? else {
+        return Ok(None);
     };
-    let report = compare_optimizers(&cost, &kinds, spec.budget, spec.runs, o.seed, &progress)?;
-    pb.finish_and_clear();
-    write_outputs(&report, &o.out, o.sink.clone())?;
+    let outcomes: Vec<RunOutcome> = finished.into_iter().map(|f| f.outcome).collect();
+    assemble(&plan, &outcomes, &o.out, o.sink.clone()).map(Some)
+}
+
+/// Writes the comparison's outputs into `out` from the outcomes of its units and prints it:
+/// what `optimizers` ends with, and what `gaitlab merge` and `reproduce` run.
+pub fn assemble(plan: &OptimizerRuns, outcomes: &[RunOutcome], out: &Path, sink: Option<Sink>) -> Result<ComparisonReport> {
+    let report = plan.report(outcomes)?;
+    write_outputs(&report, out, sink)?;
     print_report(&report);
     Ok(report)
 }

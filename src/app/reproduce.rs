@@ -4,22 +4,23 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::compare::CONTESTANTS;
-use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
-use super::optimizers::{optimizers, OptimizersOptions, Preset};
+use super::inputs::{load_terrain, TERRAINS};
+use super::optimizers::{self, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
 use super::progress::bar;
-use super::simulate::{episode, open_recording, plan_for, root_of, RECORD_EVERY};
+use super::reproduce_units::{ReproduceOutcome, ReproducePlan, RECORDING};
+use super::simulate::{plan_for, root_of};
+use super::units::{run_units, BatchOptions};
+use crate::batch::{Finished, Plan, UnitId};
 use crate::optim::stats::{median, rank_sum_test};
 use crate::plot::figures::{self, Run, Walk};
-use crate::plot::Trace;
 use crate::record::Sink;
-use crate::sim::{EpisodeConfig, EpisodeMetrics};
+use crate::sim::EpisodeMetrics;
 use crate::train::ComparisonReport;
 
 /// Options of `gaitlab reproduce`.
@@ -34,6 +35,8 @@ pub struct ReproduceOptions {
     /// A live viewer to stream every recording to instead of writing `.rrd` files into `out`
     /// (`Sink::Spawn` or `Sink::Connect`; `None` or a file sink: files in `out`).
     pub live: Option<Sink>,
+    /// `--shard` and `--resume`.
+    pub batch: BatchOptions,
 }
 
 /// One of the paper's claims and whether this run supports it.
@@ -60,7 +63,7 @@ pub struct ReproduceSummary {
     pub claims: Vec<Claim>,
     /// Every (terrain, controller) episode, terrains in the paper's order.
     pub episodes: Vec<EpisodeMetrics>,
-    /// Wall-clock time of the whole run (s).
+    /// Compute time: the units' wall-clock times added up (s).
     pub seconds: f64,
 }
 
@@ -85,69 +88,73 @@ enum View {
     Top,
 }
 
-/// `gaitlab reproduce`: runs everything, writes `out`, returns what was found.
-pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
-    let start = Instant::now();
+/// `gaitlab reproduce`: runs everything (one unit file per optimiser run and per terrain in
+/// `out/units`), writes `out`, returns what was found. With `--shard`, runs that shard's units
+/// only and returns `None`.
+pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     check_writable_dir(&o.out)?;
     let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
     if let Some(sink) = &live {
         sink.check()?;
     }
-    println!("== optimiser comparison (Figs. 7–8), preset {:?} ==", o.preset);
-    let report = optimizers(&OptimizersOptions {
-        preset: o.preset,
-        runs: None,
-        out: o.out.clone(),
-        seed: o.seed,
-        sink: live.clone(),
-    })?;
-    println!("\n== ANFFOPID vs MCIWO-NN on the three terrains (Figs. 9–16) ==");
-    let (walks, episodes) = run_walks(&o.out, live.as_ref())?;
-    draw_figures(&o.out, &report, &walks)?;
-    let claims = check_claims(&report, &episodes);
-    write_json(&o.out.join("metrics.json"), &episodes)?;
-    write_file(&o.out.join("metrics.csv"), &metrics_csv(&episodes))?;
-    let seconds = start.elapsed().as_secs_f64();
-    write_file(&o.out.join("report.md"), &report_markdown(o, &report, &episodes, &claims, seconds))?;
-    let files = list_files(&o.out)?;
-    print_summary(&o.out, &claims, &files, seconds);
-    Ok(ReproduceSummary { out: o.out.clone(), files, claims, episodes, seconds })
+    let plan = ReproducePlan::new(o.preset, o.seed, live.clone())?;
+    let runs = plan.runs();
+    println!(
+        "== reproduce, preset {:?}: {} optimiser runs (Figs. 7–8) and {} terrain walks (Figs. 9–16), one unit each ==",
+        o.preset,
+        runs.units().len(),
+        plan.units().len() - runs.units().len()
+    );
+    let per_run = runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation() / rayon::current_num_threads() as f64;
+    // The walks take seconds; the estimate counts the optimiser runs.
+    let seconds = |todo: &[&UnitId]| todo.iter().filter(|u| runs.has(u)).count() as f64 * per_run;
+    let Some(finished) = run_units(&plan, &o.out, o.batch, "reproduce", &seconds)? else {
+        return Ok(None);
+    };
+    assemble(&plan, finished, &o.out, live.as_ref()).map(Some)
 }
 
-/// Both controllers on every shipped terrain, each terrain recorded into `dir/<terrain>.rrd`
-/// (or streamed to `live`).
-fn run_walks(dir: &Path, live: Option<&Sink>) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
-    let model = load_model(None)?;
-    let params: Vec<Vec<f64>> = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
-    let mut walks = Vec::new();
-    let mut episodes = Vec::new();
-    for (name, _) in TERRAINS {
-        let terrain = load_terrain(Path::new(name))?;
-        let plan = plan_for(&terrain)?;
-        let sink = live.cloned().unwrap_or_else(|| Sink::File(dir.join(format!("{name}.rrd"))));
-        let mut rec = open_recording(&sink, &format!("reproduce {name}"), &model, &terrain, &CONTESTANTS)?;
-        let mut runs = Vec::new();
-        for (&kind, x) in CONTESTANTS.iter().zip(&params) {
-            let mut trace = Trace::new(&model, RECORD_EVERY)?;
-            let m = episode(
-                &model,
-                &terrain,
-                &plan,
-                kind,
-                x,
-                &EpisodeConfig::default(),
-                0,
-                Some(&mut rec),
-                true,
-                Some(&mut trace),
-            )?;
-            runs.push(Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace });
-            episodes.push(m);
+/// Writes every output of `reproduce` into `out` from its finished units (canonical order): the
+/// comparison's files, each terrain's recording, the figures, metrics and `report.md`. What
+/// `reproduce` ends with and what `gaitlab merge` runs; `live` streams the comparison's
+/// recording to a viewer instead of `out/optimizers.rrd`.
+pub fn assemble(
+    plan: &ReproducePlan,
+    finished: Vec<Finished<ReproduceOutcome>>,
+    out: &Path,
+    live: Option<&Sink>,
+) -> Result<ReproduceSummary> {
+    let seconds: f64 = finished.iter().map(|f| f.provenance.seconds).sum();
+    let (mut outcomes, mut walks, mut episodes) = (Vec::new(), Vec::new(), Vec::new());
+    for f in finished {
+        match f.outcome {
+            ReproduceOutcome::Run(r) => outcomes.push(r),
+            ReproduceOutcome::Walk(w) => {
+                if let Some(rrd) = f.artifacts.get(RECORDING) {
+                    let to = out.join(format!("{}.rrd", w.terrain));
+                    std::fs::copy(rrd, &to).with_context(|| format!("cannot copy `{}` to `{}`", rrd.display(), to.display()))?;
+                }
+                let terrain = load_terrain(Path::new(&w.terrain))?;
+                let gait = plan_for(&terrain)?;
+                let runs = CONTESTANTS.iter().zip(w.traces).zip(&w.episodes);
+                let runs = runs
+                    .map(|((&kind, trace), m)| Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace })
+                    .collect();
+                episodes.extend(w.episodes);
+                walks.push(Walk { terrain, plan: gait, runs });
+            }
         }
-        rec.finish()?;
-        walks.push(Walk { terrain, plan, runs });
     }
-    Ok((walks, episodes))
+    println!("\n== optimiser comparison (Figs. 7–8) ==");
+    let report = optimizers::assemble(plan.runs(), &outcomes, out, live.cloned())?;
+    draw_figures(out, &report, &walks)?;
+    let claims = check_claims(&report, &episodes);
+    write_json(&out.join("metrics.json"), &episodes)?;
+    write_file(&out.join("metrics.csv"), &metrics_csv(&episodes))?;
+    write_file(&out.join("report.md"), &report_markdown(plan.runs().preset(), &report, &episodes, &claims, seconds))?;
+    let files = list_files(out)?;
+    print_summary(out, &claims, &files, seconds);
+    Ok(ReproduceSummary { out: out.to_owned(), files, claims, episodes, seconds })
 }
 
 /// Writes Figs. 7–16 into `dir`.
@@ -356,7 +363,7 @@ fn metrics_csv(episodes: &[EpisodeMetrics]) -> String {
 
 /// `report.md`: every claim with its verdict and numbers, the metrics, and the figures.
 fn report_markdown(
-    o: &ReproduceOptions,
+    preset: Preset,
     r: &ComparisonReport,
     episodes: &[EpisodeMetrics],
     claims: &[Claim],
@@ -364,8 +371,8 @@ fn report_markdown(
 ) -> String {
     let mut s = format!(
         "# gaitlab reproduce — paper section 6\n\nPreset `{:?}`: {} runs per optimiser, population {} × {} iterations, seed {}; \
-         the controllers use the shipped weights on the whole walks. Wall-clock time {seconds:.1} s.\n\n## The paper's claims\n\n",
-        o.preset, r.runs, r.population, r.iterations, r.seed
+         the controllers use the shipped weights on the whole walks. Compute time {seconds:.1} s (wall clock, summed over the units).\n\n## The paper's claims\n\n",
+        preset, r.runs, r.population, r.iterations, r.seed
     );
     let held = claims.iter().filter(|c| c.holds).count();
     let _ = writeln!(s, "{held} of {} claims are supported by this run.\n", claims.len());

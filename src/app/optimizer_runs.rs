@@ -1,0 +1,116 @@
+//! The optimiser comparison as batch units: one unit per (optimiser, run), shared by
+//! `optimizers` and by the comparison half of `reproduce`.
+
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+
+use super::optimizers::{Preset, PresetSpec};
+use super::train::Walks;
+use crate::batch::{Experiment, Pending, Plan, UnitId};
+use crate::control::params::ControllerKind;
+use crate::optim::OptimizerKind;
+use crate::train::{optimizer_run, summarise, ComparisonReport, RunOutcome};
+
+/// The controller every optimiser trains in the comparison.
+const TRAINED: ControllerKind = ControllerKind::Anffopid;
+
+/// Every run of every optimiser of a comparison, with what computing one needs.
+pub struct OptimizerRuns {
+    experiment: Experiment,
+    preset: Preset,
+    spec: PresetSpec,
+    /// Unit ids, optimiser-major in the paper's order, runs in order.
+    units: Vec<UnitId>,
+    /// (optimiser, run) of each unit.
+    runs: Vec<(OptimizerKind, usize)>,
+    walks: Walks,
+}
+
+impl OptimizerRuns {
+    /// The runs of `command` (`optimizers` or `reproduce`) for a preset, optionally with
+    /// another number of runs, from a first seed.
+    pub fn new(command: &str, preset: Preset, runs: Option<usize>, seed: u64) -> Result<Self> {
+        let mut spec = preset.spec();
+        if let Some(r) = runs {
+            if r == 0 {
+                bail!("--runs must be at least 1");
+            }
+            spec.runs = r;
+        }
+        let experiment = Experiment {
+            command: command.to_owned(),
+            preset: preset.name().to_owned(),
+            seed,
+            settings: [("runs".to_owned(), serde_json::json!(spec.runs))].into(),
+        };
+        let runs: Vec<(OptimizerKind, usize)> =
+            OptimizerKind::ALL.iter().flat_map(|&k| (0..spec.runs).map(move |r| (k, r))).collect();
+        let units = runs.iter().map(|(k, r)| UnitId::new(format!("run-{k}-{r:03}"))).collect::<Result<_, _>>()?;
+        let walks = Walks::load(&spec.terrains)?;
+        Ok(OptimizerRuns { experiment, preset, spec, units, runs, walks })
+    }
+
+    /// The runs of a stored experiment (for `gaitlab merge`).
+    pub fn of(experiment: &Experiment) -> Result<Self> {
+        let preset: Preset = experiment.preset.parse()?;
+        let runs = experiment.settings.get("runs").and_then(serde_json::Value::as_u64);
+        let runs = runs.with_context(|| format!("experiment `{experiment}` has no `runs` setting"))?;
+        Self::new(&experiment.command, preset, Some(runs as usize), experiment.seed)
+    }
+
+    /// The preset.
+    pub fn preset(&self) -> Preset {
+        self.preset
+    }
+
+    /// The preset's settings, with the run count in effect.
+    pub fn spec(&self) -> &PresetSpec {
+        &self.spec
+    }
+
+    /// Whether `unit` is one of these runs.
+    pub fn has(&self, unit: &UnitId) -> bool {
+        self.units.contains(unit)
+    }
+
+    /// Seconds of one training-cost evaluation here (one timed evaluation of the untrained
+    /// preset controller): the unit of the run-time estimates.
+    pub fn seconds_per_evaluation(&self) -> f64 {
+        let cost = self.walks.cost(TRAINED, self.spec.duration);
+        let t0 = Instant::now();
+        cost.cost(&TRAINED.preset());
+        t0.elapsed().as_secs_f64()
+    }
+
+    /// Evaluations in one run (and one more for its best point's episodes).
+    pub fn evaluations_per_run(&self) -> usize {
+        self.spec.budget.population * self.spec.budget.iterations + 1
+    }
+
+    /// The comparison from the outcomes of every run.
+    pub fn report(&self, outcomes: &[RunOutcome]) -> Result<ComparisonReport> {
+        let s = &self.spec;
+        Ok(summarise(TRAINED.name(), &OptimizerKind::ALL, s.budget, s.runs, self.experiment.seed, outcomes)?)
+    }
+}
+
+impl Plan for OptimizerRuns {
+    type Outcome = RunOutcome;
+    type Error = anyhow::Error;
+
+    fn experiment(&self) -> &Experiment {
+        &self.experiment
+    }
+
+    fn units(&self) -> &[UnitId] {
+        &self.units
+    }
+
+    fn run(&self, unit: &UnitId, _work: &mut Pending<'_>) -> Result<RunOutcome> {
+        let k = self.units.iter().position(|u| u == unit).with_context(|| format!("no optimiser run `{unit}`"))?;
+        let (kind, r) = self.runs[k];
+        let cost = self.walks.cost(TRAINED, self.spec.duration);
+        Ok(optimizer_run(&cost, kind, self.spec.budget, self.experiment.seed, r)?)
+    }
+}

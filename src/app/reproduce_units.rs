@@ -1,0 +1,115 @@
+//! `reproduce` as batch units: the optimiser runs of its comparison, and one unit per terrain
+//! walking both contestants with the shipped weights (metrics, figure traces, recording).
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+
+use super::compare::CONTESTANTS;
+use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
+use super::optimizer_runs::OptimizerRuns;
+use super::optimizers::Preset;
+use super::simulate::{episode, open_recording, plan_for, RECORD_EVERY};
+use crate::batch::{Experiment, Pending, Plan, UnitId};
+use crate::model::Model;
+use crate::plot::Trace;
+use crate::record::Sink;
+use crate::sim::{EpisodeConfig, EpisodeMetrics};
+use crate::train::RunOutcome;
+
+/// The artifact role of a walk's recording.
+pub const RECORDING: &str = "rrd";
+
+/// Both contestants' episodes on one terrain.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct WalkOutcome {
+    /// The terrain's name.
+    pub terrain: String,
+    /// One episode per contestant, in [`CONTESTANTS`] order.
+    pub episodes: Vec<EpisodeMetrics>,
+    /// Their traces for the figures, same order.
+    pub traces: Vec<Trace>,
+}
+
+/// What a unit of `reproduce` computed.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ReproduceOutcome {
+    /// An optimiser run.
+    Run(RunOutcome),
+    /// A terrain's walks.
+    Walk(WalkOutcome),
+}
+
+/// Every unit of `reproduce`: the comparison's runs, then the walks in the paper's terrain order.
+pub struct ReproducePlan {
+    runs: OptimizerRuns,
+    units: Vec<UnitId>,
+    model: Model,
+    params: Vec<Vec<f64>>,
+    live: Option<Sink>,
+}
+
+impl ReproducePlan {
+    /// The plan of `reproduce --preset P --seed S`; `live` streams the walks to a viewer
+    /// instead of recording them into unit files.
+    pub fn new(preset: Preset, seed: u64, live: Option<Sink>) -> Result<Self> {
+        let runs = OptimizerRuns::new("reproduce", preset, None, seed)?;
+        let mut units = runs.units().to_vec();
+        for (name, _) in TERRAINS {
+            units.push(UnitId::new(format!("walk-{name}"))?);
+        }
+        let params = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
+        Ok(ReproducePlan { runs, units, model: load_model(None)?, params, live })
+    }
+
+    /// The plan of a stored experiment (for `gaitlab merge`).
+    pub fn of(experiment: &Experiment) -> Result<Self> {
+        Self::new(experiment.preset.parse()?, experiment.seed, None)
+    }
+
+    /// The comparison half.
+    pub fn runs(&self) -> &OptimizerRuns {
+        &self.runs
+    }
+
+    /// Walks `terrain` with both contestants, recording into `sink`.
+    fn walk(&self, name: &str, sink: &Sink) -> Result<WalkOutcome> {
+        let terrain = load_terrain(Path::new(name))?;
+        let plan = plan_for(&terrain)?;
+        let mut rec = open_recording(sink, &format!("reproduce {name}"), &self.model, &terrain, &CONTESTANTS)?;
+        let (mut episodes, mut traces) = (Vec::new(), Vec::new());
+        for (&kind, x) in CONTESTANTS.iter().zip(&self.params) {
+            let mut trace = Trace::new(&self.model, RECORD_EVERY)?;
+            let config = EpisodeConfig::default();
+            let m = episode(&self.model, &terrain, &plan, kind, x, &config, 0, Some(&mut rec), true, Some(&mut trace))?;
+            episodes.push(m);
+            traces.push(trace);
+        }
+        rec.finish()?;
+        Ok(WalkOutcome { terrain: terrain.name, episodes, traces })
+    }
+}
+
+impl Plan for ReproducePlan {
+    type Outcome = ReproduceOutcome;
+    type Error = anyhow::Error;
+
+    fn experiment(&self) -> &Experiment {
+        self.runs.experiment()
+    }
+
+    fn units(&self) -> &[UnitId] {
+        &self.units
+    }
+
+    fn run(&self, unit: &UnitId, work: &mut Pending<'_>) -> Result<ReproduceOutcome> {
+        if self.runs.has(unit) {
+            return Ok(ReproduceOutcome::Run(self.runs.run(unit, work)?));
+        }
+        let name = unit.as_str().strip_prefix("walk-").with_context(|| format!("no unit `{unit}` in reproduce"))?;
+        let sink = self.live.clone().unwrap_or_else(|| Sink::File(work.artifact(RECORDING)));
+        Ok(ReproduceOutcome::Walk(self.walk(name, &sink)?))
+    }
+}
