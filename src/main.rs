@@ -18,12 +18,9 @@ struct Cli {
     command: Option<Command>,
 }
 
-/// Where a recording goes: a file, a spawned viewer, or a running viewer.
+/// A live viewer for the recordings: a spawned one or a running one.
 #[derive(Args, Clone, Default)]
-struct RecordArgs {
-    /// Write the Rerun recording to this `.rrd` file.
-    #[arg(long, conflicts_with_all = ["spawn", "connect"])]
-    out: Option<PathBuf>,
+struct LiveArgs {
     /// Start a Rerun viewer and stream to it.
     #[arg(long, conflicts_with = "connect")]
     spawn: bool,
@@ -32,15 +29,122 @@ struct RecordArgs {
     connect: Option<String>,
 }
 
-impl RecordArgs {
-    fn sink(self) -> Option<app::Sink> {
-        match (self.out, self.spawn, self.connect) {
+impl LiveArgs {
+    /// The sink: `file` if given, else the live viewer asked for, if any.
+    fn sink(self, file: Option<PathBuf>) -> Option<app::Sink> {
+        match (file, self.spawn, self.connect) {
             (Some(p), _, _) => Some(app::Sink::File(p)),
             (None, true, _) => Some(app::Sink::Spawn),
             (None, false, Some(url)) => Some(app::Sink::Connect((!url.is_empty()).then_some(url))),
             (None, false, None) => None,
         }
     }
+}
+
+/// Where a recording goes: a file, a spawned viewer, or a running viewer.
+#[derive(Args, Clone, Default)]
+struct RecordArgs {
+    /// Write the Rerun recording to this `.rrd` file.
+    #[arg(long, conflicts_with_all = ["spawn", "connect"])]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    live: LiveArgs,
+}
+
+impl RecordArgs {
+    fn sink(self) -> Option<app::Sink> {
+        self.live.sink(self.out)
+    }
+}
+
+/// `--shard` and `--resume` of the batch commands.
+#[derive(Args, Clone, Default)]
+struct BatchArgs {
+    /// Compute only shard I of N (0-based) of the units, one file each in OUT/units;
+    /// `gaitlab merge OUT` builds the outputs once every shard is done.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Skip the units already finished in OUT (after a kill, a timeout, a failed shard).
+    #[arg(long)]
+    resume: bool,
+}
+
+impl BatchArgs {
+    fn options(self) -> anyhow::Result<app::BatchOptions> {
+        Ok(app::BatchOptions { shard: self.shard.as_deref().map(str::parse).transpose()?, resume: self.resume })
+    }
+}
+
+/// The job array and merge job of `gaitlab slurm`.
+#[derive(Args, Clone)]
+struct SlurmArgs {
+    /// Tasks of the job array, one shard of the units each.
+    #[arg(long)]
+    array_size: usize,
+    /// Slurm partition (default: the cluster's default partition).
+    #[arg(long)]
+    partition: Option<String>,
+    /// Time limit per task, HH:MM:SS or D-HH:MM:SS (default: the partition's).
+    #[arg(long)]
+    time: Option<String>,
+    /// CPUs per task (its threads).
+    #[arg(long, default_value_t = 1)]
+    cpus_per_task: usize,
+    /// Output folder of the command, on a file system the nodes share (scripts in OUT/slurm).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Submit the jobs with sbatch instead of printing the command.
+    #[arg(long)]
+    submit: bool,
+}
+
+impl SlurmArgs {
+    fn options(self, job: app::SlurmJob, default_out: &str) -> app::SlurmOptions {
+        app::SlurmOptions {
+            job,
+            out: self.out.unwrap_or_else(|| default_out.into()),
+            array_size: self.array_size,
+            partition: self.partition,
+            time: self.time,
+            cpus_per_task: self.cpus_per_task,
+            submit: self.submit,
+        }
+    }
+}
+
+/// The commands `gaitlab slurm` can put on a cluster.
+#[derive(Subcommand)]
+enum SlurmCommand {
+    /// `gaitlab optimizers` as a job array.
+    Optimizers {
+        /// Size: quick (seconds), default (minutes) or paper (hours).
+        #[arg(long, default_value = "default")]
+        preset: String,
+        /// Runs per optimiser (overrides the preset).
+        #[arg(long)]
+        runs: Option<usize>,
+        /// First seed (run r uses seed + r).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[command(flatten)]
+        slurm: SlurmArgs,
+    },
+    /// `gaitlab reproduce` as a job array.
+    Reproduce {
+        /// Size of the optimiser comparison: quick, default or paper.
+        #[arg(long, default_value = "default")]
+        preset: String,
+        /// First optimiser seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[command(flatten)]
+        slurm: SlurmArgs,
+    },
+    /// Not available: `gaitlab evaluate` does not exist yet.
+    Evaluate {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<String>,
+    },
 }
 
 #[derive(Subcommand)]
@@ -119,7 +223,7 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Run the benchmark functions instead of training ANFFOPID.
-        #[arg(long)]
+        #[arg(long, conflicts_with_all = ["shard", "resume"])]
         benchmark: bool,
         /// Benchmark function (e.g. rastrigin, shifted-f9; default: F1-F13 plain and shifted).
         #[arg(long)]
@@ -133,9 +237,13 @@ enum Command {
         /// Benchmark iterations.
         #[arg(long, default_value_t = 500)]
         iterations: usize,
-        /// Where the convergence recording goes (default: OUT/optimizers.rrd).
+        /// Write the convergence recording to this `.rrd` file (default: OUT/optimizers.rrd).
+        #[arg(long, conflicts_with_all = ["spawn", "connect"])]
+        rrd: Option<PathBuf>,
         #[command(flatten)]
-        record: RecordArgs,
+        live: LiveArgs,
+        #[command(flatten)]
+        batch: BatchArgs,
     },
     /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
     Compare {
@@ -166,6 +274,23 @@ enum Command {
         /// Stream the recordings to a running Rerun viewer (default URL when none is given).
         #[arg(long, num_args = 0..=1, default_missing_value = "")]
         connect: Option<String>,
+        #[command(flatten)]
+        batch: BatchArgs,
+    },
+    /// Build the outputs of a sharded run from its unit files (DIR/units/*.json): the same
+    /// files the command writes in one process.
+    Merge {
+        /// The folder the shards wrote.
+        dir: PathBuf,
+        /// Where the outputs go (default: DIR).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Write (and with --submit, submit) a Slurm job array of a command's shards and a merge
+    /// job that runs when every shard has succeeded.
+    Slurm {
+        #[command(subcommand)]
+        command: SlurmCommand,
     },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
@@ -229,7 +354,9 @@ fn main() -> ExitCode {
             dim,
             population,
             iterations,
-            record,
+            rrd,
+            live,
+            batch,
         }) => {
             if benchmark {
                 app::benchmarks(&app::BenchmarkOptions {
@@ -241,9 +368,10 @@ fn main() -> ExitCode {
                     seed,
                 })
             } else {
-                let sink = record.sink();
+                let sink = live.sink(rrd);
                 preset.parse().and_then(|preset| {
-                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink }).map(drop)
+                    let batch = batch.options()?;
+                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink, batch }).map(drop)
                 })
             }
         }
@@ -251,12 +379,28 @@ fn main() -> ExitCode {
             let sink = record.sink().or_else(|| Some(app::Sink::File("recordings/compare.rrd".into())));
             app::compare(&app::CompareOptions { terrains: terrain, sink, metrics }).map(drop)
         }
-        Some(Command::Reproduce { preset, out, seed, spawn, connect }) => {
-            let live = RecordArgs { out: None, spawn, connect }.sink();
-            preset
-                .parse()
-                .and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed, live }).map(drop))
+        Some(Command::Reproduce { preset, out, seed, spawn, connect, batch }) => {
+            let live = LiveArgs { spawn, connect }.sink(None);
+            preset.parse().and_then(|preset| {
+                let batch = batch.options()?;
+                app::reproduce(&app::ReproduceOptions { preset, out, seed, live, batch }).map(drop)
+            })
         }
+        Some(Command::Merge { dir, out }) => app::merge(&app::MergeOptions { dir, out }),
+        Some(Command::Slurm { command }) => match command {
+            SlurmCommand::Optimizers { preset, runs, seed, slurm } => preset.parse().and_then(|preset| {
+                let job = app::SlurmJob::Optimizers { preset, runs, seed };
+                app::slurm(&slurm.options(job, "recordings/optimizers")).map(drop)
+            }),
+            SlurmCommand::Reproduce { preset, seed, slurm } => preset.parse().and_then(|preset| {
+                let job = app::SlurmJob::Reproduce { preset, seed };
+                app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
+            }),
+            SlurmCommand::Evaluate { .. } => Err(anyhow::anyhow!(
+                "`gaitlab evaluate` does not exist yet (issue 11), so there is nothing to put on Slurm; \
+                 `gaitlab slurm` takes optimizers or reproduce"
+            )),
+        },
         Some(Command::Bench { json }) => app::bench(json),
     };
     match result {
@@ -265,5 +409,17 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    /// clap's own consistency checks (unique names, valid conflicts and requirements), which
+    /// otherwise only run, as a panic, when a debug build parses that subcommand.
+    #[test]
+    fn the_command_line_passes_claps_debug_checks() {
+        super::Cli::command().debug_assert();
     }
 }
