@@ -150,3 +150,112 @@ fn an_absent_viewer_fails_before_any_work() {
     let (ok, out, err) = gaitlab(&["reproduce", "--preset", "quick", "--out", dir, "--connect", &url]);
     assert!(!ok && err.contains("cannot reach a Rerun viewer") && out.is_empty(), "{out}{err}");
 }
+
+/// A unit file of `optimizers --preset PRESET --seed 1` (2 runs) as the batch layer writes it.
+fn unit_json(unit: &str, preset: &str, best_cost: f64) -> String {
+    format!(
+        r#"{{"format": "gaitlab-unit-1", "unit": "{unit}",
+  "experiment": {{"command": "optimizers", "preset": "{preset}", "seed": 1, "settings": {{"runs": 2}}}},
+  "provenance": {{"code_version": "gaitlab 0.1.0", "threads": 1, "shard": "0/1", "host": "h", "started_unix_s": 0.0, "seconds": 1.0}},
+  "artifacts": {{}}, "outcome": {{"best_cost": {best_cost}}}}}"#
+    )
+}
+
+/// A folder `name` holding `files` (name, text) in its `units/`, and nothing else.
+fn unit_folder(name: &str, files: &[(&str, String)]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gaitlab-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("units")).unwrap();
+    for (f, text) in files {
+        std::fs::write(dir.join("units").join(f), text).unwrap();
+    }
+    dir
+}
+
+/// Every file under `dir` with its bytes: to show that a refusal wrote nothing.
+fn snapshot(dir: &std::path::Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut all = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                all.push((p.clone(), std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    all.sort();
+    all
+}
+
+#[test]
+fn bad_shards_are_refused_before_anything_is_written() {
+    let out = std::env::temp_dir().join(format!("gaitlab-cli-shard-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    for (shard, why) in [("4/4", "less than N"), ("5/2", "less than N"), ("1/0", "at least 1"), ("x/2", "whole numbers"), ("3", "no `/`")] {
+        fails_with(&["optimizers", "--preset", "quick", "--out", o, "--shard", shard], &["--shard", shard, why]);
+        fails_with(&["reproduce", "--preset", "quick", "--out", o, "--shard", shard], &["--shard", shard, why]);
+    }
+    assert!(!out.exists(), "a refused --shard created {o}");
+    fails_with(&["optimizers", "--benchmark", "--shard", "0/2"], &["--shard"]);
+}
+
+#[test]
+fn merge_refuses_empty_foreign_and_inconsistent_folders_and_writes_nothing() {
+    fails_with(&["merge", "/no/such/folder"], &["/no/such/folder"]);
+    let empty = unit_folder("empty", &[]);
+    fails_with(&["merge", empty.to_str().unwrap()], &["holds no gaitlab unit files"]);
+    let foreign = unit_folder("foreign", &[("notes.json", "{\"title\": \"my notes\"}".into())]);
+    fails_with(&["merge", foreign.to_str().unwrap()], &["notes.json", "is not a gaitlab unit file"]);
+    let units = [("run-isma-000.shard-0-of-4.json", unit_json("run-isma-000", "quick", 1.5))];
+    let missing = unit_folder("missing", &units);
+    fails_with(&["merge", missing.to_str().unwrap()], &["lacks 9 of 10 units", "run-isma-001, run-sma-000"]);
+    let mut mixed = units.to_vec();
+    mixed.push(("run-sma-000.shard-1-of-4.json", unit_json("run-sma-000", "default", 1.5)));
+    let mixed = unit_folder("mixed", &mixed);
+    fails_with(&["merge", mixed.to_str().unwrap()], &["mixes units of two experiments", "--preset quick", "--preset default"]);
+    let mut twice = units.to_vec();
+    twice.push(("run-isma-000.shard-0-of-2.json", unit_json("run-isma-000", "quick", 1.25)));
+    let twice = unit_folder("twice", &twice);
+    std::fs::write(twice.join("report.json"), "earlier results").unwrap();
+    let before = snapshot(&twice);
+    fails_with(&["merge", twice.to_str().unwrap()], &["unit `run-isma-000` has two files that disagree"]);
+    assert_eq!(snapshot(&twice), before, "a refused merge changed the folder");
+}
+
+#[test]
+fn resume_refuses_a_folder_of_another_preset_and_writes_nothing() {
+    let units = [("run-isma-000.shard-0-of-1.json", unit_json("run-isma-000", "default", 1.5))];
+    let dir = unit_folder("resume", &units);
+    std::fs::write(dir.join("report.json"), "earlier results").unwrap();
+    let before = snapshot(&dir);
+    let d = dir.to_str().unwrap();
+    fails_with(&["optimizers", "--preset", "quick", "--out", d, "--resume"], &["holds units of", "--preset default", "not of"]);
+    fails_with(&["optimizers", "--preset", "default", "--runs", "3", "--out", d, "--resume"], &["runs=2", "runs=3"]);
+    fails_with(&["reproduce", "--preset", "quick", "--out", d, "--resume"], &["holds units of"]);
+    assert_eq!(snapshot(&dir), before, "a refused --resume changed the folder");
+}
+
+#[test]
+fn bad_slurm_jobs_are_refused_before_any_script_is_written() {
+    let out = std::env::temp_dir().join(format!("gaitlab-cli-slurm-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let job = |extra: &[&'static str]| {
+        let mut args = vec!["slurm", "optimizers", "--preset", "quick", "--out", o];
+        args.extend_from_slice(extra);
+        args
+    };
+    fails_with(&["slurm", "train", "--array-size", "4"], &["train"]);
+    fails_with(&["slurm", "evaluate", "--preset", "quick", "--array-size", "4"], &["evaluate", "does not exist yet"]);
+    fails_with(&job(&["--array-size", "0"]), &["--array-size must be at least 1"]);
+    fails_with(&job(&["--array-size", "11"]), &["--array-size 11", "10 units"]);
+    fails_with(&job(&[]), &["--array-size"]);
+    for time in ["1h", "1:00", "00:61:00", "00:00:00", "x-01:00:00"] {
+        fails_with(&job(&["--array-size", "4", "--time", time]), &["--time", time]);
+    }
+    fails_with(&job(&["--array-size", "4", "--partition", "a b"]), &["--partition"]);
+    fails_with(&job(&["--array-size", "4", "--cpus-per-task", "0"]), &["--cpus-per-task"]);
+    assert!(!out.join("slurm").exists(), "a refused job wrote scripts");
+}

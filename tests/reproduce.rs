@@ -1,9 +1,11 @@
 //! `gaitlab reproduce --preset quick` end to end: every figure is a real PNG, the report names
 //! every figure and every claim, and the metrics parse.
 
+mod common;
+
 use std::path::PathBuf;
 
-use gaitlab::app::{reproduce, Preset, ReproduceOptions};
+use gaitlab::app::{merge, reproduce, BatchOptions, MergeOptions, Preset, ReproduceOptions};
 
 const FIGURES: [&str; 10] = [
     "fig07_convergence.png",
@@ -58,5 +60,17 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
     for t in ["flat", "stairs-up", "stairs-down"] {
         assert!(out.join(format!("{t}.rrd")).is_file(), "{t}.rrd missing");
     }
-    std::fs::remove_dir_all(&out).ok();
+
+    // Two shards (13 units: 10 optimiser runs, 3 walks) and a merge write the same files.
+    let (shards, merged) = (out_dir(), out_dir());
+    for index in 0..2 {
+        let batch = BatchOptions { shard: Some(format!("{index}/2").parse().unwrap()), resume: false };
+        let o = ReproduceOptions { out: shards.clone(), batch, ..options.clone() };
+        assert!(reproduce(&o).unwrap().is_none(), "a shard returned the outputs");
+    }
+    merge(&MergeOptions { dir: shards.clone(), out: Some(merged.clone()) }).unwrap();
+    common::assert_same_outputs(&out, &merged);
+    for d in [out, shards, merged] {
+        std::fs::remove_dir_all(d).ok();
+    }
 }

@@ -13,7 +13,7 @@ use super::optimizers::Preset;
 use super::output::check_writable_dir;
 use super::reproduce_units::ReproducePlan;
 use super::units::CODE_VERSION;
-use crate::batch::{Plan, Store};
+use crate::batch::{Experiment, Plan, Store};
 
 /// The command a job array runs.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -87,32 +87,38 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             bail!("--partition `{p}`: expected a partition name (letters, digits, `_-.,`)");
         }
     }
-    let (name, args, units, experiment, run_seconds) = match o.job {
+    // Every check before any work or file: the array size against the units, and the folder
+    // (the tasks would refuse one of another experiment; say so now, not in N log files).
+    let check = |units: usize, experiment: &Experiment| -> Result<PathBuf> {
+        if o.array_size > units {
+            bail!("--array-size {} exceeds the {units} units of `{experiment}`: use at most {units} tasks", o.array_size);
+        }
+        check_writable_dir(&o.out)?;
+        let out = std::path::absolute(&o.out).with_context(|| format!("cannot resolve `{}`", o.out.display()))?;
+        Store::create(&out)?.finished(experiment, CODE_VERSION)?;
+        Ok(out)
+    };
+    let (name, args, units, experiment, out, run_seconds) = match o.job {
         SlurmJob::Optimizers { preset, runs, seed } => {
             let plan = OptimizerRuns::new("optimizers", preset, runs, seed)?;
+            let out = check(plan.units().len(), plan.experiment())?;
             let mut args = vec!["optimizers".to_owned(), "--preset".into(), preset.name().into()];
             if let Some(r) = runs {
                 args.extend(["--runs".into(), r.to_string()]);
             }
             args.extend(["--seed".into(), seed.to_string()]);
             let seconds = plan.evaluations_per_run() as f64 * plan.seconds_per_evaluation();
-            ("optimizers", args, plan.units().len(), plan.experiment().clone(), seconds)
+            ("optimizers", args, plan.units().len(), plan.experiment().clone(), out, seconds)
         }
         SlurmJob::Reproduce { preset, seed } => {
             let plan = ReproducePlan::new(preset, seed, None)?;
+            let out = check(plan.units().len(), plan.experiment())?;
             let args = vec!["reproduce".to_owned(), "--preset".into(), preset.name().into(), "--seed".into(), seed.to_string()];
             let runs = plan.runs();
             let seconds = runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation();
-            ("reproduce", args, plan.units().len(), plan.experiment().clone(), seconds)
+            ("reproduce", args, plan.units().len(), plan.experiment().clone(), out, seconds)
         }
     };
-    if o.array_size > units {
-        bail!("--array-size {} exceeds the {units} units of `{experiment}`: use at most {units} tasks", o.array_size);
-    }
-    check_writable_dir(&o.out)?;
-    let out = std::path::absolute(&o.out).with_context(|| format!("cannot resolve `{}`", o.out.display()))?;
-    // The tasks would refuse a folder of another experiment; say so now, not in N log files.
-    Store::create(&out)?.finished(&experiment, CODE_VERSION)?;
     let exe = std::env::current_exe().context("cannot find the gaitlab binary to run on the nodes")?;
 
     let dir = out.join("slurm");

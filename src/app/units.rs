@@ -38,11 +38,10 @@ pub fn run_units<P: Plan>(
         let of_shard = o.shard.map_or(String::new(), |s| format!(" of shard {s}"));
         let resumed = if skipped > 0 { format!(" ({skipped} finished ones skipped)") } else { String::new() };
         let threads = rayon::current_num_threads();
-        pb.println(format!(
-            "{} units{of_shard} to compute{resumed}, about {:.0} s on {threads} threads",
-            todo.len(),
-            seconds(todo)
-        ));
+        // `suspend`, not `println`: a hidden bar (no terminal, as in a batch job) prints nothing.
+        pb.suspend(|| {
+            println!("{} units{of_shard} to compute{resumed}, about {:.0} s on {threads} threads", todo.len(), seconds(todo))
+        });
         pb.set_length(todo.len() as u64);
     };
     let on_unit = |unit: &UnitId, k: usize| {

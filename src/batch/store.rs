@@ -190,6 +190,11 @@ impl Store {
             }
             by_unit.entry(&h.unit).or_default().push(&h.path);
         }
+        // Disagreeing duplicates first: they mean a unit is not a function of its inputs, which
+        // is worse news than units not computed yet.
+        for (unit, files) in by_unit.iter().filter(|(_, f)| f.len() > 1) {
+            agree(unit, files)?;
+        }
         let missing: Vec<&UnitId> = units.iter().filter(|u| !by_unit.contains_key(u)).collect();
         if !missing.is_empty() {
             const SHOWN: usize = 8;
@@ -208,18 +213,9 @@ impl Store {
         units.iter().map(|u| self.read_unit(u, &by_unit[u])).collect()
     }
 
-    /// Reads the files of one unit, checking that they agree, and keeps the first.
+    /// Reads the first file of a unit (its duplicates agree with it).
     fn read_unit<T: DeserializeOwned>(&self, unit: &UnitId, files: &[&Path]) -> Result<Finished<T>, BatchError> {
-        let read = |p: &Path| -> Result<UnitFile<serde_json::Value>, BatchError> {
-            let text = fs::read_to_string(p).map_err(BatchError::io("cannot read", p))?;
-            serde_json::from_str(&text).map_err(|e| BatchError::NotAUnit { path: p.to_owned(), message: e.to_string() })
-        };
-        let first = read(files[0])?;
-        for other in &files[1..] {
-            if read(other)?.outcome != first.outcome {
-                return Err(BatchError::Disagree { unit: unit.to_string(), a: files[0].to_owned(), b: other.to_path_buf() });
-            }
-        }
+        let first = read_any(files[0])?;
         let outcome = serde_json::from_value(first.outcome)
             .map_err(|e| BatchError::NotAUnit { path: files[0].to_owned(), message: format!("its outcome: {e}") })?;
         let mut artifacts = BTreeMap::new();
@@ -232,6 +228,23 @@ impl Store {
         }
         Ok(Finished { unit: unit.clone(), provenance: first.provenance, artifacts, outcome })
     }
+}
+
+/// A unit file with its outcome as JSON.
+fn read_any(path: &Path) -> Result<UnitFile<serde_json::Value>, BatchError> {
+    let text = fs::read_to_string(path).map_err(BatchError::io("cannot read", path))?;
+    serde_json::from_str(&text).map_err(|e| BatchError::NotAUnit { path: path.to_owned(), message: e.to_string() })
+}
+
+/// Checks that the files of one unit hold the same outcome.
+fn agree(unit: &UnitId, files: &[&Path]) -> Result<(), BatchError> {
+    let first = read_any(files[0])?.outcome;
+    for other in &files[1..] {
+        if read_any(other)?.outcome != first {
+            return Err(BatchError::Disagree { unit: unit.to_string(), a: files[0].to_owned(), b: other.to_path_buf() });
+        }
+    }
+    Ok(())
 }
 
 /// Reads a unit file's header and checks that its name is its unit's.
