@@ -172,9 +172,10 @@ enum Command {
         /// Simulated time in seconds (default: the whole walk).
         #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
-        /// Seed of the initial-pose perturbation (0 = none).
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
+        /// Perturb the initial pose with this seed (every seed perturbs; default: the plan's
+        /// exact pose).
+        #[arg(long)]
+        seed: Option<u64>,
         /// Write the episode metrics as JSON to this file.
         #[arg(long)]
         metrics: Option<PathBuf>,
@@ -222,20 +223,20 @@ enum Command {
         /// First seed (run r uses seed + r).
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Run the benchmark functions instead of training ANFFOPID.
-        #[arg(long, conflicts_with_all = ["shard", "resume"])]
+        /// Run the benchmark functions instead of training ANFFOPID (writes no files).
+        #[arg(long, conflicts_with_all = ["preset", "out", "rrd", "spawn", "connect", "shard", "resume"])]
         benchmark: bool,
         /// Benchmark function (e.g. rastrigin, shifted-f9; default: F1-F13 plain and shifted).
-        #[arg(long)]
+        #[arg(long, requires = "benchmark")]
         function: Option<String>,
         /// Benchmark dimension.
-        #[arg(long, default_value_t = 30)]
+        #[arg(long, default_value_t = 30, requires = "benchmark")]
         dim: usize,
         /// Benchmark population.
-        #[arg(long, default_value_t = 30)]
+        #[arg(long, default_value_t = 30, requires = "benchmark")]
         population: usize,
         /// Benchmark iterations.
-        #[arg(long, default_value_t = 500)]
+        #[arg(long, default_value_t = 500, requires = "benchmark")]
         iterations: usize,
         /// Write the convergence recording to this `.rrd` file (default: OUT/optimizers.rrd).
         #[arg(long, conflicts_with_all = ["spawn", "connect"])]
@@ -268,12 +269,9 @@ enum Command {
         /// First optimiser seed (run r uses seed + r).
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Start a Rerun viewer and stream the recordings to it instead of writing them.
-        #[arg(long, conflicts_with = "connect")]
-        spawn: bool,
-        /// Stream the recordings to a running Rerun viewer (default URL when none is given).
-        #[arg(long, num_args = 0..=1, default_missing_value = "")]
-        connect: Option<String>,
+        /// Stream the recordings to a viewer instead of writing them.
+        #[command(flatten)]
+        live: LiveArgs,
         #[command(flatten)]
         batch: BatchArgs,
     },
@@ -311,9 +309,16 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => e.exit(), // --help, --version
         Err(e) => {
-            // One line, like every other gaitlab error; `--help` has the usage.
+            // One line, like every other gaitlab error (clap's own lines up to its usage, joined,
+            // so that e.g. a missing argument's name stays); `--help` has the usage.
             let text = e.render().to_string();
-            eprintln!("{} (see `gaitlab --help`)", text.lines().next().unwrap_or("error: invalid arguments"));
+            let line: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:"))
+                .filter(|l| !l.is_empty() && !l.starts_with("tip:") && !l.starts_with("For more information"))
+                .collect();
+            eprintln!("{} (see `gaitlab --help`)", line.join(" "));
             return ExitCode::from(2);
         }
     };
@@ -376,11 +381,11 @@ fn main() -> ExitCode {
             }
         }
         Some(Command::Compare { terrain, metrics, record }) => {
-            let sink = record.sink().or_else(|| Some(app::Sink::File("recordings/compare.rrd".into())));
+            let sink = record.sink().or_else(|| Some(app::Sink::File(app::compare::DEFAULT_RECORDING.into())));
             app::compare(&app::CompareOptions { terrains: terrain, sink, metrics }).map(drop)
         }
-        Some(Command::Reproduce { preset, out, seed, spawn, connect, batch }) => {
-            let live = LiveArgs { spawn, connect }.sink(None);
+        Some(Command::Reproduce { preset, out, seed, live, batch }) => {
+            let live = live.sink(None);
             preset.parse().and_then(|preset| {
                 let batch = batch.options()?;
                 app::reproduce(&app::ReproduceOptions { preset, out, seed, live, batch }).map(drop)
@@ -405,8 +410,12 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is::<app::Interrupted>() => {
+            eprintln!("{e}");
+            ExitCode::from(app::INTERRUPTED_EXIT)
+        }
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", app::error_line(&e));
             ExitCode::FAILURE
         }
     }

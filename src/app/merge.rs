@@ -10,7 +10,7 @@ use super::optimizers;
 use super::output::check_writable_dir;
 use super::reproduce::assemble;
 use super::reproduce_units::ReproducePlan;
-use super::units::CODE_VERSION;
+use super::train::CODE_VERSION;
 use crate::batch::{collect, experiment_of, Plan, Store};
 use crate::train::RunOutcome;
 

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 
+use super::interrupt::{interrupted, Interrupted};
 use super::optimizers::{Preset, PresetSpec};
 use super::train::Walks;
 use crate::batch::{Experiment, Pending, Plan, UnitId};
@@ -111,6 +112,12 @@ impl Plan for OptimizerRuns {
         let k = self.units.iter().position(|u| u == unit).with_context(|| format!("no optimiser run `{unit}`"))?;
         let (kind, r) = self.runs[k];
         let cost = self.walks.cost(TRAINED, self.spec.duration);
-        Ok(optimizer_run(&cost, kind, self.spec.budget, self.experiment.seed, r)?)
+        match optimizer_run(&cost, kind, self.spec.budget, self.experiment.seed, r, &interrupted)? {
+            Some(outcome) => Ok(outcome),
+            None => match cost.failure() {
+                Some(e) => bail!("the optimiser comparison stopped: {e}"),
+                None => Err(Interrupted(format!("optimiser run `{unit}` cut short")).into()),
+            },
+        }
     }
 }

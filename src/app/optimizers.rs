@@ -10,8 +10,8 @@ use anyhow::{bail, Context, Result};
 use super::optimizer_runs::OptimizerRuns;
 use super::output::{check_writable_dir, write_json};
 use super::train::budget;
-use super::units::{run_units, BatchOptions};
-use crate::batch::UnitId;
+use super::units::{run_units, BatchOptions, Ran};
+use crate::batch::{Finished, UnitId};
 use crate::optim::benchmark::{benchmark_report, Benchmark, TestFunction};
 use crate::optim::{Budget, OptimizerKind};
 use crate::record::{Recorder, Sink};
@@ -110,6 +110,10 @@ pub struct OptimizersOptions {
 
 /// Runs the comparison (one unit file per optimiser run in `OUT/units`) and writes its files;
 /// returns the report. With `--shard`, runs that shard's units only and returns `None`.
+///
+/// Ctrl-C stops it after the run in flight, which is lost: the runs finished so far are kept
+/// as unit files and written as outputs (the report says `interrupted`; `--resume` continues),
+/// and it fails with [`super::Interrupted`].
 pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
     check_writable_dir(&o.out)?;
     if let Some(sink) = &o.sink {
@@ -126,11 +130,15 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
     );
     let threads = rayon::current_num_threads() as f64;
     let seconds = |todo: &[&UnitId]| (todo.len() * plan.evaluations_per_run()) as f64 * plan.seconds_per_evaluation() / threads;
-    let Some(finished) = run_units(&plan, &o.out, o.batch, "optimizers", &seconds)? else {
-        return Ok(None);
-    };
-    let outcomes: Vec<RunOutcome> = finished.into_iter().map(|f| f.outcome).collect();
-    assemble(&plan, &outcomes, &o.out, o.sink.clone()).map(Some)
+    let outcomes = |finished: Vec<Finished<RunOutcome>>| finished.into_iter().map(|f| f.outcome).collect::<Vec<_>>();
+    match run_units(&plan, &o.out, o.batch, "optimizers", &seconds)? {
+        Ran::Complete(finished) => assemble(&plan, &outcomes(finished), &o.out, o.sink.clone()).map(Some),
+        Ran::Interrupted(finished, e) => {
+            assemble(&plan, &outcomes(finished), &o.out, o.sink.clone())?;
+            Err(e.into())
+        }
+        Ran::Shard => Ok(None),
+    }
 }
 
 /// Writes the comparison's outputs into `out` from the outcomes of its units and prints it:

@@ -10,12 +10,13 @@ use serde::Serialize;
 
 use super::compare::CONTESTANTS;
 use super::inputs::{load_terrain, TERRAINS};
+use super::interrupt::Interrupted;
 use super::optimizers::{self, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
 use super::progress::bar;
 use super::reproduce_units::{ReproduceOutcome, ReproducePlan, RECORDING};
 use super::simulate::{plan_for, root_of};
-use super::units::{run_units, BatchOptions};
+use super::units::{run_units, BatchOptions, Ran};
 use crate::batch::{Finished, Plan, UnitId};
 use crate::optim::stats::{median, rank_sum_test};
 use crate::plot::figures::{self, Run, Walk};
@@ -91,6 +92,10 @@ enum View {
 /// `gaitlab reproduce`: runs everything (one unit file per optimiser run and per terrain in
 /// `out/units`), writes `out`, returns what was found. With `--shard`, runs that shard's units
 /// only and returns `None`.
+///
+/// Ctrl-C stops it after the unit in flight, which is lost: the finished units stay in
+/// `out/units`, `report.md` says the run was interrupted (no claim checked, no figure drawn),
+/// and it fails with [`Interrupted`].
 pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     check_writable_dir(&o.out)?;
     let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
@@ -108,10 +113,11 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     let per_run = runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation() / rayon::current_num_threads() as f64;
     // The walks take seconds; the estimate counts the optimiser runs.
     let seconds = |todo: &[&UnitId]| todo.iter().filter(|u| runs.has(u)).count() as f64 * per_run;
-    let Some(finished) = run_units(&plan, &o.out, o.batch, "reproduce", &seconds)? else {
-        return Ok(None);
-    };
-    assemble(&plan, finished, &o.out, live.as_ref()).map(Some)
+    match run_units(&plan, &o.out, o.batch, "reproduce", &seconds)? {
+        Ran::Complete(finished) => assemble(&plan, finished, &o.out, live.as_ref()).map(Some),
+        Ran::Interrupted(finished, e) => Err(interrupted_report(&o.out, e, finished.len(), plan.units().len())),
+        Ran::Shard => Ok(None),
+    }
 }
 
 /// Writes every output of `reproduce` into `out` from its finished units (canonical order): the
@@ -155,6 +161,20 @@ pub fn assemble(
     let files = list_files(out)?;
     print_summary(out, &claims, &files, seconds);
     Ok(ReproduceSummary { out: out.to_owned(), files, claims, episodes, seconds })
+}
+
+/// Writes a `report.md` into `dir` saying that the run was interrupted (Ctrl-C) with `done` of
+/// `total` units finished and that no claim was checked; returns `e`.
+fn interrupted_report(dir: &Path, e: Interrupted, done: usize, total: usize) -> anyhow::Error {
+    let text = format!(
+        "# gaitlab reproduce — INTERRUPTED\n\nThis run was interrupted (Ctrl-C) with {done} of its {total} units \
+         finished (in `units/`; the same command with `--resume` continues from them). No claim was checked and \
+         no figure drawn.\n"
+    );
+    match write_file(&dir.join("report.md"), &text) {
+        Ok(()) => e.into(),
+        Err(w) => w.context(e.to_string()),
+    }
 }
 
 /// Writes Figs. 7–16 into `dir`.
@@ -431,7 +451,8 @@ mod tests {
         let header = MetricsHeader {
             controller: controller.into(),
             terrain: terrain.into(),
-            seed: 0,
+            seed: None,
+            interrupted: false,
             dt: 1e-3,
             fall_reason: None,
             diverged: false,

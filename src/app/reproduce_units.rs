@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::compare::CONTESTANTS;
 use super::inputs::{controller_params, load_model, load_terrain, TERRAINS};
+use super::interrupt::Interrupted;
 use super::optimizer_runs::OptimizerRuns;
 use super::optimizers::Preset;
 use super::simulate::{episode, open_recording, plan_for, RECORD_EVERY};
@@ -83,9 +84,14 @@ impl ReproducePlan {
         for (&kind, x) in CONTESTANTS.iter().zip(&self.params) {
             let mut trace = Trace::new(&self.model, RECORD_EVERY)?;
             let config = EpisodeConfig::default();
-            let m = episode(&self.model, &terrain, &plan, kind, x, &config, 0, Some(&mut rec), true, Some(&mut trace))?;
+            let m = episode(&self.model, &terrain, &plan, kind, x, &config, None, Some(&mut rec), true, Some(&mut trace))?;
+            let cut = m.interrupted;
             episodes.push(m);
             traces.push(trace);
+            if cut {
+                rec.finish()?;
+                return Err(Interrupted(format!("the walks on `{name}` cut short")).into());
+            }
         }
         rec.finish()?;
         Ok(WalkOutcome { terrain: terrain.name, episodes, traces })

@@ -12,7 +12,7 @@ use super::optimizer_runs::OptimizerRuns;
 use super::optimizers::Preset;
 use super::output::check_writable_dir;
 use super::reproduce_units::ReproducePlan;
-use super::units::CODE_VERSION;
+use super::train::CODE_VERSION;
 use crate::batch::{Experiment, Plan, Store};
 
 /// The command a job array runs.

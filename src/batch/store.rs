@@ -147,8 +147,29 @@ impl Store {
         experiment: &Experiment,
         units: &[UnitId],
     ) -> Result<Vec<Finished<T>>, BatchError> {
+        self.read_back(experiment, units, true)
+    }
+
+    /// The units of `units` that are finished, in canonical order, after the checks of
+    /// [`Store::collect`] but the one for missing units: what an interrupted run has.
+    pub fn collect_finished<T: DeserializeOwned>(
+        &self,
+        experiment: &Experiment,
+        units: &[UnitId],
+    ) -> Result<Vec<Finished<T>>, BatchError> {
+        self.read_back(experiment, units, false)
+    }
+
+    fn read_back<T: DeserializeOwned>(
+        &self,
+        experiment: &Experiment,
+        units: &[UnitId],
+        complete: bool,
+    ) -> Result<Vec<Finished<T>>, BatchError> {
         let headers = self.scan()?;
-        let first = headers.first().ok_or_else(|| BatchError::NoUnits { dir: self.dir.clone() })?;
+        let Some(first) = headers.first() else {
+            return if complete { Err(BatchError::NoUnits { dir: self.dir.clone() }) } else { Ok(Vec::new()) };
+        };
         for h in &headers {
             if h.experiment != first.experiment {
                 return Err(BatchError::MixedExperiments {
@@ -196,7 +217,7 @@ impl Store {
             agree(unit, files)?;
         }
         let missing: Vec<&UnitId> = units.iter().filter(|u| !by_unit.contains_key(u)).collect();
-        if !missing.is_empty() {
+        if complete && !missing.is_empty() {
             const SHOWN: usize = 8;
             let mut names = missing.iter().take(SHOWN).map(|u| u.as_str()).collect::<Vec<_>>().join(", ");
             if missing.len() > SHOWN {
@@ -210,7 +231,7 @@ impl Store {
                 names,
             });
         }
-        units.iter().map(|u| self.read_unit(u, &by_unit[u])).collect()
+        units.iter().filter_map(|u| by_unit.get(u).map(|files| self.read_unit(u, files))).collect()
     }
 
     /// Reads the first file of a unit (its duplicates agree with it).

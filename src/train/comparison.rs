@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cost::TrainingCost;
 use crate::optim::stats::{mean, median, rank_sum_test, std_dev};
-use crate::optim::{run, Bounds, Budget, OptimError, OptimizerKind};
+use crate::optim::{run_until, Bounds, Budget, OptimError, OptimizerKind, Stop};
 
 /// One optimiser's results over all runs.
 #[derive(Clone, Debug, Serialize)]
@@ -74,6 +74,9 @@ pub struct ComparisonReport {
     pub best_by_median: String,
     /// Plain-language verdict on the paper's claim that ISMA beats the others.
     pub verdict: String,
+    /// Whether the comparison was stopped early: then the summaries hold the runs completed
+    /// before (the run in flight is left out), and later optimisers are missing.
+    pub interrupted: bool,
 }
 
 /// Per-iteration statistic across runs.
@@ -106,22 +109,29 @@ pub struct RunOutcome {
     pub falls: usize,
 }
 
-/// Run `r` of optimiser `kind` on `cost` with the comparison's `budget` and first `seed`.
+/// Run `r` of optimiser `kind` on `cost` with the comparison's `budget` and first `seed`;
+/// `None` if `stop` (Ctrl-C) or a systemic error of the cost ([`TrainingCost::failed`]) ended
+/// it early: a cut run is no result.
 pub fn optimizer_run(
     cost: &TrainingCost,
     kind: OptimizerKind,
     budget: Budget,
     seed: u64,
     r: usize,
-) -> Result<RunOutcome, OptimError> {
+    stop: &Stop,
+) -> Result<Option<RunOutcome>, OptimError> {
     let b = cost.kind.bounds();
     let bounds = Bounds::new(b.lower, b.upper)?;
     let objective = |x: &[f64]| cost.cost(x);
-    let res = run(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None)?;
+    let stop = || stop() || cost.failed();
+    let res = run_until(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None, &stop)?;
+    if res.stopped {
+        return Ok(None);
+    }
     // A best point that cannot be simulated (never seen: it was evaluated) shows as NaN.
     let episodes = cost.episodes(&res.best_x).unwrap_or_default();
     let n = episodes.len() as f64;
-    Ok(RunOutcome {
+    Ok(Some(RunOutcome {
         optimizer: kind,
         run: r,
         best_cost: res.best_cost,
@@ -129,10 +139,12 @@ pub fn optimizer_run(
         best_x: res.best_x,
         torque: episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n,
         falls: episodes.iter().filter(|m| m.fell).count(),
-    })
+    }))
 }
 
-/// Runs the comparison in this process. `progress(optimizer, run)` is called as each run starts.
+/// Runs the comparison in this process. `progress(optimizer, run)` is called as each run
+/// starts. Once `stop` (Ctrl-C) or a systemic error of the cost says stop, the run in flight
+/// ends after its iteration and nothing more runs: the report is `interrupted`.
 pub fn compare_optimizers(
     cost: &TrainingCost,
     optimizers: &[OptimizerKind],
@@ -140,20 +152,25 @@ pub fn compare_optimizers(
     runs: usize,
     seed: u64,
     progress: &(dyn Fn(OptimizerKind, usize) + Sync),
+    stop: &Stop,
 ) -> Result<ComparisonReport, OptimError> {
     let mut outcomes = Vec::new();
-    for &kind in optimizers {
+    'all: for &kind in optimizers {
         for r in 0..runs {
             progress(kind, r);
-            outcomes.push(optimizer_run(cost, kind, budget, seed, r)?);
+            match optimizer_run(cost, kind, budget, seed, r, stop)? {
+                Some(o) => outcomes.push(o),
+                None => break 'all,
+            }
         }
     }
     summarise(cost.kind.name(), optimizers, budget, runs, seed, &outcomes)
 }
 
-/// The comparison from its runs (in any order; the batch layer checks that each optimiser has
-/// runs `0..runs`): statistics per optimiser, in the order of `optimizers`, and the rank-sum
-/// test of every pair.
+/// The comparison from its runs, in any order: statistics per optimiser, in the order of
+/// `optimizers`, and the rank-sum test of every pair. With fewer than `runs` runs of every
+/// optimiser (a stopped comparison) the report is `interrupted`: it counts the runs it has, and
+/// an optimiser without runs is left out.
 pub fn summarise(
     controller: &str,
     optimizers: &[OptimizerKind],
@@ -165,6 +182,9 @@ pub fn summarise(
     let mut summaries = Vec::new();
     for &kind in optimizers {
         let mut mine: Vec<&RunOutcome> = outcomes.iter().filter(|o| o.optimizer == kind).collect();
+        if mine.is_empty() {
+            continue;
+        }
         mine.sort_by_key(|o| o.run);
         let best_costs: Vec<f64> = mine.iter().map(|o| o.best_cost).collect();
         let curves: Vec<Vec<f64>> = mine.iter().map(|o| o.best_per_iteration.clone()).collect();
@@ -172,7 +192,7 @@ pub fn summarise(
             optimizer: kind.name().to_string(),
             mean: mean(&best_costs),
             median: median(&best_costs),
-            std: if runs > 1 { std_dev(&best_costs) } else { 0.0 },
+            std: if best_costs.len() > 1 { std_dev(&best_costs) } else { 0.0 },
             best: best_costs.iter().copied().fold(f64::INFINITY, f64::min),
             worst: best_costs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             mean_curve: across(&curves, mean),
@@ -183,6 +203,7 @@ pub fn summarise(
             best_x: mine.iter().map(|o| o.best_x.clone()).collect(),
         });
     }
+    let interrupted = outcomes.len() < optimizers.len() * runs;
     let mut rank_sum = Vec::new();
     for (i, a) in summaries.iter().enumerate() {
         for b in &summaries[i + 1..] {
@@ -198,7 +219,10 @@ pub fn summarise(
     }
     let best_by_median =
         summaries.iter().min_by(|a, b| a.median.total_cmp(&b.median)).map(|s| s.optimizer.clone()).unwrap_or_default();
-    let verdict = verdict(&summaries, &rank_sum, &best_by_median);
+    let mut verdict = verdict(&summaries, &rank_sum, &best_by_median);
+    if interrupted {
+        verdict = format!("INTERRUPTED: only the runs completed before the stop are counted. {verdict}");
+    }
     Ok(ComparisonReport {
         controller: controller.to_string(),
         population: budget.population,
@@ -209,6 +233,7 @@ pub fn summarise(
         rank_sum,
         best_by_median,
         verdict,
+        interrupted,
     })
 }
 

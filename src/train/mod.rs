@@ -4,4 +4,4 @@ pub mod comparison;
 pub mod cost;
 
 pub use comparison::{compare_optimizers, optimizer_run, summarise, ComparisonReport, OptimizerSummary, RunOutcome};
-pub use cost::{cost_of, TrainingCost, COST_WEIGHTS};
+pub use cost::{cost_of, CostError, TrainingCost, COST_WEIGHTS};

@@ -1,13 +1,33 @@
-//! Helpers of the batch tests (`tests/shard.rs`, `tests/slurm.rs`, `tests/reproduce.rs`).
+//! Helpers shared by the integration tests.
 
 // Each test crate that includes this module uses a part of it.
 #![allow(dead_code)]
 
 use std::collections::BTreeSet;
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 
 use gaitlab::record::read_back;
+
+/// Runs the `rerun` CLI (`pip install rerun-sdk==0.36.3`) with `args`; see [`run_cli`]. CI is
+/// recognised by the `CI` variable, which `.ci/run` and CI services set.
+pub fn rerun_cli(args: &[&OsStr]) -> Option<Output> {
+    run_cli("rerun", args, std::env::var_os("CI").is_some())
+}
+
+/// Runs `program` with `args`. If it cannot be started, a developer's run skips the check with
+/// a note (`None`), but in CI (`ci`) the test fails: there a check must never pass silently.
+pub fn run_cli(program: &str, args: &[&OsStr], ci: bool) -> Option<Output> {
+    match Command::new(program).args(args).output() {
+        Ok(out) => Some(out),
+        Err(e) if ci => panic!("CI is set but `{program}` cannot be run ({e}): install rerun-sdk==0.36.3"),
+        Err(_) => {
+            eprintln!("note: `{program}` not on PATH, skipping `{program} {}`", args[0].to_string_lossy());
+            None
+        }
+    }
+}
 
 /// Runs `gaitlab ARGS` with `env` added, asserts it succeeded, returns its stdout.
 pub fn gaitlab(args: &[String], env: &[(&str, &str)]) -> String {
@@ -49,8 +69,9 @@ fn outputs(dir: &Path) -> BTreeSet<String> {
 }
 
 /// `a` and `b` hold the same outputs: the same names; the same bytes, except `report.md`'s
-/// compute time (wall clock) and the recordings, whose decoded entities and scalar series
-/// must be equal (the Rerun SDK writes a few bytes differently each time).
+/// compute time (wall clock) and the recordings, whose content must be equal (decoded entities
+/// and scalar series, and `rerun rrd compare` where the CLI is installed): the Rerun SDK writes
+/// a few bytes differently each time.
 pub fn assert_same_outputs(a: &Path, b: &Path) {
     let names = outputs(a);
     assert_eq!(names, outputs(b), "{} and {} hold different files", a.display(), b.display());
@@ -63,6 +84,10 @@ pub fn assert_same_outputs(a: &Path, b: &Path) {
             assert_eq!(ra.has_blueprint, rb.has_blueprint, "{name}: blueprint");
             for e in &ra.entity_paths {
                 assert_eq!(ra.scalar_rows(e), rb.scalar_rows(e), "{name}: {e} differs");
+            }
+            // All of the content, as Rerun itself compares it.
+            if let Some(out) = rerun_cli(&[OsStr::new("rrd"), OsStr::new("compare"), pa.as_os_str(), pb.as_os_str()]) {
+                assert!(out.status.success(), "rerun rrd compare {name}: {}", String::from_utf8_lossy(&out.stderr));
             }
         } else if name == "report.md" {
             let strip = |p: &Path| {
