@@ -251,7 +251,13 @@ fn snapshot(dir: &std::path::Path) -> Vec<(PathBuf, Vec<u8>)> {
 fn bad_shards_are_refused_before_anything_is_written() {
     let out = std::env::temp_dir().join(format!("gaitlab-cli-shard-{}", std::process::id()));
     let o = out.to_str().unwrap();
-    for (shard, why) in [("4/4", "less than N"), ("5/2", "less than N"), ("1/0", "at least 1"), ("x/2", "whole numbers"), ("3", "no `/`")] {
+    for (shard, why) in [
+        ("4/4", "less than N"),
+        ("5/2", "less than N"),
+        ("1/0", "at least 1"),
+        ("x/2", "whole numbers"),
+        ("3", "no `/`"),
+    ] {
         fails_with(&["optimizers", "--preset", "quick", "--out", o, "--shard", shard], &["--shard", shard, why]);
         fails_with(&["reproduce", "--preset", "quick", "--out", o, "--shard", shard], &["--shard", shard, why]);
     }
@@ -272,7 +278,10 @@ fn merge_refuses_empty_foreign_and_inconsistent_folders_and_writes_nothing() {
     let mut mixed = units.to_vec();
     mixed.push(("run-sma-000.shard-1-of-4.json", unit_json("run-sma-000", "default", 1.5)));
     let mixed = unit_folder("mixed", &mixed);
-    fails_with(&["merge", mixed.to_str().unwrap()], &["mixes units of two experiments", "--preset quick", "--preset default"]);
+    fails_with(
+        &["merge", mixed.to_str().unwrap()],
+        &["mixes units of two experiments", "--preset quick", "--preset default"],
+    );
     let mut twice = units.to_vec();
     twice.push(("run-isma-000.shard-0-of-2.json", unit_json("run-isma-000", "quick", 1.25)));
     let twice = unit_folder("twice", &twice);
@@ -289,7 +298,10 @@ fn resume_refuses_a_folder_of_another_preset_and_writes_nothing() {
     std::fs::write(dir.join("report.json"), "earlier results").unwrap();
     let before = snapshot(&dir);
     let d = dir.to_str().unwrap();
-    fails_with(&["optimizers", "--preset", "quick", "--out", d, "--resume"], &["holds units of", "--preset default", "not of"]);
+    fails_with(
+        &["optimizers", "--preset", "quick", "--out", d, "--resume"],
+        &["holds units of", "--preset default", "not of"],
+    );
     fails_with(&["optimizers", "--preset", "default", "--runs", "3", "--out", d, "--resume"], &["runs=2", "runs=3"]);
     fails_with(&["reproduce", "--preset", "quick", "--out", d, "--resume"], &["holds units of"]);
     assert_eq!(snapshot(&dir), before, "a refused --resume changed the folder");

@@ -28,7 +28,8 @@ fn out_dir() -> PathBuf {
 #[test]
 fn quick_preset_writes_every_figure_metric_and_claim() {
     let out = out_dir();
-    let options = ReproduceOptions { preset: Preset::Quick, out: out.clone(), seed: 1, live: None, batch: Default::default() };
+    let options =
+        ReproduceOptions { preset: Preset::Quick, out: out.clone(), seed: 1, live: None, batch: Default::default() };
     let summary = reproduce(&options).expect("reproduce runs").expect("a run without --shard writes the outputs");
 
     for f in FIGURES {

@@ -12,7 +12,8 @@ use common::{assert_same_outputs, finished_units, gaitlab, scratch_dir, unit_fil
 
 #[test]
 fn sharded_merged_killed_and_resumed_runs_write_the_one_process_files() {
-    let (whole, shards, merged, killed) = (scratch_dir("whole"), scratch_dir("shards"), scratch_dir("merged"), scratch_dir("killed"));
+    let (whole, shards, merged, killed) =
+        (scratch_dir("whole"), scratch_dir("shards"), scratch_dir("merged"), scratch_dir("killed"));
     let quick = |out: &Path| -> Vec<String> {
         ["optimizers", "--preset", "quick", "--out", out.to_str().unwrap()].map(String::from).to_vec()
     };
@@ -30,7 +31,8 @@ fn sharded_merged_killed_and_resumed_runs_write_the_one_process_files() {
     gaitlab(&["merge", shards.to_str().unwrap(), "--out", merged.to_str().unwrap()].map(String::from), &[]);
     assert_same_outputs(&whole, &merged);
     let unit = std::fs::read_to_string(shards.join("units/run-pso-001.shard-2-of-3.json")).unwrap();
-    for field in ["\"threads\": 1", "\"shard\": \"2/3\"", "\"code_version\": \"gaitlab ", "\"command\": \"optimizers\""] {
+    for field in ["\"threads\": 1", "\"shard\": \"2/3\"", "\"code_version\": \"gaitlab ", "\"command\": \"optimizers\""]
+    {
         assert!(unit.contains(field), "provenance lacks {field}: {unit}");
     }
 

@@ -87,14 +87,18 @@ fn a_job_array_and_its_merge_job_give_the_one_process_result() {
     let Some(cluster) = cluster() else { return };
     let (on_slurm, here) = (scratch_dir("slurm"), scratch_dir("slurm-reference"));
     let conf = cluster.conf.to_str().unwrap();
-    let args = ["slurm", "optimizers", "--preset", "quick", "--array-size", "4", "--cpus-per-task", "1", "--time", "00:10:00"];
+    let args =
+        ["slurm", "optimizers", "--preset", "quick", "--array-size", "4", "--cpus-per-task", "1", "--time", "00:10:00"];
     let mut args: Vec<String> = args.map(String::from).to_vec();
     args.extend(["--out".into(), on_slurm.to_str().unwrap().into(), "--submit".into()]);
     let out = gaitlab(&args, &[("SLURM_CONF", conf)]);
     let line = out.lines().find_map(|l| l.strip_prefix("submitted: array job ")).unwrap_or_else(|| panic!("{out}"));
     let (array, merge) = line.split_once(", merge job ").unwrap_or_else(|| panic!("{line}"));
     let script = std::fs::read_to_string(on_slurm.join("slurm/optimizers-array.sbatch")).unwrap();
-    assert!(script.contains("#SBATCH --array=0-3") && script.contains("RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK"), "{script}");
+    assert!(
+        script.contains("#SBATCH --array=0-3") && script.contains("RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK"),
+        "{script}"
+    );
 
     // The reference, in this process's machine share, while the array runs.
     gaitlab(&["optimizers", "--preset", "quick", "--out", here.to_str().unwrap()].map(String::from), &[]);

@@ -129,7 +129,8 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
         spec.budget.iterations,
     );
     let threads = rayon::current_num_threads() as f64;
-    let seconds = |todo: &[&UnitId]| (todo.len() * plan.evaluations_per_run()) as f64 * plan.seconds_per_evaluation() / threads;
+    let seconds =
+        |todo: &[&UnitId]| (todo.len() * plan.evaluations_per_run()) as f64 * plan.seconds_per_evaluation() / threads;
     let outcomes = |finished: Vec<Finished<RunOutcome>>| finished.into_iter().map(|f| f.outcome).collect::<Vec<_>>();
     match run_units(&plan, &o.out, o.batch, "optimizers", &seconds)? {
         Ran::Complete(finished) => assemble(&plan, &outcomes(finished), &o.out, o.sink.clone()).map(Some),
@@ -143,7 +144,12 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
 
 /// Writes the comparison's outputs into `out` from the outcomes of its units and prints it:
 /// what `optimizers` ends with, and what `gaitlab merge` and `reproduce` run.
-pub fn assemble(plan: &OptimizerRuns, outcomes: &[RunOutcome], out: &Path, sink: Option<Sink>) -> Result<ComparisonReport> {
+pub fn assemble(
+    plan: &OptimizerRuns,
+    outcomes: &[RunOutcome],
+    out: &Path,
+    sink: Option<Sink>,
+) -> Result<ComparisonReport> {
     let report = plan.report(outcomes)?;
     write_outputs(&report, out, sink)?;
     print_report(&report);

@@ -110,7 +110,8 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
         runs.units().len(),
         plan.units().len() - runs.units().len()
     );
-    let per_run = runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation() / rayon::current_num_threads() as f64;
+    let per_run =
+        runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation() / rayon::current_num_threads() as f64;
     // The walks take seconds; the estimate counts the optimiser runs.
     let seconds = |todo: &[&UnitId]| todo.iter().filter(|u| runs.has(u)).count() as f64 * per_run;
     match run_units(&plan, &o.out, o.batch, "reproduce", &seconds)? {
@@ -138,13 +139,18 @@ pub fn assemble(
             ReproduceOutcome::Walk(w) => {
                 if let Some(rrd) = f.artifacts.get(RECORDING) {
                     let to = out.join(format!("{}.rrd", w.terrain));
-                    std::fs::copy(rrd, &to).with_context(|| format!("cannot copy `{}` to `{}`", rrd.display(), to.display()))?;
+                    std::fs::copy(rrd, &to)
+                        .with_context(|| format!("cannot copy `{}` to `{}`", rrd.display(), to.display()))?;
                 }
                 let terrain = load_terrain(Path::new(&w.terrain))?;
                 let gait = plan_for(&terrain)?;
                 let runs = CONTESTANTS.iter().zip(w.traces).zip(&w.episodes);
                 let runs = runs
-                    .map(|((&kind, trace), m)| Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace })
+                    .map(|((&kind, trace), m)| Run {
+                        root: root_of(kind),
+                        fell_at: m.fell.then_some(m.sim_time_s),
+                        trace,
+                    })
                     .collect();
                 episodes.extend(w.episodes);
                 walks.push(Walk { terrain, plan: gait, runs });

@@ -84,7 +84,8 @@ impl ReproducePlan {
         for (&kind, x) in CONTESTANTS.iter().zip(&self.params) {
             let mut trace = Trace::new(&self.model, RECORD_EVERY)?;
             let config = EpisodeConfig::default();
-            let m = episode(&self.model, &terrain, &plan, kind, x, &config, None, Some(&mut rec), true, Some(&mut trace))?;
+            let m =
+                episode(&self.model, &terrain, &plan, kind, x, &config, None, Some(&mut rec), true, Some(&mut trace))?;
             let cut = m.interrupted;
             episodes.push(m);
             traces.push(trace);

@@ -91,7 +91,10 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
     // (the tasks would refuse one of another experiment; say so now, not in N log files).
     let check = |units: usize, experiment: &Experiment| -> Result<PathBuf> {
         if o.array_size > units {
-            bail!("--array-size {} exceeds the {units} units of `{experiment}`: use at most {units} tasks", o.array_size);
+            bail!(
+                "--array-size {} exceeds the {units} units of `{experiment}`: use at most {units} tasks",
+                o.array_size
+            );
         }
         check_writable_dir(&o.out)?;
         let out = std::path::absolute(&o.out).with_context(|| format!("cannot resolve `{}`", o.out.display()))?;
@@ -113,7 +116,13 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
         SlurmJob::Reproduce { preset, seed } => {
             let plan = ReproducePlan::new(preset, seed, None)?;
             let out = check(plan.units().len(), plan.experiment())?;
-            let args = vec!["reproduce".to_owned(), "--preset".into(), preset.name().into(), "--seed".into(), seed.to_string()];
+            let args = vec![
+                "reproduce".to_owned(),
+                "--preset".into(),
+                preset.name().into(),
+                "--seed".into(),
+                seed.to_string(),
+            ];
             let runs = plan.runs();
             let seconds = runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation();
             ("reproduce", args, plan.units().len(), plan.experiment().clone(), out, seconds)
@@ -272,7 +281,19 @@ mod tests {
         assert_eq!(time_limit_seconds("02:00:00").unwrap(), 7200);
         assert_eq!(time_limit_seconds("100:30:05").unwrap(), 361_805);
         assert_eq!(time_limit_seconds("1-00:00:01").unwrap(), 86_401);
-        for bad in ["", "1h", "60", "1:2:3", "00:60:00", "00:00:60", "-1:00:00", "a-01:00:00", "01:00", "00:00:00", "1:00:00:00"] {
+        for bad in [
+            "",
+            "1h",
+            "60",
+            "1:2:3",
+            "00:60:00",
+            "00:00:60",
+            "-1:00:00",
+            "a-01:00:00",
+            "01:00",
+            "00:00:00",
+            "1:00:00:00",
+        ] {
             assert!(time_limit_seconds(bad).is_err(), "{bad:?}");
         }
     }

@@ -50,7 +50,11 @@ pub fn run_units<P: Plan>(
         let threads = rayon::current_num_threads();
         // `suspend`, not `println`: a hidden bar (no terminal, as in a batch job) prints nothing.
         pb.suspend(|| {
-            println!("{} units{of_shard} to compute{resumed}, about {:.0} s on {threads} threads", todo.len(), seconds(todo))
+            println!(
+                "{} units{of_shard} to compute{resumed}, about {:.0} s on {threads} thread(s)",
+                todo.len(),
+                seconds(todo)
+            )
         });
         pb.set_length(todo.len() as u64);
     };

@@ -49,50 +49,16 @@ pub enum BatchError {
         dir: PathBuf,
     },
     /// Units of two experiments (command, preset, seed or settings) in one folder.
-    #[error("`{}` mixes units of two experiments: `{a}` ({}) and `{b}` ({}); use one folder per experiment", dir.display(), file_a.display(), file_b.display())]
-    MixedExperiments {
-        /// The folder.
-        dir: PathBuf,
-        /// One experiment.
-        a: String,
-        /// A file of it.
-        file_a: PathBuf,
-        /// The other experiment.
-        b: String,
-        /// A file of it.
-        file_b: PathBuf,
-    },
+    #[error("`{}` mixes units of two experiments: `{}` ({}) and `{}` ({}); use one folder per experiment", .0.dir.display(), .0.a, .0.file_a.display(), .0.b, .0.file_b.display())]
+    MixedExperiments(Box<Clash>),
     /// Units made by two code versions in one folder.
-    #[error("`{}` mixes units of two code versions: `{a}` ({}) and `{b}` ({}); rerun those units with one build", dir.display(), file_a.display(), file_b.display())]
-    MixedVersions {
-        /// The folder.
-        dir: PathBuf,
-        /// One version.
-        a: String,
-        /// A file of it.
-        file_a: PathBuf,
-        /// The other version.
-        b: String,
-        /// A file of it.
-        file_b: PathBuf,
-    },
-    /// The folder holds units of another experiment than the one asked for (`--resume`, or a
-    /// new run into a used folder).
-    #[error("`{}` holds units of `{found}` made by `{found_version}` ({}), not of `{wanted}` made by `{wanted_version}`: use another --out, or remove {}", dir.display(), file.display(), dir.join("units").display())]
-    Foreign {
-        /// The folder.
-        dir: PathBuf,
-        /// The experiment found.
-        found: String,
-        /// Its code version.
-        found_version: String,
-        /// One of its files.
-        file: PathBuf,
-        /// The experiment of this run.
-        wanted: String,
-        /// This build's code version.
-        wanted_version: String,
-    },
+    #[error("`{}` mixes units of two code versions: `{}` ({}) and `{}` ({}); rerun those units with one build", .0.dir.display(), .0.a, .0.file_a.display(), .0.b, .0.file_b.display())]
+    MixedVersions(Box<Clash>),
+    /// The folder holds units of another experiment or code version than the one asked for
+    /// (`--resume`, a new run into a used folder, a merge): `a` is what was found, in `file_a`;
+    /// `b` what was wanted; `file_b` the unit folder to remove to start afresh.
+    #[error("`{}` holds units of {} ({}), not of {}: use another --out, or remove {}", .0.dir.display(), .0.a, .0.file_a.display(), .0.b, .0.file_b.display())]
+    Foreign(Box<Clash>),
     /// A unit file whose id the experiment does not have.
     #[error("`{}` is unit `{unit}`, which experiment `{experiment}` does not have", file.display())]
     UnknownUnit {
@@ -153,6 +119,21 @@ pub enum BatchError {
         /// Units not done.
         left: usize,
     },
+}
+
+/// Two things in one folder that must not meet, and where each was seen.
+#[derive(Debug)]
+pub struct Clash {
+    /// The output folder.
+    pub dir: PathBuf,
+    /// The first thing.
+    pub a: String,
+    /// Where it was seen.
+    pub file_a: PathBuf,
+    /// The second thing.
+    pub b: String,
+    /// Where it was seen.
+    pub file_b: PathBuf,
 }
 
 impl BatchError {

@@ -42,7 +42,7 @@ mod shard;
 mod store;
 mod unit;
 
-pub use error::BatchError;
+pub use error::{BatchError, Clash};
 pub use plan::{collect, experiment_of, run_shard, Plan, RunSettings, ShardRun};
 pub use shard::Shard;
 pub use store::{Finished, Header, Pending, Store};

@@ -135,7 +135,12 @@ mod tests {
     impl Squares {
         fn new(n: usize, preset: &str) -> Self {
             Squares {
-                experiment: Experiment { command: "squares".into(), preset: preset.into(), seed: 1, settings: Default::default() },
+                experiment: Experiment {
+                    command: "squares".into(),
+                    preset: preset.into(),
+                    seed: 1,
+                    settings: Default::default(),
+                },
                 units: (0..n).map(|k| UnitId::new(format!("square-{k}")).unwrap()).collect(),
                 calls: AtomicUsize::new(0),
                 value: |k| (k * k) as f64,
@@ -177,8 +182,10 @@ mod tests {
     }
 
     fn unit_files(dir: &Path) -> Vec<String> {
-        let mut names: Vec<String> =
-            std::fs::read_dir(dir.join("units")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+        let mut names: Vec<String> = std::fs::read_dir(dir.join("units"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
         names.sort();
         names
     }
@@ -233,10 +240,13 @@ mod tests {
         let quick = Squares::new(3, "quick");
         for (resume, version) in [(true, "v1"), (false, "v1"), (true, "v2")] {
             let e = run(&quick, &store, Shard::ALL, resume, version).unwrap_err();
-            assert!(matches!(e, BatchError::Foreign { .. }), "{e}");
+            assert!(matches!(e, BatchError::Foreign(_)), "{e}");
         }
         let e = run(&Squares::new(3, "paper"), &store, Shard::ALL, true, "v2").unwrap_err().to_string();
-        assert!(e.contains("made by `v1`") && e.contains("not of `squares --preset paper --seed 1` made by `v2`"), "{e}");
+        assert!(
+            e.contains("made by `v1`") && e.contains("not of `squares --preset paper --seed 1` made by `v2`"),
+            "{e}"
+        );
         assert_eq!(quick.calls.load(Ordering::SeqCst), 0);
         assert_eq!(unit_files(store.dir()), before);
     }
@@ -248,7 +258,10 @@ mod tests {
         assert!(matches!(collect(&plan, &store), Err(BatchError::NoUnits { .. })));
         run(&plan, &store, Shard { index: 0, count: 12 }, false, "v1").unwrap();
         let e = collect(&plan, &store).unwrap_err().to_string();
-        assert!(e.contains("lacks 11 of 12 units") && e.contains("square-1, square-2") && e.contains("and 3 more"), "{e}");
+        assert!(
+            e.contains("lacks 11 of 12 units") && e.contains("square-1, square-2") && e.contains("and 3 more"),
+            "{e}"
+        );
         for index in 1..12 {
             run(&plan, &store, Shard { index, count: 12 }, false, "v1").unwrap();
         }
@@ -302,7 +315,8 @@ mod tests {
         struct Plain {
             x: f64,
         }
-        let e = store.pending(&plan.units[0], Shard::ALL).commit(&plan.experiment, provenance(), &Plain { x: f64::NAN });
+        let e =
+            store.pending(&plan.units[0], Shard::ALL).commit(&plan.experiment, provenance(), &Plain { x: f64::NAN });
         assert!(matches!(e, Err(BatchError::NotExact { .. })), "{e:?}");
     }
 
@@ -320,8 +334,14 @@ mod tests {
                 stop.store(true, Ordering::SeqCst);
             }
         };
-        let settings =
-            RunSettings { shard: Shard::ALL, resume: false, code_version: "v1", stop: Some(&stop), on_start: &|_, _| {}, on_unit: &on_unit };
+        let settings = RunSettings {
+            shard: Shard::ALL,
+            resume: false,
+            code_version: "v1",
+            stop: Some(&stop),
+            on_start: &|_, _| {},
+            on_unit: &on_unit,
+        };
         let e = run_shard(&plan, &store, &settings).unwrap_err();
         assert!(matches!(e, BatchError::Interrupted { done: 2, total: 4, left: 2 }), "{e}");
         assert_eq!(store.finished(&plan.experiment, "v1").unwrap().len(), 2);

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use serde::de::{DeserializeOwned, IgnoredAny};
 use serde::Serialize;
 
-use super::error::BatchError;
+use super::error::{BatchError, Clash};
 use super::shard::Shard;
 use super::unit::{Experiment, Provenance, UnitFile, UnitId, UNIT_FORMAT};
 
@@ -101,22 +101,30 @@ impl Store {
 
     /// The finished units of `experiment` made by `code_version`, by id; an error if the folder
     /// holds units of anything else (another experiment, or another build of the code).
-    pub fn finished(&self, experiment: &Experiment, code_version: &str) -> Result<BTreeMap<UnitId, PathBuf>, BatchError> {
+    pub fn finished(
+        &self,
+        experiment: &Experiment,
+        code_version: &str,
+    ) -> Result<BTreeMap<UnitId, PathBuf>, BatchError> {
         let mut done = BTreeMap::new();
         for h in self.scan()? {
             if h.experiment != *experiment || h.provenance.code_version != code_version {
-                return Err(BatchError::Foreign {
-                    dir: self.dir.clone(),
-                    found: h.experiment.to_string(),
-                    found_version: h.provenance.code_version,
-                    file: h.path,
-                    wanted: experiment.to_string(),
-                    wanted_version: code_version.to_owned(),
-                });
+                return Err(self.foreign(&h, experiment, code_version));
             }
             done.entry(h.unit).or_insert(h.path);
         }
         Ok(done)
+    }
+
+    /// The error for a unit file `h` that is not of `experiment` made by `code_version`.
+    fn foreign(&self, h: &Header, experiment: &Experiment, code_version: &str) -> BatchError {
+        BatchError::Foreign(Box::new(Clash {
+            dir: self.dir.clone(),
+            a: format!("`{}` made by `{}`", h.experiment, h.provenance.code_version),
+            file_a: h.path.clone(),
+            b: format!("`{experiment}` made by `{code_version}`"),
+            file_b: self.units.clone(),
+        }))
     }
 
     /// Removes what a killed run of `shard` left half-written for `units` (never another
@@ -171,34 +179,22 @@ impl Store {
             return if complete { Err(BatchError::NoUnits { dir: self.dir.clone() }) } else { Ok(Vec::new()) };
         };
         for h in &headers {
+            let clash = |a: String, b: String| {
+                Box::new(Clash { dir: self.dir.clone(), a, file_a: first.path.clone(), b, file_b: h.path.clone() })
+            };
             if h.experiment != first.experiment {
-                return Err(BatchError::MixedExperiments {
-                    dir: self.dir.clone(),
-                    a: first.experiment.to_string(),
-                    file_a: first.path.clone(),
-                    b: h.experiment.to_string(),
-                    file_b: h.path.clone(),
-                });
+                return Err(BatchError::MixedExperiments(clash(
+                    first.experiment.to_string(),
+                    h.experiment.to_string(),
+                )));
             }
             if h.provenance.code_version != first.provenance.code_version {
-                return Err(BatchError::MixedVersions {
-                    dir: self.dir.clone(),
-                    a: first.provenance.code_version.clone(),
-                    file_a: first.path.clone(),
-                    b: h.provenance.code_version.clone(),
-                    file_b: h.path.clone(),
-                });
+                let (a, b) = (first.provenance.code_version.clone(), h.provenance.code_version.clone());
+                return Err(BatchError::MixedVersions(clash(a, b)));
             }
         }
         if first.experiment != *experiment {
-            return Err(BatchError::Foreign {
-                dir: self.dir.clone(),
-                found: first.experiment.to_string(),
-                found_version: first.provenance.code_version.clone(),
-                file: first.path.clone(),
-                wanted: experiment.to_string(),
-                wanted_version: first.provenance.code_version.clone(),
-            });
+            return Err(self.foreign(first, experiment, &first.provenance.code_version));
         }
         let mut by_unit: BTreeMap<&UnitId, Vec<&Path>> = BTreeMap::new();
         for h in &headers {
@@ -262,7 +258,11 @@ fn agree(unit: &UnitId, files: &[&Path]) -> Result<(), BatchError> {
     let first = read_any(files[0])?.outcome;
     for other in &files[1..] {
         if read_any(other)?.outcome != first {
-            return Err(BatchError::Disagree { unit: unit.to_string(), a: files[0].to_owned(), b: other.to_path_buf() });
+            return Err(BatchError::Disagree {
+                unit: unit.to_string(),
+                a: files[0].to_owned(),
+                b: other.to_path_buf(),
+            });
         }
     }
     Ok(())

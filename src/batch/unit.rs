@@ -108,7 +108,8 @@ impl Provenance {
     /// The provenance of a unit that `shard` of this process started at `started` and
     /// finished now.
     pub fn here(code_version: &str, shard: Shard, started: std::time::SystemTime) -> Self {
-        let since_epoch = |t: std::time::SystemTime| t.duration_since(std::time::UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64());
+        let since_epoch =
+            |t: std::time::SystemTime| t.duration_since(std::time::UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64());
         let var = |k: &str| std::env::var(k).ok().filter(|v| !v.is_empty());
         let slurm_job = match (var("SLURM_ARRAY_JOB_ID"), var("SLURM_ARRAY_TASK_ID")) {
             (Some(job), Some(task)) => Some(format!("{job}_{task}")),
