@@ -326,5 +326,10 @@ fn bad_slurm_jobs_are_refused_before_any_script_is_written() {
     }
     fails_with(&job(&["--array-size", "4", "--partition", "a b"]), &["--partition"]);
     fails_with(&job(&["--array-size", "4", "--cpus-per-task", "0"]), &["--cpus-per-task"]);
+    let spaced = std::env::temp_dir().join(format!("gaitlab cli slurm {}", std::process::id()));
+    let spaced_args =
+        ["slurm", "optimizers", "--preset", "quick", "--array-size", "4", "--out", spaced.to_str().unwrap()];
+    fails_with(&spaced_args, &["--out", "spaces"]);
+    assert!(!spaced.exists(), "a refused --out was created");
     assert!(!out.join("slurm").exists(), "a refused job wrote scripts");
 }

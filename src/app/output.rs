@@ -14,9 +14,14 @@ pub fn check_writable(path: &Path) -> Result<()> {
 }
 
 /// Fails (naming the folder) unless `dir` exists or can be created and is writable.
+///
+/// The probe file's name is this process's own (pid and clock), because shards on several
+/// machines check one shared folder at the same moment: with one fixed name, one shard removed
+/// the probe another had just created, and that one failed.
 pub fn check_writable_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create output folder `{}`", dir.display()))?;
-    check_writable(&dir.join(".gaitlab-write-test"))
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+    check_writable(&dir.join(format!(".gaitlab-write-test.{}.{nanos}", std::process::id())))
 }
 
 /// Writes `value` as pretty JSON with a trailing newline.

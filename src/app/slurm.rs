@@ -96,8 +96,12 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
                 o.array_size
             );
         }
-        check_writable_dir(&o.out)?;
         let out = std::path::absolute(&o.out).with_context(|| format!("cannot resolve `{}`", o.out.display()))?;
+        // `#SBATCH --output=` cannot quote: the log folder's path must be one word.
+        if out.to_string_lossy().chars().any(char::is_whitespace) {
+            bail!("--out `{}`: Slurm's #SBATCH lines cannot hold a path with spaces", out.display());
+        }
+        check_writable_dir(&out)?;
         Store::create(&out)?.finished(experiment, CODE_VERSION)?;
         Ok(out)
     };
