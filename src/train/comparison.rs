@@ -157,6 +157,10 @@ pub fn compare_optimizers(
     let mut outcomes = Vec::new();
     'all: for &kind in optimizers {
         for r in 0..runs {
+            // Ctrl-C between runs starts no new one.
+            if stop() {
+                break 'all;
+            }
             progress(kind, r);
             match optimizer_run(cost, kind, budget, seed, r, stop)? {
                 Some(o) => outcomes.push(o),
