@@ -74,6 +74,96 @@ impl PlantArgs {
     }
 }
 
+/// `--shard` and `--resume` of the batch commands.
+#[derive(Args, Clone, Default)]
+struct BatchArgs {
+    /// Compute only shard I of N (0-based) of the units, one file each in OUT/units;
+    /// `gaitlab merge OUT` builds the outputs once every shard is done.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Skip the units already finished in OUT (after a kill, a timeout, a failed shard).
+    #[arg(long)]
+    resume: bool,
+}
+
+impl BatchArgs {
+    fn options(self) -> anyhow::Result<app::BatchOptions> {
+        Ok(app::BatchOptions { shard: self.shard.as_deref().map(str::parse).transpose()?, resume: self.resume })
+    }
+}
+
+/// The job array and merge job of `gaitlab slurm`.
+#[derive(Args, Clone)]
+struct SlurmArgs {
+    /// Tasks of the job array, one shard of the units each.
+    #[arg(long)]
+    array_size: usize,
+    /// Slurm partition (default: the cluster's default partition).
+    #[arg(long)]
+    partition: Option<String>,
+    /// Time limit per task, HH:MM:SS or D-HH:MM:SS (default: the partition's).
+    #[arg(long)]
+    time: Option<String>,
+    /// CPUs per task (its threads).
+    #[arg(long, default_value_t = 1)]
+    cpus_per_task: usize,
+    /// Output folder of the command, on a file system the nodes share (scripts in OUT/slurm).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Submit the jobs with sbatch instead of printing the command.
+    #[arg(long)]
+    submit: bool,
+}
+
+impl SlurmArgs {
+    fn options(self, job: app::SlurmJob, default_out: &str) -> app::SlurmOptions {
+        app::SlurmOptions {
+            job,
+            out: self.out.unwrap_or_else(|| default_out.into()),
+            array_size: self.array_size,
+            partition: self.partition,
+            time: self.time,
+            cpus_per_task: self.cpus_per_task,
+            submit: self.submit,
+        }
+    }
+}
+
+/// The commands `gaitlab slurm` can put on a cluster.
+#[derive(Subcommand)]
+enum SlurmCommand {
+    /// `gaitlab optimizers` as a job array.
+    Optimizers {
+        /// Size: quick (seconds), default (minutes) or paper (hours).
+        #[arg(long, default_value = "default")]
+        preset: String,
+        /// Runs per optimiser (overrides the preset).
+        #[arg(long)]
+        runs: Option<usize>,
+        /// First seed (run r uses seed + r).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[command(flatten)]
+        slurm: SlurmArgs,
+    },
+    /// `gaitlab reproduce` as a job array.
+    Reproduce {
+        /// Size of the optimiser comparison: quick, default or paper.
+        #[arg(long, default_value = "default")]
+        preset: String,
+        /// First optimiser seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[command(flatten)]
+        slurm: SlurmArgs,
+    },
+    /// Not available: `gaitlab evaluate` does not exist yet.
+    Evaluate {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<String>,
+    },
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Print the robot model: joints in coordinate order, DOF, mass, centre of mass.
@@ -162,7 +252,7 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Run the benchmark functions instead of training ANFFOPID (writes no files).
-        #[arg(long, conflicts_with_all = ["preset", "out", "rrd", "spawn", "connect"])]
+        #[arg(long, conflicts_with_all = ["preset", "out", "rrd", "spawn", "connect", "shard", "resume"])]
         benchmark: bool,
         /// Benchmark function (e.g. rastrigin, shifted-f9; default: F1-F13 plain and shifted).
         #[arg(long, requires = "benchmark")]
@@ -181,6 +271,8 @@ enum Command {
         rrd: Option<PathBuf>,
         #[command(flatten)]
         live: LiveArgs,
+        #[command(flatten)]
+        batch: BatchArgs,
     },
     /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
     Compare {
@@ -212,6 +304,23 @@ enum Command {
         live: LiveArgs,
         #[command(flatten)]
         plant: PlantArgs,
+        #[command(flatten)]
+        batch: BatchArgs,
+    },
+    /// Build the outputs of a sharded run from its unit files (DIR/units/*.json): the same
+    /// files the command writes in one process.
+    Merge {
+        /// The folder the shards wrote.
+        dir: PathBuf,
+        /// Where the outputs go (default: DIR).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Write (and with --submit, submit) a Slurm job array of a command's shards and a merge
+    /// job that runs when every shard has succeeded.
+    Slurm {
+        #[command(subcommand)]
+        command: SlurmCommand,
     },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
@@ -292,6 +401,7 @@ fn main() -> ExitCode {
             iterations,
             rrd,
             live,
+            batch,
         }) => {
             if benchmark {
                 app::benchmarks(&app::BenchmarkOptions {
@@ -305,8 +415,9 @@ fn main() -> ExitCode {
             } else {
                 let sink = live.sink(rrd);
                 preset.parse().and_then(|preset| {
+                    let batch = batch.options()?;
                     let plant = app::PlantChoice::default();
-                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink, plant }).map(drop)
+                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink, plant, batch }).map(drop)
                 })
             }
         }
@@ -316,14 +427,30 @@ fn main() -> ExitCode {
                 app::compare(&app::CompareOptions { terrains: terrain, sink, metrics, plant }).map(drop)
             })
         }
-        Some(Command::Reproduce { preset, out, seed, live, plant }) => {
+        Some(Command::Reproduce { preset, out, seed, live, plant, batch }) => {
             let live = live.sink(None);
             plant.choice().and_then(|plant| {
                 preset.parse().and_then(|preset| {
-                    app::reproduce(&app::ReproduceOptions { preset, out, seed, live, plant }).map(drop)
+                    let batch = batch.options()?;
+                    app::reproduce(&app::ReproduceOptions { preset, out, seed, live, plant, batch }).map(drop)
                 })
             })
         }
+        Some(Command::Merge { dir, out }) => app::merge(&app::MergeOptions { dir, out }),
+        Some(Command::Slurm { command }) => match command {
+            SlurmCommand::Optimizers { preset, runs, seed, slurm } => preset.parse().and_then(|preset| {
+                let job = app::SlurmJob::Optimizers { preset, runs, seed };
+                app::slurm(&slurm.options(job, "recordings/optimizers")).map(drop)
+            }),
+            SlurmCommand::Reproduce { preset, seed, slurm } => preset.parse().and_then(|preset| {
+                let job = app::SlurmJob::Reproduce { preset, seed };
+                app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
+            }),
+            SlurmCommand::Evaluate { .. } => Err(anyhow::anyhow!(
+                "`gaitlab evaluate` does not exist yet (issue 11), so there is nothing to put on Slurm; \
+                 `gaitlab slurm` takes optimizers or reproduce"
+            )),
+        },
         Some(Command::Bench { json }) => app::bench(json),
     };
     match result {

@@ -12,7 +12,7 @@ use gaitlab::control::params::ControllerKind;
 use gaitlab::gait::ik::leg_fk;
 use gaitlab::gait::preview::PREVIEW_DT;
 use gaitlab::gait::{plan, GaitError, GaitParams, IkError, LegGeometry, Side};
-use gaitlab::sim::{run_episode, EpisodeConfig};
+use gaitlab::sim::{Episode, EpisodeConfig};
 use gaitlab::terrain::Terrain;
 
 /// The PID preset on one terrain, unperturbed (`None`) or from a perturbed start: completes
@@ -23,7 +23,7 @@ fn pid_walks(name: &str, seed: Option<u64>) {
     let gait = plan_for(&terrain).unwrap();
     let kind = ControllerKind::Pid;
     let mut c = kind.build(&kind.preset(), &effort_limits(&model)).unwrap();
-    let m = run_episode(&model, &terrain, &gait, c.as_mut(), &EpisodeConfig::default(), seed, None, None).unwrap();
+    let m = Episode::new(&model, &terrain, &gait, &EpisodeConfig::default()).unwrap().run(c.as_mut(), seed, &mut (), None).unwrap();
     assert!(
         !m.fell && m.route_completed && m.footsteps_completed == m.footsteps_planned,
         "{name} seed {seed:?}: fell {:?}, {} of {} footsteps, route completed {}",

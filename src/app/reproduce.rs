@@ -4,23 +4,24 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::compare::CONTESTANTS;
-use super::inputs::{controller_params, load_model, load_terrain, PlantChoice, TERRAINS};
+use super::inputs::{load_terrain, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
-use super::optimizers::{optimizers, OptimizersOptions, Preset};
+use super::optimizers::{self, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
 use super::progress::bar;
-use super::simulate::{episode, open_recording, plan_for, root_of, RECORD_EVERY};
+use super::reproduce_units::{ReproduceOutcome, ReproducePlan, RECORDING};
+use super::simulate::{plan_for, root_of};
+use super::units::{run_units, BatchOptions, Ran};
+use crate::batch::{Finished, Plan, UnitId};
 use crate::optim::stats::{median, rank_sum_test};
 use crate::plot::figures::{self, Run, Walk};
-use crate::plot::Trace;
 use crate::record::Sink;
-use crate::sim::{Episode, EpisodeMetrics};
+use crate::sim::EpisodeMetrics;
 use crate::train::ComparisonReport;
 
 /// Options of `gaitlab reproduce`.
@@ -37,6 +38,8 @@ pub struct ReproduceOptions {
     pub live: Option<Sink>,
     /// Plant and stabiliser of every episode (walks and training).
     pub plant: PlantChoice,
+    /// `--shard` and `--resume`.
+    pub batch: BatchOptions,
 }
 
 /// One of the paper's claims and whether this run supports it.
@@ -63,7 +66,7 @@ pub struct ReproduceSummary {
     pub claims: Vec<Claim>,
     /// Every (terrain, controller) episode, terrains in the paper's order.
     pub episodes: Vec<EpisodeMetrics>,
-    /// Wall-clock time of the whole run (s).
+    /// Compute time: the units' wall-clock times added up (s).
     pub seconds: f64,
 }
 
@@ -88,101 +91,96 @@ enum View {
     Top,
 }
 
-/// `gaitlab reproduce`: runs everything, writes `out`, returns what was found.
+/// `gaitlab reproduce`: runs everything (one unit file per optimiser run and per terrain in
+/// `out/units`), writes `out`, returns what was found. With `--shard`, runs that shard's units
+/// only and returns `None`.
 ///
-/// Ctrl-C stops it as a whole: the optimiser run or episode in flight ends, the files written
-/// so far are finished and say `interrupted`, `report.md` says what is missing (no claim is
-/// checked, no figure drawn), nothing more runs, and it fails with [`Interrupted`].
-pub fn reproduce(o: &ReproduceOptions) -> Result<ReproduceSummary> {
-    let start = Instant::now();
-    super::interrupt::interrupt_flag()?;
+/// Ctrl-C stops it after the unit in flight, which is lost: the finished units stay in
+/// `out/units`, `report.md` says the run was interrupted (no claim checked, no figure drawn),
+/// and it fails with [`Interrupted`].
+pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     check_writable_dir(&o.out)?;
     let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
     if let Some(sink) = &live {
         sink.check()?;
     }
-    println!("== optimiser comparison (Figs. 7–8), preset {:?} ==", o.preset);
-    let report = optimizers(&OptimizersOptions {
-        preset: o.preset,
-        runs: None,
-        out: o.out.clone(),
-        seed: o.seed,
-        sink: live.clone(),
-        plant: o.plant,
-    })
-    .map_err(|e| interrupted_report(&o.out, e, "during the optimiser comparison (Figs. 7–8); no episode ran"))?;
-    if super::interrupt::interrupted() {
-        let when = "after the optimiser comparison (Figs. 7–8, complete); no episode ran";
-        return Err(interrupted_report(&o.out, Interrupted(format!("`reproduce` stopped {when}")).into(), when));
+    let plan = ReproducePlan::new(o.preset, o.seed, live.clone(), o.plant)?;
+    let runs = plan.runs();
+    println!(
+        "== reproduce, preset {:?}: {} optimiser runs (Figs. 7–8) and {} terrain walks (Figs. 9–16), one unit each ==",
+        o.preset,
+        runs.units().len(),
+        plan.units().len() - runs.units().len()
+    );
+    let per_run =
+        runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation() / rayon::current_num_threads() as f64;
+    // The walks take seconds; the estimate counts the optimiser runs.
+    let seconds = |todo: &[&UnitId]| todo.iter().filter(|u| runs.has(u)).count() as f64 * per_run;
+    match run_units(&plan, &o.out, o.batch, "reproduce", &seconds)? {
+        Ran::Complete(finished) => assemble(&plan, finished, &o.out, live.as_ref()).map(Some),
+        Ran::Interrupted(finished, e) => Err(interrupted_report(&o.out, e, finished.len(), plan.units().len())),
+        Ran::Shard => Ok(None),
     }
-    println!("\n== ANFFOPID vs MCIWO-NN on the three terrains (Figs. 9–16) ==");
-    let (walks, episodes) = run_walks(&o.out, live.as_ref(), o.plant)?;
-    if episodes.iter().any(|m| m.interrupted) {
-        write_json(&o.out.join("metrics.json"), &episodes)?;
-        write_file(&o.out.join("metrics.csv"), &metrics_csv(&episodes))?;
-        let what = format!(
-            "during the episodes: {} of {} ran, the last one cut short (`metrics.json` says `interrupted`)",
-            episodes.len(),
-            TERRAINS.len() * CONTESTANTS.len()
-        );
-        let e = Interrupted(format!("`reproduce` stopped {what}"));
-        return Err(interrupted_report(&o.out, e.into(), &what));
-    }
-    draw_figures(&o.out, &report, &walks)?;
-    let claims = check_claims(&report, &episodes);
-    write_json(&o.out.join("metrics.json"), &episodes)?;
-    write_file(&o.out.join("metrics.csv"), &metrics_csv(&episodes))?;
-    let seconds = start.elapsed().as_secs_f64();
-    write_file(&o.out.join("report.md"), &report_markdown(o, &report, &episodes, &claims, seconds))?;
-    let files = list_files(&o.out)?;
-    print_summary(&o.out, &claims, &files, seconds);
-    Ok(ReproduceSummary { out: o.out.clone(), files, claims, episodes, seconds })
 }
 
-/// Both controllers on every shipped terrain, each terrain recorded into `dir/<terrain>.rrd`
-/// (or streamed to `live`).
-fn run_walks(dir: &Path, live: Option<&Sink>, plant: PlantChoice) -> Result<(Vec<Walk>, Vec<EpisodeMetrics>)> {
-    let model = load_model(None)?;
-    let params: Vec<Vec<f64>> = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
-    let mut walks = Vec::new();
-    let mut episodes = Vec::new();
-    for (name, _) in TERRAINS {
-        let terrain = load_terrain(Path::new(name))?;
-        let plan = plan_for(&terrain)?;
-        let sink = live.cloned().unwrap_or_else(|| Sink::File(dir.join(format!("{name}.rrd"))));
-        let mut rec = open_recording(&sink, &format!("reproduce {name}"), &model, &terrain, &CONTESTANTS)?;
-        let mut runs = Vec::new();
-        for (&kind, x) in CONTESTANTS.iter().zip(&params) {
-            if episodes.iter().any(|m: &EpisodeMetrics| m.interrupted) {
-                break;
+/// Writes every output of `reproduce` into `out` from its finished units (canonical order): the
+/// comparison's files, each terrain's recording, the figures, metrics and `report.md`. What
+/// `reproduce` ends with and what `gaitlab merge` runs; `live` streams the comparison's
+/// recording to a viewer instead of `out/optimizers.rrd`.
+pub fn assemble(
+    plan: &ReproducePlan,
+    finished: Vec<Finished<ReproduceOutcome>>,
+    out: &Path,
+    live: Option<&Sink>,
+) -> Result<ReproduceSummary> {
+    let seconds: f64 = finished.iter().map(|f| f.provenance.seconds).sum();
+    let (mut outcomes, mut walks, mut episodes) = (Vec::new(), Vec::new(), Vec::new());
+    for f in finished {
+        match f.outcome {
+            ReproduceOutcome::Run(r) => outcomes.push(r),
+            ReproduceOutcome::Walk(w) => {
+                if let Some(rrd) = f.artifacts.get(RECORDING) {
+                    let to = out.join(format!("{}.rrd", w.terrain));
+                    std::fs::copy(rrd, &to)
+                        .with_context(|| format!("cannot copy `{}` to `{}`", rrd.display(), to.display()))?;
+                }
+                let terrain = load_terrain(Path::new(&w.terrain))?;
+                let gait = plan_for(&terrain)?;
+                let runs = CONTESTANTS.iter().zip(w.traces).zip(&w.episodes);
+                let runs = runs
+                    .map(|((&kind, trace), m)| Run {
+                        root: root_of(kind),
+                        fell_at: m.fell.then_some(m.sim_time_s),
+                        trace,
+                    })
+                    .collect();
+                episodes.extend(w.episodes);
+                walks.push(Walk { terrain, plan: gait, runs });
             }
-            let mut trace = Trace::new(&model, RECORD_EVERY)?;
-            let ep = Episode::new(&model, &terrain, &plan, &plant.config(None))?;
-            let m = episode(&ep, kind, x, None, Some(&mut rec), true, Some(&mut trace))?;
-            runs.push(Run { root: root_of(kind), fell_at: m.fell.then_some(m.sim_time_s), trace });
-            episodes.push(m);
-        }
-        rec.finish()?;
-        walks.push(Walk { terrain, plan, runs });
-        if episodes.iter().any(|m| m.interrupted) {
-            break;
         }
     }
-    Ok((walks, episodes))
+    println!("\n== optimiser comparison (Figs. 7–8) ==");
+    let report = optimizers::assemble(plan.runs(), &outcomes, out, live.cloned())?;
+    draw_figures(out, &report, &walks)?;
+    let claims = check_claims(&report, &episodes);
+    write_json(&out.join("metrics.json"), &episodes)?;
+    write_file(&out.join("metrics.csv"), &metrics_csv(&episodes))?;
+    write_file(&out.join("report.md"), &report_markdown(plan.runs().preset(), &report, &episodes, &claims, seconds))?;
+    let files = list_files(out)?;
+    print_summary(out, &claims, &files, seconds);
+    Ok(ReproduceSummary { out: out.to_owned(), files, claims, episodes, seconds })
 }
 
-/// For an [`Interrupted`] error `e`, writes a `report.md` into `dir` that says the run was
-/// interrupted `when` and checks no claim; returns `e` either way.
-fn interrupted_report(dir: &Path, e: anyhow::Error, when: &str) -> anyhow::Error {
-    if !e.is::<Interrupted>() {
-        return e;
-    }
+/// Writes a `report.md` into `dir` saying that the run was interrupted (Ctrl-C) with `done` of
+/// `total` units finished and that no claim was checked; returns `e`.
+fn interrupted_report(dir: &Path, e: Interrupted, done: usize, total: usize) -> anyhow::Error {
     let text = format!(
-        "# gaitlab reproduce — INTERRUPTED\n\nThis run was interrupted (Ctrl-C) {when}. No claim was checked and \
-         no figure drawn; the files in this folder are what had been written, complete as far as they go.\n"
+        "# gaitlab reproduce — INTERRUPTED\n\nThis run was interrupted (Ctrl-C) with {done} of its {total} units \
+         finished (in `units/`; the same command with `--resume` continues from them). No claim was checked and \
+         no figure drawn.\n"
     );
     match write_file(&dir.join("report.md"), &text) {
-        Ok(()) => e,
+        Ok(()) => e.into(),
         Err(w) => w.context(e.to_string()),
     }
 }
@@ -393,7 +391,7 @@ fn metrics_csv(episodes: &[EpisodeMetrics]) -> String {
 
 /// `report.md`: every claim with its verdict and numbers, the metrics, and the figures.
 fn report_markdown(
-    o: &ReproduceOptions,
+    preset: Preset,
     r: &ComparisonReport,
     episodes: &[EpisodeMetrics],
     claims: &[Claim],
@@ -401,8 +399,8 @@ fn report_markdown(
 ) -> String {
     let mut s = format!(
         "# gaitlab reproduce — paper section 6\n\nPreset `{:?}`: {} runs per optimiser, population {} × {} iterations, seed {}; \
-         the controllers use the shipped weights on the whole walks. Wall-clock time {seconds:.1} s.\n\n## The paper's claims\n\n",
-        o.preset, r.runs, r.population, r.iterations, r.seed
+         the controllers use the shipped weights on the whole walks. Compute time {seconds:.1} s (wall clock, summed over the units).\n\n## The paper's claims\n\n",
+        preset, r.runs, r.population, r.iterations, r.seed
     );
     let held = claims.iter().filter(|c| c.holds).count();
     let _ = writeln!(s, "{held} of {} claims are supported by this run.\n", claims.len());

@@ -1,7 +1,7 @@
 //! The paper's optimiser comparison (section 6, Figs. 7–8): every optimiser trains the same
 //! controller on the same cost with the same budget and the same seeds, `runs` times.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::cost::TrainingCost;
 use crate::optim::stats::{mean, median, rank_sum_test, std_dev};
@@ -85,9 +85,66 @@ fn across(curves: &[Vec<f64>], stat: fn(&[f64]) -> f64) -> Vec<f64> {
     (0..n).map(|i| stat(&curves.iter().map(|c| c[i]).collect::<Vec<_>>())).collect()
 }
 
-/// Runs the comparison. `progress(optimizer, run)` is called as each run starts. Once `stop`
-/// (Ctrl-C) or a systemic error of the cost ([`TrainingCost::failed`]) says stop, the run in
-/// flight ends after its iteration and nothing more runs: the report is `interrupted`.
+/// One run of one optimiser: a unit of the comparison, computed on its own (by any shard) and
+/// stored exactly (`crate::batch::exact`: a best cost can be +∞, a torque NaN).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunOutcome {
+    /// The optimiser.
+    pub optimizer: OptimizerKind,
+    /// Run index r (its seed is the comparison's seed + r).
+    pub run: usize,
+    /// Best cost reached.
+    #[serde(with = "crate::batch::exact")]
+    pub best_cost: f64,
+    /// Best-so-far cost after each iteration.
+    #[serde(with = "crate::batch::exact::vec")]
+    pub best_per_iteration: Vec<f64>,
+    /// The best parameter vector.
+    #[serde(with = "crate::batch::exact::vec")]
+    pub best_x: Vec<f64>,
+    /// Mean |τ| of the leg joints (N·m) of the best controller over its episodes.
+    #[serde(with = "crate::batch::exact")]
+    pub torque: f64,
+    /// Falls of the best controller, summed over its episodes.
+    pub falls: usize,
+}
+
+/// Run `r` of optimiser `kind` on `cost` with the comparison's `budget` and first `seed`;
+/// `None` if `stop` (Ctrl-C) or a systemic error of the cost ([`TrainingCost::failed`]) ended
+/// it early: a cut run is no result.
+pub fn optimizer_run(
+    cost: &TrainingCost,
+    kind: OptimizerKind,
+    budget: Budget,
+    seed: u64,
+    r: usize,
+    stop: &Stop,
+) -> Result<Option<RunOutcome>, OptimError> {
+    let b = cost.kind.bounds();
+    let bounds = Bounds::new(b.lower, b.upper)?;
+    let objective = |x: &[f64]| cost.cost(x);
+    let stop = || stop() || cost.failed();
+    let res = run_until(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None, &stop)?;
+    if res.stopped {
+        return Ok(None);
+    }
+    // A best point that cannot be simulated (never seen: it was evaluated) shows as NaN.
+    let episodes = cost.episodes(&res.best_x).unwrap_or_default();
+    let n = episodes.len() as f64;
+    Ok(Some(RunOutcome {
+        optimizer: kind,
+        run: r,
+        best_cost: res.best_cost,
+        best_per_iteration: res.best_per_iteration,
+        best_x: res.best_x,
+        torque: episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n,
+        falls: episodes.iter().filter(|m| m.fell).count(),
+    }))
+}
+
+/// Runs the comparison in this process. `progress(optimizer, run)` is called as each run
+/// starts. Once `stop` (Ctrl-C) or a systemic error of the cost says stop, the run in flight
+/// ends after its iteration and nothing more runs: the report is `interrupted`.
 pub fn compare_optimizers(
     cost: &TrainingCost,
     optimizers: &[OptimizerKind],
@@ -97,58 +154,60 @@ pub fn compare_optimizers(
     progress: &(dyn Fn(OptimizerKind, usize) + Sync),
     stop: &Stop,
 ) -> Result<ComparisonReport, OptimError> {
-    let b = cost.kind.bounds();
-    let bounds = Bounds::new(b.lower, b.upper)?;
-    let objective = |x: &[f64]| cost.cost(x);
-    let stop = || stop() || cost.failed();
-    let mut summaries = Vec::new();
-    let mut interrupted = false;
-    for &kind in optimizers {
-        let mut curves = Vec::new();
-        let mut best_x = Vec::new();
-        let mut best_costs = Vec::new();
-        let mut torque_per_run = Vec::new();
-        let mut falls_per_run = Vec::new();
+    let mut outcomes = Vec::new();
+    'all: for &kind in optimizers {
         for r in 0..runs {
+            // Ctrl-C between runs starts no new one.
             if stop() {
-                interrupted = true;
-                break;
+                break 'all;
             }
             progress(kind, r);
-            let res = run_until(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None, &stop)?;
-            if res.stopped {
-                interrupted = true;
-                break;
+            match optimizer_run(cost, kind, budget, seed, r, stop)? {
+                Some(o) => outcomes.push(o),
+                None => break 'all,
             }
-            // A best point that cannot be simulated (never seen: it was evaluated) shows as NaN.
-            let episodes = cost.episodes(&res.best_x).unwrap_or_default();
-            let n = episodes.len() as f64;
-            torque_per_run.push(episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n);
-            falls_per_run.push(episodes.iter().filter(|m| m.fell).count());
-            best_costs.push(res.best_cost);
-            curves.push(res.best_per_iteration);
-            best_x.push(res.best_x);
-        }
-        if !best_costs.is_empty() {
-            summaries.push(OptimizerSummary {
-                optimizer: kind.name().to_string(),
-                mean: mean(&best_costs),
-                median: median(&best_costs),
-                std: if best_costs.len() > 1 { std_dev(&best_costs) } else { 0.0 },
-                best: best_costs.iter().copied().fold(f64::INFINITY, f64::min),
-                worst: best_costs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                mean_curve: across(&curves, mean),
-                median_curve: across(&curves, median),
-                best_costs,
-                torque_per_run,
-                falls_per_run,
-                best_x,
-            });
-        }
-        if interrupted {
-            break;
         }
     }
+    summarise(cost.kind.name(), optimizers, budget, runs, seed, &outcomes)
+}
+
+/// The comparison from its runs, in any order: statistics per optimiser, in the order of
+/// `optimizers`, and the rank-sum test of every pair. With fewer than `runs` runs of every
+/// optimiser (a stopped comparison) the report is `interrupted`: it counts the runs it has, and
+/// an optimiser without runs is left out.
+pub fn summarise(
+    controller: &str,
+    optimizers: &[OptimizerKind],
+    budget: Budget,
+    runs: usize,
+    seed: u64,
+    outcomes: &[RunOutcome],
+) -> Result<ComparisonReport, OptimError> {
+    let mut summaries = Vec::new();
+    for &kind in optimizers {
+        let mut mine: Vec<&RunOutcome> = outcomes.iter().filter(|o| o.optimizer == kind).collect();
+        if mine.is_empty() {
+            continue;
+        }
+        mine.sort_by_key(|o| o.run);
+        let best_costs: Vec<f64> = mine.iter().map(|o| o.best_cost).collect();
+        let curves: Vec<Vec<f64>> = mine.iter().map(|o| o.best_per_iteration.clone()).collect();
+        summaries.push(OptimizerSummary {
+            optimizer: kind.name().to_string(),
+            mean: mean(&best_costs),
+            median: median(&best_costs),
+            std: if best_costs.len() > 1 { std_dev(&best_costs) } else { 0.0 },
+            best: best_costs.iter().copied().fold(f64::INFINITY, f64::min),
+            worst: best_costs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            mean_curve: across(&curves, mean),
+            median_curve: across(&curves, median),
+            best_costs,
+            torque_per_run: mine.iter().map(|o| o.torque).collect(),
+            falls_per_run: mine.iter().map(|o| o.falls).collect(),
+            best_x: mine.iter().map(|o| o.best_x.clone()).collect(),
+        });
+    }
+    let interrupted = outcomes.len() < optimizers.len() * runs;
     let mut rank_sum = Vec::new();
     for (i, a) in summaries.iter().enumerate() {
         for b in &summaries[i + 1..] {
@@ -169,7 +228,7 @@ pub fn compare_optimizers(
         verdict = format!("INTERRUPTED: only the runs completed before the stop are counted. {verdict}");
     }
     Ok(ComparisonReport {
-        controller: cost.kind.name().to_string(),
+        controller: controller.to_string(),
         population: budget.population,
         iterations: budget.iterations,
         runs,
