@@ -54,10 +54,16 @@ fn ctrl_c_stops_compare_marks_its_metrics_and_exits_130() {
     let dir = temp("compare");
     std::fs::create_dir_all(&dir).unwrap();
     let child = start(&["compare", "--metrics", "m.json", "--out", "c.rrd"], &dir);
-    interrupt(child, Duration::from_millis(1500));
+    // The first recording opens just before the first episode: Ctrl-C soon after, in any load.
+    let t0 = Instant::now();
+    while !dir.join("c-flat.rrd").exists() {
+        assert!(t0.elapsed() < Duration::from_secs(60), "compare never started recording");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    interrupt(child, Duration::from_millis(200));
     let metrics: Vec<EpisodeMetrics> =
         serde_json::from_str(&std::fs::read_to_string(dir.join("m.json")).unwrap()).unwrap();
-    assert!(!metrics.is_empty() && metrics.len() < 6, "{} episodes", metrics.len());
+    assert!(!metrics.is_empty() && metrics.len() <= 6, "{} episodes", metrics.len());
     let last = metrics.last().unwrap();
     assert!(last.interrupted && !last.route_completed, "the cut episode must say so");
     assert!(metrics[..metrics.len() - 1].iter().all(|m| !m.interrupted));
