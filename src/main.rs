@@ -167,12 +167,54 @@ enum Command {
         #[arg(long, num_args = 0..=1, default_missing_value = "")]
         connect: Option<String>,
     },
+    /// Held-out evaluation: every controller, terrain and scenario on seeds the training never
+    /// saw; statistics, report, figures and the worst episodes' recordings.
+    Evaluate {
+        /// Size: quick (≤ 1 min), default (30 nominal / 10 other episodes per cell) or paper.
+        #[arg(long, default_value = "default")]
+        preset: String,
+        /// Controller (repeat; default: pid, anffopid, mciwo-nn).
+        #[arg(long)]
+        controller: Vec<String>,
+        /// Terrain (repeat; default: the three paper terrains).
+        #[arg(long)]
+        terrain: Vec<PathBuf>,
+        /// Scenario: a shipped name or a TOML file (repeat; default: every shipped scenario).
+        #[arg(long)]
+        scenario: Vec<String>,
+        /// Episodes per cell (overrides the preset).
+        #[arg(long)]
+        episodes: Option<u64>,
+        /// Seed of episode 0 (episode k uses seed + k); must not overlap the training seeds.
+        #[arg(long, default_value_t = app::evaluate::DEFAULT_SEED)]
+        seed: u64,
+        /// Weights of a controller, `CONTROLLER=FILE` (repeat; default: the shipped weights).
+        #[arg(long, value_parser = parse_weights)]
+        weights: Vec<(String, PathBuf)>,
+        /// Output folder.
+        #[arg(long, default_value = "recordings/evaluate")]
+        out: PathBuf,
+        /// Start a Rerun viewer and stream the worst episodes to it instead of writing them.
+        #[arg(long, conflicts_with = "connect")]
+        spawn: bool,
+        /// Stream the worst episodes to a running Rerun viewer (default URL when none is given).
+        #[arg(long, num_args = 0..=1, default_missing_value = "")]
+        connect: Option<String>,
+    },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
     },
+}
+
+/// `CONTROLLER=FILE` of `evaluate --weights`.
+fn parse_weights(s: &str) -> Result<(String, PathBuf), String> {
+    match s.split_once('=') {
+        Some((c, f)) if !c.is_empty() && !f.is_empty() => Ok((c.to_string(), PathBuf::from(f))),
+        _ => Err(format!("`{s}` is not CONTROLLER=FILE")),
+    }
 }
 
 fn main() -> ExitCode {
@@ -256,6 +298,34 @@ fn main() -> ExitCode {
             preset
                 .parse()
                 .and_then(|preset| app::reproduce(&app::ReproduceOptions { preset, out, seed, live }).map(drop))
+        }
+        Some(Command::Evaluate {
+            preset,
+            controller,
+            terrain,
+            scenario,
+            episodes,
+            seed,
+            weights,
+            out,
+            spawn,
+            connect,
+        }) => {
+            let sink = RecordArgs { out: None, spawn, connect }.sink();
+            preset.parse().and_then(|preset| {
+                app::evaluate(&app::EvaluateOptions {
+                    preset,
+                    controllers: controller,
+                    terrains: terrain,
+                    scenarios: scenario,
+                    episodes,
+                    seed,
+                    weights,
+                    out,
+                    sink,
+                })
+                .map(drop)
+            })
         }
         Some(Command::Bench { json }) => app::bench(json),
     };

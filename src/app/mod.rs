@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod compare;
+pub mod evaluate;
 pub mod inputs;
 pub mod model_info;
 pub mod optimizers;
@@ -15,6 +16,7 @@ pub mod train;
 pub use crate::record::Sink;
 pub use bench::bench;
 pub use compare::{compare, default_run, CompareOptions};
+pub use evaluate::{evaluate, EvaluateOptions};
 pub use model_info::model;
 pub use optimizers::{benchmarks, optimizers, BenchmarkOptions, OptimizersOptions, Preset};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceSummary};

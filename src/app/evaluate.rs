@@ -1,0 +1,388 @@
+//! `gaitlab evaluate`: the held-out evaluation (controllers × terrains × scenarios) with its
+//! statistics, report, figures and the worst episode of each (controller, scenario) recorded.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+
+use super::inputs::{controller_kind, controller_params, load_model, load_terrain, TERRAINS, WEIGHTS};
+use super::optimizers::Preset;
+use super::output::{check_writable_dir, write_json};
+use super::progress::bar;
+use super::simulate::{episode, open_recording, plan_for};
+use crate::control::params::ParamFile;
+use crate::eval::{compare, run, summarise, CellSummary, Claim, Contestant, EpisodeRow, EvalError, EvalSpec, METRICS};
+use crate::plot::boxplot::{box_plot, BoxGroup};
+use crate::plot::chart::{color, save};
+use crate::record::style::color_of;
+use crate::record::{install_interrupt_flag, Sink};
+use crate::scenario::{Scenario, SHIPPED};
+use crate::sim::EpisodeConfig;
+use crate::train::cost_of;
+
+/// Options of `gaitlab evaluate`.
+#[derive(Clone, Debug)]
+pub struct EvaluateOptions {
+    /// Size of the evaluation.
+    pub preset: Preset,
+    /// Controllers (names); empty = PID, ANFFOPID, MCIWO-NN.
+    pub controllers: Vec<String>,
+    /// Terrains (files or shipped names); empty = the three paper terrains.
+    pub terrains: Vec<PathBuf>,
+    /// Scenarios (files or shipped names); empty = every shipped family.
+    pub scenarios: Vec<String>,
+    /// Episodes per cell, overriding the preset's.
+    pub episodes: Option<u64>,
+    /// Seed of episode 0.
+    pub seed: u64,
+    /// Weights files by controller (`anffopid=FILE`).
+    pub weights: Vec<(String, PathBuf)>,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Where the worst episodes' recordings go instead of `out` (a viewer).
+    pub sink: Option<Sink>,
+}
+
+/// First evaluation seed by default: far above the training episodes' seeds (0, the unperturbed
+/// pose) and the 0–9 seeds tests and README tables use.
+pub const DEFAULT_SEED: u64 = 1000;
+
+impl Default for EvaluateOptions {
+    fn default() -> Self {
+        Self {
+            preset: Preset::Default,
+            controllers: Vec::new(),
+            terrains: Vec::new(),
+            scenarios: Vec::new(),
+            episodes: None,
+            seed: DEFAULT_SEED,
+            weights: Vec::new(),
+            out: PathBuf::from("recordings/evaluate"),
+            sink: None,
+        }
+    }
+}
+
+/// Episodes per cell of `scenario` for `preset`: nominal episodes are cheapest and carry the
+/// paper's claims, so they get the most.
+fn episodes_for(preset: Preset, scenario: &Scenario) -> u64 {
+    let nominal = matches!(scenario.family, crate::scenario::Family::Nominal);
+    match (preset, nominal) {
+        (Preset::Quick, true) => 4,
+        (Preset::Quick, false) => 2,
+        (Preset::Default, true) => 30,
+        (Preset::Default, false) => 10,
+        (Preset::Paper, true) => 100,
+        (Preset::Paper, false) => 30,
+    }
+}
+
+/// Training episode seeds recorded in a weights file's provenance (`training_seeds`), or the
+/// unperturbed seed 0 that `gaitlab train` computes J(θ) on when the file predates that key.
+fn training_seeds(file: &ParamFile) -> Vec<u64> {
+    match file.provenance.extra.get("training_seeds").and_then(|v| v.as_array()) {
+        Some(seeds) => seeds.iter().filter_map(|s| s.as_u64()).collect(),
+        None => vec![0],
+    }
+}
+
+/// The controllers to evaluate with their parameters, refusing seeds that overlap training.
+fn contestants(o: &EvaluateOptions, seeds: &std::ops::RangeInclusive<u64>) -> Result<Vec<Contestant>> {
+    let names: Vec<String> = if o.controllers.is_empty() {
+        vec!["pid".into(), "anffopid".into(), "mciwo-nn".into()]
+    } else {
+        o.controllers.clone()
+    };
+    for (name, _) in &o.weights {
+        if !names.iter().any(|n| n == name) {
+            bail!("--weights {name}=…: `{name}` is not one of the evaluated controllers ({})", names.join(", "));
+        }
+    }
+    names
+        .iter()
+        .map(|name| {
+            let kind = controller_kind(name)?;
+            let given = o.weights.iter().find(|(n, _)| n == name).map(|(_, p)| p.as_path());
+            let (file, source) = match (given, WEIGHTS.iter().find(|(k, _, _)| *k == kind)) {
+                (Some(p), _) => (Some(ParamFile::load_expecting(p, kind)?), p.display().to_string()),
+                (None, Some((_, path, text))) => {
+                    let p = Path::new(path);
+                    (Some(ParamFile::parse(p, text)?.expecting(p, kind)?), path.to_string())
+                }
+                (None, None) => (None, "preset".to_string()),
+            };
+            if let Some(f) = &file {
+                if let Some(seed) = training_seeds(f).into_iter().find(|s| seeds.contains(s)) {
+                    return Err(EvalError::SeedOverlap {
+                        controller: kind.name().into(),
+                        file: source,
+                        seed,
+                        first: *seeds.start(),
+                        last: *seeds.end(),
+                    }
+                    .into());
+                }
+            }
+            let params = match file {
+                Some(f) => f.values,
+                None => controller_params(kind, None)?,
+            };
+            Ok(Contestant { kind, params, source })
+        })
+        .collect()
+}
+
+/// What `evaluation.json` holds.
+#[derive(Serialize)]
+struct Evaluation<'a> {
+    preset: String,
+    first_seed: u64,
+    controllers: Vec<(&'a str, &'a str)>,
+    scenarios: Vec<(&'a Scenario, u64)>,
+    interrupted: bool,
+    incomplete_cells: Vec<String>,
+    cells: &'a [CellSummary],
+    claims: &'a [Claim],
+    episodes: &'a [EpisodeRow],
+}
+
+/// `gaitlab evaluate`: returns the cell summaries and the claims.
+pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
+    let model = load_model(None)?;
+    let terrains = if o.terrains.is_empty() {
+        TERRAINS.iter().map(|(n, _)| load_terrain(Path::new(n))).collect::<Result<Vec<_>>>()?
+    } else {
+        o.terrains.iter().map(|p| load_terrain(p)).collect::<Result<Vec<_>>>()?
+    };
+    let scenario_names: Vec<String> =
+        if o.scenarios.is_empty() { SHIPPED.iter().map(|(n, _)| n.to_string()).collect() } else { o.scenarios.clone() };
+    let scenarios: Vec<(Scenario, u64)> = scenario_names
+        .iter()
+        .map(|n| {
+            let s = Scenario::load(n)?;
+            let episodes = o.episodes.unwrap_or_else(|| episodes_for(o.preset, &s));
+            Ok((s, episodes))
+        })
+        .collect::<Result<_>>()?;
+    if o.episodes == Some(0) {
+        bail!("--episodes must be at least 1");
+    }
+    let mut spec =
+        EvalSpec { contestants: Vec::new(), terrains, scenarios, first_seed: o.seed, config: EpisodeConfig::default() };
+    let seeds = spec.seeds()?;
+    spec.contestants = contestants(o, &seeds)?;
+    check_writable_dir(&o.out)?;
+    if let Some(s) = &o.sink {
+        s.check()?;
+    }
+    for t in &spec.terrains {
+        plan_for(t)?;
+    }
+
+    let stop = install_interrupt_flag()?;
+    let progress = bar(spec.total_episodes(), "evaluate", "episodes");
+    let rows = run(&model, &spec, Some(&stop), &|| progress.inc(1))?;
+    progress.finish_and_clear();
+    let interrupted = stop.load(Ordering::Relaxed);
+
+    let expected = |name: &str| spec.scenarios.iter().find(|(s, _)| s.name == name).map_or(0, |(_, n)| *n);
+    let cells = summarise(&rows, expected, o.seed)?;
+    let claims = compare(&rows)?;
+    let mut incomplete = Vec::new();
+    for c in &spec.contestants {
+        for t in &spec.terrains {
+            for (s, n) in &spec.scenarios {
+                let done = cells
+                    .iter()
+                    .find(|x| x.controller == c.kind.name() && x.terrain == t.name && x.scenario == s.name)
+                    .map_or(0, |x| x.episodes);
+                if done < *n {
+                    incomplete.push(format!("{} / {} / {}: {done} of {n} episodes", c.kind.name(), t.name, s.name));
+                }
+            }
+        }
+    }
+    let evaluation = Evaluation {
+        preset: format!("{:?}", o.preset).to_lowercase(),
+        first_seed: o.seed,
+        controllers: spec.contestants.iter().map(|c| (c.kind.name(), c.source.as_str())).collect(),
+        scenarios: spec.scenarios.iter().map(|(s, n)| (s, *n)).collect(),
+        interrupted,
+        incomplete_cells: incomplete.clone(),
+        cells: &cells,
+        claims: &claims,
+        episodes: &rows,
+    };
+    write_json(&o.out.join("evaluation.json"), &evaluation)?;
+    write_csv(&o.out.join("evaluation.csv"), &rows)?;
+    figures(&o.out, &spec, &rows)?;
+    let report = report(&spec, &cells, &claims, &incomplete, interrupted);
+    std::fs::write(o.out.join("report.md"), &report)
+        .with_context(|| format!("cannot write `{}`", o.out.join("report.md").display()))?;
+    if !interrupted {
+        record_worst(o, &model, &spec, &rows)?;
+    }
+    println!("{report}");
+    println!("evaluation written to {}", o.out.display());
+    if interrupted {
+        bail!("interrupted: the files in {} hold the episodes that ran", o.out.display());
+    }
+    Ok((cells, claims))
+}
+
+/// One CSV row per episode.
+fn write_csv(path: &Path, rows: &[EpisodeRow]) -> Result<()> {
+    let mut s = String::from(
+        "controller,terrain,scenario,episode,seed,variation,interrupted,fell,route_completed,sim_time_s,\
+         rms_leg_error_rad,mean_abs_leg_torque_nm,zmp_inside_fraction,mean_zmp_margin_m,mean_lateral_deviation_m\n",
+    );
+    for r in rows {
+        let m = &r.metrics;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{}",
+            r.controller,
+            r.terrain,
+            r.scenario,
+            r.episode,
+            r.seed,
+            r.variation.describe().replace('"', "'"),
+            r.interrupted,
+            m.fell,
+            m.route_completed,
+            m.sim_time_s,
+            m.rms_leg_error_rad,
+            m.mean_abs_leg_torque_nm,
+            m.zmp_inside_fraction,
+            m.mean_zmp_margin_m,
+            m.mean_lateral_deviation_m
+        );
+    }
+    std::fs::write(path, s).with_context(|| format!("cannot write `{}`", path.display()))
+}
+
+/// A box plot per metric: every episode, grouped by scenario and controller, terrains pooled.
+fn figures(dir: &Path, spec: &EvalSpec, rows: &[EpisodeRow]) -> Result<()> {
+    for metric in &METRICS {
+        let groups: Vec<BoxGroup> = spec
+            .scenarios
+            .iter()
+            .flat_map(|(s, _)| {
+                spec.contestants.iter().map(move |c| BoxGroup {
+                    label: format!("{} {}", s.name, c.kind.name()),
+                    color: color(color_of(c.kind.name())),
+                    values: rows
+                        .iter()
+                        .filter(|r| !r.interrupted && r.scenario == s.name && r.controller == c.kind.name())
+                        .map(|r| (metric.get)(&r.metrics))
+                        .collect(),
+                })
+            })
+            .filter(|g| !g.values.is_empty())
+            .collect();
+        let path = dir.join(format!("eval-{}.png", metric.key));
+        save(&path, (1400, 700), &format!("held-out evaluation — {}", metric.key), |a| {
+            box_plot(a, "every episode, terrains pooled", metric.key, &groups)
+        })?;
+    }
+    Ok(())
+}
+
+/// Re-runs, recorded, the worst episode (highest training cost J) of each (controller,
+/// scenario): one `.rrd` each, laid out like `compare`'s.
+fn record_worst(o: &EvaluateOptions, model: &crate::model::Model, spec: &EvalSpec, rows: &[EpisodeRow]) -> Result<()> {
+    for c in &spec.contestants {
+        for (s, _) in &spec.scenarios {
+            let worst = rows
+                .iter()
+                .filter(|r| r.controller == c.kind.name() && r.scenario == s.name)
+                .map(|r| {
+                    let t = spec.terrains.iter().find(|t| t.name == r.terrain).expect("row of a spec terrain");
+                    (r, t, cost_of(&r.metrics, spec.config.duration.unwrap_or(f64::INFINITY).min(r.metrics.sim_time_s.max(1e-9))))
+                })
+                .max_by(|a, b| a.2.total_cmp(&b.2));
+            let Some((row, terrain, _)) = worst else { continue };
+            let sink = match &o.sink {
+                Some(s) => s.clone(),
+                None => Sink::File(o.out.join(format!("worst-{}-{}.rrd", c.kind.name(), s.name))),
+            };
+            let plant_model = row.variation.plant_model(model);
+            let plant_terrain = row.variation.plant_terrain(terrain);
+            let gait = plan_for(terrain)?;
+            let name = format!("evaluate worst {} {} {} seed {}", c.kind.name(), s.name, terrain.name, row.seed);
+            let mut rec = open_recording(&sink, &name, &plant_model, &plant_terrain, &[c.kind])?;
+            episode(&plant_model, &plant_terrain, &gait, c.kind, &c.params, &spec.config, row.seed, Some(&mut rec), false, None)?;
+            rec.finish()?;
+        }
+    }
+    Ok(())
+}
+
+fn pct(i: &crate::stats::Interval) -> String {
+    format!("{:.0} % [{:.0}, {:.0}]", 100.0 * i.estimate, 100.0 * i.lower, 100.0 * i.upper)
+}
+
+/// `report.md`: the cells, the claims, and the verdict on the paper's controller claims.
+fn report(spec: &EvalSpec, cells: &[CellSummary], claims: &[Claim], incomplete: &[String], interrupted: bool) -> String {
+    let mut r = String::from("# Held-out evaluation\n\n");
+    if interrupted || !incomplete.is_empty() {
+        let _ = writeln!(r, "**Incomplete{}: {} cells lack episodes.** Statistics cover the episodes that ran.\n",
+            if interrupted { " (interrupted)" } else { "" }, incomplete.len());
+        for i in incomplete {
+            let _ = writeln!(r, "- {i}");
+        }
+        r.push('\n');
+    }
+    let _ = writeln!(
+        r,
+        "Episode seeds {}.. (disjoint from the training episodes'); every controller runs the same episodes, so the comparisons are paired. Intervals are 95 % (Wilson for rates, seeded percentile bootstrap for medians); claims are tested two-sided (Wilcoxon signed-rank on episodes where neither controller fell; exact McNemar for falls) and Holm-corrected over all {} claims.\n",
+        spec.first_seed,
+        claims.len()
+    );
+    r.push_str("## Cells\n\n| controller | terrain | scenario | episodes | fall rate | completed | median RMS leg error (rad) | median mean \\|τ\\| (N·m) | median ZMP inside |\n|---|---|---|---|---|---|---|---|---|\n");
+    for c in cells {
+        let m = |k: usize| &c.medians[k].1;
+        let _ = writeln!(
+            r,
+            "| {} | {} | {} | {} | {} | {} | {:.4} [{:.4}, {:.4}] | {:.3} [{:.3}, {:.3}] | {} |",
+            c.controller, c.terrain, c.scenario, c.episodes, pct(&c.fall_rate), pct(&c.completion_rate),
+            m(0).estimate, m(0).lower, m(0).upper, m(1).estimate, m(1).lower, m(1).upper, pct(m(2)),
+        );
+    }
+    r.push_str("\n## The paper's controller claims (ANFFOPID vs MCIWO-NN)\n\n");
+    r.push_str("| claim | terrain | scenario | pairs | median difference (ANFFOPID − MCIWO-NN) | effect (rank-biserial, + favours ANFFOPID) | p (Holm) | verdict |\n|---|---|---|---|---|---|---|---|\n");
+    let statement = |metric: &str| match metric {
+        "rms_leg_error_rad" => "tracks better (Figs. 9, 11–15)",
+        "mean_abs_leg_torque_nm" => "needs less torque (Fig. 10)",
+        "zmp_inside_fraction" => "keeps the ZMP inside more (Fig. 16)",
+        "mean_lateral_deviation_m" => "walks straighter (Figs. 12, 14, 15)",
+        _ => "falls less",
+    };
+    for c in claims.iter().filter(|c| c.a == "anffopid" && c.b == "mciwo-nn") {
+        let verdict = match c.better.as_deref() {
+            Some("anffopid") => "holds",
+            Some(_) => "reversed: MCIWO-NN better",
+            None => "not shown",
+        };
+        let _ = writeln!(
+            r,
+            "| ANFFOPID {} | {} | {} | {} | {:.4} | {:+.2} | {:.3} | {} |",
+            statement(&c.metric), c.terrain, c.scenario, c.pairs, c.median_difference, c.effect, c.p_holm, verdict
+        );
+    }
+    r.push_str("\n## Robustness: who holds up better, per scenario\n\n| scenario | controller | falls / episodes (all terrains) |\n|---|---|---|\n");
+    for (s, _) in &spec.scenarios {
+        for c in &spec.contestants {
+            let (falls, n) = cells
+                .iter()
+                .filter(|x| x.scenario == s.name && x.controller == c.kind.name())
+                .fold((0, 0), |(f, n), x| (f + x.falls, n + x.episodes));
+            let _ = writeln!(r, "| {} | {} | {falls} / {n} |", s.name, c.kind.name());
+        }
+    }
+    r.push_str("\nEvery pairwise claim (PID included) is in `evaluation.json` under `claims`.\n");
+    r
+}

@@ -1,0 +1,17 @@
+//! Held-out evaluation: every controller on every terrain under every scenario, on episode
+//! seeds the training never saw, summarised with interval estimates and paired tests.
+//!
+//! Data flow: [`EvalSpec`] (controllers × terrains × scenarios × episodes) → [`run`] (episodes
+//! in parallel, returned in a fixed order, so results do not depend on the thread count) →
+//! [`EpisodeRow`]s → [`summarise`] per cell and [`compare`] between controllers on the same
+//! seeds (Wilcoxon signed-rank for metrics, exact McNemar for falls, Holm across the family).
+
+mod compare;
+mod error;
+mod run;
+mod summary;
+
+pub use compare::{compare, Claim, ClaimTest};
+pub use error::EvalError;
+pub use run::{run, Contestant, EpisodeRow, EvalSpec};
+pub use summary::{summarise, CellSummary, Metric, METRICS};

@@ -1,0 +1,152 @@
+//! Running the episodes of an evaluation.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::EvalError;
+use crate::control::params::ControllerKind;
+use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
+use crate::model::Model;
+use crate::scenario::{Scenario, Variation};
+use crate::sim::{run_episode, EpisodeConfig, EpisodeMetrics};
+use crate::terrain::Terrain;
+
+/// A controller under evaluation: its kind, parameters and where they came from.
+#[derive(Debug, Clone)]
+pub struct Contestant {
+    /// Controller kind.
+    pub kind: ControllerKind,
+    /// Parameter vector.
+    pub params: Vec<f64>,
+    /// Source of the parameters (a weights file, or "preset").
+    pub source: String,
+}
+
+/// What to evaluate.
+#[derive(Debug, Clone)]
+pub struct EvalSpec {
+    /// Controllers, in report order.
+    pub contestants: Vec<Contestant>,
+    /// Terrains (each walked with the plan of its nominal version).
+    pub terrains: Vec<Terrain>,
+    /// Scenarios, each with its number of episodes per terrain; every controller runs the same
+    /// ones.
+    pub scenarios: Vec<(Scenario, u64)>,
+    /// Seed of episode 0; episode `k` uses `first_seed + k` for its initial pose and variation.
+    pub first_seed: u64,
+    /// Episode settings.
+    pub config: EpisodeConfig,
+}
+
+impl EvalSpec {
+    /// All seeds the episodes use, `first_seed ..= first_seed + (most episodes) − 1`.
+    pub fn seeds(&self) -> Result<std::ops::RangeInclusive<u64>, EvalError> {
+        let most = self.scenarios.iter().map(|(_, n)| *n).max().unwrap_or(0);
+        if self.scenarios.iter().any(|(_, n)| *n == 0) || most == 0 {
+            return Err(EvalError::NoEpisodes);
+        }
+        let last =
+            self.first_seed.checked_add(most - 1).ok_or(EvalError::SeedRange { first: self.first_seed, episodes: most })?;
+        Ok(self.first_seed..=last)
+    }
+
+    /// Number of episodes in all.
+    pub fn total_episodes(&self) -> u64 {
+        let per_controller: u64 = self.scenarios.iter().map(|(_, n)| n).sum();
+        per_controller * (self.contestants.len() * self.terrains.len()) as u64
+    }
+}
+
+/// One episode's outcome, a row of `evaluation.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRow {
+    /// Controller name.
+    pub controller: String,
+    /// Terrain name.
+    pub terrain: String,
+    /// Scenario name.
+    pub scenario: String,
+    /// Episode index within the cell.
+    pub episode: u64,
+    /// Its seed.
+    pub seed: u64,
+    /// The drawn conditions.
+    pub variation: Variation,
+    /// Cut short by an interrupt (not counted in the statistics).
+    pub interrupted: bool,
+    /// The episode's metrics.
+    pub metrics: EpisodeMetrics,
+}
+
+/// Runs every episode of `spec` on `model`, calling `done` after each; rows come back ordered by
+/// terrain, scenario, episode, controller whatever the thread count. Episodes not started when
+/// `stop` is set are left out; the one cut short is marked `interrupted`.
+pub fn run(
+    model: &Model,
+    spec: &EvalSpec,
+    stop: Option<&AtomicBool>,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<EpisodeRow>, EvalError> {
+    spec.seeds()?;
+    let plans: Vec<GaitPlan> = spec
+        .terrains
+        .iter()
+        .map(|t| {
+            plan(t, &GaitParams::default(), &LegGeometry::default())
+                .map_err(|source| EvalError::Plan { terrain: t.name.clone(), source })
+        })
+        .collect::<Result<_, _>>()?;
+    let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
+    let jobs: Vec<(usize, usize, u64)> = (0..spec.terrains.len())
+        .flat_map(|t| {
+            spec.scenarios.iter().enumerate().flat_map(move |(s, (_, n))| (0..*n).map(move |k| (t, s, spec.first_seed + k)))
+        })
+        .collect();
+    let per_job: Vec<Result<Vec<EpisodeRow>, EvalError>> = jobs
+        .into_par_iter()
+        .map(|(ti, si, seed)| {
+            let (terrain, scenario, gait) = (&spec.terrains[ti], &spec.scenarios[si].0, &plans[ti]);
+            let variation = Variation::draw(scenario, model, seed);
+            let plant_model = variation.plant_model(model);
+            let plant_terrain = variation.plant_terrain(terrain);
+            let mut rows = Vec::with_capacity(spec.contestants.len());
+            for c in &spec.contestants {
+                if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                    break;
+                }
+                let mut controller = c.kind.build(&c.params, &effort).map_err(|e| EvalError::Controller(e.to_string()))?;
+                let metrics = run_episode(&plant_model, &plant_terrain, gait, controller.as_mut(), &spec.config, seed, None, stop)
+                    .map_err(|e| EvalError::Episode {
+                        controller: c.kind.name().into(),
+                        terrain: terrain.name.clone(),
+                        scenario: scenario.name.clone(),
+                        seed,
+                        reason: e.to_string(),
+                    })?;
+                let planned = spec.config.duration.unwrap_or(gait.duration());
+                let cut = stop.is_some_and(|s| s.load(Ordering::Relaxed))
+                    && !metrics.fell
+                    && metrics.sim_time_s + 0.5 * spec.config.dt < planned;
+                rows.push(EpisodeRow {
+                    controller: c.kind.name().into(),
+                    terrain: terrain.name.clone(),
+                    scenario: scenario.name.clone(),
+                    episode: seed - spec.first_seed,
+                    seed,
+                    variation: variation.clone(),
+                    interrupted: cut,
+                    metrics,
+                });
+                done();
+            }
+            Ok(rows)
+        })
+        .collect();
+    let mut rows = Vec::new();
+    for r in per_job {
+        rows.extend(r?);
+    }
+    Ok(rows)
+}

@@ -1,0 +1,24 @@
+//! Scenarios: families of held-out conditions an evaluation runs the controllers under.
+//!
+//! A scenario is data (a TOML file under `scenarios/`, like a terrain): a name and one family
+//! table with the ranges its parameters are drawn from. Each episode of a scenario draws one
+//! [`Variation`] from the scenario, the episode index and the evaluation seed, so an episode is
+//! the same for every controller (the comparisons are paired) and reproducible on its own.
+//!
+//! | family | what changes |
+//! |---|---|
+//! | `nominal` | nothing but the initial pose (as in training, other seeds) |
+//! | `payload` | the torso gains a point mass (fraction of the robot's mass) off its CoM |
+//! | `model-error` | each link's mass and inertia, each joint's damping and armature scaled |
+//! | `friction` | the terrain's friction coefficient |
+//!
+//! The gait is always planned on the nominal model and terrain: the controllers and the
+//! planner do not know what changed.
+
+mod error;
+mod schema;
+mod variation;
+
+pub use error::ScenarioError;
+pub use schema::{Family, Range, Scenario, SHIPPED};
+pub use variation::Variation;

@@ -1,0 +1,211 @@
+//! The TOML schema of a scenario file and its validation into a [`Scenario`].
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::ScenarioError;
+
+/// The shipped scenarios, by name, compiled into the binary (like the terrains).
+pub const SHIPPED: [(&str, &str); 4] = [
+    ("nominal", include_str!("../../scenarios/nominal.toml")),
+    ("payload", include_str!("../../scenarios/payload.toml")),
+    ("model-error", include_str!("../../scenarios/model-error.toml")),
+    ("friction", include_str!("../../scenarios/friction.toml")),
+];
+
+/// A closed interval `[lo, hi]` a parameter is drawn from uniformly (`lo = hi` fixes it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Range {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+}
+
+/// A family of conditions with its parameter ranges.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "family")]
+pub enum Family {
+    /// The training conditions (initial-pose perturbation only).
+    Nominal,
+    /// A point mass on the torso.
+    Payload {
+        /// Its mass as a fraction of the robot's total mass.
+        mass_fraction: Range,
+        /// Its horizontal distance from the torso's CoM (m), in a uniformly random direction.
+        com_offset_m: Range,
+    },
+    /// Per-link and per-joint scale factors of the plant's dynamics parameters.
+    ModelError {
+        /// Link mass scale.
+        mass_scale: Range,
+        /// Link rotational inertia scale (about its CoM).
+        inertia_scale: Range,
+        /// Joint viscous damping scale.
+        damping_scale: Range,
+        /// Joint armature (reflected rotor inertia) scale.
+        armature_scale: Range,
+    },
+    /// The terrain's Coulomb friction coefficient.
+    Friction {
+        /// μ.
+        mu: Range,
+    },
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// Name (from the file).
+    pub name: String,
+    /// One line on what it does.
+    pub description: String,
+    /// The family and its ranges.
+    pub family: Family,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioToml {
+    name: String,
+    description: String,
+    nominal: Option<EmptyToml>,
+    payload: Option<PayloadToml>,
+    model_error: Option<ModelErrorToml>,
+    friction: Option<FrictionToml>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EmptyToml {}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PayloadToml {
+    mass_fraction: [f64; 2],
+    com_offset_m: [f64; 2],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelErrorToml {
+    mass_scale: [f64; 2],
+    inertia_scale: [f64; 2],
+    damping_scale: [f64; 2],
+    armature_scale: [f64; 2],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrictionToml {
+    mu: [f64; 2],
+}
+
+/// A range checked to be finite, ordered and within `[min, max]`.
+fn range(field: &str, [lo, hi]: [f64; 2], min: f64, max: f64) -> Result<Range, ScenarioError> {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return Err(ScenarioError::invalid(field, "must be finite"));
+    }
+    if lo > hi {
+        return Err(ScenarioError::invalid(field, format!("[{lo}, {hi}] is not ordered (low first)")));
+    }
+    if lo < min || hi > max {
+        return Err(ScenarioError::invalid(field, format!("[{lo}, {hi}] must lie within [{min}, {max}]")));
+    }
+    Ok(Range { lo, hi })
+}
+
+impl Scenario {
+    /// Parses and validates scenario TOML text (unknown keys are errors).
+    ///
+    /// Bounds keep every drawn plant physical and the family meaningful: scales in [0.1, 10]
+    /// (a body of no mass cannot be simulated), a payload up to 2× the robot and 0.2 m off,
+    /// friction in (0, 5].
+    pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
+        let t: ScenarioToml = toml::from_str(text).map_err(|e| ScenarioError::Parse(e.message().to_string()))?;
+        let count = [t.nominal.is_some(), t.payload.is_some(), t.model_error.is_some(), t.friction.is_some()]
+            .iter()
+            .filter(|b| **b)
+            .count();
+        if count != 1 {
+            return Err(ScenarioError::Families(count));
+        }
+        if t.name.trim().is_empty() {
+            return Err(ScenarioError::invalid("name", "must not be empty"));
+        }
+        let family = if let Some(p) = t.payload {
+            Family::Payload {
+                mass_fraction: range("payload.mass_fraction", p.mass_fraction, 0.0, 2.0)?,
+                com_offset_m: range("payload.com_offset_m", p.com_offset_m, 0.0, 0.2)?,
+            }
+        } else if let Some(m) = t.model_error {
+            let scale = |field, r| range(field, r, 0.1, 10.0);
+            Family::ModelError {
+                mass_scale: scale("model_error.mass_scale", m.mass_scale)?,
+                inertia_scale: scale("model_error.inertia_scale", m.inertia_scale)?,
+                damping_scale: scale("model_error.damping_scale", m.damping_scale)?,
+                armature_scale: scale("model_error.armature_scale", m.armature_scale)?,
+            }
+        } else if let Some(f) = t.friction {
+            let mu = range("friction.mu", f.mu, 0.0, 5.0)?;
+            if mu.lo <= 0.0 {
+                return Err(ScenarioError::invalid("friction.mu", "must be positive"));
+            }
+            Family::Friction { mu }
+        } else {
+            Family::Nominal
+        };
+        Ok(Scenario { name: t.name, description: t.description, family })
+    }
+
+    /// Loads and validates a scenario file; errors name the file.
+    pub fn from_toml_file(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text =
+            std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
+        Self::from_toml_str(&text).map_err(|error| ScenarioError::InFile { path: path.to_path_buf(), error: Box::new(error) })
+    }
+
+    /// A shipped scenario by name, or a TOML file by path.
+    pub fn load(name_or_path: &str) -> Result<Scenario, ScenarioError> {
+        if let Some((_, text)) = SHIPPED.iter().find(|(n, _)| *n == name_or_path) {
+            return Self::from_toml_str(text);
+        }
+        let path = Path::new(name_or_path);
+        if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+            return Self::from_toml_file(path);
+        }
+        Err(ScenarioError::Unknown(name_or_path.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_scenarios_parse() {
+        for (name, text) in SHIPPED {
+            let s = Scenario::from_toml_str(text).unwrap();
+            assert_eq!(s.name, name);
+        }
+        assert!(matches!(Scenario::load("friction").unwrap().family, Family::Friction { mu } if mu == Range { lo: 0.3, hi: 1.2 }));
+    }
+
+    #[test]
+    fn bad_scenarios_name_the_field() {
+        let head = "name = \"x\"\ndescription = \"d\"\n";
+        let err = |body: &str| Scenario::from_toml_str(&format!("{head}{body}")).unwrap_err().to_string();
+        assert!(err("[friction]\nmu = [0.0, 1.0]\n").contains("friction.mu"));
+        assert!(err("[friction]\nmu = [1.0, 0.5]\n").contains("not ordered"));
+        assert!(err("[friction]\nmu = [nan, 1.0]\n").contains("finite"));
+        assert!(err("[model_error]\nmass_scale = [0.0, 1.1]\ninertia_scale = [1, 1]\ndamping_scale = [1, 1]\narmature_scale = [1, 1]\n")
+            .contains("model_error.mass_scale"));
+        assert!(err("[payload]\nmass_fraction = [0.0, 0.3]\n").contains("com_offset_m"));
+        assert!(err("[nominal]\n[friction]\nmu = [1, 1]\n").contains("exactly one family"));
+        assert!(err("").contains("exactly one family"));
+        assert!(err("[nominal]\nspeed = 2\n").contains("speed"));
+        assert!(matches!(Scenario::load("no-such-scenario"), Err(ScenarioError::Unknown(_))));
+        assert!(Scenario::load("/no/such/file.toml").unwrap_err().to_string().contains("/no/such/file.toml"));
+    }
+}

@@ -1,0 +1,192 @@
+//! One episode's concrete conditions, drawn from a scenario, and what they change.
+
+use nalgebra::{Matrix3, Vector3};
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+use super::{Family, Range, Scenario};
+use crate::model::Model;
+use crate::spatial::Inertia;
+use crate::terrain::Terrain;
+
+/// Mixed into the episode seed so that the scenario's draws are a stream of their own, not the
+/// initial-pose perturbation's numbers again.
+const STREAM: u64 = 0x5CE7_A210_0000_0001;
+
+/// The conditions of one episode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "family")]
+pub enum Variation {
+    /// Training conditions.
+    Nominal,
+    /// A point mass `mass_kg` at `offset` (torso frame) from the torso's CoM.
+    Payload {
+        /// kg.
+        mass_kg: f64,
+        /// m, torso frame.
+        offset: [f64; 3],
+    },
+    /// Scale factors per link (mass, inertia; the base first) and per joint (damping, armature).
+    ModelError {
+        /// Per link.
+        mass: Vec<f64>,
+        /// Per link.
+        inertia: Vec<f64>,
+        /// Per joint.
+        damping: Vec<f64>,
+        /// Per joint.
+        armature: Vec<f64>,
+    },
+    /// The terrain's friction coefficient.
+    Friction {
+        /// μ.
+        mu: f64,
+    },
+}
+
+fn draw(rng: &mut Xoshiro256PlusPlus, r: Range) -> f64 {
+    if r.lo == r.hi {
+        r.lo
+    } else {
+        rng.random_range(r.lo..=r.hi)
+    }
+}
+
+impl Variation {
+    /// The variation of episode `seed` of `scenario` for `model` (which sets how many links and
+    /// joints are scaled). The same arguments give the same variation.
+    pub fn draw(scenario: &Scenario, model: &Model, seed: u64) -> Variation {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ STREAM);
+        match &scenario.family {
+            Family::Nominal => Variation::Nominal,
+            Family::Payload { mass_fraction, com_offset_m } => {
+                let mass_kg = draw(&mut rng, *mass_fraction) * model.total_mass();
+                let r = draw(&mut rng, *com_offset_m);
+                let angle = rng.random_range(0.0..std::f64::consts::TAU);
+                Variation::Payload { mass_kg, offset: [r * angle.cos(), r * angle.sin(), 0.0] }
+            }
+            Family::ModelError { mass_scale, inertia_scale, damping_scale, armature_scale } => {
+                let mut many = |n: usize, r: Range| (0..n).map(|_| draw(&mut rng, r)).collect::<Vec<_>>();
+                let (nl, nj) = (model.links.len(), model.joints.len());
+                Variation::ModelError {
+                    mass: many(nl, *mass_scale),
+                    inertia: many(nl, *inertia_scale),
+                    damping: many(nj, *damping_scale),
+                    armature: many(nj, *armature_scale),
+                }
+            }
+            Family::Friction { mu } => Variation::Friction { mu: draw(&mut rng, *mu) },
+        }
+    }
+
+    /// The plant's robot under this variation (the planner keeps the nominal one).
+    pub fn plant_model(&self, model: &Model) -> Model {
+        let mut m = model.clone();
+        match self {
+            Variation::Payload { mass_kg, offset } if *mass_kg > 0.0 => {
+                let torso = &mut m.links[0].inertia;
+                let at = torso.com + Vector3::from(*offset);
+                *torso = *torso + Inertia::new(*mass_kg, at, Matrix3::zeros());
+            }
+            Variation::ModelError { mass, inertia, damping, armature } => {
+                for ((link, sm), si) in m.links.iter_mut().zip(mass).zip(inertia) {
+                    link.inertia = Inertia::new(link.inertia.mass * sm, link.inertia.com, link.inertia.rotational * *si);
+                }
+                for ((joint, sd), sa) in m.joints.iter_mut().zip(damping).zip(armature) {
+                    joint.damping *= sd;
+                    joint.armature *= sa;
+                }
+            }
+            _ => {}
+        }
+        m
+    }
+
+    /// The plant's terrain under this variation.
+    pub fn plant_terrain(&self, terrain: &Terrain) -> Terrain {
+        let mut t = terrain.clone();
+        if let Variation::Friction { mu } = self {
+            t.friction = *mu;
+        }
+        t
+    }
+
+    /// A short description for tables ("μ = 0.41", "+0.62 kg at 1.2 cm", …).
+    pub fn describe(&self) -> String {
+        match self {
+            Variation::Nominal => "nominal".into(),
+            Variation::Payload { mass_kg, offset } => {
+                format!("+{mass_kg:.3} kg at {:.1} cm", 100.0 * Vector3::from(*offset).norm())
+            }
+            Variation::ModelError { mass, damping, armature, .. } => {
+                let spread = |v: &[f64]| {
+                    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+                    format!("{lo:.2}–{hi:.2}")
+                };
+                format!("mass ×{}, damping ×{}, armature ×{}", spread(mass), spread(damping), spread(armature))
+            }
+            Variation::Friction { mu } => format!("μ = {mu:.3}"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelOptions;
+
+    fn biped() -> Model {
+        Model::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/biped.urdf"), &ModelOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn payload_adds_its_mass_and_moves_the_com() {
+        let model = biped();
+        let s = Scenario::load("payload").unwrap();
+        let v = Variation::draw(&s, &model, 3);
+        let Variation::Payload { mass_kg, offset } = v.clone() else { panic!("{v:?}") };
+        assert!(mass_kg > 0.0 && mass_kg <= 0.3 * model.total_mass() + 1e-12);
+        let plant = v.plant_model(&model);
+        assert!((plant.total_mass() - model.total_mass() - mass_kg).abs() < 1e-12);
+        // The torso's CoM moves towards the payload by m_p/(m + m_p) of its offset.
+        let (before, after) = (model.links[0].inertia, plant.links[0].inertia);
+        let expected = before.com + Vector3::from(offset) * mass_kg / (before.mass + mass_kg);
+        assert!((after.com - expected).norm() < 1e-12);
+        assert!(after.is_physical());
+        assert_eq!(Variation::draw(&s, &model, 3), v);
+        assert_ne!(Variation::draw(&s, &model, 4), v);
+    }
+
+    #[test]
+    fn model_error_scales_within_its_ranges() {
+        let model = biped();
+        let s = Scenario::load("model-error").unwrap();
+        let v = Variation::draw(&s, &model, 9);
+        let plant = v.plant_model(&model);
+        for (a, b) in model.links.iter().zip(&plant.links) {
+            let r = b.inertia.mass / a.inertia.mass;
+            assert!((0.9..=1.1).contains(&r), "{r}");
+            assert!(b.inertia.is_physical());
+        }
+        for (a, b) in model.joints.iter().zip(&plant.joints) {
+            assert!((0.5..=2.0).contains(&(b.damping / a.damping)));
+            assert!((0.7..=1.3).contains(&(b.armature / a.armature)));
+        }
+        assert_ne!(plant.total_mass(), model.total_mass());
+    }
+
+    #[test]
+    fn friction_replaces_the_terrains_and_nominal_changes_nothing() {
+        let model = biped();
+        let terrain = Terrain::from_toml_str(include_str!("../../terrains/flat.toml")).unwrap();
+        let v = Variation::draw(&Scenario::load("friction").unwrap(), &model, 1);
+        let Variation::Friction { mu } = v else { panic!() };
+        assert!((0.3..=1.2).contains(&mu));
+        assert_eq!(v.plant_terrain(&terrain).friction, mu);
+        assert_eq!(v.plant_model(&model), model);
+        let n = Variation::draw(&Scenario::load("nominal").unwrap(), &model, 1);
+        assert_eq!(n.plant_model(&model), model);
+        assert_eq!(n.plant_terrain(&terrain), terrain);
+    }
+}
