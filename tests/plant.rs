@@ -93,3 +93,32 @@ fn the_robot_stands_five_seconds_on_a_stair_tread() {
     assert!(tilt < 0.05, "torso tilted {tilt} rad");
     assert!(lowest > -0.02, "torso sagged {lowest} m");
 }
+
+/// A push changes the robot's linear momentum by exactly its impulse: the biped in free flight
+/// (high above the floor, so no contact), pushed for 0.1 s, gains `ι` of horizontal momentum and
+/// its centre of mass `ι/m` of horizontal velocity, whatever its joints do.
+#[test]
+fn a_push_in_free_flight_changes_momentum_by_its_impulse() {
+    use gaitlab::algorithm::momentum;
+    use gaitlab::model::Data;
+    use gaitlab::sim::Push;
+    let model = load_model(None).unwrap();
+    let terrain = load_terrain(Path::new("flat")).unwrap();
+    let mut plant = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &FEET).unwrap();
+    let mut q = model.neutral_configuration();
+    q[2] = 5.0;
+    let mut state = plant.state_at(q);
+    let push = Push { start_s: 0.02, duration_s: 0.1, impulse_ns: [0.9, -0.6, 0.0] };
+    let tau = vec![0.0; model.njoints()];
+    for _ in 0..200 {
+        plant.set_push(push.force_at(state.t));
+        plant.step(&mut state, &tau);
+    }
+    assert!(plant.contacts().is_empty());
+    let mut data = Data::new(&model);
+    let h = momentum(&model, &mut data, &state.q, &state.v);
+    // Gravity acts along z only; the horizontal momentum is the push's.
+    assert!((h.linear.x - 0.9).abs() < 1e-9 && (h.linear.y + 0.6).abs() < 1e-9, "{:?}", h.linear);
+    let vcom = h.linear.xy() / model.total_mass();
+    assert!((vcom.x - 0.9 / model.total_mass()).abs() < 1e-9);
+}

@@ -14,9 +14,12 @@ use super::output::{check_writable_dir, write_json};
 use super::progress::bar;
 use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ParamFile;
-use crate::eval::{compare, run, summarise, CellSummary, Claim, Contestant, EpisodeRow, EvalError, EvalSpec, METRICS};
+use crate::eval::{
+    compare, push_recovery, run, summarise, CellSummary, Claim, Contestant, EpisodeRow, EvalError, EvalSpec, PushCurve,
+    METRICS, SURVIVAL,
+};
 use crate::plot::boxplot::{box_plot, BoxGroup};
-use crate::plot::chart::{color, save};
+use crate::plot::chart::{color, save, Panel, Series, Style};
 use crate::record::style::color_of;
 use crate::record::{install_interrupt_flag, Sink};
 use crate::scenario::{Scenario, SHIPPED};
@@ -68,15 +71,20 @@ impl Default for EvaluateOptions {
 
 /// Episodes per cell of `scenario` for `preset`: nominal episodes are cheapest and carry the
 /// paper's claims, so they get the most.
+/// A push curve needs several episodes at each (direction, impulse): the default preset gives
+/// each of the shipped scenario's 20 combinations 5 episodes per terrain.
 fn episodes_for(preset: Preset, scenario: &Scenario) -> u64 {
-    let nominal = matches!(scenario.family, crate::scenario::Family::Nominal);
-    match (preset, nominal) {
-        (Preset::Quick, true) => 4,
-        (Preset::Quick, false) => 2,
-        (Preset::Default, true) => 30,
-        (Preset::Default, false) => 10,
-        (Preset::Paper, true) => 100,
-        (Preset::Paper, false) => 30,
+    use crate::scenario::Family;
+    match (preset, &scenario.family) {
+        (Preset::Quick, Family::Nominal) => 4,
+        (Preset::Quick, Family::Push { .. }) => 8,
+        (Preset::Quick, _) => 2,
+        (Preset::Default, Family::Nominal) => 30,
+        (Preset::Default, Family::Push { .. }) => 100,
+        (Preset::Default, _) => 10,
+        (Preset::Paper, Family::Nominal) => 100,
+        (Preset::Paper, Family::Push { .. }) => 300,
+        (Preset::Paper, _) => 30,
     }
 }
 
@@ -146,6 +154,7 @@ struct Evaluation<'a> {
     incomplete_cells: Vec<String>,
     cells: &'a [CellSummary],
     claims: &'a [Claim],
+    push_recovery: &'a [PushCurve],
     episodes: &'a [EpisodeRow],
 }
 
@@ -191,6 +200,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
     let expected = |name: &str| spec.scenarios.iter().find(|(s, _)| s.name == name).map_or(0, |(_, n)| *n);
     let cells = summarise(&rows, expected, o.seed)?;
     let claims = compare(&rows)?;
+    let curves = push_recovery(&rows)?;
     let mut incomplete = Vec::new();
     for c in &spec.contestants {
         for t in &spec.terrains {
@@ -214,12 +224,13 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
         incomplete_cells: incomplete.clone(),
         cells: &cells,
         claims: &claims,
+        push_recovery: &curves,
         episodes: &rows,
     };
     write_json(&o.out.join("evaluation.json"), &evaluation)?;
     write_csv(&o.out.join("evaluation.csv"), &rows)?;
-    figures(&o.out, &spec, &rows)?;
-    let report = report(&spec, &cells, &claims, &incomplete, interrupted);
+    figures(&o.out, &spec, &rows, &curves)?;
+    let report = report(&spec, &cells, &claims, &curves, &incomplete, interrupted);
     std::fs::write(o.out.join("report.md"), &report)
         .with_context(|| format!("cannot write `{}`", o.out.join("report.md").display()))?;
     if !interrupted {
@@ -265,7 +276,7 @@ fn write_csv(path: &Path, rows: &[EpisodeRow]) -> Result<()> {
 }
 
 /// A box plot per metric: every episode, grouped by scenario and controller, terrains pooled.
-fn figures(dir: &Path, spec: &EvalSpec, rows: &[EpisodeRow]) -> Result<()> {
+fn figures(dir: &Path, spec: &EvalSpec, rows: &[EpisodeRow], curves: &[PushCurve]) -> Result<()> {
     for metric in &METRICS {
         let groups: Vec<BoxGroup> = spec
             .scenarios
@@ -288,6 +299,63 @@ fn figures(dir: &Path, spec: &EvalSpec, rows: &[EpisodeRow]) -> Result<()> {
             box_plot(a, "every episode, terrains pooled", metric.key, &groups)
         })?;
     }
+    push_figure(&dir.join("eval-push-recovery.png"), curves)
+}
+
+/// Survival rate against impulse: a panel per (terrain, direction), a line per controller.
+fn push_figure(path: &Path, curves: &[PushCurve]) -> Result<()> {
+    let mut cells: Vec<(&str, crate::scenario::Direction)> = Vec::new();
+    for c in curves {
+        if !cells.contains(&(c.terrain.as_str(), c.direction)) {
+            cells.push((&c.terrain, c.direction));
+        }
+    }
+    if cells.is_empty() {
+        return Ok(());
+    }
+    let directions = cells.iter().map(|c| c.1).fold(Vec::new(), |mut v, d| {
+        if !v.contains(&d) {
+            v.push(d);
+        }
+        v
+    });
+    let rows = cells.len().div_ceil(directions.len());
+    let panels: Vec<Panel> = cells
+        .iter()
+        .enumerate()
+        .map(|(i, &(terrain, direction))| Panel {
+            title: format!("{terrain}, push {}", direction.name()),
+            x_label: "impulse (N·s)".into(),
+            y_label: "episodes without a fall".into(),
+            y_range: Some(-0.05..1.2),
+            legend: i == 0,
+            series: curves
+                .iter()
+                .filter(|c| c.terrain == terrain && c.direction == direction)
+                .flat_map(|c| {
+                    let col = color(color_of(&c.controller));
+                    let points: Vec<(f64, f64)> = c.points.iter().map(|p| (p.impulse_ns, p.rate.estimate)).collect();
+                    [
+                        Series::new(Some(c.controller.clone()), col, Style::Line, points.clone()),
+                        Series::new(None, col, Style::Dots, points),
+                    ]
+                })
+                .chain(std::iter::once(Series::new(
+                    None,
+                    plotters::style::RGBColor(120, 120, 120),
+                    Style::Dashed,
+                    curves.iter().flat_map(|c| c.points.iter().map(|p| (p.impulse_ns, SURVIVAL))).collect(),
+                )))
+                .collect(),
+            ..Default::default()
+        })
+        .collect();
+    save(path, (400 * directions.len() as u32, 320 * rows as u32), "push recovery (survival vs impulse)", |a| {
+        for (panel, area) in panels.iter().zip(a.split_evenly((rows, directions.len())).iter()) {
+            panel.draw(area)?;
+        }
+        Ok(())
+    })?;
     Ok(())
 }
 
@@ -312,9 +380,10 @@ fn record_worst(o: &EvaluateOptions, model: &crate::model::Model, spec: &EvalSpe
             let plant_model = row.variation.plant_model(model);
             let plant_terrain = row.variation.plant_terrain(terrain);
             let gait = plan_for(terrain)?;
+            let config = row.variation.plant_config(&spec.config, terrain, spec.config.duration.unwrap_or(gait.duration()));
             let name = format!("evaluate worst {} {} {} seed {}", c.kind.name(), s.name, terrain.name, row.seed);
             let mut rec = open_recording(&sink, &name, &plant_model, &plant_terrain, &[c.kind])?;
-            episode(&plant_model, &plant_terrain, &gait, c.kind, &c.params, &spec.config, row.seed, Some(&mut rec), false, None)?;
+            episode(&plant_model, &plant_terrain, &gait, c.kind, &c.params, &config, row.seed, Some(&mut rec), false, None)?;
             rec.finish()?;
         }
     }
@@ -326,7 +395,14 @@ fn pct(i: &crate::stats::Interval) -> String {
 }
 
 /// `report.md`: the cells, the claims, and the verdict on the paper's controller claims.
-fn report(spec: &EvalSpec, cells: &[CellSummary], claims: &[Claim], incomplete: &[String], interrupted: bool) -> String {
+fn report(
+    spec: &EvalSpec,
+    cells: &[CellSummary],
+    claims: &[Claim],
+    curves: &[PushCurve],
+    incomplete: &[String],
+    interrupted: bool,
+) -> String {
     let mut r = String::from("# Held-out evaluation\n\n");
     if interrupted || !incomplete.is_empty() {
         let _ = writeln!(r, "**Incomplete{}: {} cells lack episodes.** Statistics cover the episodes that ran.\n",
@@ -381,6 +457,15 @@ fn report(spec: &EvalSpec, cells: &[CellSummary], claims: &[Claim], incomplete: 
                 .filter(|x| x.scenario == s.name && x.controller == c.kind.name())
                 .fold((0, 0), |(f, n), x| (f + x.falls, n + x.episodes));
             let _ = writeln!(r, "| {} | {} | {falls} / {n} |", s.name, c.kind.name());
+        }
+    }
+    if !curves.is_empty() {
+        r.push_str("\n## Push recovery\n\nLargest impulse survived in ≥ 90 % of episodes at it and every smaller impulse (N·s; — = not even the smallest); `eval-push-recovery.png` has the curves.\n\n| controller | terrain | direction | largest survived (N·s) | survival per impulse |\n|---|---|---|---|---|\n");
+        for c in curves {
+            let points: Vec<String> =
+                c.points.iter().map(|p| format!("{}: {}/{}", p.impulse_ns, p.survived, p.episodes)).collect();
+            let largest = c.largest_survived_ns.map_or("—".to_string(), |v| format!("{v}"));
+            let _ = writeln!(r, "| {} | {} | {} | {largest} | {} |", c.controller, c.terrain, c.direction.name(), points.join(", "));
         }
     }
     r.push_str("\nEvery pairwise claim (PID included) is in `evaluation.json` under `claims`.\n");

@@ -8,10 +8,12 @@
 
 mod compare;
 mod error;
+mod push;
 mod run;
 mod summary;
 
 pub use compare::{compare, Claim, ClaimTest};
 pub use error::EvalError;
+pub use push::{push_recovery, PushCurve, PushPoint, SURVIVAL};
 pub use run::{run, Contestant, EpisodeRow, EvalSpec};
 pub use summary::{summarise, CellSummary, Metric, METRICS};

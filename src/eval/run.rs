@@ -108,16 +108,17 @@ pub fn run(
         .into_par_iter()
         .map(|(ti, si, seed)| {
             let (terrain, scenario, gait) = (&spec.terrains[ti], &spec.scenarios[si].0, &plans[ti]);
-            let variation = Variation::draw(scenario, model, seed);
+            let variation = Variation::draw(scenario, model, seed - spec.first_seed, seed);
             let plant_model = variation.plant_model(model);
             let plant_terrain = variation.plant_terrain(terrain);
+            let config = variation.plant_config(&spec.config, terrain, spec.config.duration.unwrap_or(gait.duration()));
             let mut rows = Vec::with_capacity(spec.contestants.len());
             for c in &spec.contestants {
                 if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
                     break;
                 }
                 let mut controller = c.kind.build(&c.params, &effort).map_err(|e| EvalError::Controller(e.to_string()))?;
-                let metrics = run_episode(&plant_model, &plant_terrain, gait, controller.as_mut(), &spec.config, seed, None, stop)
+                let metrics = run_episode(&plant_model, &plant_terrain, gait, controller.as_mut(), &config, seed, None, stop)
                     .map_err(|e| EvalError::Episode {
                         controller: c.kind.name().into(),
                         terrain: terrain.name.clone(),

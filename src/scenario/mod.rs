@@ -8,6 +8,7 @@
 //! | family | what changes |
 //! |---|---|
 //! | `nominal` | nothing but the initial pose (as in training, other seeds) |
+//! | `push` | a force on the torso for 0.1 s mid-walk, swept over directions and impulses |
 //! | `payload` | the torso gains a point mass (fraction of the robot's mass) off its CoM |
 //! | `model-error` | each link's mass and inertia, each joint's damping and armature scaled |
 //! | `friction` | the terrain's friction coefficient |
@@ -20,5 +21,5 @@ mod schema;
 mod variation;
 
 pub use error::ScenarioError;
-pub use schema::{Family, Range, Scenario, SHIPPED};
+pub use schema::{Direction, Family, Range, Scenario, SHIPPED};
 pub use variation::Variation;

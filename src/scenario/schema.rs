@@ -7,8 +7,9 @@ use serde::{Deserialize, Serialize};
 use super::ScenarioError;
 
 /// The shipped scenarios, by name, compiled into the binary (like the terrains).
-pub const SHIPPED: [(&str, &str); 4] = [
+pub const SHIPPED: [(&str, &str); 5] = [
     ("nominal", include_str!("../../scenarios/nominal.toml")),
+    ("push", include_str!("../../scenarios/push.toml")),
     ("payload", include_str!("../../scenarios/payload.toml")),
     ("model-error", include_str!("../../scenarios/model-error.toml")),
     ("friction", include_str!("../../scenarios/friction.toml")),
@@ -23,12 +24,50 @@ pub struct Range {
     pub hi: f64,
 }
 
+/// Where a push points, relative to the walking direction (the terrain's reference line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Direction {
+    /// Along the walk.
+    Forward,
+    /// Against the walk.
+    Backward,
+    /// To the walker's left.
+    Left,
+    /// To the walker's right.
+    Right,
+}
+
+impl Direction {
+    /// Name as in the files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Forward => "forward",
+            Direction::Backward => "backward",
+            Direction::Left => "left",
+            Direction::Right => "right",
+        }
+    }
+}
+
 /// A family of conditions with its parameter ranges.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", tag = "family")]
 pub enum Family {
     /// The training conditions (initial-pose perturbation only).
     Nominal,
+    /// Pushes on the torso: episode `k` takes direction `k mod D` and magnitude
+    /// `(k div D) mod M`, so every (direction, magnitude) gets the same number of episodes.
+    Push {
+        /// Directions, cycled.
+        directions: Vec<Direction>,
+        /// Impulse magnitudes (N·s), swept.
+        impulse_ns: Vec<f64>,
+        /// How long a push lasts (s).
+        duration_s: f64,
+        /// When it comes, as a fraction of the walk's planned duration (drawn uniformly).
+        phase: Range,
+    },
     /// A point mass on the torso.
     Payload {
         /// Its mass as a fraction of the robot's total mass.
@@ -71,6 +110,7 @@ struct ScenarioToml {
     name: String,
     description: String,
     nominal: Option<EmptyToml>,
+    push: Option<PushToml>,
     payload: Option<PayloadToml>,
     model_error: Option<ModelErrorToml>,
     friction: Option<FrictionToml>,
@@ -79,6 +119,15 @@ struct ScenarioToml {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct EmptyToml {}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PushToml {
+    directions: Vec<Direction>,
+    impulse_ns: Vec<f64>,
+    duration_s: f64,
+    phase: [f64; 2],
+}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -124,7 +173,7 @@ impl Scenario {
     /// friction in (0, 5].
     pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
         let t: ScenarioToml = toml::from_str(text).map_err(|e| ScenarioError::Parse(e.message().to_string()))?;
-        let count = [t.nominal.is_some(), t.payload.is_some(), t.model_error.is_some(), t.friction.is_some()]
+        let count = [t.nominal.is_some(), t.push.is_some(), t.payload.is_some(), t.model_error.is_some(), t.friction.is_some()]
             .iter()
             .filter(|b| **b)
             .count();
@@ -134,7 +183,27 @@ impl Scenario {
         if t.name.trim().is_empty() {
             return Err(ScenarioError::invalid("name", "must not be empty"));
         }
-        let family = if let Some(p) = t.payload {
+        let family = if let Some(p) = t.push {
+            if p.directions.is_empty() {
+                return Err(ScenarioError::invalid("push.directions", "must name at least one direction"));
+            }
+            if p.impulse_ns.is_empty() {
+                return Err(ScenarioError::invalid("push.impulse_ns", "must list at least one impulse"));
+            }
+            for &i in &p.impulse_ns {
+                range("push.impulse_ns", [i, i], 0.0, 100.0)?;
+            }
+            let duration = range("push.duration_s", [p.duration_s, p.duration_s], 0.0, 2.0)?.lo;
+            if duration <= 0.0 {
+                return Err(ScenarioError::invalid("push.duration_s", "must be positive"));
+            }
+            Family::Push {
+                directions: p.directions,
+                impulse_ns: p.impulse_ns,
+                duration_s: duration,
+                phase: range("push.phase", p.phase, 0.0, 1.0)?,
+            }
+        } else if let Some(p) = t.payload {
             Family::Payload {
                 mass_fraction: range("payload.mass_fraction", p.mass_fraction, 0.0, 2.0)?,
                 com_offset_m: range("payload.com_offset_m", p.com_offset_m, 0.0, 0.2)?,
@@ -205,6 +274,12 @@ mod tests {
         assert!(err("[nominal]\n[friction]\nmu = [1, 1]\n").contains("exactly one family"));
         assert!(err("").contains("exactly one family"));
         assert!(err("[nominal]\nspeed = 2\n").contains("speed"));
+        let push = |body: &str| err(&format!("[push]\n{body}"));
+        assert!(push("directions = []\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("push.directions"));
+        assert!(push("directions = [\"up\"]\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("up"));
+        assert!(push("directions = [\"left\"]\nimpulse_ns = [-1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("push.impulse_ns"));
+        assert!(push("directions = [\"left\"]\nimpulse_ns = [1.0]\nduration_s = 0.0\nphase = [0.2, 0.8]\n").contains("push.duration_s"));
+        assert!(push("directions = [\"left\"]\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 1.8]\n").contains("push.phase"));
         assert!(matches!(Scenario::load("no-such-scenario"), Err(ScenarioError::Unknown(_))));
         assert!(Scenario::load("/no/such/file.toml").unwrap_err().to_string().contains("/no/such/file.toml"));
     }

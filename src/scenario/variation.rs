@@ -5,8 +5,9 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-use super::{Family, Range, Scenario};
+use super::{Direction, Family, Range, Scenario};
 use crate::model::Model;
+use crate::sim::{EpisodeConfig, Push};
 use crate::spatial::Inertia;
 use crate::terrain::Terrain;
 
@@ -20,6 +21,18 @@ const STREAM: u64 = 0x5CE7_A210_0000_0001;
 pub enum Variation {
     /// Training conditions.
     Nominal,
+    /// A push of `impulse_ns` towards `direction` for `duration_s`, starting at `phase` of the
+    /// walk.
+    Push {
+        /// Direction relative to the walk.
+        direction: Direction,
+        /// Impulse magnitude (N·s).
+        impulse_ns: f64,
+        /// Duration (s).
+        duration_s: f64,
+        /// Start, as a fraction of the walk's planned duration.
+        phase: f64,
+    },
     /// A point mass `mass_kg` at `offset` (torso frame) from the torso's CoM.
     Payload {
         /// kg.
@@ -54,12 +67,21 @@ fn draw(rng: &mut Xoshiro256PlusPlus, r: Range) -> f64 {
 }
 
 impl Variation {
-    /// The variation of episode `seed` of `scenario` for `model` (which sets how many links and
-    /// joints are scaled). The same arguments give the same variation.
-    pub fn draw(scenario: &Scenario, model: &Model, seed: u64) -> Variation {
+    /// The variation of episode `episode` (seeded by `seed`) of `scenario` for `model` (which
+    /// sets how many links and joints are scaled). The same arguments give the same variation.
+    pub fn draw(scenario: &Scenario, model: &Model, episode: u64, seed: u64) -> Variation {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ STREAM);
         match &scenario.family {
             Family::Nominal => Variation::Nominal,
+            Family::Push { directions, impulse_ns, duration_s, phase } => {
+                let d = directions.len() as u64;
+                Variation::Push {
+                    direction: directions[(episode % d) as usize],
+                    impulse_ns: impulse_ns[((episode / d) % impulse_ns.len() as u64) as usize],
+                    duration_s: *duration_s,
+                    phase: draw(&mut rng, *phase),
+                }
+            }
             Family::Payload { mass_fraction, com_offset_m } => {
                 let mass_kg = draw(&mut rng, *mass_fraction) * model.total_mass();
                 let r = draw(&mut rng, *com_offset_m);
@@ -112,10 +134,31 @@ impl Variation {
         t
     }
 
+    /// The episode settings under this variation, for a walk of `planned_s` seconds along
+    /// `terrain`'s reference line.
+    pub fn plant_config(&self, config: &EpisodeConfig, terrain: &Terrain, planned_s: f64) -> EpisodeConfig {
+        let mut c = *config;
+        if let Variation::Push { direction, impulse_ns, duration_s, phase } = self {
+            let forward = terrain.route.direction();
+            let left = nalgebra::Vector2::new(-forward.y, forward.x);
+            let d = match direction {
+                Direction::Forward => forward,
+                Direction::Backward => -forward,
+                Direction::Left => left,
+                Direction::Right => -left,
+            } * *impulse_ns;
+            c.push = Some(Push { start_s: phase * planned_s, duration_s: *duration_s, impulse_ns: [d.x, d.y, 0.0] });
+        }
+        c
+    }
+
     /// A short description for tables ("μ = 0.41", "+0.62 kg at 1.2 cm", …).
     pub fn describe(&self) -> String {
         match self {
             Variation::Nominal => "nominal".into(),
+            Variation::Push { direction, impulse_ns, phase, .. } => {
+                format!("{impulse_ns} N·s {} at {:.0} % of the walk", direction.name(), 100.0 * phase)
+            }
             Variation::Payload { mass_kg, offset } => {
                 format!("+{mass_kg:.3} kg at {:.1} cm", 100.0 * Vector3::from(*offset).norm())
             }
@@ -144,7 +187,7 @@ mod tests {
     fn payload_adds_its_mass_and_moves_the_com() {
         let model = biped();
         let s = Scenario::load("payload").unwrap();
-        let v = Variation::draw(&s, &model, 3);
+        let v = Variation::draw(&s, &model, 0, 3);
         let Variation::Payload { mass_kg, offset } = v.clone() else { panic!("{v:?}") };
         assert!(mass_kg > 0.0 && mass_kg <= 0.3 * model.total_mass() + 1e-12);
         let plant = v.plant_model(&model);
@@ -154,15 +197,15 @@ mod tests {
         let expected = before.com + Vector3::from(offset) * mass_kg / (before.mass + mass_kg);
         assert!((after.com - expected).norm() < 1e-12);
         assert!(after.is_physical());
-        assert_eq!(Variation::draw(&s, &model, 3), v);
-        assert_ne!(Variation::draw(&s, &model, 4), v);
+        assert_eq!(Variation::draw(&s, &model, 0, 3), v);
+        assert_ne!(Variation::draw(&s, &model, 0, 4), v);
     }
 
     #[test]
     fn model_error_scales_within_its_ranges() {
         let model = biped();
         let s = Scenario::load("model-error").unwrap();
-        let v = Variation::draw(&s, &model, 9);
+        let v = Variation::draw(&s, &model, 0, 9);
         let plant = v.plant_model(&model);
         for (a, b) in model.links.iter().zip(&plant.links) {
             let r = b.inertia.mass / a.inertia.mass;
@@ -177,15 +220,36 @@ mod tests {
     }
 
     #[test]
+    fn pushes_sweep_directions_and_magnitudes_and_point_along_the_route() {
+        let model = biped();
+        let terrain = Terrain::from_toml_str(include_str!("../../terrains/flat.toml")).unwrap();
+        let s = Scenario::load("push").unwrap();
+        let config = EpisodeConfig::default();
+        let pushes: Vec<Push> = (0..20)
+            .map(|k| Variation::draw(&s, &model, k, 100 + k).plant_config(&config, &terrain, 10.0).push.unwrap())
+            .collect();
+        // Episode 0: forward (+x on this route) 0.3 N·s; 1: backward; 2: left (+y); 3: right;
+        // episode 4 starts the next magnitude.
+        assert_eq!(pushes[0].impulse_ns, [0.3, 0.0, 0.0]);
+        assert_eq!(pushes[1].impulse_ns, [-0.3, 0.0, 0.0]);
+        assert!((pushes[2].impulse_ns[1] - 0.3).abs() < 1e-15 && pushes[2].impulse_ns[0].abs() < 1e-15);
+        assert!((pushes[3].impulse_ns[1] + 0.3).abs() < 1e-15);
+        assert_eq!(pushes[4].impulse_ns, [0.6, 0.0, 0.0]);
+        assert_eq!(pushes[19].impulse_ns[1], -1.5);
+        assert!(pushes.iter().all(|p| (2.0..=8.0).contains(&p.start_s) && p.duration_s == 0.1));
+        assert_eq!(Variation::draw(&Scenario::load("nominal").unwrap(), &model, 0, 1).plant_config(&config, &terrain, 10.0), config);
+    }
+
+    #[test]
     fn friction_replaces_the_terrains_and_nominal_changes_nothing() {
         let model = biped();
         let terrain = Terrain::from_toml_str(include_str!("../../terrains/flat.toml")).unwrap();
-        let v = Variation::draw(&Scenario::load("friction").unwrap(), &model, 1);
+        let v = Variation::draw(&Scenario::load("friction").unwrap(), &model, 0, 1);
         let Variation::Friction { mu } = v else { panic!() };
         assert!((0.3..=1.2).contains(&mu));
         assert_eq!(v.plant_terrain(&terrain).friction, mu);
         assert_eq!(v.plant_model(&model), model);
-        let n = Variation::draw(&Scenario::load("nominal").unwrap(), &model, 1);
+        let n = Variation::draw(&Scenario::load("nominal").unwrap(), &model, 0, 1);
         assert_eq!(n.plant_model(&model), model);
         assert_eq!(n.plant_terrain(&terrain), terrain);
     }

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::fall::{FallCriteria, FallReason};
 use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader};
 use super::plant::{base_tilt, Plant, SimState, FEET};
+use super::push::Push;
 use crate::balance::Balance;
 use crate::contact::{ContactParams, ContactPoint};
 use crate::control::{ControlInput, Controller, Schedule};
@@ -32,6 +33,8 @@ pub struct EpisodeConfig {
     /// Half-width (rad) of the uniform noise added to every joint of the initial pose when the
     /// seed is non-zero.
     pub perturbation: f64,
+    /// A push on the torso during the episode, if any.
+    pub push: Option<Push>,
 }
 
 impl Default for EpisodeConfig {
@@ -42,6 +45,7 @@ impl Default for EpisodeConfig {
             contact: ContactParams::default(),
             fall: FallCriteria::default(),
             perturbation: 0.02,
+            push: None,
         }
     }
 }
@@ -157,6 +161,9 @@ pub fn run_episode(
         }
         // The pre-step configuration is kept only for a step the observer will look at: a
         // clone of q every step would be an allocation on the hot path for nothing.
+        if let Some(push) = &config.push {
+            plant.set_push(push.force_at(t));
+        }
         let wants_frame = observer.as_deref().is_some_and(|o| o.wants_frame(state.step));
         let q_start = wants_frame.then(|| state.q.clone());
         plant.step(&mut state, &tau);

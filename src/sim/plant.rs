@@ -42,6 +42,7 @@ pub struct Plant<'m> {
     contacts: Vec<ContactPoint>,
     f_ext: Vec<Force>,
     tau: DVector<f64>,
+    push: Vector3<f64>,
 }
 
 impl<'m> Plant<'m> {
@@ -65,6 +66,7 @@ impl<'m> Plant<'m> {
             contacts: Vec::new(),
             f_ext: vec![Force::zero(); model.nlinks()],
             tau: DVector::zeros(model.nv()),
+            push: Vector3::zeros(),
         })
     }
 
@@ -103,6 +105,12 @@ impl<'m> Plant<'m> {
         self.geometry.non_foot_touch(&self.data.omi)
     }
 
+    /// Sets the external force (N, world frame) on the base link's centre of mass for the
+    /// following steps (a [`crate::sim::Push`]); zero removes it.
+    pub fn set_push(&mut self, force: Vector3<f64>) {
+        self.push = force;
+    }
+
     /// One step with joint torques `tau_joints` (length `njoints`).
     pub fn step(&mut self, state: &mut SimState, tau_joints: &[f64]) {
         let model = self.model;
@@ -119,6 +127,10 @@ impl<'m> Plant<'m> {
         self.f_ext.fill(Force::zero());
         for c in &self.contacts {
             self.f_ext[c.link] += Force::at_point(&c.position, &c.force);
+        }
+        if self.push != Vector3::zeros() {
+            let com = data.omi[0] * nalgebra::Point3::from(model.links[0].inertia.com);
+            self.f_ext[0] += Force::at_point(&com.coords, &self.push);
         }
         let nb = model.base_nv();
         self.tau.as_mut_slice()[nb..].copy_from_slice(tau_joints);
