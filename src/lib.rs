@@ -47,3 +47,4 @@ pub mod spatial;
 pub mod stats;
 pub mod terrain;
 pub mod train;
+pub mod writable;

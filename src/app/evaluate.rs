@@ -8,6 +8,7 @@ use std::sync::atomic::Ordering;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
+use super::interrupt::{interrupt_flag, Interrupted};
 use super::inputs::{controller_kind, controller_params, load_model, load_terrain, TERRAINS, WEIGHTS};
 use super::optimizers::Preset;
 use super::output::{check_writable_dir, write_json};
@@ -21,7 +22,7 @@ use crate::eval::{
 use crate::plot::boxplot::{box_plot, BoxGroup};
 use crate::plot::chart::{color, save, Panel, Series, Style};
 use crate::record::style::color_of;
-use crate::record::{install_interrupt_flag, Sink};
+use crate::record::Sink;
 use crate::scenario::{Scenario, SHIPPED};
 use crate::sim::EpisodeConfig;
 use crate::train::cost_of;
@@ -88,12 +89,13 @@ fn episodes_for(preset: Preset, scenario: &Scenario) -> u64 {
     }
 }
 
-/// Training episode seeds recorded in a weights file's provenance (`training_seeds`), or the
-/// unperturbed seed 0 that `gaitlab train` computes J(θ) on when the file predates that key.
+/// Initial-pose seeds of the training episodes, from a weights file's provenance
+/// (`training_seeds`); none when it has no such key (J(θ) was then computed on the unperturbed
+/// pose, which no evaluation episode uses).
 fn training_seeds(file: &ParamFile) -> Vec<u64> {
     match file.provenance.extra.get("training_seeds").and_then(|v| v.as_array()) {
         Some(seeds) => seeds.iter().filter_map(|s| s.as_u64()).collect(),
-        None => vec![0],
+        None => Vec::new(),
     }
 }
 
@@ -191,7 +193,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
         plan_for(t)?;
     }
 
-    let stop = install_interrupt_flag()?;
+    let stop = interrupt_flag()?;
     let progress = bar(spec.total_episodes(), "evaluate", "episodes");
     let rows = run(&model, &spec, Some(&stop), &|| progress.inc(1))?;
     progress.finish_and_clear();
@@ -239,7 +241,12 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
     println!("{report}");
     println!("evaluation written to {}", o.out.display());
     if interrupted {
-        bail!("interrupted: the files in {} hold the episodes that ran", o.out.display());
+        return Err(Interrupted(format!(
+            "{} cells incomplete; {} holds the episodes that ran (evaluation.json says which)",
+            incomplete.len(),
+            o.out.display()
+        ))
+        .into());
     }
     Ok((cells, claims))
 }
@@ -383,7 +390,7 @@ fn record_worst(o: &EvaluateOptions, model: &crate::model::Model, spec: &EvalSpe
             let config = row.variation.plant_config(&spec.config, terrain, spec.config.duration.unwrap_or(gait.duration()));
             let name = format!("evaluate worst {} {} {} seed {}", c.kind.name(), s.name, terrain.name, row.seed);
             let mut rec = open_recording(&sink, &name, &plant_model, &plant_terrain, &[c.kind])?;
-            episode(&plant_model, &plant_terrain, &gait, c.kind, &c.params, &config, row.seed, Some(&mut rec), false, None)?;
+            episode(&plant_model, &plant_terrain, &gait, c.kind, &c.params, &config, Some(row.seed), Some(&mut rec), false, None)?;
             rec.finish()?;
         }
     }

@@ -118,7 +118,7 @@ pub fn run(
                     break;
                 }
                 let mut controller = c.kind.build(&c.params, &effort).map_err(|e| EvalError::Controller(e.to_string()))?;
-                let metrics = run_episode(&plant_model, &plant_terrain, gait, controller.as_mut(), &config, seed, None, stop)
+                let metrics = run_episode(&plant_model, &plant_terrain, gait, controller.as_mut(), &config, Some(seed), None, stop)
                     .map_err(|e| EvalError::Episode {
                         controller: c.kind.name().into(),
                         terrain: terrain.name.clone(),
@@ -126,10 +126,7 @@ pub fn run(
                         seed,
                         reason: e.to_string(),
                     })?;
-                let planned = spec.config.duration.unwrap_or(gait.duration());
-                let cut = stop.is_some_and(|s| s.load(Ordering::Relaxed))
-                    && !metrics.fell
-                    && metrics.sim_time_s + 0.5 * spec.config.dt < planned;
+                let cut = metrics.interrupted;
                 rows.push(EpisodeRow {
                     controller: c.kind.name().into(),
                     terrain: terrain.name.clone(),

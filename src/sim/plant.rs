@@ -3,11 +3,18 @@
 use nalgebra::{DVector, Isometry3, Vector3};
 use parry3d_f64::shape::SharedShape;
 
-use crate::algorithm::{aba_after_kinematics, forward_kinematics_velocity, integrate, point_velocity};
+use super::error::SimError;
+use crate::algorithm::{
+    aba_after_kinematics, forward_kinematics, forward_kinematics_velocity, integrate, point_velocity,
+};
 use crate::contact::{ContactBody, ContactGeometry, ContactParams, ContactPoint, ContactState};
 use crate::model::{Data, Model, Shape};
 use crate::spatial::Force;
 use crate::terrain::Terrain;
+
+/// Distance (m) from the terrain within which [`Plant::non_foot_touch`] looks at the current
+/// link placements rather than ruling a touch out from the step's start.
+pub const NEAR_TERRAIN_M: f64 = 0.005;
 
 /// Names of the links whose (box) soles carry contact forces.
 pub const FEET: [&str; 2] = ["l_foot", "r_foot"];
@@ -35,6 +42,9 @@ pub struct SimState {
 pub struct Plant<'m> {
     model: &'m Model,
     data: Data,
+    /// Link placements of the state after the last step, for the fall check (kept apart from
+    /// `data`, whose placements are the step's start, as [`Plant::link_poses`] promises).
+    after: Data,
     geometry: ContactGeometry,
     params: ContactParams,
     friction: f64,
@@ -54,11 +64,12 @@ impl<'m> Plant<'m> {
         params: ContactParams,
         dt: f64,
         feet: &[&str],
-    ) -> Result<Self, String> {
+    ) -> Result<Self, SimError> {
         let bodies = contact_bodies(model, feet)?;
         Ok(Self {
             model,
             data: Data::new(model),
+            after: Data::new(model),
             geometry: ContactGeometry::new(terrain, bodies)?,
             params,
             friction: terrain.friction,
@@ -100,9 +111,19 @@ impl<'m> Plant<'m> {
         &self.contacts
     }
 
-    /// The first non-foot link touching the terrain at the last step's start, if any.
-    pub fn non_foot_touch(&self) -> Option<usize> {
-        self.geometry.non_foot_touch(&self.data.omi)
+    /// The first non-foot link touching the terrain at configuration `q` (the state after the
+    /// last step, when checking for a fall), if any.
+    ///
+    /// The placements at `q` cost a kinematics pass (a tenth of a step), so they are computed
+    /// only when, at the step's start, some non-foot body was within [`NEAR_TERRAIN_M`] of the
+    /// terrain; a link farther away than that cannot touch it one step later unless it moves
+    /// faster than `NEAR_TERRAIN_M / dt` (5 m/s at 1 ms), and even then it is caught a step later.
+    pub fn non_foot_touch(&mut self, q: &DVector<f64>) -> Option<usize> {
+        if !self.geometry.non_foot_near(&self.data.omi, NEAR_TERRAIN_M) {
+            return None;
+        }
+        forward_kinematics(self.model, &mut self.after, q);
+        self.geometry.non_foot_touch(&self.after.omi)
     }
 
     /// Sets the external force (N, world frame) on the base link's centre of mass for the
@@ -145,7 +166,7 @@ impl<'m> Plant<'m> {
 /// The robot's collision bodies for contact: first the feet's soles in `feet` order (so that a
 /// [`ContactPoint::foot`] index is an index into `feet`), one box each, then every other
 /// link's shapes.
-fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, String> {
+fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, SimError> {
     let parry = |s: &Shape| match *s {
         Shape::Cuboid { half_extents: h } => SharedShape::cuboid(h.x, h.y, h.z),
         Shape::Cylinder { half_height, radius } => SharedShape::cylinder(half_height, radius),
@@ -153,12 +174,15 @@ fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, Stri
     };
     let mut bodies = Vec::new();
     for &foot in feet {
-        let link = model.link_index(foot).ok_or_else(|| format!("the model has no link `{foot}`"))?;
+        let link = model.link_index(foot).ok_or_else(|| SimError::MissingFoot { foot: foot.to_string() })?;
         match model.links[link].shapes.as_slice() {
             [s] if matches!(s.shape, Shape::Cuboid { .. }) => {
                 bodies.push(ContactBody { link, local: s.placement, shape: parry(&s.shape), is_foot: true })
             }
-            _ => return Err(format!("link `{foot}` needs exactly one collision box (its sole)")),
+            shapes => {
+                let boxes = shapes.iter().filter(|s| matches!(s.shape, Shape::Cuboid { .. })).count();
+                return Err(SimError::FootShape { foot: foot.to_string(), shapes: shapes.len(), boxes });
+            }
         }
     }
     for (link, l) in model.links.iter().enumerate().filter(|(_, l)| !feet.contains(&l.name.as_str())) {
