@@ -17,13 +17,15 @@ use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ParamFile;
 use crate::eval::{
     compare, push_recovery, run, summarise, CellSummary, Claim, Contestant, EpisodeRow, EvalError, EvalSpec, PushCurve,
+    ScenarioRun,
     METRICS, SURVIVAL,
 };
 use crate::plot::boxplot::{box_plot, BoxGroup};
 use crate::plot::chart::{color, save, Panel, Series, Style};
 use crate::record::style::color_of;
 use crate::record::Sink;
-use crate::scenario::{Scenario, SHIPPED};
+use crate::scenario::{Family, Scenario, SHIPPED};
+use crate::terrain::Terrain;
 use crate::sim::EpisodeConfig;
 use crate::train::cost_of;
 
@@ -75,7 +77,6 @@ impl Default for EvaluateOptions {
 /// A push curve needs several episodes at each (direction, impulse): the default preset gives
 /// each of the shipped scenario's 20 combinations 5 episodes per terrain.
 fn episodes_for(preset: Preset, scenario: &Scenario) -> u64 {
-    use crate::scenario::Family;
     match (preset, &scenario.family) {
         (Preset::Quick, Family::Nominal) => 4,
         (Preset::Quick, Family::Push { .. }) => 8,
@@ -162,24 +163,39 @@ struct Evaluation<'a> {
 
 /// `gaitlab evaluate`: returns the cell summaries and the claims.
 pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
+    if o.episodes == Some(0) {
+        bail!("--episodes must be at least 1");
+    }
     let model = load_model(None)?;
-    let terrains = if o.terrains.is_empty() {
-        TERRAINS.iter().map(|(n, _)| load_terrain(Path::new(n))).collect::<Result<Vec<_>>>()?
+    let base: Vec<PathBuf> = if o.terrains.is_empty() {
+        TERRAINS.iter().map(|(n, _)| PathBuf::from(n)).collect()
     } else {
-        o.terrains.iter().map(|p| load_terrain(p)).collect::<Result<Vec<_>>>()?
+        o.terrains.clone()
     };
     let scenario_names: Vec<String> =
         if o.scenarios.is_empty() { SHIPPED.iter().map(|(n, _)| n.to_string()).collect() } else { o.scenarios.clone() };
-    let scenarios: Vec<(Scenario, u64)> = scenario_names
-        .iter()
-        .map(|n| {
-            let s = Scenario::load(n)?;
-            let episodes = o.episodes.unwrap_or_else(|| episodes_for(o.preset, &s));
-            Ok((s, episodes))
-        })
-        .collect::<Result<_>>()?;
-    if o.episodes == Some(0) {
-        bail!("--episodes must be at least 1");
+    let mut terrains: Vec<Terrain> = Vec::new();
+    let mut scenarios = Vec::new();
+    for name in &scenario_names {
+        let scenario = Scenario::load(name)?;
+        let paths: Vec<PathBuf> = match &scenario.family {
+            Family::Terrain { terrains } => terrains.iter().map(PathBuf::from).collect(),
+            _ => base.clone(),
+        };
+        let mut indices = Vec::new();
+        for p in &paths {
+            let t = load_terrain(p).with_context(|| format!("scenario `{}`", scenario.name))?;
+            let i = match terrains.iter().position(|x| x.name == t.name) {
+                Some(i) => i,
+                None => {
+                    terrains.push(t);
+                    terrains.len() - 1
+                }
+            };
+            indices.push(i);
+        }
+        let episodes = o.episodes.unwrap_or_else(|| episodes_for(o.preset, &scenario));
+        scenarios.push(ScenarioRun { scenario, episodes, terrains: indices });
     }
     let mut spec =
         EvalSpec { contestants: Vec::new(), terrains, scenarios, first_seed: o.seed, config: EpisodeConfig::default() };
@@ -199,20 +215,21 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
     progress.finish_and_clear();
     let interrupted = stop.load(Ordering::Relaxed);
 
-    let expected = |name: &str| spec.scenarios.iter().find(|(s, _)| s.name == name).map_or(0, |(_, n)| *n);
+    let expected = |name: &str| spec.scenarios.iter().find(|s| s.scenario.name == name).map_or(0, |s| s.episodes);
     let cells = summarise(&rows, expected, o.seed)?;
     let claims = compare(&rows)?;
     let curves = push_recovery(&rows)?;
     let mut incomplete = Vec::new();
     for c in &spec.contestants {
-        for t in &spec.terrains {
-            for (s, n) in &spec.scenarios {
+        for run in &spec.scenarios {
+            for t in run.terrains.iter().map(|&i| &spec.terrains[i]) {
+                let (s, n) = (&run.scenario.name, run.episodes);
                 let done = cells
                     .iter()
-                    .find(|x| x.controller == c.kind.name() && x.terrain == t.name && x.scenario == s.name)
+                    .find(|x| x.controller == c.kind.name() && x.terrain == t.name && &x.scenario == s)
                     .map_or(0, |x| x.episodes);
-                if done < *n {
-                    incomplete.push(format!("{} / {} / {}: {done} of {n} episodes", c.kind.name(), t.name, s.name));
+                if done < n {
+                    incomplete.push(format!("{} / {} / {s}: {done} of {n} episodes", c.kind.name(), t.name));
                 }
             }
         }
@@ -221,7 +238,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
         preset: format!("{:?}", o.preset).to_lowercase(),
         first_seed: o.seed,
         controllers: spec.contestants.iter().map(|c| (c.kind.name(), c.source.as_str())).collect(),
-        scenarios: spec.scenarios.iter().map(|(s, n)| (s, *n)).collect(),
+        scenarios: spec.scenarios.iter().map(|s| (&s.scenario, s.episodes)).collect(),
         interrupted,
         incomplete_cells: incomplete.clone(),
         cells: &cells,
@@ -288,7 +305,8 @@ fn figures(dir: &Path, spec: &EvalSpec, rows: &[EpisodeRow], curves: &[PushCurve
         let groups: Vec<BoxGroup> = spec
             .scenarios
             .iter()
-            .flat_map(|(s, _)| {
+            .map(|run| &run.scenario)
+            .flat_map(|s| {
                 spec.contestants.iter().map(move |c| BoxGroup {
                     label: format!("{} {}", s.name, c.kind.name()),
                     color: color(color_of(c.kind.name())),
@@ -370,7 +388,7 @@ fn push_figure(path: &Path, curves: &[PushCurve]) -> Result<()> {
 /// scenario): one `.rrd` each, laid out like `compare`'s.
 fn record_worst(o: &EvaluateOptions, model: &crate::model::Model, spec: &EvalSpec, rows: &[EpisodeRow]) -> Result<()> {
     for c in &spec.contestants {
-        for (s, _) in &spec.scenarios {
+        for s in spec.scenarios.iter().map(|run| &run.scenario) {
             let worst = rows
                 .iter()
                 .filter(|r| r.controller == c.kind.name() && r.scenario == s.name)
@@ -457,7 +475,7 @@ fn report(
         );
     }
     r.push_str("\n## Robustness: who holds up better, per scenario\n\n| scenario | controller | falls / episodes (all terrains) |\n|---|---|---|\n");
-    for (s, _) in &spec.scenarios {
+    for s in spec.scenarios.iter().map(|run| &run.scenario) {
         for c in &spec.contestants {
             let (falls, n) = cells
                 .iter()

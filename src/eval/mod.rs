@@ -15,5 +15,5 @@ mod summary;
 pub use compare::{compare, Claim, ClaimTest};
 pub use error::EvalError;
 pub use push::{push_recovery, PushCurve, PushPoint, SURVIVAL};
-pub use run::{run, Contestant, EpisodeRow, EvalSpec};
+pub use run::{run, Contestant, EpisodeRow, EvalSpec, ScenarioRun};
 pub use summary::{summarise, CellSummary, Metric, METRICS};

@@ -29,11 +29,10 @@ pub struct Contestant {
 pub struct EvalSpec {
     /// Controllers, in report order.
     pub contestants: Vec<Contestant>,
-    /// Terrains (each walked with the plan of its nominal version).
+    /// Every terrain some scenario walks (each with the plan of its nominal version).
     pub terrains: Vec<Terrain>,
-    /// Scenarios, each with its number of episodes per terrain; every controller runs the same
-    /// ones.
-    pub scenarios: Vec<(Scenario, u64)>,
+    /// Scenarios; every controller runs the same episodes.
+    pub scenarios: Vec<ScenarioRun>,
     /// Seed of episode 0; episode `k` uses `first_seed + k` for its initial pose and variation.
     pub first_seed: u64,
     /// Episode settings.
@@ -43,8 +42,8 @@ pub struct EvalSpec {
 impl EvalSpec {
     /// All seeds the episodes use, `first_seed ..= first_seed + (most episodes) − 1`.
     pub fn seeds(&self) -> Result<std::ops::RangeInclusive<u64>, EvalError> {
-        let most = self.scenarios.iter().map(|(_, n)| *n).max().unwrap_or(0);
-        if self.scenarios.iter().any(|(_, n)| *n == 0) || most == 0 {
+        let most = self.scenarios.iter().map(|s| s.episodes).max().unwrap_or(0);
+        if self.scenarios.iter().any(|s| s.episodes == 0) || most == 0 {
             return Err(EvalError::NoEpisodes);
         }
         let last =
@@ -54,9 +53,20 @@ impl EvalSpec {
 
     /// Number of episodes in all.
     pub fn total_episodes(&self) -> u64 {
-        let per_controller: u64 = self.scenarios.iter().map(|(_, n)| n).sum();
-        per_controller * (self.contestants.len() * self.terrains.len()) as u64
+        let per_controller: u64 = self.scenarios.iter().map(|s| s.episodes * s.terrains.len() as u64).sum();
+        per_controller * self.contestants.len() as u64
     }
+}
+
+/// A scenario with its episodes per terrain and the terrains it walks.
+#[derive(Debug, Clone)]
+pub struct ScenarioRun {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Episodes per (terrain, controller).
+    pub episodes: u64,
+    /// Indices into [`EvalSpec::terrains`].
+    pub terrains: Vec<usize>,
 }
 
 /// One episode's outcome, a row of `evaluation.csv`.
@@ -81,7 +91,7 @@ pub struct EpisodeRow {
 }
 
 /// Runs every episode of `spec` on `model`, calling `done` after each; rows come back ordered by
-/// terrain, scenario, episode, controller whatever the thread count. Episodes not started when
+/// scenario, terrain, episode, controller whatever the thread count. Episodes not started when
 /// `stop` is set are left out; the one cut short is marked `interrupted`.
 pub fn run(
     model: &Model,
@@ -99,15 +109,18 @@ pub fn run(
         })
         .collect::<Result<_, _>>()?;
     let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
-    let jobs: Vec<(usize, usize, u64)> = (0..spec.terrains.len())
-        .flat_map(|t| {
-            spec.scenarios.iter().enumerate().flat_map(move |(s, (_, n))| (0..*n).map(move |k| (t, s, spec.first_seed + k)))
+    let jobs: Vec<(usize, usize, u64)> = spec
+        .scenarios
+        .iter()
+        .enumerate()
+        .flat_map(|(s, run)| {
+            run.terrains.iter().flat_map(move |&t| (0..run.episodes).map(move |k| (t, s, spec.first_seed + k)))
         })
         .collect();
     let per_job: Vec<Result<Vec<EpisodeRow>, EvalError>> = jobs
         .into_par_iter()
         .map(|(ti, si, seed)| {
-            let (terrain, scenario, gait) = (&spec.terrains[ti], &spec.scenarios[si].0, &plans[ti]);
+            let (terrain, scenario, gait) = (&spec.terrains[ti], &spec.scenarios[si].scenario, &plans[ti]);
             let variation = Variation::draw(scenario, model, seed - spec.first_seed, seed);
             let plant_model = variation.plant_model(model);
             let plant_terrain = variation.plant_terrain(terrain);

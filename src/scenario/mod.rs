@@ -12,9 +12,10 @@
 //! | `payload` | the torso gains a point mass (fraction of the robot's mass) off its CoM |
 //! | `model-error` | each link's mass and inertia, each joint's damping and armature scaled |
 //! | `friction` | the terrain's friction coefficient |
+//! | `terrain` | the terrains: its own list (unseen slopes, uneven floor, stairs) |
 //!
 //! The gait is always planned on the nominal model and terrain: the controllers and the
-//! planner do not know what changed.
+//! planner do not know what changed (except, for the `terrain` family, the terrain itself).
 
 mod error;
 mod schema;

@@ -7,12 +7,13 @@ use serde::{Deserialize, Serialize};
 use super::ScenarioError;
 
 /// The shipped scenarios, by name, compiled into the binary (like the terrains).
-pub const SHIPPED: [(&str, &str); 5] = [
+pub const SHIPPED: [(&str, &str); 6] = [
     ("nominal", include_str!("../../scenarios/nominal.toml")),
     ("push", include_str!("../../scenarios/push.toml")),
     ("payload", include_str!("../../scenarios/payload.toml")),
     ("model-error", include_str!("../../scenarios/model-error.toml")),
     ("friction", include_str!("../../scenarios/friction.toml")),
+    ("terrain", include_str!("../../scenarios/terrain.toml")),
 ];
 
 /// A closed interval `[lo, hi]` a parameter is drawn from uniformly (`lo = hi` fixes it).
@@ -91,6 +92,12 @@ pub enum Family {
         /// μ.
         mu: Range,
     },
+    /// Nominal conditions on terrains of its own (instead of the evaluation's), by shipped name
+    /// or file.
+    Terrain {
+        /// The terrains.
+        terrains: Vec<String>,
+    },
 }
 
 /// A validated scenario.
@@ -114,6 +121,13 @@ struct ScenarioToml {
     payload: Option<PayloadToml>,
     model_error: Option<ModelErrorToml>,
     friction: Option<FrictionToml>,
+    terrain: Option<TerrainToml>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TerrainToml {
+    terrains: Vec<String>,
 }
 
 #[derive(Deserialize)]
@@ -173,7 +187,7 @@ impl Scenario {
     /// friction in (0, 5].
     pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
         let t: ScenarioToml = toml::from_str(text).map_err(|e| ScenarioError::Parse(e.message().to_string()))?;
-        let count = [t.nominal.is_some(), t.push.is_some(), t.payload.is_some(), t.model_error.is_some(), t.friction.is_some()]
+        let count = [t.nominal.is_some(), t.push.is_some(), t.payload.is_some(), t.model_error.is_some(), t.friction.is_some(), t.terrain.is_some()]
             .iter()
             .filter(|b| **b)
             .count();
@@ -216,6 +230,11 @@ impl Scenario {
                 damping_scale: scale("model_error.damping_scale", m.damping_scale)?,
                 armature_scale: scale("model_error.armature_scale", m.armature_scale)?,
             }
+        } else if let Some(t) = t.terrain {
+            if t.terrains.is_empty() || t.terrains.iter().any(|n| n.trim().is_empty()) {
+                return Err(ScenarioError::invalid("terrain.terrains", "must name at least one terrain, none empty"));
+            }
+            Family::Terrain { terrains: t.terrains }
         } else if let Some(f) = t.friction {
             let mu = range("friction.mu", f.mu, 0.0, 5.0)?;
             if mu.lo <= 0.0 {
@@ -273,6 +292,7 @@ mod tests {
         assert!(err("[payload]\nmass_fraction = [0.0, 0.3]\n").contains("com_offset_m"));
         assert!(err("[nominal]\n[friction]\nmu = [1, 1]\n").contains("exactly one family"));
         assert!(err("").contains("exactly one family"));
+        assert!(err("[terrain]\nterrains = []\n").contains("terrain.terrains"));
         assert!(err("[nominal]\nspeed = 2\n").contains("speed"));
         let push = |body: &str| err(&format!("[push]\n{body}"));
         assert!(push("directions = []\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("push.directions"));

@@ -72,7 +72,7 @@ impl Variation {
     pub fn draw(scenario: &Scenario, model: &Model, episode: u64, seed: u64) -> Variation {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ STREAM);
         match &scenario.family {
-            Family::Nominal => Variation::Nominal,
+            Family::Nominal | Family::Terrain { .. } => Variation::Nominal,
             Family::Push { directions, impulse_ns, duration_s, phase } => {
                 let d = directions.len() as u64;
                 Variation::Push {

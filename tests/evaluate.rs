@@ -1,0 +1,166 @@
+//! `gaitlab evaluate`: the held-out evaluation's files, determinism, statistics wiring and bad
+//! input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use gaitlab::app::inputs::{controller_params, load_model, load_terrain};
+use gaitlab::app::{evaluate, EvaluateOptions, Preset};
+use gaitlab::control::params::ControllerKind;
+use gaitlab::eval::{run, Contestant, EvalSpec, ScenarioRun};
+use gaitlab::scenario::Scenario;
+use gaitlab::sim::EpisodeConfig;
+use serde_json::Value;
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gaitlab-eval-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn gaitlab(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Fails with one stderr line containing every needle.
+fn fails_with(args: &[&str], needles: &[&str]) {
+    let (ok, err) = gaitlab(args);
+    assert!(!ok, "{args:?} succeeded");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    for n in needles {
+        assert!(lines[0].contains(n), "{args:?}: `{}` lacks `{n}`", lines[0]);
+    }
+}
+
+fn round(v: Value) -> Value {
+    match v {
+        Value::Number(n) => match n.as_f64() {
+            Some(x) if n.is_f64() && x != 0.0 && x.is_finite() => {
+                let digits = 6 - 1 - x.abs().log10().floor() as i32;
+                let scale = 10f64.powi(digits);
+                serde_json::json!((x * scale).round() / scale)
+            }
+            _ => Value::Number(n),
+        },
+        Value::Array(a) => Value::Array(a.into_iter().map(round).collect()),
+        Value::Object(o) => Value::Object(o.into_iter().map(|(k, v)| (k, round(v))).collect()),
+        other => other,
+    }
+}
+
+/// The quick preset end to end: every file, one CSV row per episode, the JSON's cells and
+/// push curves as a snapshot.
+#[test]
+fn quick_evaluation_writes_its_files_and_matches_its_snapshot() {
+    let out = temp("quick");
+    let o = EvaluateOptions { preset: Preset::Quick, out: out.clone(), ..Default::default() };
+    let (cells, claims) = evaluate(&o).unwrap();
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(out.join("evaluation.json")).unwrap()).unwrap();
+    let rows = json["episodes"].as_array().unwrap().len();
+    // 3 controllers × (3 paper terrains × (4 nominal + 8 push + 3 × 2) + 8 unseen × 2).
+    assert_eq!(rows, 3 * (3 * (4 + 8 + 3 * 2) + 8 * 2));
+    let csv = std::fs::read_to_string(out.join("evaluation.csv")).unwrap();
+    assert_eq!(csv.lines().count(), rows + 1);
+    assert_eq!(json["interrupted"], false);
+    assert!(json["incomplete_cells"].as_array().unwrap().is_empty());
+    assert_eq!(cells.len(), 3 * (3 * 5 + 8));
+    assert!(claims.iter().all(|c| c.p_holm >= c.p_value && c.p_holm <= 1.0));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for section in ["## Cells", "## The paper's controller claims", "## Robustness", "## Push recovery"] {
+        assert!(report.contains(section), "report lacks {section}");
+    }
+    for png in ["eval-rms_leg_error_rad.png", "eval-push-recovery.png"] {
+        assert!(std::fs::metadata(out.join(png)).unwrap().len() > 10_000, "{png}");
+    }
+    for c in ["pid", "anffopid", "mciwo-nn"] {
+        for s in ["nominal", "push", "payload", "model-error", "friction", "terrain"] {
+            assert!(out.join(format!("worst-{c}-{s}.rrd")).exists(), "worst-{c}-{s}.rrd");
+        }
+    }
+    insta::assert_json_snapshot!(round(serde_json::json!({
+        "cells": json["cells"],
+        "push_recovery": json["push_recovery"],
+    })));
+}
+
+/// The same rows whatever the thread count.
+#[test]
+fn evaluation_rows_do_not_depend_on_the_thread_count() {
+    let model = load_model(None).unwrap();
+    let spec = EvalSpec {
+        contestants: [ControllerKind::Pid, ControllerKind::MciwoNn]
+            .map(|kind| Contestant { kind, params: controller_params(kind, None).unwrap(), source: "shipped".into() })
+            .to_vec(),
+        terrains: vec![load_terrain(Path::new("flat")).unwrap()],
+        scenarios: ["push", "payload"]
+            .map(|n| ScenarioRun { scenario: Scenario::load(n).unwrap(), episodes: 3, terrains: vec![0] })
+            .to_vec(),
+        first_seed: 5000,
+        config: EpisodeConfig { duration: Some(4.0), ..Default::default() },
+    };
+    let with = |threads| {
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| run(&model, &spec, None, &|| {}))
+    };
+    let one = with(1).unwrap();
+    let two = with(2).unwrap();
+    assert_eq!(one.len(), 2 * 2 * 3);
+    assert_eq!(serde_json::to_string(&one).unwrap(), serde_json::to_string(&two).unwrap());
+    // Paired: both controllers saw the same variation for each seed.
+    for pair in one.chunks(2) {
+        assert_eq!(pair[0].seed, pair[1].seed);
+        assert_eq!(pair[0].variation, pair[1].variation);
+    }
+}
+
+#[test]
+fn bad_evaluate_input_gets_one_line() {
+    let dir = temp("bad");
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    fails_with(&["evaluate", "--scenario", "earthquake", "--out", out], &["unknown scenario `earthquake`"]);
+    fails_with(&["evaluate", "--controller", "lqr", "--out", out], &["lqr"]);
+    fails_with(&["evaluate", "--episodes", "0", "--out", out], &["--episodes"]);
+    fails_with(&["evaluate", "--preset", "huge", "--out", out], &["huge"]);
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "name = \"x\"\ndescription = \"d\"\n[friction]\nmu = [0.3, 9.0]\n").unwrap();
+    fails_with(&["evaluate", "--scenario", bad.to_str().unwrap(), "--out", out], &["friction.mu", "bad.toml"]);
+    std::fs::write(&bad, "name = \"x\"\ndescription = \"d\"\n[payload]\nmass_fraction = [0.0, inf]\ncom_offset_m = [0, 0]\n")
+        .unwrap();
+    fails_with(&["evaluate", "--scenario", bad.to_str().unwrap(), "--out", out], &["payload.mass_fraction", "finite"]);
+    // Weights of the wrong controller, and weights for a controller not evaluated.
+    let anffopid = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/weights/anffopid.json");
+    let wrong = format!("mciwo-nn={anffopid}");
+    fails_with(&["evaluate", "--weights", &wrong, "--out", out], &["anffopid"]);
+    let absent = format!("anffopid={anffopid}");
+    fails_with(&["evaluate", "--controller", "pid", "--weights", &absent, "--out", out], &["not one of the evaluated"]);
+    fails_with(&["evaluate", "--weights", "anffopid", "--out", out], &["CONTROLLER=FILE"]);
+    assert!(!Path::new(out).join("evaluation.json").exists(), "bad input wrote output");
+}
+
+/// A weights file whose training episodes used seeds 1000–1009 refuses an evaluation that
+/// would reuse any of them, and accepts one past them.
+#[test]
+fn evaluation_seeds_must_not_overlap_training_seeds() {
+    let dir = temp("overlap");
+    let shipped: Value =
+        serde_json::from_str(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/weights/mciwo-nn.json"))).unwrap();
+    let mut trained = shipped.clone();
+    trained["provenance"]["training_seeds"] = serde_json::json!((1000..1010).collect::<Vec<u64>>());
+    let file = dir.join("mciwo-nn.json");
+    std::fs::write(&file, serde_json::to_string(&trained).unwrap()).unwrap();
+    let weights = format!("mciwo-nn={}", file.display());
+    let out = dir.join("out");
+    let base = ["evaluate", "--controller", "mciwo-nn", "--weights", &weights, "--scenario", "nominal", "--terrain", "flat"];
+    let out = out.to_str().unwrap();
+    let with = |extra: &[&'static str]| -> Vec<&str> { [&base[..], extra, &["--out", out]].concat() };
+    fails_with(&with(&["--seed", "1005", "--episodes", "2"]), &["overlap", "training seed 1005"]);
+    fails_with(&with(&["--seed", "990", "--episodes", "20"]), &["overlap", "1000"]);
+    let (ok, err) = gaitlab(&with(&["--seed", "1010", "--episodes", "1"]));
+    assert!(ok, "{err}");
+}
