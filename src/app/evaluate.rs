@@ -453,8 +453,6 @@ fn report(
             m(0).estimate, m(0).lower, m(0).upper, m(1).estimate, m(1).lower, m(1).upper, pct(m(2)),
         );
     }
-    r.push_str("\n## The paper's controller claims (ANFFOPID vs MCIWO-NN)\n\n");
-    r.push_str("| claim | terrain | scenario | pairs | median difference (ANFFOPID − MCIWO-NN) | effect (rank-biserial, + favours ANFFOPID) | p (Holm) | verdict |\n|---|---|---|---|---|---|---|---|\n");
     let statement = |metric: &str| match metric {
         "rms_leg_error_rad" => "tracks better (Figs. 9, 11–15)",
         "mean_abs_leg_torque_nm" => "needs less torque (Fig. 10)",
@@ -462,26 +460,33 @@ fn report(
         "mean_lateral_deviation_m" => "walks straighter (Figs. 12, 14, 15)",
         _ => "falls less",
     };
-    for c in claims.iter().filter(|c| c.a == "anffopid" && c.b == "mciwo-nn") {
-        let verdict = match c.better.as_deref() {
-            Some("anffopid") => "holds",
-            Some(_) => "reversed: MCIWO-NN better",
-            None => "not shown",
-        };
+    let verdict = |c: &Claim| match c.better.as_deref() {
+        Some("anffopid") => "holds",
+        Some(_) => "reversed: MCIWO-NN better",
+        None => "not shown",
+    };
+    let paper = |c: &&Claim| c.a == "anffopid" && c.b == "mciwo-nn";
+    r.push_str("\n## The paper's controller claims (ANFFOPID vs MCIWO-NN), held-out nominal episodes\n\n");
+    r.push_str("| claim | terrain | pairs | median difference (ANFFOPID − MCIWO-NN) | effect (rank-biserial, + favours ANFFOPID) | p (Holm) | verdict |\n|---|---|---|---|---|---|---|\n");
+    for c in claims.iter().filter(paper).filter(|c| c.scenario == "nominal") {
         let _ = writeln!(
             r,
-            "| ANFFOPID {} | {} | {} | {} | {:.4} | {:+.2} | {:.3} | {} |",
-            statement(&c.metric), c.terrain, c.scenario, c.pairs, c.median_difference, c.effect, c.p_holm, verdict
+            "| ANFFOPID {} | {} | {} | {:.4} | {:+.2} | {:.3} | {} |",
+            statement(&c.metric), c.terrain, c.pairs, c.median_difference, c.effect, c.p_holm, verdict(c)
         );
     }
-    r.push_str("\n## Robustness: who holds up better, per scenario\n\n| scenario | controller | falls / episodes (all terrains) |\n|---|---|---|\n");
+    r.push_str("\n## Robustness: who holds up better, per scenario\n\nFalls over all terrains of the scenario (Wilson 95 % interval of the rate), and how many of the ANFFOPID-vs-MCIWO-NN claims (per terrain and metric) hold, are reversed, or show no difference after Holm's correction.\n\n| scenario | controller | falls / episodes | fall rate | ANFFOPID vs MCIWO-NN: holds / reversed / not shown |\n|---|---|---|---|---|\n");
     for s in spec.scenarios.iter().map(|run| &run.scenario) {
-        for c in &spec.contestants {
+        let mine: Vec<&Claim> = claims.iter().filter(paper).filter(|c| c.scenario == s.name).collect();
+        let count = |v: &str| mine.iter().filter(|c| verdict(c) == v).count();
+        let tally = format!("{} / {} / {}", count("holds"), count("reversed: MCIWO-NN better"), count("not shown"));
+        for (i, c) in spec.contestants.iter().enumerate() {
             let (falls, n) = cells
                 .iter()
                 .filter(|x| x.scenario == s.name && x.controller == c.kind.name())
                 .fold((0, 0), |(f, n), x| (f + x.falls, n + x.episodes));
-            let _ = writeln!(r, "| {} | {} | {falls} / {n} |", s.name, c.kind.name());
+            let rate = crate::stats::wilson_interval(falls, n.max(1), 0.95).map(|i| pct(&i)).unwrap_or_default();
+            let _ = writeln!(r, "| {} | {} | {falls} / {n} | {rate} | {} |", s.name, c.kind.name(), if i == 0 { tally.as_str() } else { "" });
         }
     }
     if !curves.is_empty() {
