@@ -12,6 +12,10 @@ use gaitlab::scenario::Scenario;
 use gaitlab::sim::EpisodeConfig;
 use serde_json::Value;
 
+#[path = "common/rounding.rs"]
+mod rounding;
+use rounding::round;
+
 fn temp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("gaitlab-eval-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -35,22 +39,6 @@ fn fails_with(args: &[&str], needles: &[&str]) {
     assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
     for n in needles {
         assert!(lines[0].contains(n), "{args:?}: `{}` lacks `{n}`", lines[0]);
-    }
-}
-
-fn round(v: Value) -> Value {
-    match v {
-        Value::Number(n) => match n.as_f64() {
-            Some(x) if n.is_f64() && x != 0.0 && x.is_finite() => {
-                let digits = 6 - 1 - x.abs().log10().floor() as i32;
-                let scale = 10f64.powi(digits);
-                serde_json::json!((x * scale).round() / scale)
-            }
-            _ => Value::Number(n),
-        },
-        Value::Array(a) => Value::Array(a.into_iter().map(round).collect()),
-        Value::Object(o) => Value::Object(o.into_iter().map(|(k, v)| (k, round(v))).collect()),
-        other => other,
     }
 }
 

@@ -14,21 +14,9 @@ use gaitlab::sim::{run_episode, EpisodeConfig};
 use gaitlab::train::compare_optimizers;
 use serde_json::Value;
 
-fn round(v: Value) -> Value {
-    match v {
-        Value::Number(n) => match n.as_f64() {
-            Some(x) if n.is_f64() && x != 0.0 && x.is_finite() => {
-                let digits = 6 - 1 - x.abs().log10().floor() as i32;
-                let scale = 10f64.powi(digits);
-                serde_json::json!((x * scale).round() / scale)
-            }
-            _ => Value::Number(n),
-        },
-        Value::Array(a) => Value::Array(a.into_iter().map(round).collect()),
-        Value::Object(o) => Value::Object(o.into_iter().map(|(k, v)| (k, round(v))).collect()),
-        other => other,
-    }
-}
+#[path = "common/rounding.rs"]
+mod rounding;
+use rounding::round;
 
 fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: Option<u64>) -> Value {
     let model = load_model(None).unwrap();
