@@ -157,7 +157,7 @@ enum SlurmCommand {
         #[command(flatten)]
         slurm: SlurmArgs,
     },
-    /// Not available: `gaitlab evaluate` does not exist yet.
+    /// Not available: `gaitlab evaluate` does not run as batch units yet.
     Evaluate {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
         args: Vec<String>,
@@ -322,12 +322,53 @@ enum Command {
         #[command(subcommand)]
         command: SlurmCommand,
     },
+    /// Held-out evaluation: every controller, terrain and scenario on seeds the training never
+    /// saw; statistics, report, figures and the worst episodes' recordings.
+    Evaluate {
+        /// Size: quick (≤ 1 min), default (30 nominal / 10 other episodes per cell) or paper.
+        #[arg(long, default_value = "default")]
+        preset: String,
+        /// Controller (repeat; default: pid, anffopid, mciwo-nn).
+        #[arg(long)]
+        controller: Vec<String>,
+        /// Terrain (repeat; default: the three paper terrains).
+        #[arg(long)]
+        terrain: Vec<PathBuf>,
+        /// Scenario: a shipped name or a TOML file (repeat; default: every shipped scenario).
+        #[arg(long)]
+        scenario: Vec<String>,
+        /// Episodes per cell (overrides the preset).
+        #[arg(long)]
+        episodes: Option<u64>,
+        /// Seed of episode 0 (episode k uses seed + k); must not overlap the training seeds.
+        #[arg(long, default_value_t = app::evaluate::DEFAULT_SEED)]
+        seed: u64,
+        /// Weights of a controller, `CONTROLLER=FILE` (repeat; default: the shipped weights).
+        #[arg(long, value_parser = parse_weights)]
+        weights: Vec<(String, PathBuf)>,
+        /// Output folder.
+        #[arg(long, default_value = "recordings/evaluate")]
+        out: PathBuf,
+        /// Stream the worst episodes' recordings to a viewer instead of writing them.
+        #[command(flatten)]
+        live: LiveArgs,
+        #[command(flatten)]
+        plant: PlantArgs,
+    },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
     },
+}
+
+/// `CONTROLLER=FILE` of `evaluate --weights`.
+fn parse_weights(s: &str) -> Result<(String, PathBuf), String> {
+    match s.split_once('=') {
+        Some((c, f)) if !c.is_empty() && !f.is_empty() => Ok((c.to_string(), PathBuf::from(f))),
+        _ => Err(format!("`{s}` is not CONTROLLER=FILE")),
+    }
 }
 
 fn main() -> ExitCode {
@@ -447,10 +488,39 @@ fn main() -> ExitCode {
                 app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
             }),
             SlurmCommand::Evaluate { .. } => Err(anyhow::anyhow!(
-                "`gaitlab evaluate` does not exist yet (issue 11), so there is nothing to put on Slurm; \
+                "`gaitlab evaluate` does not run as batch units yet (no --shard), so it cannot be put on Slurm; \
                  `gaitlab slurm` takes optimizers or reproduce"
             )),
         },
+        Some(Command::Evaluate {
+            preset,
+            controller,
+            terrain,
+            scenario,
+            episodes,
+            seed,
+            weights,
+            out,
+            live,
+            plant,
+        }) => {
+            let sink = live.sink(None);
+            plant.choice().and_then(|plant| preset.parse().map(|preset| (plant, preset))).and_then(|(plant, preset)| {
+                app::evaluate(&app::EvaluateOptions {
+                    preset,
+                    controllers: controller,
+                    terrains: terrain,
+                    scenarios: scenario,
+                    episodes,
+                    seed,
+                    weights,
+                    out,
+                    sink,
+                    plant,
+                })
+                .map(drop)
+            })
+        }
         Some(Command::Bench { json }) => app::bench(json),
     };
     match result {

@@ -335,7 +335,7 @@ fn bad_slurm_jobs_are_refused_before_any_script_is_written() {
         args
     };
     fails_with(&["slurm", "train", "--array-size", "4"], &["train"]);
-    fails_with(&["slurm", "evaluate", "--preset", "quick", "--array-size", "4"], &["evaluate", "does not exist yet"]);
+    fails_with(&["slurm", "evaluate", "--preset", "quick", "--array-size", "4"], &["evaluate", "batch units"]);
     fails_with(&job(&["--array-size", "0"]), &["--array-size must be at least 1"]);
     fails_with(&job(&["--array-size", "11"]), &["--array-size 11", "10 units"]);
     fails_with(&job(&[]), &["--array-size"]);

@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod compare;
+pub mod evaluate;
 pub mod inputs;
 pub mod interrupt;
 pub mod merge;
@@ -22,6 +23,7 @@ pub use crate::record::Sink;
 pub use bench::bench;
 pub use compare::{compare, default_run, CompareOptions};
 pub use inputs::PlantChoice;
+pub use evaluate::{evaluate, EvaluateOptions};
 pub use interrupt::{Interrupted, INTERRUPTED_EXIT};
 pub use merge::{merge, MergeOptions};
 pub use model_info::model;
