@@ -1,53 +1,69 @@
 use nalgebra::{DMatrix, DVector};
 
-use super::kinematics::{joint_motion, joint_projection, parent, update_placements};
+use super::kinematics::{joint_motion, parent, update_placements};
 use crate::model::{Data, Model};
+use crate::spatial::{OriginInertia, Se3};
 
 /// The joint-space mass matrix `M(q)` by the composite rigid-body algorithm: the paper's
 /// inertia term `R(q)` (eq. 6), plus the armature on the actuated-joint diagonal. Both
 /// triangles are filled. Stored in `data.mass_matrix`.
 ///
+/// Pinocchio's formulation: every quantity is expressed in one frame (the world's axes, about
+/// the base origin so that coordinates stay small), with inertias about that origin
+/// ([`OriginInertia`]). Composite inertias then add entry by entry, and for each ancestor k of
+/// joint j, `M_kj = S_kᵀ·(I^c_j S_j)` is a 6-vector dot product, where the link-frame version
+/// carried each column's force up the tree through one transform per ancestor (2.4 → see the
+/// README for the bench figure). The base rows are rotated back into the base frame at the end.
+///
 /// # Panics
 /// If `q.len() != model.nq()`.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a DMatrix<f64> {
     update_placements(model, data, q);
-    for (ic, link) in data.ic.iter_mut().zip(&model.links) {
-        *ic = link.inertia;
+    let origin = data.oxi[0].translation;
+    for (i, (ic, link)) in data.ic.iter_mut().zip(&model.links).enumerate() {
+        let x = &data.oxi[i];
+        let x = Se3::new(x.rotation, x.translation - origin);
+        *ic = OriginInertia::from_placed(&link.inertia, &x);
+        if i > 0 {
+            data.js[i - 1] = x.act_motion(&joint_motion(model, i - 1, 1.0));
+        }
     }
     for i in (1..model.nlinks()).rev() {
-        let in_parent = data.ic[i].transformed(&data.limi[i]);
-        let p = parent(model, i);
-        data.ic[p] = data.ic[p] + in_parent;
+        let child = data.ic[i];
+        data.ic[parent(model, i)] += child;
     }
     let base_nv = model.base_nv();
+    let base_rotation = data.oxi[0].rotation;
     let m = &mut data.mass_matrix;
     m.fill(0.0);
-    for i in 1..model.nlinks() {
-        let j = i - 1;
+    for j in 0..model.njoints() {
+        let i = j + 1;
         let col = base_nv + j;
-        // F = Ic S: the force needed to accelerate the subtree at unit joint rate, carried up
-        // to every ancestor and projected on its joint.
-        let mut f = data.ic[i].mul_motion(&joint_motion(model, j, 1.0));
-        m[(col, col)] = joint_projection(model, j, &f) + model.joints[j].armature;
-        let mut k = i;
+        // F = Ic S: the force needed to accelerate the subtree at unit joint rate, projected on
+        // the joint's own axis and on every ancestor's.
+        let f = data.ic[i].mul_motion(&data.js[j]);
+        m[(col, col)] = data.js[j].dot(&f) + model.joints[j].armature;
+        let mut k = parent(model, i);
         while k != 0 {
-            f = data.limi[k].act_force(&f);
+            let row = base_nv + k - 1;
+            let mkj = data.js[k - 1].dot(&f);
+            m[(row, col)] = mkj;
+            m[(col, row)] = mkj;
             k = parent(model, k);
-            if k > 0 {
-                let row = base_nv + k - 1;
-                m[(row, col)] = joint_projection(model, k - 1, &f);
-                m[(col, row)] = m[(row, col)];
-            } else if model.is_floating_base() {
-                let fv = f.to_vector();
-                m.view_mut((0, col), (6, 1)).copy_from(&fv);
-                m.view_mut((col, 0), (1, 6)).copy_from(&fv.transpose());
+        }
+        if model.is_floating_base() {
+            let linear = base_rotation.tr_mul(&f.linear);
+            let angular = base_rotation.tr_mul(&f.angular);
+            for (r, value) in linear.iter().chain(angular.iter()).enumerate() {
+                m[(r, col)] = *value;
+                m[(col, r)] = *value;
             }
         }
     }
     if model.is_floating_base() {
         // Mirror the upper triangle: rounding in R I Rᵀ leaves the dense block asymmetric
         // in the last bit, and M must be exactly symmetric.
-        let base = data.ic[0].to_matrix();
+        let base = data.ic[0].rotated(&base_rotation.transpose()).to_matrix();
         for r in 0..6 {
             for c in r..6 {
                 m[(r, c)] = base[(r, c)];

@@ -1,8 +1,9 @@
 //! `gaitlab bench`: speed of the dynamics, the controllers and the simulation, on one core.
 //!
 //! Each figure is the median over 7 batches of the per-call time, so one busy moment of the
-//! machine does not move it. Targets (issue tracker): ABA ≤ 5 µs, ANFFOPID ≤ 10 µs per step,
-//! a standing episode ≥ 100 000 steps per second.
+//! machine does not move it. Targets (issue tracker): ABA ≤ 5 µs, CRBA ≤ Pinocchio's 1.09 µs,
+//! ANFFOPID ≤ 1.5 µs per step, a standing episode ≥ 100 000 steps per second, the ANFFOPID
+//! flat walk ≥ 200 000.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -13,7 +14,7 @@ use serde::Serialize;
 
 use rayon::prelude::*;
 
-use super::inputs::{build_controller, load_model, load_terrain};
+use super::inputs::{build_controller, controller_params, load_model, load_terrain};
 use super::simulate::{episode, open_recording, plan_for};
 use super::train::Walks;
 use crate::algorithm::{aba, crba, rnea};
@@ -33,9 +34,11 @@ pub struct BenchReport {
     pub crba_us: f64,
     /// µs per ABA call.
     pub aba_us: f64,
-    /// µs per controller step (all 18 joints), PID.
+    /// µs per controller step (all 18 joints), PID; the trained controllers with their shipped
+    /// weights.
     pub pid_step_us: f64,
-    /// µs per controller step, ANFFOPID (1024-sample fractional memory).
+    /// µs per controller step, ANFFOPID (1024-sample fractional memory, the default
+    /// sum-of-exponentials evaluation).
     pub anffopid_step_us: f64,
     /// µs per controller step, MCIWO-NN.
     pub mciwo_nn_step_us: f64,
@@ -43,6 +46,12 @@ pub struct BenchReport {
     pub steps_per_second: f64,
     /// Simulated seconds per wall-clock second of that episode.
     pub real_time_factor: f64,
+    /// Simulation steps per second of the whole flat walk (no recording), PID preset.
+    pub walk_steps_per_second_pid: f64,
+    /// The same with ANFFOPID (shipped weights).
+    pub walk_steps_per_second_anffopid: f64,
+    /// The same with MCIWO-NN (shipped weights).
+    pub walk_steps_per_second_mciwo_nn: f64,
     /// Extra CPU time of the simulation thread when a 60 s episode (the walk, then standing)
     /// is recorded to a file, as a fraction of the unrecorded episode's: what recording costs
     /// the simulation itself.
@@ -107,7 +116,9 @@ pub fn run() -> Result<BenchReport> {
     let q_des: Vec<f64> = q.as_slice()[nb.0..].iter().map(|x| x + 0.05).collect();
     let zeros = vec![0.0; model.njoints()];
     let controller_us = |kind: ControllerKind| -> Result<f64> {
-        let mut c = build_controller(&model, kind, &kind.preset())?;
+        // The shipped weights: their orders λ = 0.51, μ = 1.05 both need exponentials (the
+        // preset's integer μ = 1 would need none).
+        let mut c = build_controller(&model, kind, &controller_params(kind, None)?)?;
         let mut out = vec![0.0; model.njoints()];
         let mut t = 0.0;
         Ok(time_us(20_000, || {
@@ -133,15 +144,14 @@ pub fn run() -> Result<BenchReport> {
     let terrain = load_terrain(std::path::Path::new("flat"))?;
     let gait = plan_for(&terrain)?;
     let config = EpisodeConfig { duration: Some(1.0), ..Default::default() };
-    let kind = ControllerKind::Pid;
-    let mut best = f64::INFINITY;
-    for _ in 0..5 {
-        let mut c = build_controller(&model, kind, &kind.preset())?;
-        let t0 = Instant::now();
-        let m = run_episode(&model, &terrain, &gait, c.as_mut(), &config, 0, None, None).map_err(anyhow::Error::msg)?;
-        let el = t0.elapsed().as_secs_f64() / m.sim_steps as f64;
-        best = best.min(el);
-    }
+    let best = seconds_per_step(&model, &terrain, &gait, ControllerKind::Pid, &config, 5)?;
+    let walk = EpisodeConfig::default();
+    let walk_rate = |kind: ControllerKind| -> Result<f64> {
+        Ok(1.0 / seconds_per_step(&model, &terrain, &gait, kind, &walk, 3)?)
+    };
+    let walk_steps_per_second_pid = walk_rate(ControllerKind::Pid)?;
+    let walk_steps_per_second_anffopid = walk_rate(ControllerKind::Anffopid)?;
+    let walk_steps_per_second_mciwo_nn = walk_rate(ControllerKind::MciwoNn)?;
     pb.inc(1);
     let (recording_overhead, recording_wall_overhead, recording_bytes_10s) = recording_cost(&model, &terrain, &gait)?;
     pb.inc(1);
@@ -156,12 +166,36 @@ pub fn run() -> Result<BenchReport> {
         mciwo_nn_step_us,
         steps_per_second: 1.0 / best,
         real_time_factor: config.dt / best,
+        walk_steps_per_second_pid,
+        walk_steps_per_second_anffopid,
+        walk_steps_per_second_mciwo_nn,
         recording_overhead,
         recording_wall_overhead,
         recording_bytes_10s,
         parallel_efficiency_2_threads,
         optimizer_overhead,
     })
+}
+
+/// Best wall time per simulation step over `tries` episodes of `kind` (its shipped weights,
+/// or the preset for PID) on the calling thread.
+fn seconds_per_step(
+    model: &Model,
+    terrain: &crate::terrain::Terrain,
+    gait: &crate::gait::GaitPlan,
+    kind: ControllerKind,
+    config: &EpisodeConfig,
+    tries: usize,
+) -> Result<f64> {
+    let params = controller_params(kind, None)?;
+    let mut best = f64::INFINITY;
+    for _ in 0..tries {
+        let mut c = build_controller(model, kind, &params)?;
+        let t0 = Instant::now();
+        let m = run_episode(model, terrain, gait, c.as_mut(), config, 0, None, None).map_err(anyhow::Error::msg)?;
+        best = best.min(t0.elapsed().as_secs_f64() / m.sim_steps as f64);
+    }
+    Ok(best)
 }
 
 /// Wall time of a 60 s PID episode with and without a file recording; the size of the
@@ -248,11 +282,15 @@ pub fn bench(json: bool) -> Result<()> {
     println!("CRBA            {:8.2} µs", r.crba_us);
     println!("ABA             {:8.2} µs   (target ≤ 5)", r.aba_us);
     println!("PID step        {:8.2} µs", r.pid_step_us);
-    println!("ANFFOPID step   {:8.2} µs   (target ≤ 10)", r.anffopid_step_us);
+    println!("ANFFOPID step   {:8.2} µs   (target ≤ 1.5)", r.anffopid_step_us);
     println!("MCIWO-NN step   {:8.2} µs", r.mciwo_nn_step_us);
     println!(
         "standing sim    {:8.0} steps/s (target ≥ 100000), real-time factor {:.0}",
         r.steps_per_second, r.real_time_factor
+    );
+    println!(
+        "flat walk       {:8.0} steps/s PID, {:.0} ANFFOPID (target ≥ 200000), {:.0} MCIWO-NN",
+        r.walk_steps_per_second_pid, r.walk_steps_per_second_anffopid, r.walk_steps_per_second_mciwo_nn
     );
     println!(
         "recording       {:8.1} % of a 60 s episode's wall time (target ≤ 10 %); {:.1} % of its simulation-thread time; a 10 s walk's file: {:.1} MB",

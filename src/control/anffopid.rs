@@ -29,7 +29,7 @@
 //! PID). Lower bounds of 0 exclude positive-feedback gains.
 
 use super::fopid::{Fopid, FopidState, PidGains, Terms};
-use super::fractional::DEFAULT_MEMORY;
+use super::fractional::GlMemory;
 use super::fuzzy::{firing_strengths, infer, NUM_RULES};
 use super::gain::NonlinearGain;
 use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
@@ -81,11 +81,11 @@ pub fn joint_inputs(group: JointGroup, terms: &Terms) -> [f64; NUM_COLUMNS] {
 impl Anffopid {
     /// Builds from the 470-vector with the default eq. 12 gain and GL memory.
     pub fn from_params(x: &[f64], effort: &[f64]) -> Result<Self, ControlError> {
-        Anffopid::new(x, effort, NonlinearGain::default(), DEFAULT_MEMORY)
+        Anffopid::new(x, effort, NonlinearGain::default(), GlMemory::default())
     }
 
-    /// Builds from the 470-vector with an explicit eq. 12 gain and GL memory (samples).
-    pub fn new(x: &[f64], effort: &[f64], gain: NonlinearGain, memory: usize) -> Result<Self, ControlError> {
+    /// Builds from the 470-vector with an explicit eq. 12 gain and GL memory.
+    pub fn new(x: &[f64], effort: &[f64], gain: NonlinearGain, memory: GlMemory) -> Result<Self, ControlError> {
         check_params("anffopid", x, ANFFOPID_PARAM_COUNT)?;
         let (w1, rest) = x.split_at(NUM_RULES * NUM_COLUMNS);
         let (w2, orders) = rest.split_at(NUM_RULES);
@@ -248,7 +248,7 @@ mod tests {
     fn preset_equals_a_plain_fopid_with_group_gains() {
         let h = 1e-3;
         let mut c = Anffopid::from_params(&Anffopid::preset(), &[100.0; NUM_JOINTS]).unwrap();
-        let fopid = Fopid::new(PRESET_LAMBDA, PRESET_MU, DEFAULT_MEMORY).unwrap();
+        let fopid = Fopid::new(PRESET_LAMBDA, PRESET_MU, GlMemory::default()).unwrap();
         let mut states = vec![fopid.state(); NUM_LEG_JOINTS];
         let gain = NonlinearGain::default();
         let (v, q_des, v_des) = ([0.0; 18], [0.0; 18], [0.0; 18]);

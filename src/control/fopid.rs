@@ -5,7 +5,7 @@
 //! for μ ≤ 1 (and for μ ∈ (1, 2) when the robot starts at rest), so a non-zero initial error
 //! gives no derivative kick of size ė·h^(−μ) at the first step. The integral acts on ė itself.
 
-use super::fractional::{GlOperator, History};
+use super::fractional::{GlMemory, GlOperator, History};
 use super::ControlError;
 
 /// A (P, D, I) gain triple, in the column order of eq. 23.
@@ -54,8 +54,8 @@ pub struct FopidState {
 }
 
 impl Fopid {
-    /// Integral order λ and derivative order μ, both in (0, 2), with `memory` samples.
-    pub fn new(lambda: f64, mu: f64, memory: usize) -> Result<Self, ControlError> {
+    /// Integral order λ and derivative order μ, both in (0, 2), with the given GL memory.
+    pub fn new(lambda: f64, mu: f64, memory: GlMemory) -> Result<Self, ControlError> {
         for (name, value) in [("lambda", lambda), ("mu", mu)] {
             if !(value > 0.0 && value < 2.0) {
                 return Err(ControlError::FopidOrder { name, value });
@@ -77,8 +77,8 @@ impl Fopid {
     /// Pushes the newest scaled error ė and returns (ė, D^μ ė, D^(−λ) ė), given [`Self::scales`].
     pub fn terms(&self, state: &mut FopidState, scaled_error: f64, scales: (f64, f64)) -> Terms {
         let initial = *state.initial.get_or_insert(scaled_error);
-        state.derivative.push(scaled_error - initial);
-        state.integral.push(scaled_error);
+        self.derivative.push(&mut state.derivative, scaled_error - initial);
+        self.integral.push(&mut state.integral, scaled_error);
         Terms {
             p: scaled_error,
             d: scales.0 * self.derivative.sum(&state.derivative),
@@ -105,7 +105,7 @@ mod tests {
         // ė = 0.1 + 2t sampled at h: D^1 = 2 exactly (backward difference of the offset ramp),
         // D^-1 = h·Σ ė (rectangle rule), P = ė.
         let h = 1e-3;
-        let fopid = Fopid::new(1.0, 1.0, 64).unwrap();
+        let fopid = Fopid::new(1.0, 1.0, GlMemory::samples(64)).unwrap();
         let mut s = fopid.state();
         let scales = fopid.scales(h);
         let mut sum = 0.0;
@@ -125,7 +125,7 @@ mod tests {
 
     #[test]
     fn constant_initial_error_gives_no_derivative_kick() {
-        let fopid = Fopid::new(0.8, 0.6, 32).unwrap();
+        let fopid = Fopid::new(0.8, 0.6, GlMemory::samples(32)).unwrap();
         let mut s = fopid.state();
         let t = fopid.terms(&mut s, 0.05, fopid.scales(1e-3));
         assert_eq!(t.d, 0.0);
@@ -136,7 +136,7 @@ mod tests {
 
     #[test]
     fn orders_outside_zero_two_are_rejected() {
-        assert_eq!(Fopid::new(0.0, 1.0, 8), Err(ControlError::FopidOrder { name: "lambda", value: 0.0 }));
-        assert_eq!(Fopid::new(1.0, 2.0, 8), Err(ControlError::FopidOrder { name: "mu", value: 2.0 }));
+        assert_eq!(Fopid::new(0.0, 1.0, GlMemory::default()), Err(ControlError::FopidOrder { name: "lambda", value: 0.0 }));
+        assert_eq!(Fopid::new(1.0, 2.0, GlMemory::default()), Err(ControlError::FopidOrder { name: "mu", value: 2.0 }));
     }
 }

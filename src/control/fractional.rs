@@ -6,13 +6,36 @@
 //! Samples before the first push count as zero (the signal starts at the first sample, as in the
 //! Riemann–Liouville definition with lower terminal t_0). The scheme is first order in h.
 //!
-//! Memory: only the last N samples are kept (the short-memory principle), so one step costs
-//! O(N) with weights precomputed once per order. [`DEFAULT_MEMORY`] = 1024 samples, i.e. 1.024 s
-//! at the 1 kHz control rate, about two gait steps. It was 256 (0.256 s) first: then the windowed
-//! I term (below) was too weak to remove the stance knee's gravity sag, and ANFFOPID fell on the
-//! stairs where MCIWO-NN's unbounded integer-order integral did not. 1024 samples cost ≈ 7.5 µs
-//! for the 24 GL sums of the 12 leg joints (`gaitlab bench`), inside the 10 µs budget of one
-//! control step. The error figures below are for N = 256; the bound shrinks as L^(−α).
+//! Memory: only the last N samples count (the short-memory principle). [`DEFAULT_MEMORY`] =
+//! 1024 samples, i.e. 1.024 s at the 1 kHz control rate, about two gait steps. It was 256
+//! (0.256 s) first: then the windowed I term (below) was too weak to remove the stance knee's
+//! gravity sag, and ANFFOPID fell on the stairs where MCIWO-NN's unbounded integer-order
+//! integral did not. The error figures below are for N = 256; the bound shrinks as L^(−α).
+//!
+//! # Evaluation: exact or sum of exponentials ([`GlMethod`])
+//! The exact sum costs O(N) a step: 7.5 µs for the 24 sums of the 12 leg joints at N = 1024
+//! (`gaitlab bench`), most of an ANFFOPID step. The default, [`GlMethod::ExponentialSum`], sums
+//! w_0..w_{J−1} directly (J = [`DIRECT_WEIGHTS`] = 32) and writes the tail as
+//! w_j ≈ Σ_l c_l·r_l^j for J ≤ j < N ([`super::exponential_sum`], after Jiang et al., Commun.
+//! Comput. Phys. 21 (2017)); each exponential's share of the window,
+//! S_l = Σ_{j=J}^{N−1} c_l·r_l^j·x_{n−j}, obeys S_l ← r_l·S_l + c_l·r_l^J·x_{n−J} − c_l·r_l^N·x_{n−N}
+//! per new sample. The last term makes the window's hard edge exact: the operator approximated
+//! is this module's *windowed* GL sum, not the infinite-memory one, so the exact sum stays the
+//! reference, the I term keeps its windowed anti-windup, and controllers trained with the exact
+//! sum behave the same (the shipped weights' walks agree to 4 significant digits, tests/walk.rs).
+//! The ring buffer of N samples remains (memory O(N)); the work per step is J + 3P
+//! multiply-adds with P = 43 exponentials at N = 1024 (P grows as log N).
+//!
+//! Why this and not Oustaloup's recursive filter (CRONE): Oustaloup fits s^α by a rational
+//! transfer function over a frequency band, with errors of 1e-2 to 1e-3 in gain/phase at the
+//! band's edges and no exact relation to the GL sum; it could not be held to 1e-6 of the
+//! reference. The sum of exponentials approximates the GL weights themselves, through their
+//! exact Laplace representation, so its error is a property of the weights alone: every tail
+//! weight is within 2e-10 relative of the recursion's on the whole window (checked for orders in
+//! (−2, 2) in [`super::exponential_sum`]), hence |fast − exact| ≤ 2e-10·Σ_j |w_j·x_{n−j}| plus
+//! rounding. On the closed-form tests (t, t², sin t; full and wrapped windows) the two agree
+//! to ≤ 2.6e-8 relative of the result: a GL derivative of a smooth signal cancels samples of
+//! size 1 down to O(h^α), so its relative error is 10³–10⁴ times the weights'.
 //!
 //! Short-memory error: for a derivative (α > 0) of a signal with |x| ≤ M, dropping the past
 //! beyond L = N·h changes the result by at most M·L^(−α)/|Γ(1−α)| ([`short_memory_bound`]):
@@ -24,44 +47,110 @@
 //! seconds (a constant c saturates at ≈ c·L^(−α)/Γ(1−α) instead of growing as c·t^(−α)/Γ(1−α)),
 //! which acts as a built-in anti-windup; this is a deliberate property of the I term.
 
+use super::exponential_sum::ExponentialSum;
 use super::gamma::gamma;
 use super::ControlError;
 
 /// Default GL memory length in samples (1.024 s at 1 kHz; see the module docs).
 pub const DEFAULT_MEMORY: usize = 1024;
 
+/// Weights summed directly by [`GlMethod::ExponentialSum`]; the exponentials start at w_J.
+pub const DIRECT_WEIGHTS: usize = 32;
+
+/// How a [`GlOperator`] evaluates its windowed sum (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GlMethod {
+    /// w_0..w_{J−1} directly and w_J..w_{N−1} as a sum of exponentials updated once per sample:
+    /// a cost per step independent of N, weights within 2e-10 relative of the exact ones.
+    #[default]
+    ExponentialSum,
+    /// The N-term dot product: the reference.
+    Exact,
+}
+
+/// The memory of a fractional operator: window length N and evaluation method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GlMemory {
+    /// Window length N in samples (≥ 1).
+    pub samples: usize,
+    /// Evaluation method.
+    pub method: GlMethod,
+}
+
+impl Default for GlMemory {
+    fn default() -> Self {
+        GlMemory { samples: DEFAULT_MEMORY, method: GlMethod::default() }
+    }
+}
+
+impl GlMemory {
+    /// The default method with `samples` samples.
+    pub fn samples(samples: usize) -> Self {
+        GlMemory { samples, ..Default::default() }
+    }
+}
+
 /// Precomputed GL weights of one order (immutable; shared by all joints using that order).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GlOperator {
     order: f64,
     weights: Vec<f64>,
+    method: GlMethod,
+    /// Weights summed directly: N for [`GlMethod::Exact`], min(J, N) otherwise.
+    direct: usize,
+    /// Per exponential l: r_l, c_l·r_l^J (gain of the sample entering the tail), c_l·r_l^N
+    /// (gain of the sample leaving the window).
+    rate: Vec<f64>,
+    enter: Vec<f64>,
+    leave: Vec<f64>,
 }
 
-/// The last N samples of one signal (ring buffer; mutable per-joint state).
+/// The last N samples of one signal and the exponentials' partial sums (mutable per-joint
+/// state).
 #[derive(Debug, Clone, PartialEq)]
 pub struct History {
-    /// x_{n−j} is at index (head + j) mod N.
+    /// x_{n−j} is at index head + j and, mirrored, at head + j − N or head + j + N, so that any
+    /// window of the last N samples is one contiguous slice.
     samples: Vec<f64>,
     head: usize,
+    /// S_l = Σ_{j=J}^{N−1} c_l·r_l^j·x_{n−j}.
+    modes: Vec<f64>,
 }
 
 impl GlOperator {
     /// Builds the weights w_0..w_{N−1} for order α ∈ (−2, 2) and memory N ≥ 1.
-    pub fn new(order: f64, memory: usize) -> Result<Self, ControlError> {
+    pub fn new(order: f64, memory: GlMemory) -> Result<Self, ControlError> {
         if !(order.is_finite() && order.abs() < 2.0) {
             return Err(ControlError::FractionalOrder(order));
         }
-        if memory == 0 {
+        let n = memory.samples;
+        if n == 0 {
             return Err(ControlError::ZeroMemory);
         }
-        let mut weights = Vec::with_capacity(memory);
+        let mut weights = Vec::with_capacity(n);
         let mut w = 1.0;
         weights.push(w);
-        for j in 1..memory {
+        for j in 1..n {
             w *= 1.0 - (order + 1.0) / j as f64;
             weights.push(w);
         }
-        Ok(GlOperator { order, weights })
+        let (direct, tail) = match memory.method {
+            GlMethod::Exact => (n, ExponentialSum::default()),
+            GlMethod::ExponentialSum if n <= DIRECT_WEIGHTS => (n, ExponentialSum::default()),
+            GlMethod::ExponentialSum => {
+                (DIRECT_WEIGHTS, ExponentialSum::gl_tail(order, DIRECT_WEIGHTS, n, weights[DIRECT_WEIGHTS]))
+            }
+        };
+        let gain = |power: usize| tail.rates.iter().zip(&tail.coefficients).map(|(r, c)| c * r.powi(power as i32)).collect();
+        Ok(GlOperator {
+            order,
+            method: memory.method,
+            direct,
+            enter: gain(DIRECT_WEIGHTS),
+            leave: gain(n),
+            rate: tail.rates,
+            weights,
+        })
     }
 
     /// Order α (negative for an integral).
@@ -74,6 +163,16 @@ impl GlOperator {
         self.weights.len()
     }
 
+    /// Evaluation method.
+    pub fn method(&self) -> GlMethod {
+        self.method
+    }
+
+    /// Number of exponentials L (0 for the exact method, short windows and integer orders ≥ 0).
+    pub fn exponentials(&self) -> usize {
+        self.rate.len()
+    }
+
     /// Weights w_0..w_{N−1}.
     pub fn weights(&self) -> &[f64] {
         &self.weights
@@ -81,16 +180,32 @@ impl GlOperator {
 
     /// An empty (all-zero) history of matching length.
     pub fn history(&self) -> History {
-        History { samples: vec![0.0; self.memory()], head: 0 }
+        History { samples: vec![0.0; 2 * self.memory()], head: 0, modes: vec![0.0; self.rate.len()] }
+    }
+
+    /// Appends the newest sample x_n, dropping x_{n−N}: O(1) for the exact method, O(L) for
+    /// the exponential sum (S_l ← r_l·S_l + c_l·r_l^J·x_{n−J} − c_l·r_l^N·x_{n−N}).
+    pub fn push(&self, history: &mut History, x: f64) {
+        debug_assert_eq!(history.samples.len(), 2 * self.memory());
+        let n = self.memory();
+        history.head = if history.head == 0 { n - 1 } else { history.head - 1 };
+        let leaving = history.samples[history.head];
+        history.samples[history.head] = x;
+        history.samples[history.head + n] = x;
+        if self.rate.is_empty() {
+            return;
+        }
+        let entering = history.samples[history.head + DIRECT_WEIGHTS];
+        for (((s, r), e), d) in history.modes.iter_mut().zip(&self.rate).zip(&self.enter).zip(&self.leave) {
+            *s = r * *s + e * entering - d * leaving;
+        }
     }
 
     /// Unscaled GL sum Σ_j w_j·x_{n−j}; multiply by h^(−α) to get D^α x (lets callers compute the
     /// scale once per step for many joints).
     pub fn sum(&self, history: &History) -> f64 {
-        debug_assert_eq!(history.samples.len(), self.weights.len());
-        let split = self.weights.len() - history.head;
-        dot(&self.weights[..split], &history.samples[history.head..])
-            + dot(&self.weights[split..], &history.samples[..history.head])
+        let window = &history.samples[history.head..history.head + self.direct];
+        dot(&self.weights[..self.direct], window) + sum4(&history.modes)
     }
 
     /// D^α x at the newest sample for sampling step h (s).
@@ -100,15 +215,10 @@ impl GlOperator {
 }
 
 impl History {
-    /// Appends the newest sample, dropping the oldest.
-    pub fn push(&mut self, x: f64) {
-        self.head = if self.head == 0 { self.samples.len() - 1 } else { self.head - 1 };
-        self.samples[self.head] = x;
-    }
-
     /// Forgets every sample (as if freshly created).
     pub fn clear(&mut self) {
         self.samples.fill(0.0);
+        self.modes.fill(0.0);
         self.head = 0;
     }
 }
@@ -142,16 +252,35 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
+/// Σ x in the same fixed four-lane order as [`dot`].
+fn sum4(x: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let chunks = x.chunks_exact(4);
+    let tail: f64 = chunks.remainder().iter().sum();
+    for c in chunks {
+        for k in 0..4 {
+            acc[k] += c[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    const METHODS: [GlMethod; 2] = [GlMethod::Exact, GlMethod::ExponentialSum];
+
+    fn memory(samples: usize, method: GlMethod) -> GlMemory {
+        GlMemory { samples, method }
+    }
+
     /// Pushes x(t_0..=t_n) with t_i = i·h and returns D^α x(t_n).
-    fn gl_at(order: f64, memory: usize, h: f64, n: usize, x: impl Fn(f64) -> f64) -> f64 {
+    fn gl_at(order: f64, memory: GlMemory, h: f64, n: usize, x: impl Fn(f64) -> f64) -> f64 {
         let op = GlOperator::new(order, memory).unwrap();
         let mut hist = op.history();
         for i in 0..=n {
-            hist.push(x(i as f64 * h));
+            op.push(&mut hist, x(i as f64 * h));
         }
         op.apply(&hist, h)
     }
@@ -173,33 +302,38 @@ mod tests {
 
     #[test]
     fn weights_follow_the_recursion_and_integer_orders() {
-        let op = GlOperator::new(0.5, 4).unwrap();
+        let op = GlOperator::new(0.5, GlMemory::samples(4)).unwrap();
         // w = 1, −0.5, −0.125, −0.0625
         assert_eq!(op.weights(), &[1.0, -0.5, -0.125, -0.0625]);
-        assert_eq!(GlOperator::new(1.0, 4).unwrap().weights(), &[1.0, -1.0, 0.0, 0.0]);
-        assert_eq!(GlOperator::new(0.0, 3).unwrap().weights(), &[1.0, 0.0, 0.0]);
-        assert_eq!(GlOperator::new(-1.0, 3).unwrap().weights(), &[1.0, 1.0, 1.0]);
+        let weights = |order| GlOperator::new(order, GlMemory::samples(3)).unwrap().weights().to_vec();
+        assert_eq!(weights(1.0), [1.0, -1.0, 0.0]);
+        assert_eq!(weights(0.0), [1.0, 0.0, 0.0]);
+        assert_eq!(weights(-1.0), [1.0, 1.0, 1.0]);
     }
 
     #[test]
     fn order_zero_is_identity_order_one_is_backward_difference() {
         let x = |t: f64| (3.0 * t).sin() + t * t;
         let h = 1e-3;
-        assert_eq!(gl_at(0.0, 16, h, 40, x), x(40.0 * h));
-        let bd = (x(40.0 * h) - x(39.0 * h)) / h;
-        assert!((gl_at(1.0, 16, h, 40, x) - bd).abs() < 1e-9);
-        // the ordinary derivative 3cos(3t) + 2t at t = 0.04, to first order in h
-        let d = 3.0 * (0.12f64).cos() + 0.08;
-        assert!((gl_at(1.0, 16, h, 40, x) - d).abs() < 1e-3);
+        for method in METHODS {
+            assert_eq!(gl_at(0.0, memory(64, method), h, 40, x), x(40.0 * h));
+            let bd = (x(40.0 * h) - x(39.0 * h)) / h;
+            assert!((gl_at(1.0, memory(64, method), h, 40, x) - bd).abs() < 1e-9);
+            // the ordinary derivative 3cos(3t) + 2t at t = 0.04, to first order in h
+            let d = 3.0 * (0.12f64).cos() + 0.08;
+            assert!((gl_at(1.0, memory(64, method), h, 40, x) - d).abs() < 1e-3);
+        }
     }
 
     #[test]
     fn order_minus_one_is_the_ordinary_integral() {
         // ∫_0^1 t dt = 0.5; the rectangle rule over n+1 samples gives h²·n(n+1)/2.
         let h = 1e-3;
-        let got = gl_at(-1.0, 2000, h, 1000, |t| t);
-        assert!((got - 0.5005).abs() < 1e-12);
-        assert!((got - 0.5).abs() < h);
+        for method in METHODS {
+            let got = gl_at(-1.0, memory(2000, method), h, 1000, |t| t);
+            assert!((got - 0.5005).abs() < 1e-12, "{method:?}: {got}");
+            assert!((got - 0.5).abs() < h);
+        }
     }
 
     #[test]
@@ -209,32 +343,99 @@ mod tests {
         // −α·h·(k − α)/(2t); the measured error must match that prediction within 5 %.
         let (h, n) = (1e-3, 1000);
         let t = n as f64 * h;
-        for order in [0.3, 0.5, 0.9, 1.5, -0.5, -0.9, -1.5] {
-            for k in [1.0, 2.0] {
-                let got = gl_at(order, 2048, h, n, |s| s.powf(k));
-                let want = power_closed_form(order, k, t);
-                let (rel, pred) = ((got - want) / want, -order * h * (k - order) / (2.0 * t));
-                assert!((rel - pred).abs() < 0.05 * pred.abs() + 1e-6, "α={order} k={k}: {rel} vs {pred}");
+        for method in METHODS {
+            for order in [0.3, 0.5, 0.9, 1.5, -0.5, -0.9, -1.5] {
+                for k in [1.0, 2.0] {
+                    let got = gl_at(order, memory(2048, method), h, n, |s| s.powf(k));
+                    let want = power_closed_form(order, k, t);
+                    let (rel, pred) = ((got - want) / want, -order * h * (k - order) / (2.0 * t));
+                    assert!((rel - pred).abs() < 0.05 * pred.abs() + 1e-6, "α={order} k={k}: {rel} vs {pred}");
+                }
+                let got = gl_at(order, memory(2048, method), h, n, f64::sin);
+                let want = sin_closed_form(order, t);
+                assert!((got - want).abs() < 1e-3, "α={order} sin: {got} vs {want}");
             }
-            let got = gl_at(order, 2048, h, n, f64::sin);
-            let want = sin_closed_form(order, t);
-            assert!((got - want).abs() < 1e-3, "α={order} sin: {got} vs {want}");
         }
         // Hand value: D^0.5 t at t = 1 is 1/Γ(1.5) = 2/√π.
         assert!((power_closed_form(0.5, 1.0, 1.0) - std::f64::consts::FRAC_2_SQRT_PI).abs() < 1e-14);
     }
 
     #[test]
+    fn exponential_sum_matches_the_exact_sum_on_the_closed_form_signals() {
+        // t, t², sin t with full memory (n = 1000 < N = 2048) and with the default window
+        // wrapped three times (n = 3000): within 1e-6 relative of the exact GL sum everywhere.
+        let h = 1e-3;
+        let signals: [(&str, fn(f64) -> f64); 3] = [("t", |t| t), ("t²", |t| t * t), ("sin", f64::sin)];
+        let mut worst: f64 = 0.0;
+        for order in [0.3, 0.51, 0.9, 1.05, 1.5, 1.9, -0.3, -0.51, -0.9, -1.0, -1.2, -1.5, -1.9] {
+            for (samples, n) in [(2048, 1000), (DEFAULT_MEMORY, 3000)] {
+                for (name, x) in signals {
+                    let exact = gl_at(order, memory(samples, GlMethod::Exact), h, n, x);
+                    let fast = gl_at(order, memory(samples, GlMethod::ExponentialSum), h, n, x);
+                    let rel = ((fast - exact) / exact).abs();
+                    assert!(rel <= 1e-6, "α={order} N={samples} n={n} {name}: {fast} vs {exact} ({rel:e})");
+                    worst = worst.max(rel);
+                }
+            }
+        }
+        // Measured 2.6e-8, for α = 1.5 on t at t = 3: that GL sum cancels samples of size 3 down
+        // to 6e-7, which turns the tail weights' 5e-11 error (on a tail sum of 5e-3) into 2.6e-8
+        // of the result. A fourfold regression fails here.
+        assert!(worst < 1e-7, "worst relative error {worst:e}");
+    }
+
+    #[test]
+    fn exponential_sum_does_not_drift_over_a_long_episode() {
+        // 100 s of a rough signal at 1 kHz: the fast sum stays within 1e-9 of the scale
+        // Σ|w_j·x_{n−j}| of the exact one (the tail weights' 2e-10 plus rounding), at every step.
+        let x = |i: usize| {
+            let t = i as f64 * 1e-3;
+            (7.0 * t).sin() + 0.3 * (53.0 * t).cos() + if (i / 700) % 2 == 0 { 0.5 } else { -0.2 }
+        };
+        for order in [0.51, 1.05, 1.5, -0.51, -1.2] {
+            let exact = GlOperator::new(order, memory(DEFAULT_MEMORY, GlMethod::Exact)).unwrap();
+            let fast = GlOperator::new(order, GlMemory::default()).unwrap();
+            let (mut he, mut hf) = (exact.history(), fast.history());
+            for i in 0..100_000 {
+                exact.push(&mut he, x(i));
+                fast.push(&mut hf, x(i));
+                if i % 97 == 0 {
+                    let window = &he.samples[he.head..he.head + DEFAULT_MEMORY];
+                    let scale = dot(&exact.weights.iter().map(|w| w.abs()).collect::<Vec<_>>(), &window.iter().map(|v| v.abs()).collect::<Vec<_>>());
+                    let err = (fast.sum(&hf) - exact.sum(&he)).abs();
+                    assert!(err <= 1e-9 * scale, "α={order} step {i}: error {err:e}, scale {scale}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn exponential_sum_size_and_integer_orders() {
+        // 43 exponentials at the default memory whatever the order (42 + the constant for
+        // α ≤ −1); none for integer orders ≥ 0, one (the constant) for α = −1; none for N ≤ J.
+        let size = |order, samples| GlOperator::new(order, GlMemory::samples(samples)).unwrap().exponentials();
+        for order in [0.3, 0.9, 1.5, 1.9, -0.5, -1.5] {
+            assert!(size(order, DEFAULT_MEMORY) <= 43, "α={order}: {}", size(order, DEFAULT_MEMORY));
+        }
+        assert_eq!((size(1.0, DEFAULT_MEMORY), size(0.0, DEFAULT_MEMORY), size(-1.0, DEFAULT_MEMORY)), (0, 0, 1));
+        assert_eq!(size(0.5, DIRECT_WEIGHTS), 0);
+        let exact = GlOperator::new(0.5, memory(DEFAULT_MEMORY, GlMethod::Exact)).unwrap();
+        assert_eq!((exact.exponentials(), exact.method()), (0, GlMethod::Exact));
+    }
+
+    #[test]
     fn short_memory_error_of_sine_is_within_the_bound() {
         // Default memory at 1 kHz, 2 s of sin t: error against the closed form.
         let (h, n) = (1e-3, 2000);
-        for order in [0.5, 0.9] {
-            let got = gl_at(order, DEFAULT_MEMORY, h, n, f64::sin);
-            let want = sin_closed_form(order, n as f64 * h);
-            let bound = short_memory_bound(order, DEFAULT_MEMORY, h, 1.0);
-            let err = (got - want).abs();
-            assert!(err < bound, "α={order}: error {err} above bound {bound}");
-            assert!(err > 1e-3, "α={order}: truncation should be visible, got {err}");
+        for method in METHODS {
+            for order in [0.5, 0.9] {
+                let got = gl_at(order, memory(DEFAULT_MEMORY, method), h, n, f64::sin);
+                let want = sin_closed_form(order, n as f64 * h);
+                let bound = short_memory_bound(order, DEFAULT_MEMORY, h, 1.0);
+                let err = (got - want).abs();
+                assert!(err < bound, "α={order}: error {err} above bound {bound}");
+                assert!(err > 1e-3, "α={order}: truncation should be visible, got {err}");
+            }
         }
         assert_eq!(short_memory_bound(1.0, DEFAULT_MEMORY, h, 1.0), 0.0);
         assert!((short_memory_bound(0.5, 256, 1e-3, 1.0) - 1.115_1).abs() < 1e-3);
@@ -245,29 +446,34 @@ mod tests {
         // With zero past, x = 1 since t = 0; once t ≫ N·h the truncated sum is the exact
         // partial sum of weights, and the true value 1·t^(−α)/Γ(1−α) → 0.
         let (h, n, order) = (1e-3, 5000, 0.5);
-        let got = gl_at(order, DEFAULT_MEMORY, h, n, |_| 1.0);
-        let bound = short_memory_bound(order, DEFAULT_MEMORY, h, 1.0);
-        let truth = 1.0 * (n as f64 * h).powf(-order) / gamma(1.0 - order);
-        assert!((got - truth).abs() <= bound);
-        assert!(got > 0.9 * bound && got < 1.1 * bound, "{got} vs {bound}");
+        for method in METHODS {
+            let got = gl_at(order, memory(DEFAULT_MEMORY, method), h, n, |_| 1.0);
+            let bound = short_memory_bound(order, DEFAULT_MEMORY, h, 1.0);
+            let truth = 1.0 * (n as f64 * h).powf(-order) / gamma(1.0 - order);
+            assert!((got - truth).abs() <= bound);
+            assert!(got > 0.9 * bound && got < 1.1 * bound, "{got} vs {bound}");
+        }
     }
 
     #[test]
     fn ring_buffer_wraps_and_clear_forgets() {
-        let op = GlOperator::new(-1.0, 3).unwrap();
-        let mut hist = op.history();
-        for x in [1.0, 2.0, 3.0, 4.0, 5.0] {
-            hist.push(x);
+        for samples in [3, 40] {
+            let op = GlOperator::new(-1.0, GlMemory::samples(samples)).unwrap();
+            let mut hist = op.history();
+            for i in 1..=samples + 2 {
+                op.push(&mut hist, i as f64);
+            }
+            // the last N of 1..=N+2: (N+2)(N+3)/2 − 3
+            assert_eq!(op.sum(&hist), ((samples + 2) * (samples + 3) / 2 - 3) as f64);
+            hist.clear();
+            assert_eq!(hist, op.history());
         }
-        assert_eq!(op.sum(&hist), 12.0); // 3 + 4 + 5
-        hist.clear();
-        assert_eq!(hist, op.history());
     }
 
     #[test]
     fn rejects_bad_order_and_memory() {
-        assert_eq!(GlOperator::new(2.0, 8), Err(ControlError::FractionalOrder(2.0)));
-        assert!(GlOperator::new(f64::NAN, 8).is_err());
-        assert_eq!(GlOperator::new(0.5, 0), Err(ControlError::ZeroMemory));
+        assert_eq!(GlOperator::new(2.0, GlMemory::default()), Err(ControlError::FractionalOrder(2.0)));
+        assert!(GlOperator::new(f64::NAN, GlMemory::default()).is_err());
+        assert_eq!(GlOperator::new(0.5, GlMemory::samples(0)), Err(ControlError::ZeroMemory));
     }
 }

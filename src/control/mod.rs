@@ -8,6 +8,7 @@
 
 pub mod anffopid;
 pub mod error;
+pub mod exponential_sum;
 pub mod fopid;
 pub mod fractional;
 pub mod fuzzy;

@@ -1,7 +1,7 @@
 use nalgebra::{DMatrix, DVector, Isometry3};
 
 use super::Model;
-use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion, Se3};
+use crate::spatial::{ArticulatedInertia, Force, Motion, OriginInertia, Se3};
 
 /// Mutable workspace and results of the algorithms for one [`Model`]; allocate once with
 /// [`Data::new`] and reuse (no algorithm allocates after that).
@@ -38,8 +38,10 @@ pub struct Data {
     pub(crate) d: Vec<f64>,
     /// `τ − damping·q̇ − Sᵀ pᴬ` per joint (ABA).
     pub(crate) uu: Vec<f64>,
-    /// Composite rigid-body inertias (CRBA).
-    pub(crate) ic: Vec<Inertia>,
+    /// Composite rigid-body inertias, world axes about the base origin (CRBA).
+    pub(crate) ic: Vec<OriginInertia>,
+    /// Joint motion subspaces `S`, world axes about the base origin (CRBA).
+    pub(crate) js: Vec<Motion>,
 }
 
 impl Data {
@@ -63,7 +65,8 @@ impl Data {
             u: vec![Force::zero(); nj],
             d: vec![0.0; nj],
             uu: vec![0.0; nj],
-            ic: vec![Inertia::default(); nl],
+            ic: vec![OriginInertia::default(); nl],
+            js: vec![Motion::zero(); nj],
         }
     }
 }

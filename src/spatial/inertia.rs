@@ -88,6 +88,72 @@ impl Add for Inertia {
     }
 }
 
+/// A spatial inertia about its frame's origin, in the block form
+/// `[[m 1, −[h]×], [[h]×, I_o]]` with first moment `h = m c` and `I_o = I_c − m [c]×²`.
+///
+/// Unlike the compact [`Inertia`], two of these in the same frame add entry by entry (no
+/// parallel-axis step), which is what the CRBA's composite inertias need.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OriginInertia {
+    /// Mass (kg).
+    pub mass: f64,
+    /// First moment `m c` (kg·m).
+    pub first_moment: Vector3<f64>,
+    /// Rotational inertia about the origin (kg·m²).
+    pub rotational: Matrix3<f64>,
+}
+
+impl OriginInertia {
+    /// `inertia` expressed in frame A about A's origin, given the body frame's placement `ᴬX_B`.
+    #[inline]
+    pub fn from_placed(inertia: &Inertia, x: &Se3) -> OriginInertia {
+        let c = x.transform_point(&inertia.com);
+        let rotational = x.rotation * inertia.rotational * x.rotation.transpose() + parallel_axis(inertia.mass, &c);
+        OriginInertia { mass: inertia.mass, first_moment: c * inertia.mass, rotational }
+    }
+
+    /// Momentum `I v`: `h_lin = m v − h × ω`, `k = I_o ω + h × v`.
+    #[inline]
+    pub fn mul_motion(&self, v: &Motion) -> Force {
+        Force::new(
+            v.linear * self.mass - self.first_moment.cross(&v.angular),
+            self.rotational * v.angular + self.first_moment.cross(&v.linear),
+        )
+    }
+
+    /// The same inertia with its axes rotated by `R` (about the same origin): `h → R h`,
+    /// `I_o → R I_o Rᵀ`.
+    #[inline]
+    pub fn rotated(&self, rotation: &Matrix3<f64>) -> OriginInertia {
+        OriginInertia {
+            mass: self.mass,
+            first_moment: rotation * self.first_moment,
+            rotational: rotation * self.rotational * rotation.transpose(),
+        }
+    }
+
+    /// The dense 6×6 spatial inertia, `[linear; angular]` ordering.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let h = skew(&self.first_moment);
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(self.mass);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-h));
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&h);
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotational);
+        out
+    }
+}
+
+impl std::ops::AddAssign for OriginInertia {
+    /// Rigidly joins another body (same frame).
+    #[inline]
+    fn add_assign(&mut self, rhs: OriginInertia) {
+        self.mass += rhs.mass;
+        self.first_moment += rhs.first_moment;
+        self.rotational += rhs.rotational;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,5 +198,23 @@ mod tests {
         assert_eq!(s.rotational, Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0)));
         assert!(!s.is_physical(), "a rod of points has a singular inertia");
         assert!(sample().is_physical());
+    }
+
+    #[test]
+    fn origin_form_matches_compact_form() {
+        // Same dense matrix, same momentum, and the sum of two equals the compact sum.
+        let x = Se3::new(*Rotation3::from_euler_angles(0.5, 0.1, -0.9).matrix(), Vector3::new(0.3, 0.0, -0.4));
+        let (a, b) = (sample(), Inertia::new(0.4, Vector3::new(-0.3, 0.1, 0.0), Matrix3::from_diagonal_element(0.01)));
+        let oa = OriginInertia::from_placed(&a, &x);
+        assert!((oa.to_matrix() - a.transformed(&x).to_matrix()).norm() < 1e-14);
+        let v = Motion::new(Vector3::new(0.4, -1.0, 0.2), Vector3::new(1.0, 0.5, -2.0));
+        assert!((oa.mul_motion(&v).to_vector() - oa.to_matrix() * v.to_vector()).norm() < 1e-14);
+        let mut sum = oa;
+        sum += OriginInertia::from_placed(&b, &x);
+        let compact = a.transformed(&x) + b.transformed(&x);
+        assert!((sum.to_matrix() - compact.to_matrix()).norm() < 1e-14);
+        let r = *Rotation3::from_euler_angles(-0.2, 0.7, 0.3).matrix();
+        let back = OriginInertia::from_placed(&a, &Se3::new(r * x.rotation, r * x.translation));
+        assert!((oa.rotated(&r).to_matrix() - back.to_matrix()).norm() < 1e-14);
     }
 }

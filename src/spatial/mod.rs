@@ -14,7 +14,7 @@ mod se3;
 
 pub use articulated::ArticulatedInertia;
 pub use force::Force;
-pub use inertia::Inertia;
+pub use inertia::{Inertia, OriginInertia};
 pub use motion::Motion;
 pub use se3::Se3;
 
