@@ -98,11 +98,11 @@ pub struct GlOperator {
     method: GlMethod,
     /// Weights summed directly: N for [`GlMethod::Exact`], min(J, N) otherwise.
     direct: usize,
-    /// Per exponential l: r_l, c_l·r_l^J (gain of the sample entering the tail), c_l·r_l^N
-    /// (gain of the sample leaving the window).
-    rate: Vec<f64>,
-    enter: Vec<f64>,
-    leave: Vec<f64>,
+    /// The exponentials in blocks of 4 (the last padded with zeros), so that the update
+    /// vectorises.
+    blocks: Vec<Block>,
+    /// Number of exponentials L (without the padding).
+    exponentials: usize,
 }
 
 /// The last N samples of one signal and the exponentials' partial sums (mutable per-joint
@@ -113,8 +113,19 @@ pub struct History {
     /// window of the last N samples is one contiguous slice.
     samples: Vec<f64>,
     head: usize,
-    /// S_l = Σ_{j=J}^{N−1} c_l·r_l^j·x_{n−j}.
-    modes: Vec<f64>,
+    /// S_l = Σ_{j=J}^{N−1} c_l·r_l^j·x_{n−j}, in the operator's blocks.
+    modes: Vec<[f64; 4]>,
+    /// Σ_l S_l, summed by the last push.
+    tail: f64,
+}
+
+/// Four exponentials l: r_l, c_l·r_l^J (gain of the sample entering the tail) and c_l·r_l^N
+/// (gain of the sample leaving the window).
+#[derive(Debug, Clone, PartialEq)]
+struct Block {
+    rate: [f64; 4],
+    enter: [f64; 4],
+    leave: [f64; 4],
 }
 
 impl GlOperator {
@@ -141,16 +152,21 @@ impl GlOperator {
                 (DIRECT_WEIGHTS, ExponentialSum::gl_tail(order, DIRECT_WEIGHTS, n, weights[DIRECT_WEIGHTS]))
             }
         };
-        let gain = |power: usize| tail.rates.iter().zip(&tail.coefficients).map(|(r, c)| c * r.powi(power as i32)).collect();
-        Ok(GlOperator {
-            order,
-            method: memory.method,
-            direct,
-            enter: gain(DIRECT_WEIGHTS),
-            leave: gain(n),
-            rate: tail.rates,
-            weights,
-        })
+        let blocks = (0..tail.len().div_ceil(4))
+            .map(|b| {
+                // Padding lanes: r = c = 0, so their S stays 0.
+                let rate = |k: usize| tail.rates.get(4 * b + k).copied().unwrap_or(0.0);
+                let gain = |k: usize, power: usize| {
+                    tail.coefficients.get(4 * b + k).map_or(0.0, |c| c * rate(k).powi(power as i32))
+                };
+                Block {
+                    rate: std::array::from_fn(rate),
+                    enter: std::array::from_fn(|k| gain(k, DIRECT_WEIGHTS)),
+                    leave: std::array::from_fn(|k| gain(k, n)),
+                }
+            })
+            .collect();
+        Ok(GlOperator { order, method: memory.method, direct, blocks, exponentials: tail.len(), weights })
     }
 
     /// Order α (negative for an integral).
@@ -170,7 +186,7 @@ impl GlOperator {
 
     /// Number of exponentials L (0 for the exact method, short windows and integer orders ≥ 0).
     pub fn exponentials(&self) -> usize {
-        self.rate.len()
+        self.exponentials
     }
 
     /// Weights w_0..w_{N−1}.
@@ -180,7 +196,7 @@ impl GlOperator {
 
     /// An empty (all-zero) history of matching length.
     pub fn history(&self) -> History {
-        History { samples: vec![0.0; 2 * self.memory()], head: 0, modes: vec![0.0; self.rate.len()] }
+        History { samples: vec![0.0; 2 * self.memory()], head: 0, modes: vec![[0.0; 4]; self.blocks.len()], tail: 0.0 }
     }
 
     /// Appends the newest sample x_n, dropping x_{n−N}: O(1) for the exact method, O(L) for
@@ -192,20 +208,26 @@ impl GlOperator {
         let leaving = history.samples[history.head];
         history.samples[history.head] = x;
         history.samples[history.head + n] = x;
-        if self.rate.is_empty() {
+        if self.blocks.is_empty() {
             return;
         }
         let entering = history.samples[history.head + DIRECT_WEIGHTS];
-        for (((s, r), e), d) in history.modes.iter_mut().zip(&self.rate).zip(&self.enter).zip(&self.leave) {
-            *s = r * *s + e * entering - d * leaving;
+        // The update and the sum Σ_l S_l in one pass, in a fixed order (deterministic).
+        let mut acc = [0.0; 4];
+        for (s, b) in history.modes.iter_mut().zip(&self.blocks) {
+            for k in 0..4 {
+                s[k] = b.rate[k] * s[k] + b.enter[k] * entering - b.leave[k] * leaving;
+                acc[k] += s[k];
+            }
         }
+        history.tail = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     }
 
     /// Unscaled GL sum Σ_j w_j·x_{n−j}; multiply by h^(−α) to get D^α x (lets callers compute the
     /// scale once per step for many joints).
     pub fn sum(&self, history: &History) -> f64 {
         let window = &history.samples[history.head..history.head + self.direct];
-        dot(&self.weights[..self.direct], window) + sum4(&history.modes)
+        dot(&self.weights[..self.direct], window) + history.tail
     }
 
     /// D^α x at the newest sample for sampling step h (s).
@@ -218,7 +240,8 @@ impl History {
     /// Forgets every sample (as if freshly created).
     pub fn clear(&mut self) {
         self.samples.fill(0.0);
-        self.modes.fill(0.0);
+        self.modes.fill([0.0; 4]);
+        self.tail = 0.0;
         self.head = 0;
     }
 }
@@ -247,19 +270,6 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     for (x, y) in ca.zip(cb) {
         for k in 0..4 {
             acc[k] += x[k] * y[k];
-        }
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
-
-/// Σ x in the same fixed four-lane order as [`dot`].
-fn sum4(x: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let chunks = x.chunks_exact(4);
-    let tail: f64 = chunks.remainder().iter().sum();
-    for c in chunks {
-        for k in 0..4 {
-            acc[k] += c[k];
         }
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail

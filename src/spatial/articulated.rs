@@ -18,9 +18,13 @@ pub struct ArticulatedInertia {
 }
 
 impl From<&Inertia> for ArticulatedInertia {
+    /// `[[m 1, −m [c]×], [m [c]×, I_c − m [c]×²]]`, with `−[c]×² = |c|² 1 − c cᵀ` written out (ABA
+    /// converts every link's inertia at every call; the skew-matrix product cost a tenth of it).
+    #[inline]
     fn from(i: &Inertia) -> Self {
-        let mc = skew(&i.com) * i.mass;
-        Self { ll: Matrix3::from_diagonal_element(i.mass), la: -mc, aa: i.rotational - mc * skew(&i.com) }
+        let mc = i.com * i.mass;
+        let aa = i.rotational + Matrix3::from_diagonal_element(mc.dot(&i.com)) - mc * i.com.transpose();
+        Self { ll: Matrix3::from_diagonal_element(i.mass), la: -skew(&mc), aa }
     }
 }
 
@@ -93,6 +97,7 @@ mod tests {
             Matrix3::new(0.01, 0.0, 0.001, 0.0, 0.02, 0.0, 0.001, 0.0, 0.015),
         );
         let mut ia = ArticulatedInertia::from(&body);
+        assert!((ia.to_matrix() - body.to_matrix()).norm() < 1e-16);
         // Make it non-rigid-body like, as after a joint projection.
         let u = ia.mul_motion(&Motion::new(Vector3::zeros(), Vector3::y()));
         ia.subtract_outer(&u, 0.5 / u.angular.y);
