@@ -57,6 +57,9 @@ pub const DEFAULT_MEMORY: usize = 1024;
 /// Weights summed directly by [`GlMethod::ExponentialSum`]; the exponentials start at w_J.
 pub const DIRECT_WEIGHTS: usize = 32;
 
+/// An exponential with r^(N−J) below this (2^(−60)) forgets a sample before it leaves the window.
+const FAST_MODE: f64 = 8.673_617_379_884_035e-19;
+
 /// How a [`GlOperator`] evaluates its windowed sum (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum GlMethod {
@@ -98,9 +101,11 @@ pub struct GlOperator {
     method: GlMethod,
     /// Weights summed directly: N for [`GlMethod::Exact`], min(J, N) otherwise.
     direct: usize,
-    /// The exponentials in blocks of 4 (the last padded with zeros), so that the update
-    /// vectorises.
+    /// The exponentials in blocks of 4 (padded with zeros), so that the update vectorises: first
+    /// `windowed` blocks of slow ones, then fast ones whose r^(N−J) is below 2^(−60), for which
+    /// the leaving sample's term is below the rounding of the entering one's and is skipped.
     blocks: Vec<Block>,
+    windowed: usize,
     /// Number of exponentials L (without the padding).
     exponentials: usize,
 }
@@ -152,21 +157,28 @@ impl GlOperator {
                 (DIRECT_WEIGHTS, ExponentialSum::gl_tail(order, DIRECT_WEIGHTS, n, weights[DIRECT_WEIGHTS]))
             }
         };
-        let blocks = (0..tail.len().div_ceil(4))
-            .map(|b| {
-                // Padding lanes: r = c = 0, so their S stays 0.
-                let rate = |k: usize| tail.rates.get(4 * b + k).copied().unwrap_or(0.0);
-                let gain = |k: usize, power: usize| {
-                    tail.coefficients.get(4 * b + k).map_or(0.0, |c| c * rate(k).powi(power as i32))
-                };
-                Block {
-                    rate: std::array::from_fn(rate),
-                    enter: std::array::from_fn(|k| gain(k, DIRECT_WEIGHTS)),
-                    leave: std::array::from_fn(|k| gain(k, n)),
-                }
-            })
-            .collect();
-        Ok(GlOperator { order, method: memory.method, direct, blocks, exponentials: tail.len(), weights })
+        let (slow, fast): (Vec<usize>, Vec<usize>) =
+            (0..tail.len()).partition(|&l| tail.rates[l].powi((n - direct) as i32) >= FAST_MODE);
+        let blocks_of = |lanes: &[usize], windowed: bool| -> Vec<Block> {
+            lanes
+                .chunks(4)
+                .map(|chunk| {
+                    // Padding lanes: r = c = 0, so their S stays 0.
+                    let gain = |k: usize, power: usize| {
+                        chunk.get(k).map_or(0.0, |&l| tail.coefficients[l] * tail.rates[l].powi(power as i32))
+                    };
+                    Block {
+                        rate: std::array::from_fn(|k| chunk.get(k).map_or(0.0, |&l| tail.rates[l])),
+                        enter: std::array::from_fn(|k| gain(k, DIRECT_WEIGHTS)),
+                        leave: std::array::from_fn(|k| if windowed { gain(k, n) } else { 0.0 }),
+                    }
+                })
+                .collect()
+        };
+        let mut blocks = blocks_of(&slow, true);
+        let windowed = blocks.len();
+        blocks.extend(blocks_of(&fast, false));
+        Ok(GlOperator { order, method: memory.method, direct, blocks, windowed, exponentials: tail.len(), weights })
     }
 
     /// Order α (negative for an integral).
@@ -214,9 +226,16 @@ impl GlOperator {
         let entering = history.samples[history.head + DIRECT_WEIGHTS];
         // The update and the sum Σ_l S_l in one pass, in a fixed order (deterministic).
         let mut acc = [0.0; 4];
-        for (s, b) in history.modes.iter_mut().zip(&self.blocks) {
+        let (slow, fast) = history.modes.split_at_mut(self.windowed);
+        for (s, b) in slow.iter_mut().zip(&self.blocks[..self.windowed]) {
             for k in 0..4 {
                 s[k] = b.rate[k] * s[k] + b.enter[k] * entering - b.leave[k] * leaving;
+                acc[k] += s[k];
+            }
+        }
+        for (s, b) in fast.iter_mut().zip(&self.blocks[self.windowed..]) {
+            for k in 0..4 {
+                s[k] = b.rate[k] * s[k] + b.enter[k] * entering;
                 acc[k] += s[k];
             }
         }
