@@ -92,12 +92,8 @@ fn zmp_inside_support_polygon_ik_and_continuity() {
                 let foot = if side == Side::Left { s.left_foot } else { s.right_foot };
                 leg_ik(&geom, side, &s.torso, &foot).unwrap_or_else(|e| panic!("{name} t={t}: {e}"));
             }
-            for j in 0..18 {
-                assert!(
-                    limits[j].0 <= s.q_des[j] && s.q_des[j] <= limits[j].1,
-                    "{name} t={t} joint {j} = {}",
-                    s.q_des[j]
-                );
+            for (j, (lo, hi)) in limits.iter().enumerate().take(18) {
+                assert!(*lo <= s.q_des[j] && s.q_des[j] <= *hi, "{name} t={t} joint {j} = {}", s.q_des[j]);
                 max_jump = max_jump.max((s.q_des[j] - prev.q_des[j]).abs());
                 max_rate = max_rate.max(s.v_des[j].abs());
             }

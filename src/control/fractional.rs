@@ -394,7 +394,8 @@ mod tests {
         // t, t², sin t with full memory (n = 1000 < N = 2048) and with the default window
         // wrapped three times (n = 3000): within 1e-6 relative of the exact GL sum everywhere.
         let h = 1e-3;
-        let signals: [(&str, fn(f64) -> f64); 3] = [("t", |t| t), ("t²", |t| t * t), ("sin", f64::sin)];
+        type Signal = fn(f64) -> f64;
+        let signals: [(&str, Signal); 3] = [("t", |t| t), ("t²", |t| t * t), ("sin", f64::sin)];
         let mut worst: f64 = 0.0;
         for order in [0.3, 0.51, 0.9, 1.05, 1.5, 1.9, -0.3, -0.51, -0.9, -1.0, -1.2, -1.5, -1.9] {
             for (samples, n) in [(2048, 1000), (DEFAULT_MEMORY, 3000)] {
@@ -419,7 +420,7 @@ mod tests {
         // Σ|w_j·x_{n−j}| of the exact one (the tail weights' 2e-10 plus rounding), at every step.
         let x = |i: usize| {
             let t = i as f64 * 1e-3;
-            (7.0 * t).sin() + 0.3 * (53.0 * t).cos() + if (i / 700) % 2 == 0 { 0.5 } else { -0.2 }
+            (7.0 * t).sin() + 0.3 * (53.0 * t).cos() + if (i / 700).is_multiple_of(2) { 0.5 } else { -0.2 }
         };
         for order in [0.51, 1.05, 1.5, -0.51, -1.2] {
             let exact = GlOperator::new(order, memory(DEFAULT_MEMORY, GlMethod::Exact)).unwrap();
