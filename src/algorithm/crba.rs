@@ -12,8 +12,8 @@ use crate::spatial::{OriginInertia, Se3};
 /// the base origin so that coordinates stay small), with inertias about that origin
 /// ([`OriginInertia`]). Composite inertias then add entry by entry, and for each ancestor k of
 /// joint j, `M_kj = S_kᵀ·(I^c_j S_j)` is a 6-vector dot product, where the link-frame version
-/// carried each column's force up the tree through one transform per ancestor (2.4 → see the
-/// README for the bench figure). The base rows are rotated back into the base frame at the end.
+/// carried each column's force up the tree through one transform per ancestor (bench: 2.4 →
+/// 2.0 µs). The base rows are rotated back into the base frame at the end.
 ///
 /// # Panics
 /// If `q.len() != model.nq()`.
