@@ -9,6 +9,7 @@
 pub mod anffopid;
 pub mod bounds;
 pub mod error;
+pub mod exponential_sum;
 pub mod fopid;
 pub mod fractional;
 pub mod fuzzy;
