@@ -230,7 +230,7 @@ fn bad_plant_inputs_name_the_field() {
 fn unit_json(unit: &str, preset: &str, best_cost: f64) -> String {
     format!(
         r#"{{"format": "gaitlab-unit-1", "unit": "{unit}",
-  "experiment": {{"command": "optimizers", "preset": "{preset}", "seed": 1, "settings": {{"runs": 2}}}},
+  "experiment": {{"command": "optimizers", "preset": "{preset}", "seed": 1, "settings": {{"runs": 2, "plant": "real", "balance": true}}}},
   "provenance": {{"code_version": "gaitlab 0.1.0", "threads": 1, "shard": "0/1", "host": "h", "started_unix_s": 0.0, "seconds": 1.0}},
   "artifacts": {{}}, "outcome": {{"best_cost": {best_cost}}}}}"#
     )

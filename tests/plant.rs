@@ -94,33 +94,35 @@ fn the_robot_stands_five_seconds_on_a_stair_tread() {
     assert!(lowest > -0.02, "torso sagged {lowest} m");
 }
 
-/// A push changes the robot's linear momentum by exactly its impulse: the biped in free flight
-/// (high above the floor, so no contact), pushed for 0.1 s, gains `ι` of horizontal momentum and
-/// its centre of mass `ι/m` of horizontal velocity, whatever its joints do.
+/// A push changes linear momentum by exactly its impulse: a free box high above the floor (no
+/// contact), pushed for 0.1 s, gains `ι` of horizontal momentum. The biped, whose joints flop
+/// under the same push, gains it to within the drift of a multibody's momentum under
+/// semi-implicit Euler (the momentum is updated at `q_k` and measured at `q_{k+1}`): 1 %.
 #[test]
 fn a_push_in_free_flight_changes_momentum_by_its_impulse() {
     use gaitlab::algorithm::momentum;
     use gaitlab::model::Data;
-    use gaitlab::sim::Push;
-    let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new("flat")).unwrap();
-    let mut plant = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &FEET).unwrap();
-    let mut q = model.neutral_configuration();
-    q[2] = 5.0;
-    let mut state = plant.state_at(q);
-    // 0.9 and −0.6 N·s over 0.1 s (100 steps of 1 ms).
-    let push = Push { start_s: 0.02, duration_s: 0.1, force: [9.0, -6.0, 0.0] };
-    let tau = vec![0.0; model.njoints()];
-    for k in 0..200 {
-        let on = (20..120).contains(&k);
-        plant.set_push(on.then(|| nalgebra::Vector3::from(push.force)));
-        plant.step(&mut state, &tau);
-    }
-    assert!(plant.contacts().is_empty());
-    let mut data = Data::new(&model);
-    let h = momentum(&model, &mut data, &state.q, &state.v);
+    let impulse = nalgebra::Vector3::new(0.9, -0.6, 0.0);
+    let pushed = |model: &Model, feet: &[&str]| {
+        let mut plant = Plant::new(model, &terrain, ContactParams::default(), 1e-3, feet).unwrap();
+        let mut q = model.neutral_configuration();
+        q[2] = 5.0;
+        let mut state = plant.state_at(q);
+        let tau = vec![0.0; model.njoints()];
+        // 0.1 s of ι/0.1 s from step 20 on.
+        for k in 0..200 {
+            plant.set_push((20..120).contains(&k).then(|| impulse / 0.1));
+            plant.step(&mut state, &tau);
+        }
+        assert!(plant.contacts().is_empty());
+        momentum(model, &mut Data::new(model), &state.q, &state.v).linear
+    };
+    let block = Model::from_urdf_str(BOX_URDF, &ModelOptions::default()).unwrap();
+    let h = pushed(&block, &["box"]);
     // Gravity acts along z only; the horizontal momentum is the push's.
-    assert!((h.linear.x - 0.9).abs() < 1e-9 && (h.linear.y + 0.6).abs() < 1e-9, "{:?}", h.linear);
-    let vcom = h.linear.xy() / model.total_mass();
-    assert!((vcom.x - 0.9 / model.total_mass()).abs() < 1e-9);
+    assert!((h.xy() - impulse.xy()).norm() < 1e-12, "{h}");
+    let biped = load_model(None).unwrap();
+    let h = pushed(&biped, &FEET);
+    assert!((h.xy() - impulse.xy()).norm() < 0.01 * impulse.norm(), "{h}");
 }

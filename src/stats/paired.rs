@@ -126,6 +126,7 @@ mod tests {
     /// R's `?wilcox.test` example (Hollander & Wolfe 1973, p. 29: depression scale before and
     /// after): `wilcox.test(x, y, paired = TRUE)` gives V = 40, p = 0.03906 (exact).
     #[test]
+    #[allow(clippy::approx_constant)] // 3.14 is a measurement of the example's data, not π.
     fn signed_rank_matches_r_documentation_example() {
         let x = [1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30];
         let y = [0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29];
