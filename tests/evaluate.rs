@@ -51,13 +51,13 @@ fn quick_evaluation_writes_its_files_and_matches_its_snapshot() {
     let (cells, claims) = evaluate(&o).unwrap();
     let json: Value = serde_json::from_str(&std::fs::read_to_string(out.join("evaluation.json")).unwrap()).unwrap();
     let rows = json["episodes"].as_array().unwrap().len();
-    // 3 controllers × (3 paper terrains × (4 nominal + 8 push + 3 × 2) + 8 unseen × 2).
-    assert_eq!(rows, 3 * (3 * (4 + 8 + 3 * 2) + 8 * 2));
+    // 3 controllers × (3 paper terrains × (4 nominal + 8 push + 4 × 2) + 8 unseen × 2).
+    assert_eq!(rows, 3 * (3 * (4 + 8 + 4 * 2) + 8 * 2));
     let csv = std::fs::read_to_string(out.join("evaluation.csv")).unwrap();
     assert_eq!(csv.lines().count(), rows + 1);
     assert_eq!(json["interrupted"], false);
     assert!(json["incomplete_cells"].as_array().unwrap().is_empty());
-    assert_eq!(cells.len(), 3 * (3 * 5 + 8));
+    assert_eq!(cells.len(), 3 * (3 * 6 + 8));
     assert!(claims.iter().all(|c| c.p_holm >= c.p_value && c.p_holm <= 1.0));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     for section in ["## Cells", "## The paper's controller claims", "## Robustness", "## Push recovery"] {
@@ -67,7 +67,7 @@ fn quick_evaluation_writes_its_files_and_matches_its_snapshot() {
         assert!(std::fs::metadata(out.join(png)).unwrap().len() > 10_000, "{png}");
     }
     for c in ["pid", "anffopid", "mciwo-nn"] {
-        for s in ["nominal", "push", "payload", "model-error", "friction", "terrain"] {
+        for s in ["nominal", "push", "payload", "model-error", "friction", "sensing", "terrain"] {
             assert!(out.join(format!("worst-{c}-{s}.rrd")).exists(), "worst-{c}-{s}.rrd");
         }
     }

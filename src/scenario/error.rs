@@ -25,7 +25,7 @@ pub enum ScenarioError {
         reason: String,
     },
     /// Not one family table.
-    #[error("a scenario names exactly one family table ([nominal], [push], [payload], [model_error], [friction] or [terrain]); found {0}")]
+    #[error("a scenario names exactly one family table ([nominal], [push], [payload], [model_error], [friction], [sensing] or [terrain]); found {0}")]
     Families(usize),
     /// An error inside a named file.
     #[error("{}: {error}", path.display())]
@@ -36,7 +36,7 @@ pub enum ScenarioError {
         error: Box<ScenarioError>,
     },
     /// Neither a file nor a shipped scenario.
-    #[error("unknown scenario `{0}` (shipped: nominal, push, payload, model-error, friction, terrain; or a TOML file)")]
+    #[error("unknown scenario `{0}` (shipped: nominal, push, payload, model-error, friction, sensing, terrain; or a TOML file)")]
     Unknown(String),
 }
 

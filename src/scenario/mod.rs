@@ -12,6 +12,7 @@
 //! | `payload` | the torso gains a point mass (fraction of the robot's mass) off its CoM |
 //! | `model-error` | each link's mass and inertia, each joint's damping and armature scaled |
 //! | `friction` | the terrain's friction coefficient |
+//! | `sensing` | the real plant's sensor noise and latency (no effect on the ideal plant) |
 //! | `terrain` | the terrains: its own list (unseen slopes, uneven floor, stairs) |
 //!
 //! The gait is always planned on the nominal model and terrain: the controllers and the

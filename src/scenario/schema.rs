@@ -7,12 +7,13 @@ use serde::{Deserialize, Serialize};
 use super::ScenarioError;
 
 /// The shipped scenarios, by name, compiled into the binary (like the terrains).
-pub const SHIPPED: [(&str, &str); 6] = [
+pub const SHIPPED: [(&str, &str); 7] = [
     ("nominal", include_str!("../../scenarios/nominal.toml")),
     ("push", include_str!("../../scenarios/push.toml")),
     ("payload", include_str!("../../scenarios/payload.toml")),
     ("model-error", include_str!("../../scenarios/model-error.toml")),
     ("friction", include_str!("../../scenarios/friction.toml")),
+    ("sensing", include_str!("../../scenarios/sensing.toml")),
     ("terrain", include_str!("../../scenarios/terrain.toml")),
 ];
 
@@ -92,6 +93,20 @@ pub enum Family {
         /// μ.
         mu: Range,
     },
+    /// The real plant's sensor noise (standard deviations) and latency.
+    Sensing {
+        /// Encoder noise before quantisation (rad).
+        encoder_noise_rad: Range,
+        /// IMU attitude noise per axis (rad).
+        attitude_noise_rad: Range,
+        /// IMU rate noise per axis (rad/s).
+        gyro_noise_rad_s: Range,
+        /// Foot force noise per axis (N).
+        force_noise_n: Range,
+        /// Sensing-to-actuation latency in whole control periods, drawn uniformly from
+        /// `lo..=hi`.
+        latency_periods: (u64, u64),
+    },
     /// Nominal conditions on terrains of its own (instead of the evaluation's), by shipped name
     /// or file.
     Terrain {
@@ -122,6 +137,17 @@ struct ScenarioToml {
     model_error: Option<ModelErrorToml>,
     friction: Option<FrictionToml>,
     terrain: Option<TerrainToml>,
+    sensing: Option<SensingToml>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SensingToml {
+    encoder_noise_rad: [f64; 2],
+    attitude_noise_rad: [f64; 2],
+    gyro_noise_rad_s: [f64; 2],
+    force_noise_n: [f64; 2],
+    latency_periods: [u64; 2],
 }
 
 #[derive(Deserialize)]
@@ -187,7 +213,7 @@ impl Scenario {
     /// friction in (0, 5].
     pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
         let t: ScenarioToml = toml::from_str(text).map_err(|e| ScenarioError::Parse(e.message().to_string()))?;
-        let count = [t.nominal.is_some(), t.push.is_some(), t.payload.is_some(), t.model_error.is_some(), t.friction.is_some(), t.terrain.is_some()]
+        let count = [t.nominal.is_some(), t.push.is_some(), t.payload.is_some(), t.model_error.is_some(), t.friction.is_some(), t.terrain.is_some(), t.sensing.is_some()]
             .iter()
             .filter(|b| **b)
             .count();
@@ -229,6 +255,21 @@ impl Scenario {
                 inertia_scale: scale("model_error.inertia_scale", m.inertia_scale)?,
                 damping_scale: scale("model_error.damping_scale", m.damping_scale)?,
                 armature_scale: scale("model_error.armature_scale", m.armature_scale)?,
+            }
+        } else if let Some(n) = t.sensing {
+            let [lo, hi] = n.latency_periods;
+            if lo > hi || hi > 100 {
+                return Err(ScenarioError::invalid(
+                    "sensing.latency_periods",
+                    format!("[{lo}, {hi}] must be ordered and within [0, 100]"),
+                ));
+            }
+            Family::Sensing {
+                encoder_noise_rad: range("sensing.encoder_noise_rad", n.encoder_noise_rad, 0.0, 0.1)?,
+                attitude_noise_rad: range("sensing.attitude_noise_rad", n.attitude_noise_rad, 0.0, 0.5)?,
+                gyro_noise_rad_s: range("sensing.gyro_noise_rad_s", n.gyro_noise_rad_s, 0.0, 5.0)?,
+                force_noise_n: range("sensing.force_noise_n", n.force_noise_n, 0.0, 50.0)?,
+                latency_periods: (lo, hi),
             }
         } else if let Some(t) = t.terrain {
             if t.terrains.is_empty() || t.terrains.iter().any(|n| n.trim().is_empty()) {
@@ -293,6 +334,10 @@ mod tests {
         assert!(err("[nominal]\n[friction]\nmu = [1, 1]\n").contains("exactly one family"));
         assert!(err("").contains("exactly one family"));
         assert!(err("[terrain]\nterrains = []\n").contains("terrain.terrains"));
+        let sensing = "[sensing]\nencoder_noise_rad = [0, 0.001]\nattitude_noise_rad = [0, 0]\ngyro_noise_rad_s = [0, 0]\nforce_noise_n = [0, 0]\n";
+        assert!(err(&format!("{sensing}latency_periods = [3, 1]\n")).contains("sensing.latency_periods"));
+        assert!(err(&format!("{sensing}latency_periods = [-1, 1]\n")).contains("-1"));
+        assert!(err(&format!("{}latency_periods = [0, 1]\n", sensing.replace("[0, 0.001]", "[0, 1.0]"))).contains("sensing.encoder_noise_rad"));
         assert!(err("[nominal]\nspeed = 2\n").contains("speed"));
         let push = |body: &str| err(&format!("[push]\n{body}"));
         assert!(push("directions = []\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("push.directions"));

@@ -56,6 +56,19 @@ pub enum Variation {
         /// μ.
         mu: f64,
     },
+    /// Sensor noise (standard deviations) and latency of the real plant.
+    Sensing {
+        /// rad.
+        encoder_noise_rad: f64,
+        /// rad.
+        attitude_noise_rad: f64,
+        /// rad/s.
+        gyro_noise_rad_s: f64,
+        /// N.
+        force_noise_n: f64,
+        /// Whole control periods.
+        latency_periods: u64,
+    },
 }
 
 fn draw(rng: &mut Xoshiro256PlusPlus, r: Range) -> f64 {
@@ -99,6 +112,15 @@ impl Variation {
                 }
             }
             Family::Friction { mu } => Variation::Friction { mu: draw(&mut rng, *mu) },
+            Family::Sensing { encoder_noise_rad, attitude_noise_rad, gyro_noise_rad_s, force_noise_n, latency_periods } => {
+                Variation::Sensing {
+                    encoder_noise_rad: draw(&mut rng, *encoder_noise_rad),
+                    attitude_noise_rad: draw(&mut rng, *attitude_noise_rad),
+                    gyro_noise_rad_s: draw(&mut rng, *gyro_noise_rad_s),
+                    force_noise_n: draw(&mut rng, *force_noise_n),
+                    latency_periods: rng.random_range(latency_periods.0..=latency_periods.1),
+                }
+            }
         }
     }
 
@@ -138,6 +160,14 @@ impl Variation {
     /// `terrain`'s reference line.
     pub fn plant_config(&self, config: &EpisodeConfig, terrain: &Terrain, planned_s: f64) -> EpisodeConfig {
         let mut c = *config;
+        if let Variation::Sensing { encoder_noise_rad, attitude_noise_rad, gyro_noise_rad_s, force_noise_n, latency_periods } =
+            *self
+        {
+            let s = &mut c.plant.sensing;
+            (s.encoder_noise_rad, s.attitude_noise_rad, s.gyro_noise_rad_s, s.force_noise_n) =
+                (encoder_noise_rad, attitude_noise_rad, gyro_noise_rad_s, force_noise_n);
+            c.plant.timing.latency_s = latency_periods as f64 * c.plant.timing.period_s;
+        }
         if let Variation::Push { direction, impulse_ns, duration_s, phase } = self {
             let forward = terrain.route.direction();
             let left = nalgebra::Vector2::new(-forward.y, forward.x);
@@ -171,6 +201,11 @@ impl Variation {
                 format!("mass ×{}, damping ×{}, armature ×{}", spread(mass), spread(damping), spread(armature))
             }
             Variation::Friction { mu } => format!("μ = {mu:.3}"),
+            Variation::Sensing { encoder_noise_rad, attitude_noise_rad, latency_periods, .. } => format!(
+                "encoder σ {:.2} mrad, IMU σ {:.2} mrad, latency {latency_periods} periods",
+                1000.0 * encoder_noise_rad,
+                1000.0 * attitude_noise_rad
+            ),
         }
     }
 }
@@ -238,6 +273,30 @@ mod tests {
         assert!(close(&pushes[4], 0.6, 0.0) && close(&pushes[19], 0.0, -1.5));
         assert!(pushes.iter().all(|p| (2.0..=8.0).contains(&p.start_s) && p.duration_s == 0.1));
         assert_eq!(Variation::draw(&Scenario::load("nominal").unwrap(), &model, 0, 1).plant_config(&config, &terrain, 10.0), config);
+    }
+
+    #[test]
+    fn sensing_sets_the_real_plants_noise_and_latency() {
+        let model = biped();
+        let terrain = Terrain::from_toml_str(include_str!("../../terrains/flat.toml")).unwrap();
+        let s = Scenario::load("sensing").unwrap();
+        let config = EpisodeConfig::default();
+        let latencies: Vec<f64> = (0..40)
+            .map(|k| {
+                let c = Variation::draw(&s, &model, k, 300 + k).plant_config(&config, &terrain, 10.0);
+                let n = &c.plant.sensing;
+                assert!((0.0..=0.005).contains(&n.encoder_noise_rad) && n.encoder_noise_rad > 0.0);
+                assert!((0.0..=0.01).contains(&n.attitude_noise_rad) && (0.0..=0.05).contains(&n.gyro_noise_rad_s));
+                assert!((0.0..=1.0).contains(&n.force_noise_n));
+                assert_eq!(c.plant.timing.period_s, config.plant.timing.period_s);
+                c.plant.timing.latency_s
+            })
+            .collect();
+        // Whole periods from 0 to 5 ms, each drawn at least once in 40 episodes.
+        for periods in 0..=5 {
+            assert!(latencies.iter().any(|l| (l - periods as f64 * 1e-3).abs() < 1e-12), "{periods} periods never drawn");
+        }
+        assert!(latencies.iter().all(|l| *l <= 5e-3 + 1e-12));
     }
 
     #[test]
