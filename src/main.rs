@@ -325,7 +325,7 @@ enum Command {
     /// Held-out evaluation: every controller, terrain and scenario on seeds the training never
     /// saw; statistics, report, figures and the worst episodes' recordings.
     Evaluate {
-        /// Size: quick (≤ 1 min), default (30 nominal / 10 other episodes per cell) or paper.
+        /// Size: quick (≤ 1 min), default (30 nominal, 100 push, 10 other episodes per cell) or paper.
         #[arg(long, default_value = "default")]
         preset: String,
         /// Controller (repeat; default: pid, anffopid, mciwo-nn).
