@@ -142,3 +142,46 @@ fn invalid_inputs_are_errors() {
             .to_string();
     assert!(message.contains("dimension 0"), "{message}");
 }
+
+/// Fraction of the coordinates SMA/ISMA evaluate that sit exactly on a bound of the box they
+/// search (where the clamp put them): ANFFOPID's parameter box itself (`raw`), or the logistic
+/// search space the controllers are trained in. The objective is the same quadratic of each
+/// parameter's position in its range (optimum at 30–70 %) either way.
+fn fraction_on_a_bound(kind: OptimizerKind, raw: bool) -> f64 {
+    use gaitlab::control::params::ControllerKind;
+    use std::sync::Mutex;
+    let range = ControllerKind::Anffopid.bounds();
+    let space = ControllerKind::Anffopid.search_space();
+    let searched = if raw { range.clone() } else { space.search_box() };
+    let bounds = Bounds::new(searched.lower.clone(), searched.upper.clone()).unwrap();
+    let counts = Mutex::new((0usize, 0usize));
+    let objective = |x: &[f64]| {
+        let on = x.iter().zip(searched.lower.iter().zip(&searched.upper)).filter(|(x, (lo, hi))| x == lo || x == hi);
+        let theta = if raw { x.to_vec() } else { space.params(x) };
+        let mut c = counts.lock().unwrap();
+        c.0 += on.count();
+        c.1 += x.len();
+        theta
+            .iter()
+            .zip(range.lower.iter().zip(&range.upper))
+            .enumerate()
+            .map(|(i, (t, (lo, hi)))| ((t - lo) / (hi - lo) - 0.3 - 0.4 * (i % 7) as f64 / 6.0).powi(2))
+            .sum()
+    };
+    run(kind, &objective, &bounds, Budget { population: 30, iterations: 50 }, 3, None).unwrap();
+    let (on, all) = *counts.lock().unwrap();
+    on as f64 / all as f64
+}
+
+#[test]
+fn sma_and_isma_no_longer_pile_agents_on_a_bound() {
+    for kind in [OptimizerKind::Sma, OptimizerKind::Isma] {
+        let (raw, mapped) = (fraction_on_a_bound(kind, true), fraction_on_a_bound(kind, false));
+        println!("{}: raw box {:.3}, search space {:.3}", kind.name(), raw, mapped);
+        // Measured (paper budget 30 × 50, seed 3): SMA 9.8 % → 3.0 %, ISMA 38.5 % → 0.5 %. What
+        // SMA keeps is its other branch's early steps (vb ∈ [−a, a], a = atanh(1 − t/T) is
+        // large at first), a property of the rule that the box does not change.
+        assert!(raw > 0.05, "{}: the raw box should show the pile-up ({raw:.3})", kind.name());
+        assert!(mapped < raw / 3.0 && mapped < 0.04, "{}: {mapped:.3} of the coordinates on a bound", kind.name());
+    }
+}

@@ -291,7 +291,7 @@ fn training_cost() -> Result<(f64, f64)> {
         t2 = t2.min(time_batch(2)?);
     }
     let per_eval = t1 / batch.len() as f64;
-    let b = kind.bounds();
+    let b = kind.search_space().search_box();
     let bounds = Bounds::new(b.lower, b.upper)?;
     let budget = Budget { population: 30, iterations: 50 };
     let t0 = Instant::now();

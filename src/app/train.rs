@@ -102,14 +102,15 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     check_writable(&o.out)?;
     let walks = Walks::load(&o.terrains)?;
     let cost = walks.cost(kind, o.duration, o.plant);
-    let b = kind.bounds();
+    let space = kind.search_space();
+    let b = space.search_box();
     let bounds = Bounds::new(b.lower, b.upper)?;
     let pb = bar(budget.iterations as u64, &format!("{} {}", optimizer.name(), kind.name()), "iterations");
     let progress = |it: usize, best: f64| {
         pb.set_position(it as u64 + 1);
         pb.set_message(format!("best {best:.4}"));
     };
-    let objective = |x: &[f64]| cost.cost(x);
+    let objective = |z: &[f64]| cost.cost(&space.params(z));
     let stop_if = || stop.load(std::sync::atomic::Ordering::Relaxed) || cost.failed();
     let res = run_until(optimizer, &objective, &bounds, budget, o.seed, Some(&progress), &stop_if)?;
     pb.finish_and_clear();
@@ -117,9 +118,10 @@ pub fn train(o: &TrainOptions) -> Result<()> {
         bail!("training stopped: {e}");
     }
     let done = res.best_per_iteration.len();
+    let best = space.params(&res.best_x);
     // After Ctrl-C nothing more is simulated: the weights are not re-checked for falls.
     let cut = stop.load(std::sync::atomic::Ordering::Relaxed);
-    let episodes = if cut { Vec::new() } else { cost.episodes(&res.best_x)? };
+    let episodes = if cut { Vec::new() } else { cost.episodes(&best)? };
     let mut extra: std::collections::BTreeMap<String, serde_json::Value> = [
         ("population".to_string(), serde_json::json!(budget.population)),
         ("iterations".to_string(), serde_json::json!(budget.iterations)),
@@ -157,7 +159,7 @@ pub fn train(o: &TrainOptions) -> Result<()> {
         command: Some(o.command.clone()),
         extra,
     };
-    ParamFile { controller: kind, values: res.best_x, provenance }
+    ParamFile { controller: kind, values: best, provenance }
         .save(&o.out)
         .with_context(|| format!("saving {}", o.out.display()))?;
     if cut {

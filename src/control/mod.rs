@@ -20,6 +20,7 @@ pub mod mciwo_nn;
 pub mod membership;
 pub mod params;
 pub mod pid;
+pub mod search;
 
 pub use error::ControlError;
 

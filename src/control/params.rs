@@ -23,6 +23,7 @@ use super::anffopid::Anffopid;
 pub use super::bounds::ParamBounds;
 use super::mciwo_nn::MciwoNn;
 use super::pid::Pid;
+use super::search::SearchSpace;
 use super::{ControlError, Controller};
 
 /// The three controllers compared in the experiments.
@@ -57,6 +58,12 @@ impl ControllerKind {
             ControllerKind::MciwoNn => MciwoNn::bounds(),
             ControllerKind::Pid => Pid::bounds(),
         }
+    }
+
+    /// The space the optimisers search for this controller: the logistic map of
+    /// [`Self::bounds`] (see [`super::search`] for why not the box itself).
+    pub fn search_space(self) -> SearchSpace {
+        SearchSpace::logistic(self.bounds())
     }
 
     /// Number of parameters.

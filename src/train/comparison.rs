@@ -120,23 +120,25 @@ pub fn optimizer_run(
     r: usize,
     stop: &Stop,
 ) -> Result<Option<RunOutcome>, OptimError> {
-    let b = cost.kind.bounds();
+    let space = cost.kind.search_space();
+    let b = space.search_box();
     let bounds = Bounds::new(b.lower, b.upper)?;
-    let objective = |x: &[f64]| cost.cost(x);
+    let objective = |z: &[f64]| cost.cost(&space.params(z));
     let stop = || stop() || cost.failed();
     let res = run_until(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None, &stop)?;
     if res.stopped {
         return Ok(None);
     }
     // A best point that cannot be simulated (never seen: it was evaluated) shows as NaN.
-    let episodes = cost.episodes(&res.best_x).unwrap_or_default();
+    let best_x = space.params(&res.best_x);
+    let episodes = cost.episodes(&best_x).unwrap_or_default();
     let n = episodes.len() as f64;
     Ok(Some(RunOutcome {
         optimizer: kind,
         run: r,
         best_cost: res.best_cost,
         best_per_iteration: res.best_per_iteration,
-        best_x: res.best_x,
+        best_x,
         torque: episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n,
         falls: episodes.iter().filter(|m| m.fell).count(),
     }))
