@@ -346,6 +346,9 @@ enum Command {
         /// Weights of a controller, `CONTROLLER=FILE` (repeat; default: the shipped weights).
         #[arg(long, value_parser = parse_weights)]
         weights: Vec<(String, PathBuf)>,
+        /// Shipped training runs per trained controller, 1-5 (default: quick 1, else 5).
+        #[arg(long)]
+        training_runs: Option<usize>,
         /// Output folder.
         #[arg(long, default_value = "recordings/evaluate")]
         out: PathBuf,
@@ -500,6 +503,7 @@ fn main() -> ExitCode {
             episodes,
             seed,
             weights,
+            training_runs,
             out,
             live,
             plant,
@@ -514,6 +518,7 @@ fn main() -> ExitCode {
                     episodes,
                     seed,
                     weights,
+                    training_runs,
                     out,
                     sink,
                     plant,

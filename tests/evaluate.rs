@@ -83,7 +83,13 @@ fn evaluation_rows_do_not_depend_on_the_thread_count() {
     let model = load_model(None).unwrap();
     let spec = EvalSpec {
         contestants: [ControllerKind::Pid, ControllerKind::MciwoNn]
-            .map(|kind| Contestant { kind, params: controller_params(kind, None).unwrap(), source: "shipped".into() })
+            .map(|kind| Contestant {
+                kind,
+                run: 0,
+                params: controller_params(kind, None).unwrap(),
+                source: "shipped".into(),
+                training_seed: None,
+            })
             .to_vec(),
         terrains: vec![load_terrain(Path::new("flat")).unwrap()],
         scenarios: ["push", "payload"]
@@ -115,6 +121,8 @@ fn bad_evaluate_input_gets_one_line() {
     fails_with(&["evaluate", "--controller", "lqr", "--out", out], &["lqr"]);
     fails_with(&["evaluate", "--episodes", "0", "--out", out], &["--episodes"]);
     fails_with(&["evaluate", "--preset", "huge", "--out", out], &["huge"]);
+    fails_with(&["evaluate", "--training-runs", "0", "--out", out], &["--training-runs", "1 to 5"]);
+    fails_with(&["evaluate", "--training-runs", "6", "--out", out], &["--training-runs", "got 6"]);
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "name = \"x\"\ndescription = \"d\"\n[friction]\nmu = [0.3, 9.0]\n").unwrap();
     fails_with(&["evaluate", "--scenario", bad.to_str().unwrap(), "--out", out], &["friction.mu", "bad.toml"]);
@@ -151,4 +159,42 @@ fn evaluation_seeds_must_not_overlap_training_seeds() {
     fails_with(&with(&["--seed", "990", "--episodes", "20"]), &["overlap", "1000"]);
     let (ok, err) = gaitlab(&with(&["--seed", "1010", "--episodes", "1"]));
     assert!(ok, "{err}");
+}
+
+/// Each trained controller enters once per shipped training run; claims pair run k with run k
+/// (and the PID with every run), and `across_runs` counts them per claim.
+#[test]
+fn training_runs_are_evaluated_and_compared_run_by_run() {
+    let out = temp("runs");
+    let o = EvaluateOptions {
+        preset: Preset::Quick,
+        training_runs: Some(2),
+        terrains: vec!["flat".into()],
+        scenarios: vec!["nominal".into()],
+        episodes: Some(3),
+        out: out.clone(),
+        ..Default::default()
+    };
+    let (cells, claims) = evaluate(&o).unwrap();
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(out.join("evaluation.json")).unwrap()).unwrap();
+    let listed: Vec<(String, u64, Option<u64>)> = json["controllers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| (c["controller"].as_str().unwrap().into(), c["run"].as_u64().unwrap(), c["training_seed"].as_u64()))
+        .collect();
+    let names: Vec<(&str, u64)> = listed.iter().map(|(c, r, _)| (c.as_str(), *r)).collect();
+    assert_eq!(names, [("pid", 0), ("anffopid", 0), ("anffopid", 1), ("mciwo-nn", 0), ("mciwo-nn", 1)]);
+    assert_eq!(listed[0].2, None);
+    assert_eq!((listed[1].2, listed[2].2, listed[4].2), (Some(1), Some(2), Some(2)));
+    assert_eq!(json["episodes"].as_array().unwrap().len(), 5 * 3);
+    // Cells pool the runs: 6 episodes for a trained controller, 3 for the PID.
+    let n = |c: &str| cells.iter().find(|x| x.controller == c).unwrap().episodes;
+    assert_eq!((n("pid"), n("anffopid"), n("mciwo-nn")), (3, 6, 6));
+    let paper: Vec<_> = claims.iter().filter(|c| c.a == "anffopid" && c.b == "mciwo-nn").collect();
+    assert!(!paper.is_empty() && paper.iter().all(|c| c.a_run == c.b_run));
+    assert!(claims.iter().any(|c| c.a == "pid" && c.b == "anffopid" && c.b_run == 1));
+    let across = json["across_runs"].as_array().unwrap();
+    assert!(across.iter().all(|x| x["runs"] == 2), "{across:?}");
+    assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("pairs per run"));
 }

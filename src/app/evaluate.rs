@@ -8,25 +8,26 @@ use std::sync::atomic::Ordering;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
+use super::inputs::{
+    controller_kind, load_model, load_terrain, shipped_runs, PlantChoice, MORE_TRAINING_RUNS, TERRAINS, WEIGHTS,
+};
 use super::interrupt::{interrupt_flag, Interrupted};
-use super::inputs::{controller_kind, controller_params, load_model, load_terrain, PlantChoice, TERRAINS, WEIGHTS};
 use super::optimizers::Preset;
 use super::output::{check_writable_dir, write_json};
 use super::progress::bar;
 use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ParamFile;
 use crate::eval::{
-    compare, push_recovery, run, summarise, CellSummary, Claim, Contestant, EpisodeRow, EvalError, EvalSpec, PushCurve,
-    ScenarioRun,
-    METRICS, SURVIVAL,
+    across_runs, compare, push_recovery, run, summarise, AcrossRuns, CellSummary, Claim, Contestant, EpisodeRow,
+    EvalError, EvalSpec, PushCurve, ScenarioRun, METRICS, SURVIVAL,
 };
 use crate::plot::boxplot::{box_plot, BoxGroup};
 use crate::plot::chart::{color, save, Panel, Series, Style};
 use crate::record::style::color_of;
 use crate::record::Sink;
 use crate::scenario::{Family, Scenario, SHIPPED};
-use crate::terrain::Terrain;
 use crate::sim::Episode;
+use crate::terrain::Terrain;
 use crate::train::cost_of;
 
 /// Options of `gaitlab evaluate`.
@@ -44,8 +45,11 @@ pub struct EvaluateOptions {
     pub episodes: Option<u64>,
     /// Seed of episode 0.
     pub seed: u64,
-    /// Weights files by controller (`anffopid=FILE`).
+    /// Weights files by controller (`anffopid=FILE`): that controller then has one training run.
     pub weights: Vec<(String, PathBuf)>,
+    /// Shipped training runs per trained controller (1–5); `None` = the preset's (quick 1,
+    /// else 5).
+    pub training_runs: Option<usize>,
     /// Output folder.
     pub out: PathBuf,
     /// Where the worst episodes' recordings go instead of `out` (a viewer).
@@ -68,6 +72,7 @@ impl Default for EvaluateOptions {
             episodes: None,
             seed: DEFAULT_SEED,
             weights: Vec::new(),
+            training_runs: None,
             out: PathBuf::from("recordings/evaluate"),
             sink: None,
             plant: PlantChoice::default(),
@@ -103,7 +108,20 @@ fn training_seeds(file: &ParamFile) -> Vec<u64> {
     }
 }
 
-/// The controllers to evaluate with their parameters, refusing seeds that overlap training.
+/// Shipped training runs per trained controller.
+const SHIPPED_RUNS: usize = 1 + MORE_TRAINING_RUNS.len() / WEIGHTS.len();
+
+/// Training runs per trained controller for `preset`: the quick preset checks the shipped
+/// default only; the others follow every shipped training run.
+fn runs_for(preset: Preset) -> usize {
+    match preset {
+        Preset::Quick => 1,
+        Preset::Default | Preset::Paper => SHIPPED_RUNS,
+    }
+}
+
+/// The controllers to evaluate with their parameters (a trained controller once per training
+/// run: the `--weights` file, else the shipped runs), refusing seeds that overlap training.
 fn contestants(o: &EvaluateOptions, seeds: &std::ops::RangeInclusive<u64>) -> Result<Vec<Contestant>> {
     let names: Vec<String> = if o.controllers.is_empty() {
         vec!["pid".into(), "anffopid".into(), "mciwo-nn".into()]
@@ -115,38 +133,52 @@ fn contestants(o: &EvaluateOptions, seeds: &std::ops::RangeInclusive<u64>) -> Re
             bail!("--weights {name}=…: `{name}` is not one of the evaluated controllers ({})", names.join(", "));
         }
     }
-    names
-        .iter()
-        .map(|name| {
-            let kind = controller_kind(name)?;
-            let given = o.weights.iter().find(|(n, _)| n == name).map(|(_, p)| p.as_path());
-            let (file, source) = match (given, WEIGHTS.iter().find(|(k, _, _)| *k == kind)) {
-                (Some(p), _) => (Some(ParamFile::load_expecting(p, kind)?), p.display().to_string()),
-                (None, Some((_, path, text))) => {
+    let runs = o.training_runs.unwrap_or_else(|| runs_for(o.preset));
+    if !(1..=SHIPPED_RUNS).contains(&runs) {
+        bail!("--training-runs must be 1 to {SHIPPED_RUNS} (the shipped training runs), got {runs}");
+    }
+    let mut out = Vec::new();
+    for name in &names {
+        let kind = controller_kind(name)?;
+        let files: Vec<(ParamFile, String)> = match o.weights.iter().find(|(n, _)| n == name) {
+            Some((_, p)) => vec![(ParamFile::load_expecting(p, kind)?, p.display().to_string())],
+            None => shipped_runs(kind)
+                .into_iter()
+                .take(runs)
+                .map(|(path, text)| {
                     let p = Path::new(path);
-                    (Some(ParamFile::parse(p, text)?.expecting(p, kind)?), path.to_string())
+                    Ok((ParamFile::parse(p, text)?.expecting(p, kind)?, path.to_string()))
+                })
+                .collect::<Result<_>>()?,
+        };
+        if files.is_empty() {
+            out.push(Contestant { kind, run: 0, params: kind.preset(), source: "preset".into(), training_seed: None });
+        }
+        for (run, (file, source)) in files.into_iter().enumerate() {
+            if let Some(seed) = training_seeds(&file).into_iter().find(|s| seeds.contains(s)) {
+                return Err(EvalError::SeedOverlap {
+                    controller: kind.name().into(),
+                    file: source,
+                    seed,
+                    first: *seeds.start(),
+                    last: *seeds.end(),
                 }
-                (None, None) => (None, "preset".to_string()),
-            };
-            if let Some(f) = &file {
-                if let Some(seed) = training_seeds(f).into_iter().find(|s| seeds.contains(s)) {
-                    return Err(EvalError::SeedOverlap {
-                        controller: kind.name().into(),
-                        file: source,
-                        seed,
-                        first: *seeds.start(),
-                        last: *seeds.end(),
-                    }
-                    .into());
-                }
+                .into());
             }
-            let params = match file {
-                Some(f) => f.values,
-                None => controller_params(kind, None)?,
-            };
-            Ok(Contestant { kind, params, source })
-        })
-        .collect()
+            let training_seed = file.provenance.seed;
+            out.push(Contestant { kind, run, params: file.values, source, training_seed });
+        }
+    }
+    Ok(out)
+}
+
+/// A contestant as `evaluation.json` lists it.
+#[derive(Serialize)]
+struct ContestantInfo<'a> {
+    controller: &'static str,
+    run: usize,
+    training_seed: Option<u64>,
+    source: &'a str,
 }
 
 /// What `evaluation.json` holds.
@@ -156,12 +188,13 @@ struct Evaluation<'a> {
     plant: &'static str,
     balance: bool,
     first_seed: u64,
-    controllers: Vec<(&'a str, &'a str)>,
+    controllers: Vec<ContestantInfo<'a>>,
     scenarios: Vec<(&'a Scenario, u64)>,
     interrupted: bool,
     incomplete_cells: Vec<String>,
     cells: &'a [CellSummary],
     claims: &'a [Claim],
+    across_runs: &'a [AcrossRuns],
     push_recovery: &'a [PushCurve],
     episodes: &'a [EpisodeRow],
 }
@@ -220,21 +253,26 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
     progress.finish_and_clear();
     let interrupted = stop.load(Ordering::Relaxed);
 
-    let expected = |name: &str| spec.scenarios.iter().find(|s| s.scenario.name == name).map_or(0, |s| s.episodes);
+    // A cell pools a controller's training runs: episodes × runs make it complete.
+    let expected = |controller: &str, scenario: &str| {
+        let runs = spec.kinds().into_iter().find(|k| k.name() == controller).map_or(0, |k| spec.runs_of(k));
+        spec.scenarios.iter().find(|s| s.scenario.name == scenario).map_or(0, |s| s.episodes * runs)
+    };
     let cells = summarise(&rows, expected, o.seed)?;
     let claims = compare(&rows)?;
+    let runs = across_runs(&claims);
     let curves = push_recovery(&rows)?;
     let mut incomplete = Vec::new();
-    for c in &spec.contestants {
+    for kind in spec.kinds() {
         for run in &spec.scenarios {
             for t in run.terrains.iter().map(|&i| &spec.terrains[i]) {
-                let (s, n) = (&run.scenario.name, run.episodes);
+                let (s, n) = (&run.scenario.name, expected(kind.name(), &run.scenario.name));
                 let done = cells
                     .iter()
-                    .find(|x| x.controller == c.kind.name() && x.terrain == t.name && &x.scenario == s)
+                    .find(|x| x.controller == kind.name() && x.terrain == t.name && &x.scenario == s)
                     .map_or(0, |x| x.episodes);
                 if done < n {
-                    incomplete.push(format!("{} / {} / {s}: {done} of {n} episodes", c.kind.name(), t.name));
+                    incomplete.push(format!("{} / {} / {s}: {done} of {n} episodes", kind.name(), t.name));
                 }
             }
         }
@@ -244,19 +282,29 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
         plant: o.plant.plant.name(),
         balance: o.plant.balance,
         first_seed: o.seed,
-        controllers: spec.contestants.iter().map(|c| (c.kind.name(), c.source.as_str())).collect(),
+        controllers: spec
+            .contestants
+            .iter()
+            .map(|c| ContestantInfo {
+                controller: c.kind.name(),
+                run: c.run,
+                training_seed: c.training_seed,
+                source: &c.source,
+            })
+            .collect(),
         scenarios: spec.scenarios.iter().map(|s| (&s.scenario, s.episodes)).collect(),
         interrupted,
         incomplete_cells: incomplete.clone(),
         cells: &cells,
         claims: &claims,
+        across_runs: &runs,
         push_recovery: &curves,
         episodes: &rows,
     };
     write_json(&o.out.join("evaluation.json"), &evaluation)?;
     write_csv(&o.out.join("evaluation.csv"), &rows)?;
     figures(&o.out, &spec, &rows, &curves)?;
-    let report = report(&spec, &cells, &claims, &curves, &incomplete, interrupted);
+    let report = report(&spec, &cells, &claims, &runs, &curves, &incomplete, interrupted);
     std::fs::write(o.out.join("report.md"), &report)
         .with_context(|| format!("cannot write `{}`", o.out.join("report.md").display()))?;
     if !interrupted {
@@ -278,15 +326,16 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
 /// One CSV row per episode.
 fn write_csv(path: &Path, rows: &[EpisodeRow]) -> Result<()> {
     let mut s = String::from(
-        "controller,terrain,scenario,episode,seed,variation,interrupted,fell,route_completed,sim_time_s,\
+        "controller,run,terrain,scenario,episode,seed,variation,interrupted,fell,route_completed,sim_time_s,\
          rms_leg_error_rad,mean_abs_leg_torque_nm,zmp_inside_fraction,mean_zmp_margin_m,mean_lateral_deviation_m\n",
     );
     for r in rows {
         let m = &r.metrics;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{}",
             r.controller,
+            r.run + 1,
             r.terrain,
             r.scenario,
             r.episode,
@@ -314,12 +363,12 @@ fn figures(dir: &Path, spec: &EvalSpec, rows: &[EpisodeRow], curves: &[PushCurve
             .iter()
             .map(|run| &run.scenario)
             .flat_map(|s| {
-                spec.contestants.iter().map(move |c| BoxGroup {
-                    label: format!("{} {}", s.name, c.kind.name()),
-                    color: color(color_of(c.kind.name())),
+                spec.kinds().into_iter().map(move |kind| BoxGroup {
+                    label: format!("{} {}", s.name, kind.name()),
+                    color: color(color_of(kind.name())),
                     values: rows
                         .iter()
-                        .filter(|r| !r.interrupted && r.scenario == s.name && r.controller == c.kind.name())
+                        .filter(|r| !r.interrupted && r.scenario == s.name && r.controller == kind.name())
                         .map(|r| (metric.get)(&r.metrics))
                         .collect(),
                 })
@@ -392,31 +441,47 @@ fn push_figure(path: &Path, curves: &[PushCurve]) -> Result<()> {
 }
 
 /// Re-runs, recorded, the worst episode (highest training cost J) of each (controller,
-/// scenario): one `.rrd` each, laid out like `compare`'s.
+/// scenario), over all its training runs: one `.rrd` each, laid out like `compare`'s.
 fn record_worst(o: &EvaluateOptions, model: &crate::model::Model, spec: &EvalSpec, rows: &[EpisodeRow]) -> Result<()> {
-    for c in &spec.contestants {
+    for kind in spec.kinds() {
         for s in spec.scenarios.iter().map(|run| &run.scenario) {
             let worst = rows
                 .iter()
-                .filter(|r| r.controller == c.kind.name() && r.scenario == s.name)
+                .filter(|r| r.controller == kind.name() && r.scenario == s.name)
                 .map(|r| {
                     let t = spec.terrains.iter().find(|t| t.name == r.terrain).expect("row of a spec terrain");
-                    (r, t, cost_of(&r.metrics, spec.config.duration.unwrap_or(f64::INFINITY).min(r.metrics.sim_time_s.max(1e-9))))
+                    (
+                        r,
+                        t,
+                        cost_of(
+                            &r.metrics,
+                            spec.config.duration.unwrap_or(f64::INFINITY).min(r.metrics.sim_time_s.max(1e-9)),
+                        ),
+                    )
                 })
                 .max_by(|a, b| a.2.total_cmp(&b.2));
             let Some((row, terrain, _)) = worst else { continue };
+            let c = spec.contestants.iter().find(|c| c.kind == kind && c.run == row.run).expect("row of a contestant");
             let sink = match &o.sink {
                 Some(s) => s.clone(),
-                None => Sink::File(o.out.join(format!("worst-{}-{}.rrd", c.kind.name(), s.name))),
+                None => Sink::File(o.out.join(format!("worst-{}-{}.rrd", kind.name(), s.name))),
             };
             let plant_model = row.variation.plant_model(model);
             let plant_terrain = row.variation.plant_terrain(terrain);
             let gait = plan_for(terrain)?;
-            let config = row.variation.plant_config(&spec.config, terrain, spec.config.duration.unwrap_or(gait.duration()));
-            let name = format!("evaluate worst {} {} {} seed {}", c.kind.name(), s.name, terrain.name, row.seed);
-            let mut rec = open_recording(&sink, &name, &plant_model, &plant_terrain, &[c.kind])?;
+            let config =
+                row.variation.plant_config(&spec.config, terrain, spec.config.duration.unwrap_or(gait.duration()));
+            let name = format!(
+                "evaluate worst {} (run {}) {} {} seed {}",
+                kind.name(),
+                c.run + 1,
+                s.name,
+                terrain.name,
+                row.seed
+            );
+            let mut rec = open_recording(&sink, &name, &plant_model, &plant_terrain, &[kind])?;
             let ep = Episode::new(&plant_model, &plant_terrain, &gait, &config)?;
-            episode(&ep, c.kind, &c.params, Some(row.seed), Some(&mut rec), false, None)?;
+            episode(&ep, kind, &c.params, Some(row.seed), Some(&mut rec), false, None)?;
             rec.finish()?;
         }
     }
@@ -432,14 +497,19 @@ fn report(
     spec: &EvalSpec,
     cells: &[CellSummary],
     claims: &[Claim],
+    runs: &[AcrossRuns],
     curves: &[PushCurve],
     incomplete: &[String],
     interrupted: bool,
 ) -> String {
     let mut r = String::from("# Held-out evaluation\n\n");
     if interrupted || !incomplete.is_empty() {
-        let _ = writeln!(r, "**Incomplete{}: {} cells lack episodes.** Statistics cover the episodes that ran.\n",
-            if interrupted { " (interrupted)" } else { "" }, incomplete.len());
+        let _ = writeln!(
+            r,
+            "**Incomplete{}: {} cells lack episodes.** Statistics cover the episodes that ran.\n",
+            if interrupted { " (interrupted)" } else { "" },
+            incomplete.len()
+        );
         for i in incomplete {
             let _ = writeln!(r, "- {i}");
         }
@@ -457,8 +527,19 @@ fn report(
         let _ = writeln!(
             r,
             "| {} | {} | {} | {} | {} | {} | {:.4} [{:.4}, {:.4}] | {:.3} [{:.3}, {:.3}] | {} |",
-            c.controller, c.terrain, c.scenario, c.episodes, pct(&c.fall_rate), pct(&c.completion_rate),
-            m(0).estimate, m(0).lower, m(0).upper, m(1).estimate, m(1).lower, m(1).upper, pct(m(2)),
+            c.controller,
+            c.terrain,
+            c.scenario,
+            c.episodes,
+            pct(&c.fall_rate),
+            pct(&c.completion_rate),
+            m(0).estimate,
+            m(0).lower,
+            m(0).upper,
+            m(1).estimate,
+            m(1).lower,
+            m(1).upper,
+            pct(m(2)),
         );
     }
     let statement = |metric: &str| match metric {
@@ -468,33 +549,68 @@ fn report(
         "mean_lateral_deviation_m" => "walks straighter (Figs. 12, 14, 15)",
         _ => "falls less",
     };
-    let verdict = |c: &Claim| match c.better.as_deref() {
-        Some("anffopid") => "holds",
-        Some(_) => "reversed: MCIWO-NN better",
-        None => "not shown",
+    let verdict = |c: &AcrossRuns| match (c.a_better, c.b_better) {
+        (a, 0) if a == c.runs => "holds".to_string(),
+        (0, b) if b == c.runs => "reversed: MCIWO-NN better".to_string(),
+        (0, 0) => "not shown".to_string(),
+        (a, 0) => format!("holds in {a} of {} runs", c.runs),
+        (0, b) => format!("reversed in {b} of {} runs", c.runs),
+        _ => "depends on the training run".to_string(),
     };
-    let paper = |c: &&Claim| c.a == "anffopid" && c.b == "mciwo-nn";
-    r.push_str("\n## The paper's controller claims (ANFFOPID vs MCIWO-NN), held-out nominal episodes\n\n");
-    r.push_str("| claim | terrain | pairs | median difference (ANFFOPID − MCIWO-NN) | effect (rank-biserial, + favours ANFFOPID) | p (Holm) | verdict |\n|---|---|---|---|---|---|---|\n");
-    for c in claims.iter().filter(paper).filter(|c| c.scenario == "nominal") {
+    let paper = |c: &&AcrossRuns| c.a == "anffopid" && c.b == "mciwo-nn";
+    let trained_runs = spec.kinds().into_iter().map(|k| spec.runs_of(k)).max().unwrap_or(1);
+    let pairs = |x: &AcrossRuns| {
+        let per_run: Vec<usize> = claims
+            .iter()
+            .filter(|c| {
+                c.a == x.a && c.b == x.b && c.terrain == x.terrain && c.scenario == x.scenario && c.metric == x.metric
+            })
+            .map(|c| c.pairs)
+            .collect();
+        match (per_run.iter().min(), per_run.iter().max()) {
+            (Some(lo), Some(hi)) if lo != hi => format!("{lo}–{hi}"),
+            (Some(n), _) => n.to_string(),
+            _ => String::new(),
+        }
+    };
+    let _ = writeln!(
+        r,
+        "\n## The paper's controller claims (ANFFOPID vs MCIWO-NN), held-out nominal episodes\n\nEach claim is tested in each of {trained_runs} training run(s) (run k of ANFFOPID against run k of MCIWO-NN, the same optimiser seed), across that run's paired episodes; the verdict says in how many runs it held after Holm's correction. It holds across training runs only when it holds in every run.\n"
+    );
+    r.push_str("| claim | terrain | pairs per run | runs: ANFFOPID better / MCIWO-NN better / no difference | median effect (rank-biserial, + favours ANFFOPID) | verdict |\n|---|---|---|---|---|---|\n");
+    for c in runs.iter().filter(paper).filter(|c| c.scenario == "nominal") {
+        let none = c.runs - c.a_better - c.b_better;
         let _ = writeln!(
             r,
-            "| ANFFOPID {} | {} | {} | {:.4} | {:+.2} | {:.3} | {} |",
-            statement(&c.metric), c.terrain, c.pairs, c.median_difference, c.effect, c.p_holm, verdict(c)
+            "| ANFFOPID {} | {} | {} | {} / {} / {none} | {:+.2} | {} |",
+            statement(&c.metric),
+            c.terrain,
+            pairs(c),
+            c.a_better,
+            c.b_better,
+            c.median_effect,
+            verdict(c)
         );
     }
-    r.push_str("\n## Robustness: who holds up better, per scenario\n\nFalls over all terrains of the scenario (Wilson 95 % interval of the rate), and how many of the ANFFOPID-vs-MCIWO-NN claims (per terrain and metric) hold, are reversed, or show no difference after Holm's correction.\n\n| scenario | controller | falls / episodes | fall rate | ANFFOPID vs MCIWO-NN: holds / reversed / not shown |\n|---|---|---|---|---|\n");
+    r.push_str("\n## Robustness: who holds up better, per scenario\n\nFalls over all terrains and training runs of the scenario (Wilson 95 % interval of the rate), and how many of the ANFFOPID-vs-MCIWO-NN claims (per terrain and metric) hold in every training run, are reversed in every run, or neither (mixed or no difference).\n\n| scenario | controller | falls / episodes | fall rate | ANFFOPID vs MCIWO-NN: holds / reversed / neither |\n|---|---|---|---|---|\n");
     for s in spec.scenarios.iter().map(|run| &run.scenario) {
-        let mine: Vec<&Claim> = claims.iter().filter(paper).filter(|c| c.scenario == s.name).collect();
-        let count = |v: &str| mine.iter().filter(|c| verdict(c) == v).count();
-        let tally = format!("{} / {} / {}", count("holds"), count("reversed: MCIWO-NN better"), count("not shown"));
-        for (i, c) in spec.contestants.iter().enumerate() {
+        let mine: Vec<&AcrossRuns> = runs.iter().filter(paper).filter(|c| c.scenario == s.name).collect();
+        let holds = mine.iter().filter(|c| c.a_better == c.runs).count();
+        let reversed = mine.iter().filter(|c| c.b_better == c.runs).count();
+        let tally = format!("{holds} / {reversed} / {}", mine.len() - holds - reversed);
+        for (i, kind) in spec.kinds().into_iter().enumerate() {
             let (falls, n) = cells
                 .iter()
-                .filter(|x| x.scenario == s.name && x.controller == c.kind.name())
+                .filter(|x| x.scenario == s.name && x.controller == kind.name())
                 .fold((0, 0), |(f, n), x| (f + x.falls, n + x.episodes));
             let rate = crate::stats::wilson_interval(falls, n.max(1), 0.95).map(|i| pct(&i)).unwrap_or_default();
-            let _ = writeln!(r, "| {} | {} | {falls} / {n} | {rate} | {} |", s.name, c.kind.name(), if i == 0 { tally.as_str() } else { "" });
+            let _ = writeln!(
+                r,
+                "| {} | {} | {falls} / {n} | {rate} | {} |",
+                s.name,
+                kind.name(),
+                if i == 0 { tally.as_str() } else { "" }
+            );
         }
     }
     if !curves.is_empty() {
@@ -503,9 +619,16 @@ fn report(
             let points: Vec<String> =
                 c.points.iter().map(|p| format!("{}: {}/{}", p.impulse_ns, p.survived, p.episodes)).collect();
             let largest = c.largest_survived_ns.map_or("—".to_string(), |v| format!("{v}"));
-            let _ = writeln!(r, "| {} | {} | {} | {largest} | {} |", c.controller, c.terrain, c.direction.name(), points.join(", "));
+            let _ = writeln!(
+                r,
+                "| {} | {} | {} | {largest} | {} |",
+                c.controller,
+                c.terrain,
+                c.direction.name(),
+                points.join(", ")
+            );
         }
     }
-    r.push_str("\nEvery pairwise claim (PID included) is in `evaluation.json` under `claims`.\n");
+    r.push_str("\nEvery pairwise claim (PID included, per training run) is in `evaluation.json` under `claims`, and grouped over training runs under `across_runs`.\n");
     r
 }

@@ -38,11 +38,38 @@ pub const UNSEEN_TERRAINS: [(&str, &str); 8] = [
     ("stairs-down-r20-t150", include_str!("../../terrains/stairs-down-r20-t150.toml")),
 ];
 
-/// The shipped trained weights by controller (written by `gaitlab train`, see the README).
+/// The shipped trained weights by controller (written by `gaitlab train`, see the README): the
+/// training run of optimiser seed 1, what every command uses unless told otherwise.
 pub const WEIGHTS: [(ControllerKind, &str, &str); 2] = [
     (ControllerKind::Anffopid, "assets/weights/anffopid.json", include_str!("../../assets/weights/anffopid.json")),
     (ControllerKind::MciwoNn, "assets/weights/mciwo-nn.json", include_str!("../../assets/weights/mciwo-nn.json")),
 ];
+
+/// The same trainings with optimiser seeds 2–5 (`scripts/train-weights.sh`), which `evaluate`
+/// runs beside [`WEIGHTS`] to tell a controller from the luck of one training run.
+pub const MORE_TRAINING_RUNS: [(ControllerKind, &str, &str); 8] = {
+    use ControllerKind::{Anffopid, MciwoNn};
+    macro_rules! run {
+        ($kind:expr, $file:literal) => {
+            ($kind, concat!("assets/weights/", $file), include_str!(concat!("../../assets/weights/", $file)))
+        };
+    }
+    [
+        run!(Anffopid, "anffopid-seed2.json"),
+        run!(Anffopid, "anffopid-seed3.json"),
+        run!(Anffopid, "anffopid-seed4.json"),
+        run!(Anffopid, "anffopid-seed5.json"),
+        run!(MciwoNn, "mciwo-nn-seed2.json"),
+        run!(MciwoNn, "mciwo-nn-seed3.json"),
+        run!(MciwoNn, "mciwo-nn-seed4.json"),
+        run!(MciwoNn, "mciwo-nn-seed5.json"),
+    ]
+};
+
+/// Every shipped training run of `kind` as (path, JSON text), seed 1 first; empty for the PID.
+pub fn shipped_runs(kind: ControllerKind) -> Vec<(&'static str, &'static str)> {
+    WEIGHTS.iter().chain(&MORE_TRAINING_RUNS).filter(|(k, _, _)| *k == kind).map(|(_, p, t)| (*p, *t)).collect()
+}
 
 /// The robot from `urdf`, or the shipped biped.
 pub fn load_model(urdf: Option<&Path>) -> Result<Model> {

@@ -23,8 +23,12 @@ pub enum ClaimTest {
 pub struct Claim {
     /// First controller.
     pub a: String,
+    /// Its training run ([`super::Contestant::run`]).
+    pub a_run: usize,
     /// Second controller.
     pub b: String,
+    /// Its training run.
+    pub b_run: usize,
     /// Terrain.
     pub terrain: String,
     /// Scenario.
@@ -48,15 +52,32 @@ pub struct Claim {
     pub better: Option<String>,
 }
 
-/// Every pairwise claim between the controllers (in `rows`' order) per terrain and scenario,
-/// with Holm's correction across all of them. Interrupted episodes are left out, and a pair
-/// counts only when both controllers ran that seed.
+/// The pairs of (controller, training run) compared, in `names`' order: two different
+/// controllers, of the same training run, or any run of one against a controller with a single
+/// run (the untrained PID against each training run of a trained controller).
+fn matchups<'a>(names: &[(&'a str, usize)]) -> Vec<((&'a str, usize), (&'a str, usize))> {
+    let runs = |c: &str| names.iter().filter(|(n, _)| *n == c).count();
+    let mut out = Vec::new();
+    for (i, a) in names.iter().enumerate() {
+        for b in &names[i + 1..] {
+            if a.0 != b.0 && (a.1 == b.1 || runs(a.0) == 1 || runs(b.0) == 1) {
+                out.push((*a, *b));
+            }
+        }
+    }
+    out
+}
+
+/// Every pairwise claim between the controllers (in `rows`' order; training runs paired as
+/// [`matchups`] says) per terrain and scenario, with Holm's correction across all of them.
+/// Interrupted episodes are left out, and a pair counts only when both controllers ran that
+/// seed.
 pub fn compare(rows: &[EpisodeRow]) -> Result<Vec<Claim>, EvalError> {
-    let mut names: Vec<&str> = Vec::new();
+    let mut names: Vec<(&str, usize)> = Vec::new();
     let mut cells: Vec<(&str, &str)> = Vec::new();
     for r in rows {
-        if !names.contains(&r.controller.as_str()) {
-            names.push(&r.controller);
+        if !names.contains(&(r.controller.as_str(), r.run)) {
+            names.push((&r.controller, r.run));
         }
         if !cells.contains(&(r.terrain.as_str(), r.scenario.as_str())) {
             cells.push((&r.terrain, &r.scenario));
@@ -64,68 +85,61 @@ pub fn compare(rows: &[EpisodeRow]) -> Result<Vec<Claim>, EvalError> {
     }
     let mut claims = Vec::new();
     for &(terrain, scenario) in &cells {
-        for (i, a) in names.iter().enumerate() {
-            for b in &names[i + 1..] {
-                let pairs: Vec<(&EpisodeRow, &EpisodeRow)> = rows
-                    .iter()
-                    .filter(|r| !r.interrupted && r.controller == *a && r.terrain == terrain && r.scenario == scenario)
-                    .filter_map(|ra| {
-                        rows.iter()
-                            .find(|rb| {
-                                !rb.interrupted
-                                    && rb.controller == *b
-                                    && rb.terrain == terrain
-                                    && rb.scenario == scenario
-                                    && rb.seed == ra.seed
-                            })
-                            .map(|rb| (ra, rb))
-                    })
-                    .collect();
-                if pairs.is_empty() {
-                    continue;
-                }
-                let base = |metric: &str, test| Claim {
-                    a: a.to_string(),
-                    b: b.to_string(),
-                    terrain: terrain.into(),
-                    scenario: scenario.into(),
-                    metric: metric.into(),
-                    test,
-                    pairs: 0,
-                    median_difference: 0.0,
-                    effect: 0.0,
-                    p_value: 1.0,
-                    p_holm: 1.0,
-                    better: None,
-                };
-                let a_only = pairs.iter().filter(|(x, y)| x.metrics.fell && !y.metrics.fell).count() as u64;
-                let b_only = pairs.iter().filter(|(x, y)| !x.metrics.fell && y.metrics.fell).count() as u64;
-                let discordant = (a_only + b_only) as f64;
+        for ((a, a_run), (b, b_run)) in matchups(&names) {
+            let in_cell = |r: &EpisodeRow, c: &str, run: usize| {
+                !r.interrupted && r.controller == c && r.run == run && r.terrain == terrain && r.scenario == scenario
+            };
+            let pairs: Vec<(&EpisodeRow, &EpisodeRow)> = rows
+                .iter()
+                .filter(|r| in_cell(r, a, a_run))
+                .filter_map(|ra| rows.iter().find(|rb| in_cell(rb, b, b_run) && rb.seed == ra.seed).map(|rb| (ra, rb)))
+                .collect();
+            if pairs.is_empty() {
+                continue;
+            }
+            let base = |metric: &str, test| Claim {
+                a: a.to_string(),
+                a_run,
+                b: b.to_string(),
+                b_run,
+                terrain: terrain.into(),
+                scenario: scenario.into(),
+                metric: metric.into(),
+                test,
+                pairs: 0,
+                median_difference: 0.0,
+                effect: 0.0,
+                p_value: 1.0,
+                p_holm: 1.0,
+                better: None,
+            };
+            let a_only = pairs.iter().filter(|(x, y)| x.metrics.fell && !y.metrics.fell).count() as u64;
+            let b_only = pairs.iter().filter(|(x, y)| !x.metrics.fell && y.metrics.fell).count() as u64;
+            let discordant = (a_only + b_only) as f64;
+            claims.push(Claim {
+                pairs: pairs.len(),
+                median_difference: a_only as f64 - b_only as f64,
+                effect: if discordant > 0.0 { (b_only as f64 - a_only as f64) / discordant } else { 0.0 },
+                p_value: mcnemar_exact(a_only, b_only),
+                ..base("falls", ClaimTest::McNemar)
+            });
+            let standing: Vec<_> = pairs.iter().filter(|(x, y)| !x.metrics.fell && !y.metrics.fell).collect();
+            if standing.is_empty() {
+                continue;
+            }
+            for metric in &METRICS {
+                let xa: Vec<f64> = standing.iter().map(|(x, _)| (metric.get)(&x.metrics)).collect();
+                let xb: Vec<f64> = standing.iter().map(|(_, y)| (metric.get)(&y.metrics)).collect();
+                let t = signed_rank_test(&xa, &xb)?;
+                let diffs: Vec<f64> = xa.iter().zip(&xb).map(|(p, q)| p - q).collect();
+                let sign = if metric.lower_is_better { -1.0 } else { 1.0 };
                 claims.push(Claim {
-                    pairs: pairs.len(),
-                    median_difference: a_only as f64 - b_only as f64,
-                    effect: if discordant > 0.0 { (b_only as f64 - a_only as f64) / discordant } else { 0.0 },
-                    p_value: mcnemar_exact(a_only, b_only),
-                    ..base("falls", ClaimTest::McNemar)
+                    pairs: standing.len(),
+                    median_difference: crate::optim::stats::median(&diffs),
+                    effect: sign * rank_biserial(&t),
+                    p_value: t.p_value,
+                    ..base(metric.key, ClaimTest::SignedRank)
                 });
-                let standing: Vec<_> = pairs.iter().filter(|(x, y)| !x.metrics.fell && !y.metrics.fell).collect();
-                if standing.is_empty() {
-                    continue;
-                }
-                for metric in &METRICS {
-                    let xa: Vec<f64> = standing.iter().map(|(x, _)| (metric.get)(&x.metrics)).collect();
-                    let xb: Vec<f64> = standing.iter().map(|(_, y)| (metric.get)(&y.metrics)).collect();
-                    let t = signed_rank_test(&xa, &xb)?;
-                    let diffs: Vec<f64> = xa.iter().zip(&xb).map(|(p, q)| p - q).collect();
-                    let sign = if metric.lower_is_better { -1.0 } else { 1.0 };
-                    claims.push(Claim {
-                        pairs: standing.len(),
-                        median_difference: crate::optim::stats::median(&diffs),
-                        effect: sign * rank_biserial(&t),
-                        p_value: t.p_value,
-                        ..base(metric.key, ClaimTest::SignedRank)
-                    });
-                }
             }
         }
     }
@@ -135,4 +149,115 @@ pub fn compare(rows: &[EpisodeRow]) -> Result<Vec<Claim>, EvalError> {
         c.better = (p <= ALPHA && c.effect != 0.0).then(|| if c.effect > 0.0 { c.a.clone() } else { c.b.clone() });
     }
     Ok(claims)
+}
+
+/// One claim of `a` against `b` followed across their training runs: how the per-run claims
+/// (each decided across paired episodes and Holm-corrected with every other claim) came out.
+/// Five training runs cannot carry a test of their own after Holm's correction (the smallest
+/// exact two-sided p of five runs against five is 2/252 ≈ 0.008), so this is a count: a claim
+/// "holds across training runs" when it holds in every run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AcrossRuns {
+    /// First controller.
+    pub a: String,
+    /// Second controller.
+    pub b: String,
+    /// Terrain.
+    pub terrain: String,
+    /// Scenario.
+    pub scenario: String,
+    /// Metric key, or `falls`.
+    pub metric: String,
+    /// Training runs compared.
+    pub runs: usize,
+    /// Runs in which `a` was better.
+    pub a_better: usize,
+    /// Runs in which `b` was better.
+    pub b_better: usize,
+    /// Median over the runs of the effect size (positive favours `a`).
+    pub median_effect: f64,
+}
+
+/// The claims of [`compare`] grouped over training runs, in order of first appearance.
+pub fn across_runs(claims: &[Claim]) -> Vec<AcrossRuns> {
+    let key = |c: &Claim| (c.a.clone(), c.b.clone(), c.terrain.clone(), c.scenario.clone(), c.metric.clone());
+    let mut keys = Vec::new();
+    for c in claims {
+        if !keys.contains(&key(c)) {
+            keys.push(key(c));
+        }
+    }
+    keys.into_iter()
+        .map(|k| {
+            let mine: Vec<&Claim> = claims.iter().filter(|c| key(c) == k).collect();
+            let better = |who: &str| mine.iter().filter(|c| c.better.as_deref() == Some(who)).count();
+            let effects: Vec<f64> = mine.iter().map(|c| c.effect).collect();
+            let (a_better, b_better) = (better(&k.0), better(&k.1));
+            let (a, b, terrain, scenario, metric) = k;
+            AcrossRuns {
+                a,
+                b,
+                terrain,
+                scenario,
+                metric,
+                runs: mine.len(),
+                a_better,
+                b_better,
+                median_effect: crate::optim::stats::median(&effects),
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_pair_with_their_own_run_and_a_single_run_with_every_run() {
+        let names = [("pid", 0), ("anffopid", 0), ("anffopid", 1), ("mciwo-nn", 0), ("mciwo-nn", 1)];
+        let pairs = matchups(&names);
+        assert_eq!(
+            pairs,
+            [
+                (("pid", 0), ("anffopid", 0)),
+                (("pid", 0), ("anffopid", 1)),
+                (("pid", 0), ("mciwo-nn", 0)),
+                (("pid", 0), ("mciwo-nn", 1)),
+                (("anffopid", 0), ("mciwo-nn", 0)),
+                (("anffopid", 1), ("mciwo-nn", 1)),
+            ]
+        );
+    }
+
+    #[test]
+    fn across_runs_counts_each_runs_verdict() {
+        let claim = |run, better: Option<&str>, effect| Claim {
+            a: "anffopid".into(),
+            a_run: run,
+            b: "mciwo-nn".into(),
+            b_run: run,
+            terrain: "flat".into(),
+            scenario: "nominal".into(),
+            metric: "rms_leg_error_rad".into(),
+            test: ClaimTest::SignedRank,
+            pairs: 30,
+            median_difference: 0.0,
+            effect,
+            p_value: 0.01,
+            p_holm: 0.02,
+            better: better.map(String::from),
+        };
+        let claims = [
+            claim(0, Some("anffopid"), 0.8),
+            claim(1, Some("mciwo-nn"), -0.6),
+            claim(2, None, 0.1),
+            claim(3, Some("anffopid"), 0.5),
+        ];
+        let a = across_runs(&claims);
+        assert_eq!(a.len(), 1);
+        assert_eq!((a[0].runs, a[0].a_better, a[0].b_better), (4, 2, 1));
+        // Median of (−0.6, 0.1, 0.5, 0.8) = (0.1 + 0.5)/2.
+        assert!((a[0].median_effect - 0.3).abs() < 1e-15);
+    }
 }

@@ -12,7 +12,7 @@ mod push;
 mod run;
 mod summary;
 
-pub use compare::{compare, Claim, ClaimTest};
+pub use compare::{across_runs, compare, AcrossRuns, Claim, ClaimTest};
 pub use error::EvalError;
 pub use push::{push_recovery, PushCurve, PushPoint, SURVIVAL};
 pub use run::{run, Contestant, EpisodeRow, EvalSpec, ScenarioRun};

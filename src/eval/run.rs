@@ -13,15 +13,21 @@ use crate::scenario::{Scenario, Variation};
 use crate::sim::{Episode, EpisodeConfig, EpisodeMetrics};
 use crate::terrain::Terrain;
 
-/// A controller under evaluation: its kind, parameters and where they came from.
+/// A controller under evaluation: its kind, parameters and where they came from. A trained
+/// controller may enter several times, once per training run (the same training with another
+/// optimiser seed), so that a claim can be told apart from the luck of one training run.
 #[derive(Debug, Clone)]
 pub struct Contestant {
     /// Controller kind.
     pub kind: ControllerKind,
+    /// Index of its training run among this kind's contestants (0 for the only one).
+    pub run: usize,
     /// Parameter vector.
     pub params: Vec<f64>,
     /// Source of the parameters (a weights file, or "preset").
     pub source: String,
+    /// The optimiser seed of its training run (from the weights' provenance), if trained.
+    pub training_seed: Option<u64>,
 }
 
 /// What to evaluate.
@@ -46,9 +52,27 @@ impl EvalSpec {
         if self.scenarios.iter().any(|s| s.episodes == 0) || most == 0 {
             return Err(EvalError::NoEpisodes);
         }
-        let last =
-            self.first_seed.checked_add(most - 1).ok_or(EvalError::SeedRange { first: self.first_seed, episodes: most })?;
+        let last = self
+            .first_seed
+            .checked_add(most - 1)
+            .ok_or(EvalError::SeedRange { first: self.first_seed, episodes: most })?;
         Ok(self.first_seed..=last)
+    }
+
+    /// The controllers in report order, each once however many training runs it has.
+    pub fn kinds(&self) -> Vec<ControllerKind> {
+        let mut kinds = Vec::new();
+        for c in &self.contestants {
+            if !kinds.contains(&c.kind) {
+                kinds.push(c.kind);
+            }
+        }
+        kinds
+    }
+
+    /// Number of training runs of `kind` under evaluation.
+    pub fn runs_of(&self, kind: ControllerKind) -> u64 {
+        self.contestants.iter().filter(|c| c.kind == kind).count() as u64
     }
 
     /// Number of episodes in all.
@@ -74,6 +98,8 @@ pub struct ScenarioRun {
 pub struct EpisodeRow {
     /// Controller name.
     pub controller: String,
+    /// The controller's training run ([`Contestant::run`]).
+    pub run: usize,
     /// Terrain name.
     pub terrain: String,
     /// Scenario name.
@@ -130,7 +156,8 @@ pub fn run(
                 if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
                     break;
                 }
-                let mut controller = c.kind.build(&c.params, &effort).map_err(|e| EvalError::Controller(e.to_string()))?;
+                let mut controller =
+                    c.kind.build(&c.params, &effort).map_err(|e| EvalError::Controller(e.to_string()))?;
                 let metrics = Episode::new(&plant_model, &plant_terrain, gait, &config)
                     .and_then(|ep| ep.run(controller.as_mut(), Some(seed), &mut (), stop))
                     .map_err(|e| EvalError::Episode {
@@ -143,6 +170,7 @@ pub fn run(
                 let cut = metrics.interrupted;
                 rows.push(EpisodeRow {
                     controller: c.kind.name().into(),
+                    run: c.run,
                     terrain: terrain.name.clone(),
                     scenario: scenario.name.clone(),
                     episode: seed - spec.first_seed,

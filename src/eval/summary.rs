@@ -56,10 +56,11 @@ pub struct CellSummary {
     pub medians: Vec<(String, Interval)>,
 }
 
-/// Summaries of every cell, in the rows' order of first appearance; `expected(scenario)` is the
-/// number of episodes a complete cell of that scenario has. Intervals are bootstrapped with seeds derived from `seed` and
+/// Summaries of every (controller, terrain, scenario) cell — a controller's training runs
+/// pooled — in the rows' order of first appearance; `expected(controller, scenario)` is the
+/// number of episodes a complete cell has. Intervals are bootstrapped with seeds derived from `seed` and
 /// the cell's index, so a summary is reproducible.
-pub fn summarise(rows: &[EpisodeRow], expected: impl Fn(&str) -> u64, seed: u64) -> Result<Vec<CellSummary>, EvalError> {
+pub fn summarise(rows: &[EpisodeRow], expected: impl Fn(&str, &str) -> u64, seed: u64) -> Result<Vec<CellSummary>, EvalError> {
     let mut cells: Vec<(&str, &str, &str)> = Vec::new();
     for r in rows {
         let key = (r.controller.as_str(), r.terrain.as_str(), r.scenario.as_str());
@@ -76,7 +77,7 @@ pub fn summarise(rows: &[EpisodeRow], expected: impl Fn(&str) -> u64, seed: u64)
                 .filter(|r| !r.interrupted && r.controller == c && r.terrain == t && r.scenario == s)
                 .map(|r| &r.metrics)
                 .collect();
-            (!eps.is_empty()).then(|| summarise_cell(c, t, s, &eps, expected(s), seed.wrapping_add(i as u64)))
+            (!eps.is_empty()).then(|| summarise_cell(c, t, s, &eps, expected(c, s), seed.wrapping_add(i as u64)))
         })
         .collect()
 }
