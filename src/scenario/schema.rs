@@ -101,6 +101,11 @@ pub enum Family {
         attitude_noise_rad: Range,
         /// IMU rate noise per axis (rad/s).
         gyro_noise_rad_s: Range,
+        /// Magnitude of the IMU's constant attitude bias per axis (rad; each axis's sign drawn
+        /// at random).
+        attitude_bias_rad: Range,
+        /// Magnitude of the IMU's constant gyro bias per axis (rad/s; signs at random).
+        gyro_bias_rad_s: Range,
         /// Foot force noise per axis (N).
         force_noise_n: Range,
         /// Sensing-to-actuation latency in whole control periods, drawn uniformly from
@@ -146,6 +151,10 @@ struct SensingToml {
     encoder_noise_rad: [f64; 2],
     attitude_noise_rad: [f64; 2],
     gyro_noise_rad_s: [f64; 2],
+    #[serde(default)]
+    attitude_bias_rad: [f64; 2],
+    #[serde(default)]
+    gyro_bias_rad_s: [f64; 2],
     force_noise_n: [f64; 2],
     latency_periods: [u64; 2],
 }
@@ -268,6 +277,8 @@ impl Scenario {
                 encoder_noise_rad: range("sensing.encoder_noise_rad", n.encoder_noise_rad, 0.0, 0.1)?,
                 attitude_noise_rad: range("sensing.attitude_noise_rad", n.attitude_noise_rad, 0.0, 0.5)?,
                 gyro_noise_rad_s: range("sensing.gyro_noise_rad_s", n.gyro_noise_rad_s, 0.0, 5.0)?,
+                attitude_bias_rad: range("sensing.attitude_bias_rad", n.attitude_bias_rad, 0.0, 0.2)?,
+                gyro_bias_rad_s: range("sensing.gyro_bias_rad_s", n.gyro_bias_rad_s, 0.0, 1.0)?,
                 force_noise_n: range("sensing.force_noise_n", n.force_noise_n, 0.0, 50.0)?,
                 latency_periods: (lo, hi),
             }
@@ -337,6 +348,8 @@ mod tests {
         let sensing = "[sensing]\nencoder_noise_rad = [0, 0.001]\nattitude_noise_rad = [0, 0]\ngyro_noise_rad_s = [0, 0]\nforce_noise_n = [0, 0]\n";
         assert!(err(&format!("{sensing}latency_periods = [3, 1]\n")).contains("sensing.latency_periods"));
         assert!(err(&format!("{sensing}latency_periods = [-1, 1]\n")).contains("-1"));
+        assert!(err(&format!("{sensing}latency_periods = [0, 1]\nattitude_bias_rad = [0, 0.5]\n")).contains("sensing.attitude_bias_rad"));
+        assert!(err(&format!("{sensing}latency_periods = [0, 1]\ngyro_bias_rad_s = [0, nan]\n")).contains("sensing.gyro_bias_rad_s"));
         assert!(err(&format!("{}latency_periods = [0, 1]\n", sensing.replace("[0, 0.001]", "[0, 1.0]"))).contains("sensing.encoder_noise_rad"));
         assert!(err("[nominal]\nspeed = 2\n").contains("speed"));
         let push = |body: &str| err(&format!("[push]\n{body}"));

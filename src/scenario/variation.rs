@@ -68,6 +68,10 @@ pub enum Variation {
         force_noise_n: f64,
         /// Whole control periods.
         latency_periods: u64,
+        /// The IMU's attitude bias (rad, scaled axis).
+        attitude_bias_rad: [f64; 3],
+        /// The IMU's gyro bias (rad/s).
+        gyro_bias_rad_s: [f64; 3],
     },
 }
 
@@ -112,13 +116,38 @@ impl Variation {
                 }
             }
             Family::Friction { mu } => Variation::Friction { mu: draw(&mut rng, *mu) },
-            Family::Sensing { encoder_noise_rad, attitude_noise_rad, gyro_noise_rad_s, force_noise_n, latency_periods } => {
+            Family::Sensing {
+                encoder_noise_rad,
+                attitude_noise_rad,
+                gyro_noise_rad_s,
+                attitude_bias_rad,
+                gyro_bias_rad_s,
+                force_noise_n,
+                latency_periods,
+            } => {
+                let (encoder_noise_rad, attitude_noise_rad, gyro_noise_rad_s, force_noise_n) = (
+                    draw(&mut rng, *encoder_noise_rad),
+                    draw(&mut rng, *attitude_noise_rad),
+                    draw(&mut rng, *gyro_noise_rad_s),
+                    draw(&mut rng, *force_noise_n),
+                );
+                let latency_periods = rng.random_range(latency_periods.0..=latency_periods.1);
+                // Drawn after the rest, so adding biases left every other draw as it was.
+                let mut bias = |r: Range| {
+                    std::array::from_fn(|_| {
+                        let m = draw(&mut rng, r);
+                        if rng.random::<bool>() { m } else { -m }
+                    })
+                };
+                let (attitude_bias_rad, gyro_bias_rad_s) = (bias(*attitude_bias_rad), bias(*gyro_bias_rad_s));
                 Variation::Sensing {
-                    encoder_noise_rad: draw(&mut rng, *encoder_noise_rad),
-                    attitude_noise_rad: draw(&mut rng, *attitude_noise_rad),
-                    gyro_noise_rad_s: draw(&mut rng, *gyro_noise_rad_s),
-                    force_noise_n: draw(&mut rng, *force_noise_n),
-                    latency_periods: rng.random_range(latency_periods.0..=latency_periods.1),
+                    encoder_noise_rad,
+                    attitude_noise_rad,
+                    gyro_noise_rad_s,
+                    force_noise_n,
+                    latency_periods,
+                    attitude_bias_rad,
+                    gyro_bias_rad_s,
                 }
             }
         }
@@ -160,12 +189,20 @@ impl Variation {
     /// `terrain`'s reference line.
     pub fn plant_config(&self, config: &EpisodeConfig, terrain: &Terrain, planned_s: f64) -> EpisodeConfig {
         let mut c = *config;
-        if let Variation::Sensing { encoder_noise_rad, attitude_noise_rad, gyro_noise_rad_s, force_noise_n, latency_periods } =
-            *self
+        if let Variation::Sensing {
+            encoder_noise_rad,
+            attitude_noise_rad,
+            gyro_noise_rad_s,
+            force_noise_n,
+            latency_periods,
+            attitude_bias_rad,
+            gyro_bias_rad_s,
+        } = *self
         {
             let s = &mut c.plant.sensing;
             (s.encoder_noise_rad, s.attitude_noise_rad, s.gyro_noise_rad_s, s.force_noise_n) =
                 (encoder_noise_rad, attitude_noise_rad, gyro_noise_rad_s, force_noise_n);
+            (s.attitude_bias_rad, s.gyro_bias_rad_s) = (attitude_bias_rad, gyro_bias_rad_s);
             c.plant.timing.latency_s = latency_periods as f64 * c.plant.timing.period_s;
         }
         if let Variation::Push { direction, impulse_ns, duration_s, phase } = self {
@@ -201,10 +238,11 @@ impl Variation {
                 format!("mass ×{}, damping ×{}, armature ×{}", spread(mass), spread(damping), spread(armature))
             }
             Variation::Friction { mu } => format!("μ = {mu:.3}"),
-            Variation::Sensing { encoder_noise_rad, attitude_noise_rad, latency_periods, .. } => format!(
-                "encoder σ {:.2} mrad, IMU σ {:.2} mrad, latency {latency_periods} periods",
+            Variation::Sensing { encoder_noise_rad, attitude_noise_rad, latency_periods, attitude_bias_rad, .. } => format!(
+                "encoder σ {:.2} mrad, IMU σ {:.2} mrad, IMU tilt bias {:.1} mrad, latency {latency_periods} periods",
                 1000.0 * encoder_noise_rad,
-                1000.0 * attitude_noise_rad
+                1000.0 * attitude_noise_rad,
+                1000.0 * Vector3::from(*attitude_bias_rad).norm()
             ),
         }
     }
@@ -288,6 +326,8 @@ mod tests {
                 assert!((0.0..=0.005).contains(&n.encoder_noise_rad) && n.encoder_noise_rad > 0.0);
                 assert!((0.0..=0.01).contains(&n.attitude_noise_rad) && (0.0..=0.05).contains(&n.gyro_noise_rad_s));
                 assert!((0.0..=1.0).contains(&n.force_noise_n));
+                assert!(n.attitude_bias_rad.iter().chain(&n.gyro_bias_rad_s).all(|b| b.abs() <= 0.02));
+                assert!(n.attitude_bias_rad.iter().any(|b| b.abs() > 0.0));
                 assert_eq!(c.plant.timing.period_s, config.plant.timing.period_s);
                 c.plant.timing.latency_s
             })

@@ -24,7 +24,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::contact::ContactPoint;
 
-/// Sensor noise (standard deviations, 0 = none) and the rate estimator's window.
+/// Sensor noise (standard deviations, 0 = none), the IMU's constant biases, and the rate
+/// estimator's window.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SensingParams {
     /// Joint angle noise before quantisation (rad).
@@ -33,6 +34,11 @@ pub struct SensingParams {
     pub attitude_noise_rad: f64,
     /// IMU rate (gyro) noise, per axis (rad/s).
     pub gyro_noise_rad_s: f64,
+    /// IMU attitude bias: a constant rotation (scaled axis, torso frame, rad) between the true
+    /// and the reported orientation, what an uncalibrated accelerometer offset leaves.
+    pub attitude_bias_rad: [f64; 3],
+    /// IMU gyro bias, per axis (rad/s): the zero-rate offset left after calibration.
+    pub gyro_bias_rad_s: [f64; 3],
     /// Foot force noise, per axis and foot (N).
     pub force_noise_n: f64,
     /// Joint rates are the encoder difference over this many control periods.
@@ -45,6 +51,8 @@ impl Default for SensingParams {
             encoder_noise_rad: 0.0,
             attitude_noise_rad: 0.0,
             gyro_noise_rad_s: 0.0,
+            attitude_bias_rad: [0.0; 3],
+            gyro_bias_rad_s: [0.0; 3],
             force_noise_n: 0.0,
             rate_window: encoder::RATE_WINDOW,
         }
@@ -52,7 +60,7 @@ impl Default for SensingParams {
 }
 
 impl SensingParams {
-    /// Checks every field: noise finite and ≥ 0, a window of at least one period.
+    /// Checks every field: noise finite and ≥ 0, biases finite, a window of at least one period.
     pub fn validate(&self) -> Result<(), SensingError> {
         let fields = [
             ("encoder_noise_rad", self.encoder_noise_rad),
@@ -62,6 +70,11 @@ impl SensingParams {
         ];
         if let Some((field, value)) = fields.into_iter().find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
             return Err(SensingError::Noise { field, value });
+        }
+        let biases = [("attitude_bias_rad", self.attitude_bias_rad), ("gyro_bias_rad_s", self.gyro_bias_rad_s)];
+        if let Some((field, b)) = biases.into_iter().find(|(_, b)| b.iter().any(|x| !x.is_finite())) {
+            let value = b.into_iter().find(|x| !x.is_finite()).unwrap_or(f64::NAN);
+            return Err(SensingError::Bias { field, value });
         }
         if self.rate_window == 0 {
             return Err(SensingError::RateWindow);
@@ -79,6 +92,14 @@ pub enum SensingError {
         /// The field.
         field: &'static str,
         /// Its value.
+        value: f64,
+    },
+    /// A bias is not finite.
+    #[error("sensing: `{field}` must be finite, got {value}")]
+    Bias {
+        /// The field.
+        field: &'static str,
+        /// The offending component.
         value: f64,
     },
     /// The rate window is zero.
