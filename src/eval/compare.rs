@@ -52,10 +52,13 @@ pub struct Claim {
     pub better: Option<String>,
 }
 
+/// A controller's name and training run.
+type Entrant<'a> = (&'a str, usize);
+
 /// The pairs of (controller, training run) compared, in `names`' order: two different
 /// controllers, of the same training run, or any run of one against a controller with a single
 /// run (the untrained PID against each training run of a trained controller).
-fn matchups<'a>(names: &[(&'a str, usize)]) -> Vec<((&'a str, usize), (&'a str, usize))> {
+fn matchups<'a>(names: &[Entrant<'a>]) -> Vec<(Entrant<'a>, Entrant<'a>)> {
     let runs = |c: &str| names.iter().filter(|(n, _)| *n == c).count();
     let mut out = Vec::new();
     for (i, a) in names.iter().enumerate() {
@@ -73,7 +76,7 @@ fn matchups<'a>(names: &[(&'a str, usize)]) -> Vec<((&'a str, usize), (&'a str, 
 /// Interrupted episodes are left out, and a pair counts only when both controllers ran that
 /// seed.
 pub fn compare(rows: &[EpisodeRow]) -> Result<Vec<Claim>, EvalError> {
-    let mut names: Vec<(&str, usize)> = Vec::new();
+    let mut names: Vec<Entrant> = Vec::new();
     let mut cells: Vec<(&str, &str)> = Vec::new();
     for r in rows {
         if !names.contains(&(r.controller.as_str(), r.run)) {
