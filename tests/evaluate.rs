@@ -71,6 +71,10 @@ fn quick_evaluation_writes_its_files_and_matches_its_snapshot() {
             assert!(out.join(format!("worst-{c}-{s}.rrd")).exists(), "worst-{c}-{s}.rrd");
         }
     }
+    // The push shows as an arrow in the push episodes' recordings, and only there.
+    let entities = |s: &str| gaitlab::record::read_back(&out.join(format!("worst-pid-{s}.rrd"))).unwrap().entity_paths;
+    assert!(entities("push").contains("pid/push"), "no push arrow");
+    assert!(!entities("nominal").contains("pid/push"));
     insta::assert_json_snapshot!(round(serde_json::json!({
         "cells": json["cells"],
         "push_recovery": json["push_recovery"],

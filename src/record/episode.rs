@@ -8,7 +8,9 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Vector3};
-use rerun::{LineStrips3D, Points2D, Points3D, Quaternion, SeriesLines, TextDocument, TimeColumn, Transform3D};
+use rerun::{
+    Arrows3D, LineStrips3D, Points2D, Points3D, Quaternion, SeriesLines, TextDocument, TimeColumn, Transform3D,
+};
 
 use super::chunks::send_static;
 use super::error::{RecordError, Result};
@@ -26,6 +28,10 @@ const JOINT_SERIES: [(&str, &[&str]); 2] = [("error", &["error"]), ("torque", &[
 /// the planned position.
 const ZMP_SERIES: [(&str, &[&str]); 2] =
     [("x", &["x", "x_min", "x_max", "x_planned"]), ("y", &["y", "y_min", "y_max", "y_planned"])];
+
+/// Length of the push arrow per newton of force: a 1.5 N·s push over 0.1 s (15 N) is 0.15 m,
+/// about the torso's height.
+pub const PUSH_ARROW_M_PER_N: f64 = 0.01;
 
 /// Entity paths of one episode, shared with the sending thread.
 struct EntityPaths {
@@ -98,6 +104,11 @@ impl EpisodeRecorder {
         send_static(&out, &format!("{root}/zmp/measured"), &point_style(0.010, [220, 20, 60, 255]))?;
         send_static(&out, &format!("{root}/zmp/planned"), &point_style(0.008, lighter(color)))?;
         send_static(&out, &format!("{root}/feet/markers"), &point_style(0.008, color))?;
+        send_static(
+            &out,
+            &format!("{root}/push"),
+            &Arrows3D::update_fields().with_colors([[255, 140, 0, 255]]).with_radii([0.006]),
+        )?;
         send_static(&out, &paths::top_feet(root), &Points2D::update_fields().with_radii([0.006]).with_colors([color]))?;
         send_static(
             &out,
@@ -213,6 +224,23 @@ impl EpisodeRecorder {
             e.send_columns(&format!("{}/feet/markers", paths.root), time(), columns.map_err(RecordError::rerun)?)?;
             let columns = Points2D::update_fields().with_positions(top).columns([n]);
             e.send_columns(&paths::top_feet(&paths.root), time(), columns.map_err(RecordError::rerun)?)
+        }))
+    }
+
+    /// Shows the push acting at `t` as an arrow at `<root>/push` whose tip is the point pushed
+    /// (`at`), [`PUSH_ARROW_M_PER_N`] long per newton; `None` takes the arrow away.
+    pub fn push_arrow(&mut self, t: f64, at: &Vector3<f64>, force: Option<&Vector3<f64>>) -> Result<()> {
+        let arrow = force.map(|f| {
+            let v = f * PUSH_ARROW_M_PER_N;
+            (vec3(&(at - v)), vec3(&v))
+        });
+        let root = self.paths.root.clone();
+        self.out.post(Box::new(move |e| {
+            let (origins, vectors): (Vec<_>, Vec<_>) = arrow.into_iter().unzip();
+            let n = origins.len();
+            let columns = Arrows3D::update_fields().with_origins(origins).with_vectors(vectors).columns([n]);
+            let time = [TimeColumn::new_duration_secs(SIM_TIME, [t])];
+            e.send_columns(&format!("{root}/push"), time, columns.map_err(RecordError::rerun)?)
         }))
     }
 

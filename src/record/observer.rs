@@ -27,6 +27,8 @@ pub struct EpisodeObserver {
     support: Vec<Vector3<f64>>,
     /// Rule k = 3j + m of [`crate::control::fuzzy`]: leg joint j, term m.
     rule_names: Vec<String>,
+    /// Whether the last frame showed a push arrow (to take it away when the push ends).
+    pushing: bool,
 }
 
 /// The model's collision shapes as recording shapes, per link.
@@ -68,7 +70,15 @@ impl EpisodeObserver {
             .take(NUM_LEG_JOINTS)
             .flat_map(|j| ["small", "medium", "large"].map(|term| format!("{j} {term}")))
             .collect();
-        Ok(Self { rec, every: every.max(1), error: None, err_buf: vec![0.0; logged], support: Vec::new(), rule_names })
+        Ok(Self {
+            rec,
+            every: every.max(1),
+            error: None,
+            err_buf: vec![0.0; logged],
+            support: Vec::new(),
+            rule_names,
+            pushing: false,
+        })
     }
 
     /// Writes the metrics table and flushes; returns the first recording error, if any.
@@ -86,6 +96,11 @@ impl EpisodeObserver {
         self.support.extend(f.balance.polygon.iter().map(|p| Vector3::new(p.x, p.y, z)));
         let planned = Vector3::new(f.sample.zmp.x, f.sample.zmp.y, z);
         self.rec.frame(f.t, f.link_poses, &f.com, f.balance.zmp.as_ref(), &planned, &self.support)?;
+        if f.push.is_some() || self.pushing {
+            // The force acts on the torso origin (`sim::Push`).
+            self.rec.push_arrow(f.t, &f.link_poses[0].translation.vector, f.push.as_ref())?;
+            self.pushing = f.push.is_some();
+        }
         let nb = f.q.len() - f.tau.len();
         let q = &f.q.as_slice()[nb..];
         for ((e, qd), qi) in self.err_buf.iter_mut().zip(f.q_ref).zip(q) {

@@ -212,9 +212,12 @@ impl<'a> Episode<'a> {
                 break;
             }
             let t = state.t;
-            if let Some(p) = &config.push {
-                let on = (p.start_s..p.start_s + p.duration_s).contains(&t);
-                plant.set_push(on.then(|| nalgebra::Vector3::from(p.force)));
+            let push = config
+                .push
+                .filter(|p| (p.start_s..p.start_s + p.duration_s).contains(&t))
+                .map(|p| nalgebra::Vector3::from(p.force));
+            if config.push.is_some() {
+                plant.set_push(push);
             }
             let sample = self.plan.sample(t);
             let soles = self.feet.map(|(link, p)| plant.link_poses()[link] * Isometry3::translation(p.x, p.y, p.z));
@@ -265,6 +268,7 @@ impl<'a> Episode<'a> {
                     balance: &balance,
                     com,
                     schedule: control.controller().schedule(),
+                    push,
                 });
             }
             fall = detect_fall(&mut plant, &state, self.terrain, &config.fall);

@@ -35,6 +35,8 @@ pub struct Frame<'a> {
     pub com: Vector3<f64>,
     /// The controller's gain schedule at this step, if it has one.
     pub schedule: Option<Schedule>,
+    /// The push on the torso during the step (world force, N), while one acts.
+    pub push: Option<Vector3<f64>>,
 }
 
 /// Receives the episode as it runs (the recorder implements it).
