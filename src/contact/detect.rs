@@ -36,6 +36,32 @@ pub struct ContactGeometry {
     spheres: Vec<(Vector3<f64>, f64)>,
 }
 
+/// The bounding volume [`ContactGeometry::broad_phase`] takes for a non-box body.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Bound {
+    /// The bounding sphere: what "near the terrain" means ([`ContactGeometry::non_foot_near`]).
+    Sphere,
+    /// The shape's own box, where it has a closed form (a cylinder): the exact test's broad
+    /// phase, which on the stairs lets a shank's sphere through most of the time.
+    Tight,
+}
+
+/// Slack (m) of [`cylinder_aabb`] over the exact box: far above its rounding and parry's
+/// intersection tolerance, far below anything that matters, so that the box rules out only
+/// pairs that parry's exact test would rule out too.
+const CYLINDER_AABB_SLACK: f64 = 1e-6;
+
+/// World box of a parry cylinder (axis along its local y) placed at `pose`: along world axis
+/// i it reaches `h·|a_i| + r·√(1 − a_i²)` from the centre, with `a` the axis in the world
+/// (parry itself asks the support map six times, the cost this avoids).
+fn cylinder_aabb(pose: &Isometry3<f64>, half_height: f64, radius: f64) -> Aabb {
+    let axis = pose.rotation * Vector3::y();
+    let c = pose.translation.vector;
+    let reach =
+        axis.map(|a| half_height * a.abs() + radius * (1.0 - a * a).max(0.0).sqrt() + CYLINDER_AABB_SLACK);
+    Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::new(reach.x, reach.y, reach.z))
+}
+
 /// A contact point with its force, for the episode's metrics and the recording.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactPoint {
@@ -133,8 +159,8 @@ impl ContactGeometry {
     ///
     /// `link_pose[l]` is link `l`'s world placement.
     pub fn non_foot_touch(&self, link_pose: &[Isometry3<f64>]) -> Option<usize> {
-        // The exact shape's pose only when the broad phase lets a box through (rarely).
-        self.broad_phase(link_pose, 0.0)
+        // The exact shape's pose only when the broad phase lets a box through.
+        self.broad_phase(link_pose, 0.0, Bound::Tight)
             .find(|(body, (bpose, cuboid, _))| {
                 let pose = to_pose(&(link_pose[body.link] * body.local));
                 query::intersection_test(&pose, body.shape.as_ref(), bpose, cuboid)
@@ -148,22 +174,29 @@ impl ContactGeometry {
     /// (bounding spheres grown by `margin` against the boxes' bounding boxes): a cheap test that
     /// rules out [`Self::non_foot_touch`] at any placement less than `margin` away.
     pub fn non_foot_near(&self, link_pose: &[Isometry3<f64>], margin: f64) -> bool {
-        self.broad_phase(link_pose, margin).next().is_some()
+        self.broad_phase(link_pose, margin, Bound::Sphere).next().is_some()
     }
 
-    /// (non-foot body, terrain box) pairs whose bounding sphere grown by `margin` and box
-    /// overlap.
+    /// (non-foot body, terrain box) pairs whose bounding box grown by `margin` and box overlap.
     fn broad_phase<'a>(
         &'a self,
         link_pose: &'a [Isometry3<f64>],
         margin: f64,
+        bound: Bound,
     ) -> impl Iterator<Item = (&'a ContactBody, &'a (Pose, Cuboid, Aabb))> + 'a {
         self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot).flat_map(move |(body, (center, radius))| {
             // A box's own AABB is cheap and much tighter than its sphere's (the ankle cubes'
-            // spheres reach within 4 mm of the sole); other shapes use the sphere.
-            let aabb = match body.shape.as_cuboid() {
-                Some(cuboid) => cuboid.compute_aabb(&to_pose(&(link_pose[body.link] * body.local))).loosened(margin),
-                None => {
+            // spheres reach within 4 mm of the sole); other shapes use the sphere, or for the
+            // exact test a cylinder its own box.
+            let aabb = match (body.shape.as_cuboid(), body.shape.as_cylinder(), bound) {
+                (Some(cuboid), _, _) => {
+                    cuboid.compute_aabb(&to_pose(&(link_pose[body.link] * body.local))).loosened(margin)
+                }
+                (None, Some(cylinder), Bound::Tight) => {
+                    cylinder_aabb(&(link_pose[body.link] * body.local), cylinder.half_height, cylinder.radius)
+                        .loosened(margin)
+                }
+                _ => {
                     let c = link_pose[body.link] * nalgebra::Point3::from(*center);
                     Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(radius + margin))
                 }
@@ -255,6 +288,21 @@ mod tests {
             is_foot: false,
         };
         ContactGeometry::new(&terrain, vec![body]).unwrap()
+    }
+
+    #[test]
+    fn closed_form_cylinder_box_is_parrys_within_its_slack() {
+        let cylinder = parry3d_f64::shape::Cylinder::new(0.055, 0.022);
+        for (k, axis) in [Vector3::x(), Vector3::new(0.3, -0.5, 0.8), Vector3::new(-1.0, 2.0, 0.1)].iter().enumerate() {
+            let pose = Isometry3::new(Vector3::new(0.1, -0.2, 0.3 * k as f64), axis * (0.4 + k as f64));
+            let ours = cylinder_aabb(&pose, cylinder.half_height, cylinder.radius);
+            let parry = cylinder.compute_aabb(&to_pose(&pose));
+            for i in 0..3 {
+                let (lo, hi) = (parry.mins[i] - ours.mins[i], ours.maxs[i] - parry.maxs[i]);
+                assert!((0.0..=2.0 * CYLINDER_AABB_SLACK).contains(&lo), "axis {i}: {lo}");
+                assert!((0.0..=2.0 * CYLINDER_AABB_SLACK).contains(&hi), "axis {i}: {hi}");
+            }
+        }
     }
 
     #[test]

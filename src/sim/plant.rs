@@ -6,6 +6,7 @@ use parry3d_f64::shape::SharedShape;
 use super::error::SimError;
 use crate::algorithm::{
     aba_after_kinematics, forward_kinematics, forward_kinematics_velocity, integrate, point_velocity,
+    update_velocities,
 };
 use crate::contact::{ContactBody, ContactGeometry, ContactParams, ContactPoint, ContactState};
 use super::limits::JointStops;
@@ -51,6 +52,10 @@ pub struct Plant<'m> {
     /// Link placements of the state after the last step, for the fall check (kept apart from
     /// `data`, whose placements are the step's start, as [`Plant::link_poses`] promises).
     after: Data,
+    /// The configuration `after` holds the placements of, when `after_valid`: the next step
+    /// starts there and takes them over instead of computing them again.
+    after_q: DVector<f64>,
+    after_valid: bool,
     geometry: ContactGeometry,
     params: ContactParams,
     friction: f64,
@@ -79,6 +84,8 @@ impl<'m> Plant<'m> {
             model,
             data: Data::new(model),
             after: Data::new(model),
+            after_q: DVector::zeros(model.nq()),
+            after_valid: false,
             geometry: ContactGeometry::new(terrain, bodies)?,
             params,
             friction: terrain.friction,
@@ -156,18 +163,33 @@ impl<'m> Plant<'m> {
     /// only when, at the step's start, some non-foot body was within [`NEAR_TERRAIN_M`] of the
     /// terrain; a link farther away than that cannot touch it one step later unless it moves
     /// faster than `NEAR_TERRAIN_M / dt` (5 m/s at 1 ms), and even then it is caught a step later.
+    /// The next [`Plant::step`] from `q` takes those placements over rather than computing them
+    /// again (on the stairs a shank is that near the steps in much of the walk).
     pub fn non_foot_touch(&mut self, q: &DVector<f64>) -> Option<usize> {
         if !self.geometry.non_foot_near(&self.data.omi, NEAR_TERRAIN_M) {
             return None;
         }
-        forward_kinematics(self.model, &mut self.after, q);
+        if !(self.after_valid && same_bits(&self.after_q, q)) {
+            forward_kinematics(self.model, &mut self.after, q);
+            self.after_q.copy_from(q);
+            self.after_valid = true;
+        }
         self.geometry.non_foot_touch(&self.after.omi)
     }
 
     /// One step with commanded joint torques `tau_joints` (length `njoints`).
     pub fn step(&mut self, state: &mut SimState, tau_joints: &[f64]) {
         let model = self.model;
-        forward_kinematics_velocity(model, &mut self.data, &state.q, &state.v);
+        // A fall check that looked closely at this configuration computed its placements (the
+        // same function of q); only the twists are new.
+        if self.after_valid && same_bits(&self.after_q, &state.q) {
+            // `after` now holds the last step's start, which no one asks for.
+            std::mem::swap(&mut self.data, &mut self.after);
+            self.after_valid = false;
+            update_velocities(model, &mut self.data, Some(&state.v));
+        } else {
+            forward_kinematics_velocity(model, &mut self.data, &state.q, &state.v);
+        }
         let data = &self.data;
         self.geometry.contact_forces(
             &self.params,
@@ -236,6 +258,11 @@ fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, SimE
         }
     }
     Ok(bodies)
+}
+
+/// Whether two vectors are equal bit for bit (`==` takes −0 for 0, which a sine does not).
+fn same_bits(a: &DVector<f64>, b: &DVector<f64>) -> bool {
+    a.len() == b.len() && a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// Torso tilt: the angle between the base's z axis and the world vertical (rad).
