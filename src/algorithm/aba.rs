@@ -1,8 +1,8 @@
 use nalgebra::{DVector, Vector6};
 
 use super::kinematics::{
-    check_external_forces, joint_motion, joint_projection, local_external_force, parent, root_gravity,
-    update_placements, update_velocities,
+    check_external_forces, force_to_parent, inertia_times_motion_subspace, joint_motion, joint_projection,
+    local_external_force, motion_to_child, parent, root_gravity, update_placements, update_velocities,
 };
 use crate::model::{Data, Model};
 use crate::spatial::{ArticulatedInertia, Force, Motion};
@@ -62,7 +62,7 @@ pub fn aba_after_kinematics<'a>(
         let j = i - 1;
         let joint = &model.joints[j];
         let k = base_nv + j;
-        let u = data.ia[i].mul_motion(&joint_motion(model, j, 1.0));
+        let u = inertia_times_motion_subspace(model, j, &data.ia[i]);
         let d = joint_projection(model, j, &u) + joint.armature;
         let uu = tau[k] - joint.damping * v[k] - joint_projection(model, j, &data.f[i]);
         let inv_d = 1.0 / d;
@@ -71,8 +71,13 @@ pub fn aba_after_kinematics<'a>(
         let bias =
             data.f[i] + ia.mul_motion(&data.c[i]) + Force::new(u.linear * (uu * inv_d), u.angular * (uu * inv_d));
         let p = parent(model, i);
-        data.ia[p] += ia.transformed(&data.limi[i]);
-        data.f[p] += data.limi[i].act_force(&bias);
+        let frame = &model.frames[j];
+        data.ia[p] += match frame.sparse {
+            Some(axis) => ia.transformed_about(&data.limi[i], axis, frame.at_origin),
+            None => ia.transformed(&data.limi[i]),
+        };
+        let bias = force_to_parent(model, data, j, &bias);
+        data.f[p] += bias;
         data.u[j] = u;
         data.d[j] = d;
         data.uu[j] = uu;
@@ -94,7 +99,7 @@ pub fn aba_after_kinematics<'a>(
     // Pass 3 (root to leaves): joint accelerations.
     for i in 1..model.nlinks() {
         let j = i - 1;
-        let a = data.limi[i].act_inv_motion(&data.a[parent(model, i)]) + data.c[i];
+        let a = motion_to_child(model, data, j, &data.a[parent(model, i)]) + data.c[i];
         let qdd = (data.uu[j] - data.u[j].linear.dot(&a.linear) - data.u[j].angular.dot(&a.angular)) / data.d[j];
         data.a[i] = a + joint_motion(model, j, qdd);
         data.ddq[base_nv + j] = qdd;

@@ -1,7 +1,7 @@
 use nalgebra::{DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::model::{Data, Model};
-use crate::spatial::{Force, Motion, Se3};
+use crate::spatial::{ArticulatedInertia, Force, Motion, Se3};
 
 /// Computes the world placement of every link, `data.omi[link]`, for configuration `q`.
 ///
@@ -70,9 +70,59 @@ pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>
     for (j, (joint, &angle)) in model.joints.iter().zip(q_joints).enumerate() {
         let i = j + 1;
         let link = &model.links[i];
-        let turn = Se3::new(axis_rotation(&joint.axis, angle), Vector3::zeros());
-        data.limi[i] = link.placement * turn;
-        data.oxi[i] = data.oxi[parent(model, i)] * data.limi[i];
+        let turn = axis_rotation(&joint.axis, angle);
+        let frame = &model.frames[j];
+        match frame.sparse {
+            // An unrotated placement: `placement · turn` is (turn, t), and the world rotation
+            // the parent's times a sparse one.
+            Some(axis) => {
+                let t = link.placement.translation;
+                let op = &data.oxi[parent(model, i)];
+                let translation = if frame.at_origin { op.translation } else { op.rotation * t + op.translation };
+                data.limi[i] = Se3::new(turn, t);
+                data.oxi[i] = Se3::new(axis.mul_right(&op.rotation, &turn), translation);
+            }
+            None => {
+                data.limi[i] = link.placement * Se3::new(turn, Vector3::zeros());
+                data.oxi[i] = data.oxi[parent(model, i)] * data.limi[i];
+            }
+        }
+    }
+}
+
+/// `limi[j + 1].act_inv_motion(m)`: a parent-frame motion in joint `j`'s child frame.
+#[inline]
+pub(crate) fn motion_to_child(model: &Model, data: &Data, j: usize, m: &Motion) -> Motion {
+    let (x, frame) = (&data.limi[j + 1], &model.frames[j]);
+    match frame.sparse {
+        Some(axis) => {
+            let linear = if frame.at_origin { m.linear } else { m.linear - x.translation.cross(&m.angular) };
+            Motion::new(axis.tr_mul_vector(&x.rotation, &linear), axis.tr_mul_vector(&x.rotation, &m.angular))
+        }
+        None => x.act_inv_motion(m),
+    }
+}
+
+/// `limi[j + 1].act_force(f)`: a child-frame force of joint `j` in the parent frame.
+#[inline]
+pub(crate) fn force_to_parent(model: &Model, data: &Data, j: usize, f: &Force) -> Force {
+    let (x, frame) = (&data.limi[j + 1], &model.frames[j]);
+    match frame.sparse {
+        Some(axis) => {
+            let linear = axis.mul_vector(&x.rotation, &f.linear);
+            let angular = axis.mul_vector(&x.rotation, &f.angular);
+            Force::new(linear, if frame.at_origin { angular } else { angular + x.translation.cross(&linear) })
+        }
+        None => x.act_force(f),
+    }
+}
+
+/// `Iᴬ S` for joint `j`: with a coordinate axis k, the k-th columns (a column selection).
+#[inline]
+pub(crate) fn inertia_times_motion_subspace(model: &Model, j: usize, ia: &ArticulatedInertia) -> Force {
+    match model.frames[j].sparse {
+        Some(axis) => Force::new(ia.la.column(axis.index()).into(), ia.aa.column(axis.index()).into()),
+        None => ia.mul_motion(&joint_motion(model, j, 1.0)),
     }
 }
 
@@ -90,7 +140,7 @@ pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: Option<&DVect
     for j in 0..model.njoints() {
         let i = j + 1;
         let s_qd = joint_motion(model, j, v[model.base_nv() + j]);
-        let vi = data.limi[i].act_inv_motion(&data.v[parent(model, i)]) + s_qd;
+        let vi = motion_to_child(model, data, j, &data.v[parent(model, i)]) + s_qd;
         data.c[i] = vi.cross(&s_qd);
         data.v[i] = vi;
     }
@@ -111,7 +161,10 @@ pub(crate) fn joint_motion(model: &Model, j: usize, rate: f64) -> Motion {
 /// Projection `Sᵀ f` of a link-frame force on joint `j`'s axis.
 #[inline]
 pub(crate) fn joint_projection(model: &Model, j: usize, f: &Force) -> f64 {
-    model.joints[j].axis.dot(&f.angular)
+    match model.frames[j].sparse {
+        Some(axis) => f.angular[axis.index()],
+        None => model.joints[j].axis.dot(&f.angular),
+    }
 }
 
 /// Parent index of a non-root link (the loader guarantees every link but 0 has one).

@@ -22,7 +22,7 @@ pub use shape::{CollisionShape, Shape};
 use nalgebra::{DVector, Unit, Vector3};
 use std::path::Path;
 
-use crate::spatial::{Inertia, Se3};
+use crate::spatial::{CoordinateAxis, Inertia, Se3};
 
 /// Number of configuration (`q`) coordinates of the free-flyer base: position + quaternion.
 pub const BASE_NQ: usize = 7;
@@ -102,6 +102,31 @@ pub struct Model {
     /// Gravity acceleration in the world frame (m/s²), default `(0, 0, −9.81)`.
     pub gravity: Vector3<f64>,
     floating_base: bool,
+    /// Per joint, what the algorithms' sparse products may assume (found once, at loading).
+    pub(crate) frames: Vec<JointFrame>,
+}
+
+/// What the algorithms may assume of joint `j` and its placement `links[j + 1].placement`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct JointFrame {
+    /// The joint's axis, when it is a coordinate axis and the placement does not rotate: then
+    /// the joint's motion subspace is a unit vector and every rotation in the parent has the
+    /// zeros of a rotation about that axis.
+    pub sparse: Option<CoordinateAxis>,
+    /// The placement does not translate (the joint's axis passes through the parent's joint
+    /// origin, as the hip's and ankle's axes do).
+    pub at_origin: bool,
+}
+
+impl JointFrame {
+    /// The frame of `joint` placed at `placement` in its parent.
+    pub(crate) fn of(joint: &Joint, placement: &Se3) -> Self {
+        let turns_only = placement.rotation == nalgebra::Matrix3::identity();
+        JointFrame {
+            sparse: CoordinateAxis::of(&joint.axis).filter(|_| turns_only),
+            at_origin: placement.translation == Vector3::zeros(),
+        }
+    }
 }
 
 impl Model {

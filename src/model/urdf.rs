@@ -4,7 +4,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion
 use std::collections::HashMap;
 use std::f64::consts::FRAC_PI_2;
 
-use super::{CollisionShape, Joint, JointLimits, Link, Model, ModelError, ModelOptions, Shape};
+use super::{CollisionShape, Joint, JointFrame, JointLimits, Link, Model, ModelError, ModelOptions, Shape};
 use crate::spatial::{Inertia, Se3};
 
 /// Parses URDF text; `origin` names the source in error messages.
@@ -118,8 +118,10 @@ impl Builder<'_> {
                 });
             }
         }
+        let frames = joints.iter().zip(&links[1..]).map(|(j, l)| JointFrame::of(j, &l.placement)).collect();
         Ok(Model {
             name: robot.name.clone(),
+            frames,
             links,
             joints,
             gravity: Vector3::new(0.0, 0.0, -9.81),

@@ -1,7 +1,7 @@
 use nalgebra::{Matrix3, Matrix6};
 use std::ops::AddAssign;
 
-use super::{skew, Force, Inertia, Motion, Se3};
+use super::{skew, CoordinateAxis, Force, Inertia, Motion, Se3};
 
 /// A symmetric 6×6 articulated-body inertia stored as its three distinct 3×3 blocks
 /// `[[ll, la], [laᵀ, aa]]` (`[linear; angular]` ordering), as used by the articulated-body
@@ -64,6 +64,23 @@ impl ArticulatedInertia {
         }
     }
 
+    /// [`ArticulatedInertia::transformed`] for a placement that rotates about `axis` (its
+    /// rotation has that axis' zeros) and, when `at_origin`, does not translate: the same
+    /// result with the zero terms skipped.
+    #[inline]
+    pub fn transformed_about(&self, x: &Se3, axis: CoordinateAxis, at_origin: bool) -> Self {
+        let r = &x.rotation;
+        let rotate = |a: &Matrix3<f64>| axis.mul_right_transpose(&axis.mul(r, a), r);
+        let (ll, la, aa) = (rotate(&self.ll), rotate(&self.la), rotate(&self.aa));
+        if at_origin {
+            return Self { ll, la, aa };
+        }
+        let s = skew(&x.translation);
+        let sb = s * la;
+        let sa = s * ll;
+        Self { la: la + sa.transpose(), aa: aa + sb + sb.transpose() - sa * s, ll }
+    }
+
     /// The dense symmetric 6×6 matrix.
     pub fn to_matrix(&self) -> Matrix6<f64> {
         let mut out = Matrix6::zeros();
@@ -112,6 +129,19 @@ mod tests {
         let xm_inv = xm.try_inverse().unwrap();
         let dense = xm_inv.transpose() * ia.to_matrix() * xm_inv;
         assert!((ia.transformed(&x).to_matrix() - dense).norm() < 1e-13);
+        // About a coordinate axis, the sparse form gives the same result (with and without a
+        // translation).
+        for (k, t) in [(1, x.translation), (2, nalgebra::Vector3::zeros())] {
+            let axis = CoordinateAxis::of(&nalgebra::Vector3::ith(k, 1.0)).unwrap();
+            let turn = Rotation3::from_axis_angle(&nalgebra::Vector3::ith_axis(k), 0.7);
+            let mut r = *turn.matrix();
+            for m in (0..3).filter(|&m| m != k) {
+                r[(k, m)] = 0.0;
+                r[(m, k)] = 0.0;
+            }
+            let x = Se3::new(r, t);
+            assert_eq!(ia.transformed_about(&x, axis, t == nalgebra::Vector3::zeros()), ia.transformed(&x));
+        }
         // And a rigid-body inertia transforms like its compact form.
         let rigid = ArticulatedInertia::from(&body).transformed(&x).to_matrix();
         assert!((rigid - body.transformed(&x).to_matrix()).norm() < 1e-14);

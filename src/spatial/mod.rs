@@ -7,12 +7,14 @@
 //! algorithms in [`crate::algorithm`] fast.
 
 mod articulated;
+mod axis;
 mod force;
 mod inertia;
 mod motion;
 mod se3;
 
 pub use articulated::ArticulatedInertia;
+pub use axis::CoordinateAxis;
 pub use force::Force;
 pub use inertia::{Inertia, OriginInertia};
 pub use motion::Motion;
