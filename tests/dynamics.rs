@@ -176,6 +176,69 @@ fn aba_matches_crba_solve_with_external_forces() {
     assert!(worst < 1e-9, "{worst:e}");
 }
 
+/// The biped with tilted joint axes and rotated joint origins: every joint on the algorithms'
+/// general (dense) path rather than their coordinate-axis one.
+fn tilted_biped() -> Model {
+    let urdf = std::fs::read_to_string(biped_path()).unwrap();
+    let mut k = 0;
+    let mut tilt = |text: &str, pattern: &str, make: &dyn Fn(usize) -> String| -> String {
+        let mut out = String::new();
+        for (n, piece) in text.split(pattern).enumerate() {
+            if n > 0 {
+                k += 1;
+                out.push_str(&make(k));
+            }
+            out.push_str(piece);
+        }
+        out
+    };
+    let urdf = tilt(&urdf, r#"rpy="0 0 0""#, &|k| format!(r#"rpy="{} -0.2 {}""#, 0.05 * k as f64, 0.3));
+    let urdf = tilt(&urdf, r#"<axis xyz="0 1 0"/>"#, &|k| format!(r#"<axis xyz="0.{k} 1 0.2"/>"#));
+    let model = Model::from_urdf_str(&urdf, &ModelOptions::default()).unwrap();
+    assert!(model.joints.iter().any(|j| j.axis.x != 0.0));
+    model
+}
+
+#[test]
+fn crba_equals_the_mass_matrix_rnea_builds_column_by_column() {
+    // M e_i = RNEA(q, 0, e_i) − RNEA(q, 0, 0): an independent reference, to 1e-12 relative.
+    for model in [biped(), tilted_biped()] {
+        let mut data = Data::new(&model);
+        let mut rng = Rng(4);
+        let zero = DVector::zeros(model.nv());
+        let mut worst: f64 = 0.0;
+        for _ in 0..20 {
+            let q = rng.configuration(&model);
+            let m = crba(&model, &mut data, &q).clone();
+            let bias = rnea(&model, &mut data, &q, &zero, &zero).clone();
+            for i in 0..model.nv() {
+                let mut e = zero.clone();
+                e[i] = 1.0;
+                let column = rnea(&model, &mut data, &q, &zero, &e) - &bias;
+                worst = worst.max((m.column(i) - &column).amax() / m.amax());
+            }
+            assert_eq!(m, m.transpose());
+        }
+        println!("CRBA vs RNEA columns worst relative error {worst:e}");
+        assert!(worst < 1e-12, "{worst:e}");
+    }
+}
+
+#[test]
+fn the_general_joint_path_agrees_with_aba_and_rnea() {
+    let model = tilted_biped();
+    let mut data = Data::new(&model);
+    let mut rng = Rng(5);
+    for _ in 0..20 {
+        let q = rng.configuration(&model);
+        let v = rng.vector(model.nv(), 2.0);
+        let tau = rng.vector(model.nv(), 4.1);
+        let qdd = aba(&model, &mut data, &q, &v, &tau, &[]).clone();
+        let back = rnea(&model, &mut data, &q, &v, &qdd).clone();
+        assert!(relative_error(&back, &tau) < 1e-10);
+    }
+}
+
 #[test]
 fn rnea_inverts_aba() {
     let model = biped();

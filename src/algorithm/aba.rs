@@ -76,7 +76,7 @@ pub fn aba_after_kinematics<'a>(
             Some(axis) => ia.transformed_about(&data.limi[i], axis, frame.at_origin),
             None => ia.transformed(&data.limi[i]),
         };
-        let bias = force_to_parent(model, data, j, &bias);
+        let bias = force_to_parent(model, &data.limi, j, &bias);
         data.f[p] += bias;
         data.u[j] = u;
         data.d[j] = d;
@@ -99,7 +99,7 @@ pub fn aba_after_kinematics<'a>(
     // Pass 3 (root to leaves): joint accelerations.
     for i in 1..model.nlinks() {
         let j = i - 1;
-        let a = motion_to_child(model, data, j, &data.a[parent(model, i)]) + data.c[i];
+        let a = motion_to_child(model, &data.limi, j, &data.a[parent(model, i)]) + data.c[i];
         let qdd = (data.uu[j] - data.u[j].linear.dot(&a.linear) - data.u[j].angular.dot(&a.angular)) / data.d[j];
         data.a[i] = a + joint_motion(model, j, qdd);
         data.ddq[base_nv + j] = qdd;

@@ -1,69 +1,69 @@
 use nalgebra::{DMatrix, DVector};
 
-use super::kinematics::{joint_motion, parent, update_placements};
+use super::kinematics::{
+    force_to_parent, inertia_to_parent, joint_motion, joint_projection, parent, update_placements_in_parents,
+};
 use crate::model::{Data, Model};
-use crate::spatial::{OriginInertia, Se3};
+use crate::spatial::OriginInertia;
 
 /// The joint-space mass matrix `M(q)` by the composite rigid-body algorithm: the paper's
 /// inertia term `R(q)` (eq. 6), plus the armature on the actuated-joint diagonal. Both
 /// triangles are filled. Stored in `data.mass_matrix`.
 ///
-/// Pinocchio's formulation: every quantity is expressed in one frame (the world's axes, about
-/// the base origin so that coordinates stay small), with inertias about that origin
-/// ([`OriginInertia`]). Composite inertias then add entry by entry, and for each ancestor k of
-/// joint j, `M_kj = S_kᵀ·(I^c_j S_j)` is a 6-vector dot product, where the link-frame version
-/// carried each column's force up the tree through one transform per ancestor (bench: 2.4 →
-/// 2.0 µs). The base rows are rotated back into the base frame at the end.
+/// Featherstone's formulation (RBDA §6.2) in link frames: from the leaves to the root, link
+/// i's composite inertia `I^c_i` (about its origin, [`OriginInertia`]) is complete once its
+/// children are added, its joint's force set `F = I^c_i S_i` is a column selection for a joint
+/// about a coordinate axis, and carrying F to the root along the path gives the column's
+/// entries `M_ki = S_kᵀ F` at every ancestor k (a component of F) and the base rows (F in the
+/// base frame); then `I^c_i` moves into its parent. The transforms are the joints' sparse ones
+/// (as in ABA), and no quantity is expressed in the world, so the world placements, inertia
+/// rotations into the world and the base rotation back are not needed. Bench: 2.4 µs for
+/// this in dense form, then 2.0 µs world-frame (Pinocchio's convention), now 1.0 µs.
 ///
 /// # Panics
 /// If `q.len() != model.nq()`.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a DMatrix<f64> {
-    update_placements(model, data, q);
-    let origin = data.oxi[0].translation;
-    for (i, (ic, link)) in data.ic.iter_mut().zip(&model.links).enumerate() {
-        let x = &data.oxi[i];
-        let x = Se3::new(x.rotation, x.translation - origin);
-        *ic = OriginInertia::from_placed(&link.inertia, &x);
-        if i > 0 {
-            data.js[i - 1] = x.act_motion(&joint_motion(model, i - 1, 1.0));
-        }
-    }
-    for i in (1..model.nlinks()).rev() {
-        let child = data.ic[i];
-        data.ic[parent(model, i)] += child;
+    update_placements_in_parents(model, data, q);
+    for (ic, link) in data.ic.iter_mut().zip(&model.links) {
+        *ic = OriginInertia::from_inertia(&link.inertia);
     }
     let base_nv = model.base_nv();
-    let base_rotation = data.oxi[0].rotation;
     let m = &mut data.mass_matrix;
-    m.fill(0.0);
-    for j in 0..model.njoints() {
-        let i = j + 1;
+    // As a slice: DMatrix::fill walks the entries one by one (40 % of this function).
+    m.as_mut_slice().fill(0.0);
+    for i in (1..model.nlinks()).rev() {
+        let j = i - 1;
         let col = base_nv + j;
-        // F = Ic S: the force needed to accelerate the subtree at unit joint rate, projected on
-        // the joint's own axis and on every ancestor's.
-        let f = data.ic[i].mul_motion(&data.js[j]);
-        m[(col, col)] = data.js[j].dot(&f) + model.joints[j].armature;
-        let mut k = parent(model, i);
-        while k != 0 {
-            let row = base_nv + k - 1;
-            let mkj = data.js[k - 1].dot(&f);
+        let mut f = data.ic[i].mul_motion(&joint_motion(model, j, 1.0));
+        m[(col, col)] = joint_projection(model, j, &f) + model.joints[j].armature;
+        // f is in link k's frame; carry it to the parent's until the root.
+        let mut k = i;
+        loop {
+            let p = parent(model, k);
+            if p == 0 && !model.is_floating_base() {
+                break;
+            }
+            f = force_to_parent(model, &data.limi, k - 1, &f);
+            if p == 0 {
+                for (r, value) in f.linear.iter().chain(f.angular.iter()).enumerate() {
+                    m[(r, col)] = *value;
+                    m[(col, r)] = *value;
+                }
+                break;
+            }
+            let row = base_nv + p - 1;
+            let mkj = joint_projection(model, p - 1, &f);
             m[(row, col)] = mkj;
             m[(col, row)] = mkj;
-            k = parent(model, k);
+            k = p;
         }
-        if model.is_floating_base() {
-            let linear = base_rotation.tr_mul(&f.linear);
-            let angular = base_rotation.tr_mul(&f.angular);
-            for (r, value) in linear.iter().chain(angular.iter()).enumerate() {
-                m[(r, col)] = *value;
-                m[(col, r)] = *value;
-            }
-        }
+        let moved = inertia_to_parent(model, &data.limi, j, &data.ic[i]);
+        data.ic[parent(model, i)] += moved;
     }
     if model.is_floating_base() {
-        // Mirror the upper triangle: rounding in R I Rᵀ leaves the dense block asymmetric
-        // in the last bit, and M must be exactly symmetric.
-        let base = data.ic[0].rotated(&base_rotation.transpose()).to_matrix();
+        // Mirror the upper triangle: rounding in R I Rᵀ leaves I_o asymmetric in the last
+        // bit, and M must be exactly symmetric.
+        let base = data.ic[0].to_matrix();
         for r in 0..6 {
             for c in r..6 {
                 m[(r, c)] = base[(r, c)];
@@ -95,6 +95,27 @@ mod tests {
             assert_eq!(m[(0, 1)], m[(1, 0)]);
             assert!((m[(1, 1)] - (m22 + ARMATURE)).abs() < 1e-14);
         }
+    }
+
+    #[test]
+    fn coordinate_axis_products_give_the_general_path_results() {
+        // The biped with and without the sparse forms: ABA and RNEA bit for bit (the sparse
+        // products leave out exact zeros only), the CRBA to rounding.
+        let model = crate::app::inputs::load_model(None).unwrap();
+        assert!(model.frames.iter().all(|f| f.sparse.is_some()));
+        let mut general = model.clone();
+        general.frames.iter_mut().for_each(|f| f.sparse = None);
+        let (mut a, mut b) = (Data::new(&model), Data::new(&general));
+        let mut q = model.neutral_configuration();
+        q.as_mut_slice()[7..].iter_mut().enumerate().for_each(|(i, x)| *x = (i as f64 * 0.7).sin());
+        let v = nalgebra::DVector::from_fn(model.nv(), |i, _| (i as f64 * 1.3).cos());
+        let tau = nalgebra::DVector::from_fn(model.nv(), |i, _| (i as f64 * 0.9).sin());
+        let f = vec![crate::spatial::Force::new(nalgebra::Vector3::new(1.0, -2.0, 3.0), nalgebra::Vector3::x()); 19];
+        use crate::algorithm::{aba, rnea};
+        assert_eq!(aba(&model, &mut a, &q, &v, &tau, &f), aba(&general, &mut b, &q, &v, &tau, &f));
+        assert_eq!(rnea(&model, &mut a, &q, &v, &tau), rnea(&general, &mut b, &q, &v, &tau));
+        let (ma, mb) = (crba(&model, &mut a, &q).clone(), crba(&general, &mut b, &q).clone());
+        assert!((&ma - &mb).amax() < 1e-15 * ma.amax(), "{}", (&ma - &mb).amax());
     }
 
     #[test]

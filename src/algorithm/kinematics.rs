@@ -1,7 +1,7 @@
 use nalgebra::{DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::model::{Data, Model};
-use crate::spatial::{ArticulatedInertia, Force, Motion, Se3};
+use crate::spatial::{ArticulatedInertia, Force, Motion, OriginInertia, Se3};
 
 /// Computes the world placement of every link, `data.omi[link]`, for configuration `q`.
 ///
@@ -62,38 +62,42 @@ fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 
 /// Fills `data.limi` (placement in the parent) and `data.oxi` (in the world) for `q`.
 pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
-    assert_eq!(q.len(), model.nq(), "q has length {}, model nq is {}", q.len(), model.nq());
-    let root = if model.is_floating_base() { base_placement(q) } else { Se3::identity() };
-    data.limi[0] = root;
-    data.oxi[0] = root;
-    let q_joints = &q.as_slice()[model.base_nq()..];
-    for (j, (joint, &angle)) in model.joints.iter().zip(q_joints).enumerate() {
+    update_placements_in_parents(model, data, q);
+    data.oxi[0] = data.limi[0];
+    for (j, frame) in model.frames.iter().enumerate() {
         let i = j + 1;
-        let link = &model.links[i];
-        let turn = axis_rotation(&joint.axis, angle);
-        let frame = &model.frames[j];
-        match frame.sparse {
-            // An unrotated placement: `placement · turn` is (turn, t), and the world rotation
-            // the parent's times a sparse one.
+        let (op, x) = (&data.oxi[parent(model, i)], &data.limi[i]);
+        data.oxi[i] = match frame.sparse {
+            // The parent's rotation times a sparse one.
             Some(axis) => {
-                let t = link.placement.translation;
-                let op = &data.oxi[parent(model, i)];
-                let translation = if frame.at_origin { op.translation } else { op.rotation * t + op.translation };
-                data.limi[i] = Se3::new(turn, t);
-                data.oxi[i] = Se3::new(axis.mul_right(&op.rotation, &turn), translation);
+                let t = if frame.at_origin { op.translation } else { op.rotation * x.translation + op.translation };
+                Se3::new(axis.mul_right(&op.rotation, &x.rotation), t)
             }
-            None => {
-                data.limi[i] = link.placement * Se3::new(turn, Vector3::zeros());
-                data.oxi[i] = data.oxi[parent(model, i)] * data.limi[i];
-            }
-        }
+            None => *op * *x,
+        };
     }
 }
 
-/// `limi[j + 1].act_inv_motion(m)`: a parent-frame motion in joint `j`'s child frame.
+/// Fills `data.limi` alone (the CRBA works in link frames and needs no world placement).
+pub(crate) fn update_placements_in_parents(model: &Model, data: &mut Data, q: &DVector<f64>) {
+    assert_eq!(q.len(), model.nq(), "q has length {}, model nq is {}", q.len(), model.nq());
+    data.limi[0] = if model.is_floating_base() { base_placement(q) } else { Se3::identity() };
+    let q_joints = &q.as_slice()[model.base_nq()..];
+    for (j, (joint, &angle)) in model.joints.iter().zip(q_joints).enumerate() {
+        let link = &model.links[j + 1];
+        let turn = axis_rotation(&joint.axis, angle);
+        // An unrotated placement: `placement · turn` is (turn, t).
+        data.limi[j + 1] = match model.frames[j].sparse {
+            Some(_) => Se3::new(turn, link.placement.translation),
+            None => link.placement * Se3::new(turn, Vector3::zeros()),
+        };
+    }
+}
+
+/// `limi[j + 1].act_inv_motion(m)` (`limi` = `data.limi`): a parent-frame motion in joint `j`'s child frame.
 #[inline]
-pub(crate) fn motion_to_child(model: &Model, data: &Data, j: usize, m: &Motion) -> Motion {
-    let (x, frame) = (&data.limi[j + 1], &model.frames[j]);
+pub(crate) fn motion_to_child(model: &Model, limi: &[Se3], j: usize, m: &Motion) -> Motion {
+    let (x, frame) = (&limi[j + 1], &model.frames[j]);
     match frame.sparse {
         Some(axis) => {
             let linear = if frame.at_origin { m.linear } else { m.linear - x.translation.cross(&m.angular) };
@@ -105,8 +109,8 @@ pub(crate) fn motion_to_child(model: &Model, data: &Data, j: usize, m: &Motion) 
 
 /// `limi[j + 1].act_force(f)`: a child-frame force of joint `j` in the parent frame.
 #[inline]
-pub(crate) fn force_to_parent(model: &Model, data: &Data, j: usize, f: &Force) -> Force {
-    let (x, frame) = (&data.limi[j + 1], &model.frames[j]);
+pub(crate) fn force_to_parent(model: &Model, limi: &[Se3], j: usize, f: &Force) -> Force {
+    let (x, frame) = (&limi[j + 1], &model.frames[j]);
     match frame.sparse {
         Some(axis) => {
             let linear = axis.mul_vector(&x.rotation, &f.linear);
@@ -114,6 +118,17 @@ pub(crate) fn force_to_parent(model: &Model, data: &Data, j: usize, f: &Force) -
             Force::new(linear, if frame.at_origin { angular } else { angular + x.translation.cross(&linear) })
         }
         None => x.act_force(f),
+    }
+}
+
+/// `limi[j + 1]` applied to an inertia about the child's origin: the same body about the
+/// parent's origin, in its axes.
+#[inline]
+pub(crate) fn inertia_to_parent(model: &Model, limi: &[Se3], j: usize, inertia: &OriginInertia) -> OriginInertia {
+    let (r, t) = (&limi[j + 1].rotation, &limi[j + 1].translation);
+    match model.frames[j].sparse {
+        Some(axis) => inertia.moved(t, |m| axis.mul_right_transpose(&axis.mul(r, m), r), |v| axis.mul_vector(r, v)),
+        None => inertia.moved(t, |m| r * m * r.transpose(), |v| r * v),
     }
 }
 
@@ -140,7 +155,7 @@ pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: Option<&DVect
     for j in 0..model.njoints() {
         let i = j + 1;
         let s_qd = joint_motion(model, j, v[model.base_nv() + j]);
-        let vi = motion_to_child(model, data, j, &data.v[parent(model, i)]) + s_qd;
+        let vi = motion_to_child(model, &data.limi, j, &data.v[parent(model, i)]) + s_qd;
         data.c[i] = vi.cross(&s_qd);
         data.v[i] = vi;
     }

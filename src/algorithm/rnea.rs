@@ -1,8 +1,8 @@
 use nalgebra::DVector;
 
 use super::kinematics::{
-    base_motion, check_external_forces, joint_motion, joint_projection, local_external_force, parent, root_gravity,
-    update_placements, update_velocities,
+    base_motion, check_external_forces, force_to_parent, joint_motion, joint_projection, local_external_force,
+    motion_to_child, parent, root_gravity, update_placements, update_velocities,
 };
 use crate::model::{Data, Model};
 use crate::spatial::{Force, Motion};
@@ -85,7 +85,7 @@ fn inverse_dynamics<'a>(
     for i in 0..model.nlinks() {
         if i > 0 {
             let j = i - 1;
-            data.a[i] = data.limi[i].act_inv_motion(&data.a[parent(model, i)])
+            data.a[i] = motion_to_child(model, &data.limi, j, &data.a[parent(model, i)])
                 + data.c[i]
                 + joint_motion(model, j, accel(base_nv + j));
         }
@@ -100,7 +100,7 @@ fn inverse_dynamics<'a>(
         let joint = &model.joints[j];
         let k = base_nv + j;
         data.tau[k] = joint_projection(model, j, &data.f[i]) + joint.armature * accel(k) + joint.damping * rate(k);
-        let to_parent = data.limi[i].act_force(&data.f[i]);
+        let to_parent = force_to_parent(model, &data.limi, j, &data.f[i]);
         data.f[parent(model, i)] += to_parent;
     }
     if model.is_floating_base() {

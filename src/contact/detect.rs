@@ -57,8 +57,7 @@ const CYLINDER_AABB_SLACK: f64 = 1e-6;
 fn cylinder_aabb(pose: &Isometry3<f64>, half_height: f64, radius: f64) -> Aabb {
     let axis = pose.rotation * Vector3::y();
     let c = pose.translation.vector;
-    let reach =
-        axis.map(|a| half_height * a.abs() + radius * (1.0 - a * a).max(0.0).sqrt() + CYLINDER_AABB_SLACK);
+    let reach = axis.map(|a| half_height * a.abs() + radius * (1.0 - a * a).max(0.0).sqrt() + CYLINDER_AABB_SLACK);
     Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::new(reach.x, reach.y, reach.z))
 }
 

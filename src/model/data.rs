@@ -38,10 +38,8 @@ pub struct Data {
     pub(crate) d: Vec<f64>,
     /// `τ − damping·q̇ − Sᵀ pᴬ` per joint (ABA).
     pub(crate) uu: Vec<f64>,
-    /// Composite rigid-body inertias, world axes about the base origin (CRBA).
+    /// Composite rigid-body inertias about each link's origin, link frame (CRBA).
     pub(crate) ic: Vec<OriginInertia>,
-    /// Joint motion subspaces `S`, world axes about the base origin (CRBA).
-    pub(crate) js: Vec<Motion>,
 }
 
 impl Data {
@@ -66,7 +64,6 @@ impl Data {
             d: vec![0.0; nj],
             uu: vec![0.0; nj],
             ic: vec![OriginInertia::default(); nl],
-            js: vec![Motion::zero(); nj],
         }
     }
 }

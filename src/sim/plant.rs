@@ -4,12 +4,11 @@ use nalgebra::{DVector, Isometry3, Vector3};
 use parry3d_f64::shape::SharedShape;
 
 use super::error::SimError;
+use super::limits::JointStops;
 use crate::algorithm::{
-    aba_after_kinematics, forward_kinematics, forward_kinematics_velocity, integrate, point_velocity,
-    update_velocities,
+    aba_after_kinematics, forward_kinematics, forward_kinematics_velocity, integrate, point_velocity, update_velocities,
 };
 use crate::contact::{ContactBody, ContactGeometry, ContactParams, ContactPoint, ContactState};
-use super::limits::JointStops;
 use crate::model::{Data, Model, Shape};
 use crate::servo::Servo;
 use crate::spatial::Force;

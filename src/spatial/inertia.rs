@@ -134,6 +134,40 @@ impl OriginInertia {
         OriginInertia { mass: inertia.mass, first_moment: c * inertia.mass, rotational }
     }
 
+    /// `inertia` about its own frame's origin.
+    #[inline]
+    pub fn from_inertia(inertia: &Inertia) -> OriginInertia {
+        let c = inertia.com;
+        OriginInertia {
+            mass: inertia.mass,
+            first_moment: c * inertia.mass,
+            rotational: inertia.rotational + parallel_axis(inertia.mass, &c),
+        }
+    }
+
+    /// The same inertia in frame A about A's origin, given this frame's placement `ᴬX_B` and
+    /// the products with its rotation (`rotate(M) = R M Rᵀ`, `rotate_vector(v) = R v`, which a
+    /// caller may compute sparsely): `h → R h + m t`, `I_o → R I_o Rᵀ + m(|t|² 1 − t tᵀ) +
+    /// 2(t·R h) 1 − t (R h)ᵀ − (R h) tᵀ` (the parallel-axis step of a body whose first moment is
+    /// not zero).
+    #[inline]
+    pub fn moved(
+        &self,
+        translation: &Vector3<f64>,
+        rotate: impl Fn(&Matrix3<f64>) -> Matrix3<f64>,
+        rotate_vector: impl Fn(&Vector3<f64>) -> Vector3<f64>,
+    ) -> OriginInertia {
+        let h = rotate_vector(&self.first_moment);
+        let rotational = rotate(&self.rotational);
+        let t = translation;
+        if *t == Vector3::zeros() {
+            return OriginInertia { mass: self.mass, first_moment: h, rotational };
+        }
+        let th = t * h.transpose();
+        let shift = parallel_axis(self.mass, t) + Matrix3::from_diagonal_element(2.0 * t.dot(&h)) - th - th.transpose();
+        OriginInertia { mass: self.mass, first_moment: h + t * self.mass, rotational: rotational + shift }
+    }
+
     /// Momentum `I v`: `h_lin = m v − h × ω`, `k = I_o ω + h × v`.
     #[inline]
     pub fn mul_motion(&self, v: &Motion) -> Force {
@@ -251,6 +285,11 @@ mod tests {
         sum += OriginInertia::from_placed(&b, &x);
         let compact = a.transformed(&x) + b.transformed(&x);
         assert!((sum.to_matrix() - compact.to_matrix()).norm() < 1e-14);
+        // Moving it from its own frame equals placing it.
+        let local = OriginInertia::from_inertia(&a);
+        let r = &x.rotation;
+        let moved = local.moved(&x.translation, |m| r * m * r.transpose(), |v| r * v);
+        assert!((moved.to_matrix() - oa.to_matrix()).norm() < 1e-14);
         let r = *Rotation3::from_euler_angles(-0.2, 0.7, 0.3).matrix();
         let back = OriginInertia::from_placed(&a, &Se3::new(r * x.rotation, r * x.translation));
         assert!((oa.rotated(&r).to_matrix() - back.to_matrix()).norm() < 1e-14);
