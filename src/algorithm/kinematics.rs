@@ -95,7 +95,7 @@ pub(crate) fn update_placements_in_parents(model: &Model, data: &mut Data, q: &D
 }
 
 /// `limi[j + 1].act_inv_motion(m)` (`limi` = `data.limi`): a parent-frame motion in joint `j`'s child frame.
-#[inline]
+#[inline(always)]
 pub(crate) fn motion_to_child(model: &Model, limi: &[Se3], j: usize, m: &Motion) -> Motion {
     let (x, frame) = (&limi[j + 1], &model.frames[j]);
     match frame.sparse {
@@ -108,7 +108,7 @@ pub(crate) fn motion_to_child(model: &Model, limi: &[Se3], j: usize, m: &Motion)
 }
 
 /// `limi[j + 1].act_force(f)`: a child-frame force of joint `j` in the parent frame.
-#[inline]
+#[inline(always)]
 pub(crate) fn force_to_parent(model: &Model, limi: &[Se3], j: usize, f: &Force) -> Force {
     let (x, frame) = (&limi[j + 1], &model.frames[j]);
     match frame.sparse {
@@ -127,7 +127,7 @@ pub(crate) fn force_to_parent(model: &Model, limi: &[Se3], j: usize, f: &Force) 
 pub(crate) fn inertia_to_parent(model: &Model, limi: &[Se3], j: usize, inertia: &OriginInertia) -> OriginInertia {
     let (r, t) = (&limi[j + 1].rotation, &limi[j + 1].translation);
     match model.frames[j].sparse {
-        Some(axis) => inertia.moved(t, |m| axis.mul_right_transpose(&axis.mul(r, m), r), |v| axis.mul_vector(r, v)),
+        Some(axis) => inertia.moved(t, |m| axis.congruence(r, m), |v| axis.mul_vector(r, v)),
         None => inertia.moved(t, |m| r * m * r.transpose(), |v| r * v),
     }
 }

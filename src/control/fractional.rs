@@ -225,22 +225,13 @@ impl GlOperator {
             return;
         }
         let entering = history.samples[history.head + DIRECT_WEIGHTS];
-        // The update and the sum Σ_l S_l in one pass, in a fixed order (deterministic).
-        let mut acc = [0.0; 4];
-        let (slow, fast) = history.modes.split_at_mut(self.windowed);
-        for (s, b) in slow.iter_mut().zip(&self.blocks[..self.windowed]) {
-            for k in 0..4 {
-                s[k] = b.rate[k] * s[k] + b.enter[k] * entering - b.leave[k] * leaving;
-                acc[k] += s[k];
-            }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: this CPU has AVX, checked just above.
+            history.tail = unsafe { update_modes_avx(&self.blocks, self.windowed, &mut history.modes, entering, leaving) };
+            return;
         }
-        for (s, b) in fast.iter_mut().zip(&self.blocks[self.windowed..]) {
-            for k in 0..4 {
-                s[k] = b.rate[k] * s[k] + b.enter[k] * entering;
-                acc[k] += s[k];
-            }
-        }
-        history.tail = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+        history.tail = update_modes(&self.blocks, self.windowed, &mut history.modes, entering, leaving);
     }
 
     /// Unscaled GL sum Σ_j w_j·x_{n−j}; multiply by h^(−α) to get D^α x (lets callers compute the
@@ -281,9 +272,70 @@ pub fn short_memory_bound(order: f64, memory: usize, h: f64, bound: f64) -> f64 
     }
 }
 
+/// The exponentials' update S ← r·S + c·r^J·x_{n−J} − c·r^N·x_{n−N} (the fast ones without
+/// the last term) and their sum Σ_l S_l, in one pass in a fixed order (deterministic).
+#[inline(always)]
+fn update_modes(blocks: &[Block], windowed: usize, modes: &mut [[f64; 4]], entering: f64, leaving: f64) -> f64 {
+    let mut acc = [0.0; 4];
+    let (slow, fast) = modes.split_at_mut(windowed);
+    for (s, b) in slow.iter_mut().zip(&blocks[..windowed]) {
+        for k in 0..4 {
+            s[k] = b.rate[k] * s[k] + b.enter[k] * entering - b.leave[k] * leaving;
+            acc[k] += s[k];
+        }
+    }
+    for (s, b) in fast.iter_mut().zip(&blocks[windowed..]) {
+        for k in 0..4 {
+            s[k] = b.rate[k] * s[k] + b.enter[k] * entering;
+            acc[k] += s[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+/// [`update_modes`] compiled for AVX: a block of four lanes is one instruction instead of two
+/// (SSE2, the build's baseline). The same operations on the same lanes in the same order, and
+/// no fused multiply-add (Rust never contracts), so the result is bit-identical to the SSE2
+/// one: a run does not depend on the CPU it ran on.
+///
+/// # Safety
+/// The CPU must support AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn update_modes_avx(
+    blocks: &[Block],
+    windowed: usize,
+    modes: &mut [[f64; 4]],
+    entering: f64,
+    leaving: f64,
+) -> f64 {
+    update_modes(blocks, windowed, modes, entering, leaving)
+}
+
+/// [`dot`] compiled for AVX (bit-identical, as [`update_modes_avx`]).
+///
+/// # Safety
+/// The CPU must support AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn dot_avx(a: &[f64], b: &[f64]) -> f64 {
+    dot_lanes(a, b)
+}
+
+/// `a · b`, through [`dot_avx`] where the CPU has AVX.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: this CPU has AVX, checked just above.
+        return unsafe { dot_avx(a, b) };
+    }
+    dot_lanes(a, b)
+}
+
 /// Dot product with four independent accumulators so that the compiler can vectorise it; the
 /// summation order is fixed, so results are deterministic.
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+#[inline(always)]
+fn dot_lanes(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0; 4];
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
     let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();

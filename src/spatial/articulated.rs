@@ -70,8 +70,7 @@ impl ArticulatedInertia {
     #[inline]
     pub fn transformed_about(&self, x: &Se3, axis: CoordinateAxis, at_origin: bool) -> Self {
         let r = &x.rotation;
-        let rotate = |a: &Matrix3<f64>| axis.mul_right_transpose(&axis.mul(r, a), r);
-        let (ll, la, aa) = (rotate(&self.ll), rotate(&self.la), rotate(&self.aa));
+        let (ll, la, aa) = (axis.congruence(r, &self.ll), axis.congruence(r, &self.la), axis.congruence(r, &self.aa));
         if at_origin {
             return Self { ll, la, aa };
         }

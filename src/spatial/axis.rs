@@ -38,31 +38,37 @@ impl CoordinateAxis {
     }
 
     /// `r a`.
-    #[inline]
+    #[inline(always)]
     pub fn mul(&self, r: &Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
         dispatch!(self, mul_k(r, a))
     }
 
     /// `a r`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_right(&self, a: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix3<f64> {
         dispatch!(self, mul_right_k(a, r))
     }
 
     /// `a rᵀ`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_right_transpose(&self, a: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix3<f64> {
         dispatch!(self, mul_right_transpose_k(a, r))
     }
 
+    /// `(r a) rᵀ`.
+    #[inline(always)]
+    pub fn congruence(&self, r: &Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
+        self.mul_right_transpose(&self.mul(r, a), r)
+    }
+
     /// `r v`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_vector(&self, r: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
         dispatch!(self, mul_vector_k(r, v))
     }
 
     /// `rᵀ v`.
-    #[inline]
+    #[inline(always)]
     pub fn tr_mul_vector(&self, r: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
         dispatch!(self, tr_mul_vector_k(r, v))
     }
@@ -79,31 +85,37 @@ const fn others<const K: usize>() -> (usize, usize) {
 #[inline(always)]
 fn mul_k<const K: usize>(r: &Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
     let (i, j) = others::<K>();
-    Matrix3::from_fn(|row, c| match row {
-        _ if row == K => r[(K, K)] * a[(K, c)],
-        _ if row == i => r[(i, i)] * a[(i, c)] + r[(i, j)] * a[(j, c)],
-        _ => r[(j, i)] * a[(i, c)] + r[(j, j)] * a[(j, c)],
-    })
+    let mut out = Matrix3::zeros();
+    for c in 0..3 {
+        out[(K, c)] = r[(K, K)] * a[(K, c)];
+        out[(i, c)] = r[(i, i)] * a[(i, c)] + r[(i, j)] * a[(j, c)];
+        out[(j, c)] = r[(j, i)] * a[(i, c)] + r[(j, j)] * a[(j, c)];
+    }
+    out
 }
 
 #[inline(always)]
 fn mul_right_k<const K: usize>(a: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix3<f64> {
     let (i, j) = others::<K>();
-    Matrix3::from_fn(|c, col| match col {
-        _ if col == K => a[(c, K)] * r[(K, K)],
-        _ if col == i => a[(c, i)] * r[(i, i)] + a[(c, j)] * r[(j, i)],
-        _ => a[(c, i)] * r[(i, j)] + a[(c, j)] * r[(j, j)],
-    })
+    let mut out = Matrix3::zeros();
+    for c in 0..3 {
+        out[(c, K)] = a[(c, K)] * r[(K, K)];
+        out[(c, i)] = a[(c, i)] * r[(i, i)] + a[(c, j)] * r[(j, i)];
+        out[(c, j)] = a[(c, i)] * r[(i, j)] + a[(c, j)] * r[(j, j)];
+    }
+    out
 }
 
 #[inline(always)]
 fn mul_right_transpose_k<const K: usize>(a: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix3<f64> {
     let (i, j) = others::<K>();
-    Matrix3::from_fn(|c, col| match col {
-        _ if col == K => a[(c, K)] * r[(K, K)],
-        _ if col == i => a[(c, i)] * r[(i, i)] + a[(c, j)] * r[(i, j)],
-        _ => a[(c, i)] * r[(j, i)] + a[(c, j)] * r[(j, j)],
-    })
+    let mut out = Matrix3::zeros();
+    for c in 0..3 {
+        out[(c, K)] = a[(c, K)] * r[(K, K)];
+        out[(c, i)] = a[(c, i)] * r[(i, i)] + a[(c, j)] * r[(i, j)];
+        out[(c, j)] = a[(c, i)] * r[(j, i)] + a[(c, j)] * r[(j, j)];
+    }
+    out
 }
 
 #[inline(always)]
