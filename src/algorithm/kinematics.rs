@@ -192,8 +192,9 @@ pub(crate) fn parent(model: &Model, link: usize) -> usize {
 #[inline]
 pub(crate) fn local_external_force(data: &Data, f_ext: &[Force], link: usize) -> Force {
     match f_ext.get(link) {
-        Some(f) => data.oxi[link].act_inv_force(f),
-        None => Force::zero(),
+        // Most links carry none (the simulator passes one entry per link, the feet's non-zero).
+        Some(f) if *f != Force::zero() => data.oxi[link].act_inv_force(f),
+        _ => Force::zero(),
     }
 }
 

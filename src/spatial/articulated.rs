@@ -1,4 +1,4 @@
-use nalgebra::{Matrix3, Matrix6};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::ops::AddAssign;
 
 use super::{skew, CoordinateAxis, Force, Inertia, Motion, Se3};
@@ -74,10 +74,17 @@ impl ArticulatedInertia {
         if at_origin {
             return Self { ll, la, aa };
         }
-        let s = skew(&x.translation);
-        let sb = s * la;
-        let sa = s * ll;
-        Self { la: la + sa.transpose(), aa: aa + sb + sb.transpose() - sa * s, ll }
+        // `[t]× M` column by column and `M [t]×` row by row as cross products: the dense
+        // products without their zero diagonal terms.
+        let t = &x.translation;
+        let cross_left = |m: &Matrix3<f64>| {
+            let column = |c: usize| t.cross(&Vector3::new(m[(0, c)], m[(1, c)], m[(2, c)]));
+            Matrix3::from_columns(&[column(0), column(1), column(2)])
+        };
+        let (sb, sa) = (cross_left(&la), cross_left(&ll));
+        let row = |r: usize| Vector3::new(sa[(r, 0)], sa[(r, 1)], sa[(r, 2)]).cross(t).transpose();
+        let sas = Matrix3::from_rows(&[row(0), row(1), row(2)]);
+        Self { la: la + sa.transpose(), aa: aa + sb + sb.transpose() - sas, ll }
     }
 
     /// The dense symmetric 6×6 matrix.
