@@ -40,7 +40,9 @@ impl CoordinateAxis {
     /// `r a`.
     #[inline(always)]
     pub fn mul(&self, r: &Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
-        dispatch!(self, mul_k(r, a))
+        // `(aᵀ rᵀ)ᵀ`: the transposes only move entries, and each entry multiplies the same
+        // pairs in the same order.
+        self.mul_right(&a.transpose(), &r.transpose()).transpose()
     }
 
     /// `a r`.
@@ -52,7 +54,8 @@ impl CoordinateAxis {
     /// `a rᵀ`.
     #[inline(always)]
     pub fn mul_right_transpose(&self, a: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix3<f64> {
-        dispatch!(self, mul_right_transpose_k(a, r))
+        // The transpose only moves entries: the same products as `a r` in the same order.
+        self.mul_right(a, &r.transpose())
     }
 
     /// `(r a) rᵀ`.
@@ -70,7 +73,7 @@ impl CoordinateAxis {
     /// `rᵀ v`.
     #[inline(always)]
     pub fn tr_mul_vector(&self, r: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-        dispatch!(self, tr_mul_vector_k(r, v))
+        self.mul_vector(&r.transpose(), v)
     }
 }
 
@@ -80,18 +83,6 @@ impl CoordinateAxis {
 #[inline(always)]
 const fn others<const K: usize>() -> (usize, usize) {
     ((K + 1) % 3, (K + 2) % 3)
-}
-
-#[inline(always)]
-fn mul_k<const K: usize>(r: &Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
-    let (i, j) = others::<K>();
-    let mut out = Matrix3::zeros();
-    for c in 0..3 {
-        out[(K, c)] = r[(K, K)] * a[(K, c)];
-        out[(i, c)] = r[(i, i)] * a[(i, c)] + r[(i, j)] * a[(j, c)];
-        out[(j, c)] = r[(j, i)] * a[(i, c)] + r[(j, j)] * a[(j, c)];
-    }
-    out
 }
 
 #[inline(always)]
@@ -107,34 +98,12 @@ fn mul_right_k<const K: usize>(a: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix3<f6
 }
 
 #[inline(always)]
-fn mul_right_transpose_k<const K: usize>(a: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix3<f64> {
-    let (i, j) = others::<K>();
-    let mut out = Matrix3::zeros();
-    for c in 0..3 {
-        out[(c, K)] = a[(c, K)] * r[(K, K)];
-        out[(c, i)] = a[(c, i)] * r[(i, i)] + a[(c, j)] * r[(i, j)];
-        out[(c, j)] = a[(c, i)] * r[(j, i)] + a[(c, j)] * r[(j, j)];
-    }
-    out
-}
-
-#[inline(always)]
 fn mul_vector_k<const K: usize>(r: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
     let (i, j) = others::<K>();
     let mut out = Vector3::zeros();
     out[K] = r[(K, K)] * v[K];
     out[i] = r[(i, i)] * v[i] + r[(i, j)] * v[j];
     out[j] = r[(j, i)] * v[i] + r[(j, j)] * v[j];
-    out
-}
-
-#[inline(always)]
-fn tr_mul_vector_k<const K: usize>(r: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-    let (i, j) = others::<K>();
-    let mut out = Vector3::zeros();
-    out[K] = r[(K, K)] * v[K];
-    out[i] = r[(i, i)] * v[i] + r[(j, i)] * v[j];
-    out[j] = r[(i, j)] * v[i] + r[(j, j)] * v[j];
     out
 }
 
