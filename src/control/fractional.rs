@@ -228,7 +228,8 @@ impl GlOperator {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: this CPU has AVX, checked just above.
-            history.tail = unsafe { update_modes_avx(&self.blocks, self.windowed, &mut history.modes, entering, leaving) };
+            history.tail =
+                unsafe { update_modes_avx(&self.blocks, self.windowed, &mut history.modes, entering, leaving) };
             return;
         }
         history.tail = update_modes(&self.blocks, self.windowed, &mut history.modes, entering, leaving);

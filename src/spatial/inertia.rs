@@ -126,14 +126,6 @@ pub struct OriginInertia {
 }
 
 impl OriginInertia {
-    /// `inertia` expressed in frame A about A's origin, given the body frame's placement `ᴬX_B`.
-    #[inline]
-    pub fn from_placed(inertia: &Inertia, x: &Se3) -> OriginInertia {
-        let c = x.transform_point(&inertia.com);
-        let rotational = x.rotation * inertia.rotational * x.rotation.transpose() + parallel_axis(inertia.mass, &c);
-        OriginInertia { mass: inertia.mass, first_moment: c * inertia.mass, rotational }
-    }
-
     /// `inertia` about its own frame's origin.
     #[inline]
     pub fn from_inertia(inertia: &Inertia) -> OriginInertia {
@@ -175,17 +167,6 @@ impl OriginInertia {
             v.linear * self.mass - self.first_moment.cross(&v.angular),
             self.rotational * v.angular + self.first_moment.cross(&v.linear),
         )
-    }
-
-    /// The same inertia with its axes rotated by `R` (about the same origin): `h → R h`,
-    /// `I_o → R I_o Rᵀ`.
-    #[inline]
-    pub fn rotated(&self, rotation: &Matrix3<f64>) -> OriginInertia {
-        OriginInertia {
-            mass: self.mass,
-            first_moment: rotation * self.first_moment,
-            rotational: rotation * self.rotational * rotation.transpose(),
-        }
     }
 
     /// The dense 6×6 spatial inertia, `[linear; angular]` ordering.
@@ -274,24 +255,21 @@ mod tests {
 
     #[test]
     fn origin_form_matches_compact_form() {
-        // Same dense matrix, same momentum, and the sum of two equals the compact sum.
+        // Moved from its own frame into A: the compact form's dense matrix and momentum, and
+        // the sum of two equals the compact sum.
         let x = Se3::new(*Rotation3::from_euler_angles(0.5, 0.1, -0.9).matrix(), Vector3::new(0.3, 0.0, -0.4));
         let (a, b) = (sample(), Inertia::new(0.4, Vector3::new(-0.3, 0.1, 0.0), Matrix3::from_diagonal_element(0.01)));
-        let oa = OriginInertia::from_placed(&a, &x);
+        let r = &x.rotation;
+        let place =
+            |i: &Inertia| OriginInertia::from_inertia(i).moved(&x.translation, |m| r * m * r.transpose(), |v| r * v);
+        let oa = place(&a);
         assert!((oa.to_matrix() - a.transformed(&x).to_matrix()).norm() < 1e-14);
+        assert!((OriginInertia::from_inertia(&a).to_matrix() - a.to_matrix()).norm() < 1e-15);
         let v = Motion::new(Vector3::new(0.4, -1.0, 0.2), Vector3::new(1.0, 0.5, -2.0));
         assert!((oa.mul_motion(&v).to_vector() - oa.to_matrix() * v.to_vector()).norm() < 1e-14);
         let mut sum = oa;
-        sum += OriginInertia::from_placed(&b, &x);
+        sum += place(&b);
         let compact = a.transformed(&x) + b.transformed(&x);
         assert!((sum.to_matrix() - compact.to_matrix()).norm() < 1e-14);
-        // Moving it from its own frame equals placing it.
-        let local = OriginInertia::from_inertia(&a);
-        let r = &x.rotation;
-        let moved = local.moved(&x.translation, |m| r * m * r.transpose(), |v| r * v);
-        assert!((moved.to_matrix() - oa.to_matrix()).norm() < 1e-14);
-        let r = *Rotation3::from_euler_angles(-0.2, 0.7, 0.3).matrix();
-        let back = OriginInertia::from_placed(&a, &Se3::new(r * x.rotation, r * x.translation));
-        assert!((oa.rotated(&r).to_matrix() - back.to_matrix()).norm() < 1e-14);
     }
 }
