@@ -1,7 +1,7 @@
 use nalgebra::{DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::model::{Data, Model};
-use crate::spatial::{Force, Motion, Se3};
+use crate::spatial::{ArticulatedInertia, Force, Motion, OriginInertia, Se3};
 
 /// Computes the world placement of every link, `data.omi[link]`, for configuration `q`.
 ///
@@ -62,17 +62,82 @@ fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 
 /// Fills `data.limi` (placement in the parent) and `data.oxi` (in the world) for `q`.
 pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
+    update_placements_in_parents(model, data, q);
+    data.oxi[0] = data.limi[0];
+    for (j, frame) in model.frames.iter().enumerate() {
+        let i = j + 1;
+        let (op, x) = (&data.oxi[parent(model, i)], &data.limi[i]);
+        data.oxi[i] = match frame.sparse {
+            // The parent's rotation times a sparse one.
+            Some(axis) => {
+                let t = if frame.at_origin { op.translation } else { op.rotation * x.translation + op.translation };
+                Se3::new(axis.mul_right(&op.rotation, &x.rotation), t)
+            }
+            None => *op * *x,
+        };
+    }
+}
+
+/// Fills `data.limi` alone (the CRBA works in link frames and needs no world placement).
+pub(crate) fn update_placements_in_parents(model: &Model, data: &mut Data, q: &DVector<f64>) {
     assert_eq!(q.len(), model.nq(), "q has length {}, model nq is {}", q.len(), model.nq());
-    let root = if model.is_floating_base() { base_placement(q) } else { Se3::identity() };
-    data.limi[0] = root;
-    data.oxi[0] = root;
+    data.limi[0] = if model.is_floating_base() { base_placement(q) } else { Se3::identity() };
     let q_joints = &q.as_slice()[model.base_nq()..];
     for (j, (joint, &angle)) in model.joints.iter().zip(q_joints).enumerate() {
-        let i = j + 1;
-        let link = &model.links[i];
-        let turn = Se3::new(axis_rotation(&joint.axis, angle), Vector3::zeros());
-        data.limi[i] = link.placement * turn;
-        data.oxi[i] = data.oxi[parent(model, i)] * data.limi[i];
+        let link = &model.links[j + 1];
+        let turn = axis_rotation(&joint.axis, angle);
+        // An unrotated placement: `placement · turn` is (turn, t).
+        data.limi[j + 1] = match model.frames[j].sparse {
+            Some(_) => Se3::new(turn, link.placement.translation),
+            None => link.placement * Se3::new(turn, Vector3::zeros()),
+        };
+    }
+}
+
+/// `limi[j + 1].act_inv_motion(m)` (`limi` = `data.limi`): a parent-frame motion in joint `j`'s child frame.
+#[inline(always)]
+pub(crate) fn motion_to_child(model: &Model, limi: &[Se3], j: usize, m: &Motion) -> Motion {
+    let (x, frame) = (&limi[j + 1], &model.frames[j]);
+    match frame.sparse {
+        Some(axis) => {
+            let linear = if frame.at_origin { m.linear } else { m.linear - x.translation.cross(&m.angular) };
+            Motion::new(axis.tr_mul_vector(&x.rotation, &linear), axis.tr_mul_vector(&x.rotation, &m.angular))
+        }
+        None => x.act_inv_motion(m),
+    }
+}
+
+/// `limi[j + 1].act_force(f)`: a child-frame force of joint `j` in the parent frame.
+#[inline(always)]
+pub(crate) fn force_to_parent(model: &Model, limi: &[Se3], j: usize, f: &Force) -> Force {
+    let (x, frame) = (&limi[j + 1], &model.frames[j]);
+    match frame.sparse {
+        Some(axis) => {
+            let linear = axis.mul_vector(&x.rotation, &f.linear);
+            let angular = axis.mul_vector(&x.rotation, &f.angular);
+            Force::new(linear, if frame.at_origin { angular } else { angular + x.translation.cross(&linear) })
+        }
+        None => x.act_force(f),
+    }
+}
+
+/// `limi[j + 1]` applied to an inertia about the child's origin: the same body about the
+/// parent's origin, in its axes.
+#[inline]
+pub(crate) fn inertia_to_parent(model: &Model, limi: &[Se3], j: usize, inertia: &OriginInertia) -> OriginInertia {
+    let (r, t) = (&limi[j + 1].rotation, &limi[j + 1].translation);
+    match model.frames[j].sparse {
+        Some(axis) => inertia.moved(t, |m| axis.congruence(r, m), |v| axis.mul_vector(r, v)),
+        None => inertia.moved(t, |m| r * m * r.transpose(), |v| r * v),
+    }
+}
+
+/// `Iᴬ S` for joint `j`: with a coordinate axis k, the k-th columns (a column selection).
+#[inline]
+pub(crate) fn inertia_times_motion_subspace(model: &Model, j: usize, ia: &ArticulatedInertia) -> Force {
+    match model.frames[j].sparse {
+        Some(axis) => Force::new(ia.la.column(axis.index()).into(), ia.aa.column(axis.index()).into()),
+        None => ia.mul_motion(&joint_motion(model, j, 1.0)),
     }
 }
 
@@ -90,7 +155,7 @@ pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: Option<&DVect
     for j in 0..model.njoints() {
         let i = j + 1;
         let s_qd = joint_motion(model, j, v[model.base_nv() + j]);
-        let vi = data.limi[i].act_inv_motion(&data.v[parent(model, i)]) + s_qd;
+        let vi = motion_to_child(model, &data.limi, j, &data.v[parent(model, i)]) + s_qd;
         data.c[i] = vi.cross(&s_qd);
         data.v[i] = vi;
     }
@@ -111,7 +176,10 @@ pub(crate) fn joint_motion(model: &Model, j: usize, rate: f64) -> Motion {
 /// Projection `Sᵀ f` of a link-frame force on joint `j`'s axis.
 #[inline]
 pub(crate) fn joint_projection(model: &Model, j: usize, f: &Force) -> f64 {
-    model.joints[j].axis.dot(&f.angular)
+    match model.frames[j].sparse {
+        Some(axis) => f.angular[axis.index()],
+        None => model.joints[j].axis.dot(&f.angular),
+    }
 }
 
 /// Parent index of a non-root link (the loader guarantees every link but 0 has one).
@@ -124,8 +192,9 @@ pub(crate) fn parent(model: &Model, link: usize) -> usize {
 #[inline]
 pub(crate) fn local_external_force(data: &Data, f_ext: &[Force], link: usize) -> Force {
     match f_ext.get(link) {
-        Some(f) => data.oxi[link].act_inv_force(f),
-        None => Force::zero(),
+        // Most links carry none (the simulator passes one entry per link, the feet's non-zero).
+        Some(f) if *f != Force::zero() => data.oxi[link].act_inv_force(f),
+        _ => Force::zero(),
     }
 }
 

@@ -1,7 +1,7 @@
-use nalgebra::{Matrix3, Matrix6};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::ops::AddAssign;
 
-use super::{skew, Force, Inertia, Motion, Se3};
+use super::{skew, CoordinateAxis, Force, Inertia, Motion, Se3};
 
 /// A symmetric 6×6 articulated-body inertia stored as its three distinct 3×3 blocks
 /// `[[ll, la], [laᵀ, aa]]` (`[linear; angular]` ordering), as used by the articulated-body
@@ -64,6 +64,29 @@ impl ArticulatedInertia {
         }
     }
 
+    /// [`ArticulatedInertia::transformed`] for a placement that rotates about `axis` (its
+    /// rotation has that axis' zeros) and, when `at_origin`, does not translate: the same
+    /// result with the zero terms skipped.
+    #[inline]
+    pub fn transformed_about(&self, x: &Se3, axis: CoordinateAxis, at_origin: bool) -> Self {
+        let r = &x.rotation;
+        let (ll, la, aa) = (axis.congruence(r, &self.ll), axis.congruence(r, &self.la), axis.congruence(r, &self.aa));
+        if at_origin {
+            return Self { ll, la, aa };
+        }
+        // `[t]× M` column by column and `M [t]×` row by row as cross products: the dense
+        // products without their zero diagonal terms.
+        let t = &x.translation;
+        let cross_left = |m: &Matrix3<f64>| {
+            let column = |c: usize| t.cross(&Vector3::new(m[(0, c)], m[(1, c)], m[(2, c)]));
+            Matrix3::from_columns(&[column(0), column(1), column(2)])
+        };
+        let (sb, sa) = (cross_left(&la), cross_left(&ll));
+        let row = |r: usize| Vector3::new(sa[(r, 0)], sa[(r, 1)], sa[(r, 2)]).cross(t).transpose();
+        let sas = Matrix3::from_rows(&[row(0), row(1), row(2)]);
+        Self { la: la + sa.transpose(), aa: aa + sb + sb.transpose() - sas, ll }
+    }
+
     /// The dense symmetric 6×6 matrix.
     pub fn to_matrix(&self) -> Matrix6<f64> {
         let mut out = Matrix6::zeros();
@@ -112,6 +135,19 @@ mod tests {
         let xm_inv = xm.try_inverse().unwrap();
         let dense = xm_inv.transpose() * ia.to_matrix() * xm_inv;
         assert!((ia.transformed(&x).to_matrix() - dense).norm() < 1e-13);
+        // About a coordinate axis, the sparse form gives the same result (with and without a
+        // translation).
+        for (k, t) in [(1, x.translation), (2, nalgebra::Vector3::zeros())] {
+            let axis = CoordinateAxis::of(&nalgebra::Vector3::ith(k, 1.0)).unwrap();
+            let turn = Rotation3::from_axis_angle(&nalgebra::Vector3::ith_axis(k), 0.7);
+            let mut r = *turn.matrix();
+            for m in (0..3).filter(|&m| m != k) {
+                r[(k, m)] = 0.0;
+                r[(m, k)] = 0.0;
+            }
+            let x = Se3::new(r, t);
+            assert_eq!(ia.transformed_about(&x, axis, t == nalgebra::Vector3::zeros()), ia.transformed(&x));
+        }
         // And a rigid-body inertia transforms like its compact form.
         let rigid = ArticulatedInertia::from(&body).transformed(&x).to_matrix();
         assert!((rigid - body.transformed(&x).to_matrix()).norm() < 1e-14);
