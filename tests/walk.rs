@@ -4,10 +4,10 @@
 
 use std::path::Path;
 
-use gaitlab::app::inputs::{controller_params, effort_limits, load_model, load_terrain};
+use gaitlab::app::inputs::{controller_params, effort_limits, load_model, load_terrain, shipped_runs};
 use gaitlab::app::simulate::plan_for;
 use gaitlab::app::PlantChoice;
-use gaitlab::control::params::ControllerKind;
+use gaitlab::control::params::{ControllerKind, ParamFile};
 use gaitlab::model::Model;
 use gaitlab::sim::{Episode, EpisodeMetrics, PlantKind};
 use rayon::prelude::*;
@@ -26,10 +26,20 @@ const MAX_MISSES: [(ControllerKind, usize); 3] =
     [(ControllerKind::Pid, 5), (ControllerKind::Anffopid, 0), (ControllerKind::MciwoNn, 1)];
 
 fn walk(model: &Model, terrain: &str, kind: ControllerKind, seed: Option<u64>, plant: PlantChoice) -> EpisodeMetrics {
+    walk_with(model, terrain, kind, &controller_params(kind, None).unwrap(), seed, plant)
+}
+
+fn walk_with(
+    model: &Model,
+    terrain: &str,
+    kind: ControllerKind,
+    params: &[f64],
+    seed: Option<u64>,
+    plant: PlantChoice,
+) -> EpisodeMetrics {
     let terrain = load_terrain(Path::new(terrain)).unwrap();
     let plan = plan_for(&terrain).unwrap();
-    let params = controller_params(kind, None).unwrap();
-    let mut c = kind.build(&params, &effort_limits(model)).unwrap();
+    let mut c = kind.build(params, &effort_limits(model)).unwrap();
     let config = plant.config(None);
     Episode::new(model, &terrain, &plan, &config).unwrap().run(c.as_mut(), seed, &mut (), None).unwrap()
 }
@@ -88,15 +98,26 @@ fn stabilised_walks_meet_the_targets_on_held_out_seeds() {
     }
 }
 
+/// Every shipped training run (optimiser seeds 1–5 of both trained controllers) walks every
+/// terrain from the training start without missing a target.
 #[test]
-fn shipped_weights_walk_every_terrain_from_the_training_start() {
+fn every_shipped_training_run_walks_every_terrain_from_the_training_start() {
     let model = load_model(None).unwrap();
-    for kind in [ControllerKind::Anffopid, ControllerKind::MciwoNn] {
-        for terrain in TERRAINS {
-            let m = walk(&model, terrain, kind, None, PlantChoice::default());
-            assert!(misses(&m).is_empty(), "{} {terrain}: {}", kind.name(), misses(&m).join(", "));
-        }
-    }
+    let runs: Vec<(ControllerKind, &str, &str, &str)> = [ControllerKind::Anffopid, ControllerKind::MciwoNn]
+        .into_iter()
+        .flat_map(|kind| shipped_runs(kind).into_iter().flat_map(move |(path, text)| TERRAINS.map(|t| (kind, path, text, t))))
+        .collect();
+    assert_eq!(runs.len(), 2 * 5 * 3);
+    let failures: Vec<String> = runs
+        .par_iter()
+        .filter_map(|&(kind, path, text, terrain)| {
+            let params = ParamFile::parse(Path::new(path), text).unwrap().values;
+            let m = walk_with(&model, terrain, kind, &params, None, PlantChoice::default());
+            let missed = misses(&m);
+            (!missed.is_empty()).then(|| format!("{path} {terrain}: {}", missed.join(", ")))
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// The paper's idealised plant without the stabiliser still carries the PID preset over every
