@@ -104,11 +104,6 @@ impl EpisodeRecorder {
         send_static(&out, &format!("{root}/zmp/measured"), &point_style(0.010, [220, 20, 60, 255]))?;
         send_static(&out, &format!("{root}/zmp/planned"), &point_style(0.008, lighter(color)))?;
         send_static(&out, &format!("{root}/feet/markers"), &point_style(0.008, color))?;
-        send_static(
-            &out,
-            &format!("{root}/push"),
-            &Arrows3D::update_fields().with_colors([[255, 140, 0, 255]]).with_radii([0.006]),
-        )?;
         send_static(&out, &paths::top_feet(root), &Points2D::update_fields().with_radii([0.006]).with_colors([color]))?;
         send_static(
             &out,
@@ -238,7 +233,14 @@ impl EpisodeRecorder {
         self.out.post(Box::new(move |e| {
             let (origins, vectors): (Vec<_>, Vec<_>) = arrow.into_iter().unzip();
             let n = origins.len();
-            let columns = Arrows3D::update_fields().with_origins(origins).with_vectors(vectors).columns([n]);
+            // Styled per row rather than once statically, so that an episode without a push has
+            // no push entity at all.
+            let columns = Arrows3D::update_fields()
+                .with_origins(origins)
+                .with_vectors(vectors)
+                .with_colors(vec![[255, 140, 0, 255]; n])
+                .with_radii(vec![0.006; n])
+                .columns([n]);
             let time = [TimeColumn::new_duration_secs(SIM_TIME, [t])];
             e.send_columns(&format!("{root}/push"), time, columns.map_err(RecordError::rerun)?)
         }))
