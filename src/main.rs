@@ -129,6 +129,62 @@ impl SlurmArgs {
     }
 }
 
+/// What `gaitlab evaluate` evaluates (everything but where the outputs go).
+#[derive(Args, Clone)]
+struct EvaluateArgs {
+    /// Size: quick (≤ 1 min), default (30 nominal, 100 push, 10 other episodes per cell) or paper.
+    #[arg(long, default_value = "default")]
+    preset: String,
+    /// Controller (repeat; default: pid, anffopid, mciwo-nn).
+    #[arg(long)]
+    controller: Vec<String>,
+    /// Terrain (repeat; default: the three paper terrains).
+    #[arg(long)]
+    terrain: Vec<PathBuf>,
+    /// Scenario: a shipped name or a TOML file (repeat; default: every shipped scenario).
+    #[arg(long)]
+    scenario: Vec<String>,
+    /// Episodes per cell (overrides the preset).
+    #[arg(long)]
+    episodes: Option<u64>,
+    /// Seed of episode 0 (episode k uses seed + k); must not overlap the training seeds.
+    #[arg(long, default_value_t = app::evaluate::DEFAULT_SEED)]
+    seed: u64,
+    /// Weights of a controller, `CONTROLLER=FILE` (repeat; default: the shipped weights).
+    #[arg(long, value_parser = parse_weights)]
+    weights: Vec<(String, PathBuf)>,
+    /// Shipped training runs per trained controller, 1-5 (default: quick 1, else 5).
+    #[arg(long)]
+    training_runs: Option<usize>,
+    #[command(flatten)]
+    plant: PlantArgs,
+}
+
+impl EvaluateArgs {
+    /// The options, writing into `out`.
+    fn options(
+        self,
+        out: PathBuf,
+        sink: Option<app::Sink>,
+        batch: app::BatchOptions,
+    ) -> anyhow::Result<app::EvaluateOptions> {
+        Ok(app::EvaluateOptions {
+            preset: self.preset.parse()?,
+            controllers: self.controller,
+            terrains: self.terrain,
+            scenarios: self.scenario,
+            episodes: self.episodes,
+            seed: self.seed,
+            weights: self.weights,
+            training_runs: self.training_runs,
+            out,
+            sink,
+            plant: self.plant.choice()?,
+            batch,
+        })
+    }
+}
+
 /// The commands `gaitlab slurm` can put on a cluster.
 #[derive(Subcommand)]
 enum SlurmCommand {
@@ -157,10 +213,12 @@ enum SlurmCommand {
         #[command(flatten)]
         slurm: SlurmArgs,
     },
-    /// Not available: `gaitlab evaluate` does not run as batch units yet.
+    /// `gaitlab evaluate` as a job array.
     Evaluate {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
-        args: Vec<String>,
+        #[command(flatten)]
+        evaluate: EvaluateArgs,
+        #[command(flatten)]
+        slurm: SlurmArgs,
     },
 }
 
@@ -325,30 +383,8 @@ enum Command {
     /// Held-out evaluation: every controller, terrain and scenario on seeds the training never
     /// saw; statistics, report, figures and the worst episodes' recordings.
     Evaluate {
-        /// Size: quick (≤ 1 min), default (30 nominal, 100 push, 10 other episodes per cell) or paper.
-        #[arg(long, default_value = "default")]
-        preset: String,
-        /// Controller (repeat; default: pid, anffopid, mciwo-nn).
-        #[arg(long)]
-        controller: Vec<String>,
-        /// Terrain (repeat; default: the three paper terrains).
-        #[arg(long)]
-        terrain: Vec<PathBuf>,
-        /// Scenario: a shipped name or a TOML file (repeat; default: every shipped scenario).
-        #[arg(long)]
-        scenario: Vec<String>,
-        /// Episodes per cell (overrides the preset).
-        #[arg(long)]
-        episodes: Option<u64>,
-        /// Seed of episode 0 (episode k uses seed + k); must not overlap the training seeds.
-        #[arg(long, default_value_t = app::evaluate::DEFAULT_SEED)]
-        seed: u64,
-        /// Weights of a controller, `CONTROLLER=FILE` (repeat; default: the shipped weights).
-        #[arg(long, value_parser = parse_weights)]
-        weights: Vec<(String, PathBuf)>,
-        /// Shipped training runs per trained controller, 1-5 (default: quick 1, else 5).
-        #[arg(long)]
-        training_runs: Option<usize>,
+        #[command(flatten)]
+        evaluate: EvaluateArgs,
         /// Output folder.
         #[arg(long, default_value = "recordings/evaluate")]
         out: PathBuf,
@@ -356,7 +392,7 @@ enum Command {
         #[command(flatten)]
         live: LiveArgs,
         #[command(flatten)]
-        plant: PlantArgs,
+        batch: BatchArgs,
     },
     /// Benchmarks: dynamics, controllers, simulation speed.
     Bench {
@@ -401,22 +437,31 @@ fn main() -> ExitCode {
     let result = match cli.command {
         None => app::default_run(),
         Some(Command::Model { urdf, json }) => app::model(urdf.as_deref(), json),
-        Some(Command::Simulate { terrain, controller, weights, duration, seed, metrics, plant, servos, latency, record }) => {
-            plant.choice().and_then(|plant| {
-                app::simulate(&app::SimulateOptions {
-                    terrain,
-                    controller,
-                    weights,
-                    duration,
-                    seed,
-                    metrics,
-                    sink: record.sink(),
-                    plant,
-                    servos,
-                    latency,
-                })
+        Some(Command::Simulate {
+            terrain,
+            controller,
+            weights,
+            duration,
+            seed,
+            metrics,
+            plant,
+            servos,
+            latency,
+            record,
+        }) => plant.choice().and_then(|plant| {
+            app::simulate(&app::SimulateOptions {
+                terrain,
+                controller,
+                weights,
+                duration,
+                seed,
+                metrics,
+                sink: record.sink(),
+                plant,
+                servos,
+                latency,
             })
-        }
+        }),
         Some(Command::Train { controller, optimizer, terrain, population, iterations, seed, duration, out, plant }) => {
             plant.choice().and_then(|plant| {
                 app::train(&app::TrainOptions {
@@ -490,42 +535,18 @@ fn main() -> ExitCode {
                 let job = app::SlurmJob::Reproduce { preset, seed };
                 app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
             }),
-            SlurmCommand::Evaluate { .. } => Err(anyhow::anyhow!(
-                "`gaitlab evaluate` does not run as batch units yet (no --shard), so it cannot be put on Slurm; \
-                 `gaitlab slurm` takes optimizers or reproduce"
-            )),
-        },
-        Some(Command::Evaluate {
-            preset,
-            controller,
-            terrain,
-            scenario,
-            episodes,
-            seed,
-            weights,
-            training_runs,
-            out,
-            live,
-            plant,
-        }) => {
-            let sink = live.sink(None);
-            plant.choice().and_then(|plant| preset.parse().map(|preset| (plant, preset))).and_then(|(plant, preset)| {
-                app::evaluate(&app::EvaluateOptions {
-                    preset,
-                    controllers: controller,
-                    terrains: terrain,
-                    scenarios: scenario,
-                    episodes,
-                    seed,
-                    weights,
-                    training_runs,
-                    out,
-                    sink,
-                    plant,
+            SlurmCommand::Evaluate { evaluate, slurm } => {
+                let out = slurm.out.clone().unwrap_or_else(|| "recordings/evaluate".into());
+                evaluate.options(out, None, app::BatchOptions::default()).and_then(|o| {
+                    let job = app::SlurmJob::Evaluate(Box::new(o));
+                    app::slurm(&slurm.options(job, "recordings/evaluate")).map(drop)
                 })
-                .map(drop)
-            })
-        }
+            }
+        },
+        Some(Command::Evaluate { evaluate, out, live, batch }) => batch
+            .options()
+            .and_then(|batch| evaluate.options(out, live.sink(None), batch))
+            .and_then(|o| app::evaluate(&o).map(drop)),
         Some(Command::Bench { json }) => app::bench(json),
     };
     match result {

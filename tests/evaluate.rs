@@ -48,7 +48,8 @@ fn fails_with(args: &[&str], needles: &[&str]) {
 fn quick_evaluation_writes_its_files_and_matches_its_snapshot() {
     let out = temp("quick");
     let o = EvaluateOptions { preset: Preset::Quick, out: out.clone(), ..Default::default() };
-    let (cells, claims) = evaluate(&o).unwrap();
+    let r = evaluate(&o).unwrap().expect("a run without --shard writes the outputs");
+    let (cells, claims) = (r.cells, r.claims);
     let json: Value = serde_json::from_str(&std::fs::read_to_string(out.join("evaluation.json")).unwrap()).unwrap();
     let rows = json["episodes"].as_array().unwrap().len();
     // 3 controllers × (3 paper terrains × (4 nominal + 8 push + 4 × 2) + 8 unseen × 2).
@@ -99,7 +100,11 @@ fn evaluation_rows_do_not_depend_on_the_thread_count() {
         config: EpisodeConfig { duration: Some(4.0), ..Default::default() },
     };
     let with = |threads| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| run(&model, &spec, None, &|| {}))
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| run(&model, &spec, None, &|| {}))
     };
     let one = with(1).unwrap();
     let two = with(2).unwrap();
@@ -126,8 +131,11 @@ fn bad_evaluate_input_gets_one_line() {
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "name = \"x\"\ndescription = \"d\"\n[friction]\nmu = [0.3, 9.0]\n").unwrap();
     fails_with(&["evaluate", "--scenario", bad.to_str().unwrap(), "--out", out], &["friction.mu", "bad.toml"]);
-    std::fs::write(&bad, "name = \"x\"\ndescription = \"d\"\n[payload]\nmass_fraction = [0.0, inf]\ncom_offset_m = [0, 0]\n")
-        .unwrap();
+    std::fs::write(
+        &bad,
+        "name = \"x\"\ndescription = \"d\"\n[payload]\nmass_fraction = [0.0, inf]\ncom_offset_m = [0, 0]\n",
+    )
+    .unwrap();
     fails_with(&["evaluate", "--scenario", bad.to_str().unwrap(), "--out", out], &["payload.mass_fraction", "finite"]);
     // Weights of the wrong controller, and weights for a controller not evaluated.
     let anffopid = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/weights/anffopid.json");
@@ -145,14 +153,16 @@ fn bad_evaluate_input_gets_one_line() {
 fn evaluation_seeds_must_not_overlap_training_seeds() {
     let dir = temp("overlap");
     let shipped: Value =
-        serde_json::from_str(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/weights/mciwo-nn.json"))).unwrap();
+        serde_json::from_str(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/weights/mciwo-nn.json")))
+            .unwrap();
     let mut trained = shipped.clone();
     trained["provenance"]["training_seeds"] = serde_json::json!((1000..1010).collect::<Vec<u64>>());
     let file = dir.join("mciwo-nn.json");
     std::fs::write(&file, serde_json::to_string(&trained).unwrap()).unwrap();
     let weights = format!("mciwo-nn={}", file.display());
     let out = dir.join("out");
-    let base = ["evaluate", "--controller", "mciwo-nn", "--weights", &weights, "--scenario", "nominal", "--terrain", "flat"];
+    let base =
+        ["evaluate", "--controller", "mciwo-nn", "--weights", &weights, "--scenario", "nominal", "--terrain", "flat"];
     let out = out.to_str().unwrap();
     let with = |extra: &[&'static str]| -> Vec<&str> { [&base[..], extra, &["--out", out]].concat() };
     fails_with(&with(&["--seed", "1005", "--episodes", "2"]), &["overlap", "training seed 1005"]);
@@ -175,7 +185,8 @@ fn training_runs_are_evaluated_and_compared_run_by_run() {
         out: out.clone(),
         ..Default::default()
     };
-    let (cells, claims) = evaluate(&o).unwrap();
+    let r = evaluate(&o).unwrap().expect("a run without --shard writes the outputs");
+    let (cells, claims) = (r.cells, r.claims);
     let json: Value = serde_json::from_str(&std::fs::read_to_string(out.join("evaluation.json")).unwrap()).unwrap();
     let listed: Vec<(String, u64, Option<u64>)> = json["controllers"]
         .as_array()

@@ -1,33 +1,34 @@
 //! `gaitlab evaluate`: the held-out evaluation (controllers × terrains × scenarios) with its
 //! statistics, report, figures and the worst episode of each (controller, scenario) recorded.
+//!
+//! The episodes run as batch units (blocks of episodes of one cell, [`EvaluatePlan`]), so an
+//! evaluation shards (`--shard I/N`), resumes (`--resume`), runs on Slurm and merges; without
+//! `--shard` it is shard 0/1 and ends with [`assemble`], which `gaitlab merge` runs too.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use serde::Serialize;
 
-use super::inputs::{
-    controller_kind, load_model, load_terrain, shipped_runs, PlantChoice, MORE_TRAINING_RUNS, TERRAINS, WEIGHTS,
-};
-use super::interrupt::{interrupt_flag, Interrupted};
+use super::evaluate_units::{EpisodeBlock, EvaluatePlan};
+use super::inputs::PlantChoice;
+use super::interrupt::Interrupted;
 use super::optimizers::Preset;
 use super::output::{check_writable_dir, write_json};
-use super::progress::bar;
 use super::simulate::{episode, open_recording, plan_for};
-use crate::control::params::ParamFile;
+use super::units::{estimate, run_units, BatchOptions, Ran};
+use crate::batch::{Finished, Plan as _};
 use crate::eval::{
-    across_runs, compare, push_recovery, run, summarise, AcrossRuns, CellSummary, Claim, Contestant, EpisodeRow,
-    EvalError, EvalSpec, PushCurve, ScenarioRun, METRICS, SURVIVAL,
+    across_runs, compare, in_row_order, push_recovery, summarise, AcrossRuns, CellSummary, Claim, EpisodeRow, EvalSpec,
+    PushCurve, METRICS, SURVIVAL,
 };
 use crate::plot::boxplot::{box_plot, BoxGroup};
 use crate::plot::chart::{color, save, Panel, Series, Style};
 use crate::record::style::color_of;
 use crate::record::Sink;
-use crate::scenario::{Family, Scenario, SHIPPED};
+use crate::scenario::Scenario;
 use crate::sim::Episode;
-use crate::terrain::Terrain;
 use crate::train::cost_of;
 
 /// Options of `gaitlab evaluate`.
@@ -56,6 +57,8 @@ pub struct EvaluateOptions {
     pub sink: Option<Sink>,
     /// Plant and stabiliser of every episode.
     pub plant: PlantChoice,
+    /// `--shard` and `--resume`.
+    pub batch: BatchOptions,
 }
 
 /// First evaluation seed by default: far above the training episodes' seeds (0, the unperturbed
@@ -76,100 +79,40 @@ impl Default for EvaluateOptions {
             out: PathBuf::from("recordings/evaluate"),
             sink: None,
             plant: PlantChoice::default(),
+            batch: BatchOptions::default(),
         }
     }
 }
 
-/// Episodes per cell of `scenario` for `preset`: nominal episodes are cheapest and carry the
-/// paper's claims, so they get the most.
-/// A push curve needs several episodes at each (direction, impulse): the default preset gives
-/// each of the shipped scenario's 20 combinations 5 episodes per terrain.
-fn episodes_for(preset: Preset, scenario: &Scenario) -> u64 {
-    match (preset, &scenario.family) {
-        (Preset::Quick, Family::Nominal) => 4,
-        (Preset::Quick, Family::Push { .. }) => 8,
-        (Preset::Quick, _) => 2,
-        (Preset::Default, Family::Nominal) => 30,
-        (Preset::Default, Family::Push { .. }) => 100,
-        (Preset::Default, _) => 10,
-        (Preset::Paper, Family::Nominal) => 100,
-        (Preset::Paper, Family::Push { .. }) => 300,
-        (Preset::Paper, _) => 30,
-    }
-}
-
-/// Initial-pose seeds of the training episodes, from a weights file's provenance
-/// (`training_seeds`); none when it has no such key (J(θ) was then computed on the unperturbed
-/// pose, which no evaluation episode uses).
-fn training_seeds(file: &ParamFile) -> Vec<u64> {
-    match file.provenance.extra.get("training_seeds").and_then(|v| v.as_array()) {
-        Some(seeds) => seeds.iter().filter_map(|s| s.as_u64()).collect(),
-        None => Vec::new(),
-    }
-}
-
-/// Shipped training runs per trained controller.
-const SHIPPED_RUNS: usize = 1 + MORE_TRAINING_RUNS.len() / WEIGHTS.len();
-
-/// Training runs per trained controller for `preset`: the quick preset checks the shipped
-/// default only; the others follow every shipped training run.
-fn runs_for(preset: Preset) -> usize {
-    match preset {
-        Preset::Quick => 1,
-        Preset::Default | Preset::Paper => SHIPPED_RUNS,
-    }
-}
-
-/// The controllers to evaluate with their parameters (a trained controller once per training
-/// run: the `--weights` file, else the shipped runs), refusing seeds that overlap training.
-fn contestants(o: &EvaluateOptions, seeds: &std::ops::RangeInclusive<u64>) -> Result<Vec<Contestant>> {
-    let names: Vec<String> = if o.controllers.is_empty() {
-        vec!["pid".into(), "anffopid".into(), "mciwo-nn".into()]
-    } else {
-        o.controllers.clone()
-    };
-    for (name, _) in &o.weights {
-        if !names.iter().any(|n| n == name) {
-            bail!("--weights {name}=…: `{name}` is not one of the evaluated controllers ({})", names.join(", "));
+impl EvaluateOptions {
+    /// The command-line arguments that give these options (but `--out`, the viewer and
+    /// `--shard`/`--resume`): what a Slurm task runs.
+    pub fn args(&self) -> Vec<String> {
+        let mut a = vec!["evaluate".to_owned(), "--preset".into(), self.preset.name().into()];
+        let mut push = |flag: &str, v: String| a.extend([flag.to_owned(), v]);
+        for c in &self.controllers {
+            push("--controller", c.clone());
         }
-    }
-    let runs = o.training_runs.unwrap_or_else(|| runs_for(o.preset));
-    if !(1..=SHIPPED_RUNS).contains(&runs) {
-        bail!("--training-runs must be 1 to {SHIPPED_RUNS} (the shipped training runs), got {runs}");
-    }
-    let mut out = Vec::new();
-    for name in &names {
-        let kind = controller_kind(name)?;
-        let files: Vec<(ParamFile, String)> = match o.weights.iter().find(|(n, _)| n == name) {
-            Some((_, p)) => vec![(ParamFile::load_expecting(p, kind)?, p.display().to_string())],
-            None => shipped_runs(kind)
-                .into_iter()
-                .take(runs)
-                .map(|(path, text)| {
-                    let p = Path::new(path);
-                    Ok((ParamFile::parse(p, text)?.expecting(p, kind)?, path.to_string()))
-                })
-                .collect::<Result<_>>()?,
-        };
-        if files.is_empty() {
-            out.push(Contestant { kind, run: 0, params: kind.preset(), source: "preset".into(), training_seed: None });
+        for t in &self.terrains {
+            push("--terrain", t.display().to_string());
         }
-        for (run, (file, source)) in files.into_iter().enumerate() {
-            if let Some(seed) = training_seeds(&file).into_iter().find(|s| seeds.contains(s)) {
-                return Err(EvalError::SeedOverlap {
-                    controller: kind.name().into(),
-                    file: source,
-                    seed,
-                    first: *seeds.start(),
-                    last: *seeds.end(),
-                }
-                .into());
-            }
-            let training_seed = file.provenance.seed;
-            out.push(Contestant { kind, run, params: file.values, source, training_seed });
+        for s in &self.scenarios {
+            push("--scenario", s.clone());
         }
+        if let Some(n) = self.episodes {
+            push("--episodes", n.to_string());
+        }
+        push("--seed", self.seed.to_string());
+        for (c, f) in &self.weights {
+            push("--weights", format!("{c}={}", f.display()));
+        }
+        if let Some(r) = self.training_runs {
+            push("--training-runs", r.to_string());
+        }
+        push("--plant", self.plant.plant.name().into());
+        push("--balance", if self.plant.balance { "on" } else { "off" }.into());
+        a
     }
-    Ok(out)
 }
 
 /// A contestant as `evaluation.json` lists it.
@@ -199,66 +142,98 @@ struct Evaluation<'a> {
     episodes: &'a [EpisodeRow],
 }
 
-/// `gaitlab evaluate`: returns the cell summaries and the claims.
-pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
-    if o.episodes == Some(0) {
-        bail!("--episodes must be at least 1");
-    }
-    let model = load_model(None)?;
-    let base: Vec<PathBuf> = if o.terrains.is_empty() {
-        TERRAINS.iter().map(|(n, _)| PathBuf::from(n)).collect()
-    } else {
-        o.terrains.clone()
-    };
-    let scenario_names: Vec<String> =
-        if o.scenarios.is_empty() { SHIPPED.iter().map(|(n, _)| n.to_string()).collect() } else { o.scenarios.clone() };
-    let mut terrains: Vec<Terrain> = Vec::new();
-    let mut scenarios = Vec::new();
-    for name in &scenario_names {
-        let scenario = Scenario::load(name)?;
-        let paths: Vec<PathBuf> = match &scenario.family {
-            Family::Terrain { terrains } => terrains.iter().map(PathBuf::from).collect(),
-            _ => base.clone(),
-        };
-        let mut indices = Vec::new();
-        for p in &paths {
-            let t = load_terrain(p).with_context(|| format!("scenario `{}`", scenario.name))?;
-            let i = match terrains.iter().position(|x| x.name == t.name) {
-                Some(i) => i,
-                None => {
-                    terrains.push(t);
-                    terrains.len() - 1
-                }
-            };
-            indices.push(i);
-        }
-        let episodes = o.episodes.unwrap_or_else(|| episodes_for(o.preset, &scenario));
-        scenarios.push(ScenarioRun { scenario, episodes, terrains: indices });
-    }
-    let mut spec =
-        EvalSpec { contestants: Vec::new(), terrains, scenarios, first_seed: o.seed, config: o.plant.config(None) };
-    let seeds = spec.seeds()?;
-    spec.contestants = contestants(o, &seeds)?;
+/// An evaluation's statistics, as [`assemble`] wrote them.
+#[derive(Clone, Debug)]
+pub struct EvaluationResult {
+    /// Every episode, in the evaluation's row order.
+    pub rows: Vec<EpisodeRow>,
+    /// Per (controller, terrain, scenario) cell.
+    pub cells: Vec<CellSummary>,
+    /// Every paired claim, Holm-corrected.
+    pub claims: Vec<Claim>,
+    /// The claims grouped over training runs.
+    pub across_runs: Vec<AcrossRuns>,
+    /// Push-recovery curves.
+    pub curves: Vec<PushCurve>,
+    /// The cells that lack episodes (`controller / terrain / scenario: k of n episodes`).
+    pub incomplete: Vec<String>,
+}
+
+/// `gaitlab evaluate`: runs the units (one file per block of episodes in `OUT/units`) and writes
+/// the outputs; returns the statistics. With `--shard`, runs that shard's units only and returns
+/// `None`.
+///
+/// Ctrl-C stops it after the block in flight, which is lost: the finished blocks are kept as
+/// unit files and written as outputs whose JSON and report name the incomplete cells
+/// (`--resume` continues), and it fails with [`Interrupted`].
+pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
+    let plan = EvaluatePlan::new("evaluate", o)?;
     check_writable_dir(&o.out)?;
     if let Some(s) = &o.sink {
         s.check()?;
     }
-    for t in &spec.terrains {
-        plan_for(t)?;
+    let spec = plan.spec();
+    println!(
+        "== evaluate, preset {}: {} controller runs × {} episodes (seeds {}..) on {} cells, in {} units of ≤ {} episodes ==",
+        o.preset.name(),
+        spec.contestants.len(),
+        spec.total_episodes() / spec.contestants.len().max(1) as u64,
+        o.seed,
+        spec.scenarios.iter().map(|s| s.terrains.len()).sum::<usize>() * spec.contestants.len(),
+        plan.units().len(),
+        super::evaluate_units::BLOCK,
+    );
+    let seconds = estimate(plan.units(), plan.unit_seconds()?);
+    match run_units(&plan, &o.out, o.batch, "evaluate", &seconds)? {
+        Ran::Complete(finished) => assemble(&plan, finished, &o.out, o.sink.as_ref()).map(Some),
+        Ran::Interrupted(finished, e) => {
+            let r = assemble(&plan, finished, &o.out, o.sink.as_ref())?;
+            Err(Interrupted(format!(
+                "{} cells incomplete ({} has the finished blocks; evaluation.json says which): {}",
+                r.incomplete.len(),
+                o.out.display(),
+                e.0
+            ))
+            .into())
+        }
+        Ran::Shard => Ok(None),
     }
+}
 
-    let stop = interrupt_flag()?;
-    let progress = bar(spec.total_episodes(), "evaluate", "episodes");
-    let rows = run(&model, &spec, Some(&stop), &|| progress.inc(1))?;
-    progress.finish_and_clear();
-    let interrupted = stop.load(Ordering::Relaxed);
+/// Writes the evaluation's outputs into `out` from its finished units (canonical order; a
+/// complete run has them all): `evaluation.json`, `evaluation.csv`, `report.md`, the figures,
+/// and — when every unit is there — the worst episode of each (controller, scenario), re-run
+/// recorded into `sink` or `out/worst-<controller>-<scenario>.rrd`. What `evaluate` ends with,
+/// what `gaitlab merge` runs, and the evaluation half of `reproduce`.
+///
+/// The worst episodes are re-run rather than recorded by every unit: an episode is a function
+/// of its seed, so the re-run is the same episode (its metrics are checked against the row),
+/// and it costs one recorded episode per (controller, scenario) instead of one per unit.
+pub fn assemble(
+    plan: &EvaluatePlan,
+    finished: Vec<Finished<EpisodeBlock>>,
+    out: &Path,
+    sink: Option<&Sink>,
+) -> Result<EvaluationResult> {
+    let spec = plan.spec();
+    let units = plan.units();
+    let complete = finished.len() == units.len();
+    let mut blocks = Vec::with_capacity(finished.len());
+    let mut rows = Vec::with_capacity(finished.len());
+    for f in finished {
+        let k = units.iter().position(|u| *u == f.unit).with_context(|| format!("no evaluation unit `{}`", f.unit))?;
+        blocks.push(plan.blocks()[k]);
+        rows.push(f.outcome.rows);
+    }
+    let rows = in_row_order(spec, &blocks, rows);
+    let first_seed = spec.first_seed;
 
     // A cell pools a controller's training runs: episodes × runs make it complete.
     let expected = |controller: &str, scenario: &str| {
         let runs = spec.kinds().into_iter().find(|k| k.name() == controller).map_or(0, |k| spec.runs_of(k));
         spec.scenarios.iter().find(|s| s.scenario.name == scenario).map_or(0, |s| s.episodes * runs)
     };
-    let cells = summarise(&rows, expected, o.seed)?;
+    let cells = summarise(&rows, expected, first_seed)?;
     let claims = compare(&rows)?;
     let runs = across_runs(&claims);
     let curves = push_recovery(&rows)?;
@@ -277,11 +252,12 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
             }
         }
     }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create `{}`", out.display()))?;
     let evaluation = Evaluation {
-        preset: o.preset.name().to_owned(),
-        plant: o.plant.plant.name(),
-        balance: o.plant.balance,
-        first_seed: o.seed,
+        preset: plan.preset().name().to_owned(),
+        plant: spec.config.plant.kind.name(),
+        balance: spec.config.balance,
+        first_seed,
         controllers: spec
             .contestants
             .iter()
@@ -293,7 +269,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
             })
             .collect(),
         scenarios: spec.scenarios.iter().map(|s| (&s.scenario, s.episodes)).collect(),
-        interrupted,
+        interrupted: !complete,
         incomplete_cells: incomplete.clone(),
         cells: &cells,
         claims: &claims,
@@ -301,26 +277,18 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<(Vec<CellSummary>, Vec<Claim>)> {
         push_recovery: &curves,
         episodes: &rows,
     };
-    write_json(&o.out.join("evaluation.json"), &evaluation)?;
-    write_csv(&o.out.join("evaluation.csv"), &rows)?;
-    figures(&o.out, &spec, &rows, &curves)?;
-    let report = report(&spec, &cells, &claims, &runs, &curves, &incomplete, interrupted);
-    std::fs::write(o.out.join("report.md"), &report)
-        .with_context(|| format!("cannot write `{}`", o.out.join("report.md").display()))?;
-    if !interrupted {
-        record_worst(o, &model, &spec, &rows)?;
+    write_json(&out.join("evaluation.json"), &evaluation)?;
+    write_csv(&out.join("evaluation.csv"), &rows)?;
+    figures(out, spec, &rows, &curves)?;
+    let report = report(spec, &cells, &claims, &runs, &curves, &incomplete, !complete);
+    std::fs::write(out.join("report.md"), &report)
+        .with_context(|| format!("cannot write `{}`", out.join("report.md").display()))?;
+    if complete {
+        record_worst(plan, out, sink, &rows)?;
     }
     println!("{report}");
-    println!("evaluation written to {}", o.out.display());
-    if interrupted {
-        return Err(Interrupted(format!(
-            "{} cells incomplete; {} holds the episodes that ran (evaluation.json says which)",
-            incomplete.len(),
-            o.out.display()
-        ))
-        .into());
-    }
-    Ok((cells, claims))
+    println!("evaluation written to {}", out.display());
+    Ok(EvaluationResult { rows, cells, claims, across_runs: runs, curves, incomplete })
 }
 
 /// One CSV row per episode.
@@ -441,30 +409,30 @@ fn push_figure(path: &Path, curves: &[PushCurve]) -> Result<()> {
 }
 
 /// Re-runs, recorded, the worst episode (highest training cost J) of each (controller,
-/// scenario), over all its training runs: one `.rrd` each, laid out like `compare`'s.
-fn record_worst(o: &EvaluateOptions, model: &crate::model::Model, spec: &EvalSpec, rows: &[EpisodeRow]) -> Result<()> {
+/// scenario), over all its training runs: one `.rrd` each, laid out like `compare`'s. The
+/// re-run must give the row's metrics exactly, or the recording would show another episode.
+fn record_worst(plan: &EvaluatePlan, out: &Path, sink: Option<&Sink>, rows: &[EpisodeRow]) -> Result<()> {
+    let (spec, model) = (plan.spec(), plan.model());
     for kind in spec.kinds() {
         for s in spec.scenarios.iter().map(|run| &run.scenario) {
             let worst = rows
                 .iter()
                 .filter(|r| r.controller == kind.name() && r.scenario == s.name)
-                .map(|r| {
-                    let t = spec.terrains.iter().find(|t| t.name == r.terrain).expect("row of a spec terrain");
-                    (
-                        r,
-                        t,
-                        cost_of(
-                            &r.metrics,
-                            spec.config.duration.unwrap_or(f64::INFINITY).min(r.metrics.sim_time_s.max(1e-9)),
-                        ),
-                    )
+                .filter_map(|r| {
+                    let t = spec.terrains.iter().find(|t| t.name == r.terrain)?;
+                    let duration = spec.config.duration.unwrap_or(f64::INFINITY).min(r.metrics.sim_time_s.max(1e-9));
+                    Some((r, t, cost_of(&r.metrics, duration)))
                 })
                 .max_by(|a, b| a.2.total_cmp(&b.2));
             let Some((row, terrain, _)) = worst else { continue };
-            let c = spec.contestants.iter().find(|c| c.kind == kind && c.run == row.run).expect("row of a contestant");
-            let sink = match &o.sink {
+            let c = spec
+                .contestants
+                .iter()
+                .find(|c| c.kind == kind && c.run == row.run)
+                .with_context(|| format!("no contestant {} run {}", kind.name(), row.run + 1))?;
+            let sink = match sink {
                 Some(s) => s.clone(),
-                None => Sink::File(o.out.join(format!("worst-{}-{}.rrd", kind.name(), s.name))),
+                None => Sink::File(out.join(format!("worst-{}-{}.rrd", kind.name(), s.name))),
             };
             let plant_model = row.variation.plant_model(model);
             let plant_terrain = row.variation.plant_terrain(terrain);
@@ -481,8 +449,21 @@ fn record_worst(o: &EvaluateOptions, model: &crate::model::Model, spec: &EvalSpe
             );
             let mut rec = open_recording(&sink, &name, &plant_model, &plant_terrain, &[kind])?;
             let ep = Episode::new(&plant_model, &plant_terrain, &gait, &config)?;
-            episode(&ep, kind, &c.params, Some(row.seed), Some(&mut rec), false, None)?;
+            let m = episode(&ep, kind, &c.params, Some(row.seed), Some(&mut rec), false, None)?;
             rec.finish()?;
+            if m.interrupted {
+                return Err(Interrupted(format!(
+                    "the recording of the worst {} {} episode cut short",
+                    kind.name(),
+                    s.name
+                ))
+                .into());
+            }
+            if serde_json::to_value(&m)? != serde_json::to_value(&row.metrics)? {
+                anyhow::bail!(
+                    "the re-run of {name} does not reproduce its unit's metrics: the episodes are not deterministic"
+                );
+            }
         }
     }
     Ok(())
@@ -542,59 +523,108 @@ fn report(
             pct(m(2)),
         );
     }
-    let statement = |metric: &str| match metric {
+    r += &claims_section(spec, claims, runs);
+    r += &robustness_section(spec, cells, runs);
+    if !curves.is_empty() {
+        r.push_str("\n## Push recovery\n\nLargest impulse survived in ≥ 90 % of episodes at it and every smaller impulse (N·s; — = not even the smallest); `eval-push-recovery.png` has the curves.\n\n| controller | terrain | direction | largest survived (N·s) | survival per impulse |\n|---|---|---|---|---|\n");
+        for c in curves {
+            let points: Vec<String> =
+                c.points.iter().map(|p| format!("{}: {}/{}", p.impulse_ns, p.survived, p.episodes)).collect();
+            let largest = c.largest_survived_ns.map_or("—".to_string(), |v| format!("{v}"));
+            let _ = writeln!(
+                r,
+                "| {} | {} | {} | {largest} | {} |",
+                c.controller,
+                c.terrain,
+                c.direction.name(),
+                points.join(", ")
+            );
+        }
+    }
+    r.push_str("\nEvery pairwise claim (PID included, per training run) is in `evaluation.json` under `claims`, and grouped over training runs under `across_runs`.\n");
+    r
+}
+
+/// What ANFFOPID is claimed to do better in `metric` (a [`METRICS`] key or `falls`), with the
+/// paper's figures.
+pub fn statement(metric: &str) -> &'static str {
+    match metric {
         "rms_leg_error_rad" => "tracks better (Figs. 9, 11–15)",
         "mean_abs_leg_torque_nm" => "needs less torque (Fig. 10)",
         "zmp_inside_fraction" => "keeps the ZMP inside more (Fig. 16)",
         "mean_lateral_deviation_m" => "walks straighter (Figs. 12, 14, 15)",
         _ => "falls less",
-    };
-    let verdict = |c: &AcrossRuns| match (c.a_better, c.b_better) {
+    }
+}
+
+/// The verdict on a claim of ANFFOPID (`a`) over MCIWO-NN (`b`) across training runs: it holds
+/// only when it holds in every run.
+pub fn verdict(c: &AcrossRuns) -> String {
+    match (c.a_better, c.b_better) {
         (a, 0) if a == c.runs => "holds".to_string(),
         (0, b) if b == c.runs => "reversed: MCIWO-NN better".to_string(),
         (0, 0) => "not shown".to_string(),
         (a, 0) => format!("holds in {a} of {} runs", c.runs),
         (0, b) => format!("reversed in {b} of {} runs", c.runs),
         _ => "depends on the training run".to_string(),
-    };
-    let paper = |c: &&AcrossRuns| c.a == "anffopid" && c.b == "mciwo-nn";
+    }
+}
+
+/// Whether a grouped claim is one of the paper's (ANFFOPID against MCIWO-NN).
+pub fn is_paper_claim(c: &AcrossRuns) -> bool {
+    c.a == "anffopid" && c.b == "mciwo-nn"
+}
+
+/// The pairs per training run a grouped claim rests on (`30`, or `27–30` when runs differ).
+pub fn pairs_per_run(claims: &[Claim], x: &AcrossRuns) -> String {
+    let per_run: Vec<usize> = claims
+        .iter()
+        .filter(|c| {
+            c.a == x.a && c.b == x.b && c.terrain == x.terrain && c.scenario == x.scenario && c.metric == x.metric
+        })
+        .map(|c| c.pairs)
+        .collect();
+    match (per_run.iter().min(), per_run.iter().max()) {
+        (Some(lo), Some(hi)) if lo != hi => format!("{lo}–{hi}"),
+        (Some(n), _) => n.to_string(),
+        _ => String::new(),
+    }
+}
+
+/// The report's section on the paper's controller claims (nominal scenario), as a markdown
+/// heading and table.
+pub fn claims_section(spec: &EvalSpec, claims: &[Claim], runs: &[AcrossRuns]) -> String {
+    let mut r = String::new();
     let trained_runs = spec.kinds().into_iter().map(|k| spec.runs_of(k)).max().unwrap_or(1);
-    let pairs = |x: &AcrossRuns| {
-        let per_run: Vec<usize> = claims
-            .iter()
-            .filter(|c| {
-                c.a == x.a && c.b == x.b && c.terrain == x.terrain && c.scenario == x.scenario && c.metric == x.metric
-            })
-            .map(|c| c.pairs)
-            .collect();
-        match (per_run.iter().min(), per_run.iter().max()) {
-            (Some(lo), Some(hi)) if lo != hi => format!("{lo}–{hi}"),
-            (Some(n), _) => n.to_string(),
-            _ => String::new(),
-        }
-    };
     let _ = writeln!(
         r,
         "\n## The paper's controller claims (ANFFOPID vs MCIWO-NN), held-out nominal episodes\n\nEach claim is tested in each of {trained_runs} training run(s) (run k of ANFFOPID against run k of MCIWO-NN, the same optimiser seed), across that run's paired episodes; the verdict says in how many runs it held after Holm's correction. It holds across training runs only when it holds in every run.\n"
     );
     r.push_str("| claim | terrain | pairs per run | runs: ANFFOPID better / MCIWO-NN better / no difference | median effect (rank-biserial, + favours ANFFOPID) | verdict |\n|---|---|---|---|---|---|\n");
-    for c in runs.iter().filter(paper).filter(|c| c.scenario == "nominal") {
+    for c in runs.iter().filter(|c| is_paper_claim(c)).filter(|c| c.scenario == "nominal") {
         let none = c.runs - c.a_better - c.b_better;
         let _ = writeln!(
             r,
             "| ANFFOPID {} | {} | {} | {} / {} / {none} | {:+.2} | {} |",
             statement(&c.metric),
             c.terrain,
-            pairs(c),
+            pairs_per_run(claims, c),
             c.a_better,
             c.b_better,
             c.median_effect,
             verdict(c)
         );
     }
-    r.push_str("\n## Robustness: who holds up better, per scenario\n\nFalls over all terrains and training runs of the scenario (Wilson 95 % interval of the rate), and how many of the ANFFOPID-vs-MCIWO-NN claims (per terrain and metric) hold in every training run, are reversed in every run, or neither (mixed or no difference).\n\n| scenario | controller | falls / episodes | fall rate | ANFFOPID vs MCIWO-NN: holds / reversed / neither |\n|---|---|---|---|---|\n");
+    r
+}
+
+/// The report's robustness section: per scenario family, each controller's falls and how the
+/// paper's claims came out.
+pub fn robustness_section(spec: &EvalSpec, cells: &[CellSummary], runs: &[AcrossRuns]) -> String {
+    let mut r = String::from("\n## Robustness: who holds up better, per scenario\n\nFalls over all terrains and training runs of the scenario (Wilson 95 % interval of the rate), and how many of the ANFFOPID-vs-MCIWO-NN claims (per terrain and metric) hold in every training run, are reversed in every run, or neither (mixed or no difference).\n\n| scenario | controller | falls / episodes | fall rate | ANFFOPID vs MCIWO-NN: holds / reversed / neither |\n|---|---|---|---|---|\n");
     for s in spec.scenarios.iter().map(|run| &run.scenario) {
-        let mine: Vec<&AcrossRuns> = runs.iter().filter(paper).filter(|c| c.scenario == s.name).collect();
+        let mine: Vec<&AcrossRuns> =
+            runs.iter().filter(|c| is_paper_claim(c)).filter(|c| c.scenario == s.name).collect();
         let holds = mine.iter().filter(|c| c.a_better == c.runs).count();
         let reversed = mine.iter().filter(|c| c.b_better == c.runs).count();
         let tally = format!("{holds} / {reversed} / {}", mine.len() - holds - reversed);
@@ -613,22 +643,5 @@ fn report(
             );
         }
     }
-    if !curves.is_empty() {
-        r.push_str("\n## Push recovery\n\nLargest impulse survived in ≥ 90 % of episodes at it and every smaller impulse (N·s; — = not even the smallest); `eval-push-recovery.png` has the curves.\n\n| controller | terrain | direction | largest survived (N·s) | survival per impulse |\n|---|---|---|---|---|\n");
-        for c in curves {
-            let points: Vec<String> =
-                c.points.iter().map(|p| format!("{}: {}/{}", p.impulse_ns, p.survived, p.episodes)).collect();
-            let largest = c.largest_survived_ns.map_or("—".to_string(), |v| format!("{v}"));
-            let _ = writeln!(
-                r,
-                "| {} | {} | {} | {largest} | {} |",
-                c.controller,
-                c.terrain,
-                c.direction.name(),
-                points.join(", ")
-            );
-        }
-    }
-    r.push_str("\nEvery pairwise claim (PID included, per training run) is in `evaluation.json` under `claims`, and grouped over training runs under `across_runs`.\n");
     r
 }

@@ -5,6 +5,8 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 
+use super::evaluate;
+use super::evaluate_units::EvaluatePlan;
 use super::optimizer_runs::OptimizerRuns;
 use super::optimizers;
 use super::output::check_writable_dir;
@@ -43,6 +45,13 @@ pub fn merge(o: &MergeOptions) -> Result<()> {
             let finished = collect(&plan, &store)?;
             check_writable_dir(&out)?;
             assemble(&plan, finished, &out, None)?;
+            plan.units().len()
+        }
+        "evaluate" => {
+            let plan = EvaluatePlan::of(&experiment)?;
+            let finished = collect(&plan, &store)?;
+            check_writable_dir(&out)?;
+            evaluate::assemble(&plan, finished, &out, None)?;
             plan.units().len()
         }
         other => bail!("`{}` holds units of `{other}`, which this gaitlab cannot merge", o.dir.display()),

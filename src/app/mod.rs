@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod compare;
 pub mod evaluate;
+pub mod evaluate_units;
 pub mod inputs;
 pub mod interrupt;
 pub mod merge;
@@ -22,8 +23,8 @@ pub mod units;
 pub use crate::record::Sink;
 pub use bench::bench;
 pub use compare::{compare, default_run, CompareOptions};
+pub use evaluate::{evaluate, EvaluateOptions, EvaluationResult};
 pub use inputs::PlantChoice;
-pub use evaluate::{evaluate, EvaluateOptions};
 pub use interrupt::{Interrupted, INTERRUPTED_EXIT};
 pub use merge::{merge, MergeOptions};
 pub use model_info::model;

@@ -9,6 +9,9 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::compare::CONTESTANTS;
+use super::evaluate::{
+    self, claims_section, is_paper_claim, pairs_per_run, robustness_section, verdict, EvaluationResult,
+};
 use super::inputs::{load_terrain, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::optimizers::{self, Preset};
@@ -16,12 +19,14 @@ use super::output::{check_writable_dir, metrics_markdown, write_json};
 use super::progress::bar;
 use super::reproduce_units::{ReproduceOutcome, ReproducePlan, RECORDING};
 use super::simulate::{plan_for, root_of};
-use super::units::{run_units, BatchOptions, Ran};
-use crate::batch::{Finished, Plan, UnitId};
+use super::units::{estimate, run_units, BatchOptions, Ran};
+use crate::batch::{Finished, Plan};
+use crate::eval::{EpisodeRow, ALPHA};
 use crate::optim::stats::{median, rank_sum_test};
 use crate::plot::figures::{self, Run, Walk};
 use crate::record::Sink;
 use crate::sim::EpisodeMetrics;
+use crate::stats::{holm_adjust, rank_biserial, signed_rank_test};
 use crate::train::ComparisonReport;
 
 /// Options of `gaitlab reproduce`.
@@ -106,16 +111,16 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     }
     let plan = ReproducePlan::new(o.preset, o.seed, live.clone(), o.plant)?;
     let runs = plan.runs();
+    let blocks = plan.evaluation().units().len();
     println!(
-        "== reproduce, preset {:?}: {} optimiser runs (Figs. 7–8) and {} terrain walks (Figs. 9–16), one unit each ==",
-        o.preset,
+        "== reproduce, preset {}: {} optimiser runs (Figs. 7–8), {} terrain walks (Figs. 11–16) and {blocks} blocks of \
+         held-out episodes deciding the controller claims (Figs. 9–16, `evaluate --preset {}`), one unit each ==",
+        o.preset.name(),
         runs.units().len(),
-        plan.units().len() - runs.units().len()
+        plan.units().len() - runs.units().len() - blocks,
+        o.preset.name(),
     );
-    let per_run =
-        runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation() / rayon::current_num_threads() as f64;
-    // The walks take seconds; the estimate counts the optimiser runs.
-    let seconds = |todo: &[&UnitId]| todo.iter().filter(|u| runs.has(u)).count() as f64 * per_run;
+    let seconds = estimate(plan.units(), plan.unit_seconds()?);
     match run_units(&plan, &o.out, o.batch, "reproduce", &seconds)? {
         Ran::Complete(finished) => assemble(&plan, finished, &o.out, live.as_ref()).map(Some),
         Ran::Interrupted(finished, e) => Err(interrupted_report(&o.out, e, finished.len(), plan.units().len())),
@@ -134,10 +139,13 @@ pub fn assemble(
     live: Option<&Sink>,
 ) -> Result<ReproduceSummary> {
     let seconds: f64 = finished.iter().map(|f| f.provenance.seconds).sum();
-    let (mut outcomes, mut walks, mut episodes) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut outcomes, mut walks, mut episodes, mut blocks) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for f in finished {
         match f.outcome {
             ReproduceOutcome::Run(r) => outcomes.push(r),
+            ReproduceOutcome::Episodes(b) => {
+                blocks.push(Finished { unit: f.unit, provenance: f.provenance, artifacts: f.artifacts, outcome: b })
+            }
             ReproduceOutcome::Walk(w) => {
                 if let Some(rrd) = f.artifacts.get(RECORDING) {
                     let to = out.join(format!("{}.rrd", w.terrain));
@@ -161,15 +169,22 @@ pub fn assemble(
     }
     println!("\n== optimiser comparison (Figs. 7–8) ==");
     let report = optimizers::assemble(plan.runs(), &outcomes, out, live.cloned())?;
+    println!("\n== held-out evaluation (the controller claims of Figs. 9–16) ==");
+    let evaluation = evaluate::assemble(plan.evaluation(), blocks, &out.join(EVALUATION_DIR), live)?;
     draw_figures(out, &report, &walks)?;
-    let claims = check_claims(&report, &episodes);
+    let claims = check_claims(&report, &evaluation);
     write_json(&out.join("metrics.json"), &episodes)?;
     write_file(&out.join("metrics.csv"), &metrics_csv(&episodes))?;
-    write_file(&out.join("report.md"), &report_markdown(plan.runs().preset(), &report, &episodes, &claims, seconds))?;
+    let text = report_markdown(plan, &report, &episodes, &claims, &evaluation, seconds);
+    write_file(&out.join("report.md"), &text)?;
     let files = list_files(out)?;
     print_summary(out, &claims, &files, seconds);
     Ok(ReproduceSummary { out: out.to_owned(), files, claims, episodes, seconds })
 }
+
+/// The subfolder of `reproduce`'s output with the evaluation's files (those of
+/// `gaitlab evaluate --preset P`).
+pub const EVALUATION_DIR: &str = "evaluate";
 
 /// Writes a `report.md` into `dir` saying that the run was interrupted (Ctrl-C) with `done` of
 /// `total` units finished and that no claim was checked; returns `e`.
@@ -210,44 +225,185 @@ fn draw_figures(dir: &Path, report: &ComparisonReport, walks: &[Walk]) -> Result
     Ok(())
 }
 
-/// The episodes of the two contestants on each terrain: (terrain, ANFFOPID, MCIWO-NN).
-fn pairs(episodes: &[EpisodeMetrics]) -> Vec<(&str, &EpisodeMetrics, &EpisodeMetrics)> {
-    let [a, b] = CONTESTANTS.map(|k| k.name());
-    let find = |t: &str, c: &str| episodes.iter().find(|m| m.terrain == t && m.controller == c);
-    TERRAINS.iter().filter_map(|(t, _)| Some((*t, find(t, a)?, find(t, b)?))).collect()
-}
-
-/// "fell at 3.55 s (reason)" or "walked the whole plan".
-fn fate(m: &EpisodeMetrics) -> String {
-    match &m.fall_reason {
-        Some(r) => format!("fell at {:.2} s ({r})", m.sim_time_s),
-        None => format!("no fall, {}/{} footsteps", m.footsteps_completed, m.footsteps_planned),
-    }
-}
-
-/// A claim that ANFFOPID has a lower `metric` than MCIWO-NN on every terrain.
-fn lower_on_every_terrain(
+/// A controller claim of the paper decided by the evaluation: ANFFOPID better than MCIWO-NN in
+/// `metric` on every paper terrain under the nominal scenario, in every training run (each run
+/// a Wilcoxon signed-rank test over its paired episodes, Holm-corrected with every claim of the
+/// evaluation).
+fn evaluated_claim(
     figures: &'static str,
     statement: &'static str,
-    episodes: &[EpisodeMetrics],
+    metric: &str,
     unit: &str,
-    metric: fn(&EpisodeMetrics) -> f64,
+    e: &EvaluationResult,
 ) -> Claim {
     let mut holds = true;
     let mut evidence = String::new();
-    for (t, a, b) in pairs(episodes) {
-        let (x, y) = (metric(a), metric(b));
-        holds &= x < y;
+    let median = |controller: &str, terrain: &str| {
+        e.cells
+            .iter()
+            .find(|c| c.controller == controller && c.terrain == terrain && c.scenario == NOMINAL)
+            .and_then(|c| c.medians.iter().find(|(k, _)| k == metric))
+            .map_or(f64::NAN, |(_, i)| i.estimate)
+    };
+    for (t, _) in TERRAINS {
+        let found = e
+            .across_runs
+            .iter()
+            .find(|c| is_paper_claim(c) && c.scenario == NOMINAL && c.terrain == t && c.metric == metric);
+        let Some(c) = found else {
+            holds = false;
+            let _ = write!(evidence, "{t}: no paired episodes where neither fell; ");
+            continue;
+        };
+        holds &= c.a_better == c.runs;
         let _ = write!(
             evidence,
-            "{t}: ANFFOPID {x:.4} vs MCIWO-NN {y:.4} {unit} ({}); ",
-            if x < y { "lower" } else { "NOT lower" }
+            "{t}: {} (ANFFOPID better in {} of {} training runs, MCIWO-NN in {}; {} pairs per run; medians ANFFOPID {:.4} vs MCIWO-NN {:.4} {unit}; median effect {:+.2}); ",
+            verdict(c),
+            c.a_better,
+            c.runs,
+            c.b_better,
+            pairs_per_run(&e.claims, c),
+            median("anffopid", t),
+            median("mciwo-nn", t),
+            c.median_effect
         );
     }
-    evidence.push_str(
-        "one unperturbed episode per pair, so no significance test; an episode that fell averages over a shorter walk.",
+    let _ = write!(
+        evidence,
+        "held-out nominal episodes; per training run a Wilcoxon signed-rank test on the pairs where neither fell, Holm-corrected over the evaluation's {} claims ({EVALUATION_DIR}/report.md).",
+        e.claims.len()
     );
     Claim { figures, statement, holds, evidence }
+}
+
+/// The evaluation's nominal scenario: the training conditions on unseen initial poses.
+const NOMINAL: &str = "nominal";
+
+/// Lowest median ZMP-inside fraction (lower end of its 95 % bootstrap interval) of a cell for
+/// "the ZMP stays inside the support polygon": the measured ZMP jumps at every impact.
+const INSIDE: f64 = 0.99;
+
+/// Fig. 16 from the evaluation's nominal episodes: (a) in every (controller, terrain) cell the
+/// median ZMP-inside fraction is at least [`INSIDE`] (the lower end of its bootstrap interval);
+/// (b) flat ground keeps the ZMP farther from the polygon's edge than each staircase: per
+/// controller, training run and staircase, a Wilcoxon signed-rank test of the mean ZMP margin on
+/// episodes paired by seed (neither fell), Holm-corrected over those tests, must show flat larger.
+fn zmp_claim(e: &EvaluationResult) -> Claim {
+    let mut evidence = String::new();
+    let mut inside = true;
+    for kind in CONTESTANTS {
+        for (t, _) in TERRAINS {
+            let cell = e.cells.iter().find(|c| c.controller == kind.name() && c.terrain == t && c.scenario == NOMINAL);
+            let m = cell.and_then(|c| c.medians.iter().find(|(k, _)| k == "zmp_inside_fraction")).map(|(_, i)| i);
+            inside &= m.is_some_and(|i| i.lower >= INSIDE);
+            if let Some(i) = m {
+                let _ = write!(
+                    evidence,
+                    "{t} {}: median inside {:.1} % [{:.1}, {:.1}]; ",
+                    kind.name(),
+                    100.0 * i.estimate,
+                    100.0 * i.lower,
+                    100.0 * i.upper
+                );
+            }
+        }
+    }
+    let tests = margin_tests(&e.rows);
+    let p: Vec<f64> = tests.iter().map(|t| t.p_value).collect();
+    let adjusted = holm_adjust(&p).unwrap_or_else(|_| vec![1.0; p.len()]);
+    let mut shown = 0;
+    for (t, p_holm) in tests.iter().zip(&adjusted) {
+        let flat_larger = *p_holm <= ALPHA && t.effect > 0.0;
+        shown += usize::from(flat_larger);
+        let _ = write!(
+            evidence,
+            "{} run {} flat vs {}: median margin {:.1} vs {:.1} mm over {} pairs, effect {:+.2}, Holm p = {:.3}{}; ",
+            t.controller,
+            t.run + 1,
+            t.stairs,
+            1000.0 * t.flat_median,
+            1000.0 * t.stairs_median,
+            t.pairs,
+            t.effect,
+            p_holm,
+            if flat_larger { "" } else { " (not shown)" }
+        );
+    }
+    let centred = !tests.is_empty() && shown == tests.len();
+    let _ = write!(
+        evidence,
+        "inside ≥ {:.0} % in every cell: {}; flat more centred than both stairs in every controller and training run: {} ({shown} of {} tests).",
+        100.0 * INSIDE,
+        yes(inside),
+        yes(centred),
+        tests.len()
+    );
+    Claim {
+        figures: "Fig. 16",
+        statement: "The ZMP stays inside the support polygon, closer to its centre on flat ground than on the stairs.",
+        holds: inside && centred,
+        evidence,
+    }
+}
+
+/// Flat ground against one staircase for one controller's training run: the mean ZMP margin on
+/// nominal episodes paired by seed.
+struct MarginTest {
+    controller: String,
+    run: usize,
+    stairs: &'static str,
+    pairs: usize,
+    flat_median: f64,
+    stairs_median: f64,
+    /// Rank-biserial of flat − stairs: positive when flat has the larger margin.
+    effect: f64,
+    p_value: f64,
+}
+
+/// The [`MarginTest`]s of every contestant's training run against both staircases.
+fn margin_tests(rows: &[EpisodeRow]) -> Vec<MarginTest> {
+    let mut out = Vec::new();
+    let mut seen: Vec<(&str, usize)> = Vec::new();
+    for r in rows.iter().filter(|r| CONTESTANTS.iter().any(|k| k.name() == r.controller)) {
+        if !seen.contains(&(r.controller.as_str(), r.run)) {
+            seen.push((&r.controller, r.run));
+        }
+    }
+    for (controller, run) in seen {
+        let on = |t: &str| -> Vec<&EpisodeRow> {
+            rows.iter()
+                .filter(|r| r.controller == controller && r.run == run && r.terrain == t && r.scenario == NOMINAL)
+                .filter(|r| !r.interrupted && !r.metrics.fell)
+                .collect()
+        };
+        let flat = on("flat");
+        for stairs in ["stairs-up", "stairs-down"] {
+            let other = on(stairs);
+            let pairs: Vec<(f64, f64)> = flat
+                .iter()
+                .filter_map(|f| {
+                    other
+                        .iter()
+                        .find(|o| o.seed == f.seed)
+                        .map(|o| (f.metrics.mean_zmp_margin_m, o.metrics.mean_zmp_margin_m))
+                })
+                .collect();
+            let (x, y): (Vec<f64>, Vec<f64>) = pairs.iter().copied().unzip();
+            let Ok(test) = signed_rank_test(&x, &y) else { continue };
+            out.push(MarginTest {
+                controller: controller.to_owned(),
+                run,
+                stairs,
+                pairs: pairs.len(),
+                flat_median: median(&x),
+                stairs_median: median(&y),
+                effect: rank_biserial(&test),
+                p_value: test.p_value,
+            });
+        }
+    }
+    out
 }
 
 /// "name median (p vs ISMA)" for each optimiser's `values`, and whether ISMA's median is lowest.
@@ -270,8 +426,9 @@ fn isma_lowest(
     (holds, evidence)
 }
 
-/// Each of the paper's section-6 claims against this run.
-fn check_claims(report: &ComparisonReport, episodes: &[EpisodeMetrics]) -> Vec<Claim> {
+/// Each of the paper's section-6 claims against this run: the optimisers' from the comparison,
+/// the controllers' from the held-out evaluation.
+fn check_claims(report: &ComparisonReport, e: &EvaluationResult) -> Vec<Claim> {
     let (cost_holds, cost) = isma_lowest(report, "", |s| &s.best_costs);
     let (torque_holds, torque) = isma_lowest(report, " N·m", |s| &s.torque_per_run);
     vec![
@@ -287,66 +444,29 @@ fn check_claims(report: &ComparisonReport, episodes: &[EpisodeMetrics]) -> Vec<C
             holds: torque_holds,
             evidence: torque,
         },
-        lower_on_every_terrain(
+        evaluated_claim(
             "Fig. 9",
             "ANFFOPID has lower joint errors than MCIWO-NN on every terrain.",
-            episodes,
+            "rms_leg_error_rad",
             "rad RMS leg error",
-            |m| m.rms_leg_error_rad,
+            e,
         ),
-        lower_on_every_terrain(
+        evaluated_claim(
             "Fig. 10",
             "ANFFOPID needs less joint torque than MCIWO-NN on every terrain.",
-            episodes,
+            "mean_abs_leg_torque_nm",
             "N·m mean |τ| legs",
-            |m| m.mean_abs_leg_torque_nm,
+            e,
         ),
-        lower_on_every_terrain(
+        evaluated_claim(
             "Figs. 12, 14, 15",
             "ANFFOPID's footsteps track the reference line better than MCIWO-NN's.",
-            episodes,
+            "mean_lateral_deviation_m",
             "m mean lateral deviation",
-            |m| m.mean_lateral_deviation_m,
+            e,
         ),
-        zmp_claim(episodes),
+        zmp_claim(e),
     ]
-}
-
-/// Fig. 16: the ZMP stays inside the support polygon, and closer to its centre (a larger mean
-/// margin to the polygon's edge) on flat ground than on the stairs.
-fn zmp_claim(episodes: &[EpisodeMetrics]) -> Claim {
-    // "Stays inside" allows 1 % of loaded steps outside: the measured ZMP jumps at every impact.
-    let inside = episodes.iter().all(|m| m.zmp_inside_fraction >= 0.99);
-    let margin =
-        |t: &str, c: &str| episodes.iter().find(|m| m.terrain == t && m.controller == c).map(|m| m.mean_zmp_margin_m);
-    let centred = CONTESTANTS.iter().all(|k| {
-        let flat = margin("flat", k.name()).unwrap_or(f64::NEG_INFINITY);
-        ["stairs-up", "stairs-down"].iter().all(|t| margin(t, k.name()).is_some_and(|m| flat > m))
-    });
-    let mut evidence = String::new();
-    for m in episodes {
-        let _ = write!(
-            evidence,
-            "{} {}: inside {:.1} % of loaded steps, mean margin {:.1} mm, {}; ",
-            m.terrain,
-            m.controller,
-            100.0 * m.zmp_inside_fraction,
-            1000.0 * m.mean_zmp_margin_m,
-            fate(m)
-        );
-    }
-    let _ = write!(
-        evidence,
-        "inside ≥ 99 % everywhere: {}; flat more centred than both stairs for both controllers: {}.",
-        yes(inside),
-        yes(centred)
-    );
-    Claim {
-        figures: "Fig. 16",
-        statement: "The ZMP stays inside the support polygon, closer to its centre on flat ground than on the stairs.",
-        holds: inside && centred,
-        evidence,
-    }
 }
 
 fn yes(b: bool) -> &'static str {
@@ -391,16 +511,29 @@ fn metrics_csv(episodes: &[EpisodeMetrics]) -> String {
 
 /// `report.md`: every claim with its verdict and numbers, the metrics, and the figures.
 fn report_markdown(
-    preset: Preset,
+    plan: &ReproducePlan,
     r: &ComparisonReport,
     episodes: &[EpisodeMetrics],
     claims: &[Claim],
+    e: &EvaluationResult,
     seconds: f64,
 ) -> String {
+    let preset = plan.runs().preset();
+    let spec = plan.evaluation().spec();
     let mut s = format!(
-        "# gaitlab reproduce — paper section 6\n\nPreset `{:?}`: {} runs per optimiser, population {} × {} iterations, seed {}; \
-         the controllers use the shipped weights on the whole walks. Compute time {seconds:.1} s (wall clock, summed over the units).\n\n## The paper's claims\n\n",
-        preset, r.runs, r.population, r.iterations, r.seed
+        "# gaitlab reproduce — paper section 6\n\nPreset `{}`: {} runs per optimiser, population {} × {} iterations, seed {}. \
+         The controller claims (Figs. 9–16) are decided by the held-out evaluation of `gaitlab evaluate --preset {}` \
+         (its files are in `{EVALUATION_DIR}/`): every shipped training run of both controllers on {} paired nominal \
+         episodes per terrain (seeds {}..), never by one episode; the one-episode walks with the shipped weights draw \
+         the trajectory figures. Compute time {seconds:.1} s (wall clock, summed over the units).\n\n## The paper's claims\n\n",
+        preset.name(),
+        r.runs,
+        r.population,
+        r.iterations,
+        r.seed,
+        preset.name(),
+        spec.scenarios.iter().find(|x| x.scenario.name == NOMINAL).map_or(0, |x| x.episodes),
+        spec.first_seed,
     );
     let held = claims.iter().filter(|c| c.holds).count();
     let _ = writeln!(s, "{held} of {} claims are supported by this run.\n", claims.len());
@@ -408,7 +541,9 @@ fn report_markdown(
         let verdict = if c.holds { "supported" } else { "NOT supported" };
         let _ = writeln!(s, "- **{}** — {} **{verdict}.** {}\n", c.figures, c.statement, c.evidence);
     }
-    s += "## Episodes (shipped weights)\n\n";
+    s += &claims_section(spec, &e.claims, &e.across_runs);
+    s += &robustness_section(spec, &e.cells, &e.across_runs);
+    s += "\n## Episodes of the figures (shipped weights, unperturbed pose)\n\n";
     for (t, _) in TERRAINS {
         let rows: Vec<&EpisodeMetrics> = episodes.iter().filter(|m| m.terrain == t).collect();
         let _ = writeln!(s, "### {t}\n\n{}", metrics_markdown(&rows));
@@ -422,7 +557,8 @@ fn report_markdown(
         let _ = writeln!(s, "![Fig. {n}]({f})\n");
     }
     s += "Files: `metrics.json`, `metrics.csv` (one row per terrain × controller), `report.json`, `convergence.csv`, \
-          `torque.csv`, `rank_sum.csv` (optimisers); recordings `optimizers.rrd` and one `.rrd` per terrain.\n";
+          `torque.csv`, `rank_sum.csv` (optimisers); recordings `optimizers.rrd` and one `.rrd` per terrain; the \
+          evaluation's `evaluation.json`, `evaluation.csv`, `report.md`, figures and worst episodes in `evaluate/`.\n";
     s
 }
 
@@ -472,19 +608,78 @@ mod tests {
         EpisodeMetrics { rms_leg_error_rad: rms, ..MetricsAccumulator::new(18).finish(header) }
     }
 
+    fn row(terrain: &str, controller: &str, run: usize, seed: u64, margin: f64) -> EpisodeRow {
+        let metrics = EpisodeMetrics { mean_zmp_margin_m: margin, ..episode(terrain, controller, 0.01) };
+        EpisodeRow {
+            controller: controller.into(),
+            run,
+            terrain: terrain.into(),
+            scenario: NOMINAL.into(),
+            episode: seed,
+            seed,
+            variation: crate::scenario::Variation::Nominal,
+            interrupted: false,
+            metrics,
+        }
+    }
+
+    fn result(across_runs: Vec<crate::eval::AcrossRuns>, rows: Vec<EpisodeRow>) -> EvaluationResult {
+        EvaluationResult { rows, cells: vec![], claims: vec![], across_runs, curves: vec![], incomplete: vec![] }
+    }
+
     #[test]
-    fn a_claim_on_every_terrain_fails_when_one_terrain_contradicts_it() {
-        let mut eps: Vec<EpisodeMetrics> =
-            TERRAINS.iter().flat_map(|(t, _)| [episode(t, "anffopid", 0.01), episode(t, "mciwo-nn", 0.02)]).collect();
-        let claim = |e: &[EpisodeMetrics]| lower_on_every_terrain("Fig. 9", "", e, "rad", |m| m.rms_leg_error_rad);
-        assert!(claim(&eps).holds);
-        eps[4].rms_leg_error_rad = 0.03; // ANFFOPID on stairs-down
-        let c = claim(&eps);
+    fn a_controller_claim_holds_only_in_every_run_on_every_terrain() {
+        let grouped = |terrain: &str, a_better| crate::eval::AcrossRuns {
+            a: "anffopid".into(),
+            b: "mciwo-nn".into(),
+            terrain: terrain.into(),
+            scenario: NOMINAL.into(),
+            metric: "rms_leg_error_rad".into(),
+            runs: 5,
+            a_better,
+            b_better: 0,
+            median_effect: 0.6,
+        };
+        let claim = |r: &EvaluationResult| evaluated_claim("Fig. 9", "", "rms_leg_error_rad", "rad", r);
+        let all: Vec<_> = TERRAINS.iter().map(|(t, _)| grouped(t, 5)).collect();
+        assert!(claim(&result(all.clone(), vec![])).holds);
+        let mut short = all.clone();
+        short[2].a_better = 4;
+        let c = claim(&result(short, vec![]));
         assert!(!c.holds);
+        assert!(c.evidence.contains("stairs-down: holds in 4 of 5 runs"), "{}", c.evidence);
+        // A terrain without pairs (every episode fell) decides nothing.
+        assert!(!claim(&result(all[..2].to_vec(), vec![])).holds);
+    }
+
+    #[test]
+    fn flat_ground_is_more_centred_only_when_the_paired_test_shows_it() {
+        // 12 seeds: flat margins 30 mm + k, stairs 20 mm + k: flat larger in every pair.
+        let rows = |stairs_gap: f64| -> Vec<EpisodeRow> {
+            (0..12u64)
+                .flat_map(|k| {
+                    let m = k as f64 * 1e-3;
+                    CONTESTANTS.into_iter().flat_map(move |c| {
+                        [
+                            row("flat", c.name(), 0, k, 0.03 + m),
+                            row("stairs-up", c.name(), 0, k, 0.03 - stairs_gap + m),
+                            row("stairs-down", c.name(), 0, k, 0.03 - stairs_gap + m),
+                        ]
+                    })
+                })
+                .collect()
+        };
+        let tests = margin_tests(&rows(0.01));
+        assert_eq!(tests.len(), 4);
         assert!(
-            c.evidence.contains("stairs-down: ANFFOPID 0.0300 vs MCIWO-NN 0.0200 rad (NOT lower)"),
-            "{}",
-            c.evidence
+            tests.iter().all(|t| t.pairs == 12 && t.effect == 1.0 && t.p_value < 0.001),
+            "{:?}",
+            tests.iter().map(|t| t.p_value).collect::<Vec<_>>()
         );
+        let c = zmp_claim(&result(vec![], rows(0.01)));
+        assert!(c.evidence.contains("(4 of 4 tests)"), "{}", c.evidence);
+        // The same margins on every terrain: nothing shown.
+        let c = zmp_claim(&result(vec![], rows(0.0)));
+        assert!(!c.holds && c.evidence.contains("(0 of 4 tests)"), "{}", c.evidence);
     }
 }

@@ -1,5 +1,7 @@
-//! `reproduce` as batch units: the optimiser runs of its comparison, and one unit per terrain
-//! walking both contestants with the shipped weights (metrics, figure traces, recording).
+//! `reproduce` as batch units: the optimiser runs of its comparison, one unit per terrain
+//! walking both contestants with the shipped weights (metrics, figure traces, recording), and
+//! the blocks of episodes of the held-out evaluation that decides the controller claims (the
+//! units of `evaluate --preset P`).
 
 use std::path::Path;
 
@@ -7,6 +9,8 @@ use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 use super::compare::CONTESTANTS;
+use super::evaluate::EvaluateOptions;
+use super::evaluate_units::{EpisodeBlock, EvaluatePlan};
 use super::inputs::{controller_params, load_model, load_terrain, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::optimizer_runs::{plant_of, OptimizerRuns};
@@ -41,11 +45,16 @@ pub enum ReproduceOutcome {
     Run(RunOutcome),
     /// A terrain's walks.
     Walk(WalkOutcome),
+    /// A block of the evaluation's episodes.
+    Episodes(EpisodeBlock),
 }
 
-/// Every unit of `reproduce`: the comparison's runs, then the walks in the paper's terrain order.
+/// Every unit of `reproduce`: the comparison's runs, the walks in the paper's terrain order,
+/// then the evaluation's blocks.
 pub struct ReproducePlan {
+    experiment: Experiment,
     runs: OptimizerRuns,
+    evaluation: EvaluatePlan,
     units: Vec<UnitId>,
     model: Model,
     params: Vec<Vec<f64>>,
@@ -58,12 +67,19 @@ impl ReproducePlan {
     /// instead of recording them into unit files.
     pub fn new(preset: Preset, seed: u64, live: Option<Sink>, plant: PlantChoice) -> Result<Self> {
         let runs = OptimizerRuns::new("reproduce", preset, None, seed, plant)?;
+        // `evaluate --preset P` exactly: its seeds, controllers, training runs and scenarios.
+        let evaluation = EvaluatePlan::new("reproduce", &EvaluateOptions { preset, plant, ..Default::default() })?;
         let mut units = runs.units().to_vec();
         for (name, _) in TERRAINS {
             units.push(UnitId::new(format!("walk-{name}"))?);
         }
+        units.extend_from_slice(evaluation.units());
+        let mut experiment = runs.experiment().clone();
+        let e = evaluation.experiment();
+        let settings = serde_json::json!({ "seed": e.seed, "settings": e.settings });
+        experiment.settings.insert("evaluation".to_owned(), settings);
         let params = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
-        Ok(ReproducePlan { runs, units, model: load_model(None)?, params, live, plant })
+        Ok(ReproducePlan { experiment, runs, evaluation, units, model: load_model(None)?, params, live, plant })
     }
 
     /// The plan of a stored experiment (for `gaitlab merge`).
@@ -74,6 +90,23 @@ impl ReproducePlan {
     /// The comparison half.
     pub fn runs(&self) -> &OptimizerRuns {
         &self.runs
+    }
+
+    /// The evaluation that decides the controller claims.
+    pub fn evaluation(&self) -> &EvaluatePlan {
+        &self.evaluation
+    }
+
+    /// Seconds of one core for each unit: an optimiser run's evaluations timed, the
+    /// evaluation's blocks as [`EvaluatePlan::unit_seconds`] says; the walks take seconds and
+    /// count as none.
+    pub fn unit_seconds(&self) -> Result<Vec<f64>> {
+        let per_run = self.runs.evaluations_per_run() as f64 * self.runs.seconds_per_evaluation();
+        let blocks = self.evaluation.unit_seconds()?;
+        let mut seconds: Vec<f64> = self.units.iter().map(|u| if self.runs.has(u) { per_run } else { 0.0 }).collect();
+        let first = self.units.len() - blocks.len();
+        seconds[first..].copy_from_slice(&blocks);
+        Ok(seconds)
     }
 
     /// Walks `terrain` with both contestants, recording into `sink`.
@@ -104,7 +137,7 @@ impl Plan for ReproducePlan {
     type Error = anyhow::Error;
 
     fn experiment(&self) -> &Experiment {
-        self.runs.experiment()
+        &self.experiment
     }
 
     fn units(&self) -> &[UnitId] {
@@ -114,6 +147,9 @@ impl Plan for ReproducePlan {
     fn run(&self, unit: &UnitId, work: &mut Pending<'_>) -> Result<ReproduceOutcome> {
         if self.runs.has(unit) {
             return Ok(ReproduceOutcome::Run(self.runs.run(unit, work)?));
+        }
+        if self.evaluation.has(unit) {
+            return Ok(ReproduceOutcome::Episodes(self.evaluation.run(unit, work)?));
         }
         let name = unit.as_str().strip_prefix("walk-").with_context(|| format!("no unit `{unit}` in reproduce"))?;
         let sink = self.live.clone().unwrap_or_else(|| Sink::File(work.artifact(RECORDING)));

@@ -8,16 +8,18 @@ use std::process::Command;
 
 use anyhow::{bail, Context, Result};
 
+use super::evaluate::EvaluateOptions;
+use super::evaluate_units::EvaluatePlan;
 use super::inputs::PlantChoice;
 use super::optimizer_runs::OptimizerRuns;
 use super::optimizers::Preset;
 use super::output::check_writable_dir;
 use super::reproduce_units::ReproducePlan;
 use super::train::CODE_VERSION;
-use crate::batch::{Experiment, Plan, Store};
+use crate::batch::{Experiment, Plan, Shard, Store};
 
 /// The command a job array runs.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub enum SlurmJob {
     /// `gaitlab optimizers --preset P [--runs R] --seed S`.
     Optimizers {
@@ -35,6 +37,9 @@ pub enum SlurmJob {
         /// First seed.
         seed: u64,
     },
+    /// `gaitlab evaluate [its options]` (its `out`, `sink` and `batch` are not used: the
+    /// tasks write into [`SlurmOptions::out`]).
+    Evaluate(Box<EvaluateOptions>),
 }
 
 /// Options of `gaitlab slurm`.
@@ -106,8 +111,9 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
         Store::create(&out)?.finished(experiment, CODE_VERSION)?;
         Ok(out)
     };
-    let (name, args, units, experiment, out, run_seconds) = match o.job {
-        SlurmJob::Optimizers { preset, runs, seed } => {
+    // Each unit's seconds on one core, for the per-task estimate.
+    let (name, args, experiment, out, unit_seconds): (&str, Vec<String>, Experiment, PathBuf, Vec<f64>) = match &o.job {
+        &SlurmJob::Optimizers { preset, runs, seed } => {
             let plan = OptimizerRuns::new("optimizers", preset, runs, seed, PlantChoice::default())?;
             let out = check(plan.units().len(), plan.experiment())?;
             let mut args = vec!["optimizers".to_owned(), "--preset".into(), preset.name().into()];
@@ -116,9 +122,9 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             }
             args.extend(["--seed".into(), seed.to_string()]);
             let seconds = plan.evaluations_per_run() as f64 * plan.seconds_per_evaluation();
-            ("optimizers", args, plan.units().len(), plan.experiment().clone(), out, seconds)
+            ("optimizers", args, plan.experiment().clone(), out, vec![seconds; plan.units().len()])
         }
-        SlurmJob::Reproduce { preset, seed } => {
+        &SlurmJob::Reproduce { preset, seed } => {
             let plan = ReproducePlan::new(preset, seed, None, PlantChoice::default())?;
             let out = check(plan.units().len(), plan.experiment())?;
             let args = vec![
@@ -128,11 +134,17 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
                 "--seed".into(),
                 seed.to_string(),
             ];
-            let runs = plan.runs();
-            let seconds = runs.evaluations_per_run() as f64 * runs.seconds_per_evaluation();
-            ("reproduce", args, plan.units().len(), plan.experiment().clone(), out, seconds)
+            let seconds = plan.unit_seconds()?;
+            ("reproduce", args, plan.experiment().clone(), out, seconds)
+        }
+        SlurmJob::Evaluate(e) => {
+            let plan = EvaluatePlan::new("evaluate", e)?;
+            let out = check(plan.units().len(), plan.experiment())?;
+            let seconds = plan.unit_seconds()?;
+            ("evaluate", e.args(), plan.experiment().clone(), out, seconds)
         }
     };
+    let units = unit_seconds.len();
     let exe = std::env::current_exe().context("cannot find the gaitlab binary to run on the nodes")?;
 
     let dir = out.join("slurm");
@@ -185,10 +197,13 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
     }
 
     let per_task = units.div_ceil(o.array_size);
-    let task_seconds = per_task as f64 * run_seconds / o.cpus_per_task as f64;
+    let task_seconds = (0..o.array_size)
+        .map(|index| Shard { index, count: o.array_size }.select(&unit_seconds).into_iter().sum::<f64>())
+        .fold(0.0, f64::max)
+        / o.cpus_per_task as f64;
     println!(
-        "{units} units of `{experiment}` on {} tasks of {} CPUs: ≤ {per_task} units per task, about {} per task at this \
-         machine's speed (optimiser runs; the whole array takes that long when every task runs at once)",
+        "{units} units of `{experiment}` on {} tasks of {} CPUs: ≤ {per_task} units per task, about {} for the \
+         busiest task at this machine's speed (the whole array takes that long when every task runs at once)",
         o.array_size,
         o.cpus_per_task,
         clock(task_seconds)

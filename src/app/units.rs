@@ -108,3 +108,12 @@ pub fn run_units<P: Plan>(
     }
     Ok(Ran::Shard)
 }
+
+/// `seconds` for [`run_units`] from each unit's seconds on one core (`per_unit`, in the order of
+/// `units`), shared over this process's threads.
+pub fn estimate(units: &[UnitId], per_unit: Vec<f64>) -> impl Fn(&[&UnitId]) -> f64 + '_ {
+    let threads = rayon::current_num_threads() as f64;
+    move |todo: &[&UnitId]| {
+        todo.iter().filter_map(|u| units.iter().position(|x| x == *u)).map(|k| per_unit[k]).sum::<f64>() / threads
+    }
+}

@@ -12,8 +12,8 @@ mod push;
 mod run;
 mod summary;
 
-pub use compare::{across_runs, compare, AcrossRuns, Claim, ClaimTest};
+pub use compare::{across_runs, compare, AcrossRuns, Claim, ClaimTest, ALPHA};
 pub use error::EvalError;
 pub use push::{push_recovery, PushCurve, PushPoint, SURVIVAL};
-pub use run::{run, Contestant, EpisodeRow, EvalSpec, ScenarioRun};
+pub use run::{in_row_order, run, run_block, Block, Contestant, EpisodeRow, EvalSpec, ScenarioRun};
 pub use summary::{summarise, CellSummary, Metric, METRICS};

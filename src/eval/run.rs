@@ -116,6 +116,129 @@ pub struct EpisodeRow {
     pub metrics: EpisodeMetrics,
 }
 
+/// A block of episodes of one cell: episodes `first .. first + count` of contestant
+/// `contestant` on terrain `terrain` under scenario `scenario` (indices into the [`EvalSpec`]).
+/// The unit of work a sharded evaluation computes and stores.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Block {
+    /// Index into [`EvalSpec::scenarios`].
+    pub scenario: usize,
+    /// Index into [`EvalSpec::terrains`].
+    pub terrain: usize,
+    /// Index into [`EvalSpec::contestants`].
+    pub contestant: usize,
+    /// First episode index.
+    pub first: u64,
+    /// Episodes in the block.
+    pub count: u64,
+}
+
+impl EvalSpec {
+    /// Every episode cut into blocks of at most `size` episodes, in canonical order: scenario,
+    /// terrain (the scenario's order), block, contestant — the order rows come back in.
+    pub fn blocks(&self, size: u64) -> Vec<Block> {
+        let size = size.max(1);
+        let mut out = Vec::new();
+        for (scenario, run) in self.scenarios.iter().enumerate() {
+            for &terrain in &run.terrains {
+                for first in (0..run.episodes).step_by(size as usize) {
+                    let count = size.min(run.episodes - first);
+                    for contestant in 0..self.contestants.len() {
+                        out.push(Block { scenario, terrain, contestant, first, count });
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The gait plan of each terrain (nominal model and terrain), in [`EvalSpec::terrains`]'
+    /// order.
+    pub fn plans(&self) -> Result<Vec<GaitPlan>, EvalError> {
+        self.terrains
+            .iter()
+            .map(|t| {
+                plan(t, &GaitParams::default(), &LegGeometry::default())
+                    .map_err(|source| EvalError::Plan { terrain: t.name.clone(), source })
+            })
+            .collect()
+    }
+}
+
+/// Runs the episodes of `block` (in parallel, returned in episode order whatever the thread
+/// count) on `model`, with `plans` from [`EvalSpec::plans`]; calls `done` after each. Episodes
+/// not started when `stop` is set are left out; the ones cut short are marked `interrupted`.
+pub fn run_block(
+    model: &Model,
+    spec: &EvalSpec,
+    plans: &[GaitPlan],
+    block: &Block,
+    stop: Option<&AtomicBool>,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<EpisodeRow>, EvalError> {
+    let (terrain, scenario, gait) =
+        (&spec.terrains[block.terrain], &spec.scenarios[block.scenario].scenario, &plans[block.terrain]);
+    let c = &spec.contestants[block.contestant];
+    let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
+    let rows: Vec<Option<Result<EpisodeRow, EvalError>>> = (block.first..block.first + block.count)
+        .into_par_iter()
+        .map(|episode| {
+            if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                return None;
+            }
+            let seed = spec.first_seed + episode;
+            let variation = Variation::draw(scenario, model, episode, seed);
+            let plant_model = variation.plant_model(model);
+            let plant_terrain = variation.plant_terrain(terrain);
+            let config = variation.plant_config(&spec.config, terrain, spec.config.duration.unwrap_or(gait.duration()));
+            let row = c
+                .kind
+                .build(&c.params, &effort)
+                .map_err(|e| EvalError::Controller(e.to_string()))
+                .and_then(|mut controller| {
+                    Episode::new(&plant_model, &plant_terrain, gait, &config)
+                        .and_then(|ep| ep.run(controller.as_mut(), Some(seed), &mut (), stop))
+                        .map_err(|e| EvalError::Episode {
+                            controller: c.kind.name().into(),
+                            terrain: terrain.name.clone(),
+                            scenario: scenario.name.clone(),
+                            seed,
+                            reason: e.to_string(),
+                        })
+                })
+                .map(|metrics| EpisodeRow {
+                    controller: c.kind.name().into(),
+                    run: c.run,
+                    terrain: terrain.name.clone(),
+                    scenario: scenario.name.clone(),
+                    episode,
+                    seed,
+                    variation,
+                    interrupted: metrics.interrupted,
+                    metrics,
+                });
+            done();
+            Some(row)
+        })
+        .collect();
+    rows.into_iter().flatten().collect()
+}
+
+/// `rows` of blocks in canonical order ([`EvalSpec::blocks`]) rearranged into the evaluation's
+/// row order: scenario, terrain, episode, contestant (paired rows side by side).
+pub fn in_row_order(spec: &EvalSpec, blocks: &[Block], rows: Vec<Vec<EpisodeRow>>) -> Vec<EpisodeRow> {
+    let mut keyed: Vec<((usize, usize, u64, usize), EpisodeRow)> = blocks
+        .iter()
+        .zip(rows)
+        .flat_map(|(b, rows)| {
+            let position = spec.scenarios[b.scenario].terrains.iter().position(|&t| t == b.terrain).unwrap_or(0);
+            rows.into_iter().map(move |r| ((b.scenario, position, r.episode, b.contestant), r))
+        })
+        .collect();
+    keyed.sort_by_key(|(k, _)| *k);
+    keyed.into_iter().map(|(_, r)| r).collect()
+}
+
 /// Runs every episode of `spec` on `model`, calling `done` after each; rows come back ordered by
 /// scenario, terrain, episode, controller whatever the thread count. Episodes not started when
 /// `stop` is set are left out; the one cut short is marked `interrupted`.
@@ -126,67 +249,8 @@ pub fn run(
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<EpisodeRow>, EvalError> {
     spec.seeds()?;
-    let plans: Vec<GaitPlan> = spec
-        .terrains
-        .iter()
-        .map(|t| {
-            plan(t, &GaitParams::default(), &LegGeometry::default())
-                .map_err(|source| EvalError::Plan { terrain: t.name.clone(), source })
-        })
-        .collect::<Result<_, _>>()?;
-    let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
-    let jobs: Vec<(usize, usize, u64)> = spec
-        .scenarios
-        .iter()
-        .enumerate()
-        .flat_map(|(s, run)| {
-            run.terrains.iter().flat_map(move |&t| (0..run.episodes).map(move |k| (t, s, spec.first_seed + k)))
-        })
-        .collect();
-    let per_job: Vec<Result<Vec<EpisodeRow>, EvalError>> = jobs
-        .into_par_iter()
-        .map(|(ti, si, seed)| {
-            let (terrain, scenario, gait) = (&spec.terrains[ti], &spec.scenarios[si].scenario, &plans[ti]);
-            let variation = Variation::draw(scenario, model, seed - spec.first_seed, seed);
-            let plant_model = variation.plant_model(model);
-            let plant_terrain = variation.plant_terrain(terrain);
-            let config = variation.plant_config(&spec.config, terrain, spec.config.duration.unwrap_or(gait.duration()));
-            let mut rows = Vec::with_capacity(spec.contestants.len());
-            for c in &spec.contestants {
-                if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-                    break;
-                }
-                let mut controller =
-                    c.kind.build(&c.params, &effort).map_err(|e| EvalError::Controller(e.to_string()))?;
-                let metrics = Episode::new(&plant_model, &plant_terrain, gait, &config)
-                    .and_then(|ep| ep.run(controller.as_mut(), Some(seed), &mut (), stop))
-                    .map_err(|e| EvalError::Episode {
-                        controller: c.kind.name().into(),
-                        terrain: terrain.name.clone(),
-                        scenario: scenario.name.clone(),
-                        seed,
-                        reason: e.to_string(),
-                    })?;
-                let cut = metrics.interrupted;
-                rows.push(EpisodeRow {
-                    controller: c.kind.name().into(),
-                    run: c.run,
-                    terrain: terrain.name.clone(),
-                    scenario: scenario.name.clone(),
-                    episode: seed - spec.first_seed,
-                    seed,
-                    variation: variation.clone(),
-                    interrupted: cut,
-                    metrics,
-                });
-                done();
-            }
-            Ok(rows)
-        })
-        .collect();
-    let mut rows = Vec::new();
-    for r in per_job {
-        rows.extend(r?);
-    }
-    Ok(rows)
+    let plans = spec.plans()?;
+    let blocks = spec.blocks(u64::MAX);
+    let rows = blocks.iter().map(|b| run_block(model, spec, &plans, b, stop, done)).collect::<Result<Vec<_>, _>>()?;
+    Ok(in_row_order(spec, &blocks, rows))
 }
