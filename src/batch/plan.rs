@@ -241,10 +241,13 @@ mod tests {
         for (resume, version) in [(true, "v1"), (false, "v1"), (true, "v2")] {
             let e = run(&quick, &store, Shard::ALL, resume, version).unwrap_err();
             assert!(matches!(e, BatchError::Foreign(_)), "{e}");
+            assert!(e.to_string().contains("they differ in preset `paper` ≠ `quick`"), "{e}");
         }
         let e = run(&Squares::new(3, "paper"), &store, Shard::ALL, true, "v2").unwrap_err().to_string();
         assert!(
-            e.contains("made by `v1`") && e.contains("not of `squares --preset paper --seed 1` made by `v2`"),
+            e.contains("made by `v1`")
+                && e.contains("not of `squares --preset paper --seed 1` made by `v2`")
+                && e.contains("they differ in code version `v1` ≠ `v2`"),
             "{e}"
         );
         assert_eq!(quick.calls.load(Ordering::SeqCst), 0);

@@ -118,11 +118,15 @@ impl Store {
 
     /// The error for a unit file `h` that is not of `experiment` made by `code_version`.
     fn foreign(&self, h: &Header, experiment: &Experiment, code_version: &str) -> BatchError {
+        let mut why = h.experiment.differences(experiment);
+        if h.provenance.code_version != code_version {
+            why.push(format!("code version `{}` ≠ `{code_version}`", h.provenance.code_version));
+        }
         BatchError::Foreign(Box::new(Clash {
             dir: self.dir.clone(),
             a: format!("`{}` made by `{}`", h.experiment, h.provenance.code_version),
             file_a: h.path.clone(),
-            b: format!("`{experiment}` made by `{code_version}`"),
+            b: format!("`{experiment}` made by `{code_version}` (they differ in {})", why.join(", ")),
             file_b: self.units.clone(),
         }))
     }

@@ -81,6 +81,28 @@ impl fmt::Display for Experiment {
     }
 }
 
+impl Experiment {
+    /// What differs between `self` (found) and `wanted`, e.g. `preset `quick` ≠ `default``,
+    /// `seed`, or a setting by name; empty when they are the same.
+    pub fn differences(&self, wanted: &Experiment) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut differ = |what: &str, a: String, b: String| {
+            if a != b {
+                out.push(format!("{what} `{a}` ≠ `{b}`"));
+            }
+        };
+        differ("command", self.command.clone(), wanted.command.clone());
+        differ("preset", self.preset.clone(), wanted.preset.clone());
+        differ("seed", self.seed.to_string(), wanted.seed.to_string());
+        let keys: std::collections::BTreeSet<&String> = self.settings.keys().chain(wanted.settings.keys()).collect();
+        let shown = |v: Option<&serde_json::Value>| v.map_or("(none)".to_owned(), |v| v.to_string());
+        for k in keys {
+            differ(k, shown(self.settings.get(k)), shown(wanted.settings.get(k)));
+        }
+        out
+    }
+}
+
 /// Where, when and by what a unit was computed. Only `code_version` must agree between the
 /// units of one result; the rest is for the record (the thread count does not change a
 /// result, by design).

@@ -58,14 +58,19 @@ pub fn finished_units(dir: &Path) -> usize {
     unit_files(dir).iter().filter(|n| n.ends_with(".json") && !n.starts_with('.')).count()
 }
 
-/// The output files (not folders) of `dir`, sorted.
+/// The output files of `dir` and of its subfolders (but the batch layer's `units/` and
+/// `slurm/`), as paths relative to `dir`, sorted.
 fn outputs(dir: &Path) -> BTreeSet<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
-        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
-        .collect()
+    let mut names = BTreeSet::new();
+    for p in std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()) {
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if p.is_file() {
+            names.insert(name);
+        } else if p.is_dir() && name != "units" && name != "slurm" {
+            names.extend(outputs(&p).into_iter().map(|n| format!("{name}/{n}")));
+        }
+    }
+    names
 }
 
 /// `a` and `b` hold the same outputs: the same names; the same bytes, except `report.md`'s
@@ -75,7 +80,7 @@ fn outputs(dir: &Path) -> BTreeSet<String> {
 pub fn assert_same_outputs(a: &Path, b: &Path) {
     let names = outputs(a);
     assert_eq!(names, outputs(b), "{} and {} hold different files", a.display(), b.display());
-    assert!(names.contains("report.json"), "{names:?}");
+    assert!(names.contains("report.json") || names.contains("evaluation.json"), "{names:?}");
     for name in &names {
         let (pa, pb) = (a.join(name), b.join(name));
         if name.ends_with(".rrd") {
@@ -89,7 +94,7 @@ pub fn assert_same_outputs(a: &Path, b: &Path) {
             if let Some(out) = rerun_cli(&[OsStr::new("rrd"), OsStr::new("compare"), pa.as_os_str(), pb.as_os_str()]) {
                 assert!(out.status.success(), "rerun rrd compare {name}: {}", String::from_utf8_lossy(&out.stderr));
             }
-        } else if name == "report.md" {
+        } else if name.ends_with("report.md") {
             let strip = |p: &Path| {
                 let text = std::fs::read_to_string(p).unwrap();
                 let re = text.find("Compute time ").map(|i| (i, text[i..].find(" s (").unwrap() + i));
