@@ -144,3 +144,23 @@ fn ctrl_c_stops_reproduce_and_its_report_says_what_is_missing() {
     // Nothing ran after the stop: no figure was drawn.
     assert!(!out.join("fig09_errors.png").exists());
 }
+
+#[test]
+fn ctrl_c_stops_evaluate_with_files_that_name_the_incomplete_cells() {
+    let out = interrupted_quick("evaluate");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("evaluation.json")).unwrap()).unwrap();
+    assert_eq!(json["interrupted"], true);
+    let incomplete = json["incomplete_cells"].as_array().unwrap();
+    assert!(!incomplete.is_empty(), "no incomplete cell after Ctrl-C");
+    assert!(incomplete[0].as_str().unwrap().contains(" episodes"), "{incomplete:?}");
+    // Only whole blocks: no episode in the files is a cut one.
+    let rows = json["episodes"].as_array().unwrap();
+    assert!(rows.iter().all(|r| r["interrupted"] == false), "a cut episode was kept");
+    let csv = std::fs::read_to_string(out.join("evaluation.csv")).unwrap();
+    assert_eq!(csv.lines().count(), rows.len() + 1);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("Incomplete (interrupted)"), "{report}");
+    // No worst-episode recording of a partial evaluation.
+    assert!(!out.join("worst-pid-nominal.rrd").exists());
+}

@@ -53,6 +53,18 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
         assert!(report.contains(f), "report.md does not link {f}");
     }
     assert_eq!(summary.claims.len(), 6);
+    // The controller claims rest on the held-out evaluation, never on one episode.
+    for section in ["## The paper's controller claims", "## Robustness: who holds up better, per scenario"] {
+        assert!(report.contains(section), "report.md lacks {section}");
+    }
+    for c in &summary.claims[2..] {
+        assert!(c.evidence.contains("training runs") || c.evidence.contains("tests)"), "{}", c.evidence);
+    }
+    let evaluation: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("evaluate/evaluation.json")).unwrap()).unwrap();
+    assert_eq!(evaluation["preset"], "quick");
+    assert_eq!(evaluation["interrupted"], false);
+    assert!(out.join("evaluate/report.md").is_file() && out.join("evaluate/worst-anffopid-nominal.rrd").is_file());
     for c in &summary.claims {
         assert!(report.contains(c.statement), "report.md lacks the claim `{}`", c.statement);
     }
@@ -68,7 +80,8 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
         assert!(out.join(format!("{t}.rrd")).is_file(), "{t}.rrd missing");
     }
 
-    // Two shards (13 units: 10 optimiser runs, 3 walks) and a merge write the same files.
+    // Two shards (10 optimiser runs, 3 walks, 78 blocks of evaluation episodes) and a merge
+    // write the same files.
     let (shards, merged) = (out_dir(), out_dir());
     for index in 0..2 {
         let batch = BatchOptions { shard: Some(format!("{index}/2").parse().unwrap()), resume: false };

@@ -1,6 +1,6 @@
-//! `gaitlab slurm` against a real scheduler: a 4-task job array of `optimizers --preset quick`
-//! and its merge job on the one-node cluster of `scripts/slurm-local.sh`, compared with one
-//! process. Uses a running cluster (`SLURM_CONF`, or the script's folder), else starts one and
+//! `gaitlab slurm` against a real scheduler: 4-task job arrays of `optimizers --preset quick`
+//! and of a small `evaluate`, each with its merge job, on the one-node cluster of
+//! `scripts/slurm-local.sh`, compared with one process. Uses a running cluster (`SLURM_CONF`, or the script's folder), else starts one and
 //! stops it after. Without Slurm installed the test is skipped, except in CI (`CI=true`), where
 //! that is a failure.
 
@@ -82,26 +82,30 @@ fn job_state(conf: &Path, job: &str) -> String {
     state.unwrap_or("UNKNOWN").to_owned()
 }
 
-#[test]
-fn a_job_array_and_its_merge_job_give_the_one_process_result() {
-    let Some(cluster) = cluster() else { return };
-    let (on_slurm, here) = (scratch_dir("slurm"), scratch_dir("slurm-reference"));
+/// Submits `slurm <command> ARGS --array-size 4 --submit`, runs `<command> ARGS` here
+/// meanwhile, waits for the merge job and compares the two folders; returns the array job id
+/// and the Slurm folder.
+fn on_slurm_and_here(cluster: &Cluster, command: &str, args: &[&str]) -> (String, PathBuf) {
+    let (on_slurm, here) = (scratch_dir(&format!("slurm-{command}")), scratch_dir(&format!("slurm-{command}-ref")));
     let conf = cluster.conf.to_str().unwrap();
-    let args =
-        ["slurm", "optimizers", "--preset", "quick", "--array-size", "4", "--cpus-per-task", "1", "--time", "00:10:00"];
-    let mut args: Vec<String> = args.map(String::from).to_vec();
-    args.extend(["--out".into(), on_slurm.to_str().unwrap().into(), "--submit".into()]);
-    let out = gaitlab(&args, &[("SLURM_CONF", conf)]);
+    let mut submit: Vec<String> = ["slurm", command].map(String::from).to_vec();
+    submit.extend(args.iter().map(|a| a.to_string()));
+    submit.extend(["--array-size", "4", "--cpus-per-task", "1", "--time", "00:10:00"].map(String::from));
+    submit.extend(["--out".into(), on_slurm.to_str().unwrap().into(), "--submit".into()]);
+    let out = gaitlab(&submit, &[("SLURM_CONF", conf)]);
     let line = out.lines().find_map(|l| l.strip_prefix("submitted: array job ")).unwrap_or_else(|| panic!("{out}"));
     let (array, merge) = line.split_once(", merge job ").unwrap_or_else(|| panic!("{line}"));
-    let script = std::fs::read_to_string(on_slurm.join("slurm/optimizers-array.sbatch")).unwrap();
+    let script = std::fs::read_to_string(on_slurm.join(format!("slurm/{command}-array.sbatch"))).unwrap();
     assert!(
         script.contains("#SBATCH --array=0-3") && script.contains("RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK"),
         "{script}"
     );
 
     // The reference, in this process's machine share, while the array runs.
-    gaitlab(&["optimizers", "--preset", "quick", "--out", here.to_str().unwrap()].map(String::from), &[]);
+    let mut reference: Vec<String> = [command].map(String::from).to_vec();
+    reference.extend(args.iter().map(|a| a.to_string()));
+    reference.extend(["--out".into(), here.to_str().unwrap().into()]);
+    gaitlab(&reference, &[]);
 
     let t0 = Instant::now();
     let final_state = loop {
@@ -126,9 +130,30 @@ fn a_job_array_and_its_merge_job_give_the_one_process_result() {
         assert_eq!(job_state(&cluster.conf, &format!("{array}_{task}")), "COMPLETED", "task {task}: {}", log_text());
     }
     assert_same_outputs(&here, &on_slurm);
-    let unit = std::fs::read_to_string(on_slurm.join("units/run-isma-001.shard-1-of-4.json")).unwrap();
+    std::fs::remove_dir_all(here).ok();
+    (array.to_owned(), on_slurm)
+}
+
+/// One test for both commands: the test that starts the cluster stops it when it ends.
+#[test]
+fn job_arrays_and_their_merge_jobs_give_the_one_process_results() {
+    let Some(cluster) = cluster() else { return };
+    let (array, dir) = on_slurm_and_here(&cluster, "optimizers", &["--preset", "quick"]);
+    let unit = std::fs::read_to_string(dir.join("units/run-isma-001.shard-1-of-4.json")).unwrap();
     assert!(unit.contains("\"threads\": 1") && unit.contains(&format!("\"slurm_job\": \"{array}_1\"")), "{unit}");
-    for d in [on_slurm, here] {
-        std::fs::remove_dir_all(d).ok();
-    }
+    std::fs::remove_dir_all(dir).ok();
+
+    // 6 units (2 blocks × 3 controllers) over 4 tasks.
+    let evaluate = ["--preset", "quick", "--scenario", "nominal", "--terrain", "flat", "--episodes", "20"];
+    let (array, dir) = on_slurm_and_here(&cluster, "evaluate", &evaluate);
+    let unit = std::fs::read_to_string(dir.join("units/ep-nominal-flat-pid-001.shard-3-of-4.json")).unwrap();
+    assert!(unit.contains(&format!("\"slurm_job\": \"{array}_3\"")), "{unit}");
+    let script = std::fs::read_to_string(dir.join("slurm/evaluate-array.sbatch")).unwrap();
+    assert!(
+        script.contains(
+            "evaluate --preset quick --terrain flat --scenario nominal --episodes 20 --seed 1000 --plant real"
+        ),
+        "{script}"
+    );
+    std::fs::remove_dir_all(dir).ok();
 }

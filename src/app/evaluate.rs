@@ -189,7 +189,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
         Ran::Interrupted(finished, e) => {
             let r = assemble(&plan, finished, &o.out, o.sink.as_ref())?;
             Err(Interrupted(format!(
-                "{} cells incomplete ({} has the finished blocks; evaluation.json says which): {}",
+                "{} cells incomplete (evaluation.json and report.md in {} name them); {}",
                 r.incomplete.len(),
                 o.out.display(),
                 e.0
