@@ -173,13 +173,15 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
         s.check()?;
     }
     let spec = plan.spec();
+    let cells: usize = spec.scenarios.iter().map(|s| s.terrains.len()).sum::<usize>() * spec.kinds().len();
     println!(
-        "== evaluate, preset {}: {} controller runs × {} episodes (seeds {}..) on {} cells, in {} units of ≤ {} episodes ==",
+        "== evaluate, preset {}: {} controllers ({} with training runs) on {cells} cells, {} episodes (seeds {}..), \
+         in {} units of ≤ {} episodes ==",
         o.preset.name(),
+        spec.kinds().len(),
         spec.contestants.len(),
-        spec.total_episodes() / spec.contestants.len().max(1) as u64,
+        spec.total_episodes(),
         o.seed,
-        spec.scenarios.iter().map(|s| s.terrains.len()).sum::<usize>() * spec.contestants.len(),
         plan.units().len(),
         super::evaluate_units::BLOCK,
     );
