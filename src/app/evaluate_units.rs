@@ -330,13 +330,8 @@ impl EvaluatePlan {
         let mut per_sim_second = Vec::new();
         for kind in self.spec.kinds() {
             let c = self.spec.contestants.iter().find(|c| c.kind == kind).context("a contestant per kind")?;
-            let config = self.spec.config.clone();
-            let ep = Episode::new(
-                &self.model,
-                terrain,
-                &self.plans[0],
-                &crate::sim::EpisodeConfig { duration: Some(TIMED_S), ..config },
-            )?;
+            let config = crate::sim::EpisodeConfig { duration: Some(TIMED_S), ..self.spec.config };
+            let ep = Episode::new(&self.model, terrain, &self.plans[0], &config)?;
             let mut controller = c.kind.build(&c.params, &super::inputs::effort_limits(&self.model))?;
             let t0 = Instant::now();
             ep.run(controller.as_mut(), Some(self.spec.first_seed), &mut (), None)?;
