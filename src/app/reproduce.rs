@@ -654,32 +654,31 @@ mod tests {
 
     #[test]
     fn flat_ground_is_more_centred_only_when_the_paired_test_shows_it() {
-        // 12 seeds: flat margins 30 mm + k, stairs 20 mm + k: flat larger in every pair.
-        let rows = |stairs_gap: f64| -> Vec<EpisodeRow> {
+        // 12 seeds; on the stairs the margin is flat's minus `gap(k)` for seed k.
+        let rows = |gap: fn(u64) -> f64| -> Vec<EpisodeRow> {
             (0..12u64)
                 .flat_map(|k| {
-                    let m = k as f64 * 1e-3;
+                    let m = 0.03 + k as f64 * 1e-3;
                     CONTESTANTS.into_iter().flat_map(move |c| {
                         [
-                            row("flat", c.name(), 0, k, 0.03 + m),
-                            row("stairs-up", c.name(), 0, k, 0.03 - stairs_gap + m),
-                            row("stairs-down", c.name(), 0, k, 0.03 - stairs_gap + m),
+                            row("flat", c.name(), 0, k, m),
+                            row("stairs-up", c.name(), 0, k, m - gap(k)),
+                            row("stairs-down", c.name(), 0, k, m - gap(k)),
                         ]
                     })
                 })
                 .collect()
         };
-        let tests = margin_tests(&rows(0.01));
+        // Flat larger in every pair, by distinct amounts: exact p = 2/2¹² for each of 4 tests.
+        let tests = margin_tests(&rows(|k| 0.01 + k as f64 * 1e-4));
         assert_eq!(tests.len(), 4);
-        assert!(
-            tests.iter().all(|t| t.pairs == 12 && t.effect == 1.0 && t.p_value < 0.001),
-            "{:?}",
-            tests.iter().map(|t| t.p_value).collect::<Vec<_>>()
-        );
-        let c = zmp_claim(&result(vec![], rows(0.01)));
+        assert!(tests.iter().all(|t| t.pairs == 12 && t.effect == 1.0 && (t.p_value - 2.0 / 4096.0).abs() < 1e-12));
+        let c = zmp_claim(&result(vec![], rows(|k| 0.01 + k as f64 * 1e-4)));
         assert!(c.evidence.contains("(4 of 4 tests)"), "{}", c.evidence);
-        // The same margins on every terrain: nothing shown.
-        let c = zmp_claim(&result(vec![], rows(0.0)));
+        // No cells: "inside" is not shown, so the claim fails even though flat is more centred.
+        assert!(!c.holds);
+        // Differences of alternating sign: nothing shown.
+        let c = zmp_claim(&result(vec![], rows(|k| if k % 2 == 0 { 0.001 } else { -0.001 } * (1 + k) as f64)));
         assert!(!c.holds && c.evidence.contains("(0 of 4 tests)"), "{}", c.evidence);
     }
 }
