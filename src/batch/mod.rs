@@ -21,17 +21,19 @@
 //! its outputs from them, through the code `gaitlab merge` runs, so a merged result and a
 //! one-process result are the same by construction (and tests check it).
 //!
-//! # Adding a batch command (e.g. `evaluate`)
-//! `gaitlab evaluate` (issue 11) plugs in without changes here:
-//! 1. An evaluate plan implements [`Plan`]: its [`Experiment`] holds the preset, seed and every
-//!    setting that changes episodes (controllers, terrains, scenarios, episodes per cell, the
-//!    weights files' digests); its units are blocks of episodes of one cell, ids like
-//!    `episodes-anffopid-stairs-up-push-0003` (block 3 of that cell), in the order cells and
-//!    blocks appear in `evaluation.json`; its `Outcome` is the block's episode metrics, and
-//!    the block's worst episode can be an artifact (its `.rrd`) for the merge to pick the
-//!    cell's worst from.
-//! 2. Its assembly (statistics, report, figures, the worst episodes' recordings) takes the
-//!    [`Finished`] units in canonical order, as `optimizers` and `reproduce` do.
+//! # Adding a batch command
+//! The three batch commands (`optimizers`, `reproduce`, `evaluate`) plug in without changes
+//! here; `evaluate` (`crate::app::evaluate_units`) shows the pattern:
+//! 1. A plan implements [`Plan`]: its [`Experiment`] holds the preset, seed and every setting
+//!    that changes units (for `evaluate`: controllers, training runs, terrains, scenarios,
+//!    episodes per scenario, plant and stabiliser, digests of the weights files and of the
+//!    conditions as loaded); its units come in the order its outputs list them (`evaluate`:
+//!    blocks of ≤ 10 episodes of one cell, `ep-push-stairs-up-anffopid-run2-003`); its
+//!    `Outcome` is what the assembly needs (a block's episode rows). Artifacts are for what the
+//!    assembly cannot recompute cheaply: `evaluate` re-runs its few worst episodes from their
+//!    seeds rather than recording one per unit.
+//! 2. Its assembly (statistics, report, figures, recordings) takes the [`Finished`] units in
+//!    canonical order, and is what the command ends with and what `gaitlab merge` runs.
 //! 3. The command layer adds one arm to `gaitlab merge`'s dispatch on
 //!    [`Experiment::command`] and one to `gaitlab slurm`'s list of commands.
 
