@@ -335,7 +335,10 @@ fn bad_slurm_jobs_are_refused_before_any_script_is_written() {
         args
     };
     fails_with(&["slurm", "train", "--array-size", "4"], &["train"]);
-    fails_with(&["slurm", "evaluate", "--preset", "quick", "--array-size", "4"], &["evaluate", "batch units"]);
+    // evaluate's own checks: its options, and the array against its units (3 of them here).
+    fails_with(&["slurm", "evaluate", "--scenario", "earthquake", "--array-size", "2", "--out", o], &["earthquake"]);
+    let small = ["slurm", "evaluate", "--preset", "quick", "--scenario", "nominal", "--terrain", "flat"];
+    fails_with(&[&small[..], &["--array-size", "4", "--out", o]].concat(), &["--array-size 4 exceeds the 3 units"]);
     fails_with(&job(&["--array-size", "0"]), &["--array-size must be at least 1"]);
     fails_with(&job(&["--array-size", "11"]), &["--array-size 11", "10 units"]);
     fails_with(&job(&[]), &["--array-size"]);
