@@ -523,7 +523,7 @@ fn report_markdown(
     let mut s = format!(
         "# gaitlab reproduce — paper section 6\n\nPreset `{}`: {} runs per optimiser, population {} × {} iterations, seed {}. \
          The controller claims (Figs. 9–16) are decided by the held-out evaluation of `gaitlab evaluate --preset {}` \
-         (its files are in `{EVALUATION_DIR}/`): every shipped training run of both controllers on {} paired nominal \
+         (its files are in `{EVALUATION_DIR}/`): {} shipped training run(s) of each controller on {} paired nominal \
          episodes per terrain (seeds {}..), never by one episode; the one-episode walks with the shipped weights draw \
          the trajectory figures. Compute time {seconds:.1} s (wall clock, summed over the units).\n\n## The paper's claims\n\n",
         preset.name(),
@@ -532,6 +532,7 @@ fn report_markdown(
         r.iterations,
         r.seed,
         preset.name(),
+        spec.kinds().into_iter().map(|k| spec.runs_of(k)).max().unwrap_or(1),
         spec.scenarios.iter().find(|x| x.scenario.name == NOMINAL).map_or(0, |x| x.episodes),
         spec.first_seed,
     );
