@@ -20,7 +20,8 @@ use super::simulate::{episode, open_recording, plan_for};
 use super::units::{estimate, run_units, BatchOptions, Ran};
 use crate::batch::{Finished, Plan as _};
 use crate::eval::{
-    across_runs, compare, in_row_order, push_recovery, summarise, AcrossRuns, CellSummary, Claim, EpisodeRow, EvalSpec,
+    across_runs, compare, in_row_order, pooled_falls, push_recovery, summarise, AcrossRuns, CellSummary, Claim,
+    EpisodeRow, EvalSpec, PooledFalls,
     PushCurve, METRICS, SURVIVAL,
 };
 use crate::plot::boxplot::{box_plot, BoxGroup};
@@ -138,6 +139,7 @@ struct Evaluation<'a> {
     cells: &'a [CellSummary],
     claims: &'a [Claim],
     across_runs: &'a [AcrossRuns],
+    pooled_falls: &'a [PooledFalls],
     push_recovery: &'a [PushCurve],
     episodes: &'a [EpisodeRow],
 }
@@ -153,6 +155,8 @@ pub struct EvaluationResult {
     pub claims: Vec<Claim>,
     /// The claims grouped over training runs.
     pub across_runs: Vec<AcrossRuns>,
+    /// Falls per scenario, paired and pooled over terrains and training runs.
+    pub pooled_falls: Vec<PooledFalls>,
     /// Push-recovery curves.
     pub curves: Vec<PushCurve>,
     /// The cells that lack episodes (`controller / terrain / scenario: k of n episodes`).
@@ -238,6 +242,7 @@ pub fn assemble(
     let cells = summarise(&rows, expected, first_seed)?;
     let claims = compare(&rows)?;
     let runs = across_runs(&claims);
+    let pooled = pooled_falls(&rows)?;
     let curves = push_recovery(&rows)?;
     let mut incomplete = Vec::new();
     for kind in spec.kinds() {
@@ -276,21 +281,23 @@ pub fn assemble(
         cells: &cells,
         claims: &claims,
         across_runs: &runs,
+        pooled_falls: &pooled,
         push_recovery: &curves,
         episodes: &rows,
     };
     write_json(&out.join("evaluation.json"), &evaluation)?;
     write_csv(&out.join("evaluation.csv"), &rows)?;
     figures(out, spec, &rows, &curves)?;
-    let report = report(spec, &cells, &claims, &runs, &curves, &incomplete, !complete);
+    let result = EvaluationResult { rows, cells, claims, across_runs: runs, pooled_falls: pooled, curves, incomplete };
+    let report = report(spec, &result, !complete);
     std::fs::write(out.join("report.md"), &report)
         .with_context(|| format!("cannot write `{}`", out.join("report.md").display()))?;
     if complete {
-        record_worst(plan, out, sink, &rows)?;
+        record_worst(plan, out, sink, &result.rows)?;
     }
     println!("{report}");
     println!("evaluation written to {}", out.display());
-    Ok(EvaluationResult { rows, cells, claims, across_runs: runs, curves, incomplete })
+    Ok(result)
 }
 
 /// One CSV row per episode.
@@ -476,15 +483,8 @@ fn pct(i: &crate::stats::Interval) -> String {
 }
 
 /// `report.md`: the cells, the claims, and the verdict on the paper's controller claims.
-fn report(
-    spec: &EvalSpec,
-    cells: &[CellSummary],
-    claims: &[Claim],
-    runs: &[AcrossRuns],
-    curves: &[PushCurve],
-    incomplete: &[String],
-    interrupted: bool,
-) -> String {
+fn report(spec: &EvalSpec, e: &EvaluationResult, interrupted: bool) -> String {
+    let (cells, claims, curves, incomplete) = (&e.cells, &e.claims, &e.curves, &e.incomplete);
     let mut r = String::from("# Held-out evaluation\n\n");
     if interrupted || !incomplete.is_empty() {
         let _ = writeln!(
@@ -525,8 +525,8 @@ fn report(
             pct(m(2)),
         );
     }
-    r += &claims_section(spec, claims, runs);
-    r += &robustness_section(spec, cells, runs);
+    r += &claims_section(spec, claims, &e.across_runs);
+    r += &robustness_section(spec, cells, &e.across_runs, &e.pooled_falls);
     if !curves.is_empty() {
         r.push_str("\n## Push recovery\n\nLargest impulse survived in ≥ 90 % of episodes at it and every smaller impulse (N·s; — = not even the smallest); `eval-push-recovery.png` has the curves.\n\n| controller | terrain | direction | largest survived (N·s) | survival per impulse |\n|---|---|---|---|---|\n");
         for c in curves {
@@ -620,16 +620,30 @@ pub fn claims_section(spec: &EvalSpec, claims: &[Claim], runs: &[AcrossRuns]) ->
     r
 }
 
-/// The report's robustness section: per scenario family, each controller's falls and how the
-/// paper's claims came out.
-pub fn robustness_section(spec: &EvalSpec, cells: &[CellSummary], runs: &[AcrossRuns]) -> String {
-    let mut r = String::from("\n## Robustness: who holds up better, per scenario\n\nFalls over all terrains and training runs of the scenario (Wilson 95 % interval of the rate), and how many of the ANFFOPID-vs-MCIWO-NN claims (per terrain and metric) hold in every training run, are reversed in every run, or neither (mixed or no difference).\n\n| scenario | controller | falls / episodes | fall rate | ANFFOPID vs MCIWO-NN: holds / reversed / neither |\n|---|---|---|---|---|\n");
+/// The report's robustness section: per scenario family, each controller's falls, the paired
+/// falls of ANFFOPID against MCIWO-NN pooled over terrains and runs, and how the paper's claims
+/// came out.
+pub fn robustness_section(
+    spec: &EvalSpec,
+    cells: &[CellSummary],
+    runs: &[AcrossRuns],
+    pooled: &[PooledFalls],
+) -> String {
+    let mut r = String::from("\n## Robustness: who holds up better, per scenario\n\nFalls over all terrains and training runs of the scenario (Wilson 95 % interval of the rate); the paired falls of ANFFOPID against MCIWO-NN pooled over the scenario's terrains and training runs (episodes where only one of them fell, exact McNemar, Holm over every scenario and pair of controllers); and how many of the ANFFOPID-vs-MCIWO-NN claims (per terrain and metric) hold in every training run, are reversed in every run, or neither (mixed or no difference).\n\n| scenario | controller | falls / episodes | fall rate | paired falls: only ANFFOPID / only MCIWO-NN, p (Holm) | ANFFOPID vs MCIWO-NN claims: holds / reversed / neither |\n|---|---|---|---|---|---|\n");
     for s in spec.scenarios.iter().map(|run| &run.scenario) {
         let mine: Vec<&AcrossRuns> =
             runs.iter().filter(|c| is_paper_claim(c)).filter(|c| c.scenario == s.name).collect();
         let holds = mine.iter().filter(|c| c.a_better == c.runs).count();
         let reversed = mine.iter().filter(|c| c.b_better == c.runs).count();
         let tally = format!("{holds} / {reversed} / {}", mine.len() - holds - reversed);
+        let paired = pooled
+            .iter()
+            .find(|p| p.a == "anffopid" && p.b == "mciwo-nn" && p.scenario == s.name)
+            .map(|p| {
+                let who = p.better.as_deref().map_or("no difference".to_string(), |b| format!("{b} falls less"));
+                format!("{} / {} of {} pairs, p = {:.3} ({who})", p.a_only, p.b_only, p.pairs, p.p_holm)
+            })
+            .unwrap_or_default();
         for (i, kind) in spec.kinds().into_iter().enumerate() {
             let (falls, n) = cells
                 .iter()
@@ -638,9 +652,10 @@ pub fn robustness_section(spec: &EvalSpec, cells: &[CellSummary], runs: &[Across
             let rate = crate::stats::wilson_interval(falls, n.max(1), 0.95).map(|i| pct(&i)).unwrap_or_default();
             let _ = writeln!(
                 r,
-                "| {} | {} | {falls} / {n} | {rate} | {} |",
+                "| {} | {} | {falls} / {n} | {rate} | {} | {} |",
                 s.name,
                 kind.name(),
+                if i == 0 { paired.as_str() } else { "" },
                 if i == 0 { tally.as_str() } else { "" }
             );
         }

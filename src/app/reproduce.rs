@@ -543,7 +543,7 @@ fn report_markdown(
         let _ = writeln!(s, "- **{}** — {} **{verdict}.** {}\n", c.figures, c.statement, c.evidence);
     }
     s += &claims_section(spec, &e.claims, &e.across_runs);
-    s += &robustness_section(spec, &e.cells, &e.across_runs);
+    s += &robustness_section(spec, &e.cells, &e.across_runs, &e.pooled_falls);
     s += "\n## Episodes of the figures (shipped weights, unperturbed pose)\n\n";
     for (t, _) in TERRAINS {
         let rows: Vec<&EpisodeMetrics> = episodes.iter().filter(|m| m.terrain == t).collect();
@@ -625,7 +625,7 @@ mod tests {
     }
 
     fn result(across_runs: Vec<crate::eval::AcrossRuns>, rows: Vec<EpisodeRow>) -> EvaluationResult {
-        EvaluationResult { rows, cells: vec![], claims: vec![], across_runs, curves: vec![], incomplete: vec![] }
+        EvaluationResult { rows, cells: vec![], claims: vec![], across_runs, pooled_falls: vec![], curves: vec![], incomplete: vec![] }
     }
 
     #[test]

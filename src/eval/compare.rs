@@ -234,6 +234,54 @@ mod tests {
     }
 
     #[test]
+    fn pooled_falls_pair_episodes_over_terrains_and_runs() {
+        use crate::scenario::Variation;
+        use crate::sim::metrics::{MetricsAccumulator, MetricsHeader};
+        let header = MetricsHeader {
+            controller: String::new(),
+            terrain: String::new(),
+            seed: None,
+            interrupted: false,
+            dt: 1e-3,
+            fall_reason: None,
+            diverged: false,
+            footsteps_planned: 0,
+            route_completed: true,
+            plant: Default::default(),
+            balance: true,
+        };
+        let base = MetricsAccumulator::new(18).finish(header);
+        let row = |controller: &str, run, terrain: &str, seed, fell| EpisodeRow {
+            controller: controller.into(),
+            run,
+            terrain: terrain.into(),
+            scenario: "sensing".into(),
+            episode: seed,
+            seed,
+            variation: Variation::Nominal,
+            interrupted: false,
+            metrics: crate::sim::EpisodeMetrics { fell, ..base.clone() },
+        };
+        // Two runs × two terrains × 5 seeds: `b` falls in 9 pairs where `a` stands, `a` in 1.
+        let mut rows = Vec::new();
+        for run in 0..2 {
+            for terrain in ["flat", "stairs-up"] {
+                for seed in 0..5u64 {
+                    let k = 10 * run as u64 + if terrain == "flat" { 0 } else { 5 } + seed;
+                    rows.push(row("anffopid", run, terrain, seed, k == 0));
+                    rows.push(row("mciwo-nn", run, terrain, seed, (1..10).contains(&k)));
+                }
+            }
+        }
+        let p = pooled_falls(&rows).unwrap();
+        assert_eq!(p.len(), 1);
+        assert_eq!((p[0].pairs, p[0].a_only, p[0].b_only), (20, 1, 9));
+        // Exact McNemar: 2·P(X ≤ 1), X ~ Bin(10, ½) = 2·11/1024.
+        assert!((p[0].p_value - 22.0 / 1024.0).abs() < 1e-12);
+        assert_eq!(p[0].better.as_deref(), Some("anffopid"));
+    }
+
+    #[test]
     fn across_runs_counts_each_runs_verdict() {
         let claim = |run, better: Option<&str>, effect| Claim {
             a: "anffopid".into(),
@@ -263,4 +311,98 @@ mod tests {
         // Median of (−0.6, 0.1, 0.5, 0.8) = (0.1 + 0.5)/2.
         assert!((a[0].median_effect - 0.3).abs() < 1e-15);
     }
+}
+
+/// Falls of `a` against `b` in one scenario, paired on the same episodes and pooled over the
+/// scenario's terrains and the training runs [`matchups`] pairs: the scenario-level question
+/// "who falls less under these conditions?", which a cell of ten episodes cannot answer after
+/// Holm's correction over every cell.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PooledFalls {
+    /// First controller.
+    pub a: String,
+    /// Second controller.
+    pub b: String,
+    /// Scenario.
+    pub scenario: String,
+    /// Paired episodes.
+    pub pairs: usize,
+    /// Pairs in which only `a` fell.
+    pub a_only: u64,
+    /// Pairs in which only `b` fell.
+    pub b_only: u64,
+    /// Exact McNemar two-sided p-value.
+    pub p_value: f64,
+    /// Holm-adjusted over every pooled comparison of the evaluation.
+    pub p_holm: f64,
+    /// The controller that falls less when `p_holm ≤ 0.05`.
+    pub better: Option<String>,
+}
+
+/// [`PooledFalls`] of every pair of controllers and scenario, Holm-corrected together.
+pub fn pooled_falls(rows: &[EpisodeRow]) -> Result<Vec<PooledFalls>, EvalError> {
+    let mut names: Vec<Entrant> = Vec::new();
+    let mut scenarios: Vec<&str> = Vec::new();
+    for r in rows {
+        if !names.contains(&(r.controller.as_str(), r.run)) {
+            names.push((&r.controller, r.run));
+        }
+        if !scenarios.contains(&r.scenario.as_str()) {
+            scenarios.push(&r.scenario);
+        }
+    }
+    let mut out: Vec<PooledFalls> = Vec::new();
+    for &scenario in &scenarios {
+        for ((a, a_run), (b, b_run)) in matchups(&names) {
+            fn of<'r>(
+                rows: &'r [EpisodeRow],
+                c: &'r str,
+                run: usize,
+                scenario: &'r str,
+            ) -> impl Iterator<Item = &'r EpisodeRow> + 'r {
+                rows.iter().filter(move |r| !r.interrupted && r.controller == c && r.run == run && r.scenario == scenario)
+            }
+            let pairs: Vec<(bool, bool)> = of(rows, a, a_run, scenario)
+                .filter_map(|ra| {
+                    of(rows, b, b_run, scenario)
+                        .find(|rb| rb.terrain == ra.terrain && rb.seed == ra.seed)
+                        .map(|rb| (ra.metrics.fell, rb.metrics.fell))
+                })
+                .collect();
+            if pairs.is_empty() {
+                continue;
+            }
+            let i = match out.iter().position(|p| p.a == a && p.b == b && p.scenario == scenario) {
+                Some(i) => i,
+                None => {
+                    out.push(PooledFalls {
+                        a: a.into(),
+                        b: b.into(),
+                        scenario: scenario.into(),
+                        pairs: 0,
+                        a_only: 0,
+                        b_only: 0,
+                        p_value: 1.0,
+                        p_holm: 1.0,
+                        better: None,
+                    });
+                    out.len() - 1
+                }
+            };
+            let p = &mut out[i];
+            p.pairs += pairs.len();
+            p.a_only += pairs.iter().filter(|(x, y)| *x && !*y).count() as u64;
+            p.b_only += pairs.iter().filter(|(x, y)| !*x && *y).count() as u64;
+        }
+    }
+    for p in &mut out {
+        p.p_value = mcnemar_exact(p.a_only, p.b_only);
+    }
+    let adjusted = holm_adjust(&out.iter().map(|p| p.p_value).collect::<Vec<_>>())?;
+    for (p, h) in out.iter_mut().zip(adjusted) {
+        p.p_holm = h;
+        p.better = (h <= ALPHA && p.a_only != p.b_only)
+            .then(|| if p.a_only < p.b_only { p.a.clone() } else { p.b.clone() });
+    }
+    Ok(out)
 }

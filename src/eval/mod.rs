@@ -12,7 +12,7 @@ mod push;
 mod run;
 mod summary;
 
-pub use compare::{across_runs, compare, AcrossRuns, Claim, ClaimTest, ALPHA};
+pub use compare::{across_runs, compare, pooled_falls, AcrossRuns, Claim, ClaimTest, PooledFalls, ALPHA};
 pub use error::EvalError;
 pub use push::{push_recovery, PushCurve, PushPoint, SURVIVAL};
 pub use run::{in_row_order, run, run_block, Block, Contestant, EpisodeRow, EvalSpec, ScenarioRun};
