@@ -324,7 +324,11 @@ pub fn bench(json: bool) -> Result<()> {
         100.0 * r.stabilizer_cost
     );
     println!(
-        "recording       {:8.1} % of a 60 s episode's wall time (target ≤ 10 %); {:.1} % of its simulation-thread time; a 10 s walk's file: {:.1} MB",
+        "flat walk       {:8.0} steps/s PID, {:.0} ANFFOPID (target ≥ 200000), {:.0} MCIWO-NN",
+        r.walk_steps_per_second_pid, r.walk_steps_per_second_anffopid, r.walk_steps_per_second_mciwo_nn
+    );
+    println!(
+        "recording       {:8.1} % of a 60 s episode's wall time (target ≤ 5 %); {:.1} % of its simulation-thread time; a 10 s walk's file: {:.1} MB",
         100.0 * r.recording_wall_overhead,
         100.0 * r.recording_overhead,
         r.recording_bytes_10s as f64 / 1e6
