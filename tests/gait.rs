@@ -59,7 +59,15 @@ fn step_counts_and_footholds() {
             let tr = t.tread_at(f.pose.translation.x, f.pose.translation.y).unwrap();
             let (x0, x1) =
                 (f.pose.translation.x - 0.5 * geom.foot_length, f.pose.translation.x + 0.5 * geom.foot_length);
-            assert!(tr.x_min < x0 && x1 < tr.x_max, "{name}: foot [{x0}, {x1}] not on tread {tr:?}");
+            if name == "stairs-up" {
+                assert!(tr.x_min < x0 && x1 < tr.x_max, "{name}: foot [{x0}, {x1}] not on tread {tr:?}");
+            } else {
+                // Going down: the heel keeps `descent_heel_gap` from the riser behind, the toe
+                // overhangs the lower nose by at most a quarter of the foot.
+                let gap = GaitParams::default().descent_heel_gap;
+                let overhang = 0.25 * geom.foot_length;
+                assert!(x0 - tr.x_min >= gap - 1e-12 && x1 - tr.x_max <= overhang, "{name}: foot [{x0}, {x1}] on {tr:?}");
+            }
             assert!((f.pose.translation.z - tr.z).abs() < 1e-12);
         }
     }

@@ -27,6 +27,13 @@ pub enum GaitError {
     /// A tread shorter than the foot plus the margins.
     #[error("stair tread {tread:.4} m shorter than the limit {limit:.4} m = foot_length + 2·nose_clearance")]
     TreadTooShort { tread: f64, limit: f64 },
+    /// A descent tread so short that keeping the heel `descent_heel_gap` from the riser behind
+    /// would leave more than a quarter of the foot over the lower nose.
+    #[error(
+        "stair tread {tread:.4} m going down shorter than the limit {limit:.4} m = descent_heel_gap + ¾·foot_length \
+         (the toe may overhang the lower nose by a quarter of the foot)"
+    )]
+    DescentTreadTooShort { tread: f64, limit: f64 },
     /// The route does not suit the planner.
     #[error("route: {0}")]
     Route(String),

@@ -3,7 +3,8 @@
 //! Flat ground: an alternating walk whose footprints are `step_length` apart along the route,
 //! closed by a final step that brings the feet together. Stairs: a step-to gait (both feet on
 //! every tread: the lead foot steps onto the next tread, the trailing foot joins, the lead
-//! alternates) with the feet in the middle of each tread. Slopes and uneven floors: the flat
+//! alternates) with the feet in the middle of each tread, or forward of it going down (see
+//! [`GaitParams::descent_heel_gap`]). Slopes and uneven floors: the flat
 //! walk with every sole resting on the terrain under it. All start and end in double support.
 use super::geometry::{LegGeometry, Side};
 use super::{GaitError, GaitParams};
@@ -183,6 +184,10 @@ fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Res
     if stairs.tread < min_tread {
         return Err(GaitError::TreadTooShort { tread: stairs.tread, limit: min_tread });
     }
+    let min_descent = params.descent_heel_gap + 0.75 * geom.foot_length;
+    if stairs.direction == StairDirection::Down && stairs.tread < min_descent {
+        return Err(GaitError::DescentTreadTooShort { tread: stairs.tread, limit: min_descent });
+    }
     let hip_height = params.com_height - geom.com_offset.z - geom.sole_depth;
     let aside = params.step_width - geom.hip_offset_y;
     let shortest_vertical = (geom.min_leg_length().powi(2) - aside * aside).max(0.0).sqrt();
@@ -202,9 +207,22 @@ fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Res
     Ok(())
 }
 
-/// Arc lengths of the step-to stations (both feet together) after the start, for stairs
-/// along +x: the landing before the first riser, every tread middle, the platform, the end.
-fn stair_stations(stairs: &Stairs, start_x: f64, end_x: f64) -> Result<Vec<f64>, GaitError> {
+/// How far (m) forward of a tread's middle the feet stand going down `stairs`: enough to keep
+/// the heel [`GaitParams::descent_heel_gap`] from the riser behind it; 0 going up.
+fn descent_offset(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> f64 {
+    match stairs.direction {
+        StairDirection::Up => 0.0,
+        StairDirection::Down => (params.descent_heel_gap - 0.5 * (stairs.tread - geom.foot_length)).max(0.0),
+    }
+}
+
+/// The step-to stations (both feet together) after the start, for stairs along +x: the landing
+/// before the first riser, every tread, the platform, the end. Each is (arc length of the
+/// middle of its surface, forward offset of the feet from it): `offset` on the landing, the
+/// treads and the platform, so that every stair stride is one tread long (going down, the step
+/// off the landing with centred feet there was beyond the lead leg's reach); 0 on the way to
+/// the landing and from the platform to the end.
+fn stair_stations(stairs: &Stairs, start_x: f64, end_x: f64, offset: f64) -> Result<Vec<(f64, f64)>, GaitError> {
     let tread_mid = |j: usize| stairs.start_x + (j as f64 - 0.5) * stairs.tread;
     let (first, last) = (tread_mid(0), tread_mid(stairs.count));
     if start_x > first + 1e-9 {
@@ -215,13 +233,14 @@ fn stair_stations(stairs: &Stairs, start_x: f64, end_x: f64) -> Result<Vec<f64>,
     }
     let mut xs = Vec::new();
     if first - start_x > 1e-9 {
-        xs.extend(split(start_x, first, stairs.tread));
+        let approach = split(start_x, first, stairs.tread);
+        xs.extend(approach[..approach.len() - 1].iter().map(|&x| (x, 0.0)));
     }
-    xs.extend((1..=stairs.count).map(tread_mid));
+    xs.extend((0..=stairs.count).map(|j| (tread_mid(j), offset)));
     if end_x - last > 1e-9 {
-        xs.extend(split(last, end_x, stairs.tread));
+        xs.extend(split(last, end_x, stairs.tread).into_iter().map(|x| (x, 0.0)));
     }
-    Ok(xs.into_iter().map(|x| x - start_x).collect())
+    Ok(xs.into_iter().map(|(x, offset)| (x - start_x, offset)).collect())
 }
 
 /// Plans the footsteps of `terrain`'s route.
@@ -239,24 +258,26 @@ pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry
     params.validate()?;
     let route = &terrain.route;
     let frame = RouteFrame { start: route.start, dir: route.direction(), half_width: 0.5 * params.step_width };
-    // Each entry: (swinging side, arc length of its touchdown).
+    // Each entry: (swinging side, arc length of its touchdown, forward offset of the sole from
+    // its resting place there, see `stair_stations`).
     if (terrain.slope.is_some() || terrain.stairs.is_some()) && (frame.dir.y.abs() > 1e-9 || frame.dir.x <= 0.0) {
         return Err(GaitError::Route("must run along +x over stairs and slopes".into()));
     }
-    let swings: Vec<(Side, f64)> = match &terrain.stairs {
+    let swings: Vec<(Side, f64, f64)> = match &terrain.stairs {
         None => {
             let n = (route.length() / params.step_length - 1e-9).ceil().max(1.0) as usize;
             let footprint = |k: usize| route.length() * k as f64 / n as f64;
             let side = |k: usize| if k % 2 == 1 { Side::Left } else { Side::Right };
-            let mut w: Vec<(Side, f64)> = (1..=n).map(|k| (side(k), footprint(k))).collect();
-            w.push((side(n).other(), footprint(n)));
+            let mut w: Vec<(Side, f64, f64)> = (1..=n).map(|k| (side(k), footprint(k), 0.0)).collect();
+            w.push((side(n).other(), footprint(n), 0.0));
             w
         }
         Some(stairs) => {
             check_stairs(stairs, params, geom)?;
-            let stations = stair_stations(stairs, route.start.x, route.end.x)?;
+            let offset = descent_offset(stairs, params, geom);
+            let stations = stair_stations(stairs, route.start.x, route.end.x, offset)?;
             let lead = |i: usize| if i.is_multiple_of(2) { Side::Left } else { Side::Right };
-            stations.iter().enumerate().flat_map(|(i, &s)| [(lead(i), s), (lead(i).other(), s)]).collect()
+            stations.iter().enumerate().flat_map(|(i, &(s, d))| [(lead(i), s, d), (lead(i).other(), s, d)]).collect()
         }
     };
     let yaw = frame.yaw();
@@ -265,8 +286,10 @@ pub fn plan_footsteps(terrain: &Terrain, params: &GaitParams, geom: &LegGeometry
     let mut feet = start;
     let (t_step, t_ds) = params.step_timing(terrain.stairs.is_some());
     let mut steps = Vec::with_capacity(swings.len());
-    for (k, &(side, s)) in swings.iter().enumerate() {
-        let to = sole_on_terrain(terrain, geom, frame.foot_xy(s, side), yaw, k + 1)?;
+    for (k, &(side, s, offset)) in swings.iter().enumerate() {
+        // Rested on the tread's middle, then moved forward level (its toe past the nose).
+        let rest = sole_on_terrain(terrain, geom, frame.foot_xy(s, side), yaw, k + 1)?;
+        let to = Translation3::new(frame.dir.x * offset, frame.dir.y * offset, 0.0) * rest;
         let slot = (side == Side::Right) as usize;
         let ds_start = params.stand_duration + k as f64 * t_step;
         let from = feet[slot];
@@ -370,9 +393,37 @@ mod tests {
             Err(GaitError::StrideTooLong { limit, .. }) => assert!((limit - 0.160935).abs() < 1e-5, "{limit}"),
             other => panic!("{other:?}"),
         }
-        match check_stairs(&Stairs { tread: 0.10, ..stairs }, &p, &g) {
+        match check_stairs(&Stairs { tread: 0.10, ..stairs.clone() }, &p, &g) {
             Err(GaitError::TreadTooShort { limit, .. }) => assert!((limit - 0.137).abs() < 1e-12),
             other => panic!("{other:?}"),
+        }
+        // Going down with a 7 cm heel gap: 0.07 + ¾·0.127 = 0.16525 > 0.16.
+        let far = GaitParams { descent_heel_gap: 0.07, ..p.clone() };
+        match check_stairs(&Stairs { direction: StairDirection::Down, ..stairs.clone() }, &far, &g) {
+            Err(GaitError::DescentTreadTooShort { limit, .. }) => assert!((limit - 0.16525).abs() < 1e-12),
+            other => panic!("{other:?}"),
+        }
+        assert!(check_stairs(&Stairs { direction: StairDirection::Up, ..stairs }, &far, &g).is_ok());
+    }
+
+    /// Going down the 0.14 m treads the feet stand 0.02 − (0.14 − 0.127)/2 = 13.5 mm forward of
+    /// each tread's middle (heel 20 mm from the riser behind); going up, in the middle.
+    #[test]
+    fn descent_feet_stand_forward_of_the_tread_middle() {
+        let (p, g) = (GaitParams::default(), LegGeometry::default());
+        let load = |n: &str| {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("terrains/{n}.toml"));
+            Terrain::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+        };
+        for (name, offset) in [("stairs-down", 0.0135), ("stairs-up", 0.0)] {
+            let t = load(name);
+            let st = t.stairs.as_ref().unwrap();
+            assert!((descent_offset(st, &p, &g) - offset).abs() < 1e-12);
+            let plan = plan_footsteps(&t, &p, &g).unwrap();
+            // The lead foot's touchdown on the first tread.
+            let first = plan.steps.iter().find(|s| s.to.translation.x > st.start_x).unwrap();
+            let middle = st.start_x + 0.5 * st.tread;
+            assert!((first.to.translation.x - (middle + offset)).abs() < 1e-12, "{name}: {}", first.to.translation.x);
         }
     }
 }

@@ -42,6 +42,15 @@ pub struct GaitParams {
     /// and swinging ones below the nose: a tread must be at least foot length + 2 × this.
     /// Default 0.005, so the 0.127 m foot fits the 0.14 m treads.
     pub nose_clearance: f64,
+    /// Smallest horizontal gap (m) between the heel and the riser behind it on a tread reached
+    /// going down the stairs. Default 0.02. The foot sits in the middle of the tread unless that
+    /// leaves a smaller gap; then it sits forward, its toe overhanging the lower nose (by
+    /// 7 mm on the 0.127 m foot and 0.14 m treads). Why: a swinging foot trails its plan at
+    /// touchdown (the PID preset's by ≈ 1 cm); centred, with 6.5 mm to spare, the trailing heel
+    /// came down on the upper nose and rolled the robot over (PID preset from 3 of 10 perturbed
+    /// starts, MCIWO-NN from 1). Going up, a trailing foot lands toward the nose behind it,
+    /// where it overhangs harmlessly, so the ascent keeps the middle of the tread.
+    pub descent_heel_gap: f64,
     /// Standing double support (s) before the first and after the last step. Default 1.0.
     pub stand_duration: f64,
     /// Shoulder pitch swing amplitude (rad), opposite to the same-side hip pitch. Default 0.2.
@@ -64,6 +73,7 @@ impl Default for GaitParams {
             double_support_ratio: 0.3,
             com_height: 0.21,
             nose_clearance: 0.005,
+            descent_heel_gap: 0.02,
             stand_duration: 1.0,
             arm_swing: 0.2,
             elbow: -0.3,
@@ -138,6 +148,10 @@ impl GaitParams {
                 return Err(GaitError::Param { name, value, reason: "must be finite" });
             }
         }
+        let gap = self.descent_heel_gap;
+        if !(gap.is_finite() && gap >= 0.0) {
+            return Err(GaitError::Param { name: "descent_heel_gap", value: gap, reason: "must be finite and ≥ 0" });
+        }
         Ok(())
     }
 }
@@ -154,5 +168,7 @@ mod tests {
         assert!(GaitParams::from_toml_str("step_lenght = 0.04\n").unwrap_err().to_string().contains("step_lenght"));
         let e = GaitParams::from_toml_str("double_support_ratio = 1.5\n").unwrap_err();
         assert!(e.to_string().contains("double_support_ratio"));
+        let e = GaitParams::from_toml_str("descent_heel_gap = -0.01\n").unwrap_err();
+        assert!(e.to_string().contains("descent_heel_gap"));
     }
 }
