@@ -51,6 +51,11 @@ enum Bound {
 /// pairs that parry's exact test would rule out too.
 const CYLINDER_AABB_SLACK: f64 = 1e-6;
 
+/// Slack (m) of the bounding-sphere prefilter of [`ContactGeometry::broad_phase`] over the
+/// sphere's box: the shape's own box (parry's, or [`cylinder_aabb`] with its slack) lies inside
+/// the sphere's up to rounding, so the prefilter never rules out a pair the shape's box keeps.
+const SPHERE_PREFILTER_SLACK: f64 = 1e-5;
+
 /// World box of a parry cylinder (axis along its local y) placed at `pose`: along world axis
 /// i it reaches `h·|a_i| + r·√(1 − a_i²)` from the centre, with `a` the axis in the world
 /// (parry itself asks the support map six times, the cost this avoids).
@@ -184,23 +189,31 @@ impl ContactGeometry {
         bound: Bound,
     ) -> impl Iterator<Item = (&'a ContactBody, &'a (Pose, Cuboid, Aabb))> + 'a {
         self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot).flat_map(move |(body, (center, radius))| {
+            let c = link_pose[body.link] * nalgebra::Point3::from(*center);
+            let sphere = Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(radius + margin));
+            // The sphere's box holds the shape's own box, so a body whose sphere misses every
+            // terrain box is out without computing its pose (most bodies, most steps: the
+            // upper body is far from the ground). The slack covers the two boxes' roundings.
+            let prefilter = sphere.loosened(SPHERE_PREFILTER_SLACK);
+            let near = self.boxes.iter().any(|(_, _, b)| prefilter.intersects(b));
             // A box's own AABB is cheap and much tighter than its sphere's (the ankle cubes'
             // spheres reach within 4 mm of the sole); other shapes use the sphere, or for the
             // exact test a cylinder its own box.
-            let aabb = match (body.shape.as_cuboid(), body.shape.as_cylinder(), bound) {
-                (Some(cuboid), _, _) => {
-                    cuboid.compute_aabb(&to_pose(&(link_pose[body.link] * body.local))).loosened(margin)
+            let aabb = match (near, body.shape.as_cuboid(), body.shape.as_cylinder(), bound) {
+                (false, ..) => None,
+                (true, Some(cuboid), _, _) => {
+                    Some(cuboid.compute_aabb(&to_pose(&(link_pose[body.link] * body.local))).loosened(margin))
                 }
-                (None, Some(cylinder), Bound::Tight) => {
+                (true, None, Some(cylinder), Bound::Tight) => Some(
                     cylinder_aabb(&(link_pose[body.link] * body.local), cylinder.half_height, cylinder.radius)
-                        .loosened(margin)
-                }
-                _ => {
-                    let c = link_pose[body.link] * nalgebra::Point3::from(*center);
-                    Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(radius + margin))
-                }
+                        .loosened(margin),
+                ),
+                (true, ..) => Some(sphere),
             };
-            self.boxes.iter().filter(move |(_, _, b)| aabb.intersects(b)).map(move |pair| (body, pair))
+            self.boxes
+                .iter()
+                .filter(move |(_, _, b)| aabb.is_some_and(|aabb| aabb.intersects(b)))
+                .map(move |pair| (body, pair))
         })
     }
 
