@@ -5,7 +5,7 @@ use super::kinematics::{
     local_external_force, motion_to_child, parent, root_gravity, update_placements, update_velocities,
 };
 use crate::model::{Data, Model};
-use crate::spatial::{ArticulatedInertia, Force, Motion};
+use crate::spatial::{Force, Motion};
 
 /// Forward dynamics by Featherstone's articulated-body algorithm: the accelerations `v̇`
 /// solving `M v̇ + b + D v = τ + Σ Jᵢᵀ fᵢ` — the paper's eqs. 9–11 (eq. 10's F̂ = R⁻¹τ is the τ part) without ever forming
@@ -54,7 +54,7 @@ pub fn aba_after_kinematics<'a>(
     // Pass 1: rigid-body inertias and bias forces p = v ×* I v − f_ext.
     for i in 0..model.nlinks() {
         let inertia = &model.links[i].inertia;
-        data.ia[i] = ArticulatedInertia::from(inertia);
+        data.ia[i] = data.ia_body[i];
         data.f[i] = data.v[i].cross_force(&inertia.mul_motion(&data.v[i])) - local_external_force(data, f_ext, i);
     }
     // Pass 2 (leaves to root): project across each joint and accumulate in the parent.

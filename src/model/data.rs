@@ -32,6 +32,9 @@ pub struct Data {
     pub(crate) f: Vec<Force>,
     /// Articulated-body inertias (ABA).
     pub(crate) ia: Vec<ArticulatedInertia>,
+    /// Each link's own rigid-body inertia in articulated form, ABA's starting point: a constant
+    /// of the model, converted once here rather than at every ABA call.
+    pub(crate) ia_body: Vec<ArticulatedInertia>,
     /// `Iᴬ S` per joint (ABA).
     pub(crate) u: Vec<Force>,
     /// `Sᵀ Iᴬ S + armature` per joint (ABA).
@@ -60,6 +63,7 @@ impl Data {
             c: vec![Motion::zero(); nl],
             f: vec![Force::zero(); nl],
             ia: vec![ArticulatedInertia::default(); nl],
+            ia_body: model.links.iter().map(|l| ArticulatedInertia::from(&l.inertia)).collect(),
             u: vec![Force::zero(); nj],
             d: vec![0.0; nj],
             uu: vec![0.0; nj],
