@@ -39,7 +39,7 @@ impl Encoders {
         let span = self.window as f64 * self.period;
         let row = self.next * n;
         for (j, (x, &r)) in q.zip(&self.resolution).enumerate() {
-            let c = (x / r).round() as i64;
+            let c = round(x / r) as i64;
             if !self.started {
                 for k in 0..self.window {
                     self.history[k * n + j] = c;
@@ -48,16 +48,50 @@ impl Encoders {
             let oldest = std::mem::replace(&mut self.history[row + j], c);
             q_out[j] = c as f64 * r;
             let rate = (c - oldest) as f64 * r / span;
-            v_out[j] = (rate / VELOCITY_UNIT_RAD_S).round() * VELOCITY_UNIT_RAD_S;
+            v_out[j] = round(rate / VELOCITY_UNIT_RAD_S) * VELOCITY_UNIT_RAD_S;
         }
         self.started = true;
         self.next = (self.next + 1) % self.window;
     }
 }
 
+/// `x.round()` (halves away from zero, the sign of a zero kept), bit for bit, without the libm
+/// call that `f64::round` is on the x86-64 baseline (no SSE4.1 `roundsd`): the encoders round
+/// 36 times a control period, and the calls were 1 % of a walking step.
+#[inline]
+fn round(x: f64) -> f64 {
+    // 2^52: from there on every f64 is a whole number (and NaN fails the test).
+    if !(x.abs() < 4_503_599_627_370_496.0) {
+        return x.round();
+    }
+    let t = (x as i64) as f64; // towards zero, exact below 2^52
+    let frac = x - t; // exact: the bits of x below the units place
+    let r = if frac >= 0.5 {
+        t + 1.0
+    } else if frac <= -0.5 {
+        t - 1.0
+    } else {
+        t
+    };
+    r.copysign(x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn round_is_f64_round_bit_for_bit() {
+        let halfway_below = 0.5 - f64::EPSILON / 4.0; // 0.49999999999999994
+        let mut xs = vec![0.0, -0.0, 0.3, -0.3, 0.5, -0.5, 1.5, -2.5, 2.5000000000000004, halfway_below, -halfway_below];
+        xs.extend([4_503_599_627_370_495.5, -4_503_599_627_370_495.5, 4_503_599_627_370_496.0, 1e300, -1e300]);
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE, 12_345.678_9, -98_765.432_1]);
+        xs.extend((0..2000).map(|k| (k as f64 - 1000.0) * 0.2501));
+        for x in xs {
+            assert_eq!(round(x).to_bits(), x.round().to_bits(), "{x}");
+        }
+        assert!(round(f64::NAN).is_nan());
+    }
     use std::f64::consts::TAU;
 
     #[test]
