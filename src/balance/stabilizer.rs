@@ -89,9 +89,23 @@ impl Stabilizer {
         &self.last
     }
 
+    /// The leg geometry its IK solves with.
+    pub fn geometry(&self) -> &LegGeometry {
+        &self.geom
+    }
+
     /// One control period of `period` s: updates the correction from `sensed` against the plan
-    /// `sample` and adds it to the leg references in `q_des`.
-    pub fn correct(&mut self, sample: &GaitSample, sensed: &Readings, period: f64, q_des: &mut [f64; 18]) {
+    /// `sample` and adds it to the leg references in `q_des`. `planned`, when given, is the
+    /// [`crate::gait::PlannedIk`] entry of this instant: the IK of the sample's own torso and
+    /// soles (left, right), which the stabiliser then does not solve again.
+    pub fn correct(
+        &mut self,
+        sample: &GaitSample,
+        sensed: &Readings,
+        period: f64,
+        planned: Option<&[Option<[f64; 6]>; 2]>,
+        q_des: &mut [f64; 18],
+    ) {
         let g = self.gains;
         let soles = [sample.left_foot, sample.right_foot];
         let stance = match sample.support {
@@ -124,8 +138,12 @@ impl Stabilizer {
         for (side, sole) in soles.iter().enumerate() {
             let leg = side_of(side);
             let dq = &mut c.dq[6 * side..6 * side + 6];
-            match (ik::leg_ik(&self.geom, leg, &sample.torso, sole), ik::leg_ik(&self.geom, leg, &torso, sole)) {
-                (Ok(base), Ok(corrected)) => {
+            let base = match planned {
+                Some(legs) => legs[side],
+                None => ik::leg_ik(&self.geom, leg, &sample.torso, sole).ok(),
+            };
+            match (base, ik::leg_ik(&self.geom, leg, &torso, sole)) {
+                (Some(base), Ok(corrected)) => {
                     for (k, d) in dq.iter_mut().enumerate() {
                         *d = corrected[k] - base[k];
                         q_des[leg.leg_offset() + k] += *d;
@@ -206,7 +224,7 @@ mod tests {
         let (sample, sensed) = single_support(Vector2::zeros());
         let mut s = Stabilizer::new(StabilizerGains::default(), LegGeometry::default());
         let mut q = sample.q_des;
-        s.correct(&sample, &sensed, 1e-3, &mut q);
+        s.correct(&sample, &sensed, 1e-3, None, &mut q);
         assert!(s.correction().torso.norm() < 1e-9, "{}", s.correction().torso);
         assert!(q.iter().zip(&sample.q_des).all(|(a, b)| (a - b).abs() < 1e-9));
     }
@@ -223,7 +241,7 @@ mod tests {
         let mut s = Stabilizer::new(g, geom.clone());
         let mut q = sample.q_des;
         let dt = 1e-3;
-        s.correct(&sample, &sensed, dt, &mut q);
+        s.correct(&sample, &sensed, dt, None, &mut q);
         let d = s.correction().torso;
         let expect = g.k_zmp * offset * dt;
         assert!((d - expect).norm() < 1e-3 * expect.norm(), "{d} vs {expect}");

@@ -3,6 +3,7 @@
 use super::footsteps::{plan_footsteps, Step};
 use super::geometry::{LegGeometry, Side};
 use super::ik::{leg_ik, leg_ik_unlimited};
+use super::planned_ik::PlannedIkCell;
 use super::polygon::convex_hull;
 use super::preview::{PreviewController, PREVIEW_DT, PREVIEW_HORIZON};
 use super::timeline::{support_at, Support, Timeline};
@@ -62,6 +63,8 @@ pub struct GaitPlan {
     swings: Vec<(f64, f64, Side)>,
     duration: f64,
     foot_size: Vector2<f64>,
+    /// The planned legs' IK at one episode clock's instants, built on first use.
+    pub(super) planned_ik: PlannedIkCell,
 }
 
 fn sole_corners(pose: &Isometry3<f64>, size: Vector2<f64>) -> [Vector2<f64>; 4] {
@@ -160,7 +163,7 @@ pub fn plan(terrain: &Terrain, params: &GaitParams, robot: &LegGeometry) -> Resu
     let footsteps =
         steps.steps.iter().map(|s: &Step| Footstep { side: s.side, pose: s.to, time: s.touchdown }).collect();
     let foot_size = Vector2::new(robot.foot_length, robot.foot_width);
-    Ok(GaitPlan { rows, footsteps, swings, duration: steps.duration, foot_size })
+    Ok(GaitPlan { rows, footsteps, swings, duration: steps.duration, foot_size, planned_ik: PlannedIkCell::new() })
 }
 
 /// Ankle-pitch margin (rad) inside which a swinging foot is tilted instead of held flat.

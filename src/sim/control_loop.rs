@@ -9,7 +9,7 @@ use super::plant::SimState;
 use crate::balance::{Correction, Stabilizer};
 use crate::contact::ContactPoint;
 use crate::control::{ControlInput, Controller, NUM_JOINTS};
-use crate::gait::GaitSample;
+use crate::gait::{GaitPlan, GaitSample, PlannedIk};
 use crate::sensing::{Readings, Sensors};
 
 /// Sensors, stabiliser, joint controller and bus of one episode.
@@ -18,6 +18,7 @@ pub struct ControlLoop<'c> {
     sensors: Sensors,
     readings: Readings,
     stabilizer: Option<Stabilizer>,
+    planned: Option<&'c PlannedIk>,
     delay: TorqueDelay,
     period_steps: u64,
     period: f64,
@@ -28,11 +29,13 @@ pub struct ControlLoop<'c> {
 
 impl<'c> ControlLoop<'c> {
     /// A loop running `controller` every `period_steps` simulation steps of `dt`, with torques
-    /// arriving `latency` periods late. The controller and the stabiliser are reset.
+    /// arriving `latency` periods late. The controller and the stabiliser are reset. `plan` is
+    /// the plan the samples come from: the stabiliser reads its [`GaitPlan::planned_ik`] table.
     pub fn new(
         controller: &'c mut dyn Controller,
         sensors: Sensors,
         stabilizer: Option<Stabilizer>,
+        plan: &'c GaitPlan,
         period_steps: u64,
         dt: f64,
         latency: usize,
@@ -42,11 +45,13 @@ impl<'c> ControlLoop<'c> {
         if let Some(s) = &mut stabilizer {
             s.reset();
         }
+        let planned = stabilizer.as_ref().and_then(|s| plan.planned_ik(dt, s.geometry()));
         Self {
             controller,
             sensors,
             readings: Readings::new(NUM_JOINTS),
             stabilizer,
+            planned,
             delay: TorqueDelay::new(latency, NUM_JOINTS),
             period_steps: period_steps.max(1),
             period: period_steps.max(1) as f64 * dt,
@@ -58,7 +63,8 @@ impl<'c> ControlLoop<'c> {
 
     /// Runs the loop for simulation step `state.step`: at the start of a control period it reads
     /// the sensors and computes a new command; the servos' torques ([`Self::command`]) are held
-    /// between periods. `contacts` are the last step's, `soles` the feet's sole poses.
+    /// between periods. `sample` is the plan's sample at `state.t`, `contacts` are the last
+    /// step's, `soles` the feet's sole poses.
     pub fn update(
         &mut self,
         sample: &GaitSample,
@@ -70,7 +76,8 @@ impl<'c> ControlLoop<'c> {
             self.sensors.read(&state.q, &state.v, contacts, soles, &mut self.readings);
             self.q_ref = sample.q_des;
             if let Some(s) = &mut self.stabilizer {
-                s.correct(sample, &self.readings, self.period, &mut self.q_ref);
+                let planned = self.planned.and_then(|p| p.at(state.step, state.t));
+                s.correct(sample, &self.readings, self.period, planned, &mut self.q_ref);
             }
             let input = ControlInput {
                 t: state.t,
