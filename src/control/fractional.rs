@@ -313,14 +313,31 @@ unsafe fn update_modes_avx(
     update_modes(blocks, windowed, modes, entering, leaving)
 }
 
-/// [`dot`] compiled for AVX (bit-identical, as [`update_modes_avx`]).
+/// [`dot_lanes`] in AVX: the four accumulators are the four lanes of one register, each
+/// `acc_k + a_k·b_k` a separate multiply and add (no FMA), summed as `dot_lanes` sums them, so
+/// the result is bit-identical. Written with intrinsics: compiled for AVX, `dot_lanes` came out
+/// as 128-bit halves shuffled into place, 4.5 instructions an element (a tenth of an ANFFOPID
+/// walking step for its 24 sums of 32 terms), this is 1.
 ///
 /// # Safety
 /// The CPU must support AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 unsafe fn dot_avx(a: &[f64], b: &[f64]) -> f64 {
-    dot_lanes(a, b)
+    use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    let n = a.len().min(b.len());
+    let body = n / 4 * 4;
+    let tail: f64 = a[body..n].iter().zip(&b[body..n]).map(|(x, y)| x * y).sum();
+    let mut acc = _mm256_setzero_pd();
+    for (x, y) in a[..body].chunks_exact(4).zip(b[..body].chunks_exact(4)) {
+        // SAFETY: each chunk holds 4 f64 (unaligned loads).
+        let (x, y) = unsafe { (_mm256_loadu_pd(x.as_ptr()), _mm256_loadu_pd(y.as_ptr())) };
+        acc = _mm256_add_pd(acc, _mm256_mul_pd(x, y));
+    }
+    let mut lanes = [0.0; 4];
+    // SAFETY: `lanes` holds 4 f64.
+    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), acc) };
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
 }
 
 /// `a · b`, through [`dot_avx`] where the CPU has AVX.
@@ -353,6 +370,25 @@ mod tests {
     use super::*;
 
     const METHODS: [GlMethod; 2] = [GlMethod::Exact, GlMethod::ExponentialSum];
+
+    #[test]
+    fn the_avx_dot_product_is_the_portable_one_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            let mut seed = 11u64;
+            let mut next = || {
+                seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((seed % 7) as i32 - 3)
+            };
+            for n in [0, 1, 3, 4, 5, 31, 32, 33, 1024, 1027] {
+                let a: Vec<f64> = (0..n).map(|_| next()).collect();
+                let b: Vec<f64> = (0..n).map(|_| next()).collect();
+                // SAFETY: AVX checked just above.
+                let avx = unsafe { dot_avx(&a, &b) };
+                assert_eq!(avx.to_bits(), dot_lanes(&a, &b).to_bits(), "n = {n}");
+            }
+        }
+    }
 
     fn memory(samples: usize, method: GlMethod) -> GlMemory {
         GlMemory { samples, method }
