@@ -4,6 +4,10 @@
 //! machine does not move it. Targets (issue tracker): ABA ≤ 5 µs, CRBA ≤ Pinocchio's 1.09 µs,
 //! ANFFOPID ≤ 1.5 µs per step, a standing episode ≥ 100 000 steps per second, the ANFFOPID
 //! flat walk ≥ 200 000.
+//!
+//! The walks run on one plan, so after the first episode its [`crate::gait::PlannedIk`] table
+//! is built (the standing episodes build it): the walk rates are those of a training run's or
+//! an evaluation's episodes, which all share their plans' tables.
 
 use std::hint::black_box;
 use std::time::Instant;

@@ -83,9 +83,12 @@ impl OptimizerRuns {
     }
 
     /// Seconds of one training-cost evaluation here (one timed evaluation of the untrained
-    /// preset controller): the unit of the run-time estimates.
+    /// preset controller): the unit of the run-time estimates. An untimed evaluation first
+    /// builds what every later one shares (the plans' [`crate::gait::PlannedIk`] tables, a
+    /// tenth of an evaluation), so the figure is what each of a run's evaluations costs.
     pub fn seconds_per_evaluation(&self) -> f64 {
         let cost = self.walks.cost(TRAINED, self.spec.duration, self.plant);
+        cost.cost(&TRAINED.preset());
         let t0 = Instant::now();
         cost.cost(&TRAINED.preset());
         t0.elapsed().as_secs_f64()
