@@ -37,9 +37,7 @@ pub fn measured_zmp(contacts: &[ContactPoint]) -> Option<Vector3<f64>> {
 
 /// Convex hull (counter-clockwise) of the loaded contact points projected on the ground plane.
 pub fn support_polygon(contacts: &[ContactPoint]) -> Vec<Vector2<f64>> {
-    let pts: Vec<Vector2<f64>> =
-        contacts.iter().filter(|c| c.force.z > LOADED_FORCE_N).map(|c| c.position.xy()).collect();
-    polygon::convex_hull(&pts)
+    polygon::convex_hull_of(contacts.iter().filter(|c| c.force.z > LOADED_FORCE_N).map(|c| c.position.xy()).collect())
 }
 
 /// The balance state of one instant.

@@ -8,28 +8,35 @@ fn cross(o: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
 /// Convex hull by Andrew's monotone chain: counter-clockwise, no repeated or collinear
 /// vertices. Fewer than three distinct points give the distinct points (a point or segment).
 pub fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
-    let mut p: Vec<Vector2<f64>> = points.to_vec();
+    convex_hull_of(points.to_vec())
+}
+
+/// [`convex_hull`] of points the caller gives away (sorted in place: one allocation fewer, and
+/// both chains built in the returned vector rather than in two of their own; the ZMP margin
+/// takes a hull every simulation step).
+pub fn convex_hull_of(mut p: Vec<Vector2<f64>>) -> Vec<Vector2<f64>> {
     p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     p.dedup();
     if p.len() < 3 {
         return p;
     }
-    let mut hull = monotone_chain(p.iter());
-    hull.extend(monotone_chain(p.iter().rev()));
+    let mut hull = Vec::with_capacity(2 * p.len());
+    monotone_chain(&mut hull, p.iter());
+    monotone_chain(&mut hull, p.iter().rev());
     hull
 }
 
-/// One half of Andrew's hull over sorted points, without its last point (the other half's first).
-fn monotone_chain<'a>(sorted: impl Iterator<Item = &'a Vector2<f64>>) -> Vec<Vector2<f64>> {
-    let mut chain: Vec<Vector2<f64>> = Vec::new();
+/// One half of Andrew's hull over sorted points, appended to `hull` without its last point (the
+/// other half's first); the points already in `hull` (the other half) are left alone.
+fn monotone_chain<'a>(hull: &mut Vec<Vector2<f64>>, sorted: impl Iterator<Item = &'a Vector2<f64>>) {
+    let start = hull.len();
     for &q in sorted {
-        while chain.len() >= 2 && cross(chain[chain.len() - 2], chain[chain.len() - 1], q) <= 0.0 {
-            chain.pop();
+        while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
+            hull.pop();
         }
-        chain.push(q);
+        hull.push(q);
     }
-    chain.pop();
-    chain
+    hull.pop();
 }
 
 /// Distance from `p` to the segment [a, b].
