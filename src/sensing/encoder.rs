@@ -60,8 +60,8 @@ impl Encoders {
 /// 36 times a control period, and the calls were 1 % of a walking step.
 #[inline]
 fn round(x: f64) -> f64 {
-    // 2^52: from there on every f64 is a whole number (and NaN fails the test).
-    if !(x.abs() < 4_503_599_627_370_496.0) {
+    // 2^52: from there on every f64 is a whole number.
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
         return x.round();
     }
     let t = (x as i64) as f64; // towards zero, exact below 2^52
