@@ -16,10 +16,26 @@ use serde_json::Value;
 mod rounding;
 use rounding::round;
 
-fn temp(name: &str) -> PathBuf {
+/// A scratch folder, removed when the test ends (pass or fail).
+struct Temp(PathBuf);
+
+impl std::ops::Deref for Temp {
+    type Target = PathBuf;
+    fn deref(&self) -> &PathBuf {
+        &self.0
+    }
+}
+
+impl Drop for Temp {
+    fn drop(&mut self) {
+        std::fs::remove_dir_all(&self.0).ok();
+    }
+}
+
+fn temp(name: &str) -> Temp {
     let d = std::env::temp_dir().join(format!("gaitlab-eval-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
-    d
+    Temp(d)
 }
 
 fn gaitlab(args: &[&str]) -> (bool, String) {
