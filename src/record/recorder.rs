@@ -21,12 +21,17 @@ use crate::terrain::TerrainBox;
 
 /// Seconds of simulated time between two bulk sends of an episode's buffers.
 ///
-/// Each flush costs one Rerun chunk per entity (~80 entities; the SDK's encoding and the file's
-/// chunk index cost tens of µs per chunk, whatever its length), so short intervals are dear:
-/// 0.5 s cost 115 % of a walk's simulation time. Longer than 5 s gains little (the last batch
-/// and the index are written at the end anyway) and risks more: Ctrl-C and errors still flush
-/// everything (see `EpisodeRecorder`'s `Drop`), but a hard kill loses the last interval.
-pub const DEFAULT_FLUSH_INTERVAL: f64 = 5.0;
+/// Each flush costs one Rerun chunk per entity (~53 for a PID episode), and the SDK's work is
+/// per chunk, whatever its length: ~50 µs of CPU each over its threads (the schema is encoded
+/// into every chunk and parsed back for the file's chunk index), against ~3 µs per 50 Hz frame
+/// of data. 0.5 s cost 115 % of a walk's simulation time. At 5 s a 60 s PID episode was 781
+/// chunks and all recording threads together took +26 % of the simulation's CPU time; at 15 s
+/// it is 373 chunks and +20 % (interleaved best of 5, `gaitlab bench`'s episode), which on a
+/// shared machine is wall time. Longer gains little more (+19 % at 20 s) and grows the last
+/// batch, which is encoded after the simulation ends (~0.16 ms per simulated second of data).
+/// Ctrl-C and errors still flush everything (see `EpisodeRecorder`'s `Drop`); a hard kill
+/// loses the last interval, here ≤ 15 s of simulated time (0.1–0.2 s of computing).
+pub const DEFAULT_FLUSH_INTERVAL: f64 = 15.0;
 
 /// Bins of the torque histograms, over the range of every optimiser's values together.
 ///
