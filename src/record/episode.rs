@@ -65,6 +65,11 @@ struct Batch {
     joint_t: Vec<f64>,
     joint_values: Vec<f64>,
     extra: Vec<(String, TimedSeries)>,
+    /// Touchdown times, and how many markers had accumulated at each (a prefix of `markers`).
+    marker_t: Vec<f64>,
+    marker_counts: Vec<usize>,
+    /// Every marker so far, filled in when the batch is handed over.
+    markers: Vec<[f32; 3]>,
 }
 
 /// Buffers one controller's episode and sends it in column chunks every `flush_every` seconds
@@ -207,19 +212,14 @@ impl EpisodeRecorder {
         self.maybe_flush(t)
     }
 
-    /// Adds a touchdown position to the foot markers (3D and top view; markers accumulate).
+    /// Adds a touchdown position to the foot markers (3D and top view; markers accumulate: the
+    /// row at `t` holds every marker so far). Buffered like the frames: one chunk per view and
+    /// flush rather than two per touchdown.
     pub fn foot_marker(&mut self, t: f64, position: &Vector3<f64>) -> Result<()> {
         self.markers.push(vec3(position));
-        let (markers, paths) = (self.markers.clone(), Arc::clone(&self.paths));
-        self.out.post(Box::new(move |e| {
-            let time = || [TimeColumn::new_duration_secs(SIM_TIME, [t])];
-            let top: Vec<[f32; 2]> = markers.iter().map(|p| [p[0], -p[1]]).collect();
-            let n = markers.len();
-            let columns = Points3D::update_fields().with_positions(markers).columns([n]);
-            e.send_columns(&format!("{}/feet/markers", paths.root), time(), columns.map_err(RecordError::rerun)?)?;
-            let columns = Points2D::update_fields().with_positions(top).columns([n]);
-            e.send_columns(&paths::top_feet(&paths.root), time(), columns.map_err(RecordError::rerun)?)
-        }))
+        self.batch.marker_t.push(t);
+        self.batch.marker_counts.push(self.markers.len());
+        Ok(())
     }
 
     /// Shows the push acting at `t` as an arrow at `<root>/push` whose tip is the point pushed
@@ -277,6 +277,9 @@ impl EpisodeRecorder {
         if batch.is_empty() {
             return Ok(());
         }
+        if !batch.marker_t.is_empty() {
+            batch.markers.clone_from(&self.markers);
+        }
         let paths = Arc::clone(&self.paths);
         self.out.post(Box::new(move |e| batch.send(e, &paths)))
     }
@@ -293,7 +296,7 @@ impl Drop for EpisodeRecorder {
 
 impl Batch {
     fn is_empty(&self) -> bool {
-        self.frame_t.is_empty() && self.joint_t.is_empty() && self.extra.is_empty()
+        self.frame_t.is_empty() && self.joint_t.is_empty() && self.extra.is_empty() && self.marker_t.is_empty()
     }
 
     /// One column chunk per entity (runs on the sending thread).
@@ -327,6 +330,19 @@ impl Batch {
             let columns =
                 LineStrips3D::update_fields().with_strips(strips).columns(lengths).map_err(RecordError::rerun)?;
             e.send_columns(&format!("{root}/support_polygon"), time(), columns)?;
+        }
+        if !self.marker_t.is_empty() {
+            let rows = || self.marker_counts.iter().flat_map(|&n| &self.markers[..n]);
+            let columns = Points3D::update_fields()
+                .with_positions(rows().copied().collect::<Vec<_>>())
+                .columns(self.marker_counts.iter().copied())
+                .map_err(RecordError::rerun)?;
+            e.send_columns(&format!("{root}/feet/markers"), [sim_time(&self.marker_t)], columns)?;
+            let columns = Points2D::update_fields()
+                .with_positions(rows().map(|p| [p[0], -p[1]]).collect::<Vec<_>>())
+                .columns(self.marker_counts.iter().copied())
+                .map_err(RecordError::rerun)?;
+            e.send_columns(&paths::top_feet(root), [sim_time(&self.marker_t)], columns)?;
         }
         send_strided(e, &paths.zmp, &self.zmp_t, &self.zmp_values)?;
         send_strided(e, &paths.joints, &self.joint_t, &self.joint_values)?;
