@@ -105,7 +105,10 @@ pub fn episode(
     let label = format!("{} {}", kind.name(), ep.terrain().name);
     let progress = show_progress.then(|| EpisodeProgress(bar(ep.steps(), &label, "steps")));
     let mut recorder = match rec {
-        Some(r) => Some(EpisodeObserver::new(r, &root_of(kind), model, RECORD_EVERY)?),
+        Some(r) => Some(
+            EpisodeObserver::new(r, &root_of(kind), model, RECORD_EVERY)?
+                .ending_at(ep.steps() as f64 * ep.config().dt),
+        ),
         None => None,
     };
     let metrics = {

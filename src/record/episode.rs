@@ -33,6 +33,14 @@ const ZMP_SERIES: [(&str, &[&str]); 2] =
 /// about the torso's height.
 pub const PUSH_ARROW_M_PER_N: f64 = 0.01;
 
+/// Simulated seconds before an episode's planned end (see [`EpisodeRecorder::ends_at`]) at
+/// which its buffers are sent once more, whatever the flush interval.
+///
+/// What is still buffered when the episode ends is encoded while the caller waits (~50 µs per
+/// chunk plus ~0.16 ms per simulated second of data, on top of the file's index); sent 2 s
+/// early, most of it is encoded while the simulation runs those 2 s (≈ 9 ms of a PID walk).
+const FINAL_LEAD: f64 = 2.0;
+
 /// Entity paths of one episode, shared with the sending thread.
 struct EntityPaths {
     root: String,
@@ -81,6 +89,8 @@ pub struct EpisodeRecorder {
     /// Time of the last send; the first sample starts the clock, so the first batch is a
     /// full interval rather than one row per entity.
     last_flush: Option<f64>,
+    /// Planned end of the episode, if known ([`Self::ends_at`]).
+    planned_end: Option<f64>,
     batch: Batch,
     extra: BTreeMap<String, TimedSeries>,
     markers: Vec<[f32; 3]>,
@@ -139,6 +149,7 @@ impl EpisodeRecorder {
             paths: Arc::new(EntityPaths { root: root.to_owned(), links, zmp, joints }),
             flush_every,
             last_flush: None,
+            planned_end: None,
             batch: Batch::default(),
             extra: BTreeMap::new(),
             markers: Vec::new(),
@@ -251,6 +262,13 @@ impl EpisodeRecorder {
         send_static(&self.out, &format!("{}/metrics", self.paths.root), &TextDocument::from_markdown(markdown))
     }
 
+    /// Tells the recorder when the episode will end (simulated seconds) unless it is cut short:
+    /// the buffers are then also sent [`FINAL_LEAD`] before it, so that little is left to
+    /// encode when it ends.
+    pub fn ends_at(&mut self, t_end: f64) {
+        self.planned_end = Some(t_end);
+    }
+
     /// Sends everything still buffered.
     pub fn finish(mut self) -> Result<()> {
         self.send_buffers()
@@ -258,7 +276,8 @@ impl EpisodeRecorder {
 
     fn maybe_flush(&mut self, t: f64) -> Result<()> {
         let since = *self.last_flush.get_or_insert(t);
-        if t - since >= self.flush_every {
+        let lead = self.planned_end.map(|end| end - FINAL_LEAD);
+        if t - since >= self.flush_every || lead.is_some_and(|lead| since < lead && t >= lead) {
             self.send_buffers()?;
             self.last_flush = Some(t);
         }

@@ -81,6 +81,12 @@ impl EpisodeObserver {
         })
     }
 
+    /// The episode's planned end in simulated seconds (see [`EpisodeRecorder::ends_at`]).
+    pub fn ending_at(mut self, t_end: f64) -> Self {
+        self.rec.ends_at(t_end);
+        self
+    }
+
     /// Writes the metrics table and flushes; returns the first recording error, if any.
     pub fn finish(self, metrics_markdown: &str) -> Result<()> {
         if let Some(e) = self.error {
