@@ -106,8 +106,7 @@ pub fn episode(
     let progress = show_progress.then(|| EpisodeProgress(bar(ep.steps(), &label, "steps")));
     let mut recorder = match rec {
         Some(r) => Some(
-            EpisodeObserver::new(r, &root_of(kind), model, RECORD_EVERY)?
-                .ending_at(ep.steps() as f64 * ep.config().dt),
+            EpisodeObserver::new(r, &root_of(kind), model, RECORD_EVERY)?.ending_at(ep.steps() as f64 * ep.config().dt),
         ),
         None => None,
     };

@@ -276,8 +276,7 @@ impl EpisodeRecorder {
 
     fn maybe_flush(&mut self, t: f64) -> Result<()> {
         let since = *self.last_flush.get_or_insert(t);
-        let lead = self.planned_end.map(|end| end - FINAL_LEAD);
-        if t - since >= self.flush_every || lead.is_some_and(|lead| since < lead && t >= lead) {
+        if flush_due(since, t, self.flush_every, self.planned_end) {
             self.send_buffers()?;
             self.last_flush = Some(t);
         }
@@ -387,10 +386,48 @@ fn send_strided(e: &mut Emitter, paths: &[(String, usize)], times: &[f64], value
     Ok(())
 }
 
+/// Whether a batch started at `since` is sent at `t`: a full interval has passed, or `t` has
+/// just reached [`FINAL_LEAD`] before the planned end.
+fn flush_due(since: f64, t: f64, every: f64, planned_end: Option<f64>) -> bool {
+    let lead = planned_end.map(|end| end - FINAL_LEAD);
+    t - since >= every || lead.is_some_and(|lead| since < lead && t >= lead)
+}
+
 fn check_len(what: &'static str, expected: usize, got: usize) -> Result<()> {
     if expected == got {
         Ok(())
     } else {
         Err(RecordError::LengthMismatch { what, expected, got })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::flush_due;
+
+    /// The sends of a 60 s episode logged at 50 Hz, flushed every 15 s.
+    fn sends(planned_end: Option<f64>) -> Vec<f64> {
+        let mut since = 0.0;
+        let mut out = Vec::new();
+        for i in 1..=3000 {
+            let t = i as f64 * 0.02;
+            if flush_due(since, t, 15.0, planned_end) {
+                out.push(t);
+                since = t;
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn batches_go_every_interval_and_once_more_before_the_planned_end() {
+        let near = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+        let regular = sends(None);
+        assert!(near(&regular, &[15.0, 30.0, 45.0, 60.0]), "{regular:?}");
+        // 2 s before the end, whatever the interval; the last batch is then 58–60 s.
+        let with_end = sends(Some(60.0));
+        assert!(near(&with_end, &[15.0, 30.0, 45.0, 58.0]), "{with_end:?}");
+        // An end sooner than the lead (or an episode started past it) adds nothing.
+        assert!(near(&sends(Some(1.0)), &regular));
     }
 }
