@@ -33,6 +33,14 @@ const ZMP_SERIES: [(&str, &[&str]); 2] =
 /// about the torso's height.
 pub const PUSH_ARROW_M_PER_N: f64 = 0.01;
 
+/// Simulated seconds before an episode's planned end (see [`EpisodeRecorder::ends_at`]) at
+/// which its buffers are sent once more, whatever the flush interval.
+///
+/// What is still buffered when the episode ends is encoded while the caller waits (~50 µs per
+/// chunk plus ~0.16 ms per simulated second of data, on top of the file's index); sent 2 s
+/// early, most of it is encoded while the simulation runs those 2 s (≈ 9 ms of a PID walk).
+const FINAL_LEAD: f64 = 2.0;
+
 /// Entity paths of one episode, shared with the sending thread.
 struct EntityPaths {
     root: String,
@@ -65,6 +73,11 @@ struct Batch {
     joint_t: Vec<f64>,
     joint_values: Vec<f64>,
     extra: Vec<(String, TimedSeries)>,
+    /// Touchdown times, and how many markers had accumulated at each (a prefix of `markers`).
+    marker_t: Vec<f64>,
+    marker_counts: Vec<usize>,
+    /// Every marker so far, filled in when the batch is handed over.
+    markers: Vec<[f32; 3]>,
 }
 
 /// Buffers one controller's episode and sends it in column chunks every `flush_every` seconds
@@ -76,6 +89,8 @@ pub struct EpisodeRecorder {
     /// Time of the last send; the first sample starts the clock, so the first batch is a
     /// full interval rather than one row per entity.
     last_flush: Option<f64>,
+    /// Planned end of the episode, if known ([`Self::ends_at`]).
+    planned_end: Option<f64>,
     batch: Batch,
     extra: BTreeMap<String, TimedSeries>,
     markers: Vec<[f32; 3]>,
@@ -134,6 +149,7 @@ impl EpisodeRecorder {
             paths: Arc::new(EntityPaths { root: root.to_owned(), links, zmp, joints }),
             flush_every,
             last_flush: None,
+            planned_end: None,
             batch: Batch::default(),
             extra: BTreeMap::new(),
             markers: Vec::new(),
@@ -207,19 +223,14 @@ impl EpisodeRecorder {
         self.maybe_flush(t)
     }
 
-    /// Adds a touchdown position to the foot markers (3D and top view; markers accumulate).
+    /// Adds a touchdown position to the foot markers (3D and top view; markers accumulate: the
+    /// row at `t` holds every marker so far). Buffered like the frames: one chunk per view and
+    /// flush rather than two per touchdown.
     pub fn foot_marker(&mut self, t: f64, position: &Vector3<f64>) -> Result<()> {
         self.markers.push(vec3(position));
-        let (markers, paths) = (self.markers.clone(), Arc::clone(&self.paths));
-        self.out.post(Box::new(move |e| {
-            let time = || [TimeColumn::new_duration_secs(SIM_TIME, [t])];
-            let top: Vec<[f32; 2]> = markers.iter().map(|p| [p[0], -p[1]]).collect();
-            let n = markers.len();
-            let columns = Points3D::update_fields().with_positions(markers).columns([n]);
-            e.send_columns(&format!("{}/feet/markers", paths.root), time(), columns.map_err(RecordError::rerun)?)?;
-            let columns = Points2D::update_fields().with_positions(top).columns([n]);
-            e.send_columns(&paths::top_feet(&paths.root), time(), columns.map_err(RecordError::rerun)?)
-        }))
+        self.batch.marker_t.push(t);
+        self.batch.marker_counts.push(self.markers.len());
+        Ok(())
     }
 
     /// Shows the push acting at `t` as an arrow at `<root>/push` whose tip is the point pushed
@@ -251,6 +262,13 @@ impl EpisodeRecorder {
         send_static(&self.out, &format!("{}/metrics", self.paths.root), &TextDocument::from_markdown(markdown))
     }
 
+    /// Tells the recorder when the episode will end (simulated seconds) unless it is cut short:
+    /// the buffers are then also sent [`FINAL_LEAD`] before it, so that little is left to
+    /// encode when it ends.
+    pub fn ends_at(&mut self, t_end: f64) {
+        self.planned_end = Some(t_end);
+    }
+
     /// Sends everything still buffered.
     pub fn finish(mut self) -> Result<()> {
         self.send_buffers()
@@ -258,7 +276,7 @@ impl EpisodeRecorder {
 
     fn maybe_flush(&mut self, t: f64) -> Result<()> {
         let since = *self.last_flush.get_or_insert(t);
-        if t - since >= self.flush_every {
+        if flush_due(since, t, self.flush_every, self.planned_end) {
             self.send_buffers()?;
             self.last_flush = Some(t);
         }
@@ -277,6 +295,9 @@ impl EpisodeRecorder {
         if batch.is_empty() {
             return Ok(());
         }
+        if !batch.marker_t.is_empty() {
+            batch.markers.clone_from(&self.markers);
+        }
         let paths = Arc::clone(&self.paths);
         self.out.post(Box::new(move |e| batch.send(e, &paths)))
     }
@@ -293,7 +314,7 @@ impl Drop for EpisodeRecorder {
 
 impl Batch {
     fn is_empty(&self) -> bool {
-        self.frame_t.is_empty() && self.joint_t.is_empty() && self.extra.is_empty()
+        self.frame_t.is_empty() && self.joint_t.is_empty() && self.extra.is_empty() && self.marker_t.is_empty()
     }
 
     /// One column chunk per entity (runs on the sending thread).
@@ -328,6 +349,19 @@ impl Batch {
                 LineStrips3D::update_fields().with_strips(strips).columns(lengths).map_err(RecordError::rerun)?;
             e.send_columns(&format!("{root}/support_polygon"), time(), columns)?;
         }
+        if !self.marker_t.is_empty() {
+            let rows = || self.marker_counts.iter().flat_map(|&n| &self.markers[..n]);
+            let columns = Points3D::update_fields()
+                .with_positions(rows().copied().collect::<Vec<_>>())
+                .columns(self.marker_counts.iter().copied())
+                .map_err(RecordError::rerun)?;
+            e.send_columns(&format!("{root}/feet/markers"), [sim_time(&self.marker_t)], columns)?;
+            let columns = Points2D::update_fields()
+                .with_positions(rows().map(|p| [p[0], -p[1]]).collect::<Vec<_>>())
+                .columns(self.marker_counts.iter().copied())
+                .map_err(RecordError::rerun)?;
+            e.send_columns(&paths::top_feet(root), [sim_time(&self.marker_t)], columns)?;
+        }
         send_strided(e, &paths.zmp, &self.zmp_t, &self.zmp_values)?;
         send_strided(e, &paths.joints, &self.joint_t, &self.joint_values)?;
         for (path, series) in &self.extra {
@@ -352,10 +386,48 @@ fn send_strided(e: &mut Emitter, paths: &[(String, usize)], times: &[f64], value
     Ok(())
 }
 
+/// Whether a batch started at `since` is sent at `t`: a full interval has passed, or `t` has
+/// just reached [`FINAL_LEAD`] before the planned end.
+fn flush_due(since: f64, t: f64, every: f64, planned_end: Option<f64>) -> bool {
+    let lead = planned_end.map(|end| end - FINAL_LEAD);
+    t - since >= every || lead.is_some_and(|lead| since < lead && t >= lead)
+}
+
 fn check_len(what: &'static str, expected: usize, got: usize) -> Result<()> {
     if expected == got {
         Ok(())
     } else {
         Err(RecordError::LengthMismatch { what, expected, got })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::flush_due;
+
+    /// The sends of a 60 s episode logged at 50 Hz, flushed every 15 s.
+    fn sends(planned_end: Option<f64>) -> Vec<f64> {
+        let mut since = 0.0;
+        let mut out = Vec::new();
+        for i in 1..=3000 {
+            let t = i as f64 * 0.02;
+            if flush_due(since, t, 15.0, planned_end) {
+                out.push(t);
+                since = t;
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn batches_go_every_interval_and_once_more_before_the_planned_end() {
+        let near = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+        let regular = sends(None);
+        assert!(near(&regular, &[15.0, 30.0, 45.0, 60.0]), "{regular:?}");
+        // 2 s before the end, whatever the interval; the last batch is then 58–60 s.
+        let with_end = sends(Some(60.0));
+        assert!(near(&with_end, &[15.0, 30.0, 45.0, 58.0]), "{with_end:?}");
+        // An end sooner than the lead (or an episode started past it) adds nothing.
+        assert!(near(&sends(Some(1.0)), &regular));
     }
 }
