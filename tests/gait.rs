@@ -66,7 +66,10 @@ fn step_counts_and_footholds() {
                 // overhangs the lower nose by at most a quarter of the foot.
                 let gap = GaitParams::default().descent_heel_gap;
                 let overhang = 0.25 * geom.foot_length;
-                assert!(x0 - tr.x_min >= gap - 1e-12 && x1 - tr.x_max <= overhang, "{name}: foot [{x0}, {x1}] on {tr:?}");
+                assert!(
+                    x0 - tr.x_min >= gap - 1e-12 && x1 - tr.x_max <= overhang,
+                    "{name}: foot [{x0}, {x1}] on {tr:?}"
+                );
             }
             assert!((f.pose.translation.z - tr.z).abs() < 1e-12);
         }

@@ -23,7 +23,10 @@ fn pid_walks(name: &str, seed: Option<u64>) {
     let gait = plan_for(&terrain).unwrap();
     let kind = ControllerKind::Pid;
     let mut c = kind.build(&kind.preset(), &effort_limits(&model)).unwrap();
-    let m = Episode::new(&model, &terrain, &gait, &EpisodeConfig::default()).unwrap().run(c.as_mut(), seed, &mut (), None).unwrap();
+    let m = Episode::new(&model, &terrain, &gait, &EpisodeConfig::default())
+        .unwrap()
+        .run(c.as_mut(), seed, &mut (), None)
+        .unwrap();
     assert!(
         !m.fell && m.route_completed && m.footsteps_completed == m.footsteps_planned,
         "{name} seed {seed:?}: fell {:?}, {} of {} footsteps, route completed {}",

@@ -72,19 +72,22 @@ fn misses(m: &EpisodeMetrics) -> Vec<String> {
 #[test]
 fn stabilised_walks_meet_the_targets_on_held_out_seeds() {
     let model = load_model(None).unwrap();
-    let cases: Vec<(ControllerKind, &str, u64)> = CONTROLLERS
-        .iter()
-        .flat_map(|&k| TERRAINS.iter().flat_map(move |&t| (0..10).map(move |s| (k, t, s))))
-        .collect();
+    let cases: Vec<(ControllerKind, &str, u64)> =
+        CONTROLLERS.iter().flat_map(|&k| TERRAINS.iter().flat_map(move |&t| (0..10).map(move |s| (k, t, s)))).collect();
     let results: Vec<_> = cases
         .par_iter()
-        .map(|&(kind, terrain, seed)| ((kind, terrain, seed), walk(&model, terrain, kind, Some(seed), PlantChoice::default())))
+        .map(|&(kind, terrain, seed)| {
+            ((kind, terrain, seed), walk(&model, terrain, kind, Some(seed), PlantChoice::default()))
+        })
         .collect();
     let mut failures = Vec::new();
     for ((kind, terrain, seed), m) in &results {
         assert!(m.plant == PlantKind::Real && m.balance);
         // The limits and the envelope hold in every episode, fallen or not.
-        assert!(m.joint_limit_overshoot_max_rad <= 0.02 && m.torque_envelope_violations == 0, "{kind:?} {terrain} {seed}");
+        assert!(
+            m.joint_limit_overshoot_max_rad <= 0.02 && m.torque_envelope_violations == 0,
+            "{kind:?} {terrain} {seed}"
+        );
         let missed = misses(m);
         if !missed.is_empty() {
             failures.push((*kind, format!("{} {terrain} seed {seed}: {}", kind.name(), missed.join(", "))));
@@ -105,7 +108,9 @@ fn every_shipped_training_run_walks_every_terrain_from_the_training_start() {
     let model = load_model(None).unwrap();
     let runs: Vec<(ControllerKind, &str, &str, &str)> = [ControllerKind::Anffopid, ControllerKind::MciwoNn]
         .into_iter()
-        .flat_map(|kind| shipped_runs(kind).into_iter().flat_map(move |(path, text)| TERRAINS.map(|t| (kind, path, text, t))))
+        .flat_map(|kind| {
+            shipped_runs(kind).into_iter().flat_map(move |(path, text)| TERRAINS.map(|t| (kind, path, text, t)))
+        })
         .collect();
     assert_eq!(runs.len(), 2 * 5 * 3);
     let failures: Vec<String> = runs

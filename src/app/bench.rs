@@ -175,9 +175,8 @@ pub fn run() -> Result<BenchReport> {
         }
     }
     let walk = PlantChoice::default().config(None);
-    let walk_rate = |kind: ControllerKind| -> Result<f64> {
-        Ok(1.0 / seconds_per_step(&model, &terrain, &gait, kind, &walk, 3)?)
-    };
+    let walk_rate =
+        |kind: ControllerKind| -> Result<f64> { Ok(1.0 / seconds_per_step(&model, &terrain, &gait, kind, &walk, 3)?) };
     let walk_steps_per_second_pid = walk_rate(ControllerKind::Pid)?;
     let walk_steps_per_second_anffopid = walk_rate(ControllerKind::Anffopid)?;
     let walk_steps_per_second_mciwo_nn = walk_rate(ControllerKind::MciwoNn)?;

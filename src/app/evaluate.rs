@@ -21,8 +21,7 @@ use super::units::{estimate, run_units, BatchOptions, Ran};
 use crate::batch::{Finished, Plan as _};
 use crate::eval::{
     across_runs, compare, in_row_order, pooled_falls, push_recovery, summarise, AcrossRuns, CellSummary, Claim,
-    EpisodeRow, EvalSpec, PooledFalls,
-    PushCurve, METRICS, SURVIVAL,
+    EpisodeRow, EvalSpec, PooledFalls, PushCurve, METRICS, SURVIVAL,
 };
 use crate::plot::boxplot::{box_plot, BoxGroup};
 use crate::plot::chart::{color, save, Panel, Series, Style};

@@ -5,9 +5,9 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 
+use super::inputs::PlantChoice;
 use super::interrupt::{interrupted, Interrupted};
 use super::optimizers::{Preset, PresetSpec};
-use super::inputs::PlantChoice;
 use super::train::Walks;
 use crate::batch::{Experiment, Pending, Plan, UnitId};
 use crate::control::params::ControllerKind;
@@ -108,9 +108,12 @@ impl OptimizerRuns {
 
 /// The plant and stabiliser a stored experiment ran on.
 pub fn plant_of(experiment: &Experiment) -> Result<PlantChoice> {
-    let get = |key: &str| experiment.settings.get(key).with_context(|| format!("experiment `{experiment}` has no `{key}` setting"));
+    let get = |key: &str| {
+        experiment.settings.get(key).with_context(|| format!("experiment `{experiment}` has no `{key}` setting"))
+    };
     let plant = get("plant")?.as_str().with_context(|| format!("experiment `{experiment}`: `plant` is not a name"))?;
-    let balance = get("balance")?.as_bool().with_context(|| format!("experiment `{experiment}`: `balance` is not true/false"))?;
+    let balance =
+        get("balance")?.as_bool().with_context(|| format!("experiment `{experiment}`: `balance` is not true/false"))?;
     PlantChoice::parse(plant, if balance { "on" } else { "off" })
 }
 

@@ -7,9 +7,9 @@ use std::str::FromStr;
 
 use anyhow::{bail, Context, Result};
 
+use super::inputs::PlantChoice;
 use super::optimizer_runs::OptimizerRuns;
 use super::output::{check_writable_dir, write_json};
-use super::inputs::PlantChoice;
 use super::train::budget;
 use super::units::{run_units, BatchOptions, Ran};
 use crate::batch::{Finished, UnitId};

@@ -625,7 +625,15 @@ mod tests {
     }
 
     fn result(across_runs: Vec<crate::eval::AcrossRuns>, rows: Vec<EpisodeRow>) -> EvaluationResult {
-        EvaluationResult { rows, cells: vec![], claims: vec![], across_runs, pooled_falls: vec![], curves: vec![], incomplete: vec![] }
+        EvaluationResult {
+            rows,
+            cells: vec![],
+            claims: vec![],
+            across_runs,
+            pooled_falls: vec![],
+            curves: vec![],
+            incomplete: vec![],
+        }
     }
 
     #[test]

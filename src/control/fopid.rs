@@ -136,7 +136,10 @@ mod tests {
 
     #[test]
     fn orders_outside_zero_two_are_rejected() {
-        assert_eq!(Fopid::new(0.0, 1.0, GlMemory::default()), Err(ControlError::FopidOrder { name: "lambda", value: 0.0 }));
+        assert_eq!(
+            Fopid::new(0.0, 1.0, GlMemory::default()),
+            Err(ControlError::FopidOrder { name: "lambda", value: 0.0 })
+        );
         assert_eq!(Fopid::new(1.0, 2.0, GlMemory::default()), Err(ControlError::FopidOrder { name: "mu", value: 2.0 }));
     }
 }

@@ -521,7 +521,10 @@ mod tests {
                 fast.push(&mut hf, x(i));
                 if i % 97 == 0 {
                     let window = &he.samples[he.head..he.head + DEFAULT_MEMORY];
-                    let scale = dot(&exact.weights.iter().map(|w| w.abs()).collect::<Vec<_>>(), &window.iter().map(|v| v.abs()).collect::<Vec<_>>());
+                    let scale = dot(
+                        &exact.weights.iter().map(|w| w.abs()).collect::<Vec<_>>(),
+                        &window.iter().map(|v| v.abs()).collect::<Vec<_>>(),
+                    );
                     let err = (fast.sum(&hf) - exact.sum(&he)).abs();
                     assert!(err <= 1e-9 * scale, "α={order} step {i}: error {err:e}, scale {scale}");
                 }

@@ -360,7 +360,8 @@ pub fn pooled_falls(rows: &[EpisodeRow]) -> Result<Vec<PooledFalls>, EvalError> 
                 run: usize,
                 scenario: &'r str,
             ) -> impl Iterator<Item = &'r EpisodeRow> + 'r {
-                rows.iter().filter(move |r| !r.interrupted && r.controller == c && r.run == run && r.scenario == scenario)
+                rows.iter()
+                    .filter(move |r| !r.interrupted && r.controller == c && r.run == run && r.scenario == scenario)
             }
             let pairs: Vec<(bool, bool)> = of(rows, a, a_run, scenario)
                 .filter_map(|ra| {
@@ -401,8 +402,8 @@ pub fn pooled_falls(rows: &[EpisodeRow]) -> Result<Vec<PooledFalls>, EvalError> 
     let adjusted = holm_adjust(&out.iter().map(|p| p.p_value).collect::<Vec<_>>())?;
     for (p, h) in out.iter_mut().zip(adjusted) {
         p.p_holm = h;
-        p.better = (h <= ALPHA && p.a_only != p.b_only)
-            .then(|| if p.a_only < p.b_only { p.a.clone() } else { p.b.clone() });
+        p.better =
+            (h <= ALPHA && p.a_only != p.b_only).then(|| if p.a_only < p.b_only { p.a.clone() } else { p.b.clone() });
     }
     Ok(out)
 }

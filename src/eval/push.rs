@@ -77,7 +77,13 @@ pub fn push_recovery(rows: &[EpisodeRow]) -> Result<Vec<PushCurve>, EvalError> {
                 .collect::<Result<Vec<_>, EvalError>>()?;
             let largest_survived_ns =
                 points.iter().take_while(|p| p.rate.estimate >= SURVIVAL).last().map(|p| p.impulse_ns);
-            Ok(PushCurve { controller: controller.into(), terrain: terrain.into(), direction, points, largest_survived_ns })
+            Ok(PushCurve {
+                controller: controller.into(),
+                terrain: terrain.into(),
+                direction,
+                points,
+                largest_survived_ns,
+            })
         })
         .collect()
 }

@@ -60,7 +60,11 @@ pub struct CellSummary {
 /// pooled — in the rows' order of first appearance; `expected(controller, scenario)` is the
 /// number of episodes a complete cell has. Intervals are bootstrapped with seeds derived from `seed` and
 /// the cell's index, so a summary is reproducible.
-pub fn summarise(rows: &[EpisodeRow], expected: impl Fn(&str, &str) -> u64, seed: u64) -> Result<Vec<CellSummary>, EvalError> {
+pub fn summarise(
+    rows: &[EpisodeRow],
+    expected: impl Fn(&str, &str) -> u64,
+    seed: u64,
+) -> Result<Vec<CellSummary>, EvalError> {
     let mut cells: Vec<(&str, &str, &str)> = Vec::new();
     for r in rows {
         let key = (r.controller.as_str(), r.terrain.as_str(), r.scenario.as_str());

@@ -91,7 +91,9 @@ mod tests {
         for step in 0..(gait.duration() / dt) as u64 {
             let sample = gait.sample(t);
             let legs = table.at(step, t).expect("every instant of the plan");
-            for (side, sole, leg) in [(Side::Left, &sample.left_foot, legs[0]), (Side::Right, &sample.right_foot, legs[1])] {
+            for (side, sole, leg) in
+                [(Side::Left, &sample.left_foot, legs[0]), (Side::Right, &sample.right_foot, legs[1])]
+            {
                 let direct = leg_ik(&geom, side, &sample.torso, sole).ok();
                 assert_eq!(leg.map(|q| q.map(f64::to_bits)), direct.map(|q| q.map(f64::to_bits)), "step {step}");
             }

@@ -222,10 +222,18 @@ impl Scenario {
     /// friction in (0, 5].
     pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
         let t: ScenarioToml = toml::from_str(text).map_err(|e| ScenarioError::Parse(e.message().to_string()))?;
-        let count = [t.nominal.is_some(), t.push.is_some(), t.payload.is_some(), t.model_error.is_some(), t.friction.is_some(), t.terrain.is_some(), t.sensing.is_some()]
-            .iter()
-            .filter(|b| **b)
-            .count();
+        let count = [
+            t.nominal.is_some(),
+            t.push.is_some(),
+            t.payload.is_some(),
+            t.model_error.is_some(),
+            t.friction.is_some(),
+            t.terrain.is_some(),
+            t.sensing.is_some(),
+        ]
+        .iter()
+        .filter(|b| **b)
+        .count();
         if count != 1 {
             return Err(ScenarioError::Families(count));
         }
@@ -303,7 +311,8 @@ impl Scenario {
     pub fn from_toml_file(path: &Path) -> Result<Scenario, ScenarioError> {
         let text =
             std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
-        Self::from_toml_str(&text).map_err(|error| ScenarioError::InFile { path: path.to_path_buf(), error: Box::new(error) })
+        Self::from_toml_str(&text)
+            .map_err(|error| ScenarioError::InFile { path: path.to_path_buf(), error: Box::new(error) })
     }
 
     /// A shipped scenario by name, or a TOML file by path.
@@ -329,7 +338,9 @@ mod tests {
             let s = Scenario::from_toml_str(text).unwrap();
             assert_eq!(s.name, name);
         }
-        assert!(matches!(Scenario::load("friction").unwrap().family, Family::Friction { mu } if mu == Range { lo: 0.3, hi: 1.2 }));
+        assert!(
+            matches!(Scenario::load("friction").unwrap().family, Family::Friction { mu } if mu == Range { lo: 0.3, hi: 1.2 })
+        );
     }
 
     #[test]
@@ -348,16 +359,25 @@ mod tests {
         let sensing = "[sensing]\nencoder_noise_rad = [0, 0.001]\nattitude_noise_rad = [0, 0]\ngyro_noise_rad_s = [0, 0]\nforce_noise_n = [0, 0]\n";
         assert!(err(&format!("{sensing}latency_periods = [3, 1]\n")).contains("sensing.latency_periods"));
         assert!(err(&format!("{sensing}latency_periods = [-1, 1]\n")).contains("-1"));
-        assert!(err(&format!("{sensing}latency_periods = [0, 1]\nattitude_bias_rad = [0, 0.5]\n")).contains("sensing.attitude_bias_rad"));
-        assert!(err(&format!("{sensing}latency_periods = [0, 1]\ngyro_bias_rad_s = [0, nan]\n")).contains("sensing.gyro_bias_rad_s"));
-        assert!(err(&format!("{}latency_periods = [0, 1]\n", sensing.replace("[0, 0.001]", "[0, 1.0]"))).contains("sensing.encoder_noise_rad"));
+        assert!(err(&format!("{sensing}latency_periods = [0, 1]\nattitude_bias_rad = [0, 0.5]\n"))
+            .contains("sensing.attitude_bias_rad"));
+        assert!(err(&format!("{sensing}latency_periods = [0, 1]\ngyro_bias_rad_s = [0, nan]\n"))
+            .contains("sensing.gyro_bias_rad_s"));
+        assert!(err(&format!("{}latency_periods = [0, 1]\n", sensing.replace("[0, 0.001]", "[0, 1.0]")))
+            .contains("sensing.encoder_noise_rad"));
         assert!(err("[nominal]\nspeed = 2\n").contains("speed"));
         let push = |body: &str| err(&format!("[push]\n{body}"));
-        assert!(push("directions = []\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("push.directions"));
-        assert!(push("directions = [\"up\"]\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("up"));
-        assert!(push("directions = [\"left\"]\nimpulse_ns = [-1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("push.impulse_ns"));
-        assert!(push("directions = [\"left\"]\nimpulse_ns = [1.0]\nduration_s = 0.0\nphase = [0.2, 0.8]\n").contains("push.duration_s"));
-        assert!(push("directions = [\"left\"]\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 1.8]\n").contains("push.phase"));
+        assert!(push("directions = []\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n")
+            .contains("push.directions"));
+        assert!(
+            push("directions = [\"up\"]\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n").contains("up")
+        );
+        assert!(push("directions = [\"left\"]\nimpulse_ns = [-1.0]\nduration_s = 0.1\nphase = [0.2, 0.8]\n")
+            .contains("push.impulse_ns"));
+        assert!(push("directions = [\"left\"]\nimpulse_ns = [1.0]\nduration_s = 0.0\nphase = [0.2, 0.8]\n")
+            .contains("push.duration_s"));
+        assert!(push("directions = [\"left\"]\nimpulse_ns = [1.0]\nduration_s = 0.1\nphase = [0.2, 1.8]\n")
+            .contains("push.phase"));
         assert!(matches!(Scenario::load("no-such-scenario"), Err(ScenarioError::Unknown(_))));
         assert!(Scenario::load("/no/such/file.toml").unwrap_err().to_string().contains("/no/such/file.toml"));
     }

@@ -136,7 +136,11 @@ impl Variation {
                 let mut bias = |r: Range| {
                     std::array::from_fn(|_| {
                         let m = draw(&mut rng, r);
-                        if rng.random::<bool>() { m } else { -m }
+                        if rng.random::<bool>() {
+                            m
+                        } else {
+                            -m
+                        }
                     })
                 };
                 let (attitude_bias_rad, gyro_bias_rad_s) = (bias(*attitude_bias_rad), bias(*gyro_bias_rad_s));
@@ -164,7 +168,8 @@ impl Variation {
             }
             Variation::ModelError { mass, inertia, damping, armature } => {
                 for ((link, sm), si) in m.links.iter_mut().zip(mass).zip(inertia) {
-                    link.inertia = Inertia::new(link.inertia.mass * sm, link.inertia.com, link.inertia.rotational * *si);
+                    link.inertia =
+                        Inertia::new(link.inertia.mass * sm, link.inertia.com, link.inertia.rotational * *si);
                 }
                 for ((joint, sd), sa) in m.joints.iter_mut().zip(damping).zip(armature) {
                     joint.damping *= sd;
@@ -232,13 +237,16 @@ impl Variation {
             }
             Variation::ModelError { mass, damping, armature, .. } => {
                 let spread = |v: &[f64]| {
-                    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+                    let (lo, hi) =
+                        v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
                     format!("{lo:.2}–{hi:.2}")
                 };
                 format!("mass ×{}, damping ×{}, armature ×{}", spread(mass), spread(damping), spread(armature))
             }
             Variation::Friction { mu } => format!("μ = {mu:.3}"),
-            Variation::Sensing { encoder_noise_rad, attitude_noise_rad, latency_periods, attitude_bias_rad, .. } => format!(
+            Variation::Sensing {
+                encoder_noise_rad, attitude_noise_rad, latency_periods, attitude_bias_rad, ..
+            } => format!(
                 "encoder σ {:.2} mrad, IMU σ {:.2} mrad, IMU tilt bias {:.1} mrad, latency {latency_periods} periods",
                 1000.0 * encoder_noise_rad,
                 1000.0 * attitude_noise_rad,
@@ -254,7 +262,8 @@ mod tests {
     use crate::model::ModelOptions;
 
     fn biped() -> Model {
-        Model::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/biped.urdf"), &ModelOptions::default()).unwrap()
+        Model::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/biped.urdf"), &ModelOptions::default())
+            .unwrap()
     }
 
     #[test]
@@ -310,7 +319,10 @@ mod tests {
         assert!(close(&pushes[2], 0.0, 0.3) && close(&pushes[3], 0.0, -0.3));
         assert!(close(&pushes[4], 0.6, 0.0) && close(&pushes[19], 0.0, -1.5));
         assert!(pushes.iter().all(|p| (2.0..=8.0).contains(&p.start_s) && p.duration_s == 0.1));
-        assert_eq!(Variation::draw(&Scenario::load("nominal").unwrap(), &model, 0, 1).plant_config(&config, &terrain, 10.0), config);
+        assert_eq!(
+            Variation::draw(&Scenario::load("nominal").unwrap(), &model, 0, 1).plant_config(&config, &terrain, 10.0),
+            config
+        );
     }
 
     #[test]
@@ -334,7 +346,10 @@ mod tests {
             .collect();
         // Whole periods from 0 to 5 ms, each drawn at least once in 40 episodes.
         for periods in 0..=5 {
-            assert!(latencies.iter().any(|l| (l - periods as f64 * 1e-3).abs() < 1e-12), "{periods} periods never drawn");
+            assert!(
+                latencies.iter().any(|l| (l - periods as f64 * 1e-3).abs() < 1e-12),
+                "{periods} periods never drawn"
+            );
         }
         assert!(latencies.iter().all(|l| *l <= 5e-3 + 1e-12));
     }

@@ -83,7 +83,8 @@ mod tests {
     #[test]
     fn round_is_f64_round_bit_for_bit() {
         let halfway_below = 0.5 - f64::EPSILON / 4.0; // 0.49999999999999994
-        let mut xs = vec![0.0, -0.0, 0.3, -0.3, 0.5, -0.5, 1.5, -2.5, 2.5000000000000004, halfway_below, -halfway_below];
+        let mut xs =
+            vec![0.0, -0.0, 0.3, -0.3, 0.5, -0.5, 1.5, -2.5, 2.5000000000000004, halfway_below, -halfway_below];
         xs.extend([4_503_599_627_370_495.5, -4_503_599_627_370_495.5, 4_503_599_627_370_496.0, 1e300, -1e300]);
         xs.extend([f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE, 12_345.678_9, -98_765.432_1]);
         xs.extend((0..2000).map(|k| (k as f64 - 1000.0) * 0.2501));

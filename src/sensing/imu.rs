@@ -49,8 +49,11 @@ mod tests {
         (q[3], q[4], q[5], q[6]) = (r.i, r.j, r.k, r.w);
         let mut v = DVector::zeros(6);
         (v[3], v[4], v[5]) = (0.3, -0.2, 0.1);
-        let params =
-            SensingParams { attitude_bias_rad: [0.0, 0.02, 0.0], gyro_bias_rad_s: [0.01, 0.0, -0.03], ..Default::default() };
+        let params = SensingParams {
+            attitude_bias_rad: [0.0, 0.02, 0.0],
+            gyro_bias_rad_s: [0.01, 0.0, -0.03],
+            ..Default::default()
+        };
         let reading = ImuReading::of(&q, &v, &params, &mut Noise::new(3));
         let pitched = r * UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.02, 0.0));
         assert!(reading.orientation.angle_to(&pitched) < 1e-15);

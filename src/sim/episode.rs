@@ -192,7 +192,8 @@ impl<'a> Episode<'a> {
             (Sensors::exact(), (1, 0))
         };
         let stabilizer = config.balance.then(|| Stabilizer::new(StabilizerGains::default(), LegGeometry::default()));
-        let mut control = ControlLoop::new(controller, sensors, stabilizer, self.plan, period_steps, config.dt, latency);
+        let mut control =
+            ControlLoop::new(controller, sensors, stabilizer, self.plan, period_steps, config.dt, latency);
         let mut state = self.initial_state(&plant, seed);
         let duration = config.duration.unwrap_or(self.plan.duration());
         let n_steps = self.steps();

@@ -117,7 +117,10 @@ mod tests {
         assert_eq!(ControlTiming { period_s: 2e-3, latency_s: 4e-3 }.in_steps(1e-3), Ok((2, 2)));
         assert_eq!(ControlTiming { period_s: 2e-3, latency_s: 0.0 }.in_steps(1e-3), Ok((2, 0)));
         let neg = ControlTiming { period_s: 1e-3, latency_s: -1e-3 };
-        assert_eq!(neg.in_steps(1e-3).unwrap_err().to_string(), "latency -0.001 s must be ≥ 0 and a whole number of 0.001 s control periods");
+        assert_eq!(
+            neg.in_steps(1e-3).unwrap_err().to_string(),
+            "latency -0.001 s must be ≥ 0 and a whole number of 0.001 s control periods"
+        );
         assert!(ControlTiming { period_s: 1.5e-3, latency_s: 0.0 }.in_steps(1e-3).is_err());
         assert!(ControlTiming { period_s: 0.0, latency_s: 0.0 }.in_steps(1e-3).is_err());
         assert!(ControlTiming { period_s: 1e-3, latency_s: f64::NAN }.in_steps(1e-3).is_err());

@@ -41,12 +41,9 @@ mod tests {
     #[test]
     fn wilson_matches_newcombe_1998_table_i() {
         // Newcombe (1998), Statist. Med. 17:857–872, Table I, method 3 (score, no CC).
-        for (x, n, lower, upper) in [
-            (81, 263, 0.2553, 0.3662),
-            (15, 148, 0.0624, 0.1605),
-            (0, 20, 0.0, 0.1611),
-            (1, 29, 0.0061, 0.1718),
-        ] {
+        for (x, n, lower, upper) in
+            [(81, 263, 0.2553, 0.3662), (15, 148, 0.0624, 0.1605), (0, 20, 0.0, 0.1611), (1, 29, 0.0061, 0.1718)]
+        {
             let ci = wilson_interval(x, n, 0.95).unwrap();
             assert!((ci.lower - lower).abs() < 5e-5, "{x}/{n}: lower {}", ci.lower);
             assert!((ci.upper - upper).abs() < 5e-5, "{x}/{n}: upper {}", ci.upper);

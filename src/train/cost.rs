@@ -78,7 +78,12 @@ impl<'a> TrainingCost<'a> {
             .iter()
             .map(|(terrain, plan)| {
                 let mut c = self.kind.build(theta, &effort)?;
-                Ok(Episode::new(self.model, terrain, plan, &self.config)?.run(c.as_mut(), TRAINING_SEED, &mut (), None)?)
+                Ok(Episode::new(self.model, terrain, plan, &self.config)?.run(
+                    c.as_mut(),
+                    TRAINING_SEED,
+                    &mut (),
+                    None,
+                )?)
             })
             .collect()
     }
