@@ -19,11 +19,13 @@ const CONTROLLERS: [ControllerKind; 3] = [ControllerKind::Pid, ControllerKind::A
 /// and reported in the README's known gaps. Which seeds miss moves with rounding-level changes
 /// of the dynamics (the real plant quantises every sensor, so a 1e-15 difference flips an
 /// encoder count and the walks part ways), so the claim is the count, not the seeds. Measured:
-/// the hand-set PID preset falls going down the stairs from 3–4 of the ten starts and once ends
-/// more than 5 cm from the route's end on flat ground; MCIWO-NN falls going down the stairs from
-/// one start (seed 9); ANFFOPID meets every target.
+/// the hand-set PID preset ends more than 5 cm short of the route's end on flat ground from
+/// one start (its steps land ≈ 4 mm short each, seed 5 also drifts sideways); every other
+/// episode of the three controllers meets every target. Before the descent footholds moved
+/// forward (`GaitParams::descent_heel_gap`) the PID preset also fell going down the stairs
+/// from 3 starts and MCIWO-NN from 1.
 const MAX_MISSES: [(ControllerKind, usize); 3] =
-    [(ControllerKind::Pid, 5), (ControllerKind::Anffopid, 0), (ControllerKind::MciwoNn, 1)];
+    [(ControllerKind::Pid, 1), (ControllerKind::Anffopid, 0), (ControllerKind::MciwoNn, 0)];
 
 fn walk(model: &Model, terrain: &str, kind: ControllerKind, seed: Option<u64>, plant: PlantChoice) -> EpisodeMetrics {
     walk_with(model, terrain, kind, &controller_params(kind, None).unwrap(), seed, plant)
