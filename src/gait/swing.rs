@@ -26,6 +26,17 @@ const STAIR_FORWARD: (f64, f64) = (0.15, 0.85);
 /// See [`STAIR_UP`].
 const STAIR_DOWN: (f64, f64) = (0.6, 1.0);
 
+/// Fraction of a level swing during which the sole moves horizontally; it comes down vertically
+/// for the rest. A swing foot that touches down early still lands on its foothold: the PID
+/// preset's swing foot, sagging under gravity, touched the flat floor at ≈ 70 % of its swing,
+/// where a horizontal blend over the whole swing had done only 84 % of the stride, and its
+/// steps landed ≈ 4 mm short each (5 cm short at the route's end). With 0.9 the flat walks'
+/// mean footstep errors over seeds 0–9 fell from 27–37 to 10–17 mm (PID), 17–25 to 10–15
+/// (ANFFOPID) and 10–18 to 9–15 mm (MCIWO-NN) with the weights of the time, and every window in
+/// 0.88–0.95 completed all 30 flat routes (0.85 overshot). The stair swings end their forward
+/// segment at 0.85 (`STAIR_FORWARD`) for the same reason.
+const LEVEL_FORWARD: (f64, f64) = (0.0, 0.9);
+
 /// Minimum-jerk blend over the window `(a, b)` of the normalised swing time `tau`.
 fn blend(tau: f64, (a, b): (f64, f64)) -> f64 {
     min_jerk((tau - a) / (b - a))
@@ -82,7 +93,7 @@ impl SwingTrajectory {
             } else {
                 self.apex_z + (z1 - self.apex_z) * min_jerk(2.0 * tau - 1.0)
             };
-            (min_jerk(tau), z)
+            (blend(tau, LEVEL_FORWARD), z)
         } else {
             let (up, down) = (blend(tau, STAIR_UP), blend(tau, STAIR_DOWN));
             (blend(tau, STAIR_FORWARD), z0 + (self.apex_z - z0) * up + (z1 - self.apex_z) * down)
@@ -108,6 +119,29 @@ mod tests {
         assert!(((1.0 - min_jerk(1.0 - h)) / h.powi(3) - 10.0).abs() < 0.02);
         assert!((min_jerk(0.5) - 0.5).abs() < 1e-15);
         assert_eq!((min_jerk(-1.0), min_jerk(2.0)), (0.0, 1.0));
+    }
+
+    /// A level swing is half-way along its stride at 45 % of its swing time (min_jerk(½) = ½ over
+    /// the window [0, 0.9]) and over its foothold from 90 % on, where it only comes down.
+    #[test]
+    fn level_swing_is_over_its_foothold_before_it_lands() {
+        let (params, geom) = (GaitParams::default(), LegGeometry::default());
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("terrains/flat.toml");
+        let plan = plan_footsteps(&Terrain::from_toml_file(&path).unwrap(), &params, &geom).unwrap();
+        let step = plan.steps.iter().find(|s| !s.riser && s.from.translation.x != s.to.translation.x).unwrap();
+        let swing = SwingTrajectory::new(step, &params);
+        let at = |tau: f64| swing.pose(step.lift_off + tau * (step.touchdown - step.lift_off)).translation;
+        let (from, to) = (step.from.translation.vector, step.to.translation.vector);
+        assert!((at(0.45).vector.xy() - 0.5 * (from + to).xy()).norm() < 1e-12);
+        let mut z = at(0.9).z;
+        for i in 0..=10 {
+            let p = at(0.9 + 0.01 * i as f64);
+            assert!((p.vector.xy() - to.xy()).norm() < 1e-15, "{i}: {p:?}");
+            assert!(p.z <= z + 1e-15);
+            z = p.z;
+        }
+        // 1 − min_jerk(0.8) = 0.058 of the apex height is still to come down.
+        assert!(at(0.9).z > to.z + 0.05 * params.step_height, "still coming down at 90 %");
     }
 
     /// The sole never goes more than 5 mm below the terrain under any of its corners, on the
