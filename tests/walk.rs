@@ -15,18 +15,6 @@ use rayon::prelude::*;
 const TERRAINS: [&str; 3] = ["flat", "stairs-up", "stairs-down"];
 const CONTROLLERS: [ControllerKind; 3] = [ControllerKind::Pid, ControllerKind::Anffopid, ControllerKind::MciwoNn];
 
-/// Most episodes of 30 (3 terrains × seeds 0–9) a controller may miss a target in: measured
-/// and reported in the README's known gaps. Which seeds miss moves with rounding-level changes
-/// of the dynamics (the real plant quantises every sensor, so a 1e-15 difference flips an
-/// encoder count and the walks part ways), so the claim is the count, not the seeds. Measured:
-/// the hand-set PID preset ends more than 5 cm short of the route's end on flat ground from
-/// one start (its steps land ≈ 4 mm short each, seed 5 also drifts sideways); every other
-/// episode of the three controllers meets every target. Before the descent footholds moved
-/// forward (`GaitParams::descent_heel_gap`) the PID preset also fell going down the stairs
-/// from 3 starts and MCIWO-NN from 1.
-const MAX_MISSES: [(ControllerKind, usize); 3] =
-    [(ControllerKind::Pid, 1), (ControllerKind::Anffopid, 0), (ControllerKind::MciwoNn, 0)];
-
 fn walk(model: &Model, terrain: &str, kind: ControllerKind, seed: Option<u64>, plant: PlantChoice) -> EpisodeMetrics {
     walk_with(model, terrain, kind, &controller_params(kind, None).unwrap(), seed, plant)
 }
@@ -70,7 +58,11 @@ fn misses(m: &EpisodeMetrics) -> Vec<String> {
 }
 
 /// Issue 10 §2: real plant, stabiliser on, seeds 0–9 (training uses the unperturbed start
-/// only), three terrains, PID preset and both shipped weight sets: 90 episodes.
+/// only), three terrains, PID preset and both shipped weight sets: all 90 episodes meet every
+/// target. Before the level swings came down vertically (`gait::swing`) the PID preset ended
+/// more than 5 cm short of the route's end on flat ground from one start, and before the
+/// descent footholds moved forward (`GaitParams::descent_heel_gap`) it also fell going down the
+/// stairs from 3 starts and MCIWO-NN from 1.
 #[test]
 fn stabilised_walks_meet_the_targets_on_held_out_seeds() {
     let model = load_model(None).unwrap();
@@ -92,15 +84,10 @@ fn stabilised_walks_meet_the_targets_on_held_out_seeds() {
         );
         let missed = misses(m);
         if !missed.is_empty() {
-            failures.push((*kind, format!("{} {terrain} seed {seed}: {}", kind.name(), missed.join(", "))));
+            failures.push(format!("{} {terrain} seed {seed}: {}", kind.name(), missed.join(", ")));
         }
     }
-    let report: Vec<&str> = failures.iter().map(|(_, f)| f.as_str()).collect();
-    eprintln!("{} episodes miss a target:\n{}", failures.len(), report.join("\n"));
-    for (kind, most) in MAX_MISSES {
-        let n = failures.iter().filter(|(k, _)| *k == kind).count();
-        assert!(n <= most, "{} misses in {n} of 30 episodes (at most {most}):\n{}", kind.name(), report.join("\n"));
-    }
+    assert!(failures.is_empty(), "{} of 90 episodes miss a target:\n{}", failures.len(), failures.join("\n"));
 }
 
 /// Every shipped training run (optimiser seeds 1–5 of both trained controllers) walks every
