@@ -12,15 +12,27 @@ pub const RATE_WINDOW: usize = 8;
 /// The XM430's velocity unit, 0.229 rev/min, in rad/s.
 pub const VELOCITY_UNIT_RAD_S: f64 = 0.229 * std::f64::consts::TAU / 60.0;
 
+/// Count differences over the window (±) whose rates [`Encoders`] looks up instead of dividing:
+/// 128 counts of 2π/4096 over 8 ms is 24.5 rad/s, more than any joint of a walk reaches; a
+/// larger difference is computed as it comes.
+const RATE_TABLE: i64 = 128;
+
 /// The encoders of all joints, with the count history the rate estimate needs.
 pub struct Encoders {
     resolution: Vec<f64>,
-    period: f64,
+    /// The rate window in seconds (window × period).
+    span: f64,
     window: usize,
     /// Ring of the last `window` readings' counts (`window × joints`, oldest at `next`).
     history: Vec<i64>,
     next: usize,
     started: bool,
+    /// [`rate`] of the count differences −[`RATE_TABLE`]..=[`RATE_TABLE`], one row per distinct
+    /// resolution: the same numbers bit for bit, without the two divisions a joint a period
+    /// (the encoders' share of a walking step halved).
+    rates: Vec<f64>,
+    /// Each joint's row in `rates` (its first entry's index).
+    rate_row: Vec<usize>,
 }
 
 impl Encoders {
@@ -28,18 +40,29 @@ impl Encoders {
     /// `window` readings.
     pub fn new(resolution: Vec<f64>, period: f64, window: usize) -> Self {
         let window = window.max(1);
+        let span = window as f64 * period;
         let history = vec![0; window * resolution.len()];
-        Self { resolution, period, window, history, next: 0, started: false }
+        let (mut rates, mut rate_row) = (Vec::new(), Vec::with_capacity(resolution.len()));
+        for (j, &r) in resolution.iter().enumerate() {
+            let row = match resolution[..j].iter().position(|p| p.to_bits() == r.to_bits()) {
+                Some(same) => rate_row[same],
+                None => {
+                    rates.extend((-RATE_TABLE..=RATE_TABLE).map(|d| rate(d, r, span)));
+                    rates.len() - (2 * RATE_TABLE + 1) as usize
+                }
+            };
+            rate_row.push(row);
+        }
+        Self { resolution, span, window, history, next: 0, started: false, rates, rate_row }
     }
 
     /// Reads the angles `q` (true angle plus any noise), writing the sensed angles and rates.
     /// The first reading fills the history, so rates start at 0.
     pub fn read(&mut self, q: impl Iterator<Item = f64>, q_out: &mut [f64], v_out: &mut [f64]) {
         let n = self.resolution.len();
-        let span = self.window as f64 * self.period;
         let row = self.next * n;
         for (j, (x, &r)) in q.zip(&self.resolution).enumerate() {
-            let c = round(x / r) as i64;
+            let c = round_to_count(x / r);
             if !self.started {
                 for k in 0..self.window {
                     self.history[k * n + j] = c;
@@ -47,33 +70,49 @@ impl Encoders {
             }
             let oldest = std::mem::replace(&mut self.history[row + j], c);
             q_out[j] = c as f64 * r;
-            let rate = (c - oldest) as f64 * r / span;
-            v_out[j] = round(rate / VELOCITY_UNIT_RAD_S) * VELOCITY_UNIT_RAD_S;
+            let d = c - oldest;
+            // d + RATE_TABLE as an index, any d outside the table wrapping past its end.
+            let k = d.wrapping_add(RATE_TABLE) as u64;
+            v_out[j] = if k <= 2 * RATE_TABLE as u64 {
+                self.rates[self.rate_row[j] + k as usize]
+            } else {
+                rate(d, r, self.span)
+            };
         }
         self.started = true;
         self.next = (self.next + 1) % self.window;
     }
 }
 
+/// The rate a count difference `d` over a window of `span` s reads at resolution `r`: d·r/span,
+/// in whole velocity units.
+fn rate(d: i64, r: f64, span: f64) -> f64 {
+    round(d as f64 * r / span / VELOCITY_UNIT_RAD_S) * VELOCITY_UNIT_RAD_S
+}
+
+/// `x.round() as i64` (halves away from zero, saturating, NaN to 0), bit for bit, without a
+/// branch on the fraction: a branch there goes either way at random (a reading's fraction of a
+/// count is noise), and the mispredictions, each waiting again on the division before it, made
+/// the encoders 8 % of a walking step's time for 3 % of its instructions.
+#[inline]
+fn round_to_count(x: f64) -> i64 {
+    let t = x as i64; // towards zero, saturating, NaN to 0
+    // Exact: below 2^52 the bits of x below the units place; above, 0 (x is whole) until the
+    // saturation, where the fraction's sign still points the right way.
+    let frac = x - t as f64;
+    t.saturating_add(i64::from(frac >= 0.5)).saturating_sub(i64::from(frac <= -0.5))
+}
+
 /// `x.round()` (halves away from zero, the sign of a zero kept), bit for bit, without the libm
-/// call that `f64::round` is on the x86-64 baseline (no SSE4.1 `roundsd`): the encoders round
-/// 36 times a control period, and the calls were 1 % of a walking step.
+/// call that `f64::round` is on the x86-64 baseline (no SSE4.1 `roundsd`) and, for the
+/// encoders' readings, without a branch on the fraction ([`round_to_count`]).
 #[inline]
 fn round(x: f64) -> f64 {
-    // 2^52: from there on every f64 is a whole number.
+    // 2^52: from there on every f64 is a whole number. A branch that always goes one way.
     if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
         return x.round();
     }
-    let t = (x as i64) as f64; // towards zero, exact below 2^52
-    let frac = x - t; // exact: the bits of x below the units place
-    let r = if frac >= 0.5 {
-        t + 1.0
-    } else if frac <= -0.5 {
-        t - 1.0
-    } else {
-        t
-    };
-    r.copysign(x)
+    (round_to_count(x) as f64).copysign(x)
 }
 
 #[cfg(test)]
@@ -90,8 +129,13 @@ mod tests {
         xs.extend((0..2000).map(|k| (k as f64 - 1000.0) * 0.2501));
         for x in xs {
             assert_eq!(round(x).to_bits(), x.round().to_bits(), "{x}");
+            assert_eq!(round_to_count(x), x.round() as i64, "{x}");
         }
         assert!(round(f64::NAN).is_nan());
+        assert_eq!(round_to_count(f64::NAN), 0);
+        for x in [9.3e18, -9.3e18, 9_223_372_036_854_775_807.0, -9_223_372_036_854_775_808.0] {
+            assert_eq!(round_to_count(x), x.round() as i64, "{x}");
+        }
     }
     use std::f64::consts::TAU;
 
@@ -113,6 +157,26 @@ mod tests {
         // exactly 2π/4096.
         enc.read([0.5001 * res, 0.4999 * res, 0.0].into_iter(), &mut q, &mut v);
         assert_eq!(q[0] - q[1], TAU / 4096.0);
+    }
+
+    #[test]
+    fn tabulated_rates_are_the_computed_ones_inside_and_outside_the_table() {
+        // Two resolutions (two table rows), window 1: each reading's rate is its difference from
+        // the one before, d counts over one period.
+        let (res, period) = ([TAU / 4096.0, TAU / 1000.0], 1e-3);
+        let mut enc = Encoders::new(vec![res[0], res[1], res[0]], period, 1);
+        let (mut q, mut v) = ([0.0; 3], [0.0; 3]);
+        enc.read([0.0; 3].into_iter(), &mut q, &mut v);
+        let mut last = 0;
+        for d in (-300..=300).step_by(7).chain([RATE_TABLE, -RATE_TABLE, RATE_TABLE + 1, -RATE_TABLE - 1]) {
+            let counts = last + d;
+            enc.read([0, 1, 0].map(|j| counts as f64 * res[j % 2] * (1.0 + 1e-9)).into_iter(), &mut q, &mut v);
+            for (j, &r) in [res[0], res[1], res[0]].iter().enumerate() {
+                let expected = (d as f64 * r / period / VELOCITY_UNIT_RAD_S).round() * VELOCITY_UNIT_RAD_S;
+                assert_eq!(v[j].to_bits(), expected.to_bits(), "d = {d}, joint {j}");
+            }
+            last = counts;
+        }
     }
 
     #[test]
