@@ -51,10 +51,11 @@ pub fn aba_after_kinematics<'a>(
     check_external_forces(model, f_ext);
     let base_nv = model.base_nv();
 
-    // Pass 1: rigid-body inertias and bias forces p = v ×* I v − f_ext.
+    // Pass 1: rigid-body inertias and bias forces p = v ×* I v − f_ext. The inertias in one
+    // copy: one by one they were a `memcpy` call each.
+    data.ia.copy_from_slice(&data.ia_body);
     for i in 0..model.nlinks() {
         let inertia = &model.links[i].inertia;
-        data.ia[i] = data.ia_body[i];
         data.f[i] = data.v[i].cross_force(&inertia.mul_motion(&data.v[i])) - local_external_force(data, f_ext, i);
     }
     // Pass 2 (leaves to root): project across each joint and accumulate in the parent.
