@@ -12,14 +12,24 @@ use crate::spatial::{skew, Se3};
 /// # Panics
 /// If `q` or `v` have the wrong length.
 pub fn integrate(model: &Model, q: &DVector<f64>, v: &DVector<f64>, dt: f64) -> DVector<f64> {
+    let mut out = q.clone();
+    integrate_in_place(model, &mut out, v, dt);
+    out
+}
+
+/// [`integrate`] overwriting `q` with the result (a simulator's step allocates nothing).
+///
+/// # Panics
+/// If `q` or `v` have the wrong length.
+pub fn integrate_in_place(model: &Model, q: &mut DVector<f64>, v: &DVector<f64>, dt: f64) {
     assert_eq!(q.len(), model.nq(), "q has length {}, model nq is {}", q.len(), model.nq());
     assert_eq!(v.len(), model.nv(), "v has length {}, model nv is {}", v.len(), model.nv());
-    let mut out = q.clone();
     let (bq, bv) = (model.base_nq(), model.base_nv());
-    for (qi, vi) in out.as_mut_slice()[bq..].iter_mut().zip(&v.as_slice()[bv..]) {
+    for (qi, vi) in q.as_mut_slice()[bq..].iter_mut().zip(&v.as_slice()[bv..]) {
         *qi += vi * dt;
     }
     if model.is_floating_base() {
+        // Only the joint entries are written yet: the base is read as it was.
         let omega = Vector3::new(v[3], v[4], v[5]) * dt;
         let linear = Vector3::new(v[0], v[1], v[2]) * dt;
         let base = base_placement(q);
@@ -27,10 +37,9 @@ pub fn integrate(model: &Model, q: &DVector<f64>, v: &DVector<f64>, dt: f64) -> 
         let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]))
             * UnitQuaternion::from_scaled_axis(omega);
         let quat = UnitQuaternion::new_normalize(quat.into_inner());
-        out.fixed_rows_mut::<3>(0).copy_from(&p);
-        out.fixed_rows_mut::<4>(3).copy_from(&quat.coords); // nalgebra stores (x, y, z, w)
+        q.fixed_rows_mut::<3>(0).copy_from(&p);
+        q.fixed_rows_mut::<4>(3).copy_from(&quat.coords); // nalgebra stores (x, y, z, w)
     }
-    out
 }
 
 /// The velocity that [`integrate`] must apply for unit time to go from `q0` to `q1`

@@ -22,7 +22,7 @@ mod kinematics;
 mod rnea;
 
 pub use aba::{aba, aba_after_kinematics};
-pub use configuration::{difference, integrate};
+pub use configuration::{difference, integrate, integrate_in_place};
 pub use crba::crba;
 pub use energy::{center_of_mass, centroidal_momentum, kinetic_energy, momentum, potential_energy};
 pub(crate) use kinematics::update_velocities;

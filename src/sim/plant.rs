@@ -6,7 +6,8 @@ use parry3d_f64::shape::SharedShape;
 use super::error::SimError;
 use super::limits::JointStops;
 use crate::algorithm::{
-    aba_after_kinematics, forward_kinematics, forward_kinematics_velocity, integrate, point_velocity, update_velocities,
+    aba_after_kinematics, forward_kinematics, forward_kinematics_velocity, integrate_in_place, point_velocity,
+    update_velocities,
 };
 use crate::contact::{ContactBody, ContactGeometry, ContactParams, ContactPoint, ContactState};
 use crate::model::{Data, Model, Shape};
@@ -223,7 +224,7 @@ impl<'m> Plant<'m> {
         }
         let ddq = aba_after_kinematics(model, &mut self.data, &state.v, &self.tau, &self.f_ext);
         state.v.axpy(self.dt, ddq, 1.0);
-        state.q = integrate(model, &state.q, &state.v, self.dt);
+        integrate_in_place(model, &mut state.q, &state.v, self.dt);
         state.t += self.dt;
         state.step += 1;
     }
