@@ -71,6 +71,9 @@ pub struct Anffopid {
     effort: [f64; NUM_JOINTS],
     /// Firing strengths and gains of the last step (for [`Controller::schedule`]).
     last: Option<Schedule>,
+    /// The control period and its [`Fopid::scales`]: the period does not change, and the two
+    /// `powf` calls were 0.6 % of a walking step.
+    scales: Option<(f64, (f64, f64))>,
 }
 
 /// Eq. 18 input vector of one leg joint: its (P, D, I) signals in its group's columns.
@@ -106,6 +109,7 @@ impl Anffopid {
             fopid,
             effort: effort_limits(effort)?,
             last: None,
+            scales: None,
         })
     }
 
@@ -179,7 +183,10 @@ impl Controller for Anffopid {
         let firing = firing_strengths(&lambda);
         let gains = self.scheduled_gains(&firing);
         self.last = Some(Schedule { firing: Some(firing), gains });
-        let scales = self.fopid.scales(input.dt);
+        let scales = match self.scales {
+            Some((h, scales)) if h.to_bits() == input.dt.to_bits() => scales,
+            _ => self.scales.insert((input.dt, self.fopid.scales(input.dt))).1,
+        };
         for (j, state) in self.joints.iter_mut().enumerate() {
             let terms = self.fopid.terms(state, lambda[j], scales);
             tau[j] = gains[LEG_GROUPS[j].index()].torque(&terms);
