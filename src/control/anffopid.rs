@@ -31,7 +31,7 @@
 use super::bounds::{check_params, ParamBounds};
 use super::fopid::{Fopid, FopidState, PidGains, Terms};
 use super::fractional::GlMemory;
-use super::fuzzy::{firing_strengths, infer, NUM_RULES};
+use super::fuzzy::{firing_strengths, NUM_RULES};
 use super::gain::NonlinearGain;
 use super::group::{JointGroup, GAIN_MAX, LEG_GROUPS, NUM_GROUPS};
 use super::{effort_limits, finish_step, ControlError, ControlInput, Controller, Schedule};
@@ -63,8 +63,8 @@ pub struct Anffopid {
     w2: Vec<f64>,
     lambda: f64,
     mu: f64,
-    /// rule_gains[c][k] = G·w1[k, c]·w2[k] (eq. 23), column-major for the per-step products.
-    rule_gains: [[f64; NUM_RULES]; NUM_COLUMNS],
+    /// rule_gains[k][c] = G·w1[k, c]·w2[k] (eq. 23), row by rule for the per-step products.
+    rule_gains: [[f64; NUM_COLUMNS]; NUM_RULES],
     gain: NonlinearGain,
     fopid: Fopid,
     joints: Vec<FopidState>,
@@ -97,7 +97,7 @@ impl Anffopid {
         let (w2, orders) = rest.split_at(NUM_RULES);
         let (lambda, mu) = (orders[0], orders[1]);
         let fopid = Fopid::new(lambda, mu, memory)?;
-        let rule_gains = std::array::from_fn(|c| std::array::from_fn(|k| G * w1[k * NUM_COLUMNS + c] * w2[k]));
+        let rule_gains = std::array::from_fn(|k| std::array::from_fn(|c| G * w1[k * NUM_COLUMNS + c] * w2[k]));
         Ok(Anffopid {
             w1: w1.to_vec(),
             w2: w2.to_vec(),
@@ -145,8 +145,16 @@ impl Anffopid {
     /// Eqs. 23–24: gains of each group scheduled by the firing strengths w (eq. 17),
     /// KP_g = Σ_k w_k·G·w1_{k,3g}·w2_k (and KD, KI from columns 3g+1, 3g+2).
     pub fn scheduled_gains(&self, w: &[f64; NUM_RULES]) -> [PidGains; NUM_GROUPS] {
-        let k = |c: usize| infer(w, &self.rule_gains[c]);
-        std::array::from_fn(|g| PidGains { kp: k(3 * g), kd: k(3 * g + 1), ki: k(3 * g + 2) })
+        // The 12 sums of eq. 15 ([`super::fuzzy::infer`]) side by side, rule by rule: each is still summed in
+        // rule order from −0 (as `Iterator::sum`), so the same bits, but the 12 chains of
+        // dependent additions now run at once instead of one after the other (and vectorise).
+        let mut k = [-0.0; NUM_COLUMNS];
+        for (wk, row) in w.iter().zip(&self.rule_gains) {
+            for (sum, gain) in k.iter_mut().zip(row) {
+                *sum += wk * gain;
+            }
+        }
+        std::array::from_fn(|g| PidGains { kp: k[3 * g], kd: k[3 * g + 1], ki: k[3 * g + 2] })
     }
 
     /// Eqs. 18–21 literally: h_k = Σ_j w1_kj·w_k·x_j (18), Q = Σ_k w2_k·h_k (19), u = G·Q (20).
@@ -213,6 +221,22 @@ mod tests {
         let b = Anffopid::bounds();
         let x: Vec<f64> = b.lower.iter().zip(&b.upper).map(|(l, u)| l + (u - l) * lcg(seed)).collect();
         Anffopid::from_params(&x, &[4.1; NUM_JOINTS]).unwrap()
+    }
+
+    #[test]
+    fn scheduled_gains_are_eq15_of_each_column_bit_for_bit() {
+        use crate::control::fuzzy::infer;
+        let mut seed = 7;
+        for _ in 0..20 {
+            let c = random_controller(&mut seed);
+            let lambda: [f64; 12] = std::array::from_fn(|_| 0.6 * lcg(&mut seed) - 0.3);
+            let w = firing_strengths(&lambda);
+            let column = |col: usize| -> [f64; NUM_RULES] { std::array::from_fn(|k| c.rule_gains[k][col]) };
+            for (g, gains) in c.scheduled_gains(&w).iter().enumerate() {
+                let expected = [0, 1, 2].map(|t| infer(&w, &column(3 * g + t)).to_bits());
+                assert_eq!([gains.kp, gains.kd, gains.ki].map(f64::to_bits), expected, "group {g}");
+            }
+        }
     }
 
     #[test]
