@@ -164,57 +164,62 @@ impl ContactGeometry {
     /// `link_pose[l]` is link `l`'s world placement.
     pub fn non_foot_touch(&self, link_pose: &[Isometry3<f64>]) -> Option<usize> {
         // The exact shape's pose only when the broad phase lets a box through.
-        self.broad_phase(link_pose, 0.0, Bound::Tight)
-            .find(|(body, (bpose, cuboid, _))| {
-                let pose = to_pose(&(link_pose[body.link] * body.local));
-                query::intersection_test(&pose, body.shape.as_ref(), bpose, cuboid)
-                    .map(|r| r.intersecting)
-                    .unwrap_or(true)
-            })
-            .map(|(body, _)| body.link)
+        self.broad_phase(link_pose, 0.0, Bound::Tight, |body, (bpose, cuboid, _)| {
+            let pose = to_pose(&(link_pose[body.link] * body.local));
+            query::intersection_test(&pose, body.shape.as_ref(), bpose, cuboid).map(|r| r.intersecting).unwrap_or(true)
+        })
+        .map(|body| body.link)
     }
 
     /// Whether some non-foot body comes within `margin` (m) of the terrain by the broad phase
     /// (bounding spheres grown by `margin` against the boxes' bounding boxes): a cheap test that
     /// rules out [`Self::non_foot_touch`] at any placement less than `margin` away.
     pub fn non_foot_near(&self, link_pose: &[Isometry3<f64>], margin: f64) -> bool {
-        self.broad_phase(link_pose, margin, Bound::Sphere).next().is_some()
+        self.broad_phase(link_pose, margin, Bound::Sphere, |_, _| true).is_some()
     }
 
-    /// (non-foot body, terrain box) pairs whose bounding box grown by `margin` and box overlap.
-    fn broad_phase<'a>(
-        &'a self,
-        link_pose: &'a [Isometry3<f64>],
+    /// The first non-foot body (in body order) with a terrain box (in box order) that its
+    /// bounding box grown by `margin` overlaps and that `accept`s the pair. A plain loop rather
+    /// than an iterator chain: both checks run every step (the exact one whenever a body is
+    /// near, half the steps of a flat walk), and the chain's adapters, and asking every body's
+    /// shape for its type, cost as much as the tests.
+    fn broad_phase(
+        &self,
+        link_pose: &[Isometry3<f64>],
         margin: f64,
         bound: Bound,
-    ) -> impl Iterator<Item = (&'a ContactBody, &'a (Pose, Cuboid, Aabb))> + 'a {
-        self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot).flat_map(move |(body, (center, radius))| {
+        mut accept: impl FnMut(&ContactBody, &(Pose, Cuboid, Aabb)) -> bool,
+    ) -> Option<&ContactBody> {
+        for (body, (center, radius)) in self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot) {
             let c = link_pose[body.link] * nalgebra::Point3::from(*center);
             let sphere = Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(radius + margin));
             // The sphere's box holds the shape's own box, so a body whose sphere misses every
             // terrain box is out without computing its pose (most bodies, most steps: the
             // upper body is far from the ground). The slack covers the two boxes' roundings.
             let prefilter = sphere.loosened(SPHERE_PREFILTER_SLACK);
-            let near = self.boxes.iter().any(|(_, _, b)| prefilter.intersects(b));
+            if !self.boxes.iter().any(|(_, _, b)| prefilter.intersects(b)) {
+                continue;
+            }
             // A box's own AABB is cheap and much tighter than its sphere's (the ankle cubes'
             // spheres reach within 4 mm of the sole); other shapes use the sphere, or for the
             // exact test a cylinder its own box.
-            let aabb = match (near, body.shape.as_cuboid(), body.shape.as_cylinder(), bound) {
-                (false, ..) => None,
-                (true, Some(cuboid), _, _) => {
-                    Some(cuboid.compute_aabb(&to_pose(&(link_pose[body.link] * body.local))).loosened(margin))
+            let aabb = match (body.shape.as_cuboid(), body.shape.as_cylinder(), bound) {
+                (Some(cuboid), _, _) => {
+                    cuboid.compute_aabb(&to_pose(&(link_pose[body.link] * body.local))).loosened(margin)
                 }
-                (true, None, Some(cylinder), Bound::Tight) => Some(
+                (None, Some(cylinder), Bound::Tight) => {
                     cylinder_aabb(&(link_pose[body.link] * body.local), cylinder.half_height, cylinder.radius)
-                        .loosened(margin),
-                ),
-                (true, ..) => Some(sphere),
+                        .loosened(margin)
+                }
+                _ => sphere,
             };
-            self.boxes
-                .iter()
-                .filter(move |(_, _, b)| aabb.is_some_and(|aabb| aabb.intersects(b)))
-                .map(move |pair| (body, pair))
-        })
+            for pair in &self.boxes {
+                if aabb.intersects(&pair.2) && accept(body, pair) {
+                    return Some(body);
+                }
+            }
+        }
+        None
     }
 
     /// Detects foot contacts and computes their forces, appending them to `out` (cleared first).

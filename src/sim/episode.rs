@@ -345,7 +345,8 @@ fn route_normal(terrain: &Terrain) -> Vector2<f64> {
 /// A fall or divergence of the state after the step (its configuration, not the step's
 /// start), if any.
 fn detect_fall(plant: &mut Plant, state: &SimState, terrain: &Terrain, c: &FallCriteria) -> Option<FallReason> {
-    if !state.q.iter().chain(state.v.iter()).all(|x| x.is_finite()) {
+    // On the slices: nalgebra's iterators cost 16 instructions an entry here, every step.
+    if !state.q.as_slice().iter().chain(state.v.as_slice()).all(|x| x.is_finite()) {
         return Some(FallReason::Diverged { step: state.step });
     }
     let height = state.q[2] - terrain.ground_below(state.q[0], state.q[1]);
