@@ -30,12 +30,15 @@ const STAIR_DOWN: (f64, f64) = (0.6, 1.0);
 /// for the rest. A swing foot that touches down early still lands on its foothold: the PID
 /// preset's swing foot, sagging under gravity, touched the flat floor at ≈ 70 % of its swing,
 /// where a horizontal blend over the whole swing had done only 84 % of the stride, and its
-/// steps landed ≈ 4 mm short each (5 cm short at the route's end). With 0.9 the flat walks'
-/// mean footstep errors over seeds 0–9 fell from 27–37 to 10–17 mm (PID), 17–25 to 10–15
-/// (ANFFOPID) and 10–18 to 9–15 mm (MCIWO-NN) with the weights of the time, and every window in
-/// 0.88–0.95 completed all 30 flat routes (0.85 overshot). The stair swings end their forward
-/// segment at 0.85 (`STAIR_FORWARD`) for the same reason.
-const LEVEL_FORWARD: (f64, f64) = (0.0, 0.9);
+/// steps landed ≈ 4 mm short each (5 cm short at the route's end). Measured over seeds 0–9 of
+/// the three controllers: on flat ground every window end from 0.88 to 0.95 completed all 30
+/// routes (0.85 and 1.0 did not); on the 19-step slopes of the unseen terrains 0.9 made the PID
+/// preset's steps land long and miss 14 of 16 routes, while 0.93, 0.95 and 1.0 completed them
+/// all. 0.95 lies in both bands; with it the flat walks' mean footstep errors are 6–21 mm (PID),
+/// 2–11 (ANFFOPID), 1–12 (MCIWO-NN), from 27–37, 17–25 and 10–18 with 1.0 (and the weights
+/// trained for it). The stair swings end
+/// their forward segment at 0.85 (`STAIR_FORWARD`) for the same reason.
+const LEVEL_FORWARD: (f64, f64) = (0.0, 0.95);
 
 /// Minimum-jerk blend over the window `(a, b)` of the normalised swing time `tau`.
 fn blend(tau: f64, (a, b): (f64, f64)) -> f64 {
@@ -121,8 +124,8 @@ mod tests {
         assert_eq!((min_jerk(-1.0), min_jerk(2.0)), (0.0, 1.0));
     }
 
-    /// A level swing is half-way along its stride at 45 % of its swing time (min_jerk(½) = ½ over
-    /// the window [0, 0.9]) and over its foothold from 90 % on, where it only comes down.
+    /// A level swing is half-way along its stride at 47.5 % of its swing time (min_jerk(½) = ½
+    /// over the window [0, 0.95]) and over its foothold from 95 % on, where it only comes down.
     #[test]
     fn level_swing_is_over_its_foothold_before_it_lands() {
         let (params, geom) = (GaitParams::default(), LegGeometry::default());
@@ -132,16 +135,16 @@ mod tests {
         let swing = SwingTrajectory::new(step, &params);
         let at = |tau: f64| swing.pose(step.lift_off + tau * (step.touchdown - step.lift_off)).translation;
         let (from, to) = (step.from.translation.vector, step.to.translation.vector);
-        assert!((at(0.45).vector.xy() - 0.5 * (from + to).xy()).norm() < 1e-12);
-        let mut z = at(0.9).z;
+        assert!((at(0.475).vector.xy() - 0.5 * (from + to).xy()).norm() < 1e-12);
+        let mut z = at(0.95).z;
         for i in 0..=10 {
-            let p = at(0.9 + 0.01 * i as f64);
+            let p = at(0.95 + 0.005 * i as f64);
             assert!((p.vector.xy() - to.xy()).norm() < 1e-15, "{i}: {p:?}");
             assert!(p.z <= z + 1e-15);
             z = p.z;
         }
-        // 1 − min_jerk(0.8) = 0.058 of the apex height is still to come down.
-        assert!(at(0.9).z > to.z + 0.05 * params.step_height, "still coming down at 90 %");
+        // 1 − min_jerk(0.9) = 0.0086 of the apex height is still to come down.
+        assert!(at(0.95).z > to.z + 0.008 * params.step_height, "still coming down at 95 %");
     }
 
     /// The sole never goes more than 5 mm below the terrain under any of its corners, on the
