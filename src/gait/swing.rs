@@ -36,8 +36,8 @@ const STAIR_DOWN: (f64, f64) = (0.6, 1.0);
 /// preset's steps land long and miss 14 of 16 routes, while 0.93, 0.95 and 1.0 completed them
 /// all. 0.95 lies in both bands; with it the flat walks' mean footstep errors are 6–21 mm (PID),
 /// 2–11 (ANFFOPID), 1–12 (MCIWO-NN), from 27–37, 17–25 and 10–18 with 1.0 (and the weights
-/// trained for it). The stair swings end
-/// their forward segment at 0.85 (`STAIR_FORWARD`) for the same reason.
+/// trained for it). The stair swings end their forward segment at 0.85 (`STAIR_FORWARD`) for
+/// the same reason.
 const LEVEL_FORWARD: (f64, f64) = (0.0, 0.95);
 
 /// Minimum-jerk blend over the window `(a, b)` of the normalised swing time `tau`.
