@@ -80,6 +80,10 @@ fn quick_evaluation_writes_its_files_and_matches_its_snapshot() {
     for section in ["## Cells", "## The paper's controller claims", "## Robustness", "## Push recovery"] {
         assert!(report.contains(section), "report lacks {section}");
     }
+    // The scenario's ANFFOPID-vs-MCIWO-NN columns are on ANFFOPID's row, not on PID's.
+    let row = |c: &str| report.lines().find(|l| l.starts_with(&format!("| nominal | {c} |"))).unwrap().to_owned();
+    assert!(row("anffopid").contains(" pairs, p = "), "{}", row("anffopid"));
+    assert!(row("pid").ends_with("|  |  |"), "{}", row("pid"));
     for png in ["eval-rms_leg_error_rad.png", "eval-push-recovery.png"] {
         assert!(std::fs::metadata(out.join(png)).unwrap().len() > 10_000, "{png}");
     }

@@ -643,7 +643,11 @@ pub fn robustness_section(
                 format!("{} / {} of {} pairs, p = {:.3} ({who})", p.a_only, p.b_only, p.pairs, p.p_holm)
             })
             .unwrap_or_default();
-        for (i, kind) in spec.kinds().into_iter().enumerate() {
+        let kinds = spec.kinds();
+        // The scenario's ANFFOPID-vs-MCIWO-NN columns go on ANFFOPID's row, their subject (on
+        // the first row only when ANFFOPID is not evaluated, where they are empty).
+        let subject = kinds.iter().position(|k| k.name() == "anffopid").unwrap_or(0);
+        for (i, kind) in kinds.into_iter().enumerate() {
             let (falls, n) = cells
                 .iter()
                 .filter(|x| x.scenario == s.name && x.controller == kind.name())
@@ -654,8 +658,8 @@ pub fn robustness_section(
                 "| {} | {} | {falls} / {n} | {rate} | {} | {} |",
                 s.name,
                 kind.name(),
-                if i == 0 { paired.as_str() } else { "" },
-                if i == 0 { tally.as_str() } else { "" }
+                if i == subject { paired.as_str() } else { "" },
+                if i == subject { tally.as_str() } else { "" }
             );
         }
     }
