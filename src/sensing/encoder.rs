@@ -96,9 +96,10 @@ fn rate(d: i64, r: f64, span: f64) -> f64 {
 /// the encoders 8 % of a walking step's time for 3 % of its instructions.
 #[inline]
 fn round_to_count(x: f64) -> i64 {
-    let t = x as i64; // towards zero, saturating, NaN to 0
-                      // Exact: below 2^52 the bits of x below the units place; above, 0 (x is whole) until the
-                      // saturation, where the fraction's sign still points the right way.
+    // Towards zero, saturating, NaN to 0.
+    let t = x as i64;
+    // Exact: below 2^52 the bits of x below the units place; above, 0 (x is whole) until the
+    // saturation, where the fraction's sign still points the right way.
     let frac = x - t as f64;
     t.saturating_add(i64::from(frac >= 0.5)).saturating_sub(i64::from(frac <= -0.5))
 }
