@@ -31,7 +31,7 @@ pub enum Ran<T> {
 }
 
 /// Runs the units of `plan` that `o` selects into `out/units`, after printing how many there
-/// are and `seconds(units)`, their expected time. Ctrl-C stops it after the unit in flight
+/// are and `seconds(units)`, a bound on their time. Ctrl-C stops it after the unit in flight
 /// (which is lost: a cut unit is no result), keeping every finished unit.
 pub fn run_units<P: Plan>(
     plan: &P,
@@ -51,7 +51,8 @@ pub fn run_units<P: Plan>(
         // `suspend`, not `println`: a hidden bar (no terminal, as in a batch job) prints nothing.
         pb.suspend(|| {
             println!(
-                "{} units{of_shard} to compute{resumed}, about {:.0} s on {threads} thread(s)",
+                "{} units{of_shard} to compute{resumed}, about {:.0} s on {threads} thread(s) at most (walks timed to \
+                 their end: a fall ends one early)",
                 todo.len(),
                 seconds(todo)
             )
