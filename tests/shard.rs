@@ -35,6 +35,10 @@ fn sharded_merged_killed_and_resumed_runs_write_the_one_process_files() {
     {
         assert!(unit.contains(field), "provenance lacks {field}: {unit}");
     }
+    // The run's work: 6 × 4 evaluations and the best point's, one flat walk of ≤ 3000 steps each.
+    let outcome: serde_json::Value = serde_json::from_str(&unit).unwrap();
+    let steps = outcome["outcome"]["simulated_steps"].as_u64().unwrap();
+    assert!(steps > 0 && steps <= 25 * 3000, "simulated_steps = {steps}");
 
     // SIGKILL after two units, then --resume.
     let mut child = Command::new(env!("CARGO_BIN_EXE_gaitlab"))

@@ -107,6 +107,11 @@ pub struct RunOutcome {
     pub torque: f64,
     /// Falls of the best controller, summed over its episodes.
     pub falls: usize,
+    /// Simulation steps of the run, its evaluations and its best point's episodes
+    /// ([`TrainingCost::simulated_steps`]): its work, whatever the machine (0 in unit files
+    /// written before it was recorded).
+    #[serde(default)]
+    pub simulated_steps: u64,
 }
 
 /// Run `r` of optimiser `kind` on `cost` with the comparison's `budget` and first `seed`;
@@ -123,6 +128,7 @@ pub fn optimizer_run(
     let space = cost.kind.search_space();
     let b = space.search_box();
     let bounds = Bounds::new(b.lower, b.upper)?;
+    let before = cost.simulated_steps();
     let objective = |z: &[f64]| cost.cost(&space.params(z));
     let stop = || stop() || cost.failed();
     let res = run_until(kind, &objective, &bounds, budget, seed.wrapping_add(r as u64), None, &stop)?;
@@ -141,6 +147,7 @@ pub fn optimizer_run(
         best_x,
         torque: episodes.iter().map(|m| m.mean_abs_leg_torque_nm).sum::<f64>() / n,
         falls: episodes.iter().filter(|m| m.fell).count(),
+        simulated_steps: cost.simulated_steps() - before,
     }))
 }
 

@@ -11,6 +11,7 @@
 //! walk lost, so that a late fall still loses to any plausible walk and falling earlier costs
 //! more. The same J, budget and seeds serve every controller and every optimiser.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::OnceLock;
 
 use crate::control::params::ControllerKind;
@@ -58,6 +59,7 @@ pub struct TrainingCost<'a> {
     /// Episode settings (its `duration`, when set, shortens every walk).
     pub config: EpisodeConfig,
     failure: OnceLock<SimError>,
+    steps: AtomicU64,
 }
 
 impl<'a> TrainingCost<'a> {
@@ -68,7 +70,15 @@ impl<'a> TrainingCost<'a> {
         kind: ControllerKind,
         config: EpisodeConfig,
     ) -> Self {
-        Self { model, walks, kind, config, failure: OnceLock::new() }
+        Self { model, walks, kind, config, failure: OnceLock::new(), steps: AtomicU64::new(0) }
+    }
+
+    /// Simulation steps of every episode run so far through this cost: the work of a training
+    /// run, which unlike its time does not depend on the machine or its load (a candidate that
+    /// falls ends its walk early, so runs of the same budget differ). A sum of whole numbers,
+    /// the same whatever the thread count.
+    pub fn simulated_steps(&self) -> u64 {
+        self.steps.load(Ordering::Relaxed)
     }
 
     /// The episodes of θ, one per terrain (unperturbed).
@@ -78,12 +88,14 @@ impl<'a> TrainingCost<'a> {
             .iter()
             .map(|(terrain, plan)| {
                 let mut c = self.kind.build(theta, &effort)?;
-                Ok(Episode::new(self.model, terrain, plan, &self.config)?.run(
+                let m = Episode::new(self.model, terrain, plan, &self.config)?.run(
                     c.as_mut(),
                     TRAINING_SEED,
                     &mut (),
                     None,
-                )?)
+                )?;
+                self.steps.fetch_add(m.sim_steps, Ordering::Relaxed);
+                Ok(m)
             })
             .collect()
     }
@@ -165,6 +177,24 @@ mod tests {
         let sloppy_walk = cost_of(&metrics(0.045, 1.0, None), 10.0);
         let late_fall = cost_of(&metrics(0.001, 0.0, Some(9.99)), 10.0);
         assert!(sloppy_walk < late_fall, "{sloppy_walk} vs {late_fall}");
+    }
+
+    #[test]
+    fn simulated_steps_count_every_episode_of_every_evaluation() {
+        let model = load_model(None).unwrap();
+        let terrain = load_terrain(std::path::Path::new("flat")).unwrap();
+        let plan = plan_for(&terrain).unwrap();
+        // 50 steps a walk (no fall in 50 ms from the plan's exact pose), two walks an evaluation.
+        let config = EpisodeConfig { duration: Some(0.05), ..Default::default() };
+        let cost = TrainingCost::new(&model, vec![(&terrain, &plan), (&terrain, &plan)], ControllerKind::Pid, config);
+        assert_eq!(cost.simulated_steps(), 0);
+        let theta = ControllerKind::Pid.preset();
+        cost.cost(&theta);
+        cost.cost(&theta);
+        assert_eq!(cost.simulated_steps(), 2 * 2 * 50);
+        // A θ outside the domain runs nothing.
+        cost.cost(&[f64::NAN; 3]);
+        assert_eq!(cost.simulated_steps(), 200);
     }
 
     #[test]
