@@ -252,6 +252,9 @@ pub fn summarise(
 
 /// Whether the paper's claim (ISMA has the lowest cost) holds here, and how firmly.
 fn verdict(summaries: &[OptimizerSummary], tests: &[PairTest], best: &str) -> String {
+    if summaries.is_empty() {
+        return "No optimiser run finished: nothing to compare.".into();
+    }
     if !summaries.iter().any(|s| s.optimizer == "isma") {
         return format!("ISMA was not run; lowest median best cost: {best}.");
     }
@@ -275,5 +278,18 @@ fn verdict(summaries: &[OptimizerSummary], tests: &[PairTest], best: &str) -> St
              (ISMA is significantly lower than {significant_wins} of {} other optimisers at p < 0.05).",
             vs_isma.len()
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_comparison_with_no_finished_run_says_so() {
+        let report =
+            summarise("anffopid", &OptimizerKind::ALL, Budget { population: 2, iterations: 2 }, 3, 1, &[]).unwrap();
+        assert!(report.interrupted && report.summaries.is_empty());
+        assert!(report.verdict.ends_with("No optimiser run finished: nothing to compare."), "{}", report.verdict);
     }
 }
