@@ -66,11 +66,15 @@ pub struct BenchReport {
     pub walk_steps_per_second_mciwo_nn: f64,
     /// Extra CPU time of the simulation thread when a 60 s episode (the walk, then standing)
     /// is recorded to a file, as a fraction of the unrecorded episode's: what recording costs
-    /// the simulation itself.
+    /// the simulation itself. Median over [`RECORDING_PAIRS`] interleaved pairs of runs.
     pub recording_overhead: f64,
     /// Extra wall time of the recorded episode (setup, footer and the SDK's encoder and
-    /// file-writer threads competing for the 2 cores included), as a fraction.
+    /// file-writer threads competing for the 2 cores included), as a fraction: the median over
+    /// [`RECORDING_PAIRS`] interleaved pairs of runs.
     pub recording_wall_overhead: f64,
+    /// First and third quartiles of that wall-time overhead over the pairs: its scatter on this
+    /// machine.
+    pub recording_wall_overhead_quartiles: [f64; 2],
     /// Size (bytes) of that 10 s recording.
     pub recording_bytes_10s: u64,
     /// Speed-up of a batch of ANFFOPID cost evaluations on 2 threads over 1, divided by 2.
@@ -181,7 +185,8 @@ pub fn run() -> Result<BenchReport> {
     let walk_steps_per_second_anffopid = walk_rate(ControllerKind::Anffopid)?;
     let walk_steps_per_second_mciwo_nn = walk_rate(ControllerKind::MciwoNn)?;
     pb.inc(1);
-    let (recording_overhead, recording_wall_overhead, recording_bytes_10s) = recording_cost(&model, &terrain, &gait)?;
+    let (recording_overhead, recording_wall_overhead, recording_wall_overhead_quartiles, recording_bytes_10s) =
+        recording_cost(&model, &terrain, &gait)?;
     pb.inc(1);
     let (parallel_efficiency_2_threads, optimizer_overhead) = training_cost()?;
     pb.finish_and_clear();
@@ -202,6 +207,7 @@ pub fn run() -> Result<BenchReport> {
         walk_steps_per_second_mciwo_nn,
         recording_overhead,
         recording_wall_overhead,
+        recording_wall_overhead_quartiles,
         recording_bytes_10s,
         parallel_efficiency_2_threads,
         optimizer_overhead,
@@ -229,13 +235,22 @@ fn seconds_per_step(
     Ok(best)
 }
 
-/// Wall time of a 60 s PID episode with and without a file recording; the size of the
+/// Pairs of runs (unrecorded, recorded) behind the recording figures.
+///
+/// The figure is the median of the pairs' ratios, not the ratio of each side's best run: on
+/// a 2-vCPU VM the recorded run needs both cores free at once, so its best run is rarer than
+/// the plain one's and the ratio of minima scattered from 3 % to 13 % between invocations; the
+/// median of 15 interleaved pairs (about 13 s) moves by a few tenths of that.
+pub const RECORDING_PAIRS: usize = 15;
+
+/// The recording's overheads of a 60 s PID episode, as fractions of the unrecorded episode's
+/// time: (simulation-thread CPU median, wall median, wall quartiles); and the size of the
 /// recording's first 10 s (the size of a 10 s walk).
 fn recording_cost(
     model: &Model,
     terrain: &crate::terrain::Terrain,
     gait: &crate::gait::GaitPlan,
-) -> Result<(f64, f64, u64)> {
+) -> Result<(f64, f64, [f64; 2], u64)> {
     let kind = ControllerKind::Pid;
     let config = EpisodeConfig { duration: Some(60.0), ..Default::default() };
     let path = std::env::temp_dir().join(format!("gaitlab-bench-{}.rrd", std::process::id()));
@@ -245,24 +260,36 @@ fn recording_cost(
     episode(&ep_short, kind, &kind.preset(), None, Some(&mut rec), false, None)?;
     rec.finish()?;
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
-    let (mut plain, mut recorded) = ([f64::INFINITY; 2], [f64::INFINITY; 2]);
-    let min2 = |a: [f64; 2], b: [f64; 2]| [a[0].min(b[0]), a[1].min(b[1])];
-    // Interleaved, best of 7: this VM's timing noise reaches ±30 % on a single 0.5 s run.
-    for _ in 0..7 {
+    let (mut cpu, mut wall) = (Vec::with_capacity(RECORDING_PAIRS), Vec::with_capacity(RECORDING_PAIRS));
+    for _ in 0..RECORDING_PAIRS {
         // A new file each time: truncating the previous 9 MB file costs the file system 5–10 ms,
         // which is not the recording's doing (and a fresh output path does not pay it).
         std::fs::remove_file(&path).ok();
         let t0 = (thread_cpu_s(), Instant::now());
         episode(&ep, kind, &kind.preset(), None, None, false, None)?;
-        plain = min2(plain, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
+        let plain = [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()];
         let t0 = (thread_cpu_s(), Instant::now());
         let mut rec = open_recording(&Sink::File(path.clone()), "bench", model, terrain, &[kind])?;
         episode(&ep, kind, &kind.preset(), None, Some(&mut rec), false, None)?;
         rec.finish()?;
-        recorded = min2(recorded, [thread_cpu_s() - t0.0, t0.1.elapsed().as_secs_f64()]);
+        cpu.push((thread_cpu_s() - t0.0) / plain[0] - 1.0);
+        wall.push(t0.1.elapsed().as_secs_f64() / plain[1] - 1.0);
     }
     std::fs::remove_file(&path).ok();
-    Ok((recorded[0] / plain[0] - 1.0, recorded[1] / plain[1] - 1.0, bytes))
+    let q = |v: &[f64], p: f64| quantile(v, p);
+    Ok((q(&cpu, 0.5), q(&wall, 0.5), [q(&wall, 0.25), q(&wall, 0.75)], bytes))
+}
+
+/// The `p` quantile of `values` (linear between order statistics; 0.5 is the median).
+fn quantile(values: &[f64], p: f64) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let x = p * (v.len() - 1) as f64;
+    let (i, frac) = (x.floor() as usize, x - x.floor());
+    match v.get(i + 1) {
+        Some(next) => v[i] + frac * (next - v[i]),
+        None => v[i],
+    }
 }
 
 /// CPU time (s) consumed by the calling thread so far.
@@ -331,8 +358,10 @@ pub fn bench(json: bool) -> Result<()> {
         r.walk_steps_per_second_pid, r.walk_steps_per_second_anffopid, r.walk_steps_per_second_mciwo_nn
     );
     println!(
-        "recording       {:8.1} % of a 60 s episode's wall time (target ≤ 5 %); {:.1} % of its simulation-thread time; a 10 s walk's file: {:.1} MB",
+        "recording       {:8.1} % of a 60 s episode's wall time (target ≤ 5 %; median of {RECORDING_PAIRS} pairs, quartiles {:.1}–{:.1} %); {:.1} % of its simulation-thread time; a 10 s walk's file: {:.1} MB",
         100.0 * r.recording_wall_overhead,
+        100.0 * r.recording_wall_overhead_quartiles[0],
+        100.0 * r.recording_wall_overhead_quartiles[1],
         100.0 * r.recording_overhead,
         r.recording_bytes_10s as f64 / 1e6
     );
@@ -342,4 +371,19 @@ pub fn bench(json: bool) -> Result<()> {
     );
     println!("ISMA overhead   {:8.3} % of an iteration's evaluations (target < 1 %)", 100.0 * r.optimizer_overhead);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quantile;
+
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        let v = [4.0, 1.0, 3.0, 2.0, 5.0];
+        assert_eq!(quantile(&v, 0.5), 3.0);
+        assert_eq!(quantile(&v, 0.25), 2.0);
+        assert_eq!(quantile(&[1.0, 2.0], 0.5), 1.5);
+        assert_eq!(quantile(&[1.0, 3.0, 2.0, 4.0], 0.75), 3.25);
+        assert_eq!(quantile(&[7.0], 0.9), 7.0);
+    }
 }
