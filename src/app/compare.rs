@@ -2,11 +2,11 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 
 use super::inputs::{controller_params, load_model, load_terrain, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
-use super::output::{check_writable, metrics_markdown, write_json};
+use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ControllerKind;
 use crate::record::Sink;
@@ -63,9 +63,22 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
             other => other.clone(),
         })
         .collect();
+    for (i, t) in terrains.iter().enumerate() {
+        if let Some(same) = terrains[..i].iter().position(|u| u.name == t.name) {
+            bail!(
+                "terrains {} and {} are both named `{}`: their results would share one file; rename one",
+                same + 1,
+                i + 1,
+                t.name
+            );
+        }
+    }
+    let default_dir = Path::new(DEFAULT_RECORDING).parent();
     for s in sinks.iter().flatten() {
         if let Sink::File(p) = s {
-            if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+            // The default folder is created so that a bare `gaitlab compare` runs anywhere; a
+            // folder the user names must exist, as for every other output.
+            if let Some(dir) = p.parent().filter(|d| Some(*d) == default_dir) {
                 std::fs::create_dir_all(dir)
                     .with_context(|| format!("cannot create output folder `{}`", dir.display()))?;
             }
@@ -73,6 +86,12 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
         s.check()?;
     }
     if let Some(p) = &o.metrics {
+        let mut outputs = vec![("--metrics", p.as_path())];
+        outputs.extend(sinks.iter().flatten().filter_map(|s| match s {
+            Sink::File(f) => Some(("a recording", f.as_path())),
+            _ => None,
+        }));
+        check_distinct(&outputs)?;
         check_writable(p)?;
     }
     let config = o.plant.config(None);

@@ -80,6 +80,20 @@ fn runs_for(preset: Preset) -> usize {
 }
 
 /// The evaluated controllers' names: `o.controllers`, or PID, ANFFOPID and MCIWO-NN.
+/// Refuses an option given twice with the same value (`--controller pid --controller pid`): an
+/// evaluation's cells are named by these values, and a second one would either collide or be
+/// silently dropped.
+fn given_once<'a>(option: &str, values: impl IntoIterator<Item = &'a str>) -> Result<()> {
+    let mut seen: Vec<&str> = Vec::new();
+    for v in values {
+        if seen.contains(&v) {
+            bail!("{option} `{v}` is given twice");
+        }
+        seen.push(v);
+    }
+    Ok(())
+}
+
 fn controller_names(o: &EvaluateOptions) -> Vec<String> {
     if o.controllers.is_empty() {
         vec!["pid".into(), "anffopid".into(), "mciwo-nn".into()]
@@ -162,8 +176,8 @@ impl EvaluatePlan {
     /// half). Checks every input (names, files, seed overlap, the terrains' gait plans) first,
     /// so that bad input fails before any file is written.
     pub fn new(command: &str, o: &EvaluateOptions) -> Result<Self> {
-        if o.episodes == Some(0) {
-            bail!("--episodes must be at least 1");
+        if let Some(n) = o.episodes.filter(|n| !(1..=super::evaluate::MAX_EPISODES).contains(n)) {
+            bail!("--episodes must be from 1 to {} per cell, got {n}", super::evaluate::MAX_EPISODES);
         }
         let model = load_model(None)?;
         let base: Vec<PathBuf> = if o.terrains.is_empty() {
@@ -176,6 +190,11 @@ impl EvaluatePlan {
         } else {
             o.scenarios.clone()
         };
+        given_once("--scenario", scenario_names.iter().map(String::as_str))?;
+        given_once("--controller", o.controllers.iter().map(String::as_str))?;
+        given_once("--weights for", o.weights.iter().map(|(c, _)| c.as_str()))?;
+        let base_terrains = base.iter().map(|p| load_terrain(p)).collect::<Result<Vec<_>>>()?;
+        given_once("--terrain", base_terrains.iter().map(|t| t.name.as_str()))?;
         let mut terrains: Vec<Terrain> = Vec::new();
         let mut scenarios = Vec::new();
         for name in &scenario_names {
@@ -188,6 +207,12 @@ impl EvaluatePlan {
             for p in &paths {
                 let t = load_terrain(p).with_context(|| format!("scenario `{}`", scenario.name))?;
                 let i = match terrains.iter().position(|x| x.name == t.name) {
+                    // One name, one terrain: cells, unit ids and files are named by it.
+                    Some(i) if format!("{:?}", terrains[i]) != format!("{t:?}") => bail!(
+                        "scenario `{}`: terrain `{}` differs from another terrain of that name; rename one",
+                        scenario.name,
+                        t.name
+                    ),
                     Some(i) => i,
                     None => {
                         terrains.push(t);

@@ -13,6 +13,19 @@ pub fn check_writable(path: &Path) -> Result<()> {
     crate::writable::check_writable(path).with_context(|| format!("cannot write output file `{}`", path.display()))
 }
 
+/// Fails unless the named output files are different files: `(option, path)` pairs, e.g.
+/// `--metrics` and `--out` both naming one file would leave only the last one written.
+/// Paths are compared made absolute, lexically (the files need not exist yet).
+pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<()> {
+    let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_owned());
+    for (i, (a, pa)) in outputs.iter().enumerate() {
+        if let Some((b, _)) = outputs[..i].iter().find(|(_, pb)| absolute(pb) == absolute(pa)) {
+            anyhow::bail!("{b} and {a} name the same file `{}`: give each output its own", pa.display());
+        }
+    }
+    Ok(())
+}
+
 /// Fails (naming the folder) unless `dir` exists or can be created and is writable.
 ///
 /// The probe file's name is this process's own (pid and clock), because shards on several

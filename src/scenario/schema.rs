@@ -237,9 +237,7 @@ impl Scenario {
         if count != 1 {
             return Err(ScenarioError::Families(count));
         }
-        if t.name.trim().is_empty() {
-            return Err(ScenarioError::invalid("name", "must not be empty"));
-        }
+        crate::writable::check_name(&t.name).map_err(|reason| ScenarioError::invalid("name", reason))?;
         let family = if let Some(p) = t.push {
             if p.directions.is_empty() {
                 return Err(ScenarioError::invalid("push.directions", "must name at least one direction"));

@@ -109,6 +109,7 @@ fn interval(field: &str, [lo, hi]: [f64; 2], strict: bool) -> Result<(), Terrain
 impl TerrainToml {
     /// Checks every field and builds the terrain (generated boxes appended after explicit ones).
     pub(super) fn validate(self) -> Result<Terrain, TerrainError> {
+        crate::writable::check_name(&self.name).map_err(|reason| TerrainError::invalid("name", reason))?;
         positive("friction", self.friction)?;
         let mut boxes = Vec::with_capacity(self.boxes.len());
         for (i, b) in self.boxes.iter().enumerate() {

@@ -250,33 +250,44 @@ pub fn summarise(
     })
 }
 
-/// Whether the paper's claim (ISMA has the lowest cost) holds here, and how firmly.
+/// Runs per optimiser below which no two-sided rank-sum difference reaches p < 0.05 (with 3
+/// runs each the smallest p is 0.1; with 4 it is 0.029).
+const MIN_RUNS_FOR_SIGNIFICANCE: usize = 4;
+
+/// Whether the paper's claim (ISMA has the lowest cost) holds here, and how firmly: it "does
+/// not hold" only where another optimiser is significantly cheaper than ISMA; a lower median
+/// alone leaves it "not supported".
 fn verdict(summaries: &[OptimizerSummary], tests: &[PairTest], best: &str) -> String {
     if summaries.is_empty() {
         return "No optimiser run finished: nothing to compare.".into();
     }
+    let best_name = best.to_uppercase();
     if !summaries.iter().any(|s| s.optimizer == "isma") {
-        return format!("ISMA was not run; lowest median best cost: {best}.");
+        return format!("ISMA was not run; lowest median best cost: {best_name}.");
     }
     let vs_isma: Vec<&PairTest> = tests.iter().filter(|t| t.a == "isma" || t.b == "isma").collect();
-    let significant_wins = vs_isma
-        .iter()
-        .filter(|t| {
-            let isma_lower = if t.a == "isma" { t.median_a < t.median_b } else { t.median_b < t.median_a };
-            isma_lower && t.p_value < 0.05
-        })
-        .count();
+    let isma_lower = |t: &PairTest| if t.a == "isma" { t.median_a < t.median_b } else { t.median_b < t.median_a };
+    let significant_wins = vs_isma.iter().filter(|t| isma_lower(t) && t.p_value < 0.05).count();
+    let fewest = summaries.iter().map(|s| s.best_costs.len()).min().unwrap_or(0);
+    let few = if fewest < MIN_RUNS_FOR_SIGNIFICANCE {
+        format!(" With {fewest} run(s) of an optimiser no difference can reach p < 0.05: run more to decide.")
+    } else {
+        String::new()
+    };
+    let wins = format!("ISMA is significantly lower than {significant_wins} of {} other optimisers", vs_isma.len());
     if best == "isma" {
+        return format!("ISMA has the lowest median best cost, as the paper claims; {wins} (rank-sum p < 0.05).{few}");
+    }
+    let against_best = vs_isma.iter().find(|t| t.a == best || t.b == best).map_or(1.0, |t| t.p_value);
+    if against_best < 0.05 {
         format!(
-            "ISMA has the lowest median best cost, as the paper claims; it is significantly lower \
-             (rank-sum p < 0.05) than {significant_wins} of {} other optimisers.",
-            vs_isma.len()
+            "The paper's claim does not hold here: {best_name} has a significantly lower median best cost than \
+             ISMA (rank-sum p = {against_best:.3}); {wins} at p < 0.05."
         )
     } else {
         format!(
-            "The paper's claim does not hold here: {best} has the lowest median best cost, not ISMA \
-             (ISMA is significantly lower than {significant_wins} of {} other optimisers at p < 0.05).",
-            vs_isma.len()
+            "The paper's claim is not supported here: {best_name} has the lowest median best cost, ISMA's is not \
+             significantly higher (rank-sum p = {against_best:.3}); {wins} at p < 0.05.{few}"
         )
     }
 }
@@ -291,5 +302,41 @@ mod tests {
             summarise("anffopid", &OptimizerKind::ALL, Budget { population: 2, iterations: 2 }, 3, 1, &[]).unwrap();
         assert!(report.interrupted && report.summaries.is_empty());
         assert!(report.verdict.ends_with("No optimiser run finished: nothing to compare."), "{}", report.verdict);
+    }
+
+    fn summary(name: &str, costs: &[f64]) -> OptimizerSummary {
+        OptimizerSummary {
+            optimizer: name.into(),
+            mean: mean(costs),
+            median: median(costs),
+            std: 0.0,
+            best: 0.0,
+            worst: 0.0,
+            mean_curve: Vec::new(),
+            median_curve: Vec::new(),
+            best_costs: costs.to_vec(),
+            torque_per_run: Vec::new(),
+            falls_per_run: Vec::new(),
+            best_x: Vec::new(),
+        }
+    }
+
+    fn test(a: &OptimizerSummary, b: &OptimizerSummary) -> PairTest {
+        let p_value = rank_sum_test(&a.best_costs, &b.best_costs).unwrap().p_value;
+        PairTest { a: a.optimizer.clone(), b: b.optimizer.clone(), median_a: a.median, median_b: b.median, p_value }
+    }
+
+    #[test]
+    fn the_claim_fails_only_on_a_significant_difference() {
+        let isma = summary("isma", &[5.0, 6.0, 7.0, 8.0, 9.0]);
+        let clearly = summary("pso", &[1.0, 2.0, 3.0, 4.0, 4.5]);
+        let v = verdict(&[isma.clone(), clearly.clone()], &[test(&isma, &clearly)], "pso");
+        assert!(v.starts_with("The paper's claim does not hold here: PSO has a significantly lower"), "{v}");
+        let barely = summary("ga", &[4.9, 6.1, 6.9, 8.1, 9.1]);
+        let v = verdict(&[isma.clone(), barely.clone()], &[test(&isma, &barely)], "ga");
+        assert!(v.starts_with("The paper's claim is not supported here: GA has the lowest"), "{v}");
+        let (one_a, one_b) = (summary("isma", &[2.0]), summary("sma", &[1.0]));
+        let v = verdict(&[one_a.clone(), one_b.clone()], &[test(&one_a, &one_b)], "sma");
+        assert!(v.contains("not supported") && v.contains("With 1 run(s)"), "{v}");
     }
 }
