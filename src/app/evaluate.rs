@@ -42,7 +42,7 @@ pub struct EvaluateOptions {
     pub terrains: Vec<PathBuf>,
     /// Scenarios (files or shipped names); empty = every shipped family.
     pub scenarios: Vec<String>,
-    /// Episodes per cell, overriding the preset's.
+    /// Episodes per cell, overriding the preset's: 1 to [`MAX_EPISODES`].
     pub episodes: Option<u64>,
     /// Seed of episode 0.
     pub seed: u64,
@@ -60,6 +60,12 @@ pub struct EvaluateOptions {
     /// `--shard` and `--resume`.
     pub batch: BatchOptions,
 }
+
+/// Most episodes per cell `--episodes` may ask for, 10 000: 33 times the paper preset's largest
+/// (300), a fall rate to within a percentage point (Wilson 95 %). The default cells then make
+/// 2.9 million episodes (days on a cluster) in 286 000 units, which take a minute to plan; a
+/// million per cell would take days to plan and more memory than a machine has to assemble.
+pub const MAX_EPISODES: u64 = 10_000;
 
 /// First evaluation seed by default: far above the training episodes' seeds (0, the unperturbed
 /// pose) and the 0–9 seeds tests and README tables use.

@@ -131,10 +131,13 @@ pub fn effort_limits(model: &Model) -> Vec<f64> {
 /// Longest simulated duration accepted (s): an hour of walking, about a minute of wall time.
 pub const MAX_DURATION_S: f64 = 3600.0;
 
-/// A simulated duration in (0, [`MAX_DURATION_S`]], or an error naming `what`.
-pub fn duration(what: &str, x: f64) -> Result<f64> {
-    if !x.is_finite() || x <= 0.0 || x > MAX_DURATION_S {
-        bail!("{what} must be a number of seconds in (0, {MAX_DURATION_S}], got {x}");
+/// A simulated duration from one simulation step `dt` to [`MAX_DURATION_S`], or an error
+/// naming `what`: a shorter one would run no step at all and report an empty episode as a
+/// result.
+pub fn duration(what: &str, x: f64, dt: f64) -> Result<f64> {
+    // `!(x >= dt)` also rejects NaN.
+    if !(x.is_finite() && x >= dt && x <= MAX_DURATION_S) {
+        bail!("{what} must be a number of seconds from one simulation step ({dt} s) to {MAX_DURATION_S} s, got {x}");
     }
     Ok(x)
 }

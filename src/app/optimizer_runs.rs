@@ -17,6 +17,18 @@ use crate::train::{optimizer_run, summarise, ComparisonReport, RunOutcome};
 /// The controller every optimiser trains in the comparison.
 const TRAINED: ControllerKind = ControllerKind::Anffopid;
 
+/// Most runs per optimiser, 10 000: a comparison plans one unit (and one file) per run and
+/// optimiser, and the paper's statistics need 30; 10 000 runs already make 50 000 unit files.
+pub const MAX_RUNS: usize = 10_000;
+
+/// Checks a `--runs` value: from 1 to [`MAX_RUNS`], before anything is planned or allocated.
+pub fn check_runs(runs: usize) -> Result<()> {
+    if runs == 0 || runs > MAX_RUNS {
+        bail!("--runs must be from 1 to {MAX_RUNS}, got {runs}");
+    }
+    Ok(())
+}
+
 /// Every run of every optimiser of a comparison, with what computing one needs.
 pub struct OptimizerRuns {
     experiment: Experiment,
@@ -36,9 +48,7 @@ impl OptimizerRuns {
     pub fn new(command: &str, preset: Preset, runs: Option<usize>, seed: u64, plant: PlantChoice) -> Result<Self> {
         let mut spec = preset.spec();
         if let Some(r) = runs {
-            if r == 0 {
-                bail!("--runs must be at least 1");
-            }
+            check_runs(r)?;
             spec.runs = r;
         }
         let experiment = Experiment {

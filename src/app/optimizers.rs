@@ -8,7 +8,7 @@ use std::str::FromStr;
 use anyhow::{bail, Context, Result};
 
 use super::inputs::PlantChoice;
-use super::optimizer_runs::OptimizerRuns;
+use super::optimizer_runs::{check_runs, OptimizerRuns};
 use super::output::{check_writable_dir, write_json};
 use super::train::budget;
 use super::units::{run_units, BatchOptions, Ran};
@@ -118,6 +118,10 @@ pub struct OptimizersOptions {
 /// as unit files and written as outputs (the report says `interrupted`; `--resume` continues),
 /// and it fails with [`super::Interrupted`].
 pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
+    // Before the output folder is made: a refused run count must leave nothing behind.
+    if let Some(r) = o.runs {
+        check_runs(r)?;
+    }
     check_writable_dir(&o.out)?;
     if let Some(sink) = &o.sink {
         sink.check()?;
@@ -245,7 +249,8 @@ pub fn benchmarks(o: &BenchmarkOptions) -> Result<()> {
     if o.dim == 0 || o.runs == 0 {
         bail!("--dim and --runs must be at least 1");
     }
-    let budget = budget(o.population, o.iterations)?;
+    check_runs(o.runs)?;
+    let budget = budget(o.population, o.iterations, o.dim, Some("--dim"))?;
     let list: Vec<Benchmark> = match &o.function {
         Some(name) => vec![name.parse()?],
         None => TestFunction::ALL

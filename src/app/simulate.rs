@@ -130,7 +130,7 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     interrupt_flag()?;
     let kind = controller_kind(&o.controller)?;
     if let Some(d) = o.duration {
-        duration("--duration", d)?;
+        duration("--duration", d, o.plant.config(None).dt)?;
     }
     let model = load_model(None)?;
     let terrain = load_terrain(&o.terrain)?;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 
 use super::inputs::{controller_kind, duration, load_model, load_terrain, PlantChoice};
 use super::interrupt::{interrupt_flag, Interrupted};
@@ -12,7 +12,7 @@ use super::simulate::plan_for;
 use crate::control::params::{ControllerKind, ParamFile, Provenance};
 use crate::gait::GaitPlan;
 use crate::model::Model;
-use crate::optim::{run_until, Bounds, Budget, OptimizerKind};
+use crate::optim::{run_until, Bounds, Budget, OptimError, OptimizerKind};
 use crate::terrain::Terrain;
 use crate::train::cost::TRAINING_SEED;
 use crate::train::TrainingCost;
@@ -76,12 +76,22 @@ impl Walks {
     }
 }
 
-/// Checks a budget from the command line.
-pub fn budget(population: usize, iterations: usize) -> Result<Budget> {
-    if population == 0 || iterations == 0 {
-        bail!("--population and --iterations must be at least 1 (got {population} and {iterations})");
-    }
-    Ok(Budget { population, iterations })
+/// Checks a budget from the command line for a search space of `dim` dimensions against the
+/// optimisers' limits ([`Budget::check`]) before any work, the error naming the options;
+/// `dim_option` is the option that set `dim` (`--dim`), `None` when the controller fixes it.
+pub fn budget(population: usize, iterations: usize, dim: usize, dim_option: Option<&str>) -> Result<Budget> {
+    let budget = Budget { population, iterations };
+    budget.check(dim).map_err(|e| {
+        let options = match (&e, dim_option) {
+            (OptimError::ZeroPopulation, _) | (OptimError::TooManyValues { .. }, None) => "--population".to_owned(),
+            (OptimError::ZeroIterations, _) => "--iterations".to_owned(),
+            (OptimError::TooManyValues { .. }, Some(d)) => format!("--population × {d}"),
+            (OptimError::TooManyDimensions { .. }, Some(d)) => d.to_owned(),
+            _ => "--population × --iterations".to_owned(),
+        };
+        anyhow!("{options}: {e}")
+    })?;
+    Ok(budget)
 }
 
 /// The version of the code: the crate version and the git commit it was built from
@@ -95,9 +105,9 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     let stop = interrupt_flag()?;
     let kind = controller_kind(&o.controller)?;
     let optimizer: OptimizerKind = o.optimizer.parse()?;
-    let budget = budget(o.population, o.iterations)?;
+    let budget = budget(o.population, o.iterations, kind.param_count(), None)?;
     if let Some(d) = o.duration {
-        duration("--duration", d)?;
+        duration("--duration", d, o.plant.config(None).dt)?;
     }
     check_writable(&o.out)?;
     let walks = Walks::load(&o.terrains)?;

@@ -26,8 +26,14 @@ pub(crate) struct Tracker<'a> {
     evaluations: Vec<f64>,
 }
 
+/// Most entries [`Tracker::new`] reserves up front in a record: a run stopped early (Ctrl-C,
+/// a failing objective) never fills a large budget's record, and growing by doubling past this
+/// costs nothing next to the evaluations that fill it.
+const RESERVE: usize = 1 << 16;
+
 impl<'a> Tracker<'a> {
-    /// An empty record sized for `budget`.
+    /// An empty record for `budget`, reserving at most [`RESERVE`] entries of each list (the
+    /// budget need not have been validated: the product cannot overflow here).
     pub(crate) fn new(
         objective: &'a Objective<'a>,
         progress: Option<&'a Progress<'a>>,
@@ -41,8 +47,8 @@ impl<'a> Tracker<'a> {
             stopped: false,
             best_x: Vec::new(),
             best_cost: f64::INFINITY,
-            best_per_iteration: Vec::with_capacity(budget.iterations),
-            evaluations: Vec::with_capacity(budget.population * budget.iterations),
+            best_per_iteration: Vec::with_capacity(budget.iterations.min(RESERVE)),
+            evaluations: Vec::with_capacity(budget.population.saturating_mul(budget.iterations).min(RESERVE)),
         }
     }
 
@@ -109,6 +115,18 @@ mod tests {
         assert_eq!(costs, vec![f64::INFINITY, 2.0, 1.0]);
         assert_eq!(tracker.best_cost(), 1.0);
         assert_eq!(tracker.best_x(), &[1.0]);
+    }
+
+    #[test]
+    fn a_huge_budget_reserves_a_bounded_record() {
+        // 3037000500² overflows usize; 99999999999 × 1 would be 800 GB reserved up front.
+        let objective = |x: &[f64]| x[0];
+        for (population, iterations) in [(3_037_000_500, 3_037_000_500), (99_999_999_999, 1), (1, 99_999_999_999)] {
+            let mut tracker = Tracker::new(&objective, None, Budget { population, iterations }, &|| false);
+            assert!(tracker.evaluations.capacity() <= RESERVE && tracker.best_per_iteration.capacity() <= RESERVE);
+            tracker.evaluate(&[vec![1.0]]);
+            assert_eq!(tracker.finish().evaluations, vec![1.0]);
+        }
     }
 
     #[test]

@@ -77,13 +77,30 @@ pub enum OptimError {
     /// `Budget::iterations` is zero.
     #[error("budget iterations must be at least 1")]
     ZeroIterations,
-    /// `population × iterations` does not fit in `usize`.
-    #[error("budget {population} × {iterations} evaluations overflows")]
-    BudgetOverflow {
+    /// `population × iterations` exceeds [`MAX_EVALUATIONS`] (or does not fit in `usize`).
+    #[error("a budget of {population} × {iterations} evaluations exceeds the limit of {MAX_EVALUATIONS} evaluations per run")]
+    TooManyEvaluations {
         /// Requested population.
         population: usize,
         /// Requested iterations.
         iterations: usize,
+    },
+    /// The search space has more than [`MAX_DIMENSION`] dimensions.
+    #[error("{dim} dimensions exceed the limit of {MAX_DIMENSION}")]
+    TooManyDimensions {
+        /// Requested dimensions.
+        dim: usize,
+    },
+    /// `population × dimensions` exceeds [`MAX_POPULATION_VALUES`].
+    #[error(
+        "a population of {population} points of {dim} dimensions exceeds the limit of \
+         {MAX_POPULATION_VALUES} coordinates (population × dimensions)"
+    )]
+    TooManyValues {
+        /// Requested population.
+        population: usize,
+        /// Dimensions of the search space.
+        dim: usize,
     },
     /// An optimiser name that is not one of [`OptimizerKind::name`]'s values.
     #[error("unknown optimiser '{0}': expected one of isma, sma, pso, ga, mciwo")]
@@ -105,6 +122,21 @@ pub enum OptimError {
     ZeroRuns,
 }
 
+/// Most objective evaluations one run may take, 10⁸. A run records every cost
+/// ([`RunResult::evaluations`], 8 bytes each), so this caps that record at 800 MB, which a
+/// workstation holds; the paper's runs take 1 500 evaluations, the benchmark default 15 000 and
+/// the largest budgets of the CEC benchmark suites about 10⁶.
+pub const MAX_EVALUATIONS: usize = 100_000_000;
+
+/// Most dimensions of a search space, 10⁶: the controllers have at most 470 parameters and
+/// large-scale benchmark suites go to a few thousand; one point is then 8 MB.
+pub const MAX_DIMENSION: usize = 1_000_000;
+
+/// Most coordinates of one population (population × dimensions), 10⁷: 80 MB per copy, and an
+/// optimiser keeps a few copies (PSO: positions, velocities and personal bests). The paper's
+/// ANFFOPID runs hold 30 × 470 = 14 100.
+pub const MAX_POPULATION_VALUES: usize = 10_000_000;
+
 /// Box constraints `lower[j] <= x[j] <= upper[j]` of the search space.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Bounds {
@@ -124,16 +156,24 @@ impl Bounds {
 
     /// The same interval `[lower, upper]` in each of `dim` dimensions, validated.
     pub fn uniform(dim: usize, lower: f64, upper: f64) -> Result<Self, OptimError> {
+        // Before allocating: a huge `dim` would abort the process rather than fail.
+        if dim > MAX_DIMENSION {
+            return Err(OptimError::TooManyDimensions { dim });
+        }
         Self::new(vec![lower; dim], vec![upper; dim])
     }
 
-    /// Checks the invariants of [`Bounds::new`] (the fields are public, so [`run`] re-checks).
+    /// Checks the invariants of [`Bounds::new`] (the fields are public, so [`run`] re-checks),
+    /// and that there are at most [`MAX_DIMENSION`] dimensions.
     pub fn validate(&self) -> Result<(), OptimError> {
         if self.lower.len() != self.upper.len() {
             return Err(OptimError::BoundsLength { lower: self.lower.len(), upper: self.upper.len() });
         }
         if self.lower.is_empty() {
             return Err(OptimError::EmptyBounds);
+        }
+        if self.lower.len() > MAX_DIMENSION {
+            return Err(OptimError::TooManyDimensions { dim: self.lower.len() });
         }
         for (dim, (&lower, &upper)) in self.lower.iter().zip(&self.upper).enumerate() {
             // `!(lower < upper)` also rejects NaN.
@@ -182,7 +222,8 @@ pub struct Budget {
 }
 
 impl Budget {
-    /// Total evaluations `population × iterations`, or an error if a factor is zero or it overflows.
+    /// Total evaluations `population × iterations`, or an error if a factor is zero or the
+    /// total exceeds [`MAX_EVALUATIONS`].
     pub fn evaluations(&self) -> Result<usize, OptimError> {
         if self.population == 0 {
             return Err(OptimError::ZeroPopulation);
@@ -192,7 +233,23 @@ impl Budget {
         }
         self.population
             .checked_mul(self.iterations)
-            .ok_or(OptimError::BudgetOverflow { population: self.population, iterations: self.iterations })
+            .filter(|&n| n <= MAX_EVALUATIONS)
+            .ok_or(OptimError::TooManyEvaluations { population: self.population, iterations: self.iterations })
+    }
+
+    /// [`Budget::evaluations`], and whether a population of this size in a search space of
+    /// `dim` dimensions stays within [`MAX_DIMENSION`] and [`MAX_POPULATION_VALUES`]: what
+    /// [`run`] checks before allocating anything, and what a caller can check before its own
+    /// work (loading the problem).
+    pub fn check(&self, dim: usize) -> Result<usize, OptimError> {
+        let evaluations = self.evaluations()?;
+        if dim > MAX_DIMENSION {
+            return Err(OptimError::TooManyDimensions { dim });
+        }
+        if self.population.checked_mul(dim).is_none_or(|n| n > MAX_POPULATION_VALUES) {
+            return Err(OptimError::TooManyValues { population: self.population, dim });
+        }
+        Ok(evaluations)
     }
 }
 
@@ -299,7 +356,7 @@ pub fn run_until(
     stop: &Stop,
 ) -> Result<RunResult, OptimError> {
     bounds.validate()?;
-    budget.evaluations()?;
+    budget.check(bounds.dim())?;
     let mut rng = OptimRng::seed_from_u64(seed);
     let mut tracker = evaluation::Tracker::new(objective, progress, budget, stop);
     match kind {
@@ -344,6 +401,54 @@ mod tests {
         assert_eq!(Budget { population: 0, iterations: 4 }.evaluations(), Err(OptimError::ZeroPopulation));
         assert_eq!(Budget { population: 3, iterations: 0 }.evaluations(), Err(OptimError::ZeroIterations));
         assert!(Budget { population: usize::MAX, iterations: 2 }.evaluations().is_err());
+    }
+
+    #[test]
+    fn budget_limits_hold_at_their_edges() {
+        let at = |population, iterations| Budget { population, iterations }.evaluations();
+        assert_eq!(at(MAX_EVALUATIONS, 1), Ok(MAX_EVALUATIONS));
+        assert_eq!(at(10_000, 10_000), Ok(MAX_EVALUATIONS));
+        for (p, i) in
+            [(MAX_EVALUATIONS + 1, 1), (1, MAX_EVALUATIONS + 1), (100_000, 100_000), (3_037_000_500, 3_037_000_500)]
+        {
+            let err = at(p, i).unwrap_err();
+            assert_eq!(err, OptimError::TooManyEvaluations { population: p, iterations: i });
+            assert!(err.to_string().contains("100000000"), "{err}");
+        }
+        let budget = Budget { population: 10_000, iterations: 1 };
+        assert_eq!(budget.check(1_000), Ok(10_000));
+        assert_eq!(budget.check(1_001), Err(OptimError::TooManyValues { population: 10_000, dim: 1_001 }));
+        assert_eq!(budget.check(usize::MAX), Err(OptimError::TooManyDimensions { dim: usize::MAX }));
+        let one = Budget { population: 1, iterations: 1 };
+        assert_eq!(one.check(MAX_DIMENSION + 1), Err(OptimError::TooManyDimensions { dim: MAX_DIMENSION + 1 }));
+    }
+
+    #[test]
+    fn too_many_dimensions_fail_before_allocating() {
+        // 10¹¹ dimensions would be 800 GB per bound: the check must come first.
+        let err = Bounds::uniform(100_000_000_000, -1.0, 1.0).unwrap_err();
+        assert_eq!(err, OptimError::TooManyDimensions { dim: 100_000_000_000 });
+        assert!(Bounds::uniform(MAX_DIMENSION, -1.0, 1.0).is_ok());
+    }
+
+    #[test]
+    fn run_refuses_a_huge_budget_before_evaluating() {
+        let bounds = Bounds::uniform(2, -1.0, 1.0).unwrap();
+        let calls = std::sync::atomic::AtomicUsize::new(0);
+        let objective = |_: &[f64]| {
+            calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            0.0
+        };
+        for kind in OptimizerKind::ALL {
+            let huge = Budget { population: 3_037_000_500, iterations: 3_037_000_500 };
+            assert!(matches!(
+                run(kind, &objective, &bounds, huge, 0, None),
+                Err(OptimError::TooManyEvaluations { .. })
+            ));
+            let wide = Budget { population: 6_000_000, iterations: 1 };
+            assert!(matches!(run(kind, &objective, &bounds, wide, 0, None), Err(OptimError::TooManyValues { .. })));
+        }
+        assert_eq!(calls.load(std::sync::atomic::Ordering::SeqCst), 0);
     }
 
     #[test]
