@@ -81,6 +81,33 @@ pub enum ModelError {
         /// What is wrong.
         problem: String,
     },
+    /// A number outside its domain: not finite (NaN, ±inf, anywhere in an origin, an inertia,
+    /// a mass, an axis, a limit or a damping), or a negative effort or velocity limit.
+    #[error("{origin}: {item} has {field} {}, which must be {requirement}", show(values))]
+    InvalidNumber {
+        /// File path or `<string>`.
+        origin: String,
+        /// The link or joint, as "link `name`" or "joint `name`".
+        item: String,
+        /// The URDF field, e.g. `<origin xyz>` or `<limit effort>`.
+        field: &'static str,
+        /// Its values as read.
+        values: Vec<f64>,
+        /// What they must be (`finite`, `finite and non-negative`).
+        requirement: &'static str,
+    },
+    /// A revolute joint whose lower position limit is above its upper one.
+    #[error("{origin}: joint `{joint}` has <limit lower> {lower} above <limit upper> {upper}")]
+    ReversedLimits {
+        /// File path or `<string>`.
+        origin: String,
+        /// The joint.
+        joint: String,
+        /// Its lower limit (rad).
+        lower: f64,
+        /// Its upper limit (rad).
+        upper: f64,
+    },
     /// The links and joints do not form one tree with a single root.
     #[error("{origin}: links do not form a single tree: {problem}")]
     NotATree {
@@ -89,4 +116,12 @@ pub enum ModelError {
         /// What is wrong (names the links/joints involved).
         problem: String,
     },
+}
+
+/// One value as itself, several as a list: `NaN`, `[NaN, 0.0, 0.0]`.
+fn show(values: &[f64]) -> String {
+    match values {
+        [one] => one.to_string(),
+        _ => format!("{values:?}"),
+    }
 }

@@ -33,6 +33,8 @@ struct Builder<'a> {
 impl Builder<'_> {
     fn build(&self) -> Result<Model, ModelError> {
         let robot = self.robot;
+        // urdf-rs reads "nan" and "inf" as numbers: refuse them before they reach the model.
+        self.check_numbers()?;
         let mut index = HashMap::new();
         for (i, link) in robot.links.iter().enumerate() {
             if index.insert(link.name.as_str(), i).is_some() {
@@ -127,6 +129,67 @@ impl Builder<'_> {
             gravity: Vector3::new(0.0, 0.0, -9.81),
             floating_base: self.options.floating_base,
         })
+    }
+
+    /// Every number the model is built from is finite (origins, masses, inertias, axes,
+    /// limits, damping), effort and velocity limits are non-negative, and a revolute joint's
+    /// lower limit is at most its upper one. Visuals are not checked: the model ignores them.
+    fn check_numbers(&self) -> Result<(), ModelError> {
+        for link in &self.robot.links {
+            let item = || format!("link `{}`", link.name);
+            let (inertial, i) = (&link.inertial, &link.inertial.inertia);
+            self.check(item, "<inertial><origin xyz>", &inertial.origin.xyz.0)?;
+            self.check(item, "<inertial><origin rpy>", &inertial.origin.rpy.0)?;
+            self.check(item, "<mass value>", &[inertial.mass.value])?;
+            self.check(item, "<inertia>", &[i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz])?;
+            for c in &link.collision {
+                self.check(item, "<collision><origin xyz>", &c.origin.xyz.0)?;
+                self.check(item, "<collision><origin rpy>", &c.origin.rpy.0)?;
+            }
+        }
+        for joint in &self.robot.joints {
+            let item = || format!("joint `{}`", joint.name);
+            self.check(item, "<origin xyz>", &joint.origin.xyz.0)?;
+            self.check(item, "<origin rpy>", &joint.origin.rpy.0)?;
+            self.check(item, "<axis xyz>", &joint.axis.xyz.0)?;
+            let limit = &joint.limit;
+            self.check(item, "<limit lower>", &[limit.lower])?;
+            self.check(item, "<limit upper>", &[limit.upper])?;
+            // Magnitudes: a negative one would make the torque clamp's interval empty.
+            let magnitude = |x: f64| x.is_finite() && x >= 0.0;
+            if !magnitude(limit.effort) {
+                return Err(self.invalid(item(), "<limit effort>", &[limit.effort], "finite and non-negative"));
+            }
+            if !magnitude(limit.velocity) {
+                return Err(self.invalid(item(), "<limit velocity>", &[limit.velocity], "finite and non-negative"));
+            }
+            if let Some(d) = &joint.dynamics {
+                self.check(item, "<dynamics damping>", &[d.damping])?;
+                self.check(item, "<dynamics friction>", &[d.friction])?;
+            }
+            // Only a revolute joint uses its position limits (a continuous one has none).
+            if joint.joint_type == urdf_rs::JointType::Revolute && limit.lower > limit.upper {
+                return Err(ModelError::ReversedLimits {
+                    origin: self.origin.to_owned(),
+                    joint: joint.name.clone(),
+                    lower: limit.lower,
+                    upper: limit.upper,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// An error naming `item()` and `field` unless every one of `values` is finite.
+    fn check(&self, item: impl Fn() -> String, field: &'static str, values: &[f64]) -> Result<(), ModelError> {
+        match values.iter().all(|v| v.is_finite()) {
+            true => Ok(()),
+            false => Err(self.invalid(item(), field, values, "finite")),
+        }
+    }
+
+    fn invalid(&self, item: String, field: &'static str, values: &[f64], requirement: &'static str) -> ModelError {
+        ModelError::InvalidNumber { origin: self.origin.to_owned(), item, field, values: values.to_vec(), requirement }
     }
 
     fn not_a_tree(&self, problem: String) -> ModelError {
@@ -234,4 +297,76 @@ fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
         Translation3::from(Vector3::from(pose.xyz.0)),
         UnitQuaternion::from_rotation_matrix(&pose_rotation(pose)),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A two-link robot whose `arm` link and revolute `elbow` joint carry the given fragments.
+    fn robot(inertial: &str, collision: &str, joint: &str) -> String {
+        let base =
+            r#"<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>"#;
+        format!(
+            r#"<robot name="r"><link name="base">{base}</link><link name="arm">{inertial}{collision}</link>
+            <joint name="elbow" type="revolute"><parent link="base"/><child link="arm"/>{joint}</joint></robot>"#
+        )
+    }
+
+    const INERTIAL: &str = r#"<inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>"#;
+    const COLLISION: &str =
+        r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.1"/></geometry></collision>"#;
+    const JOINT: &str = r#"<origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="4" velocity="5"/><dynamics damping="0.05" friction="0"/>"#;
+
+    fn load(text: &str) -> Result<Model, ModelError> {
+        parse(text, "<string>", &ModelOptions::default())
+    }
+
+    #[test]
+    fn the_valid_robot_loads() {
+        let model = load(&robot(INERTIAL, COLLISION, JOINT)).unwrap();
+        assert_eq!(model.joints[0].limits.effort, 4.0);
+    }
+
+    #[test]
+    fn every_non_finite_number_is_refused_with_its_item_and_field() {
+        let cases = [
+            ("link `arm`", "<inertial><origin xyz>", INERTIAL.replace(r#"xyz="0 0 0""#, r#"xyz="nan 0 0""#), 0),
+            ("link `arm`", "<inertial><origin rpy>", INERTIAL.replace(r#"rpy="0 0 0""#, r#"rpy="0 inf 0""#), 0),
+            ("link `arm`", "<mass value>", INERTIAL.replace(r#"<mass value="1"/>"#, r#"<mass value="NaN"/>"#), 0),
+            ("link `arm`", "<inertia>", INERTIAL.replace(r#"ixy="0""#, r#"ixy="-inf""#), 0),
+            ("link `arm`", "<collision><origin xyz>", COLLISION.replace(r#"xyz="0 0 0""#, r#"xyz="0 0 nan""#), 1),
+            ("link `arm`", "<collision><origin rpy>", COLLISION.replace(r#"rpy="0 0 0""#, r#"rpy="nan 0 0""#), 1),
+            ("joint `elbow`", "<origin xyz>", JOINT.replace(r#"xyz="0 0 0.1""#, r#"xyz="nan 0 0.1""#), 2),
+            ("joint `elbow`", "<origin rpy>", JOINT.replace(r#"rpy="0 0 0""#, r#"rpy="0 0 inf""#), 2),
+            ("joint `elbow`", "<axis xyz>", JOINT.replace(r#"axis xyz="0 1 0""#, r#"axis xyz="0 nan 0""#), 2),
+            ("joint `elbow`", "<limit lower>", JOINT.replace(r#"lower="-1""#, r#"lower="-inf""#), 2),
+            ("joint `elbow`", "<limit upper>", JOINT.replace(r#"upper="1""#, r#"upper="nan""#), 2),
+            ("joint `elbow`", "<limit effort>", JOINT.replace(r#"effort="4""#, r#"effort="nan""#), 2),
+            ("joint `elbow`", "<limit effort>", JOINT.replace(r#"effort="4""#, r#"effort="-4""#), 2),
+            ("joint `elbow`", "<limit velocity>", JOINT.replace(r#"velocity="5""#, r#"velocity="inf""#), 2),
+            ("joint `elbow`", "<dynamics damping>", JOINT.replace(r#"damping="0.05""#, r#"damping="nan""#), 2),
+            ("joint `elbow`", "<dynamics friction>", JOINT.replace(r#"friction="0""#, r#"friction="inf""#), 2),
+        ];
+        for (item, field, fragment, slot) in cases {
+            let mut parts = [INERTIAL.to_owned(), COLLISION.to_owned(), JOINT.to_owned()];
+            parts[slot] = fragment;
+            let err = load(&robot(&parts[0], &parts[1], &parts[2])).unwrap_err();
+            assert!(matches!(err, ModelError::InvalidNumber { .. }), "{field}: {err}");
+            let text = err.to_string();
+            assert!(text.contains(item) && text.contains(field), "{field}: {text}");
+        }
+    }
+
+    #[test]
+    fn reversed_limits_are_refused_but_equal_ones_lock_the_joint() {
+        let reversed = JOINT.replace(r#"lower="-1" upper="1""#, r#"lower="1" upper="-1""#);
+        let err = load(&robot(INERTIAL, COLLISION, &reversed)).unwrap_err();
+        assert!(
+            matches!(err, ModelError::ReversedLimits { ref joint, lower: 1.0, upper: -1.0, .. } if joint == "elbow")
+        );
+        assert!(err.to_string().contains("joint `elbow`"), "{err}");
+        let locked = JOINT.replace(r#"lower="-1" upper="1""#, r#"lower="0.5" upper="0.5""#);
+        assert!(load(&robot(INERTIAL, COLLISION, &locked)).is_ok());
+    }
 }
