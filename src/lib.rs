@@ -49,5 +49,6 @@ pub mod sim;
 pub mod spatial;
 pub mod stats;
 pub mod terrain;
+pub mod toml_error;
 pub mod train;
 pub mod writable;

@@ -235,8 +235,8 @@ enum Command {
     },
     /// Run one episode of a controller on a terrain.
     Simulate {
-        /// Terrain TOML file.
-        #[arg(long, default_value = "terrains/flat.toml")]
+        /// Terrain: a shipped name (flat, stairs-up, stairs-down, …) or a TOML file.
+        #[arg(long, default_value = "flat")]
         terrain: PathBuf,
         /// Controller: pid, anffopid or mciwo-nn.
         #[arg(long, default_value = "pid")]
@@ -313,17 +313,17 @@ enum Command {
         #[arg(long, conflicts_with_all = ["preset", "out", "rrd", "spawn", "connect", "shard", "resume"])]
         benchmark: bool,
         /// Benchmark function (e.g. rastrigin, shifted-f9; default: F1-F13 plain and shifted).
-        #[arg(long, requires = "benchmark")]
+        #[arg(long)]
         function: Option<String>,
-        /// Benchmark dimension.
-        #[arg(long, default_value_t = 30, requires = "benchmark")]
-        dim: usize,
-        /// Benchmark population.
-        #[arg(long, default_value_t = 30, requires = "benchmark")]
-        population: usize,
-        /// Benchmark iterations.
-        #[arg(long, default_value_t = 500, requires = "benchmark")]
-        iterations: usize,
+        /// Benchmark dimension [default: 30].
+        #[arg(long)]
+        dim: Option<usize>,
+        /// Benchmark population [default: 30].
+        #[arg(long)]
+        population: Option<usize>,
+        /// Benchmark iterations [default: 500].
+        #[arg(long)]
+        iterations: Option<usize>,
         /// Write the convergence recording to this `.rrd` file (default: OUT/optimizers.rrd).
         #[arg(long, conflicts_with_all = ["spawn", "connect"])]
         rrd: Option<PathBuf>,
@@ -492,15 +492,25 @@ fn main() -> ExitCode {
             live,
             batch,
         }) => {
+            // Checked here rather than with clap's `requires`, which let them through next to
+            // the comparison's own options (`--preset quick --dim 5` ran the comparison).
+            let benchmark_only = [
+                ("--function", function.is_some()),
+                ("--dim", dim.is_some()),
+                ("--population", population.is_some()),
+                ("--iterations", iterations.is_some()),
+            ];
             if benchmark {
                 app::benchmarks(&app::BenchmarkOptions {
                     function,
-                    dim,
+                    dim: dim.unwrap_or(30),
                     runs: runs.unwrap_or(10),
-                    population,
-                    iterations,
+                    population: population.unwrap_or(30),
+                    iterations: iterations.unwrap_or(500),
                     seed,
                 })
+            } else if let Some((flag, _)) = benchmark_only.iter().find(|(_, given)| *given) {
+                Err(anyhow::anyhow!("{flag} is a benchmark option: --benchmark is required with it"))
             } else {
                 let sink = live.sink(rrd);
                 preset.parse().and_then(|preset| {

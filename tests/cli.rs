@@ -162,6 +162,13 @@ fn benchmark_mode_refuses_the_comparison_flags_instead_of_ignoring_them() {
     // And the benchmark's own flags need --benchmark.
     fails_with(&["optimizers", "--function", "sphere"], &["required", "--benchmark"]);
     fails_with(&["optimizers", "--dim", "5"], &["required", "--benchmark"]);
+    // Also next to the comparison's options, which clap's `requires` had let them through with.
+    for flag in ["--dim", "--population", "--iterations"] {
+        fails_with(
+            &["optimizers", "--preset", "quick", "--out", "/tmp/x", flag, "5"],
+            &[flag, "--benchmark is required"],
+        );
+    }
 }
 
 #[test]
@@ -320,7 +327,7 @@ fn resume_refuses_a_folder_of_another_preset_and_writes_nothing() {
         &["optimizers", "--preset", "quick", "--out", d, "--resume"],
         &["holds units of", "--preset default", "not of"],
     );
-    fails_with(&["optimizers", "--preset", "default", "--runs", "3", "--out", d, "--resume"], &["runs=2", "runs=3"]);
+    fails_with(&["optimizers", "--preset", "default", "--runs", "3", "--out", d, "--resume"], &["runs `2` ≠ `3`"]);
     fails_with(&["reproduce", "--preset", "quick", "--out", d, "--resume"], &["holds units of"]);
     assert_eq!(snapshot(&dir), before, "a refused --resume changed the folder");
 }
@@ -353,4 +360,61 @@ fn bad_slurm_jobs_are_refused_before_any_script_is_written() {
     fails_with(&spaced_args, &["--out", "spaces"]);
     assert!(!spaced.exists(), "a refused --out was created");
     assert!(!out.join("slurm").exists(), "a refused job wrote scripts");
+}
+
+#[test]
+fn outputs_go_only_into_existing_folders_and_never_into_one_file_twice() {
+    let missing = std::env::temp_dir().join(format!("gaitlab-cli-missing-{}", std::process::id()));
+    let rrd = missing.join("deeper/c.rrd");
+    fails_with(&["compare", "--terrain", "flat", "--out", rrd.to_str().unwrap()], &["c.rrd"]);
+    assert!(!missing.exists(), "compare created the folder of a path the user named");
+    let same = scratch("same.rrd", "").to_str().unwrap().to_owned();
+    let args = ["simulate", "--duration", "0.01", "--metrics", &same, "--out", &same];
+    fails_with(&args, &["--metrics and --out name the same file"]);
+    let flat = scratch("my-flat.toml", &std::fs::read_to_string("terrains/flat.toml").unwrap());
+    fails_with(&["compare", "--terrain", "flat", "--terrain", flat.to_str().unwrap()], &["both named `flat`"]);
+}
+
+#[test]
+fn names_that_become_file_names_are_checked_when_read() {
+    let flat = std::fs::read_to_string("terrains/flat.toml").unwrap();
+    let slash = scratch("slash.toml", &flat.replacen("name = \"flat\"", "name = \"a/b\"", 1));
+    fails_with(&["simulate", "--terrain", slash.to_str().unwrap()], &["terrain field `name`", "a/b"]);
+    let nominal = std::fs::read_to_string("scenarios/nominal.toml").unwrap();
+    let spaced = scratch("spaced.toml", &nominal.replacen("name = \"nominal\"", "name = \"a b\"", 1));
+    fails_with(&["evaluate", "--preset", "quick", "--scenario", spaced.to_str().unwrap()], &["`name`", "a b"]);
+}
+
+#[test]
+fn an_evaluation_refuses_options_given_twice() {
+    let out = std::env::temp_dir().join(format!("gaitlab-cli-twice-{}", std::process::id()));
+    let out = out.to_str().unwrap();
+    let quick = ["evaluate", "--preset", "quick", "--out", out];
+    let args = |more: &[&'static str]| quick.iter().copied().chain(more.iter().copied()).collect::<Vec<_>>();
+    fails_with(&args(&["--controller", "pid", "--controller", "pid"]), &["--controller `pid` is given twice"]);
+    fails_with(&args(&["--terrain", "flat", "--terrain", "terrains/flat.toml"]), &["--terrain `flat` is given twice"]);
+    let w = "anffopid=assets/weights/anffopid.json";
+    fails_with(&args(&["--weights", w, "--weights", w]), &["--weights for `anffopid` is given twice"]);
+}
+
+#[test]
+fn a_shipped_terrain_name_means_the_shipped_terrain_in_any_folder() {
+    let dir = std::env::temp_dir().join(format!("gaitlab-cli-cwd-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("flat")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(["simulate", "--terrain", "flat", "--duration", "0.01"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("| terrain | flat"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn options_that_would_be_ignored_are_refused() {
+    fails_with(&["simulate", "--plant", "ideal", "--latency", "0.005"], &["--latency", "--plant real"]);
+    // The system's reason, not a bare error kind's "entity not found".
+    fails_with(&["merge", "/nonexistent-gaitlab-folder"], &["No such file or directory"]);
+    fails_with(&["merge", "Cargo.toml"], &["Not a directory"]);
 }

@@ -65,7 +65,22 @@ fn sharded_merged_killed_and_resumed_runs_write_the_one_process_files() {
     assert_same_outputs(&whole, &killed);
     assert!(unit_files(&killed).iter().all(|f| !f.starts_with('.')), "temporary files left behind");
 
-    for d in [whole, shards, merged, killed] {
+    // A damaged unit (its curve cut short) is refused in one line naming it, not tripped over.
+    let damaged = shards.join("units/run-pso-001.shard-2-of-3.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&damaged).unwrap()).unwrap();
+    v["outcome"]["best_per_iteration"] = serde_json::json!([]);
+    std::fs::write(&damaged, serde_json::to_string(&v).unwrap()).unwrap();
+    let remerged = scratch_dir("remerged");
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(["merge", shards.to_str().unwrap(), "--out", remerged.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && !err.contains("panicked"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("unit `run-pso-001` does not fit") && err.contains("has 0 values, not 4"), "{err}");
+
+    for d in [whole, shards, merged, killed, remerged] {
         std::fs::remove_dir_all(d).ok();
     }
 }

@@ -271,9 +271,12 @@ impl EvaluatePlan {
         };
         let blocks = spec.blocks(BLOCK);
         let mut units: Vec<UnitId> = Vec::with_capacity(blocks.len());
+        // A set, not `units.contains`: a scan per block made planning quadratic (58 s for
+        // 10 000 episodes a cell).
+        let mut seen = std::collections::HashSet::with_capacity(blocks.len());
         for b in &blocks {
             let id = UnitId::new(unit_name(&spec, b))?;
-            if units.contains(&id) {
+            if !seen.insert(id.clone()) {
                 bail!("two cells of the evaluation have the unit id `{id}`: give the terrains or scenarios distinct names");
             }
             units.push(id);
@@ -421,6 +424,15 @@ impl Plan for EvaluatePlan {
             return Err(Interrupted(format!("evaluation unit `{unit}` cut short")).into());
         }
         Ok(EpisodeBlock { rows })
+    }
+
+    fn check(&self, unit: &UnitId, outcome: &EpisodeBlock) -> std::result::Result<(), String> {
+        let k = self.units.iter().position(|u| u == unit).ok_or("not a unit of this evaluation")?;
+        let count = self.blocks[k].count;
+        if outcome.rows.len() as u64 != count {
+            return Err(format!("it has {} episodes, not {count}", outcome.rows.len()));
+        }
+        Ok(())
     }
 }
 

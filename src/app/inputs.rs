@@ -80,13 +80,22 @@ pub fn load_model(urdf: Option<&Path>) -> Result<Model> {
     })
 }
 
-/// A terrain from a TOML file, or a shipped terrain by name ([`TERRAINS`] and
-/// [`UNSEEN_TERRAINS`]).
+/// A shipped terrain by name ([`TERRAINS`] and [`UNSEEN_TERRAINS`]), or a terrain from a TOML
+/// file.
+///
+/// A bare shipped name (`flat`) always means the shipped terrain, whatever the current folder
+/// holds: a folder or file called `flat` there must not change what `--terrain flat` runs. A
+/// path that does not exist but names a shipped terrain the repository's way
+/// (`terrains/flat.toml`) is that terrain, so those paths work from any folder.
 pub fn load_terrain(arg: &Path) -> Result<Terrain> {
+    let name = arg.to_string_lossy();
+    let bare = TERRAINS.iter().chain(&UNSEEN_TERRAINS).find(|(n, _)| *n == name);
+    if let Some((_, text)) = bare {
+        return Ok(Terrain::from_toml_str(text)?);
+    }
     if arg.exists() {
         return Ok(Terrain::from_toml_file(arg)?);
     }
-    let name = arg.to_string_lossy();
     let stem = name.strip_prefix("terrains/").unwrap_or(&name).trim_end_matches(".toml");
     let mut shipped = TERRAINS.iter().chain(&UNSEEN_TERRAINS);
     match shipped.find(|(n, _)| *n == stem) {
@@ -189,7 +198,11 @@ impl PlantChoice {
 /// A servo table from `path`, or the shipped one (`assets/servos.toml`).
 pub fn load_servos(path: Option<&Path>) -> Result<ServoTable> {
     Ok(match path {
-        Some(p) => ServoTable::from_toml_file(p).with_context(|| format!("servo table {}", p.display()))?,
+        // A read error names the file itself; the others get it as context.
+        Some(p) => ServoTable::from_toml_file(p).map_err(|e| match e {
+            e @ crate::servo::ServoError::Read { .. } => anyhow::Error::new(e),
+            e => anyhow::Error::new(e).context(format!("`{}`", p.display())),
+        })?,
         None => ServoTable::shipped(),
     })
 }

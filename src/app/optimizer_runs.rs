@@ -151,4 +151,17 @@ impl Plan for OptimizerRuns {
             },
         }
     }
+
+    fn check(&self, unit: &UnitId, o: &RunOutcome) -> std::result::Result<(), String> {
+        let k = self.units.iter().position(|u| u == unit).ok_or("not a unit of this comparison")?;
+        let (kind, r) = self.runs[k];
+        if (o.optimizer, o.run) != (kind, r) {
+            return Err(format!("it holds run {} of {}, not run {r} of {}", o.run, o.optimizer.name(), kind.name()));
+        }
+        let iterations = self.spec.budget.iterations;
+        if o.best_per_iteration.len() != iterations {
+            return Err(format!("its best cost per iteration has {} values, not {iterations}", o.best_per_iteration.len()));
+        }
+        Ok(())
+    }
 }

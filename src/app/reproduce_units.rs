@@ -155,4 +155,13 @@ impl Plan for ReproducePlan {
         let sink = self.live.clone().unwrap_or_else(|| Sink::File(work.artifact(RECORDING)));
         Ok(ReproduceOutcome::Walk(self.walk(name, &sink)?))
     }
+
+    fn check(&self, unit: &UnitId, outcome: &ReproduceOutcome) -> std::result::Result<(), String> {
+        match outcome {
+            ReproduceOutcome::Run(o) if self.runs.has(unit) => self.runs.check(unit, o),
+            ReproduceOutcome::Episodes(b) if self.evaluation.has(unit) => self.evaluation.check(unit, b),
+            ReproduceOutcome::Walk(_) if unit.as_str().starts_with("walk-") => Ok(()),
+            _ => Err("its outcome is of another kind of unit".into()),
+        }
+    }
 }

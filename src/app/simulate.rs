@@ -2,20 +2,20 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 
 use super::inputs::{
     build_controller, controller_kind, controller_params, duration, load_model, load_servos, load_terrain, PlantChoice,
 };
 use super::interrupt::{interrupt_flag, Interrupted};
-use super::output::{check_writable, metrics_markdown, write_json};
+use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
 use crate::control::params::ControllerKind;
 use crate::control::NUM_LEG_JOINTS;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
 use crate::model::Model;
 use crate::record::{EpisodeObserver, Recorder, Sink};
-use crate::sim::{Episode, EpisodeMetrics, Observer};
+use crate::sim::{Episode, EpisodeMetrics, Observer, PlantKind};
 use crate::terrain::Terrain;
 
 /// Options of `gaitlab simulate`.
@@ -136,6 +136,9 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     let terrain = load_terrain(&o.terrain)?;
     let params = controller_params(kind, o.weights.as_deref())?;
     let gait = plan_for(&terrain)?;
+    if let (Some(m), Some(Sink::File(r))) = (&o.metrics, &o.sink) {
+        check_distinct(&[("--metrics", m), ("--out", r)])?;
+    }
     if let Some(p) = &o.metrics {
         check_writable(p)?;
     }
@@ -144,9 +147,17 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     }
     let mut config = o.plant.config(o.duration);
     if let Some(l) = o.latency {
+        if o.plant.plant == PlantKind::Ideal {
+            bail!(
+                "--latency is the real plant's servo bus; the ideal plant applies torques at once (use --plant real)"
+            );
+        }
         config.plant.timing.latency_s = l;
     }
-    let ep = Episode::new(&model, &terrain, &gait, &config)?.with_servo_table(&load_servos(o.servos.as_deref())?)?;
+    let servos = load_servos(o.servos.as_deref())?;
+    let ep = Episode::new(&model, &terrain, &gait, &config)?.with_servo_table(&servos).with_context(|| {
+        o.servos.as_ref().map_or_else(|| "the shipped servo table".to_owned(), |p| format!("`{}`", p.display()))
+    })?;
     let seed = o.seed.map_or("unperturbed".to_string(), |s| format!("seed {s}"));
     let name = format!("simulate {} {} {seed}", kind.name(), terrain.name);
     let mut rec = o.sink.as_ref().map(|s| open_recording(s, &name, &model, &terrain, &[kind])).transpose()?;

@@ -87,12 +87,12 @@ pub fn run_units<P: Plan>(
             if o.shard.is_some() {
                 return Err(e.into());
             }
-            return Ok(Ran::Interrupted(store.collect_finished(plan.experiment(), plan.units())?, e));
+            return Ok(Ran::Interrupted(crate::batch::collect_finished(plan, &store)?, e));
         }
         Err(e) => return Err(e.into()),
     };
     if o.shard.is_none() {
-        return Ok(Ran::Complete(store.collect(plan.experiment(), plan.units())?));
+        return Ok(Ran::Complete(crate::batch::collect(plan, &store)?));
     }
     println!(
         "shard {shard} of `{}`: {} of its {} units computed, {} skipped as finished; {} of {} units are in {}",

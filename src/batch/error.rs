@@ -34,6 +34,17 @@ pub enum BatchError {
         /// Why it does not parse.
         message: String,
     },
+    /// A unit file's outcome parses but does not fit the experiment (a curve of the wrong
+    /// length, a block with too few episodes): an edited or damaged file.
+    #[error(
+        "unit `{unit}` does not fit its experiment: {message} (a damaged or edited unit file; delete it and --resume)"
+    )]
+    BadOutcome {
+        /// The unit.
+        unit: String,
+        /// What does not fit.
+        message: String,
+    },
     /// A unit's outcome does not survive its own file (it would merge into something else).
     #[error("unit `{unit}` does not read back as it was written: {message}")]
     NotExact {

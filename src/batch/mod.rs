@@ -45,7 +45,7 @@ mod store;
 mod unit;
 
 pub use error::{BatchError, Clash};
-pub use plan::{collect, experiment_of, run_shard, Plan, RunSettings, ShardRun};
+pub use plan::{collect, collect_finished, experiment_of, run_shard, Plan, RunSettings, ShardRun};
 pub use shard::Shard;
 pub use store::{Finished, Header, Pending, Store};
 pub use unit::{Experiment, Provenance, UnitFile, UnitId, UNIT_FORMAT};

@@ -33,6 +33,14 @@ pub trait Plan {
     /// Computes `unit`. Artifacts (files too big or too binary for the unit file, e.g. a
     /// recording) are written to paths from [`Pending::artifact`].
     fn run(&self, unit: &UnitId, work: &mut Pending<'_>) -> Result<Self::Outcome, Self::Error>;
+
+    /// Whether an outcome read back from `unit`'s file fits the plan (lengths, indices): the
+    /// outputs are built from it, so a damaged or hand-edited file must be refused, naming
+    /// what does not fit, rather than trip an index later. Default: anything that parses.
+    fn check(&self, unit: &UnitId, outcome: &Self::Outcome) -> Result<(), String> {
+        let _ = (unit, outcome);
+        Ok(())
+    }
 }
 
 /// How to run a shard.
@@ -98,7 +106,21 @@ pub fn run_shard<P: Plan>(plan: &P, store: &Store, settings: &RunSettings<'_>) -
 /// Reads back every unit of `plan` from `store`, in canonical order, after the checks of
 /// [`Store::collect`].
 pub fn collect<P: Plan>(plan: &P, store: &Store) -> Result<Vec<Finished<P::Outcome>>, BatchError> {
-    store.collect(plan.experiment(), plan.units())
+    checked(plan, store.collect(plan.experiment(), plan.units())?)
+}
+
+/// The finished units of `plan` in `store`, in canonical order, after the checks of
+/// [`Store::collect_finished`]: what an interrupted run has.
+pub fn collect_finished<P: Plan>(plan: &P, store: &Store) -> Result<Vec<Finished<P::Outcome>>, BatchError> {
+    checked(plan, store.collect_finished(plan.experiment(), plan.units())?)
+}
+
+fn checked<P: Plan>(plan: &P, finished: Vec<Finished<P::Outcome>>) -> Result<Vec<Finished<P::Outcome>>, BatchError> {
+    for f in &finished {
+        plan.check(&f.unit, &f.outcome)
+            .map_err(|message| BatchError::BadOutcome { unit: f.unit.to_string(), message })?;
+    }
+    Ok(finished)
 }
 
 /// The experiment and code version of the units in `store`: what a merge rebuilds its plan

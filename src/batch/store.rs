@@ -66,11 +66,13 @@ impl Store {
     pub fn existing(dir: &Path) -> Result<Store, BatchError> {
         let store = Store { dir: dir.to_owned(), units: dir.join("units") };
         if !dir.is_dir() {
-            return Err(BatchError::Io {
-                action: "cannot read the folder",
-                path: dir.to_owned(),
-                source: std::io::Error::from(std::io::ErrorKind::NotFound),
-            });
+            // The system's own reason: "No such file or directory", or for a file "Not a
+            // directory" (a bare `ErrorKind` displays as "entity not found" either way).
+            let source = match fs::read_dir(dir) {
+                Err(e) => e,
+                Ok(_) => std::io::Error::other("not a folder"),
+            };
+            return Err(BatchError::Io { action: "cannot read the folder", path: dir.to_owned(), source });
         }
         if !store.units.is_dir() {
             return Err(BatchError::NoUnits { dir: dir.to_owned() });
@@ -124,9 +126,9 @@ impl Store {
         }
         BatchError::Foreign(Box::new(Clash {
             dir: self.dir.clone(),
-            a: format!("`{}` made by `{}`", h.experiment, h.provenance.code_version),
+            a: format!("`{}` made by `{}`", h.experiment.short(), h.provenance.code_version),
             file_a: h.path.clone(),
-            b: format!("`{experiment}` made by `{code_version}` (they differ in {})", why.join(", ")),
+            b: format!("`{}` made by `{code_version}` (they differ in {})", experiment.short(), why.join(", ")),
             file_b: self.units.clone(),
         }))
     }

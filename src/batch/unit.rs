@@ -81,7 +81,16 @@ impl fmt::Display for Experiment {
     }
 }
 
+/// Characters of a setting's value that [`Experiment::differences`] shows.
+const SHOWN_CHARS: usize = 60;
+
 impl Experiment {
+    /// The command, preset and seed, without the settings: what names an experiment in a
+    /// message that lists the differing settings on its own.
+    pub fn short(&self) -> String {
+        format!("{} --preset {} --seed {}", self.command, self.preset, self.seed)
+    }
+
     /// What differs between `self` (found) and `wanted`, e.g. `preset `quick` ≠ `default``,
     /// `seed`, or a setting by name; empty when they are the same.
     pub fn differences(&self, wanted: &Experiment) -> Vec<String> {
@@ -95,7 +104,14 @@ impl Experiment {
         differ("preset", self.preset.clone(), wanted.preset.clone());
         differ("seed", self.seed.to_string(), wanted.seed.to_string());
         let keys: std::collections::BTreeSet<&String> = self.settings.keys().chain(wanted.settings.keys()).collect();
-        let shown = |v: Option<&serde_json::Value>| v.map_or("(none)".to_owned(), |v| v.to_string());
+        // A setting can be a long list (weights files, digests): enough of it to tell them apart.
+        let shown = |v: Option<&serde_json::Value>| {
+            let text = v.map_or("(none)".to_owned(), |v| v.to_string());
+            match text.char_indices().nth(SHOWN_CHARS) {
+                Some((cut, _)) => format!("{}…", &text[..cut]),
+                None => text,
+            }
+        };
         for k in keys {
             differ(k, shown(self.settings.get(k)), shown(wanted.settings.get(k)));
         }

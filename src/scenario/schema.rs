@@ -221,7 +221,8 @@ impl Scenario {
     /// (a body of no mass cannot be simulated), a payload up to 2× the robot and 0.2 m off,
     /// friction in (0, 5].
     pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
-        let t: ScenarioToml = toml::from_str(text).map_err(|e| ScenarioError::Parse(e.message().to_string()))?;
+        let t: ScenarioToml =
+            toml::from_str(text).map_err(|e| ScenarioError::Parse(crate::toml_error::one_line(text, &e)))?;
         let count = [
             t.nominal.is_some(),
             t.push.is_some(),

@@ -38,7 +38,8 @@ pub struct ServoTable {
 impl ServoTable {
     /// Parses and checks a table (every servo field positive and finite).
     pub fn from_toml_str(text: &str) -> Result<Self, ServoError> {
-        let table: ServoTable = toml::from_str(text).map_err(|e| ServoError::Parse(one_line(&e.to_string())))?;
+        let table: ServoTable =
+            toml::from_str(text).map_err(|e| ServoError::Parse(crate::toml_error::one_line(text, &e)))?;
         for (name, s) in &table.servos {
             let fields = [
                 ("voltage_v", s.voltage_v),
@@ -91,10 +92,6 @@ impl ServoTable {
 }
 
 /// The first line of a (multi-line) TOML error, so every error stays one line.
-fn one_line(s: &str) -> String {
-    s.lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" ")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -69,7 +69,8 @@ impl Terrain {
 
     /// Parses and validates terrain TOML text (unknown keys are errors).
     pub fn from_toml_str(s: &str) -> Result<Terrain, TerrainError> {
-        let raw: schema::TerrainToml = toml::from_str(s).map_err(|e| TerrainError::Parse(e.message().to_owned()))?;
+        let raw: schema::TerrainToml =
+            toml::from_str(s).map_err(|e| TerrainError::Parse(crate::toml_error::one_line(s, &e)))?;
         raw.validate()
     }
 
