@@ -193,6 +193,11 @@ fn evaluation_seeds_must_not_overlap_training_seeds() {
     fails_with(&with(&["--seed", "990", "--episodes", "20"]), &["overlap", "1000"]);
     let (ok, err) = gaitlab(&with(&["--seed", "1010", "--episodes", "1"]));
     assert!(ok, "{err}");
+    // The episodes `gaitlab train` records count too: one trained from seed 1012.
+    let mut trained = shipped;
+    trained["provenance"]["training_episodes"][0]["seed"] = serde_json::json!(1012);
+    std::fs::write(&file, serde_json::to_string(&trained).unwrap()).unwrap();
+    fails_with(&with(&["--seed", "1010", "--episodes", "3"]), &["overlap", "training seed 1012"]);
 }
 
 /// Each trained controller enters once per shipped training run; claims pair run k with run k

@@ -57,14 +57,14 @@ pub fn episodes_for(preset: Preset, scenario: &Scenario) -> u64 {
     }
 }
 
-/// Initial-pose seeds of the training episodes, from a weights file's provenance
-/// (`training_seeds`); none when it has no such key (J(θ) was then computed on the unperturbed
-/// pose, which no evaluation episode uses).
+/// Initial-pose seeds of the training episodes, from a weights file's provenance: the seeds of
+/// its `training_episodes` (what `gaitlab train` writes; `null` is the unperturbed pose, which
+/// no evaluation episode uses) and any `training_seeds` list (weights trained elsewhere).
 fn training_seeds(file: &ParamFile) -> Vec<u64> {
-    match file.provenance.extra.get("training_seeds").and_then(|v| v.as_array()) {
-        Some(seeds) => seeds.iter().filter_map(|s| s.as_u64()).collect(),
-        None => Vec::new(),
-    }
+    let extra = &file.provenance.extra;
+    let listed = extra.get("training_seeds").and_then(|v| v.as_array()).into_iter().flatten();
+    let episodes = extra.get("training_episodes").and_then(|v| v.as_array()).into_iter().flatten();
+    listed.chain(episodes.filter_map(|e| e.get("seed"))).filter_map(|s| s.as_u64()).collect()
 }
 
 /// Shipped training runs per trained controller.
