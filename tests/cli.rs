@@ -1,7 +1,7 @@
 //! The command line as a user meets it: bad input gets one line naming the problem and a
 //! non-zero exit, never a panic.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn gaitlab(args: &[&str]) -> (bool, String, String) {
@@ -414,6 +414,9 @@ fn a_shipped_terrain_name_means_the_shipped_terrain_in_any_folder() {
 #[test]
 fn options_that_would_be_ignored_are_refused() {
     fails_with(&["simulate", "--plant", "ideal", "--latency", "0.005"], &["--latency", "--plant real"]);
+    let shard = ["optimizers", "--preset", "quick", "--out", "/tmp/gaitlab-cli-never", "--shard", "0/2"];
+    fails_with(&[&shard[..], &["--rrd", "/tmp/o.rrd"]].concat(), &["--rrd", "--shard", "gaitlab merge"]);
+    assert!(!Path::new("/tmp/gaitlab-cli-never").exists());
     // The system's reason, not a bare error kind's "entity not found".
     fails_with(&["merge", "/nonexistent-gaitlab-folder"], &["No such file or directory"]);
     fails_with(&["merge", "Cargo.toml"], &["Not a directory"]);

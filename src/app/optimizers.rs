@@ -122,6 +122,9 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
     if let Some(r) = o.runs {
         check_runs(r)?;
     }
+    if o.batch.shard.is_some() && o.sink.is_some() {
+        bail!("--rrd, --spawn and --connect do nothing with --shard: a shard writes only unit files, `gaitlab merge` writes the recording");
+    }
     check_writable_dir(&o.out)?;
     if let Some(sink) = &o.sink {
         sink.check()?;
