@@ -238,3 +238,24 @@ fn training_runs_are_evaluated_and_compared_run_by_run() {
     assert!(across.iter().all(|x| x["runs"] == 2), "{across:?}");
     assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("pairs per run"));
 }
+
+/// An evaluation of one controller has no claims: its report says so instead of printing empty
+/// claim tables and "Holm-corrected over all 0 claims".
+#[test]
+fn a_single_controller_report_says_no_claims_were_tested() {
+    let out = temp("single");
+    let o = EvaluateOptions {
+        preset: Preset::Quick,
+        controllers: vec!["pid".into()],
+        terrains: vec!["flat".into()],
+        scenarios: vec!["nominal".into()],
+        episodes: Some(2),
+        out: out.to_path_buf(),
+        ..Default::default()
+    };
+    evaluate(&o).unwrap().expect("a run without --shard writes the outputs");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("no claims are tested") && !report.contains("over all 0 claims"), "{report}");
+    assert!(report.contains("Not tested: they compare ANFFOPID with MCIWO-NN, and this evaluation has pid."));
+    assert!(report.contains("| nominal | pid | 0 / 2 |") && report.contains("| — | — |"), "{report}");
+}

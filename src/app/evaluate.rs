@@ -184,8 +184,8 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
     let spec = plan.spec();
     let cells: usize = spec.scenarios.iter().map(|s| s.terrains.len()).sum::<usize>() * spec.kinds().len();
     println!(
-        "== evaluate, preset {}: {} controllers ({} with training runs) on {cells} cells, {} episodes (seeds {}..), \
-         in {} units of ≤ {} episodes ==",
+        "== evaluate, preset {}: {} controller(s) as {} contestant(s) (a trained one once per training run) on {cells} \
+         cells, {} episodes (seeds {}..), in {} unit(s) of ≤ {} episodes ==",
         o.preset.name(),
         spec.kinds().len(),
         spec.contestants.len(),
@@ -503,11 +503,14 @@ fn report(spec: &EvalSpec, e: &EvaluationResult, interrupted: bool) -> String {
         }
         r.push('\n');
     }
+    let tests = match claims.len() {
+        0 => "no claims are tested (they compare two controllers; this evaluation has one)".to_owned(),
+        n => format!("claims are tested two-sided (Wilcoxon signed-rank on episodes where neither controller fell; exact McNemar for falls) and Holm-corrected over all {n} claims"),
+    };
     let _ = writeln!(
         r,
-        "Episode seeds {}.. (disjoint from the training episodes'); every controller runs the same episodes, so the comparisons are paired. Intervals are 95 % (Wilson for rates, seeded percentile bootstrap for medians); claims are tested two-sided (Wilcoxon signed-rank on episodes where neither controller fell; exact McNemar for falls) and Holm-corrected over all {} claims.\n",
+        "Episode seeds {}.. (disjoint from the training episodes'); every controller runs the same episodes, so the comparisons are paired. Intervals are 95 % (Wilson for rates, seeded percentile bootstrap for medians); {tests}.\n",
         spec.first_seed,
-        claims.len()
     );
     r.push_str("## Cells\n\n| controller | terrain | scenario | episodes | fall rate | completed | median RMS leg error (rad) | median mean \\|τ\\| (N·m) | median ZMP inside |\n|---|---|---|---|---|---|---|---|---|\n");
     for c in cells {
@@ -602,7 +605,17 @@ pub fn pairs_per_run(claims: &[Claim], x: &AcrossRuns) -> String {
 /// heading and table.
 pub fn claims_section(spec: &EvalSpec, claims: &[Claim], runs: &[AcrossRuns]) -> String {
     let mut r = String::new();
-    let trained_runs = spec.kinds().into_iter().map(|k| spec.runs_of(k)).max().unwrap_or(1);
+    let kinds = spec.kinds();
+    if !["anffopid", "mciwo-nn"].iter().all(|name| kinds.iter().any(|k| k.name() == *name)) {
+        let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+        let _ = writeln!(
+            r,
+            "\n## The paper's controller claims (ANFFOPID vs MCIWO-NN)\n\nNot tested: they compare ANFFOPID with MCIWO-NN, and this evaluation has {}.",
+            names.join(", ")
+        );
+        return r;
+    }
+    let trained_runs = kinds.into_iter().map(|k| spec.runs_of(k)).max().unwrap_or(1);
     let _ = writeln!(
         r,
         "\n## The paper's controller claims (ANFFOPID vs MCIWO-NN), held-out nominal episodes\n\nEach claim is tested in each of {trained_runs} training run(s) (run k of ANFFOPID against run k of MCIWO-NN, the same optimiser seed), across that run's paired episodes; the verdict says in how many runs it held after Holm's correction. It holds across training runs only when it holds in every run.\n"
@@ -640,7 +653,10 @@ pub fn robustness_section(
             runs.iter().filter(|c| is_paper_claim(c)).filter(|c| c.scenario == s.name).collect();
         let holds = mine.iter().filter(|c| c.a_better == c.runs).count();
         let reversed = mine.iter().filter(|c| c.b_better == c.runs).count();
-        let tally = format!("{holds} / {reversed} / {}", mine.len() - holds - reversed);
+        let tally = match mine.len() {
+            0 => "—".to_owned(),
+            n => format!("{holds} / {reversed} / {}", n - holds - reversed),
+        };
         let paired = pooled
             .iter()
             .find(|p| p.a == "anffopid" && p.b == "mciwo-nn" && p.scenario == s.name)
@@ -648,7 +664,7 @@ pub fn robustness_section(
                 let who = p.better.as_deref().map_or("no difference".to_string(), |b| format!("{b} falls less"));
                 format!("{} / {} of {} pairs, p = {:.3} ({who})", p.a_only, p.b_only, p.pairs, p.p_holm)
             })
-            .unwrap_or_default();
+            .unwrap_or_else(|| "—".to_owned());
         let kinds = spec.kinds();
         // The scenario's ANFFOPID-vs-MCIWO-NN columns go on ANFFOPID's row, their subject (on
         // the first row only when ANFFOPID is not evaluated, where they are empty).
