@@ -417,6 +417,10 @@ fn options_that_would_be_ignored_are_refused() {
     let shard = ["optimizers", "--preset", "quick", "--out", "/tmp/gaitlab-cli-never", "--shard", "0/2"];
     fails_with(&[&shard[..], &["--rrd", "/tmp/o.rrd"]].concat(), &["--rrd", "--shard", "gaitlab merge"]);
     assert!(!Path::new("/tmp/gaitlab-cli-never").exists());
+    let out = std::env::temp_dir().join(format!("gaitlab-cli-seed-{}", std::process::id()));
+    let seed = ["optimizers", "--preset", "quick", "--seed", "18446744073709551615", "--out", out.to_str().unwrap()];
+    fails_with(&seed, &["--seed 18446744073709551615 + 2 runs overflows"]);
+    std::fs::remove_dir_all(&out).ok();
     // The system's reason, not a bare error kind's "entity not found".
     fails_with(&["merge", "/nonexistent-gaitlab-folder"], &["No such file or directory"]);
     fails_with(&["merge", "Cargo.toml"], &["Not a directory"]);

@@ -51,6 +51,10 @@ impl OptimizerRuns {
             check_runs(r)?;
             spec.runs = r;
         }
+        // Run r uses seed + r: past u64::MAX two runs would share a seed.
+        if seed.checked_add(spec.runs.saturating_sub(1) as u64).is_none() {
+            bail!("--seed {seed} + {} runs overflows the seeds (run r uses seed + r)", spec.runs);
+        }
         let experiment = Experiment {
             command: command.to_owned(),
             preset: preset.name().to_owned(),
@@ -160,7 +164,10 @@ impl Plan for OptimizerRuns {
         }
         let iterations = self.spec.budget.iterations;
         if o.best_per_iteration.len() != iterations {
-            return Err(format!("its best cost per iteration has {} values, not {iterations}", o.best_per_iteration.len()));
+            return Err(format!(
+                "its best cost per iteration has {} values, not {iterations}",
+                o.best_per_iteration.len()
+            ));
         }
         Ok(())
     }
