@@ -421,6 +421,8 @@ fn options_that_would_be_ignored_are_refused() {
     let seed = ["optimizers", "--preset", "quick", "--seed", "18446744073709551615", "--out", out.to_str().unwrap()];
     fails_with(&seed, &["--seed 18446744073709551615 + 2 runs overflows"]);
     std::fs::remove_dir_all(&out).ok();
+    // A latency held in a delay line of one command per period: refused, not allocated.
+    fails_with(&["simulate", "--latency", "1e9", "--duration", "0.01"], &["latency", "1 s accepted"]);
     // The system's reason, not a bare error kind's "entity not found".
     fails_with(&["merge", "/nonexistent-gaitlab-folder"], &["No such file or directory"]);
     fails_with(&["merge", "Cargo.toml"], &["Not a directory"]);

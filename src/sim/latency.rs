@@ -16,6 +16,10 @@ use serde::{Deserialize, Serialize};
 pub const CONTROL_PERIOD_S: f64 = 1e-3;
 /// Default sensing-to-actuation latency (s).
 pub const LATENCY_S: f64 = 1e-3;
+/// Longest latency accepted (s): a thousand default periods. A walking robot falls long before
+/// its commands are that late, and the delay line holds one command per period of it, so a
+/// typo like `--latency 1e9` must be refused, not allocated.
+pub const MAX_LATENCY_S: f64 = 1.0;
 
 /// The control loop's timing.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -43,6 +47,14 @@ pub enum TimingError {
         /// The simulation step (s).
         dt: f64,
     },
+    /// The latency exceeds [`MAX_LATENCY_S`].
+    #[error("latency {latency_s} s is more than the {max} s accepted")]
+    TooLate {
+        /// The latency (s).
+        latency_s: f64,
+        /// [`MAX_LATENCY_S`].
+        max: f64,
+    },
     /// The latency is negative, not finite, or not a whole number of control periods.
     #[error("latency {latency_s} s must be ≥ 0 and a whole number of {period_s} s control periods")]
     Latency {
@@ -60,6 +72,9 @@ impl ControlTiming {
         let steps = self.period_s / dt;
         if !(whole(steps) && steps.round() >= 1.0) {
             return Err(TimingError::Period { period_s: self.period_s, dt });
+        }
+        if self.latency_s > MAX_LATENCY_S {
+            return Err(TimingError::TooLate { latency_s: self.latency_s, max: MAX_LATENCY_S });
         }
         let periods = self.latency_s / self.period_s;
         if !whole(periods) {
@@ -124,5 +139,8 @@ mod tests {
         assert!(ControlTiming { period_s: 1.5e-3, latency_s: 0.0 }.in_steps(1e-3).is_err());
         assert!(ControlTiming { period_s: 0.0, latency_s: 0.0 }.in_steps(1e-3).is_err());
         assert!(ControlTiming { period_s: 1e-3, latency_s: f64::NAN }.in_steps(1e-3).is_err());
+        assert_eq!(ControlTiming { period_s: 1e-3, latency_s: 1.0 }.in_steps(1e-3), Ok((1, 1000)));
+        let late = ControlTiming { period_s: 1e-3, latency_s: 1e9 }.in_steps(1e-3).unwrap_err();
+        assert_eq!(late.to_string(), "latency 1000000000 s is more than the 1 s accepted");
     }
 }
