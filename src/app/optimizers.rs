@@ -211,21 +211,32 @@ pub fn write_outputs(r: &ComparisonReport, dir: &Path, sink: Option<Sink>) -> Re
 /// The comparison as a terminal table.
 fn print_report(r: &ComparisonReport) {
     println!("\nANFFOPID trained by each optimiser: {} runs, budget {}×{}", r.runs, r.population, r.iterations);
+    // The runs column: an interrupted comparison has fewer runs of some optimisers.
     println!(
-        "{:<8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>6}",
-        "", "mean", "median", "std", "best", "worst", "torque N·m", "falls"
+        "{:<8} {:>5} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>6}",
+        "", "runs", "mean", "median", "std", "best", "worst", "torque N·m", "falls"
     );
     for s in &r.summaries {
         let torque = crate::optim::stats::mean(&s.torque_per_run);
         let falls: usize = s.falls_per_run.iter().sum();
         println!(
-            "{:<8} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>12.3} {:>6}",
-            s.optimizer, s.mean, s.median, s.std, s.best, s.worst, torque, falls
+            "{:<8} {:>5} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>12.3} {:>6}",
+            s.optimizer.to_uppercase(),
+            s.best_costs.len(),
+            s.mean,
+            s.median,
+            s.std,
+            s.best,
+            s.worst,
+            torque,
+            falls
         );
     }
-    println!("\nrank-sum p-values (two-sided):");
+    if !r.rank_sum.is_empty() {
+        println!("\nrank-sum p-values (two-sided):");
+    }
     for t in &r.rank_sum {
-        println!("  {:<6} vs {:<6} p = {:.4}", t.a, t.b, t.p_value);
+        println!("  {:<6} vs {:<6} p = {:.4}", t.a.to_uppercase(), t.b.to_uppercase(), t.p_value);
     }
     println!("\n{}", r.verdict);
 }
