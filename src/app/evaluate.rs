@@ -200,7 +200,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
         Ran::Interrupted(finished, e) => {
             let r = assemble(&plan, finished, &o.out, o.sink.as_ref())?;
             Err(Interrupted(format!(
-                "{} cells incomplete (evaluation.json and report.md in {} name them); {}",
+                "{} cells incomplete (evaluation.json and report.md in {} name them; no worst-episode recordings until every unit is done); {}",
                 r.incomplete.len(),
                 o.out.display(),
                 e.0
