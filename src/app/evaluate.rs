@@ -15,7 +15,7 @@ use super::evaluate_units::{EpisodeBlock, EvaluatePlan};
 use super::inputs::PlantChoice;
 use super::interrupt::Interrupted;
 use super::optimizers::Preset;
-use super::output::{check_writable_dir, write_json};
+use super::output::{check_writable_dir, count, write_json};
 use super::simulate::{episode, open_recording, plan_for};
 use super::units::{estimate, run_units, BatchOptions, Ran};
 use crate::batch::{Finished, Plan as _};
@@ -184,14 +184,15 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
     let spec = plan.spec();
     let cells: usize = spec.scenarios.iter().map(|s| s.terrains.len()).sum::<usize>() * spec.kinds().len();
     println!(
-        "== evaluate, preset {}: {} controller(s) as {} contestant(s) (a trained one once per training run) on {cells} \
-         cells, {} episodes (seeds {}..), in {} unit(s) of ≤ {} episodes ==",
+        "== evaluate, preset {}: {} as {} (a trained one once per training run) on {}, {} (seeds {}..), in {} of ≤ \
+         {} episodes ==",
         o.preset.name(),
-        spec.kinds().len(),
-        spec.contestants.len(),
-        spec.total_episodes(),
+        count(spec.kinds().len() as u64, "controller"),
+        count(spec.contestants.len() as u64, "contestant"),
+        count(cells as u64, "cell"),
+        count(spec.total_episodes(), "episode"),
         o.seed,
-        plan.units().len(),
+        count(plan.units().len() as u64, "unit"),
         super::evaluate_units::BLOCK,
     );
     let seconds = estimate(plan.units(), plan.unit_seconds()?);

@@ -9,7 +9,7 @@ use anyhow::{bail, Context, Result};
 
 use super::inputs::PlantChoice;
 use super::optimizer_runs::{check_runs, OptimizerRuns};
-use super::output::{check_writable_dir, write_json};
+use super::output::{check_writable_dir, count, write_json};
 use super::train::budget;
 use super::units::{run_units, BatchOptions, Ran};
 use crate::batch::{Finished, UnitId};
@@ -132,8 +132,8 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
     let plan = OptimizerRuns::new("optimizers", o.preset, o.runs, o.seed, o.plant)?;
     let spec = plan.spec();
     println!(
-        "{} runs × {} optimisers × {}×{} evaluations of ANFFOPID, one unit per run",
-        spec.runs,
+        "{} × {} optimisers × {}×{} evaluations of ANFFOPID, one unit per run",
+        count(spec.runs as u64, "run"),
         OptimizerKind::ALL.len(),
         spec.budget.population,
         spec.budget.iterations,

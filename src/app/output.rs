@@ -13,6 +13,13 @@ pub fn check_writable(path: &Path) -> Result<()> {
     crate::writable::check_writable(path).with_context(|| format!("cannot write output file `{}`", path.display()))
 }
 
+/// `n` and `noun`, in the plural unless `n` is 1 (`1 unit`, `3 units`): the nouns printed are
+/// regular.
+pub fn count(n: impl Into<u64>, noun: &str) -> String {
+    let n = n.into();
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
+}
+
 /// Fails unless the named output files are different files: `(option, path)` pairs, e.g.
 /// `--metrics` and `--out` both naming one file would leave only the last one written.
 /// Paths are compared made absolute, lexically (the files need not exist yet).

@@ -13,7 +13,7 @@ use super::evaluate_units::EvaluatePlan;
 use super::inputs::PlantChoice;
 use super::optimizer_runs::OptimizerRuns;
 use super::optimizers::Preset;
-use super::output::check_writable_dir;
+use super::output::{check_writable_dir, count};
 use super::reproduce_units::ReproducePlan;
 use super::train::CODE_VERSION;
 use crate::batch::{Experiment, Plan, Shard, Store};
@@ -98,8 +98,10 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
     let check = |units: usize, experiment: &Experiment| -> Result<PathBuf> {
         if o.array_size > units {
             bail!(
-                "--array-size {} exceeds the {units} units of `{experiment}`: use at most {units} tasks",
-                o.array_size
+                "--array-size {} exceeds the {} of `{experiment}`: use at most {}",
+                o.array_size,
+                count(units as u64, "unit"),
+                count(units as u64, "task")
             );
         }
         let out = std::path::absolute(&o.out).with_context(|| format!("cannot resolve `{}`", o.out.display()))?;
@@ -202,10 +204,12 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
         .fold(0.0, f64::max)
         / o.cpus_per_task as f64;
     println!(
-        "{units} units of `{experiment}` on {} tasks of {} CPUs: ≤ {per_task} units per task, about {} for the \
-         busiest task at this machine's speed (the whole array takes that long when every task runs at once)",
-        o.array_size,
-        o.cpus_per_task,
+        "{} of `{experiment}` on {} of {}: ≤ {} per task, about {} for the busiest task at this machine's \
+         speed (the whole array takes that long when every task runs at once)",
+        count(units as u64, "unit"),
+        count(o.array_size as u64, "task"),
+        count(o.cpus_per_task as u64, "CPU"),
+        count(per_task as u64, "unit"),
         clock(task_seconds)
     );
     if let Some(t) = &o.time {

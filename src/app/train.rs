@@ -183,9 +183,9 @@ pub fn train(o: &TrainOptions) -> Result<()> {
         .into());
     }
     println!(
-        "best cost {:.4} after {} evaluations; weights written to {}",
+        "best cost {:.4} after {}; weights written to {}",
         res.best_cost,
-        res.evaluations.len(),
+        super::output::count(res.evaluations.len() as u64, "evaluation"),
         o.out.display()
     );
     for m in &episodes {

@@ -6,6 +6,7 @@ use std::path::Path;
 use anyhow::Result;
 
 use super::interrupt::{interrupt_flag, interrupted, Interrupted};
+use super::output::count;
 use super::progress::bar;
 use super::train::CODE_VERSION;
 use crate::batch::{run_shard, BatchError, Finished, Plan, RunSettings, Shard, Store, UnitId};
@@ -51,10 +52,11 @@ pub fn run_units<P: Plan>(
         // `suspend`, not `println`: a hidden bar (no terminal, as in a batch job) prints nothing.
         pb.suspend(|| {
             println!(
-                "{} units{of_shard} to compute{resumed}, about {:.0} s on {threads} thread(s) at most (walks timed to \
-                 their end: a fall ends one early)",
-                todo.len(),
-                seconds(todo)
+                "{}{of_shard} to compute{resumed}, about {:.0} s on {} at most (walks timed to their end: a fall \
+                 ends one early)",
+                count(todo.len() as u64, "unit"),
+                seconds(todo),
+                count(threads as u64, "thread")
             )
         });
         pb.set_length(todo.len() as u64);
