@@ -92,3 +92,13 @@ pub fn metrics_markdown(episodes: &[&EpisodeMetrics]) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn counts_are_singular_only_for_one() {
+        assert_eq!(super::count(1u64, "unit"), "1 unit");
+        assert_eq!(super::count(0u64, "run"), "0 runs");
+        assert_eq!(super::count(4u64, "task"), "4 tasks");
+    }
+}
