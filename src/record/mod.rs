@@ -34,6 +34,7 @@ mod blueprint;
 mod chunks;
 mod episode;
 mod error;
+mod file;
 mod observer;
 mod outbox;
 pub mod paths;

@@ -5,7 +5,9 @@
 //! of the SDK's thread); an episode sends ~80 chunks per flush. On the simulation thread that
 //! was half of the recording's cost. The simulation thread now only moves its buffers into a
 //! [`Job`]; one worker runs the jobs in the order they were posted, so the file's chunk order
-//! (and with [`super::stable_ids`] its ids) stays a function of what was logged.
+//! (and with [`super::stable_ids`] its ids) stays a function of what was logged. For files the
+//! worker also encodes and writes its chunks ([`super::file`]), so one thread beside the
+//! simulation does the recording's work.
 
 use std::sync::mpsc::{self, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
@@ -13,9 +15,10 @@ use std::thread::JoinHandle;
 
 use rerun::external::re_types_core::{SerializedComponentBatch, SerializedComponentColumn};
 use rerun::log::{Chunk, ChunkComponents};
-use rerun::{RecordingStream, TimeColumn, TimePoint};
+use rerun::{RecordingStream, StoreId, TimeColumn, TimePoint};
 
 use super::error::{RecordError, Result};
+use super::file::RrdFile;
 use super::stable_ids::Ids;
 
 /// Work for the sending thread.
@@ -25,9 +28,30 @@ pub(crate) type Job = Box<dyn FnOnce(&mut Emitter) -> Result<()> + Send>;
 pub(crate) struct Emitter {
     rec: RecordingStream,
     ids: Ids,
+    /// For files: where chunks go directly, under the recording's store id, bypassing the
+    /// stream's batcher and forwarding threads (the stream still carries the SDK's own
+    /// messages to the same file).
+    file: Option<(RrdFile, StoreId)>,
 }
 
 impl Emitter {
+    /// Writes `chunk` to the file, or sends it down the stream (live viewers).
+    fn send_chunk(&mut self, chunk: Chunk) -> Result<()> {
+        match &self.file {
+            Some((file, store_id)) => file.append_chunk(store_id, &chunk),
+            None => {
+                self.rec.send_chunk(chunk);
+                Ok(())
+            }
+        }
+    }
+
+    /// Flushes the stream (and so its sink) and, for files, writes out the file's buffer.
+    fn flush(&self) -> Result<()> {
+        self.rec.flush_blocking().map_err(RecordError::rerun)?;
+        self.file.as_ref().map_or(Ok(()), |(file, _)| file.flush())
+    }
+
     /// The stream, for what is not a chunk (the blueprint).
     pub(crate) fn rec(&self) -> &RecordingStream {
         &self.rec
@@ -47,8 +71,7 @@ impl Emitter {
         let (chunk_id, row_ids) = self.ids.chunk(rows);
         let chunk = Chunk::from_native_row_ids(chunk_id, path.into(), Some(true), &row_ids, indexes, components)
             .map_err(RecordError::rerun)?;
-        self.rec.send_chunk(chunk);
-        Ok(())
+        self.send_chunk(chunk)
     }
 
     /// Sends one static row.
@@ -58,8 +81,7 @@ impl Emitter {
             .with_serialized_batches(row_ids[0], TimePoint::default(), batches)
             .build()
             .map_err(RecordError::rerun)?;
-        self.rec.send_chunk(chunk);
-        Ok(())
+        self.send_chunk(chunk)
     }
 }
 
@@ -90,22 +112,32 @@ pub(crate) struct Worker {
 }
 
 impl Worker {
-    /// Moves `rec` to a new thread and returns the thread with an [`Outbox`] for it. With
-    /// `stable_ids` chunks and rows are numbered from a counter (see [`super::stable_ids`]).
-    pub(crate) fn spawn(rec: RecordingStream, stable_ids: bool) -> Result<(Self, Outbox)> {
+    /// Moves `rec` to a new thread and returns the thread with an [`Outbox`] for it. With a
+    /// `file` (the one `rec`'s sink writes to) chunks are written to it directly, and they and
+    /// their rows are numbered from a counter (see [`super::stable_ids`]).
+    pub(crate) fn spawn(rec: RecordingStream, file: Option<RrdFile>) -> Result<(Self, Outbox)> {
+        let file = match file {
+            Some(file) => {
+                let info =
+                    rec.store_info().ok_or_else(|| RecordError::Rerun("the recording stream is disabled".into()))?;
+                Some((file, info.store_id))
+            }
+            None => None,
+        };
+        let ids = Ids::new(file.is_some());
         let (tx, rx) = mpsc::sync_channel(QUEUE);
         let failed = Arc::new(Mutex::new(None));
         let worker_failed = Arc::clone(&failed);
         let handle = std::thread::Builder::new()
             .name("gaitlab-recorder".into())
-            .spawn(move || run(Emitter { rec, ids: Ids::new(stable_ids) }, rx, &worker_failed))
+            .spawn(move || run(Emitter { rec, ids, file }, rx, &worker_failed))
             .map_err(|err| RecordError::Rerun(format!("cannot start the recording thread: {err}")))?;
         let outbox = Outbox { tx, failed };
         Ok((Self { outbox: Some(outbox.clone()), handle: Some(handle) }, outbox))
     }
 
-    /// Runs every posted job, flushes, and stops the thread; the stream is disconnected (for
-    /// files: the footer is written). Returns the first error of any job or of the flush.
+    /// Runs every posted job, flushes, and stops the thread; the stream is disconnected and a
+    /// file gets its footer. Returns the first error of any job, of the flush or of the footer.
     pub(crate) fn close(&mut self) -> Result<()> {
         let flushed = match &self.outbox {
             Some(outbox) => outbox.flush(),
@@ -116,11 +148,16 @@ impl Worker {
         if let Some(outbox) = self.outbox.take() {
             outbox.tx.send(Message::Stop).ok();
         }
+        let mut closed = Ok(());
         if let Some(handle) = self.handle.take() {
             let emitter = handle.join().map_err(|_| RecordError::Rerun("the recording thread panicked".into()))?;
+            // Disconnecting first: the stream's own messages must all be in before the footer.
             emitter.rec.disconnect();
+            if let Some((file, _)) = &emitter.file {
+                closed = file.finish();
+            }
         }
-        flushed
+        flushed.and(closed)
     }
 }
 
@@ -171,7 +208,7 @@ fn run(mut e: Emitter, rx: Receiver<Message>, failed: &Mutex<Option<String>>) ->
                 }
             }
             Message::Flush(reply) => {
-                let flushed = e.rec.flush_blocking().map_err(RecordError::rerun);
+                let flushed = e.flush();
                 let outcome = match first_error.take() {
                     Some(err) => Err(err),
                     None => flushed,
@@ -195,7 +232,7 @@ mod tests {
 
     fn worker() -> (Worker, Outbox) {
         let (rec, _storage) = rerun::RecordingStreamBuilder::new("outbox_test").memory().unwrap();
-        Worker::spawn(rec, true).unwrap()
+        Worker::spawn(rec, None).unwrap()
     }
 
     #[test]

@@ -1,7 +1,5 @@
 //! The recording stream of one run: sink setup, static scene, optimiser results.
 
-use std::path::Path;
-
 use nalgebra::Vector3;
 use rerun::{
     BarChart, Boxes3D, FillMode, LineStrips2D, LineStrips3D, RecordingStreamBuilder, TimeColumn, ViewCoordinates,
@@ -10,6 +8,7 @@ use rerun::{
 use super::chunks::send_static;
 use super::episode::EpisodeRecorder;
 use super::error::{RecordError, Result};
+use super::file::RrdFile;
 use super::outbox::{Outbox, Worker};
 use super::paths;
 use super::series::{send_rows, series_style, ITERATION};
@@ -66,12 +65,16 @@ impl Recorder {
             .send_properties(true)
             .recording_name(recording_id)
             .recording_started(0i64);
-        let stable_ids = matches!(sink, Sink::File(_));
+        let mut file = None;
         let rec = match sink {
             Sink::File(path) => {
-                let file = rerun::sink::FileSink::new(path.clone()).map_err(|err| not_writable(&path, err))?;
+                let rrd = RrdFile::create(&path)?;
                 let rec = builder.buffered().map_err(RecordError::rerun)?;
-                rec.set_sink(Box::new(StableIdSink::new(file)));
+                rec.set_sink(Box::new(StableIdSink::new(rrd.clone())));
+                // The store info and the properties reach the file through the stream's thread;
+                // the recorder's chunks, written directly, must come after them.
+                rec.flush_blocking().map_err(RecordError::rerun)?;
+                file = Some(rrd);
                 rec
             }
             Sink::Spawn => builder.spawn().map_err(RecordError::rerun)?,
@@ -79,7 +82,7 @@ impl Recorder {
             Sink::Connect(Some(url)) => builder.connect_grpc_opts(url).map_err(RecordError::rerun)?,
         };
         rec.set_log_time_enabled(false);
-        let (worker, out) = Worker::spawn(rec, stable_ids)?;
+        let (worker, out) = Worker::spawn(rec, file)?;
         send_static(&out, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
         Ok(Self { worker, out, optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
     }
@@ -229,14 +232,6 @@ impl Bins {
     fn centers(&self) -> Vec<f64> {
         (0..self.n).map(|i| self.lo + (i as f64 + 0.5) * self.width).collect()
     }
-}
-
-fn not_writable(path: &Path, err: rerun::sink::FileSinkError) -> RecordError {
-    let source = match err {
-        rerun::sink::FileSinkError::CreateFile { source, .. } => source,
-        other => std::io::Error::other(other.to_string()),
-    };
-    RecordError::NotWritable { path: path.to_owned(), source }
 }
 
 #[cfg(test)]

@@ -19,8 +19,10 @@ use std::time::Duration;
 
 use rerun::external::re_log_types::{ArrowMsg, LogMsg};
 use rerun::log::{Chunk, ChunkId, RowId};
-use rerun::sink::{FileSink, LogSink, SinkFlushError};
+use rerun::sink::{LogSink, SinkFlushError};
 use rerun::StoreKind;
+
+use super::file::RrdFile;
 
 /// Fixed "time" half of the recorder's ids: 2020-01-01T00:00:00Z in nanoseconds.
 ///
@@ -59,16 +61,18 @@ impl Ids {
     }
 }
 
-/// [`FileSink`] wrapper that renumbers the SDK's own chunks and store-info messages, passing the
-/// recorder's (already counter-numbered) chunks through untouched.
+/// The stream's sink for files: renumbers the SDK's own chunks and store-info messages and
+/// writes them to the [`RrdFile`] on the calling (the SDK's forwarding) thread. The recorder's
+/// chunks, already counter-numbered, do not come this way: its thread writes them itself (see
+/// [`super::file`]); any that did would pass through untouched.
 pub(crate) struct StableIdSink {
-    inner: FileSink,
+    inner: RrdFile,
     next: AtomicU64,
 }
 
 impl StableIdSink {
-    /// Wraps an already opened file sink.
-    pub(crate) fn new(inner: FileSink) -> Self {
+    /// Writes to an already created file.
+    pub(crate) fn new(inner: RrdFile) -> Self {
         Self { inner, next: AtomicU64::new(1) }
     }
 
@@ -114,13 +118,21 @@ impl LogSink for StableIdSink {
             }
             other => other,
         };
-        self.inner.send(msg);
+        self.inner.append_or_keep_error(&msg);
+        // The SDK sends a blueprint's activation after all of its chunks: the blueprint store
+        // is complete, and its index can be built while the simulation runs.
+        if let LogMsg::BlueprintActivationCommand(activation) = &msg {
+            self.inner.seal(&activation.blueprint_id);
+        }
     }
 
-    fn flush_blocking(&self, timeout: Duration) -> Result<(), SinkFlushError> {
-        LogSink::flush_blocking(&self.inner, timeout)
+    /// Writes are synchronous; this only writes out the file's buffer (no timeout to honour).
+    fn flush_blocking(&self, _timeout: Duration) -> Result<(), SinkFlushError> {
+        self.inner.flush().map_err(|err| SinkFlushError::Failed { message: err.to_string() })
     }
 
+    /// The footer is written when the recorder closes the [`RrdFile`] (or when its last handle
+    /// is dropped), not when the stream lets go of this sink.
     fn defers_finalization_to_shutdown(&self) -> bool {
         true
     }
