@@ -2,8 +2,9 @@
 //! conservation laws in free flight, loading and error cases.
 
 use gaitlab::algorithm::{
-    aba, aba_after_kinematics, center_of_mass, crba, difference, forward_kinematics, forward_kinematics_velocity,
-    integrate, kinetic_energy, momentum, nonlinear_effects, potential_energy, rnea, rnea_with_forces,
+    aba, aba_after_kinematics, center_of_mass, center_of_mass_at, crba, difference, forward_kinematics,
+    forward_kinematics_velocity, integrate, kinetic_energy, momentum, nonlinear_effects, potential_energy, rnea,
+    rnea_with_forces,
 };
 use gaitlab::model::{Data, Model, ModelError, ModelOptions, Shape};
 use gaitlab::spatial::Force;
@@ -375,6 +376,8 @@ fn nonlinear_effects_at_rest_balance_weight_on_the_base() {
     let com = center_of_mass(&model, &mut data, &q);
     let arm = data.omi[0].rotation.inverse() * (com - data.omi[0].translation.vector);
     assert!((tau.fixed_rows::<3>(3) - arm.cross(&weight_in_base)).norm() < 1e-12);
+    // From the placements forward kinematics left, without another pass.
+    assert!((center_of_mass_at(&model, &data.omi) - com).norm() < 1e-14);
 }
 
 #[test]

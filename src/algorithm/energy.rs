@@ -1,4 +1,4 @@
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Isometry3, Vector3};
 
 use super::kinematics::{update_placements, update_velocities};
 use crate::model::{Data, Model};
@@ -11,6 +11,23 @@ use crate::spatial::Force;
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &DVector<f64>) -> Vector3<f64> {
     update_placements(model, data, q);
     weighted_com(model, data) / model.total_mass()
+}
+
+/// [`center_of_mass`] from world placements of the links already at hand (`poses[i]` of link
+/// i, e.g. the plant's [`crate::sim::Plant::link_poses`]): no kinematics pass. Equal to it to
+/// rounding (quaternion rather than matrix placements).
+///
+/// # Panics
+/// If `poses.len() != model.nlinks()`.
+pub fn center_of_mass_at(model: &Model, poses: &[Isometry3<f64>]) -> Vector3<f64> {
+    assert_eq!(poses.len(), model.nlinks(), "{} poses for {} links", poses.len(), model.nlinks());
+    let weighted: Vector3<f64> = model
+        .links
+        .iter()
+        .zip(poses)
+        .map(|(link, x)| x.transform_point(&link.inertia.com.into()).coords * link.inertia.mass)
+        .sum();
+    weighted / model.total_mass()
 }
 
 /// `Σ mᵢ cᵢ` in the world frame, from `data.oxi`.

@@ -24,7 +24,7 @@ mod rnea;
 pub use aba::{aba, aba_after_kinematics};
 pub use configuration::{difference, integrate, integrate_in_place};
 pub use crba::crba;
-pub use energy::{center_of_mass, centroidal_momentum, kinetic_energy, momentum, potential_energy};
+pub use energy::{center_of_mass, center_of_mass_at, centroidal_momentum, kinetic_energy, momentum, potential_energy};
 pub(crate) use kinematics::update_velocities;
 pub use kinematics::{forward_kinematics, forward_kinematics_velocity, point_velocity};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea, rnea_with_forces};

@@ -20,7 +20,7 @@ pub const LOADED_FORCE_N: f64 = 0.5;
 
 /// The ZMP (see the module docs) of the contacts, or `None` when nothing is loaded.
 pub fn measured_zmp(contacts: &[ContactPoint]) -> Option<Vector3<f64>> {
-    let loaded = || contacts.iter().filter(|c| c.force.z > LOADED_FORCE_N);
+    let loaded = || loaded(contacts);
     let z0 = loaded().map(|c| c.position.z).fold(f64::INFINITY, f64::min);
     if !z0.is_finite() {
         return None;
@@ -37,11 +37,16 @@ pub fn measured_zmp(contacts: &[ContactPoint]) -> Option<Vector3<f64>> {
 
 /// Convex hull (counter-clockwise) of the loaded contact points projected on the ground plane.
 pub fn support_polygon(contacts: &[ContactPoint]) -> Vec<Vector2<f64>> {
-    polygon::convex_hull_of(contacts.iter().filter(|c| c.force.z > LOADED_FORCE_N).map(|c| c.position.xy()).collect())
+    polygon::convex_hull_of(loaded(contacts).map(|c| c.position.xy()).collect())
+}
+
+/// The contacts that count as loaded ([`LOADED_FORCE_N`]).
+fn loaded(contacts: &[ContactPoint]) -> impl Iterator<Item = &ContactPoint> + Clone {
+    contacts.iter().filter(|c| c.force.z > LOADED_FORCE_N)
 }
 
 /// The balance state of one instant.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Balance {
     /// Measured ZMP, if any contact is loaded.
     pub zmp: Option<Vector3<f64>>,
@@ -54,13 +59,22 @@ pub struct Balance {
 impl Balance {
     /// Computes ZMP, support polygon and margin from the contact points.
     pub fn from_contacts(contacts: &[ContactPoint]) -> Self {
-        let zmp = measured_zmp(contacts);
-        let polygon = support_polygon(contacts);
-        let margin = match zmp {
-            Some(p) if polygon.len() >= 3 => Some(polygon::signed_distance(&polygon, p.xy())),
+        let mut balance = Self::default();
+        balance.update(contacts, &mut Vec::new());
+        balance
+    }
+
+    /// [`Self::from_contacts`] in place, reusing the polygon's storage and `scratch` (the
+    /// hull's input points): what the episode loop does every step, without allocating.
+    pub fn update(&mut self, contacts: &[ContactPoint], scratch: &mut Vec<Vector2<f64>>) {
+        self.zmp = measured_zmp(contacts);
+        scratch.clear();
+        scratch.extend(loaded(contacts).map(|c| c.position.xy()));
+        polygon::convex_hull_into(scratch, &mut self.polygon);
+        self.margin = match self.zmp {
+            Some(p) if self.polygon.len() >= 3 => Some(polygon::signed_distance(&self.polygon, p.xy())),
             _ => None,
         };
-        Self { zmp, polygon, margin }
     }
 }
 
@@ -92,6 +106,19 @@ mod tests {
         let p = measured_zmp(&c).unwrap();
         assert!((p.x - (0.1 - 0.003)).abs() < 1e-15);
         assert_eq!(p.z, 0.0);
+    }
+
+    #[test]
+    fn update_in_place_equals_a_fresh_balance() {
+        let f = Vector3::new(0.0, 0.0, 10.0);
+        let square = [cp(0.0, 0.0, 0.0, f), cp(0.1, 0.0, 0.0, f), cp(0.1, 0.1, 0.0, f), cp(0.0, 0.1, 0.0, f)];
+        let (mut b, mut scratch) = (Balance::default(), Vec::new());
+        for contacts in [&square[..], &square[..2], &[], &square[1..]] {
+            b.update(contacts, &mut scratch);
+            assert_eq!(b, Balance::from_contacts(contacts));
+        }
+        // The last set, three corners of the square: a triangle.
+        assert_eq!(b.polygon.len(), 3);
     }
 
     #[test]

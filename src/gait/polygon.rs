@@ -11,19 +11,27 @@ pub fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
     convex_hull_of(points.to_vec())
 }
 
-/// [`convex_hull`] of points the caller gives away (sorted in place: one allocation fewer, and
-/// both chains built in the returned vector rather than in two of their own; the ZMP margin
-/// takes a hull every simulation step).
+/// [`convex_hull`] of points the caller gives away (sorted in place, both chains built in the
+/// returned vector rather than in two of their own).
 pub fn convex_hull_of(mut p: Vec<Vector2<f64>>) -> Vec<Vector2<f64>> {
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
     let mut hull = Vec::with_capacity(2 * p.len());
-    monotone_chain(&mut hull, p.iter());
-    monotone_chain(&mut hull, p.iter().rev());
+    convex_hull_into(&mut p, &mut hull);
     hull
+}
+
+/// [`convex_hull`] of `points` (sorted and deduplicated in place) written into `hull`, whose
+/// previous content is dropped and whose storage is reused: the ZMP margin takes a hull every
+/// simulation step, and two allocations a step were 1 % of it.
+pub fn convex_hull_into(points: &mut Vec<Vector2<f64>>, hull: &mut Vec<Vector2<f64>>) {
+    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    points.dedup();
+    hull.clear();
+    if points.len() < 3 {
+        hull.extend_from_slice(points);
+        return;
+    }
+    monotone_chain(hull, points.iter());
+    monotone_chain(hull, points.iter().rev());
 }
 
 /// One half of Andrew's hull over sorted points, appended to `hull` without its last point (the

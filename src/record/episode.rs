@@ -2,10 +2,10 @@
 //!
 //! The simulation thread only appends to a [`Batch`]; every `flush_every` seconds the batch is
 //! handed whole to the recorder's sending thread ([`super::outbox`]), which turns it into one
-//! column chunk per entity.
+//! column chunk per entity and hands the emptied batch back for reuse.
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use nalgebra::{Isometry3, Vector3};
 use rerun::{
@@ -72,13 +72,21 @@ struct Batch {
     /// Joint-signal times and values in [`EntityPaths::joints`] order (frame-major).
     joint_t: Vec<f64>,
     joint_values: Vec<f64>,
-    extra: Vec<(String, TimedSeries)>,
+    /// Series of [`EpisodeRecorder::scalars`], by path below the root.
+    extra: BTreeMap<String, TimedSeries>,
     /// Touchdown times, and how many markers had accumulated at each (a prefix of `markers`).
     marker_t: Vec<f64>,
     marker_counts: Vec<usize>,
     /// Every marker so far, filled in when the batch is handed over.
     markers: Vec<[f32; 3]>,
 }
+
+/// Batches the sending thread has emptied, for the simulation thread to fill again.
+///
+/// A new batch for every send grew its vectors from nothing each time (reallocations, copies
+/// and the kernel zeroing fresh pages: about half of the simulation thread's recording cost);
+/// a reused one has the capacity and the mapped pages of the last.
+type Spare = Arc<Mutex<Vec<Batch>>>;
 
 /// Buffers one controller's episode and sends it in column chunks every `flush_every` seconds
 /// of simulated time (and on [`finish`](Self::finish) or drop).
@@ -92,7 +100,9 @@ pub struct EpisodeRecorder {
     /// Planned end of the episode, if known ([`Self::ends_at`]).
     planned_end: Option<f64>,
     batch: Batch,
-    extra: BTreeMap<String, TimedSeries>,
+    spare: Spare,
+    /// Width of each series declared by [`Self::scalars`], by path below the root.
+    declared: BTreeMap<String, usize>,
     markers: Vec<[f32; 3]>,
 }
 
@@ -151,7 +161,8 @@ impl EpisodeRecorder {
             last_flush: None,
             planned_end: None,
             batch: Batch::default(),
-            extra: BTreeMap::new(),
+            spare: Spare::default(),
+            declared: BTreeMap::new(),
             markers: Vec::new(),
         })
     }
@@ -208,18 +219,24 @@ impl EpisodeRecorder {
     /// (e.g. `schedule/firing`, 36 rules). `names` label the lines; they are declared on the
     /// first call and every later row must have as many values.
     pub fn scalars(&mut self, t: f64, path_suffix: &str, names: &[impl AsRef<str>], values: &[f64]) -> Result<()> {
-        if !self.extra.contains_key(path_suffix) {
-            check_len("scalar names", values.len(), names.len())?;
-            let label = label_of(&self.paths.root);
-            let names: Vec<String> = names.iter().map(|n| format!("{label} {}", n.as_ref())).collect();
-            let style = SeriesLines::new().with_names(names).with_widths([1.5]);
-            send_static(&self.out, &format!("{}/{path_suffix}", self.paths.root), &style)?;
-            self.extra.insert(path_suffix.to_owned(), TimedSeries::new(values.len()));
-        }
-        if let Some(series) = self.extra.get_mut(path_suffix) {
-            check_len("scalars", series.width, values.len())?;
-            series.push(t, values);
-        }
+        let width = match self.declared.get(path_suffix) {
+            Some(&width) => width,
+            None => {
+                check_len("scalar names", values.len(), names.len())?;
+                let label = label_of(&self.paths.root);
+                let names: Vec<String> = names.iter().map(|n| format!("{label} {}", n.as_ref())).collect();
+                let style = SeriesLines::new().with_names(names).with_widths([1.5]);
+                send_static(&self.out, &format!("{}/{path_suffix}", self.paths.root), &style)?;
+                self.declared.insert(path_suffix.to_owned(), values.len());
+                values.len()
+            }
+        };
+        check_len("scalars", width, values.len())?;
+        let series = match self.batch.extra.get_mut(path_suffix) {
+            Some(series) => series,
+            None => self.batch.extra.entry(path_suffix.to_owned()).or_insert_with(|| TimedSeries::new(width)),
+        };
+        series.push(t, values);
         self.maybe_flush(t)
     }
 
@@ -283,23 +300,26 @@ impl EpisodeRecorder {
         Ok(())
     }
 
-    /// Hands the batch to the sending thread (the next one grows again: a few reallocations
-    /// per flush, nothing next to the chunks' cost).
+    /// Hands the batch to the sending thread and continues in an emptied one, if the thread
+    /// has given one back ([`Spare`]).
     fn send_buffers(&mut self) -> Result<()> {
-        let mut batch = std::mem::take(&mut self.batch);
-        for (suffix, series) in &mut self.extra {
-            if !series.times.is_empty() {
-                batch.extra.push((format!("{}/{suffix}", self.paths.root), series.take()));
-            }
-        }
-        if batch.is_empty() {
+        if self.batch.is_empty() {
             return Ok(());
         }
+        let next = self.spare.lock().ok().and_then(|mut spare| spare.pop()).unwrap_or_default();
+        let mut batch = std::mem::replace(&mut self.batch, next);
         if !batch.marker_t.is_empty() {
             batch.markers.clone_from(&self.markers);
         }
-        let paths = Arc::clone(&self.paths);
-        self.out.post(Box::new(move |e| batch.send(e, &paths)))
+        let (paths, spare) = (Arc::clone(&self.paths), Arc::clone(&self.spare));
+        self.out.post(Box::new(move |e| {
+            let sent = batch.send(e, &paths);
+            batch.clear();
+            if let Ok(mut spare) = spare.lock() {
+                spare.push(batch);
+            }
+            sent
+        }))
     }
 }
 
@@ -314,11 +334,45 @@ impl Drop for EpisodeRecorder {
 
 impl Batch {
     fn is_empty(&self) -> bool {
-        self.frame_t.is_empty() && self.joint_t.is_empty() && self.extra.is_empty() && self.marker_t.is_empty()
+        self.frame_t.is_empty()
+            && self.joint_t.is_empty()
+            && self.extra.values().all(|s| s.times.is_empty())
+            && self.marker_t.is_empty()
+    }
+
+    /// Empties every buffer, keeping its capacity (and the declared series). Destructured so
+    /// that a new field cannot be forgotten here.
+    fn clear(&mut self) {
+        let Self {
+            frame_t,
+            translations,
+            rotations,
+            com,
+            zmp_measured,
+            zmp_planned,
+            polygon_points,
+            polygon_lengths,
+            zmp_t,
+            zmp_values,
+            joint_t,
+            joint_values,
+            extra,
+            marker_t,
+            marker_counts,
+            markers,
+        } = self;
+        [frame_t, zmp_t, zmp_values, joint_t, joint_values, marker_t].into_iter().for_each(Vec::clear);
+        [com, zmp_planned, polygon_points, markers].into_iter().for_each(Vec::clear);
+        translations.clear();
+        rotations.clear();
+        zmp_measured.clear();
+        polygon_lengths.clear();
+        marker_counts.clear();
+        extra.values_mut().for_each(TimedSeries::clear);
     }
 
     /// One column chunk per entity (runs on the sending thread).
-    fn send(self, e: &mut Emitter, paths: &EntityPaths) -> Result<()> {
+    fn send(&self, e: &mut Emitter, paths: &EntityPaths) -> Result<()> {
         let root = &paths.root;
         if !self.frame_t.is_empty() {
             let time = || [sim_time(&self.frame_t)];
@@ -331,17 +385,20 @@ impl Batch {
                     .map_err(RecordError::rerun)?;
                 e.send_columns(path, time(), columns)?;
             }
-            let mut send_points = |path: String, points: Vec<[f32; 3]>, lengths: Vec<usize>| -> Result<()> {
-                let columns =
-                    Points3D::update_fields().with_positions(points).columns(lengths).map_err(RecordError::rerun)?;
+            let mut send_points = |path: String, points: &[[f32; 3]], lengths: Vec<usize>| -> Result<()> {
+                let columns = Points3D::update_fields()
+                    .with_positions(points.iter().copied())
+                    .columns(lengths)
+                    .map_err(RecordError::rerun)?;
                 e.send_columns(&path, time(), columns)
             };
             let ones = vec![1; self.frame_t.len()];
-            send_points(format!("{root}/com"), self.com, ones.clone())?;
-            send_points(format!("{root}/zmp/planned"), self.zmp_planned, ones)?;
+            send_points(format!("{root}/com"), &self.com, ones.clone())?;
+            send_points(format!("{root}/zmp/planned"), &self.zmp_planned, ones)?;
             let lengths: Vec<usize> = self.zmp_measured.iter().map(|p| p.is_some() as usize).collect();
-            send_points(format!("{root}/zmp/measured"), self.zmp_measured.into_iter().flatten().collect(), lengths)?;
-            let mut points = self.polygon_points.into_iter();
+            let measured: Vec<[f32; 3]> = self.zmp_measured.iter().flatten().copied().collect();
+            send_points(format!("{root}/zmp/measured"), &measured, lengths)?;
+            let mut points = self.polygon_points.iter().copied();
             let strips: Vec<Vec<[f32; 3]>> =
                 self.polygon_lengths.iter().filter(|&&n| n > 0).map(|&n| points.by_ref().take(n).collect()).collect();
             let lengths: Vec<usize> = self.polygon_lengths.iter().map(|&n| (n > 0) as usize).collect();
@@ -364,8 +421,8 @@ impl Batch {
         }
         send_strided(e, &paths.zmp, &self.zmp_t, &self.zmp_values)?;
         send_strided(e, &paths.joints, &self.joint_t, &self.joint_values)?;
-        for (path, series) in &self.extra {
-            series.send(e, path)?;
+        for (suffix, series) in &self.extra {
+            series.send(e, &format!("{root}/{suffix}"))?;
         }
         Ok(())
     }

@@ -41,9 +41,10 @@ impl TimedSeries {
         send_rows(e, path, sim_time(&self.times), &self.values, self.width)
     }
 
-    /// Moves the rows out, keeping the width.
-    pub(crate) fn take(&mut self) -> Self {
-        Self { times: std::mem::take(&mut self.times), values: std::mem::take(&mut self.values), width: self.width }
+    /// Removes the rows, keeping the width and the capacity.
+    pub(crate) fn clear(&mut self) {
+        self.times.clear();
+        self.values.clear();
     }
 }
 

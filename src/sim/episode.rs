@@ -205,7 +205,7 @@ impl<'a> Episode<'a> {
         let mut v_start = vec![0.0; nj];
         let mut fall = None;
         let mut interrupted = false;
-        let mut data = crate::model::Data::new(model);
+        let (mut balance, mut hull_points) = (Balance::default(), Vec::new());
 
         for _ in 0..n_steps {
             if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
@@ -241,7 +241,7 @@ impl<'a> Episode<'a> {
             self.realism(&mut acc, &state, applied, &v_start, real);
 
             let contacts = plant.contacts();
-            let balance = Balance::from_contacts(contacts);
+            balance.update(contacts, &mut hull_points);
             if let Some(zmp) = balance.zmp {
                 acc.balance(balance.margin);
                 acc.zmp_gap((zmp.xy() - sample.zmp).norm());
@@ -255,7 +255,8 @@ impl<'a> Episode<'a> {
                 observer.touchdown(t, td.side, td.position);
             }
             if let Some(q_start) = &q_start {
-                let com = crate::algorithm::center_of_mass(model, &mut data, q_start);
+                // The plant's placements are those of `q_start` (the step's start).
+                let com = crate::algorithm::center_of_mass_at(model, plant.link_poses());
                 observer.frame(&Frame {
                     t,
                     step: state.step - 1,
