@@ -45,6 +45,7 @@ pub mod record;
 pub mod scenario;
 pub mod sensing;
 pub mod servo;
+pub mod shown;
 pub mod sim;
 pub mod spatial;
 pub mod stats;

@@ -354,6 +354,19 @@ fn bad_slurm_jobs_are_refused_before_any_script_is_written() {
     }
     fails_with(&job(&["--array-size", "4", "--partition", "a b"]), &["--partition"]);
     fails_with(&job(&["--array-size", "4", "--cpus-per-task", "0"]), &["--cpus-per-task"]);
+    fails_with(&job(&["--array-size", "4", "--cpus-per-task", "99999999999"]), &["--cpus-per-task", "at most 4096"]);
+    // A configuration that is not there fails at once, not after sbatch's minute of retries.
+    let started = std::time::Instant::now();
+    let submit = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(job(&["--array-size", "4", "--submit"]))
+        .env("SLURM_CONF", "/no/such/slurm.conf")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&submit.stderr);
+    assert!(!submit.status.success() && err.trim().lines().count() == 1, "{err}");
+    assert!(err.contains("SLURM_CONF `/no/such/slurm.conf` is not a file"), "{err}");
+    assert!(started.elapsed().as_secs() < 30, "took {:?}", started.elapsed());
     let spaced = std::env::temp_dir().join(format!("gaitlab cli slurm {}", std::process::id()));
     let spaced_args =
         ["slurm", "optimizers", "--preset", "quick", "--array-size", "4", "--out", spaced.to_str().unwrap()];

@@ -11,6 +11,7 @@ use crate::control::params::{ControllerKind, ParamFile};
 use crate::control::Controller;
 use crate::model::{Model, ModelOptions};
 use crate::servo::ServoTable;
+use crate::shown::Shown;
 use crate::sim::{EpisodeConfig, PlantKind};
 use crate::terrain::Terrain;
 
@@ -146,7 +147,10 @@ pub const MAX_DURATION_S: f64 = 3600.0;
 pub fn duration(what: &str, x: f64, dt: f64) -> Result<f64> {
     // `!(x >= dt)` also rejects NaN.
     if !(x.is_finite() && x >= dt && x <= MAX_DURATION_S) {
-        bail!("{what} must be a number of seconds from one simulation step ({dt} s) to {MAX_DURATION_S} s, got {x}");
+        bail!(
+            "{what} must be a number of seconds from one simulation step ({dt} s) to {MAX_DURATION_S} s, got {}",
+            Shown(x)
+        );
     }
     Ok(x)
 }

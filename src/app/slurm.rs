@@ -18,6 +18,10 @@ use super::reproduce_units::ReproducePlan;
 use super::train::CODE_VERSION;
 use crate::batch::{Experiment, Plan, Shard, Store};
 
+/// The largest `--cpus-per-task` taken: beyond any node's CPU count (each CPU becomes a
+/// rayon thread of the task).
+pub const MAX_CPUS_PER_TASK: usize = 4096;
+
 /// The command a job array runs.
 #[derive(Clone, Debug)]
 pub enum SlurmJob {
@@ -83,6 +87,15 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
     }
     if o.cpus_per_task == 0 {
         bail!("--cpus-per-task must be at least 1");
+    }
+    if o.cpus_per_task > MAX_CPUS_PER_TASK {
+        bail!("--cpus-per-task {}: at most {MAX_CPUS_PER_TASK} (more than any node has)", o.cpus_per_task);
+    }
+    if o.submit {
+        // sbatch retries an unreadable configuration for a minute before it says so.
+        if let Some(conf) = std::env::var_os("SLURM_CONF").filter(|c| !Path::new(c).is_file()) {
+            bail!("SLURM_CONF `{}` is not a file: cannot submit", Path::new(&conf).display());
+        }
     }
     if let Some(t) = &o.time {
         time_limit_seconds(t)?;

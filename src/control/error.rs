@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::shown::shown;
+
 /// Why a controller (or one of its operators) could not be built.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ControlError {
@@ -9,7 +11,7 @@ pub enum ControlError {
     #[error("expected 18 effort limits (one per actuated joint), got {0}")]
     EffortLimitCount(usize),
     /// An effort limit is not a positive finite torque.
-    #[error("effort limit of joint {joint} must be positive and finite, got {value}")]
+    #[error("effort limit of joint {joint} must be positive and finite, got {}", shown(.value))]
     EffortLimit {
         /// Joint index (joint order).
         joint: usize,
@@ -27,7 +29,7 @@ pub enum ControlError {
         found: usize,
     },
     /// A parameter is NaN or infinite.
-    #[error("{controller} parameter {index} is not finite ({value})")]
+    #[error("{controller} parameter {index} is not finite ({})", shown(.value))]
     NonFiniteParam {
         /// Controller name.
         controller: &'static str,
@@ -43,7 +45,7 @@ pub enum ControlError {
     #[error("unknown controller `{0}` (expected anffopid, mciwo-nn or pid)")]
     UnknownController(String),
     /// A FOPID order (λ or μ) outside (0, 2).
-    #[error("FOPID order {name} must be finite and in (0, 2), got {value}")]
+    #[error("FOPID order {name} must be finite and in (0, 2), got {}", shown(.value))]
     FopidOrder {
         /// "lambda" or "mu".
         name: &'static str,

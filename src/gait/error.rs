@@ -1,5 +1,7 @@
 //! Errors of the inverse kinematics and of the gait planner.
 
+use crate::shown::shown;
+
 /// Why a leg IK target was rejected (never a NaN joint angle).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum IkError {
@@ -41,7 +43,7 @@ pub enum GaitError {
     #[error("gait parameters TOML: {0}")]
     ParamToml(String),
     /// A parameter out of its valid range.
-    #[error("gait parameter `{name}` = {value}: {reason}")]
+    #[error("gait parameter `{name}` = {}: {reason}", shown(.value))]
     Param { name: &'static str, value: f64, reason: &'static str },
     /// A footstep lands where there is no terrain or not on a single surface.
     #[error("footstep {index} at x = {x:.4} m: {reason}")]

@@ -347,7 +347,10 @@ pub fn benchmark_report(
     if runs == 0 {
         return Err(OptimError::ZeroRuns);
     }
-    let mut best_costs = Vec::with_capacity(runs);
+    // Before the problem's own allocation (its shift has `dim` values), as `run` checks.
+    budget.check(dim)?;
+    // Grown, not reserved: `runs` is not bounded here, and a huge one must not abort at once.
+    let mut best_costs = Vec::new();
     let mut optimum = 0.0;
     for r in 0..runs {
         let run_seed = seed.wrapping_add(r as u64);
@@ -374,6 +377,14 @@ pub fn benchmark_report(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn absurd_sizes_are_refused_before_anything_is_allocated() {
+        let sphere = Benchmark { function: TestFunction::Sphere, shifted: true };
+        let budget = Budget { population: 10, iterations: 10 };
+        let huge = benchmark_report(OptimizerKind::Isma, sphere, usize::MAX / 2, 1, budget, 0);
+        assert!(matches!(huge, Err(OptimError::TooManyDimensions { .. })), "{huge:?}");
+    }
 
     #[test]
     fn every_function_takes_its_known_value_at_its_optimum() {

@@ -23,6 +23,7 @@ use nalgebra::{DVector, Isometry3};
 use serde::{Deserialize, Serialize};
 
 use crate::contact::ContactPoint;
+use crate::shown::shown;
 
 /// Sensor noise (standard deviations, 0 = none), the IMU's constant biases, and the rate
 /// estimator's window.
@@ -87,7 +88,7 @@ impl SensingParams {
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum SensingError {
     /// A noise level is negative or not finite.
-    #[error("sensing: `{field}` must be a finite number ≥ 0, got {value}")]
+    #[error("sensing: `{field}` must be a finite number ≥ 0, got {}", shown(.value))]
     Noise {
         /// The field.
         field: &'static str,
@@ -95,7 +96,7 @@ pub enum SensingError {
         value: f64,
     },
     /// A bias is not finite.
-    #[error("sensing: `{field}` must be finite, got {value}")]
+    #[error("sensing: `{field}` must be finite, got {}", shown(.value))]
     Bias {
         /// The field.
         field: &'static str,

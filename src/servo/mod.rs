@@ -10,6 +10,8 @@ pub use table::{ServoSpec, ServoTable};
 
 use std::path::PathBuf;
 
+use crate::shown::shown;
+
 /// The shipped servo table, `assets/servos.toml` (XM430-W350 on every joint).
 pub const SERVOS_TOML: &str = include_str!("../../assets/servos.toml");
 
@@ -28,7 +30,7 @@ pub enum ServoError {
     #[error("servo table TOML: {0}")]
     Parse(String),
     /// A servo's field is not a positive finite number.
-    #[error("servo table: `servos.{servo}.{field}` must be a positive finite number, got {value}")]
+    #[error("servo table: `servos.{servo}.{field}` must be a positive finite number, got {}", shown(.value))]
     Field {
         /// The servo model.
         servo: String,

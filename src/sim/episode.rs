@@ -28,6 +28,7 @@ use crate::gait::{GaitPlan, LegGeometry};
 use crate::model::Model;
 use crate::sensing::Sensors;
 use crate::servo::{Servo, ServoTable};
+use crate::shown::Shown;
 use crate::terrain::Terrain;
 
 /// Settings of an episode that are not the robot, the terrain or the controller.
@@ -66,15 +67,20 @@ pub struct Push {
 }
 
 impl EpisodeConfig {
-    /// Checks the settings' domains: a finite positive `dt`, a finite non-negative duration
-    /// and perturbation, the control timing and the sensing parameters.
+    /// Checks the settings' domains: a finite positive `dt`, a finite duration of at least one
+    /// step, a finite non-negative perturbation, the control timing and the sensing parameters.
     pub fn validate(&self) -> Result<(), SimError> {
-        let bad = |what: &str, x: f64| SimError::Config(format!("{what} = {x}"));
+        let bad = |what: &str, x: f64| SimError::Config(format!("{what} = {}", Shown(x)));
         if !(self.dt.is_finite() && self.dt > 0.0) {
             return Err(bad("dt", self.dt));
         }
-        if let Some(d) = self.duration.filter(|d| !(d.is_finite() && *d >= 0.0)) {
-            return Err(bad("duration", d));
+        // Under one step an episode would run no step and report a walk all the same.
+        if let Some(d) = self.duration.filter(|d| !(d.is_finite() && *d >= self.dt)) {
+            return Err(SimError::Config(format!(
+                "duration = {} (at least one step, dt = {})",
+                Shown(d),
+                Shown(self.dt)
+            )));
         }
         if !(self.perturbation.is_finite() && self.perturbation >= 0.0) {
             return Err(bad("perturbation", self.perturbation));
@@ -369,6 +375,16 @@ mod tests {
     use crate::control::params::ControllerKind;
     use crate::gait::{plan, GaitParams, LegGeometry};
     use std::path::Path;
+
+    #[test]
+    fn a_duration_under_one_step_or_not_finite_is_refused() {
+        let with = |duration| EpisodeConfig { duration: Some(duration), ..Default::default() }.validate();
+        assert!(with(1e-3).is_ok() && with(60.0).is_ok());
+        for bad in [0.0, 5e-4, -1.0, f64::NAN, f64::INFINITY] {
+            let err = with(bad).unwrap_err().to_string();
+            assert!(err.contains("duration"), "{bad}: {err}");
+        }
+    }
 
     fn setup(terrain: &str) -> (Model, Terrain, GaitPlan) {
         let model = load_model(None).unwrap();

@@ -12,6 +12,8 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
+use crate::shown::shown;
+
 /// Default control period (s).
 pub const CONTROL_PERIOD_S: f64 = 1e-3;
 /// Default sensing-to-actuation latency (s).
@@ -48,7 +50,7 @@ pub enum TimingError {
         dt: f64,
     },
     /// The latency exceeds [`MAX_LATENCY_S`].
-    #[error("latency {latency_s} s is more than the {max} s accepted")]
+    #[error("latency {} s is more than the {max} s accepted", shown(.latency_s))]
     TooLate {
         /// The latency (s).
         latency_s: f64,
@@ -56,7 +58,7 @@ pub enum TimingError {
         max: f64,
     },
     /// The latency is negative, not finite, or not a whole number of control periods.
-    #[error("latency {latency_s} s must be ≥ 0 and a whole number of {period_s} s control periods")]
+    #[error("latency {} s must be ≥ 0 and a whole number of {period_s} s control periods", shown(.latency_s))]
     Latency {
         /// The latency (s).
         latency_s: f64,

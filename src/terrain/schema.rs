@@ -3,6 +3,7 @@ use super::patches::{Patches, MAX_PATCHES, MAX_PATCH_HEIGHT};
 use super::slope::{Slope, MAX_SLOPE_DEG};
 use super::stairs::{StairDirection, Stairs};
 use super::{Route, Terrain, TerrainBox, TerrainError};
+use crate::shown::Shown;
 use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
 
@@ -90,7 +91,7 @@ fn positive(field: &str, value: f64) -> Result<(), TerrainError> {
     finite(field, &[value])?;
     match value > 0.0 {
         true => Ok(()),
-        false => Err(TerrainError::invalid(field, format!("must be > 0, got {value}"))),
+        false => Err(TerrainError::invalid(field, format!("must be > 0, got {}", Shown(value)))),
     }
 }
 
@@ -172,11 +173,15 @@ impl SlopeToml {
         positive("slope.width", self.width)?;
         finite("slope.transition", &[self.transition])?;
         if self.transition < 0.0 {
-            return Err(TerrainError::invalid("slope.transition", format!("must be ≥ 0, got {}", self.transition)));
+            return Err(TerrainError::invalid(
+                "slope.transition",
+                format!("must be ≥ 0, got {}", Shown(self.transition)),
+            ));
         }
         let a = self.angle_deg;
         if !(a.is_finite() && a > 0.0 && a <= MAX_SLOPE_DEG) {
-            let reason = format!("must be in (0, {MAX_SLOPE_DEG}] degrees (use `direction` for down), got {a}");
+            let reason =
+                format!("must be in (0, {MAX_SLOPE_DEG}] degrees (use `direction` for down), got {}", Shown(a));
             return Err(TerrainError::invalid("slope.angle_deg", reason));
         }
         let slope = Slope {
@@ -203,7 +208,7 @@ impl PatchesToml {
         };
         positive("patches.size", self.size)?;
         if self.size < 0.01 {
-            return Err(TerrainError::invalid("patches.size", format!("must be ≥ 0.01 m, got {}", self.size)));
+            return Err(TerrainError::invalid("patches.size", format!("must be ≥ 0.01 m, got {}", Shown(self.size))));
         }
         interval("patches.height", self.height, false)?;
         if self.height.iter().any(|h| h.abs() > MAX_PATCH_HEIGHT) {
