@@ -211,6 +211,8 @@ enum SlurmCommand {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         #[command(flatten)]
+        plant: PlantArgs,
+        #[command(flatten)]
         slurm: SlurmArgs,
     },
     /// `gaitlab evaluate` as a job array.
@@ -541,9 +543,11 @@ fn main() -> ExitCode {
                 let job = app::SlurmJob::Optimizers { preset, runs, seed };
                 app::slurm(&slurm.options(job, "recordings/optimizers")).map(drop)
             }),
-            SlurmCommand::Reproduce { preset, seed, slurm } => preset.parse().and_then(|preset| {
-                let job = app::SlurmJob::Reproduce { preset, seed };
-                app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
+            SlurmCommand::Reproduce { preset, seed, plant, slurm } => plant.choice().and_then(|plant| {
+                preset.parse().and_then(|preset| {
+                    let job = app::SlurmJob::Reproduce { preset, seed, plant };
+                    app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
+                })
             }),
             SlurmCommand::Evaluate { evaluate, slurm } => {
                 let out = slurm.out.clone().unwrap_or_else(|| "recordings/evaluate".into());

@@ -26,6 +26,10 @@ fn scratch(name: &str, text: &str) -> PathBuf {
 }
 
 /// Fails with exactly one stderr line that contains every `needle`.
+fn strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
 fn fails_with(args: &[&str], needles: &[&str]) {
     let (ok, _, err) = gaitlab(args);
     assert!(!ok, "{args:?} succeeded");
@@ -439,4 +443,62 @@ fn options_that_would_be_ignored_are_refused() {
     // The system's reason, not a bare error kind's "entity not found".
     fails_with(&["merge", "/nonexistent-gaitlab-folder"], &["No such file or directory"]);
     fails_with(&["merge", "Cargo.toml"], &["Not a directory"]);
+}
+
+#[test]
+fn outputs_are_not_overwritten_refusals_leave_no_folder_and_idle_options_are_errors() {
+    let base = std::env::temp_dir().join(format!("gaitlab-cli-idle-{}", std::process::id()));
+    std::fs::create_dir_all(&base).unwrap();
+    let at = |name: &str| base.join(name).to_str().unwrap().to_owned();
+    let quick = |out: &str, more: &[&str]| {
+        let mut v = vec!["optimizers".to_owned(), "--preset".into(), "quick".into(), "--out".into(), out.into()];
+        v.extend(more.iter().map(|s| s.to_string()));
+        v
+    };
+    // The recording must not take the place of one of the folder's own files.
+    let o5 = at("o5");
+    let into_csv = format!("{o5}/convergence.csv");
+    fails_with(&strs(&quick(&o5, &["--rrd", &into_csv])), &["--rrd and convergence.csv name the same file"]);
+    // Refused before anything: no output folder is left behind.
+    fails_with(&strs(&quick(&at("o6"), &["--rrd", "/proc/x.rrd"])), &["/proc/x.rrd"]);
+    let seed = ["--seed", "18446744073709551615", "--shard", "0/10"];
+    fails_with(&strs(&quick(&at("o10"), &seed)), &["--seed"]);
+    let evaluate = ["evaluate", "--preset", "quick", "--shard", "0/2", "--connect", "--out", &at("ex2")];
+    fails_with(&evaluate, &["do nothing with --shard"]);
+    fails_with(&["reproduce", "--preset", "quick", "--shard", "0/2", "--spawn", "--out", &at("rx")], &["--shard"]);
+    for folder in ["o5", "o6", "o10", "ex2", "rx"] {
+        assert!(!base.join(folder).exists(), "a refused command left `{folder}`");
+    }
+    // Only the folder named is made, not a missing parent.
+    fails_with(&strs(&quick(&at("nodir/o"), &["--shard", "0/10"])), &["nodir/o", "parent folder does not exist"]);
+    assert!(!base.join("nodir").exists());
+    // Options that would change nothing.
+    let train = ["train", "--controller", "anffopid", "--terrain", "flat", "--terrain", "terrains/flat.toml"];
+    fails_with(
+        &[&train[..], &["--population", "2", "--iterations", "1", "--out", &at("a.json")]].concat(),
+        &["--terrain `flat` is given twice"],
+    );
+    fails_with(&["simulate", "--plant", "ideal", "--servos", "assets/servos.toml"], &["--servos", "ideal plant"]);
+    let pid_runs = ["evaluate", "--preset", "quick", "--controller", "pid", "--training-runs", "3", "--out", &at("e1")];
+    fails_with(&pid_runs, &["--training-runs does nothing"]);
+    // `slurm reproduce` takes reproduce's plant options.
+    let (ok, out, err) = gaitlab(&[
+        "slurm",
+        "reproduce",
+        "--preset",
+        "quick",
+        "--plant",
+        "ideal",
+        "--balance",
+        "off",
+        "--array-size",
+        "2",
+        "--out",
+        &at("sr"),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("submit with"), "{out}");
+    let array = std::fs::read_to_string(base.join("sr/slurm/reproduce-array.sbatch")).unwrap();
+    assert!(array.contains("reproduce --preset quick --seed 1 --plant ideal --balance off"), "{array}");
+    std::fs::remove_dir_all(&base).ok();
 }

@@ -128,3 +128,42 @@ fn bad_shards_and_a_resume_of_another_evaluation_are_refused_writing_nothing() {
     fails_with(&["merge".into(), dir.to_str().unwrap().into()], &["lacks 10 of 12 units", "ep-nominal-flat-"]);
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn a_folder_made_with_relative_file_arguments_merges_from_another_folder() {
+    let work = scratch_dir("ev-relative");
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(manifest.join("assets/weights/anffopid.json"), work.join("w.json")).unwrap();
+    std::fs::copy(manifest.join("terrains/flat.toml"), work.join("my-flat.toml")).unwrap();
+    let args = [
+        "evaluate",
+        "--preset",
+        "quick",
+        "--controller",
+        "anffopid",
+        "--controller",
+        "pid",
+        "--weights",
+        "anffopid=w.json",
+        "--scenario",
+        "nominal",
+        "--terrain",
+        "my-flat.toml",
+        "--episodes",
+        "2",
+        "--out",
+        "ev",
+    ];
+    let ran = Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(args).current_dir(&work).output().unwrap();
+    assert!(ran.status.success(), "{}", String::from_utf8_lossy(&ran.stderr));
+    // Elsewhere, the relative names would point at nothing: the folder records absolute paths.
+    let merged = work.join("merged");
+    let merge = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(["merge", work.join("ev").to_str().unwrap(), "--out", merged.to_str().unwrap()])
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(merge.status.success(), "{}", String::from_utf8_lossy(&merge.stderr));
+    let a = std::fs::read_to_string(work.join("ev/evaluation.csv")).unwrap();
+    assert_eq!(a, std::fs::read_to_string(merged.join("evaluation.csv")).unwrap());
+}

@@ -65,20 +65,30 @@ fn sharded_merged_killed_and_resumed_runs_write_the_one_process_files() {
     assert_same_outputs(&whole, &killed);
     assert!(unit_files(&killed).iter().all(|f| !f.starts_with('.')), "temporary files left behind");
 
-    // A damaged unit (its curve cut short) is refused in one line naming it, not tripped over.
+    // A damaged or hand-edited unit is refused in one line naming it, not tripped over.
     let damaged = shards.join("units/run-pso-001.shard-2-of-3.json");
-    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&damaged).unwrap()).unwrap();
-    v["outcome"]["best_per_iteration"] = serde_json::json!([]);
-    std::fs::write(&damaged, serde_json::to_string(&v).unwrap()).unwrap();
+    let intact: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&damaged).unwrap()).unwrap();
     let remerged = scratch_dir("remerged");
-    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
-        .args(["merge", shards.to_str().unwrap(), "--out", remerged.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && !err.contains("panicked"), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert!(err.contains("unit `run-pso-001` does not fit") && err.contains("has 0 values, not 4"), "{err}");
+    let edits: [(&str, serde_json::Value, &str); 5] = [
+        ("best_per_iteration", serde_json::json!([]), "has 0 values, not 4"),
+        ("best_per_iteration", serde_json::json!([1.0, 2.0, 2.0, 2.0]), "not a best-so-far curve"),
+        ("best_cost", serde_json::json!(-1e300), "is not its curve's last value"),
+        ("best_x", serde_json::json!([1.0, 2.0]), "its best point has 2 values"),
+        ("torque", serde_json::json!(-1.0), "mean |τ| -1"),
+    ];
+    for (field, value, why) in edits {
+        let mut v = intact.clone();
+        v["outcome"][field] = value;
+        std::fs::write(&damaged, serde_json::to_string(&v).unwrap()).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+            .args(["merge", shards.to_str().unwrap(), "--out", remerged.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && !err.contains("panicked"), "{field}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains("unit `run-pso-001` does not fit") && err.contains(why), "{field}: {err}");
+    }
 
     for d in [whole, shards, merged, killed, remerged] {
         std::fs::remove_dir_all(d).ok();

@@ -73,6 +73,16 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
             );
         }
     }
+    // Before the default folder is made: a refused command leaves nothing behind.
+    if let Some(p) = &o.metrics {
+        let mut outputs = vec![("--metrics", p.as_path())];
+        outputs.extend(sinks.iter().flatten().filter_map(|s| match s {
+            Sink::File(f) => Some(("a recording", f.as_path())),
+            _ => None,
+        }));
+        check_distinct(&outputs)?;
+        check_writable(p)?;
+    }
     let default_dir = Path::new(DEFAULT_RECORDING).parent();
     for s in sinks.iter().flatten() {
         if let Sink::File(p) = s {
@@ -84,15 +94,6 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
             }
         }
         s.check()?;
-    }
-    if let Some(p) = &o.metrics {
-        let mut outputs = vec![("--metrics", p.as_path())];
-        outputs.extend(sinks.iter().flatten().filter_map(|s| match s {
-            Sink::File(f) => Some(("a recording", f.as_path())),
-            _ => None,
-        }));
-        check_distinct(&outputs)?;
-        check_writable(p)?;
     }
     let config = o.plant.config(None);
     let mut all = Vec::new();

@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
 use super::evaluate_units::{EpisodeBlock, EvaluatePlan};
@@ -176,11 +176,14 @@ pub struct EvaluationResult {
 /// unit files and written as outputs whose JSON and report name the incomplete cells
 /// (`--resume` continues), and it fails with [`Interrupted`].
 pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
+    if o.batch.shard.is_some() && o.sink.is_some() {
+        bail!("--spawn and --connect do nothing with --shard: a shard writes only unit files, `gaitlab merge` writes the outputs");
+    }
     let plan = EvaluatePlan::new("evaluate", o)?;
-    check_writable_dir(&o.out)?;
     if let Some(s) = &o.sink {
         s.check()?;
     }
+    check_writable_dir(&o.out)?;
     let spec = plan.spec();
     let cells: usize = spec.scenarios.iter().map(|s| s.terrains.len()).sum::<usize>() * spec.kinds().len();
     println!(

@@ -14,7 +14,10 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::evaluate::EvaluateOptions;
-use super::inputs::{controller_kind, load_model, load_terrain, shipped_runs, MORE_TRAINING_RUNS, TERRAINS, WEIGHTS};
+use super::inputs::{
+    controller_kind, given_once, load_model, load_terrain, shipped_runs, MORE_TRAINING_RUNS, TERRAINS, UNSEEN_TERRAINS,
+    WEIGHTS,
+};
 use super::interrupt::{interrupted, Interrupted};
 use super::optimizer_runs::plant_of;
 use super::optimizers::Preset;
@@ -80,20 +83,6 @@ fn runs_for(preset: Preset) -> usize {
 }
 
 /// The evaluated controllers' names: `o.controllers`, or PID, ANFFOPID and MCIWO-NN.
-/// Refuses an option given twice with the same value (`--controller pid --controller pid`): an
-/// evaluation's cells are named by these values, and a second one would either collide or be
-/// silently dropped.
-fn given_once<'a>(option: &str, values: impl IntoIterator<Item = &'a str>) -> Result<()> {
-    let mut seen: Vec<&str> = Vec::new();
-    for v in values {
-        if seen.contains(&v) {
-            bail!("{option} `{v}` is given twice");
-        }
-        seen.push(v);
-    }
-    Ok(())
-}
-
 fn controller_names(o: &EvaluateOptions) -> Vec<String> {
     if o.controllers.is_empty() {
         vec!["pid".into(), "anffopid".into(), "mciwo-nn".into()]
@@ -118,6 +107,12 @@ fn contestants(
     }
     if !(1..=SHIPPED_RUNS).contains(&runs) {
         bail!("--training-runs must be 1 to {SHIPPED_RUNS} (the shipped training runs), got {runs}");
+    }
+    let shipped = |name: &String| {
+        !o.weights.iter().any(|(n, _)| n == name) && controller_kind(name).is_ok_and(|k| !shipped_runs(k).is_empty())
+    };
+    if o.training_runs.is_some() && !names.iter().any(shipped) {
+        bail!("--training-runs does nothing here: no evaluated controller uses the shipped trained weights");
     }
     let mut digest = Sha256::new();
     let mut out = Vec::new();
@@ -160,6 +155,25 @@ fn hex(digest: Sha256) -> String {
     digest.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect()
 }
 
+/// `o` with its files (terrains, scenarios and weights given as paths) made absolute; shipped
+/// names stay names. The experiment records them, and `merge`, `--resume` or a Slurm task run
+/// from another folder must read the same files: relative, they were looked for there.
+pub(crate) fn anchored(o: &EvaluateOptions) -> Result<EvaluateOptions> {
+    let absolute = |p: &Path| std::path::absolute(p).with_context(|| format!("cannot resolve `{}`", p.display()));
+    let shipped_terrain = |p: &Path| TERRAINS.iter().chain(&UNSEEN_TERRAINS).any(|(n, _)| Path::new(n) == p);
+    let mut a = o.clone();
+    for t in a.terrains.iter_mut().filter(|t| !shipped_terrain(t) && t.exists()) {
+        *t = absolute(t)?;
+    }
+    for s in a.scenarios.iter_mut().filter(|s| !SHIPPED.iter().any(|(n, _)| n == s) && Path::new(s).exists()) {
+        *s = absolute(Path::new(s))?.display().to_string();
+    }
+    for (_, w) in &mut a.weights {
+        *w = absolute(w)?;
+    }
+    Ok(a)
+}
+
 /// Every unit of an evaluation: its experiment, spec, and the blocks behind the unit ids.
 pub struct EvaluatePlan {
     experiment: Experiment,
@@ -176,6 +190,7 @@ impl EvaluatePlan {
     /// half). Checks every input (names, files, seed overlap, the terrains' gait plans) first,
     /// so that bad input fails before any file is written.
     pub fn new(command: &str, o: &EvaluateOptions) -> Result<Self> {
+        let o = &anchored(o)?;
         if let Some(n) = o.episodes.filter(|n| !(1..=super::evaluate::MAX_EPISODES).contains(n)) {
             bail!("--episodes must be from 1 to {} per cell, got {n}", super::evaluate::MAX_EPISODES);
         }
@@ -314,7 +329,8 @@ impl EvaluatePlan {
             episodes,
             seed: experiment.seed,
             weights,
-            training_runs: Some(runs as usize),
+            // As given: only a count other than the preset's was an option.
+            training_runs: Some(runs as usize).filter(|&r| r != runs_for(preset)),
             plant: plant_of(experiment)?,
             ..Default::default()
         })

@@ -108,6 +108,20 @@ pub fn load_terrain(arg: &Path) -> Result<Terrain> {
     }
 }
 
+/// Refuses an option given twice with the same value (`--controller pid --controller pid`): an
+/// evaluation's cells, and a training's walks, are named by these values, and a second one
+/// would either collide, be silently dropped or count twice.
+pub(crate) fn given_once<'a>(option: &str, values: impl IntoIterator<Item = &'a str>) -> Result<()> {
+    let mut seen: Vec<&str> = Vec::new();
+    for v in values {
+        if seen.contains(&v) {
+            bail!("{option} `{v}` is given twice");
+        }
+        seen.push(v);
+    }
+    Ok(())
+}
+
 /// Parses a controller name.
 pub fn controller_kind(name: &str) -> Result<ControllerKind> {
     Ok(name.parse::<ControllerKind>()?)

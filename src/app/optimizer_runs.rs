@@ -1,6 +1,7 @@
 //! The optimiser comparison as batch units: one unit per (optimiser, run), shared by
 //! `optimizers` and by the comparison half of `reproduce`.
 
+use std::cmp::Ordering::{Equal, Less};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
@@ -168,6 +169,20 @@ impl Plan for OptimizerRuns {
                 "its best cost per iteration has {} values, not {iterations}",
                 o.best_per_iteration.len()
             ));
+        }
+        // What a run writes holds together; a hand-edited file is told by where it does not.
+        if o.best_per_iteration.windows(2).any(|w| !matches!(w[1].partial_cmp(&w[0]), Some(Less | Equal))) {
+            return Err("its best cost per iteration is not a best-so-far curve (it rises or is not a number)".into());
+        }
+        if o.best_per_iteration.last().is_some_and(|last| last.to_bits() != o.best_cost.to_bits()) {
+            return Err(format!("its best cost {} is not its curve's last value", o.best_cost));
+        }
+        let dim = TRAINED.param_count();
+        if o.best_x.len() != dim || !o.best_x.iter().all(|x| x.is_finite()) {
+            return Err(format!("its best point has {} values, not {dim} finite ones", o.best_x.len()));
+        }
+        if !(o.torque.is_finite() && o.torque >= 0.0) {
+            return Err(format!("its mean |τ| {} is not a finite non-negative number", o.torque));
         }
         Ok(())
     }

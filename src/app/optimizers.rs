@@ -9,7 +9,7 @@ use anyhow::{bail, Context, Result};
 
 use super::inputs::PlantChoice;
 use super::optimizer_runs::{check_runs, OptimizerRuns};
-use super::output::{check_writable_dir, count, write_json};
+use super::output::{check_distinct, check_writable_dir, count, write_json};
 use super::train::budget;
 use super::units::{run_units, BatchOptions, Ran};
 use crate::batch::{Finished, UnitId};
@@ -125,11 +125,17 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
     if o.batch.shard.is_some() && o.sink.is_some() {
         bail!("--rrd, --spawn and --connect do nothing with --shard: a shard writes only unit files, `gaitlab merge` writes the recording");
     }
-    check_writable_dir(&o.out)?;
+    let plan = OptimizerRuns::new("optimizers", o.preset, o.runs, o.seed, o.plant)?;
     if let Some(sink) = &o.sink {
+        if let Sink::File(rrd) = sink {
+            let files = OUTPUT_FILES.map(|name| (name, o.out.join(name)));
+            let mut outputs: Vec<(&str, &Path)> = vec![("--rrd", rrd)];
+            outputs.extend(files.iter().map(|(n, p)| (*n, p.as_path())));
+            check_distinct(&outputs)?;
+        }
         sink.check()?;
     }
-    let plan = OptimizerRuns::new("optimizers", o.preset, o.runs, o.seed, o.plant)?;
+    check_writable_dir(&o.out)?;
     let spec = plan.spec();
     println!(
         "{} × {} optimisers × {}×{} evaluations of ANFFOPID, one unit per run",
@@ -166,7 +172,10 @@ pub fn assemble(
     Ok(report)
 }
 
-/// Writes `convergence.csv`, `torque.csv`, `rank_sum.csv`, `report.json` and the recording.
+/// The files [`write_outputs`] writes into the output folder besides the recording.
+const OUTPUT_FILES: [&str; 4] = ["convergence.csv", "torque.csv", "rank_sum.csv", "report.json"];
+
+/// Writes [`OUTPUT_FILES`] and the recording.
 pub fn write_outputs(r: &ComparisonReport, dir: &Path, sink: Option<Sink>) -> Result<()> {
     let mut conv = String::from("iteration");
     for s in &r.summaries {
@@ -190,11 +199,12 @@ pub fn write_outputs(r: &ComparisonReport, dir: &Path, sink: Option<Sink>) -> Re
     for t in &r.rank_sum {
         writeln!(ranks, "{},{},{},{},{}", t.a, t.b, t.median_a, t.median_b, t.p_value)?;
     }
-    for (name, text) in [("convergence.csv", conv), ("torque.csv", torque), ("rank_sum.csv", ranks)] {
+    let [conv_csv, torque_csv, ranks_csv, report_json] = OUTPUT_FILES;
+    for (name, text) in [(conv_csv, conv), (torque_csv, torque), (ranks_csv, ranks)] {
         let p = dir.join(name);
         std::fs::write(&p, text).with_context(|| format!("cannot write `{}`", p.display()))?;
     }
-    write_json(&dir.join("report.json"), r)?;
+    write_json(&dir.join(report_json), r)?;
     let sink = sink.unwrap_or_else(|| Sink::File(dir.join("optimizers.rrd")));
     let mut rec = Recorder::new(sink, "gaitlab", "optimizers")?;
     for s in &r.summaries {

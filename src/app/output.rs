@@ -33,13 +33,21 @@ pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<()> {
     Ok(())
 }
 
-/// Fails (naming the folder) unless `dir` exists or can be created and is writable.
+/// Fails (naming the folder) unless `dir` exists or can be created and is writable. Only
+/// `dir` itself is created, as `mkdir` does: a missing parent is more likely a typo than a wish.
 ///
 /// The probe file's name is this process's own (pid and clock), because shards on several
 /// machines check one shared folder at the same moment: with one fixed name, one shard removed
 /// the probe another had just created, and that one failed.
 pub fn check_writable_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create output folder `{}`", dir.display()))?;
+    match std::fs::create_dir(dir) {
+        // Also when another shard made it a moment ago.
+        Err(err) if err.kind() == std::io::ErrorKind::AlreadyExists && dir.is_dir() => {}
+        Err(err) if err.kind() == std::io::ErrorKind::NotFound => {
+            anyhow::bail!("cannot create output folder `{}`: its parent folder does not exist", dir.display())
+        }
+        other => other.with_context(|| format!("cannot create output folder `{}`", dir.display()))?,
+    }
     let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
     check_writable(&dir.join(format!(".gaitlab-write-test.{}.{nanos}", std::process::id())))
 }

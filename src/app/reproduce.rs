@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
 use super::compare::CONTESTANTS;
@@ -104,12 +104,15 @@ enum View {
 /// `out/units`, `report.md` says the run was interrupted (no claim checked, no figure drawn),
 /// and it fails with [`Interrupted`].
 pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
-    check_writable_dir(&o.out)?;
     let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
+    if o.batch.shard.is_some() && live.is_some() {
+        bail!("--spawn and --connect do nothing with --shard: a shard writes only unit files, `gaitlab merge` writes the outputs");
+    }
     if let Some(sink) = &live {
         sink.check()?;
     }
     let plan = ReproducePlan::new(o.preset, o.seed, live.clone(), o.plant)?;
+    check_writable_dir(&o.out)?;
     let runs = plan.runs();
     let blocks = plan.evaluation().units().len();
     println!(

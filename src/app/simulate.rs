@@ -154,6 +154,9 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
         }
         config.plant.timing.latency_s = l;
     }
+    if o.servos.is_some() && o.plant.plant == PlantKind::Ideal {
+        bail!("--servos is the real plant's actuators; the ideal plant has none (use --plant real)");
+    }
     let servos = load_servos(o.servos.as_deref())?;
     let ep = Episode::new(&model, &terrain, &gait, &config)?.with_servo_table(&servos).with_context(|| {
         o.servos.as_ref().map_or_else(|| "the shipped servo table".to_owned(), |p| format!("`{}`", p.display()))

@@ -9,7 +9,7 @@ use std::process::Command;
 use anyhow::{bail, Context, Result};
 
 use super::evaluate::EvaluateOptions;
-use super::evaluate_units::EvaluatePlan;
+use super::evaluate_units::{anchored, EvaluatePlan};
 use super::inputs::PlantChoice;
 use super::optimizer_runs::OptimizerRuns;
 use super::optimizers::Preset;
@@ -34,12 +34,14 @@ pub enum SlurmJob {
         /// First seed.
         seed: u64,
     },
-    /// `gaitlab reproduce --preset P --seed S`.
+    /// `gaitlab reproduce --preset P --seed S --plant K --balance B`.
     Reproduce {
         /// Size preset.
         preset: Preset,
         /// First seed.
         seed: u64,
+        /// Plant and stabiliser.
+        plant: PlantChoice,
     },
     /// `gaitlab evaluate [its options]` (its `out`, `sink` and `batch` are not used: the
     /// tasks write into [`SlurmOptions::out`]).
@@ -139,16 +141,23 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             let seconds = plan.evaluations_per_run() as f64 * plan.seconds_per_evaluation();
             ("optimizers", args, plan.experiment().clone(), out, vec![seconds; plan.units().len()])
         }
-        &SlurmJob::Reproduce { preset, seed } => {
-            let plan = ReproducePlan::new(preset, seed, None, PlantChoice::default())?;
+        &SlurmJob::Reproduce { preset, seed, plant } => {
+            let plan = ReproducePlan::new(preset, seed, None, plant)?;
             let out = check(plan.units().len(), plan.experiment())?;
-            let args = vec![
-                "reproduce".to_owned(),
-                "--preset".into(),
-                preset.name().into(),
-                "--seed".into(),
-                seed.to_string(),
-            ];
+            let balance = if plant.balance { "on" } else { "off" };
+            let args = [
+                "reproduce",
+                "--preset",
+                preset.name(),
+                "--seed",
+                &seed.to_string(),
+                "--plant",
+                plant.plant.name(),
+                "--balance",
+                balance,
+            ]
+            .map(String::from)
+            .to_vec();
             let seconds = plan.unit_seconds()?;
             ("reproduce", args, plan.experiment().clone(), out, seconds)
         }
@@ -156,7 +165,8 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             let plan = EvaluatePlan::new("evaluate", e)?;
             let out = check(plan.units().len(), plan.experiment())?;
             let seconds = plan.unit_seconds()?;
-            ("evaluate", e.args(), plan.experiment().clone(), out, seconds)
+            // Files as absolute paths: the tasks and a later `bash submit.sh` run elsewhere.
+            ("evaluate", anchored(e)?.args(), plan.experiment().clone(), out, seconds)
         }
     };
     let units = unit_seconds.len();

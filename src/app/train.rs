@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{anyhow, bail, Context, Result};
 
-use super::inputs::{controller_kind, duration, load_model, load_terrain, PlantChoice};
+use super::inputs::{controller_kind, duration, given_once, load_model, load_terrain, PlantChoice};
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::check_writable;
 use super::progress::bar;
@@ -66,6 +66,7 @@ impl Walks {
                 Ok((t, plan))
             })
             .collect::<Result<Vec<_>>>()?;
+        given_once("--terrain", walks.iter().map(|(t, _): &(Terrain, _)| t.name.as_str()))?;
         Ok(Walks { model: load_model(None)?, walks })
     }
 

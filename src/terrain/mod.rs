@@ -175,6 +175,8 @@ end = [0.73, 0.0]
         assert!(err(&STAIRS.replace("tread = 0.16", "tread = 0.0")).contains("stairs.tread"));
         assert!(err(&STAIRS.replace("count = 4", "count = 0")).contains("stairs.count"));
         assert!(err(&STAIRS.replace("friction = 0.8", "friction = 0.0")).contains("friction"));
+        let huge = err(&STAIRS.replace("friction = 0.8", "friction = 1e300"));
+        assert!(huge.contains("coefficient") && huge.contains("got 1e300") && !huge.contains("±"), "{huge}");
         assert!(err(&STAIRS.replace("rise = 0.03", "rise = nan")).contains("stairs.rise"));
         assert!(err(&STAIRS.replace("width = 0.6", "widht = 0.6")).contains("widht"));
         assert!(!err(&STAIRS.replace("width = 0.6", "widht = 0.6")).contains('\n'));

@@ -111,7 +111,11 @@ impl TerrainToml {
     /// Checks every field and builds the terrain (generated boxes appended after explicit ones).
     pub(super) fn validate(self) -> Result<Terrain, TerrainError> {
         crate::writable::check_name(&self.name).map_err(|reason| TerrainError::invalid("name", reason))?;
-        positive("friction", self.friction)?;
+        // A coefficient, not a length: its own message, the lengths' bound.
+        if !(self.friction.is_finite() && self.friction > 0.0 && self.friction <= MAX_EXTENT_M) {
+            let reason = format!("must be a coefficient in (0, {MAX_EXTENT_M}], got {}", Shown(self.friction));
+            return Err(TerrainError::invalid("friction", reason));
+        }
         let mut boxes = Vec::with_capacity(self.boxes.len());
         for (i, b) in self.boxes.iter().enumerate() {
             finite(&format!("boxes[{i}].center"), &b.center)?;
