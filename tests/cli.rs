@@ -502,3 +502,17 @@ fn outputs_are_not_overwritten_refusals_leave_no_folder_and_idle_options_are_err
     assert!(array.contains("reproduce --preset quick --seed 1 --plant ideal --balance off"), "{array}");
     std::fs::remove_dir_all(&base).ok();
 }
+
+#[test]
+fn default_output_folders_work_from_an_empty_folder() {
+    let empty = std::env::temp_dir().join(format!("gaitlab-cli-empty-{}", std::process::id()));
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(["optimizers", "--preset", "quick", "--shard", "0/10"])
+        .current_dir(&empty)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(empty.join("recordings/optimizers/units").is_dir());
+    std::fs::remove_dir_all(&empty).ok();
+}

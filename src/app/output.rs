@@ -33,13 +33,21 @@ pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<()> {
     Ok(())
 }
 
+/// The folder of the commands' default outputs, relative to the working directory.
+pub const DEFAULT_ROOT: &str = "recordings";
+
 /// Fails (naming the folder) unless `dir` exists or can be created and is writable. Only
-/// `dir` itself is created, as `mkdir` does: a missing parent is more likely a typo than a wish.
+/// `dir` itself is created, as `mkdir` does (a missing parent is more likely a typo than a wish),
+/// and [`DEFAULT_ROOT`] when it is the parent.
 ///
 /// The probe file's name is this process's own (pid and clock), because shards on several
 /// machines check one shared folder at the same moment: with one fixed name, one shard removed
 /// the probe another had just created, and that one failed.
 pub fn check_writable_dir(dir: &Path) -> Result<()> {
+    // The defaults (`recordings/optimizers`, …) must work from any folder: their parent is made.
+    if let Some(parent) = dir.parent().filter(|p| *p == Path::new(DEFAULT_ROOT) && !p.exists()) {
+        std::fs::create_dir(parent).with_context(|| format!("cannot create output folder `{}`", parent.display()))?;
+    }
     match std::fs::create_dir(dir) {
         // Also when another shard made it a moment ago.
         Err(err) if err.kind() == std::io::ErrorKind::AlreadyExists && dir.is_dir() => {}
