@@ -90,6 +90,23 @@ fn sharded_merged_killed_and_resumed_runs_write_the_one_process_files() {
         assert!(err.contains("unit `run-pso-001` does not fit") && err.contains(why), "{field}: {err}");
     }
 
+    std::fs::write(&damaged, serde_json::to_string(&intact).unwrap()).unwrap();
+    let refused = |out: &Path, why: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+            .args(["merge", shards.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.trim().lines().count() == 1 && err.contains(why), "{err}");
+    };
+    // Outputs inside the unit folder would read as foreign units ever after.
+    refused(&shards.join("units"), "is inside the unit folder");
+    // A folder named like a unit file would block that unit for good.
+    let squatter = shards.join("units/run-isma-009.shard-0-of-1.json");
+    std::fs::create_dir(&squatter).unwrap();
+    refused(&remerged, "named like a unit file, but not a file");
+    std::fs::remove_dir(&squatter).unwrap();
+
     for d in [whole, shards, merged, killed, remerged] {
         std::fs::remove_dir_all(d).ok();
     }

@@ -176,6 +176,8 @@ pub struct EvaluationResult {
 /// unit files and written as outputs whose JSON and report name the incomplete cells
 /// (`--resume` continues), and it fails with [`Interrupted`].
 pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
+    // First: a Ctrl-C while the plan is built (a second or more) must stop the run, not kill it.
+    super::interrupt::interrupt_flag()?;
     if o.batch.shard.is_some() && o.sink.is_some() {
         bail!("--spawn and --connect do nothing with --shard: a shard writes only unit files, `gaitlab merge` writes the outputs");
     }

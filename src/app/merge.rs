@@ -1,7 +1,7 @@
 //! `gaitlab merge DIR [--out DIR2]`: the outputs of a sharded run, built from its unit files
 //! with the code the unsharded command ends with, so they are the same files.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
 
@@ -31,6 +31,14 @@ pub fn merge(o: &MergeOptions) -> Result<()> {
     let store = Store::existing(&o.dir)?;
     let (experiment, version) = experiment_of(&store)?;
     let out = o.out.clone().unwrap_or_else(|| o.dir.clone());
+    let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_owned());
+    if absolute(&out).starts_with(absolute(&o.dir.join("units"))) {
+        bail!(
+            "--out `{}` is inside the unit folder of `{}`: outputs there would read as foreign units",
+            out.display(),
+            o.dir.display()
+        );
+    }
     let units = match experiment.command.as_str() {
         "optimizers" => {
             let plan = OptimizerRuns::of(&experiment)?;

@@ -118,6 +118,8 @@ pub struct OptimizersOptions {
 /// as unit files and written as outputs (the report says `interrupted`; `--resume` continues),
 /// and it fails with [`super::Interrupted`].
 pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
+    // First: a Ctrl-C while the plan is built must stop the run, not kill it.
+    super::interrupt::interrupt_flag()?;
     // Before the output folder is made: a refused run count must leave nothing behind.
     if let Some(r) = o.runs {
         check_runs(r)?;

@@ -104,6 +104,8 @@ enum View {
 /// `out/units`, `report.md` says the run was interrupted (no claim checked, no figure drawn),
 /// and it fails with [`Interrupted`].
 pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
+    // First: a Ctrl-C while the plan is built (a second or more) must stop the run, not kill it.
+    super::interrupt::interrupt_flag()?;
     let live = o.live.clone().filter(|s| !matches!(s, Sink::File(_)));
     if o.batch.shard.is_some() && live.is_some() {
         bail!("--spawn and --connect do nothing with --shard: a shard writes only unit files, `gaitlab merge` writes the outputs");

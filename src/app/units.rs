@@ -55,7 +55,8 @@ pub fn run_units<P: Plan>(
                 "{}{of_shard} to compute{resumed}, about {:.0} s on {} at most (walks timed to their end: a fall \
                  ends one early)",
                 count(todo.len() as u64, "unit"),
-                seconds(todo),
+                // `+ 0.0`: no "-0 s" when nothing is left.
+                seconds(todo) + 0.0,
                 count(threads as u64, "thread")
             )
         });

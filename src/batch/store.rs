@@ -59,6 +59,15 @@ impl Store {
     pub fn create(dir: &Path) -> Result<Store, BatchError> {
         let store = Store { dir: dir.to_owned(), units: dir.join("units") };
         fs::create_dir_all(&store.units).map_err(BatchError::io("cannot create", &store.units))?;
+        // Now, not after the first unit's minutes of work. A name of this process's own: shards
+        // on several machines probe one folder at once.
+        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+        let probe = store.units.join(format!(".gaitlab-write-test.{}.{nanos}", std::process::id()));
+        crate::writable::check_writable(&probe).map_err(|source| BatchError::Io {
+            action: "cannot write in",
+            path: store.units.clone(),
+            source,
+        })?;
         Ok(store)
     }
 
@@ -93,7 +102,12 @@ impl Store {
         for entry in entries {
             let path = entry.map_err(BatchError::io("cannot list", &self.units))?.path();
             let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
-            if !name.starts_with('.') && name.ends_with(".json") && path.is_file() {
+            if !name.starts_with('.') && name.ends_with(".json") {
+                if !path.is_file() {
+                    // It would block the unit of that name from ever being written.
+                    let source = std::io::Error::other("named like a unit file, but not a file");
+                    return Err(BatchError::Io { action: "cannot read", path, source });
+                }
                 paths.push(path);
             }
         }
