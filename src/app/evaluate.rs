@@ -202,7 +202,14 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
     );
     let seconds = estimate(plan.units(), plan.unit_seconds()?);
     match run_units(&plan, &o.out, o.batch, "evaluate", &seconds)? {
-        Ran::Complete(finished) => assemble(&plan, finished, &o.out, o.sink.as_ref()).map(Some),
+        Ran::Complete(finished) => assemble(&plan, finished, &o.out, o.sink.as_ref()).map(Some).map_err(|e| {
+            match e.downcast::<Interrupted>() {
+                Ok(Interrupted(why)) => {
+                    Interrupted(format!("{why}; `gaitlab merge {}` makes them all", o.out.display())).into()
+                }
+                Err(e) => e,
+            }
+        }),
         Ran::Interrupted(finished, e) => {
             let r = assemble(&plan, finished, &o.out, o.sink.as_ref())?;
             Err(Interrupted(format!(
@@ -472,10 +479,13 @@ fn record_worst(plan: &EvaluatePlan, out: &Path, sink: Option<&Sink>, rows: &[Ep
             let m = episode(&ep, kind, &c.params, Some(row.seed), Some(&mut rec), false, None)?;
             rec.finish()?;
             if m.interrupted {
+                // The statistics were written whole before the recordings began.
                 return Err(Interrupted(format!(
-                    "the recording of the worst {} {} episode cut short",
+                    "the statistics in {} are complete, but the recording of the worst {} {} episode was cut short \
+                     and the worst-episode recordings after it were not made",
+                    out.display(),
                     kind.name(),
-                    s.name
+                    s.name,
                 ))
                 .into());
             }

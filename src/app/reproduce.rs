@@ -175,7 +175,17 @@ pub fn assemble(
     println!("\n== optimiser comparison (Figs. 7–8) ==");
     let report = optimizers::assemble(plan.runs(), &outcomes, out, live.cloned())?;
     println!("\n== held-out evaluation (the controller claims of Figs. 9–16) ==");
-    let evaluation = evaluate::assemble(plan.evaluation(), blocks, &out.join(EVALUATION_DIR), live)?;
+    let evaluation =
+        evaluate::assemble(plan.evaluation(), blocks, &out.join(EVALUATION_DIR), live).map_err(|e| match e
+            .downcast::<Interrupted>()
+        {
+            Ok(Interrupted(why)) => Interrupted(format!(
+                "{why}; the figures, metrics and report.md were not written; `gaitlab merge {}` writes everything",
+                out.display()
+            ))
+            .into(),
+            Err(e) => e,
+        })?;
     draw_figures(out, &report, &walks)?;
     let claims = check_claims(&report, &evaluation);
     write_json(&out.join("metrics.json"), &episodes)?;

@@ -120,6 +120,8 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             );
         }
         let out = std::path::absolute(&o.out).with_context(|| format!("cannot resolve `{}`", o.out.display()))?;
+        // `a/../b` is `b`: the scripts name the folder itself, not the way there.
+        let out = without_dot_dots(&out);
         // `#SBATCH --output=` cannot quote: the log folder's path must be one word.
         if out.to_string_lossy().chars().any(char::is_whitespace) {
             bail!("--out `{}`: Slurm's #SBATCH lines cannot hold a path with spaces", out.display());
@@ -255,6 +257,21 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
     Ok(SlurmScripts { array, merge, submit, jobs })
 }
 
+/// `path` with its `..` components applied to what precedes them (lexically: `std::path::absolute`
+/// keeps them, and a symbolic link before one is taken as the folder it names).
+fn without_dot_dots(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            std::path::Component::ParentDir => {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    out
+}
+
 /// Runs `sbatch --parsable ARGS` and returns the job id.
 fn sbatch(args: &[&str]) -> Result<String> {
     let out = Command::new("sbatch")
@@ -322,6 +339,13 @@ fn quote_path(p: &Path) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dot_dots_are_applied_lexically() {
+        assert_eq!(without_dot_dots(Path::new("/tmp/a b/../sev")), Path::new("/tmp/sev"));
+        assert_eq!(without_dot_dots(Path::new("/x/./y/../../z")), Path::new("/z"));
+        assert_eq!(without_dot_dots(Path::new("/..")), Path::new("/"));
+    }
 
     #[test]
     fn time_limits_in_slurms_format() {
