@@ -17,6 +17,13 @@ fn gaitlab(args: &[&str]) -> (bool, String, String) {
     )
 }
 
+/// Runs gaitlab in `dir`, failing the test unless it succeeds; returns its standard output.
+fn gaitlab_in(dir: &Path, args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(args).current_dir(dir).output().unwrap();
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 fn scratch(name: &str, text: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gaitlab-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -418,13 +425,8 @@ fn an_evaluation_refuses_options_given_twice() {
 fn a_shipped_terrain_name_means_the_shipped_terrain_in_any_folder() {
     let dir = std::env::temp_dir().join(format!("gaitlab-cli-cwd-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("flat")).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
-        .args(["simulate", "--terrain", "flat", "--duration", "0.01"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("| terrain | flat"));
+    let out = gaitlab_in(&dir, &["simulate", "--terrain", "flat", "--duration", "0.01"]);
+    assert!(out.contains("| terrain | flat"));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -507,12 +509,7 @@ fn outputs_are_not_overwritten_refusals_leave_no_folder_and_idle_options_are_err
 fn default_output_folders_work_from_an_empty_folder() {
     let empty = std::env::temp_dir().join(format!("gaitlab-cli-empty-{}", std::process::id()));
     std::fs::create_dir_all(&empty).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
-        .args(["optimizers", "--preset", "quick", "--shard", "0/10"])
-        .current_dir(&empty)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    gaitlab_in(&empty, &["optimizers", "--preset", "quick", "--shard", "0/10"]);
     assert!(empty.join("recordings/optimizers/units").is_dir());
     std::fs::remove_dir_all(&empty).ok();
 }
