@@ -42,6 +42,7 @@ pub mod model;
 pub mod optim;
 pub mod plot;
 pub mod record;
+pub mod robot;
 pub mod scenario;
 pub mod sensing;
 pub mod servo;

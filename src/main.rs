@@ -57,6 +57,27 @@ impl RecordArgs {
     }
 }
 
+/// The robot: the shipped biped unless told otherwise.
+#[derive(Args, Clone, Default)]
+struct RobotArgs {
+    /// URDF file of the robot (default: the shipped biped, assets/biped.urdf).
+    #[arg(long, conflicts_with = "robot")]
+    urdf: Option<PathBuf>,
+    /// A robot of the zoo, fetched once from PyPI's example-robot-data 6.0.0: g1, talos, icub, bolt.
+    #[arg(long)]
+    robot: Option<String>,
+    /// A folder to look up `package://NAME/...` in, as DIR/NAME/... (repeatable; searched before
+    /// ROS_PACKAGE_PATH and the folders above the URDF).
+    #[arg(long = "package-dir", value_name = "DIR")]
+    package_dirs: Vec<PathBuf>,
+}
+
+impl RobotArgs {
+    fn source(self) -> app::RobotSource {
+        app::RobotSource { urdf: self.urdf, robot: self.robot, package_dirs: self.package_dirs }
+    }
+}
+
 /// The plant and the stabiliser.
 #[derive(Args, Clone)]
 struct PlantArgs {
@@ -226,27 +247,30 @@ enum SlurmCommand {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print the robot model: joints in coordinate order, DOF, mass, centre of mass.
+    /// Print the robot model: joints in coordinate order, DOF, mass, centre of mass, links
+    /// with their geometry, the feet, and every file the URDF refers to.
     Model {
-        /// URDF file (default: the built-in biped, assets/biped.urdf).
-        #[arg(long)]
-        urdf: Option<PathBuf>,
+        #[command(flatten)]
+        robot: RobotArgs,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
     },
-    /// Run one episode of a controller on a terrain.
+    /// Run one episode of a controller on a terrain (`--controller hold`: stand any robot with
+    /// every joint held).
     Simulate {
+        #[command(flatten)]
+        robot: RobotArgs,
         /// Terrain: a shipped name (flat, stairs-up, stairs-down, …) or a TOML file.
         #[arg(long, default_value = "flat")]
         terrain: PathBuf,
-        /// Controller: pid, anffopid or mciwo-nn.
+        /// Controller: pid, anffopid, mciwo-nn, or hold (stand with every joint held by a PD).
         #[arg(long, default_value = "pid")]
         controller: String,
         /// Controller parameters (JSON written by `gaitlab train`); default: the shipped weights.
         #[arg(long)]
         weights: Option<PathBuf>,
-        /// Simulated time in seconds (default: the whole walk).
+        /// Simulated time in seconds (default: the whole walk; 2 s for hold).
         #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// Perturb the initial pose with this seed (every seed perturbs; default: the plan's
@@ -396,8 +420,11 @@ enum Command {
         #[command(flatten)]
         batch: BatchArgs,
     },
-    /// Benchmarks: dynamics, controllers, simulation speed.
+    /// Benchmarks: dynamics, controllers, simulation speed (with --urdf or --robot: that
+    /// robot's loading time, ABA and standing rate).
     Bench {
+        #[command(flatten)]
+        robot: RobotArgs,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -438,8 +465,9 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         None => app::default_run(),
-        Some(Command::Model { urdf, json }) => app::model(urdf.as_deref(), json),
+        Some(Command::Model { robot, json }) => app::model(&robot.source(), json),
         Some(Command::Simulate {
+            robot,
             terrain,
             controller,
             weights,
@@ -462,6 +490,7 @@ fn main() -> ExitCode {
                 plant,
                 servos,
                 latency,
+                robot: robot.source(),
             })
         }),
         Some(Command::Train { controller, optimizer, terrain, population, iterations, seed, duration, out, plant }) => {
@@ -561,7 +590,14 @@ fn main() -> ExitCode {
             .options()
             .and_then(|batch| evaluate.options(out, live.sink(None), batch))
             .and_then(|o| app::evaluate(&o).map(drop)),
-        Some(Command::Bench { json }) => app::bench(json),
+        Some(Command::Bench { robot, json }) => {
+            let source = robot.source();
+            if source.is_biped() && source.package_dirs.is_empty() {
+                app::bench(json)
+            } else {
+                app::bench::bench_robot(&source, json)
+            }
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -37,7 +37,7 @@ pub(crate) fn two_link_arm() -> Model {
           </joint>
         </robot>"#
     );
-    let options = ModelOptions { armature: ARMATURE, floating_base: false };
+    let options = ModelOptions { armature: ARMATURE, floating_base: false, ..Default::default() };
     Model::from_urdf_str(&urdf, &options).expect("two-link test URDF is valid")
 }
 

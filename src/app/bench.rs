@@ -387,3 +387,76 @@ mod tests {
         assert_eq!(quantile(&[7.0], 0.9), 7.0);
     }
 }
+
+/// `gaitlab bench --urdf X` / `--robot NAME` (`gaitlab bench --json` with them): a robot's
+/// loading time, ABA time and standing rate on the real plant.
+#[derive(Debug, Serialize)]
+pub struct RobotBenchReport {
+    /// The robot's name.
+    pub robot: String,
+    /// Actuated joints.
+    pub joints: usize,
+    /// Seconds to load the URDF with its meshes and hulls (median of 3).
+    pub load_s: f64,
+    /// µs per ABA call.
+    pub aba_us: f64,
+    /// Simulation steps per second of standing with every joint held
+    /// ([`crate::sim::stand`]), real plant, no recording; median of 5 runs of 1 s.
+    pub standing_steps_per_second: f64,
+    /// Whether it stood in those runs.
+    pub stood: bool,
+}
+
+/// Benchmarks one robot (see [`RobotBenchReport`]).
+pub fn bench_robot(source: &super::RobotSource, json: bool) -> Result<()> {
+    use crate::sim::stand::{stand, StandConfig};
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut loads = Vec::new();
+    let mut model = None;
+    for _ in 0..3 {
+        let t0 = Instant::now();
+        model = Some(source.load()?);
+        loads.push(t0.elapsed().as_secs_f64());
+    }
+    let model = model.expect("three loads");
+    let mut data = Data::new(&model);
+    let (q, v, tau) = test_state(&model);
+    let aba_us = time_us(5_000, || {
+        black_box(aba(&model, &mut data, &q, &v, &tau, &[]));
+    });
+    let terrain = load_terrain(std::path::Path::new("flat"))?;
+    let config = StandConfig::for_model(&model, 1.0);
+    let mut rates = Vec::new();
+    let mut stood = true;
+    for _ in 0..5 {
+        let servos = super::simulate::servos_of(&model, None)?;
+        let t0 = Instant::now();
+        let m = stand(&model, &terrain, servos, &config, &mut |_| {}, None)?;
+        rates.push(m.steps as f64 / t0.elapsed().as_secs_f64());
+        stood &= m.stood;
+    }
+    let r = RobotBenchReport {
+        robot: model.name.clone(),
+        joints: model.njoints(),
+        load_s: median(loads),
+        aba_us,
+        standing_steps_per_second: median(rates),
+        stood,
+    };
+    if json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
+    }
+    println!("robot           {} ({} joints)", r.robot, r.joints);
+    println!("load            {:8.3} s    (URDF, meshes, hulls; target < 2)", r.load_s);
+    println!("ABA             {:8.2} µs", r.aba_us);
+    println!(
+        "standing sim    {:8.0} steps/s (every joint held, real plant; {})",
+        r.standing_steps_per_second,
+        if r.stood { "stood" } else { "did NOT stand" }
+    );
+    Ok(())
+}

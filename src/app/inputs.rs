@@ -5,11 +5,11 @@
 
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 
 use crate::control::params::{ControllerKind, ParamFile};
 use crate::control::Controller;
-use crate::model::{Model, ModelOptions};
+use crate::model::Model;
 use crate::servo::ServoTable;
 use crate::shown::Shown;
 use crate::sim::{EpisodeConfig, PlantKind};
@@ -72,13 +72,10 @@ pub fn shipped_runs(kind: ControllerKind) -> Vec<(&'static str, &'static str)> {
     WEIGHTS.iter().chain(&MORE_TRAINING_RUNS).filter(|(k, _, _)| *k == kind).map(|(_, p, t)| (*p, *t)).collect()
 }
 
-/// The robot from `urdf`, or the shipped biped.
+/// The robot from `urdf`, or the shipped biped ([`super::RobotSource::load`] with neither
+/// `--robot` nor `--package-dir`).
 pub fn load_model(urdf: Option<&Path>) -> Result<Model> {
-    let opts = ModelOptions::default();
-    Ok(match urdf {
-        Some(p) => Model::from_urdf_file(p, &opts)?,
-        None => Model::from_urdf_str(BIPED_URDF, &opts).context("built-in biped")?,
-    })
+    super::RobotSource { urdf: urdf.map(Path::to_path_buf), ..Default::default() }.load()
 }
 
 /// A shipped terrain by name ([`TERRAINS`] and [`UNSEEN_TERRAINS`]), or a terrain from a TOML

@@ -1,12 +1,13 @@
 //! `gaitlab simulate`: one episode of one controller on one terrain.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
 use super::inputs::{
-    build_controller, controller_kind, controller_params, duration, load_model, load_servos, load_terrain, PlantChoice,
+    build_controller, controller_kind, controller_params, duration, load_servos, load_terrain, PlantChoice,
 };
+use super::robot::RobotSource;
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
@@ -14,7 +15,9 @@ use crate::control::params::ControllerKind;
 use crate::control::NUM_LEG_JOINTS;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
 use crate::model::Model;
-use crate::record::{EpisodeObserver, Recorder, Sink};
+use crate::record::{collision_shapes, link_shapes, EpisodeObserver, Recorder, Sink};
+use crate::servo::ServoTable;
+use crate::sim::stand::{servos_from_limits, stand, StandConfig, StandFrame, StandMetrics};
 use crate::sim::{Episode, EpisodeMetrics, Observer, PlantKind};
 use crate::terrain::Terrain;
 
@@ -41,6 +44,154 @@ pub struct SimulateOptions {
     pub servos: Option<PathBuf>,
     /// Sensing-to-actuation latency (s) of the real plant (default: one 1 ms control period).
     pub latency: Option<f64>,
+    /// The robot (default: the shipped biped).
+    pub robot: RobotSource,
+}
+
+/// The controller name that stands the robot with every joint held ([`crate::sim::stand`]).
+pub const HOLD: &str = "hold";
+
+/// Simulated seconds of a `hold` run without `--duration`.
+pub const HOLD_DURATION_S: f64 = 2.0;
+
+/// `gaitlab simulate --controller hold`: the robot stands with every joint held
+/// ([`crate::sim::stand`]); the recording shows it with its own look.
+fn simulate_hold(o: &SimulateOptions) -> Result<()> {
+    if o.weights.is_some() || o.seed.is_some() || o.latency.is_some() {
+        bail!("--controller hold takes no --weights, --seed or --latency (it holds every joint at its zero pose)");
+    }
+    let model = o.robot.load()?;
+    let terrain = load_terrain(&o.terrain)?;
+    outputs_checked(o)?;
+    let mut config = StandConfig::for_model(&model, o.duration.unwrap_or(HOLD_DURATION_S));
+    config.real = o.plant.plant == PlantKind::Real;
+    if o.servos.is_some() && !config.real {
+        bail!("--servos is the real plant's actuators; the ideal plant has none (use --plant real)");
+    }
+    let servos = servos_of(&model, o.servos.as_deref())?;
+    let name = format!("simulate hold {} {}", model.name, terrain.name);
+    let mut rec = o.sink.as_ref().map(|s| open_roots(s, &name, &model, &terrain, &[HOLD], &model.joint_names())).transpose()?;
+    let mut ep = rec.as_mut().map(|r| r.episode(HOLD, &link_names(&model), &link_shapes(&model), &model.joint_names())).transpose()?;
+    if let Some(e) = ep.as_ref().filter(|_| model.links.iter().any(|l| !l.visuals.is_empty())) {
+        e.collision(&link_names(&model), &collision_shapes(&model))?;
+    }
+    let stop = interrupt_flag()?;
+    let steps = (config.duration / config.dt).round() as u64;
+    let progress = bar(steps, &format!("hold {}", terrain.name), "steps");
+    let mut error = None;
+    let mut step = 0u64;
+    let m = stand(
+        &model,
+        &terrain,
+        servos,
+        &config,
+        &mut |f: &StandFrame| {
+            step += 1;
+            progress.inc(1);
+            if step % RECORD_EVERY != 1 {
+                return;
+            }
+            if let (Some(e), None) = (ep.as_mut(), &error) {
+                if let Err(err) = log_stand_frame(e, &model, f) {
+                    error = Some(err);
+                }
+            }
+        },
+        Some(&stop),
+    )?;
+    progress.finish_and_clear();
+    let report = stand_markdown(&m);
+    if let Some(e) = ep {
+        if let Some(err) = error {
+            return Err(err.into());
+        }
+        e.metrics_markdown(&report)?;
+        e.finish()?;
+    }
+    if let Some(r) = rec {
+        r.finish()?;
+    }
+    print!("{report}");
+    finish_outputs(o, &m)?;
+    if m.interrupted {
+        return Err(Interrupted(format!("standing was cut at {:.2} s simulated; its files cover that part", m.duration_s)).into());
+    }
+    Ok(())
+}
+
+/// The servos of `model`: from `table` when given, else the shipped table when it names
+/// exactly the model's joints (the shipped biped), else from the joints' URDF limits
+/// ([`servos_from_limits`]).
+pub fn servos_of(model: &Model, table: Option<&Path>) -> Result<Vec<crate::servo::Servo>> {
+    match table {
+        Some(p) => Ok(load_servos(Some(p))?.servos_for(model).with_context(|| format!("`{}`", p.display()))?),
+        None => Ok(ServoTable::shipped().servos_for(model).unwrap_or_else(|_| servos_from_limits(model))),
+    }
+}
+
+fn link_names(model: &Model) -> Vec<&str> {
+    model.links.iter().map(|l| l.name.as_str()).collect()
+}
+
+/// One frame of a standing run: poses, CoM, ZMP against the CoM's ground projection (the ZMP
+/// of a robot at rest), support polygon, joint errors and torques.
+fn log_stand_frame(e: &mut crate::record::EpisodeRecorder, model: &Model, f: &StandFrame) -> crate::record::Result<()> {
+    let com = crate::algorithm::center_of_mass_at(model, f.link_poses);
+    let z = f.balance.zmp.map_or(0.0, |p| p.z);
+    let polygon: Vec<_> = f.balance.polygon.iter().map(|p| nalgebra::Vector3::new(p.x, p.y, z)).collect();
+    let rest = nalgebra::Vector3::new(com.x, com.y, z);
+    e.frame(f.t, f.link_poses, &com, f.balance.zmp.as_ref(), &rest, &polygon)?;
+    e.joints(f.t, f.error, f.tau)
+}
+
+/// The standing verdict as markdown (printed, and the recording's metrics document).
+pub fn stand_markdown(m: &StandMetrics) -> String {
+    let verdict = match (&m.fall, m.stood) {
+        (Some(fall), _) => format!("fell: {fall}"),
+        (None, true) => "stood".to_owned(),
+        (None, false) => "did not carry its weight on both feet".to_owned(),
+    };
+    format!(
+        "| robot | feet | simulated | verdict | max tilt | torso height start → end | foot forces (L, R) / weight |\n\
+         |---|---|---|---|---|---|---|\n\
+         | {} | {}, {} | {:.2} s | {verdict} | {:.1}° | {:.3} → {:.3} m | {:.0}, {:.0} / {:.0} N |\n",
+        m.robot,
+        m.feet[0],
+        m.feet[1],
+        m.duration_s,
+        m.max_tilt_rad.to_degrees(),
+        m.base_height_m[0],
+        m.base_height_m[1],
+        m.foot_force_n[0],
+        m.foot_force_n[1],
+        m.weight_n
+    )
+}
+
+/// Refuses outputs that cannot be written, before any work.
+fn outputs_checked(o: &SimulateOptions) -> Result<()> {
+    if let (Some(m), Some(Sink::File(r))) = (&o.metrics, &o.sink) {
+        check_distinct(&[("--metrics", m), ("--out", r)])?;
+    }
+    if let Some(p) = &o.metrics {
+        check_writable(p)?;
+    }
+    if let Some(sink) = &o.sink {
+        sink.check()?;
+    }
+    Ok(())
+}
+
+/// Writes the metrics JSON and says where the files went.
+fn finish_outputs(o: &SimulateOptions, metrics: &impl serde::Serialize) -> Result<()> {
+    if let Some(p) = &o.metrics {
+        write_json(p, metrics)?;
+        println!("metrics written to {}", p.display());
+    }
+    if let Some(Sink::File(p)) = &o.sink {
+        println!("recording written to {} (open it with `rerun {}`)", p.display(), p.display());
+    }
+    Ok(())
 }
 
 /// Poses and joint signals are recorded every this many steps: 50 Hz at 1 ms, 30 samples of a
@@ -68,13 +219,19 @@ pub fn open_recording(
     terrain: &Terrain,
     kinds: &[ControllerKind],
 ) -> Result<Recorder> {
-    let rec = Recorder::new(sink.clone(), "gaitlab", name)?;
-    log_world(&rec, terrain)?;
     let roots: Vec<String> = kinds.iter().map(|&k| root_of(k)).collect();
     let roots: Vec<&str> = roots.iter().map(String::as_str).collect();
     // Tabs for the leg joints, the ones whose signals `EpisodeObserver` logs.
     let joints = model.joint_names();
-    rec.send_blueprint(&roots, &joints[..NUM_LEG_JOINTS.min(joints.len())], false)?;
+    open_roots(sink, name, model, terrain, &roots, &joints[..NUM_LEG_JOINTS.min(joints.len())])
+}
+
+/// [`open_recording`] for recording roots `roots` whose joint signals are those of `joints`.
+fn open_roots(sink: &Sink, name: &str, model: &Model, terrain: &Terrain, roots: &[&str], joints: &[&str]) -> Result<Recorder> {
+    let mut rec = Recorder::new(sink.clone(), "gaitlab", name)?;
+    log_world(&rec, terrain)?;
+    rec.hide_collision(roots, model);
+    rec.send_blueprint(roots, joints, false)?;
     Ok(rec)
 }
 
@@ -128,23 +285,18 @@ pub fn episode(
 /// (the metrics say `interrupted`), then it fails with [`Interrupted`].
 pub fn simulate(o: &SimulateOptions) -> Result<()> {
     interrupt_flag()?;
-    let kind = controller_kind(&o.controller)?;
     if let Some(d) = o.duration {
         duration("--duration", d, o.plant.config(None).dt)?;
     }
-    let model = load_model(None)?;
+    if o.controller == HOLD {
+        return simulate_hold(o);
+    }
+    let kind = controller_kind(&o.controller)?;
+    let model = o.robot.load()?;
     let terrain = load_terrain(&o.terrain)?;
     let params = controller_params(kind, o.weights.as_deref())?;
     let gait = plan_for(&terrain)?;
-    if let (Some(m), Some(Sink::File(r))) = (&o.metrics, &o.sink) {
-        check_distinct(&[("--metrics", m), ("--out", r)])?;
-    }
-    if let Some(p) = &o.metrics {
-        check_writable(p)?;
-    }
-    if let Some(sink) = &o.sink {
-        sink.check()?;
-    }
+    outputs_checked(o)?;
     let mut config = o.plant.config(o.duration);
     if let Some(l) = o.latency {
         if o.plant.plant == PlantKind::Ideal {
@@ -169,13 +321,7 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
         r.finish()?;
     }
     print!("{}", metrics_markdown(&[&m]));
-    if let Some(p) = &o.metrics {
-        write_json(p, &m)?;
-        println!("metrics written to {}", p.display());
-    }
-    if let Some(Sink::File(p)) = &o.sink {
-        println!("recording written to {} (open it with `rerun {}`)", p.display(), p.display());
-    }
+    finish_outputs(o, &m)?;
     if m.interrupted {
         return Err(Interrupted(format!(
             "the episode was cut at {:.2} s simulated; its files cover that part",

@@ -4,7 +4,7 @@ use nalgebra::{Isometry3, Vector3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::details::contact_manifold_cuboid_cuboid;
-use parry3d_f64::query::{self, ContactManifold};
+use parry3d_f64::query::{self, ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher};
 use parry3d_f64::shape::{Cuboid, Shape, SharedShape};
 
 use super::error::ContactError;
@@ -20,8 +20,9 @@ pub struct ContactBody {
     pub local: Isometry3<f64>,
     /// The shape itself.
     pub shape: SharedShape,
-    /// Feet get contact forces; any other body touching the terrain is a fall.
-    pub is_foot: bool,
+    /// The foot (0 left, 1 right) the body belongs to: feet get contact forces; any other
+    /// body touching the terrain is a fall.
+    pub foot: Option<usize>,
 }
 
 /// The static part of contact: the terrain boxes (oriented) and the robot's collision bodies.
@@ -29,6 +30,7 @@ pub struct ContactBody {
 pub struct ContactGeometry {
     boxes: Vec<(Pose, Cuboid, Aabb)>,
     bodies: Vec<ContactBody>,
+    /// Indices into `bodies` of the feet's bodies.
     feet: Vec<usize>,
     /// Per body: bounding sphere (centre in the link frame, radius). Its box is a cheap
     /// broad phase for [`Self::non_foot_touch`]: parry computes a cylinder's AABB from six
@@ -71,7 +73,7 @@ fn cylinder_aabb(pose: &Isometry3<f64>, half_height: f64, radius: f64) -> Aabb {
 pub struct ContactPoint {
     /// Link the force acts on.
     pub link: usize,
-    /// Index of the foot body in [`ContactGeometry::feet`] order.
+    /// The foot the force acts on ([`ContactBody::foot`]).
     pub foot: usize,
     /// Contact point on the foot, world frame (m).
     pub position: Vector3<f64>,
@@ -109,8 +111,9 @@ fn to_na(v: Vector) -> Vector3<f64> {
 impl ContactGeometry {
     /// Builds the geometry from the terrain's boxes and the robot's collision bodies.
     ///
-    /// Feet must be cuboids (a sole plate), so that each foot–box pair yields a face–face
-    /// manifold of up to four points.
+    /// A foot body may be any convex shape: a box sole (the shipped biped's) meets a terrain
+    /// box through parry's box–box manifold, face to face with up to four points; spheres,
+    /// cylinders and hulls through parry's general convex–convex manifolds.
     pub fn new(terrain: &Terrain, bodies: Vec<ContactBody>) -> Result<Self, ContactError> {
         let boxes = terrain
             .boxes
@@ -126,9 +129,9 @@ impl ContactGeometry {
             .collect();
         let mut feet = Vec::new();
         for (i, b) in bodies.iter().enumerate() {
-            if b.is_foot {
-                if b.shape.as_cuboid().is_none() {
-                    return Err(ContactError::FootNotABox { link: b.link });
+            if b.foot.is_some() {
+                if !b.shape.is_convex() {
+                    return Err(ContactError::FootNotConvex { link: b.link });
                 }
                 feet.push(i);
             }
@@ -190,7 +193,7 @@ impl ContactGeometry {
         bound: Bound,
         mut accept: impl FnMut(&ContactBody, &(Pose, Cuboid, Aabb)) -> bool,
     ) -> Option<&ContactBody> {
-        for (body, (center, radius)) in self.bodies.iter().zip(&self.spheres).filter(|(b, _)| !b.is_foot) {
+        for (body, (center, radius)) in self.bodies.iter().zip(&self.spheres).filter(|(b, _)| b.foot.is_none()) {
             let c = link_pose[body.link] * nalgebra::Point3::from(*center);
             let sphere = Aabb::from_half_extents(Vector::new(c.x, c.y, c.z), Vector::splat(radius + margin));
             // The sphere's box holds the shape's own box, so a body whose sphere misses every
@@ -240,10 +243,15 @@ impl ContactGeometry {
         let nb = self.boxes.len();
         for (fi, &bi) in self.feet.iter().enumerate() {
             let body = &self.bodies[bi];
+            let foot = body.foot.unwrap_or_default();
             let foot_iso = link_pose[body.link] * body.local;
             let pose1 = to_pose(&foot_iso);
-            let cuboid1 = body.shape.as_cuboid().expect("checked in new");
-            let aabb1 = cuboid1.compute_aabb(&pose1).loosened(params.prediction);
+            let cuboid1 = body.shape.as_cuboid();
+            let aabb1 = match cuboid1 {
+                Some(c) => c.compute_aabb(&pose1),
+                None => body.shape.compute_aabb(&pose1),
+            }
+            .loosened(params.prediction);
             for (k, (pose2, cuboid2, aabb2)) in self.boxes.iter().enumerate() {
                 let manifold = &mut state.manifolds[fi * nb + k];
                 if !aabb1.intersects(aabb2) {
@@ -251,7 +259,28 @@ impl ContactGeometry {
                     continue;
                 }
                 let pos12 = pose1.inv_mul(pose2);
-                contact_manifold_cuboid_cuboid(&pos12, cuboid1, cuboid2, params.prediction, manifold);
+                match cuboid1 {
+                    Some(c) => contact_manifold_cuboid_cuboid(&pos12, c, cuboid2, params.prediction, manifold),
+                    None => {
+                        // Every pair of convex shapes is supported, so this cannot fail; a
+                        // pair it could not handle would simply give no contact.
+                        let dispatcher = DefaultQueryDispatcher;
+                        if dispatcher
+                            .contact_manifold_convex_convex(
+                                &pos12,
+                                body.shape.as_ref(),
+                                cuboid2,
+                                None,
+                                None,
+                                params.prediction,
+                                manifold,
+                            )
+                            .is_err()
+                        {
+                            manifold.clear();
+                        }
+                    }
+                }
                 let n_foot_out = to_na(pose1.rotation * manifold.local_n1);
                 let normal = -n_foot_out; // from the terrain into the foot
                 for pt in manifold.points.iter_mut() {
@@ -275,7 +304,7 @@ impl ContactGeometry {
                     pt.data = Anchor { position: anchor.into(), active: true };
                     out.push(ContactPoint {
                         link: body.link,
-                        foot: fi,
+                        foot,
                         position,
                         normal,
                         depth,
@@ -302,7 +331,7 @@ mod tests {
             link: 0,
             local: Isometry3::translation(0.0, 0.0, 0.01),
             shape: SharedShape::cylinder(0.05, 0.02),
-            is_foot: false,
+            foot: None,
         };
         ContactGeometry::new(&terrain, vec![body]).unwrap()
     }

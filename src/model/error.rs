@@ -22,8 +22,9 @@ pub enum ModelError {
     },
     /// A moving link has no usable inertia (urdf-rs turns a missing `<inertial>` into zeros).
     #[error(
-        "{origin}: link `{link}` has mass {mass} kg and/or a non-positive-definite inertia \
-         tensor; every moving link needs an <inertial> with positive mass and inertia"
+        "{origin}: link `{link}` has mass {mass} kg and/or an inertia tensor with a negative \
+         moment; every moving link (with the fixed links merged into it) needs an <inertial> with \
+         positive mass"
     )]
     InvalidInertia {
         /// File path or `<string>`.
@@ -107,6 +108,34 @@ pub enum ModelError {
         lower: f64,
         /// Its upper limit (rad).
         upper: f64,
+    },
+    /// Something the loader does not take (xacro, SDF, a mimic joint that moves, ...).
+    #[error("{origin}: unsupported: {what}")]
+    Unsupported {
+        /// File path or `<string>`.
+        origin: String,
+        /// What, and what to do instead.
+        what: String,
+    },
+    /// A file the URDF refers to could not be found.
+    #[error("{origin}: link `{link}`: {source}")]
+    Resolve {
+        /// File path or `<string>`.
+        origin: String,
+        /// The link whose geometry names the file.
+        link: String,
+        /// Where it was looked for.
+        source: super::resolve::ResolveError,
+    },
+    /// A mesh file could not be used.
+    #[error("{origin}: link `{link}`: {source}")]
+    Mesh {
+        /// File path or `<string>`.
+        origin: String,
+        /// The link whose geometry names the file.
+        link: String,
+        /// What is wrong with it.
+        source: super::mesh::MeshError,
     },
     /// The links and joints do not form one tree with a single root.
     #[error("{origin}: links do not form a single tree: {problem}")]

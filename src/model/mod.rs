@@ -12,15 +12,19 @@
 
 mod data;
 mod error;
+pub mod mesh;
+pub mod resolve;
 mod shape;
 mod urdf;
 
 pub use data::Data;
 pub use error::ModelError;
-pub use shape::{CollisionShape, Shape};
+pub use mesh::{Hull, TriMesh};
+pub use resolve::PackageSearch;
+pub use shape::{CollisionShape, Shape, Visual, VisualGeometry};
 
 use nalgebra::{DVector, Unit, Vector3};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::spatial::{CoordinateAxis, Inertia, Se3};
 
@@ -38,11 +42,13 @@ pub struct ModelOptions {
     /// Whether the root link is a free-flying base (6 DOF) or welded to the world at the
     /// origin.
     pub floating_base: bool,
+    /// Where `package://` files are looked up (besides the folders above the URDF).
+    pub packages: PackageSearch,
 }
 
 impl Default for ModelOptions {
     fn default() -> Self {
-        Self { armature: 0.011, floating_base: true }
+        Self { armature: 0.011, floating_base: true, packages: PackageSearch::default() }
     }
 }
 
@@ -60,6 +66,8 @@ pub struct Link {
     pub inertia: Inertia,
     /// Collision shapes in the link frame.
     pub shapes: Vec<CollisionShape>,
+    /// Visual geometry in the link frame (empty when the URDF gives none).
+    pub visuals: Vec<Visual>,
 }
 
 /// Position, effort and velocity limits of an actuated joint.
@@ -104,6 +112,11 @@ pub struct Model {
     floating_base: bool,
     /// Per joint, what the algorithms' sparse products may assume (found once, at loading).
     pub(crate) frames: Vec<JointFrame>,
+    /// Every file the URDF referred to, as (reference as written, file found), in URDF order.
+    pub files: Vec<(String, PathBuf)>,
+    /// URDF links that are not model links, as (name, why): fixed children merged into their
+    /// parent, or a massless `world` link dropped above a floating base.
+    pub merged: Vec<(String, String)>,
 }
 
 /// What the algorithms may assume of joint `j` and its placement `links[j + 1].placement`.
@@ -130,17 +143,27 @@ impl JointFrame {
 }
 
 impl Model {
-    /// Loads a model from a URDF file.
+    /// Loads a model from a URDF file; its mesh files are looked up from its folder (see
+    /// [`resolve`]). xacro and SDF files are refused: they need a tool of their own first.
     pub fn from_urdf_file(path: impl AsRef<Path>, options: &ModelOptions) -> Result<Model, ModelError> {
         let path = path.as_ref();
+        let origin = format!("`{}`", path.display());
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("xacro")) {
+            return Err(ModelError::Unsupported {
+                origin,
+                what: "a xacro file: expand it first (`xacro FILE.xacro > FILE.urdf`, ROS's xacro package)".to_owned(),
+            });
+        }
         let text =
             std::fs::read_to_string(path).map_err(|source| ModelError::Read { path: path.to_path_buf(), source })?;
-        urdf::parse(&text, &format!("`{}`", path.display()), options)
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        urdf::parse(&text, &origin, &dir, options)
     }
 
-    /// Loads a model from URDF text (errors name the source `<string>`).
+    /// Loads a model from URDF text (errors name the source `<string>`; relative file
+    /// references are relative to the current folder).
     pub fn from_urdf_str(urdf: &str, options: &ModelOptions) -> Result<Model, ModelError> {
-        urdf::parse(urdf, "<string>", options)
+        urdf::parse(urdf, "<string>", Path::new("."), options)
     }
 
     /// The same model under another gravity vector (e.g. zero for free-flight tests).

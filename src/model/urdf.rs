@@ -1,17 +1,56 @@
 //! URDF → [`Model`] conversion (tree building, fixed-joint merging, validation).
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use std::cell::RefCell;
 use std::collections::HashMap;
 use std::f64::consts::FRAC_PI_2;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
-use super::{CollisionShape, Joint, JointFrame, JointLimits, Link, Model, ModelError, ModelOptions, Shape};
+use super::mesh::{self, TriMesh};
+use super::{
+    CollisionShape, Joint, JointFrame, JointLimits, Link, Model, ModelError, ModelOptions, Shape, Visual,
+    VisualGeometry,
+};
 use crate::spatial::{Inertia, Se3};
 
-/// Parses URDF text; `origin` names the source in error messages.
-pub(super) fn parse(text: &str, origin: &str, options: &ModelOptions) -> Result<Model, ModelError> {
-    let robot = urdf_rs::read_from_string(text)
+/// Parses URDF text; `origin` names the source in error messages, `dir` is the folder that
+/// relative file references start from.
+pub(super) fn parse(text: &str, origin: &str, dir: &Path, options: &ModelOptions) -> Result<Model, ModelError> {
+    let head = text.trim_start();
+    if head.contains("<sdf") && !head.contains("<robot") {
+        return Err(ModelError::Unsupported {
+            origin: origin.to_owned(),
+            what: "an SDF file (only URDF is read; `gz sdf -p` converts the other way only)".to_owned(),
+        });
+    }
+    let text = without_empty_textures(text);
+    let robot = urdf_rs::read_from_string(&text)
         .map_err(|e| ModelError::Malformed { origin: origin.to_owned(), message: e.to_string() })?;
-    Builder { robot: &robot, origin, options }.build()
+    Builder { robot: &robot, origin, dir, options, meshes: RefCell::default() }.build()
+}
+
+/// `text` without `<texture/>` elements that name no file (iCub's URDFs have 28): they carry
+/// nothing, and urdf-rs refuses them for their missing `filename`.
+fn without_empty_textures(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.contains("<texture") {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find("<texture") {
+        out.push_str(&rest[..at]);
+        let tail = &rest[at..];
+        match tail.find('>') {
+            Some(end) if tail[..end].ends_with('/') && !tail[..end].contains("filename") => rest = &tail[end + 1..],
+            _ => {
+                out.push_str("<texture");
+                rest = &tail["<texture".len()..];
+            }
+        }
+    }
+    out.push_str(rest);
+    std::borrow::Cow::Owned(out)
 }
 
 /// How a URDF link reached in the depth-first walk attaches to the model.
@@ -27,7 +66,11 @@ enum Attach {
 struct Builder<'a> {
     robot: &'a urdf_rs::Robot,
     origin: &'a str,
+    dir: &'a Path,
     options: &'a ModelOptions,
+    /// Meshes loaded so far by (reference, scale bits): visual and collision often share one,
+    /// and the files in URDF order for [`Model::files`].
+    meshes: RefCell<(HashMap<(String, [u64; 3]), Arc<TriMesh>>, Vec<(String, PathBuf)>)>,
 }
 
 impl Builder<'_> {
@@ -61,22 +104,38 @@ impl Builder<'_> {
             children[parent].push(j);
         }
         let roots: Vec<usize> = (0..robot.links.len()).filter(|&i| parent_joint[i].is_none()).collect();
-        let [root] = roots[..] else {
+        let [mut root] = roots[..] else {
             let names: Vec<&str> = roots.iter().map(|&i| robot.links[i].name.as_str()).collect();
             return Err(self.not_a_tree(format!("expected exactly one root link, found {names:?}")));
         };
+        self.check_mimics()?;
+        // ROS habit: a massless `world` link welded above the base. A floating base starts
+        // below it (Pinocchio does the same with a free-flyer root joint).
+        let (mut merged, mut visited) = (Vec::new(), 0);
+        let top = &robot.links[root];
+        if let ([j], true) = (&children[root][..], self.options.floating_base) {
+            let joint = &robot.joints[*j];
+            let empty = top.inertial.mass.value == 0.0 && top.collision.is_empty() && top.visual.is_empty();
+            if empty && joint.joint_type == urdf_rs::JointType::Fixed {
+                merged.push((top.name.clone(), "massless link above the floating base, dropped".to_owned()));
+                root = index[joint.child.link.as_str()];
+                visited += 1;
+            }
+        }
 
         let mut links: Vec<Link> = Vec::new();
         let mut joints = Vec::new();
         // Depth-first walk with an explicit stack (no recursion limit on deep URDFs); the
         // order in which entries are popped is the model's link and joint order.
         let mut stack = vec![(root, Attach::Root)];
-        let mut visited = 0;
         while let Some((urdf_link, attach)) = stack.pop() {
             visited += 1;
             let source = &robot.links[urdf_link];
             let (link, placement) = match attach {
-                Attach::Merge { link, placement } => (link, placement),
+                Attach::Merge { link, placement } => {
+                    merged.push((source.name.clone(), format!("fixed to `{}`, merged into it", links[link].name)));
+                    (link, placement)
+                }
                 Attach::Root => (push_link(&mut links, source, None, Se3::identity()), Se3::identity()),
                 Attach::NewLink { parent, placement, joint } => {
                     joints.push(joint);
@@ -105,7 +164,7 @@ impl Builder<'_> {
         // A welded root never moves, so it may be massless (e.g. a `world` link).
         let moving = usize::from(!self.options.floating_base);
         for link in links.iter().skip(moving) {
-            if !link.inertia.is_positive_definite() {
+            if !link.inertia.is_massive_body() {
                 return Err(ModelError::InvalidInertia {
                     origin: self.origin.to_owned(),
                     link: link.name.clone(),
@@ -121,6 +180,7 @@ impl Builder<'_> {
             }
         }
         let frames = joints.iter().zip(&links[1..]).map(|(j, l)| JointFrame::of(j, &l.placement)).collect();
+        let files = std::mem::take(&mut self.meshes.borrow_mut().1);
         Ok(Model {
             name: robot.name.clone(),
             frames,
@@ -128,6 +188,8 @@ impl Builder<'_> {
             joints,
             gravity: Vector3::new(0.0, 0.0, -9.81),
             floating_base: self.options.floating_base,
+            files,
+            merged,
         })
     }
 
@@ -192,6 +254,77 @@ impl Builder<'_> {
         ModelError::InvalidNumber { origin: self.origin.to_owned(), item, field, values: values.to_vec(), requirement }
     }
 
+    /// A `mimic` on a fixed joint changes nothing and is ignored; one on a moving joint is
+    /// refused (the model has no coupled joints), and so is one naming an unknown joint.
+    fn check_mimics(&self) -> Result<(), ModelError> {
+        for joint in &self.robot.joints {
+            let Some(mimic) = &joint.mimic else { continue };
+            if !self.robot.joints.iter().any(|j| j.name == mimic.joint) {
+                return Err(ModelError::Unsupported {
+                    origin: self.origin.to_owned(),
+                    what: format!("joint `{}` mimics unknown joint `{}`", joint.name, mimic.joint),
+                });
+            }
+            if joint.joint_type != urdf_rs::JointType::Fixed {
+                return Err(ModelError::Unsupported {
+                    origin: self.origin.to_owned(),
+                    what: format!(
+                        "joint `{}` mimics `{}`: coupled joints are not modelled (make it fixed, or a joint of its own)",
+                        joint.name, mimic.joint
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The mesh `filename` names, scaled, loaded once per (file, scale).
+    fn mesh(&self, link: &str, filename: &str, scale: Option<&urdf_rs::Vec3>) -> Result<(Arc<TriMesh>, PathBuf), ModelError> {
+        let scale = scale.map_or([1.0; 3], |s| s.0);
+        let path = self.options.packages.resolve(filename, self.dir).map_err(|source| ModelError::Resolve {
+            origin: self.origin.to_owned(),
+            link: link.to_owned(),
+            source,
+        })?;
+        let key = (filename.to_owned(), scale.map(f64::to_bits));
+        if let Some(found) = self.meshes.borrow().0.get(&key) {
+            return Ok((found.clone(), path));
+        }
+        let loaded = Arc::new(mesh::load(&path, scale).map_err(|source| self.mesh_error(link, source))?);
+        let mut meshes = self.meshes.borrow_mut();
+        meshes.0.insert(key, loaded.clone());
+        if !meshes.1.iter().any(|(f, _)| f == filename) {
+            meshes.1.push((filename.to_owned(), path.clone()));
+        }
+        Ok((loaded, path))
+    }
+
+    fn mesh_error(&self, link: &str, source: mesh::MeshError) -> ModelError {
+        ModelError::Mesh { origin: self.origin.to_owned(), link: link.to_owned(), source }
+    }
+
+    /// A `<visual>` of `link` placed at `iso` in the model link's frame.
+    fn visual(&self, link: &str, visual: &urdf_rs::Visual, iso: &Isometry3<f64>) -> Result<Visual, ModelError> {
+        let named = |m: &urdf_rs::Material| {
+            m.color.as_ref().map(|c| c.rgba.0).or_else(|| {
+                self.robot.materials.iter().find(|r| r.name == m.name).and_then(|r| r.color.as_ref().map(|c| c.rgba.0))
+            })
+        };
+        let urdf_color = visual.material.as_ref().and_then(named).map(|c| c.map(|x| x as f32));
+        let (geometry, turn, file_color) = match &visual.geometry {
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let (mesh, _) = self.mesh(link, filename, scale.as_ref())?;
+                let color = mesh.color;
+                (VisualGeometry::Mesh(mesh), Isometry3::identity(), color)
+            }
+            other => {
+                let (shape, turn) = self.shape(link, other)?;
+                (VisualGeometry::Primitive(shape), turn, None)
+            }
+        };
+        Ok(Visual { geometry, placement: iso * pose_to_isometry(&visual.origin) * turn, color: urdf_color.or(file_color) })
+    }
+
     fn not_a_tree(&self, problem: String) -> ModelError {
         ModelError::NotATree { origin: self.origin.to_owned(), problem }
     }
@@ -240,9 +373,20 @@ impl Builder<'_> {
         link.inertia = link.inertia + in_link.transformed(placement);
         let iso = placement.to_isometry();
         for collision in &source.collision {
-            let (shape, turn) = self.shape(&source.name, &collision.geometry)?;
+            let (shape, turn) = match &collision.geometry {
+                urdf_rs::Geometry::Mesh { filename, scale } => {
+                    let (mesh, path) = self.mesh(&source.name, filename, scale.as_ref())?;
+                    let hull = mesh::convex_hull(&mesh.vertices, &path).map_err(|e| self.mesh_error(&source.name, e))?;
+                    (Shape::ConvexHull { hull }, Isometry3::identity())
+                }
+                other => self.shape(&source.name, other)?,
+            };
             let placement = iso * pose_to_isometry(&collision.origin) * turn;
             link.shapes.push(CollisionShape { shape, placement });
+        }
+        for visual in &source.visual {
+            let v = self.visual(&source.name, visual, &iso)?;
+            link.visuals.push(v);
         }
         Ok(())
     }
@@ -270,14 +414,16 @@ impl Builder<'_> {
                 Err(unsupported(format!("non-positive dimensions in {geometry:?}")))
             }
             Geometry::Capsule { .. } => Err(unsupported("capsule".to_owned())),
-            Geometry::Mesh { filename, .. } => Err(unsupported(format!("mesh `{filename}`"))),
+            // Loaded by the callers; a primitive is what is asked for here.
+            Geometry::Mesh { filename, .. } => Err(unsupported(format!("mesh `{filename}` where a primitive is needed"))),
         }
     }
 }
 
 /// Appends an empty model link (its URDF contents are merged next) and returns its index.
 fn push_link(links: &mut Vec<Link>, source: &urdf_rs::Link, parent: Option<usize>, placement: Se3) -> usize {
-    links.push(Link { name: source.name.clone(), parent, placement, inertia: Inertia::default(), shapes: Vec::new() });
+    let (name, inertia) = (source.name.clone(), Inertia::default());
+    links.push(Link { name, parent, placement, inertia, shapes: Vec::new(), visuals: Vec::new() });
     links.len() - 1
 }
 
@@ -319,7 +465,7 @@ mod tests {
     const JOINT: &str = r#"<origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="4" velocity="5"/><dynamics damping="0.05" friction="0"/>"#;
 
     fn load(text: &str) -> Result<Model, ModelError> {
-        parse(text, "<string>", &ModelOptions::default())
+        parse(text, "<string>", Path::new("."), &ModelOptions::default())
     }
 
     #[test]

@@ -27,7 +27,7 @@ impl Recorder {
     pub fn send_blueprint(&self, roots: &[&str], joints: &[&str], include_optimizers: bool) -> Result<()> {
         let mut tabs: Vec<ContainerLike> = Vec::new();
         if !roots.is_empty() {
-            tabs.push(walk_tab(roots));
+            tabs.push(walk_tab(roots, &self.hidden));
             for kind in ["error", "torque"] {
                 for group in joints.chunks(JOINTS_PER_TAB) {
                     tabs.push(joint_tab(roots, group, kind));
@@ -56,18 +56,24 @@ fn per_root(roots: &[&str], suffixes: &[&str]) -> Vec<String> {
     roots.iter().flat_map(|r| suffixes.iter().map(move |s| format!("+ {r}/{s}"))).collect()
 }
 
-fn walk_tab(roots: &[&str]) -> ContainerLike {
+fn walk_tab(roots: &[&str], hidden: &[String]) -> ContainerLike {
     let views_3d = roots.iter().map(|root| {
+        let mine = format!("- {root}/");
+        let hide = hidden.iter().filter(|h| h.starts_with(&mine)).cloned();
         Spatial3DView::new(label_of(root))
             .with_origin("/")
-            .with_contents([
-                "+ world/**".to_owned(),
-                format!("+ {root}/**"),
-                format!("- {root}/joints/**"),
-                format!("- {root}/schedule/**"),
-                format!("- {root}/stabilizer/**"),
-                format!("- {root}/metrics"),
-            ])
+            .with_contents(
+                [
+                    "+ world/**".to_owned(),
+                    format!("+ {root}/**"),
+                    format!("- {root}/joints/**"),
+                    format!("- {root}/schedule/**"),
+                    format!("- {root}/stabilizer/**"),
+                    format!("- {root}/metrics"),
+                ]
+                .into_iter()
+                .chain(hide),
+            )
             .into()
     });
     let mut top_contents = vec![format!("+ {}", paths::TOP_TERRAIN), format!("+ {}", paths::TOP_REFERENCE_LINE)];

@@ -167,6 +167,20 @@ impl EpisodeRecorder {
         })
     }
 
+    /// Logs each link's collision shapes (statically, below the link's transform) under
+    /// `collision/`, which the 3D views leave out: a user adds them to a view to check what
+    /// collides. For robots drawn by their URDF visuals.
+    pub fn collision(&self, link_names: &[&str], shapes: &[Vec<LinkShape>]) -> Result<()> {
+        check_len("collision shapes", link_names.len(), shapes.len())?;
+        let color = lighter(color_of(&self.paths.root));
+        for (link, link_shapes) in link_names.iter().zip(shapes) {
+            for (i, shape) in link_shapes.iter().enumerate() {
+                log_shape(&self.out, &paths::link_collision(&self.paths.root, link, i), shape, color)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Records one visual frame at simulated time `t`: world poses of the links (in the order
     /// given to [`crate::record::Recorder::episode`]), CoM, measured ZMP (`None` in flight),
     /// planned ZMP and the support polygon (counter-clockwise vertices, closed here). Also feeds

@@ -48,9 +48,9 @@ pub mod style;
 
 pub use episode::EpisodeRecorder;
 pub use error::{RecordError, Result};
-pub use observer::{link_shapes, EpisodeObserver};
+pub use observer::{collision_shapes, link_shapes, EpisodeObserver};
 pub use read_back::{read_back, ReadBack};
 pub use recorder::{Recorder, DEFAULT_FLUSH_INTERVAL, TORQUE_BINS};
 pub use series::{ITERATION, SIM_TIME};
-pub use shapes::LinkShape;
+pub use shapes::{LinkShape, ViewerMesh};
 pub use sink::{Sink, DEFAULT_VIEWER_URL};

@@ -1,16 +1,18 @@
 //! Glue between the episode loop ([`crate::sim::Observer`]) and an [`EpisodeRecorder`].
 
+use std::sync::Arc;
+
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::episode::EpisodeRecorder;
 use super::error::Result;
 use super::paths;
 use super::recorder::Recorder;
-use super::shapes::LinkShape;
+use super::shapes::{rgba, LinkShape, ViewerMesh};
 use crate::control::group::JointGroup;
 use crate::control::NUM_LEG_JOINTS;
 use crate::gait::Side;
-use crate::model::{Model, Shape};
+use crate::model::{Model, Shape, VisualGeometry};
 use crate::sim::{Frame, Observer};
 
 /// Logs an episode at a reduced rate into a recording under `root`.
@@ -31,29 +33,87 @@ pub struct EpisodeObserver {
     pushing: bool,
 }
 
-/// The model's collision shapes as recording shapes, per link.
+/// What each link looks like in the recording: its URDF visuals (meshes in their material
+/// colours, primitives), or, for a robot whose URDF has no visuals (the shipped biped), its
+/// collision shapes.
 pub fn link_shapes(model: &Model) -> Vec<Vec<LinkShape>> {
-    // Rerun's cylinders lie along their z axis, the model's (parry's) along y.
-    let y_from_z = Isometry3::from_parts(
-        nalgebra::Translation3::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -std::f64::consts::FRAC_PI_2),
-    );
+    if !model.links.iter().any(|l| !l.visuals.is_empty()) {
+        return collision_shapes(model);
+    }
+    let mut meshes = MeshCache::default();
+    model
+        .links
+        .iter()
+        .map(|l| {
+            l.visuals
+                .iter()
+                .map(|v| match &v.geometry {
+                    VisualGeometry::Primitive(shape) => {
+                        primitive(shape, &v.placement).unwrap_or_else(|| hull_shape(shape, &v.placement, &mut meshes))
+                    }
+                    VisualGeometry::Mesh(mesh) => LinkShape::Mesh {
+                        local: v.placement,
+                        mesh: meshes.get(Arc::as_ptr(mesh) as usize, || ViewerMesh::new(&mesh.vertices, &mesh.triangles)),
+                        color: v.color.map(rgba),
+                    },
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The model's collision shapes as recording shapes, per link (hulls as meshes).
+pub fn collision_shapes(model: &Model) -> Vec<Vec<LinkShape>> {
+    let mut meshes = MeshCache::default();
     model
         .links
         .iter()
         .map(|l| {
             l.shapes
                 .iter()
-                .map(|s| match s.shape {
-                    Shape::Cuboid { half_extents } => LinkShape::Cuboid { local: s.placement, half_extents },
-                    Shape::Cylinder { half_height, radius } => {
-                        LinkShape::Cylinder { local: s.placement * y_from_z, radius, half_length: half_height }
-                    }
-                    Shape::Sphere { radius } => LinkShape::Sphere { local: s.placement, radius },
-                })
+                .map(|s| primitive(&s.shape, &s.placement).unwrap_or_else(|| hull_shape(&s.shape, &s.placement, &mut meshes)))
                 .collect()
         })
         .collect()
+}
+
+/// Viewer meshes by the address of the model's shared mesh: a file used by several links, or
+/// by visual and collision alike, is converted once.
+#[derive(Default)]
+struct MeshCache(std::collections::HashMap<usize, Arc<ViewerMesh>>);
+
+impl MeshCache {
+    fn get(&mut self, key: usize, make: impl FnOnce() -> ViewerMesh) -> Arc<ViewerMesh> {
+        self.0.entry(key).or_insert_with(|| Arc::new(make())).clone()
+    }
+}
+
+/// A box, cylinder or sphere as a recording shape; `None` for a hull.
+fn primitive(shape: &Shape, placement: &Isometry3<f64>) -> Option<LinkShape> {
+    // Rerun's cylinders lie along their z axis, the model's (parry's) along y.
+    let y_from_z = Isometry3::from_parts(
+        nalgebra::Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -std::f64::consts::FRAC_PI_2),
+    );
+    match *shape {
+        Shape::Cuboid { half_extents } => Some(LinkShape::Cuboid { local: *placement, half_extents }),
+        Shape::Cylinder { half_height, radius } => {
+            Some(LinkShape::Cylinder { local: placement * y_from_z, radius, half_length: half_height })
+        }
+        Shape::Sphere { radius } => Some(LinkShape::Sphere { local: *placement, radius }),
+        Shape::ConvexHull { .. } => None,
+    }
+}
+
+/// A hull as a recording mesh (a primitive gives an empty mesh: callers try [`primitive`] first).
+fn hull_shape(shape: &Shape, placement: &Isometry3<f64>, meshes: &mut MeshCache) -> LinkShape {
+    let mesh = match shape {
+        Shape::ConvexHull { hull } => {
+            meshes.get(Arc::as_ptr(hull) as usize, || ViewerMesh::new(&hull.vertices, &hull.triangles))
+        }
+        _ => Arc::new(ViewerMesh::new(&[], &[])),
+    };
+    LinkShape::Mesh { local: *placement, mesh, color: None }
 }
 
 impl EpisodeObserver {
@@ -65,6 +125,9 @@ impl EpisodeObserver {
         // the arms with the same PD, and each series costs a chunk per flush.
         let logged = NUM_LEG_JOINTS.min(joints.len());
         let rec = recorder.episode(root, &links, &link_shapes(model), &joints[..logged])?;
+        if model.links.iter().any(|l| !l.visuals.is_empty()) {
+            rec.collision(&links, &collision_shapes(model))?;
+        }
         let rule_names = joints
             .iter()
             .take(NUM_LEG_JOINTS)

@@ -25,6 +25,12 @@ pub fn link_shape(root: &str, link_name: &str, index: usize) -> String {
     format!("{}/shapes/{index}", link(root, link_name))
 }
 
+/// Static collision shape `index` of one link (child of the link's transform), for robots
+/// drawn by their URDF visuals.
+pub fn link_collision(root: &str, link_name: &str, index: usize) -> String {
+    format!("{}/collision/{index}", link(root, link_name))
+}
+
 /// One scalar entity of one joint; `kind` is `error` or `torque`.
 pub fn joint(root: &str, joint: &str, kind: &str) -> String {
     format!("{root}/joints/{joint}/{kind}")

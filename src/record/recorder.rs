@@ -45,6 +45,8 @@ pub struct Recorder {
     worker: Worker,
     pub(crate) out: Outbox,
     pub(crate) optimizers: Vec<String>,
+    /// Entities the 3D views leave out (the collision shapes of robots drawn by their visuals).
+    pub(crate) hidden: Vec<String>,
     flush_every: f64,
 }
 
@@ -84,7 +86,7 @@ impl Recorder {
         rec.set_log_time_enabled(false);
         let (worker, out) = Worker::spawn(rec, file)?;
         send_static(&out, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
-        Ok(Self { worker, out, optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
+        Ok(Self { worker, out, optimizers: Vec::new(), hidden: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
     }
 
     /// Changes how often (simulated seconds) episodes opened afterwards send their buffers.
@@ -104,6 +106,17 @@ impl Recorder {
         joint_names: &[&str],
     ) -> Result<EpisodeRecorder> {
         EpisodeRecorder::new(self.out.clone(), root, link_names, shapes, joint_names, self.flush_every)
+    }
+
+    /// Leaves the collision shapes of `model`'s links out of the 3D views of the next
+    /// blueprint, when the robot is drawn by its URDF visuals (they are logged all the same).
+    pub fn hide_collision(&mut self, roots: &[&str], model: &crate::model::Model) {
+        if model.links.iter().any(|l| !l.visuals.is_empty()) {
+            for root in roots {
+                let links = model.links.iter().filter(|l| !l.shapes.is_empty());
+                self.hidden.extend(links.map(|l| format!("- {}/collision/**", super::paths::link(root, &l.name))));
+            }
+        }
     }
 
     /// Logs the terrain's boxes statically (tilted ones with their rotation), in 3D and as

@@ -18,7 +18,7 @@ use super::fall::{FallCriteria, FallReason};
 use super::limits::JointStops;
 use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader};
 use super::observer::{Frame, Observer};
-use super::plant::{base_tilt, Plant, SimState, FEET};
+use super::plant::{base_tilt, Plant, SimState};
 use super::realism::{PlantConfig, PlantKind};
 use super::touchdown::Touchdowns;
 use crate::balance::{Balance, Stabilizer, StabilizerGains};
@@ -130,10 +130,7 @@ impl<'a> Episode<'a> {
         config.validate()?;
         let servos = ServoTable::shipped().servos_for(model)?;
         let timing = config.plant.timing.in_steps(config.dt)?;
-        let foot = |name: &str| -> Result<(usize, Point3<f64>), SimError> {
-            let link = model.link_index(name).ok_or_else(|| SimError::MissingFoot { foot: name.to_owned() })?;
-            Ok((link, sole_offset(model, link)))
-        };
+        let (found, _) = crate::robot::find_feet(model)?;
         Ok(Self {
             model,
             terrain,
@@ -142,7 +139,7 @@ impl<'a> Episode<'a> {
             servos,
             stops: JointStops::new(model),
             timing,
-            feet: [foot(FEET[0])?, foot(FEET[1])?],
+            feet: found.map(|f| (f.link, f.sole.center)),
         })
     }
 
@@ -188,7 +185,8 @@ impl<'a> Episode<'a> {
     ) -> Result<EpisodeMetrics, SimError> {
         let (model, config) = (self.model, &self.config);
         let real = config.plant.kind == PlantKind::Real;
-        let mut plant = Plant::new(model, self.terrain, config.contact, config.dt, &FEET)?;
+        let feet = self.feet.map(|(link, _)| model.links[link].name.as_str());
+        let mut plant = Plant::new(model, self.terrain, config.contact, config.dt, &feet)?;
         let (sensors, (period_steps, latency)) = if real {
             plant = plant.with_servos(self.servos.clone()).with_stops(self.stops.clone());
             let resolution = self.servos.iter().map(|s| s.encoder_resolution).collect();
@@ -333,16 +331,6 @@ impl<'a> Episode<'a> {
     }
 }
 
-/// Sole centre of a foot link in its frame (the centre of its collision box's bottom face).
-fn sole_offset(model: &Model, link: usize) -> Point3<f64> {
-    let Some(s) = model.links[link].shapes.first() else { return Point3::origin() };
-    let h = match s.shape {
-        crate::model::Shape::Cuboid { half_extents } => half_extents.z,
-        _ => 0.0,
-    };
-    s.placement * Point3::new(0.0, 0.0, -h)
-}
-
 /// Unit normal of the terrain's reference line in the ground plane (pointing left).
 fn route_normal(terrain: &Terrain) -> Vector2<f64> {
     let d = terrain.route.direction();
@@ -351,7 +339,7 @@ fn route_normal(terrain: &Terrain) -> Vector2<f64> {
 
 /// A fall or divergence of the state after the step (its configuration, not the step's
 /// start), if any.
-fn detect_fall(plant: &mut Plant, state: &SimState, terrain: &Terrain, c: &FallCriteria) -> Option<FallReason> {
+pub(super) fn detect_fall(plant: &mut Plant, state: &SimState, terrain: &Terrain, c: &FallCriteria) -> Option<FallReason> {
     // On the slices: nalgebra's iterators cost 16 instructions an entry here, every step.
     if !state.q.as_slice().iter().chain(state.v.as_slice()).all(|x| x.is_finite()) {
         return Some(FallReason::Diverged { step: state.step });
@@ -371,6 +359,7 @@ fn detect_fall(plant: &mut Plant, state: &SimState, terrain: &Terrain, c: &FallC
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::plant::FEET;
     use crate::app::inputs::{load_model, load_terrain};
     use crate::control::params::ControllerKind;
     use crate::gait::{plan, GaitParams, LegGeometry};
@@ -467,7 +456,10 @@ mod tests {
         assert!(err.to_string().contains("latency -0.001 s"), "{err}");
         let err = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &["l_heel"]).err().unwrap();
         assert_eq!(err, SimError::MissingFoot { foot: "l_heel".into() });
-        let err = Plant::new(&model, &terrain, ContactParams::default(), 1e-3, &["l_thigh"]).err().unwrap();
+        let mut bare = model.clone();
+        let thigh = bare.link_index("l_thigh").unwrap();
+        bare.links[thigh].shapes.clear();
+        let err = Plant::new(&bare, &terrain, ContactParams::default(), 1e-3, &["l_thigh"]).err().unwrap();
         assert!(matches!(err, SimError::FootShape { .. }), "{err}");
     }
 

@@ -13,16 +13,15 @@ pub enum SimError {
         /// The name that was given.
         foot: String,
     },
-    /// A foot link does not carry exactly one collision box (its sole).
-    #[error("link `{foot}` needs exactly one collision box (its sole), it has {shapes} collision shape(s) of which {boxes} box(es)")]
+    /// A foot link carries no collision geometry to stand on.
+    #[error("foot link `{foot}` has no collision geometry: a foot needs one to stand on")]
     FootShape {
         /// The foot link.
         foot: String,
-        /// How many collision shapes it has.
-        shapes: usize,
-        /// How many of them are boxes.
-        boxes: usize,
     },
+    /// The robot's feet could not be found.
+    #[error(transparent)]
+    Feet(#[from] crate::robot::RobotError),
     /// The contact geometry refused the bodies.
     #[error(transparent)]
     Contact(#[from] ContactError),

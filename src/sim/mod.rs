@@ -15,6 +15,7 @@ pub mod metrics;
 pub mod observer;
 pub mod plant;
 pub mod realism;
+pub mod stand;
 pub mod touchdown;
 
 pub use episode::{Episode, EpisodeConfig, Push};

@@ -71,7 +71,7 @@ pub struct Plant<'m> {
 
 impl<'m> Plant<'m> {
     /// A plant for `model` on `terrain` with time step `dt` (s); the links named in `feet`
-    /// (the biped's: [`FEET`]) carry contact forces through their box soles.
+    /// (left, right) carry contact forces through their collision shapes.
     pub fn new(
         model: &'m Model,
         terrain: &Terrain,
@@ -234,30 +234,44 @@ impl<'m> Plant<'m> {
 /// [`ContactPoint::foot`] index is an index into `feet`), one box each, then every other
 /// link's shapes.
 fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, SimError> {
-    let parry = |s: &Shape| match *s {
-        Shape::Cuboid { half_extents: h } => SharedShape::cuboid(h.x, h.y, h.z),
-        Shape::Cylinder { half_height, radius } => SharedShape::cylinder(half_height, radius),
-        Shape::Sphere { radius } => SharedShape::ball(radius),
-    };
-    let mut bodies = Vec::new();
+    let mut foot_links = Vec::new();
     for &foot in feet {
         let link = model.link_index(foot).ok_or_else(|| SimError::MissingFoot { foot: foot.to_string() })?;
-        match model.links[link].shapes.as_slice() {
-            [s] if matches!(s.shape, Shape::Cuboid { .. }) => {
-                bodies.push(ContactBody { link, local: s.placement, shape: parry(&s.shape), is_foot: true })
-            }
-            shapes => {
-                let boxes = shapes.iter().filter(|s| matches!(s.shape, Shape::Cuboid { .. })).count();
-                return Err(SimError::FootShape { foot: foot.to_string(), shapes: shapes.len(), boxes });
-            }
+        if model.links[link].shapes.is_empty() {
+            return Err(SimError::FootShape { foot: foot.to_string() });
+        }
+        foot_links.push(link);
+    }
+    let mut bodies = Vec::new();
+    // Feet first, in the order named (their contact manifolds are kept in this order).
+    for (n, &link) in foot_links.iter().enumerate() {
+        for s in &model.links[link].shapes {
+            bodies.push(ContactBody { link, local: s.placement, shape: parry_shape(&s.shape), foot: Some(n) });
         }
     }
-    for (link, l) in model.links.iter().enumerate().filter(|(_, l)| !feet.contains(&l.name.as_str())) {
+    for (link, l) in model.links.iter().enumerate().filter(|(i, _)| !foot_links.contains(i)) {
         for s in &l.shapes {
-            bodies.push(ContactBody { link, local: s.placement, shape: parry(&s.shape), is_foot: false });
+            bodies.push(ContactBody { link, local: s.placement, shape: parry_shape(&s.shape), foot: None });
         }
     }
     Ok(bodies)
+}
+
+/// A model shape as parry's.
+pub fn parry_shape(s: &Shape) -> SharedShape {
+    match s {
+        Shape::Cuboid { half_extents: h } => SharedShape::cuboid(h.x, h.y, h.z),
+        Shape::Cylinder { half_height, radius } => SharedShape::cylinder(*half_height, *radius),
+        Shape::Sphere { radius } => SharedShape::ball(*radius),
+        Shape::ConvexHull { hull } => {
+            let points: Vec<_> = hull.vertices.iter().map(|p| parry3d_f64::math::Vector::new(p.x, p.y, p.z)).collect();
+            // The loader checked that the hull has a volume, so parry builds it; a ball of its
+            // extent is the stand-in were it ever to refuse.
+            SharedShape::convex_hull(&points).unwrap_or_else(|| {
+                SharedShape::ball(hull.vertices.iter().map(|p| p.coords.norm()).fold(0.0, f64::max))
+            })
+        }
+    }
 }
 
 /// Whether two vectors are equal bit for bit (`==` takes −0 for 0, which a sine does not).

@@ -44,6 +44,23 @@ impl Inertia {
             && self.rotational.cholesky().is_some()
     }
 
+    /// True when the mass is positive and finite and `I_c` is symmetric positive
+    /// *semi*-definite: a point mass (`I_c = 0`, as some real URDFs give their links) is
+    /// allowed. Its joint still has a positive diagonal in the mass matrix through the
+    /// armature and the bodies below it, so dynamics stay well posed.
+    pub fn is_massive_body(&self) -> bool {
+        let symmetric =
+            (self.rotational - self.rotational.transpose()).norm() <= 1e-12 * self.rotational.norm().max(1e-300);
+        // Rounding of a zero tensor's eigenvalues, at the scale of the body (1 kg·m² per kg).
+        let tol = 1e-12 * (self.rotational.trace().abs() + self.mass);
+        self.mass.is_finite()
+            && self.mass > 0.0
+            && self.com.iter().all(|c| c.is_finite())
+            && symmetric
+            && self.rotational.iter().all(|x| x.is_finite())
+            && self.principal_moments()[0] >= -tol
+    }
+
     /// The principal moments of `I_c` (its eigenvalues), ascending.
     pub fn principal_moments(&self) -> Vector3<f64> {
         let mut m = self.rotational.symmetric_eigenvalues();
@@ -57,7 +74,8 @@ impl Inertia {
     /// case, so a relative 1e-9 of the trace is allowed for rounding.
     pub fn satisfies_triangle_inequality(&self) -> bool {
         let m = self.principal_moments();
-        m[0] + m[1] >= m[2] - 1e-9 * m.sum().abs()
+        // The mass term: a point mass's zero moments come out as ±1e-20 (iCub has some).
+        m[0] + m[1] >= m[2] - 1e-9 * m.sum().abs() - 1e-12 * self.mass
     }
 
     /// Momentum `I v` of the body moving with twist `v`:

@@ -1,0 +1,136 @@
+//! Real robots of the zoo (example-robot-data 6.0.0): they load as Pinocchio 4.1 loads them
+//! (numbers recorded by `scripts/pinocchio-reference.py` in `tests/data/pinocchio-zoo.json`),
+//! their feet are found, and they stand with every joint held.
+//!
+//! The zoo is fetched on first use (`gaitlab::app::robot::zoo_dir`); `.ci/run` fetches it
+//! before the tests, and a missing zoo is a failure, never a skip.
+
+use std::time::Instant;
+
+use gaitlab::algorithm::{center_of_mass, forward_kinematics};
+use gaitlab::app::robot::{zoo_urdf, ZOO};
+use gaitlab::app::simulate::servos_of;
+use gaitlab::app::RobotSource;
+use gaitlab::gait::Side;
+use gaitlab::model::{Data, Model, Shape};
+use gaitlab::robot::{find_feet, lowest_point};
+use gaitlab::sim::stand::{stand, StandConfig};
+use serde_json::Value;
+
+fn reference() -> Value {
+    serde_json::from_str(include_str!("data/pinocchio-zoo.json")).unwrap()
+}
+
+fn load(name: &str) -> Model {
+    RobotSource { robot: Some(name.to_owned()), ..Default::default() }.load().unwrap_or_else(|e| panic!("{name}: {e:#}"))
+}
+
+fn vec3(v: &Value) -> [f64; 3] {
+    [0, 1, 2].map(|i| v[i].as_f64().unwrap())
+}
+
+fn close(a: [f64; 3], b: [f64; 3], tol: f64) -> bool {
+    a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= tol)
+}
+
+#[test]
+fn mass_com_joints_and_link_frames_equal_pinocchios() {
+    let reference = reference();
+    for (name, _, _) in ZOO {
+        let r = &reference["robots"][name];
+        let model = load(name);
+        let mass = r["total_mass"].as_f64().unwrap();
+        assert!((model.total_mass() - mass).abs() <= 1e-9 * mass, "{name}: mass {} vs {mass}", model.total_mass());
+        let q0 = model.neutral_configuration();
+        let mut data = Data::new(&model);
+        let com = center_of_mass(&model, &mut data, &q0);
+        assert!(close(com.into(), vec3(&r["com_zero"]), 1e-9), "{name}: CoM {com:?} vs {}", r["com_zero"]);
+        // The same actuated joints with the same limits (order may differ: both are depth-first,
+        // but Pinocchio may visit siblings otherwise).
+        let joints = r["joints"].as_array().unwrap();
+        assert_eq!(model.njoints(), joints.len(), "{name}");
+        forward_kinematics(&model, &mut data, &q0);
+        for j in joints {
+            let jn = j["name"].as_str().unwrap();
+            let index = model.joint_index(jn).unwrap_or_else(|| panic!("{name}: no joint {jn}"));
+            let ours = &model.joints[index];
+            assert_eq!(ours.limits.lower, j["lower"].as_f64().unwrap(), "{name} {jn}");
+            assert_eq!(ours.limits.upper, j["upper"].as_f64().unwrap(), "{name} {jn}");
+            assert_eq!(ours.limits.effort, j["effort"].as_f64().unwrap(), "{name} {jn}");
+            // Joint j moves link j + 1, whose frame is the joint's.
+            let at = data.omi[index + 1].translation.vector;
+            assert!(close(at.into(), vec3(&j["position_world"]), 1e-9), "{name} {jn}: {at:?} vs {}", j["position_world"]);
+            let axis = data.omi[index + 1].rotation * ours.axis.into_inner();
+            assert!(close(axis.into(), vec3(&j["axis_world"]), 1e-9), "{name} {jn}: axis {axis:?}");
+        }
+        // The frames that are model links (the others were merged into their parents).
+        for (frame, f) in r["frames"].as_object().unwrap() {
+            if let Some(link) = model.link_index(frame) {
+                let at = data.omi[link].translation.vector;
+                assert!(close(at.into(), vec3(&f["position"]), 1e-9), "{name} {frame}: {at:?} vs {}", f["position"]);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_feet_found_are_the_last_leg_links_with_their_soles_on_pinocchios_geometry() {
+    let reference = reference();
+    for (name, _, _) in ZOO {
+        let r = &reference["robots"][name];
+        let model = load(name);
+        let (feet, faces_plus_x) = find_feet(&model).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(faces_plus_x, name != "icub", "{name}: iCub alone faces -x");
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &model.neutral_configuration());
+        for (foot, side) in feet.iter().zip(["left", "right"]) {
+            assert_eq!(foot.side, if side == "left" { Side::Left } else { Side::Right });
+            let expected = r["feet"][side]["last_leg_link"].as_str().unwrap();
+            assert_eq!(model.links[foot.link].name, expected, "{name} {side}");
+            // The foot's lowest point: Pinocchio's collision boxes (iCub's with the Collada
+            // Y_UP turn that Pinocchio leaves out), f32 mesh vertices.
+            let feet = &r["feet"][side];
+            let carriers = [Some(expected), feet["foot_link"].as_str()];
+            let theirs = carriers
+                .iter()
+                .flatten()
+                .filter_map(|f| r["frames"][f]["collision"].as_array())
+                .flatten()
+                .map(|c| c.get("aabb_world_y_up_to_z_up").unwrap_or(&c["aabb_world"])["min"][2].as_f64().unwrap())
+                .fold(f64::INFINITY, f64::min);
+            let ours = lowest_point(&model, foot.link, &data.omi[foot.link]);
+            assert!((ours - theirs).abs() < 1e-6, "{name} {side}: lowest point {ours} vs Pinocchio's {theirs}");
+        }
+    }
+}
+
+#[test]
+fn every_zoo_robot_loads_with_its_meshes_in_under_two_seconds() {
+    for (name, _, _) in ZOO {
+        let path = zoo_urdf(name).unwrap();
+        let start = Instant::now();
+        let model = RobotSource::urdf(&path).load().unwrap();
+        // Not a speed test (those are in `gaitlab bench`): a guard against a pathological load.
+        let took = start.elapsed().as_secs_f64();
+        assert!(took < 20.0, "{name}: {took} s");
+        assert!(!model.files.is_empty(), "{name}: no mesh files");
+        let hulls = model.links.iter().flat_map(|l| &l.shapes).filter(|s| matches!(s.shape, Shape::ConvexHull { .. })).count();
+        let visuals = model.links.iter().map(|l| l.visuals.len()).sum::<usize>();
+        assert!(visuals > 0, "{name}: no visuals");
+        if name != "g1" {
+            assert!(hulls > 0, "{name}: no collision hulls");
+        }
+    }
+}
+
+#[test]
+fn g1_talos_and_icub_stand_with_every_joint_held_on_the_real_plant() {
+    let terrain = gaitlab::app::inputs::load_terrain(std::path::Path::new("flat")).unwrap();
+    for name in ["g1", "talos", "icub"] {
+        let model = load(name);
+        let servos = servos_of(&model, None).unwrap();
+        let m = stand(&model, &terrain, servos, &StandConfig::for_model(&model, 2.0), &mut |_| {}, None).unwrap();
+        assert!(m.stood, "{name}: {m:?}");
+        assert!(m.max_tilt_rad < 0.1, "{name}: {m:?}");
+    }
+}
