@@ -206,7 +206,7 @@ pub fn convex_hull(points: &[Point3<f64>], path: &Path) -> Result<Arc<Hull>, Mes
     }
     let kept = if full.len() > MAX_HULL_VERTICES { farthest_points(&full, MAX_HULL_VERTICES) } else { full.clone() };
     let (vertices, triangles) = hull_of(&kept);
-    if vertices.len() < 4 || !has_volume(&vertices) {
+    if vertices.len() < 4 || !has_volume(&vertices, &triangles) {
         return Err(degenerate());
     }
     Ok(Arc::new(Hull { vertices, triangles, full_vertices: full.len() }))
@@ -222,13 +222,19 @@ fn hull_of(points: &[Point3<f64>]) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
     }
 }
 
-/// Whether the points span a volume (not all within 1 µm of one plane through three of them).
-fn has_volume(points: &[Point3<f64>]) -> bool {
+/// Whether the hull encloses a volume: more than a millionth of its extent cubed (a flat
+/// mesh's hull is two coincident sheets of zero volume).
+fn has_volume(points: &[Point3<f64>], triangles: &[[u32; 3]]) -> bool {
     let extent = points.iter().fold(0.0_f64, |m, p| m.max((p - points[0]).norm()));
-    extent > 0.0 && parry3d_f64::shape::ConvexPolyhedron::from_convex_hull(
-        &points.iter().map(|p| parry3d_f64::math::Vector::new(p.x, p.y, p.z)).collect::<Vec<_>>(),
-    )
-    .is_some()
+    let o = points[0];
+    let volume: f64 = triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| points[i as usize] - o);
+            a.dot(&b.cross(&c)) / 6.0
+        })
+        .sum();
+    extent > 0.0 && volume.abs() > 1e-6 * extent.powi(3)
 }
 
 /// `n` of `points`: the extremes along ±x, ±y, ±z first, then each time the point farthest
