@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::robot::RobotSource;
 use crate::algorithm::{center_of_mass, forward_kinematics};
 use crate::model::{Data, Model, Shape, VisualGeometry};
-use crate::robot::find_feet;
+use crate::robot::{find_feet, ArmRole, LegRole, RobotMap};
 
 /// A summary of a model, as printed by `gaitlab model`.
 #[derive(Debug, Serialize)]
@@ -37,6 +37,67 @@ pub struct ModelSummary {
     pub feet: Result<Vec<FootSummary>, String>,
     /// Every file the URDF refers to: as written, and where it was found.
     pub files: Vec<(String, PathBuf)>,
+    /// The robot map, or why it could not be built.
+    pub map: Result<MapSummary, String>,
+}
+
+/// The robot map ([`RobotMap`]) by joint names.
+#[derive(Debug, Serialize)]
+pub struct MapSummary {
+    /// Whether the robot faces +x of its base frame.
+    pub faces_plus_x: bool,
+    /// Distance between the hip-pitch joints (m).
+    pub hip_width_m: f64,
+    /// Left leg, right leg.
+    pub legs: Vec<LegSummary>,
+    /// Left arm, right arm (empty when none was found).
+    pub arms: Vec<Vec<(ArmRole, String, f64)>>,
+    /// Joints held at their posture.
+    pub held: Vec<String>,
+}
+
+/// One leg of the map.
+#[derive(Debug, Serialize)]
+pub struct LegSummary {
+    /// `left` or `right`.
+    pub side: crate::gait::Side,
+    /// (role, joint, sign) in the paper's order.
+    pub joints: Vec<(LegRole, String, f64)>,
+    /// Thigh, shank, ankle-to-sole and hip-to-sole lengths (m).
+    pub thigh_m: f64,
+    /// Knee to ankle (m).
+    pub shank_m: f64,
+    /// Ankle to sole (m).
+    pub sole_depth_m: f64,
+    /// Hip to sole at the zero pose (m).
+    pub length_m: f64,
+}
+
+fn map_summary(model: &Model, map: &RobotMap) -> MapSummary {
+    let name = |j: usize| model.joints[j].name.clone();
+    MapSummary {
+        faces_plus_x: map.faces_plus_x,
+        hip_width_m: map.hip_width,
+        legs: map
+            .legs
+            .iter()
+            .map(|l| LegSummary {
+                side: l.side,
+                joints: LegRole::ALL.iter().zip(&l.joints).map(|(r, m)| (*r, name(m.joint), m.sign)).collect(),
+                thigh_m: l.thigh,
+                shank_m: l.shank,
+                sole_depth_m: l.sole_depth,
+                length_m: l.length,
+            })
+            .collect(),
+        arms: map
+            .arms
+            .iter()
+            .flatten()
+            .map(|a| ArmRole::ALL.iter().zip(&a.joints).map(|(r, m)| (*r, name(m.joint), m.sign)).collect())
+            .collect(),
+        held: map.held.iter().map(|&j| name(j)).collect(),
+    }
 }
 
 /// One actuated joint.
@@ -160,6 +221,7 @@ pub fn summary(model: &Model) -> ModelSummary {
         merged_links: model.merged.iter().map(|(a, b)| [a.clone(), b.clone()]).collect(),
         feet,
         files: model.files.clone(),
+        map: RobotMap::find(model).map(|m| map_summary(model, &m)).map_err(|e| e.to_string()),
     }
 }
 
@@ -181,12 +243,17 @@ pub fn text(s: &ModelSummary) -> String {
     let _ = writeln!(o, "{}: {} actuated joints + {} base DOF (nq = {}, nv = {})", s.name, s.actuated_dof, s.base_dof, s.nq, s.nv);
     let [x, y, z] = s.com_at_zero_pose_m;
     let _ = writeln!(o, "total mass {:.3} kg, centre of mass at the zero pose ({x:.4}, {y:.4}, {z:.4}) m", s.total_mass_kg);
-    let _ = writeln!(o, "\njoints\n{:>3}  {:<24} {:<10} {:>20}  {:>17}  {:>7}  {:>9}", "q", "joint", "type", "axis", "limits (rad)", "effort", "velocity");
+    let w = s.joints.iter().map(|j| j.name.len()).max().unwrap_or(5).max(5);
+    let _ = writeln!(
+        o,
+        "\njoints\n{:>3}  {:<w$} {:<10} {:<20}  {:<16}  {:>10}  {:>11}",
+        "q", "joint", "type", "axis (child frame)", "limits (rad)", "effort", "velocity"
+    );
     for j in &s.joints {
         let [ax, ay, az] = j.axis;
         let _ = writeln!(
             o,
-            "{:>3}  {:<24} {:<10} ({ax:>5.2}, {ay:>5.2}, {az:>5.2})  [{:>6.2}, {:>6.2}]  {:>5.1} N·m  {:>5.1} rad/s",
+            "{:>3}  {:<w$} {:<10} ({ax:>5.2}, {ay:>5.2}, {az:>5.2})  [{:>6.2}, {:>6.2}]  {:>6.1} N·m  {:>5.1} rad/s",
             j.index, j.name, j.kind, j.limits_rad[0], j.limits_rad[1], j.effort_nm, j.velocity_rad_s
         );
     }
@@ -217,6 +284,34 @@ pub fn text(s: &ModelSummary) -> String {
         }
         Err(why) => {
             let _ = writeln!(o, "\nfeet: none found: {why}");
+        }
+    }
+    match &s.map {
+        Ok(m) => {
+            let facing = if m.faces_plus_x { "+x" } else { "-x" };
+            let _ = writeln!(o, "\nrobot map (faces {facing} of its base frame, hips {:.3} m apart)", m.hip_width_m);
+            for l in &m.legs {
+                let roles: Vec<String> =
+                    l.joints.iter().map(|(r, j, s)| format!("{r:?} {j}{}", if *s < 0.0 { " (−)" } else { "" })).collect();
+                let _ = writeln!(o, "  {:?} leg: {}", l.side, roles.join(", "));
+                let _ = writeln!(
+                    o,
+                    "    thigh {:.3} m, shank {:.3} m, ankle to sole {:.3} m, hip to sole {:.3} m",
+                    l.thigh_m, l.shank_m, l.sole_depth_m, l.length_m
+                );
+            }
+            for (arm, side) in m.arms.iter().zip(["Left", "Right"]) {
+                let roles: Vec<String> =
+                    arm.iter().map(|(r, j, s)| format!("{r:?} {j}{}", if *s < 0.0 { " (−)" } else { "" })).collect();
+                let _ = writeln!(o, "  {side} arm: {}", roles.join(", "));
+            }
+            if m.arms.is_empty() {
+                let _ = writeln!(o, "  no arms mapped (no shoulder pitch, shoulder roll and elbow found by their axes): every arm joint is held");
+            }
+            let _ = writeln!(o, "  held at their posture ({}): {}", m.held.len(), m.held.join(", "));
+        }
+        Err(why) => {
+            let _ = writeln!(o, "\nrobot map: none: {why}");
         }
     }
     if !s.files.is_empty() {

@@ -11,4 +11,14 @@ pub enum RobotError {
         /// What was found instead.
         problem: String,
     },
+    /// A leg that is not six actuated joints of the expected axes.
+    #[error("robot `{robot}`, {side:?} leg: {problem}")]
+    Leg {
+        /// The robot's name.
+        robot: String,
+        /// Which leg.
+        side: crate::gait::Side,
+        /// What is wrong, naming its joints.
+        problem: String,
+    },
 }

@@ -61,18 +61,25 @@ pub fn find_feet(model: &Model) -> Result<([Foot; 2], bool), RobotError> {
         return Err(fail("no link has collision geometry, so no foot can stand on the ground".to_owned()));
     };
     let related = |a: usize, b: usize| ancestor(model, a, b) || ancestor(model, b, a);
+    let below = || {
+        let mut joints = Vec::new();
+        let mut l = first;
+        while let Some(p) = model.links[l].parent {
+            joints.push(model.joints[l - 1].name.as_str());
+            l = p;
+        }
+        joints.reverse();
+        format!("`{}` (below joints {})", model.links[first].name, joints.join(", "))
+    };
     let Some(&second) = order.iter().find(|&&l| !related(l, first)) else {
-        return Err(fail(format!(
-            "only one branch of the tree reaches the ground (its lowest link `{}`): two feet are needed",
-            model.links[first].name
-        )));
+        return Err(fail(format!("only one branch of the tree reaches the ground, {}: two feet are needed", below())));
     };
     let (z1, z2) = (lowest[first].unwrap_or(0.0), lowest[second].unwrap_or(0.0));
     if z2 - z1 > FEET_HEIGHT_TOLERANCE_M {
         return Err(fail(format!(
-            "the lowest links of two branches, `{}` and `{}`, are {:.3} m apart in height at the zero pose \
-             (feet must be within {FEET_HEIGHT_TOLERANCE_M} m)",
-            model.links[first].name,
+            "one foot on the ground at the zero pose, {}; the next branch's lowest link `{}` is {:.3} m higher \
+             (two feet are needed, within {FEET_HEIGHT_TOLERANCE_M} m of each other)",
+            below(),
             model.links[second].name,
             z2 - z1
         )));

@@ -1,0 +1,92 @@
+//! The robot map found from the model: legs with their joint roles and signs, arms, held
+//! joints and sizes, on the shipped biped and the zoo robots; legs that are not six joints are
+//! refused naming the leg and its joints.
+
+use gaitlab::app::inputs::BIPED_URDF;
+use gaitlab::app::RobotSource;
+use gaitlab::gait::{LegGeometry, LEG_JOINT_NAMES};
+use gaitlab::model::{Model, ModelOptions};
+use gaitlab::robot::{RobotError, RobotMap};
+
+fn names(model: &Model, joints: impl IntoIterator<Item = usize>) -> Vec<String> {
+    joints.into_iter().map(|j| model.joints[j].name.clone()).collect()
+}
+
+fn zoo(name: &str) -> Model {
+    RobotSource { robot: Some(name.to_owned()), ..Default::default() }.load().unwrap()
+}
+
+#[test]
+fn the_biped_map_is_its_documented_joint_order_and_leg_geometry() {
+    let model = Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap();
+    let map = RobotMap::find(&model).unwrap();
+    // The paper's order is the model's order: legs 0–11, arms 12–17.
+    assert_eq!(map.paper_order(), (0..18).collect::<Vec<_>>());
+    for (leg, expected) in map.legs.iter().zip(LEG_JOINT_NAMES) {
+        assert_eq!(names(&model, leg.joints.iter().map(|m| m.joint)), expected);
+        assert!(leg.joints.iter().all(|m| m.sign == 1.0));
+        let g = LegGeometry::default();
+        assert!((leg.thigh - g.thigh).abs() < 1e-12 && (leg.shank - g.shank).abs() < 1e-12, "{leg:?}");
+        assert!((leg.sole_depth - g.sole_depth).abs() < 1e-12, "{leg:?}");
+        assert!((leg.foot.sole.length - g.foot_length).abs() < 1e-12 && (leg.foot.sole.width - g.foot_width).abs() < 1e-12);
+    }
+    assert!((map.hip_width - 2.0 * LegGeometry::default().hip_offset_y).abs() < 1e-12);
+    assert!(map.faces_plus_x && map.held.is_empty());
+}
+
+#[test]
+fn the_zoo_maps_name_each_role_whatever_the_order_names_and_signs() {
+    let g1 = zoo("g1");
+    let map = RobotMap::find(&g1).unwrap();
+    let roles = ["hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"];
+    for (leg, side) in map.legs.iter().zip(["left", "right"]) {
+        let expected: Vec<String> = roles.iter().map(|r| format!("{side}_{r}_joint")).collect();
+        assert_eq!(names(&g1, leg.joints.iter().map(|m| m.joint)), expected);
+    }
+    let arms = map.arms.as_ref().unwrap();
+    assert_eq!(names(&g1, arms[0].joints.iter().map(|m| m.joint)), ["left_shoulder_pitch_joint", "left_shoulder_roll_joint", "left_elbow_joint"]);
+    assert_eq!(map.held.len(), 29 - 18);
+    // G1's hip order is pitch–roll–yaw; the map puts yaw first all the same.
+    assert_eq!(map.legs[0].joints[0].joint, 2);
+
+    let talos = zoo("talos");
+    let map = RobotMap::find(&talos).unwrap();
+    assert_eq!(names(&talos, map.legs[1].joints.iter().map(|m| m.joint)), (1..=6).map(|i| format!("leg_right_{i}_joint")).collect::<Vec<_>>());
+    // Talos's shoulder turns about up and forward only at its zero pose: no arms mapped.
+    assert!(map.arms.is_none() && map.held.len() == 32 - 12);
+
+    // iCub faces −x: its left leg is at −y, and its axes point every which way.
+    let icub = zoo("icub");
+    let map = RobotMap::find(&icub).unwrap();
+    assert!(!map.faces_plus_x);
+    let left: Vec<String> = names(&icub, map.legs[0].joints.iter().map(|m| m.joint));
+    assert_eq!(left, ["l_hip_yaw", "l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "l_ankle_roll"]);
+    assert!(map.legs[0].joints[3].sign < 0.0, "iCub's knee axis points against the robot's left");
+    // With its sign, a knee's flexion (toward its larger limit) is a positive angle on every
+    // robot, as on the biped.
+    for model in [zoo("g1"), zoo("talos"), icub.clone(), Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap()] {
+        for leg in RobotMap::find(&model).unwrap().legs {
+            let (knee, limits) = (leg.joints[3], model.joints[leg.joints[3].joint].limits);
+            let flexion = if limits.upper.abs() >= limits.lower.abs() { limits.upper } else { limits.lower };
+            assert!(knee.sign * flexion > 0.0, "{}: {knee:?} {limits:?}", model.name);
+        }
+    }
+    assert!(map.legs.iter().all(|l| (l.thigh - 0.2236).abs() < 1e-3), "{:?}", map.legs[0].thigh);
+}
+
+#[test]
+fn legs_that_are_not_six_joints_are_refused_naming_the_leg_and_its_joints() {
+    let err = RobotMap::find(&zoo("bolt")).unwrap_err();
+    assert!(matches!(err, RobotError::Leg { .. }), "{err}");
+    let text = err.to_string();
+    assert!(text.contains("Left leg") && text.contains("fl_haa") && text.contains("fl_kfe") && text.contains("3 actuated"), "{text}");
+
+    let five = BIPED_URDF.replace(r#"<joint name="l_ankle_roll" type="revolute">"#, r#"<joint name="l_ankle_roll" type="fixed">"#);
+    let err = RobotMap::find(&Model::from_urdf_str(&five, &ModelOptions::default()).unwrap()).unwrap_err().to_string();
+    assert!(err.contains("Left leg") && err.contains("5 actuated") && err.contains("l_ankle_pitch"), "{err}");
+
+    let (a, b) = (BIPED_URDF.find(r#"<joint name="r_hip_yaw""#).unwrap(), BIPED_URDF.find(r#"<joint name="l_shoulder_pitch""#).unwrap());
+    let one_leg = format!("{}{}", &BIPED_URDF[..a], &BIPED_URDF[b..]);
+    let err = RobotMap::find(&Model::from_urdf_str(&one_leg, &ModelOptions::default()).unwrap()).unwrap_err().to_string();
+    assert!(err.contains("two feet") && err.contains("l_foot") && err.contains("l_knee"), "{err}");
+}
