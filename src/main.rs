@@ -252,6 +252,12 @@ enum Command {
     Model {
         #[command(flatten)]
         robot: RobotArgs,
+        /// Joint map (TOML) naming roles in place of the found ones (see --write-joint-map).
+        #[arg(long, value_name = "FILE")]
+        joint_map: Option<PathBuf>,
+        /// Write the robot map as found (or as overridden) to this TOML file, for editing.
+        #[arg(long, value_name = "FILE")]
+        write_joint_map: Option<PathBuf>,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -465,7 +471,9 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         None => app::default_run(),
-        Some(Command::Model { robot, json }) => app::model(&robot.source(), json),
+        Some(Command::Model { robot, joint_map, write_joint_map, json }) => {
+            app::model(&robot.source(), json, joint_map.as_deref(), write_joint_map.as_deref())
+        }
         Some(Command::Simulate {
             robot,
             terrain,

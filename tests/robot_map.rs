@@ -90,3 +90,54 @@ fn legs_that_are_not_six_joints_are_refused_naming_the_leg_and_its_joints() {
     let err = RobotMap::find(&Model::from_urdf_str(&one_leg, &ModelOptions::default()).unwrap()).unwrap_err().to_string();
     assert!(err.contains("two feet") && err.contains("l_foot") && err.contains("l_knee"), "{err}");
 }
+
+#[test]
+fn a_joint_map_overrides_roles_and_refuses_unknown_joints_and_double_roles() {
+    use gaitlab::robot::{ArmRoles, JointMapFile, LegRoles, Sides};
+    let g1 = zoo("g1");
+    let found = RobotMap::find(&g1).unwrap();
+    // The found map written out and read back is the same map.
+    let file = found.to_file(&g1);
+    let text = toml::to_string(&file).unwrap();
+    let back: JointMapFile = toml::from_str(&text).unwrap();
+    assert_eq!(RobotMap::with_overrides(&g1, &back).unwrap(), found);
+    // Naming the wrist pitch as the left elbow moves the elbow to the held joints.
+    let arms = Sides { left: Some(ArmRoles { elbow: Some("left_wrist_pitch_joint".into()), ..Default::default() }), right: None };
+    let map = RobotMap::with_overrides(&g1, &JointMapFile { arms, ..Default::default() }).unwrap();
+    let elbow = g1.joint_index("left_elbow_joint").unwrap();
+    assert_eq!(map.arms.as_ref().unwrap()[0].joints[2].joint, g1.joint_index("left_wrist_pitch_joint").unwrap());
+    assert!(map.held.contains(&elbow));
+    let legs = |roles: LegRoles| JointMapFile { legs: Sides { left: Some(roles), right: None }, ..Default::default() };
+    let unknown = legs(LegRoles { knee: Some("left_knee".into()), ..Default::default() });
+    let err = RobotMap::with_overrides(&g1, &unknown).unwrap_err().to_string();
+    assert!(err.contains("no joint `left_knee`"), "{err}");
+    let twice = legs(LegRoles { hip_yaw: Some("left_knee_joint".into()), ..Default::default() });
+    let err = RobotMap::with_overrides(&g1, &twice).unwrap_err().to_string();
+    assert!(err.contains("`left_knee_joint` is given two roles") && err.contains("HipYaw") && err.contains("Knee"), "{err}");
+}
+
+#[test]
+fn model_writes_the_joint_map_and_reads_it_back() {
+    let dir = std::env::temp_dir().join(format!("gaitlab-joint-map-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("g1.toml");
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(args).output().unwrap();
+        (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let f = file.to_str().unwrap();
+    let (ok, first, err) = run(&["model", "--robot", "g1", "--write-joint-map", f]);
+    assert!(ok, "{err}");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("[legs.left]") && text.contains("knee = \"left_knee_joint\""), "{text}");
+    let (ok, again, err) = run(&["model", "--robot", "g1", "--joint-map", f]);
+    assert!(ok, "{err}");
+    let map = |s: &str| s.split("robot map").nth(1).map(|m| m.split("\nfiles").next().unwrap_or("").to_owned());
+    assert_eq!(map(&again), map(&first));
+    std::fs::write(&file, text.replace("knee = \"left_knee_joint\"", "knee = \"nope\"")).unwrap();
+    let (ok, _, err) = run(&["model", "--robot", "g1", "--joint-map", f]);
+    assert!(!ok && err.lines().count() == 1 && err.contains("no joint `nope`"), "{err}");
+    std::fs::write(&file, "[legs.middle]\n").unwrap();
+    let (ok, _, err) = run(&["model", "--robot", "g1", "--joint-map", f]);
+    assert!(!ok && err.lines().count() == 1 && err.contains("g1.toml") && err.contains("line 1"), "{err}");
+}

@@ -2,13 +2,13 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::robot::RobotSource;
 use crate::algorithm::{center_of_mass, forward_kinematics};
 use crate::model::{Data, Model, Shape, VisualGeometry};
-use crate::robot::{find_feet, ArmRole, LegRole, RobotMap};
+use crate::robot::{find_feet, ArmRole, JointMapFile, LegRole, RobotMap};
 
 /// A summary of a model, as printed by `gaitlab model`.
 #[derive(Debug, Serialize)]
@@ -162,6 +162,11 @@ fn shape_text(shape: &Shape) -> String {
 
 /// Summarises `model`.
 pub fn summary(model: &Model) -> ModelSummary {
+    summary_with(model, RobotMap::find(model))
+}
+
+/// Summarises `model` with `map` (found, or with a joint map's overrides).
+fn summary_with(model: &Model, map: Result<RobotMap, crate::robot::RobotError>) -> ModelSummary {
     let q0 = model.neutral_configuration();
     let mut data = Data::new(model);
     let com = center_of_mass(model, &mut data, &q0);
@@ -221,18 +226,45 @@ pub fn summary(model: &Model) -> ModelSummary {
         merged_links: model.merged.iter().map(|(a, b)| [a.clone(), b.clone()]).collect(),
         feet,
         files: model.files.clone(),
-        map: RobotMap::find(model).map(|m| map_summary(model, &m)).map_err(|e| e.to_string()),
+        map: map.map(|m| map_summary(model, &m)).map_err(|e| e.to_string()),
     }
 }
 
-/// `gaitlab model [--urdf PATH | --robot NAME] [--json]`.
-pub fn model(robot: &RobotSource, json: bool) -> Result<()> {
-    let s = summary(&robot.load()?);
+/// A joint map file (`--joint-map`), one-line errors naming it.
+pub fn load_joint_map(path: &std::path::Path) -> Result<JointMapFile> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read joint map `{}`", path.display()))?;
+    toml::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("joint map `{}`: {}", path.display(), crate::toml_error::one_line(&text, &e)))
+}
+
+/// `gaitlab model [--urdf PATH | --robot NAME] [--joint-map FILE] [--write-joint-map FILE] [--json]`.
+pub fn model(robot: &RobotSource, json: bool, joint_map: Option<&std::path::Path>, write: Option<&std::path::Path>) -> Result<()> {
+    if let Some(w) = write {
+        super::output::check_writable(w)?;
+    }
+    let model = robot.load()?;
+    let map = match joint_map {
+        Some(p) => {
+            let file = load_joint_map(p)?;
+            Ok(RobotMap::with_overrides(&model, &file)?)
+        }
+        None => RobotMap::find(&model),
+    };
+    if let Some(w) = write {
+        let map = map.as_ref().map_err(|e| anyhow::anyhow!("no joint map to write: {e}"))?;
+        let text = toml::to_string(&map.to_file(&model))?;
+        let head = format!("# Joint map of `{}` as gaitlab found it: edit, then pass it with --joint-map.\n", model.name);
+        std::fs::write(w, head + &text).with_context(|| format!("cannot write `{}`", w.display()))?;
+    }
+    let s = summary_with(&model, map);
     if json {
         println!("{}", serde_json::to_string_pretty(&s)?);
         return Ok(());
     }
     print!("{}", text(&s));
+    if let Some(w) = write {
+        println!("joint map written to {}", w.display());
+    }
     Ok(())
 }
 

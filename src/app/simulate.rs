@@ -125,8 +125,29 @@ fn simulate_hold(o: &SimulateOptions) -> Result<()> {
 pub fn servos_of(model: &Model, table: Option<&Path>) -> Result<Vec<crate::servo::Servo>> {
     match table {
         Some(p) => Ok(load_servos(Some(p))?.servos_for(model).with_context(|| format!("`{}`", p.display()))?),
-        None => Ok(ServoTable::shipped().servos_for(model).unwrap_or_else(|_| servos_from_limits(model))),
+        None => Ok(ServoTable::shipped().servos_for(model).unwrap_or_else(|_| {
+            if let Some(w) = placeholder_limits(model) {
+                eprintln!("warning: {w}");
+            }
+            servos_from_limits(model)
+        })),
     }
+}
+
+/// A warning when the URDF limits the servos are made from look like placeholders: a velocity
+/// of 100 rad/s or more, or an effort above what ten times the robot's weight on a 1 m lever
+/// needs (Bolt's 1000 N·m on a 1.25 kg robot).
+pub fn placeholder_limits(model: &Model) -> Option<String> {
+    let weight = model.total_mass() * model.gravity.norm();
+    let fast = model.joints.iter().filter(|j| j.limits.velocity >= 100.0).count();
+    let strong = model.joints.iter().filter(|j| j.limits.effort > 10.0 * weight).count();
+    (fast + strong > 0).then(|| {
+        format!(
+            "`{}`: the servo envelopes come from the URDF limits, and {fast} velocity limit(s) of 100 rad/s or more and \
+             {strong} effort limit(s) above 10× the robot's weight × 1 m look like placeholders (give a servo table: --servos FILE)",
+            model.name
+        )
+    })
 }
 
 fn link_names(model: &Model) -> Vec<&str> {

@@ -11,6 +11,14 @@ pub enum RobotError {
         /// What was found instead.
         problem: String,
     },
+    /// A joint map file that does not fit the robot.
+    #[error("joint map for robot `{robot}`: {problem}")]
+    JointMap {
+        /// The robot's name.
+        robot: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// A leg that is not six actuated joints of the expected axes.
     #[error("robot `{robot}`, {side:?} leg: {problem}")]
     Leg {

@@ -274,3 +274,172 @@ fn arm(
     let mapped = |j: usize| Mapped { joint: j, sign: turn(j).1 };
     Some(Arm { side, joints: [mapped(pitch), mapped(roll), mapped(elbow)] })
 }
+
+/// A joint map file (`--joint-map FILE.toml`): any role of any leg or arm named by joint; the
+/// roles not named are the ones found. `gaitlab model --write-joint-map FILE` writes the
+/// found map in this format, every role filled, for editing:
+///
+/// ```toml
+/// [legs.left]
+/// hip_yaw = "l_hip_yaw"
+/// knee = "l_knee"
+/// [arms.right]
+/// elbow = "r_elbow"
+/// ```
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointMapFile {
+    /// Leg roles by side.
+    #[serde(default)]
+    pub legs: Sides<LegRoles>,
+    /// Arm roles by side.
+    #[serde(default)]
+    pub arms: Sides<ArmRoles>,
+}
+
+/// Something per side.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sides<T> {
+    /// The left one.
+    pub left: Option<T>,
+    /// The right one.
+    pub right: Option<T>,
+}
+
+/// A leg's joints by role (names).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LegRoles {
+    /// Hip yaw.
+    pub hip_yaw: Option<String>,
+    /// Hip roll.
+    pub hip_roll: Option<String>,
+    /// Hip pitch.
+    pub hip_pitch: Option<String>,
+    /// Knee.
+    pub knee: Option<String>,
+    /// Ankle pitch.
+    pub ankle_pitch: Option<String>,
+    /// Ankle roll.
+    pub ankle_roll: Option<String>,
+}
+
+/// An arm's joints by role (names).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmRoles {
+    /// Shoulder pitch.
+    pub shoulder_pitch: Option<String>,
+    /// Shoulder roll.
+    pub shoulder_roll: Option<String>,
+    /// Elbow.
+    pub elbow: Option<String>,
+}
+
+impl LegRoles {
+    fn slots(&self) -> [(&'static str, &Option<String>); 6] {
+        [
+            ("hip_yaw", &self.hip_yaw),
+            ("hip_roll", &self.hip_roll),
+            ("hip_pitch", &self.hip_pitch),
+            ("knee", &self.knee),
+            ("ankle_pitch", &self.ankle_pitch),
+            ("ankle_roll", &self.ankle_roll),
+        ]
+    }
+}
+
+impl ArmRoles {
+    fn slots(&self) -> [(&'static str, &Option<String>); 3] {
+        [("shoulder_pitch", &self.shoulder_pitch), ("shoulder_roll", &self.shoulder_roll), ("elbow", &self.elbow)]
+    }
+}
+
+/// The robot axis of each leg role ([`LegRole::ALL`] order) and arm role ([`ArmRole::ALL`]).
+const LEG_TURNS: [Turn; 6] = [Turn::Yaw, Turn::Roll, Turn::Pitch, Turn::Pitch, Turn::Pitch, Turn::Roll];
+const ARM_TURNS: [Turn; 3] = [Turn::Pitch, Turn::Roll, Turn::Pitch];
+
+impl RobotMap {
+    /// The map of `model` with the roles `file` names in place of the found ones. A robot
+    /// whose arms were not found gets them when `file` names all three roles of both.
+    ///
+    /// # Errors
+    /// What [`RobotMap::find`] refuses, a joint the model does not have, or a joint given
+    /// two roles.
+    pub fn with_overrides(model: &Model, file: &JointMapFile) -> Result<RobotMap, RobotError> {
+        let mut map = RobotMap::find(model)?;
+        let mut data = Data::new(model);
+        forward_kinematics(model, &mut data, &model.neutral_configuration());
+        let forward = Vector3::x() * if map.faces_plus_x { 1.0 } else { -1.0 };
+        let frame = Frame { forward, left: Vector3::z().cross(&forward), up: Vector3::z() };
+        let bad = |problem: String| RobotError::JointMap { robot: model.name.clone(), problem };
+        let mapped = |name: &str, turn: Turn| -> Result<Mapped, RobotError> {
+            let joint = model.joint_index(name).ok_or_else(|| bad(format!("no joint `{name}` in the model")))?;
+            let axis = axis_at(model, &data.omi, joint).0;
+            let along = match turn {
+                Turn::Yaw => frame.up,
+                Turn::Roll => frame.forward,
+                Turn::Pitch => frame.left,
+            };
+            Ok(Mapped { joint, sign: if axis.dot(&along) < 0.0 { -1.0 } else { 1.0 } })
+        };
+        for (leg, roles) in map.legs.iter_mut().zip([&file.legs.left, &file.legs.right]) {
+            for (i, (_, name)) in roles.iter().flat_map(LegRoles::slots).enumerate() {
+                if let Some(name) = name {
+                    leg.joints[i] = mapped(name, LEG_TURNS[i])?;
+                }
+            }
+        }
+        let arm_files = [&file.arms.left, &file.arms.right];
+        let complete = arm_files.iter().all(|a| a.as_ref().is_some_and(|r| r.slots().iter().all(|(_, n)| n.is_some())));
+        if map.arms.is_none() && complete {
+            let placeholder = Mapped { joint: 0, sign: 1.0 };
+            map.arms = Some([Side::Left, Side::Right].map(|side| Arm { side, joints: [placeholder; 3] }));
+        }
+        if let Some(arms) = map.arms.as_mut() {
+            for (arm, roles) in arms.iter_mut().zip(arm_files) {
+                for (i, (_, name)) in roles.iter().flat_map(ArmRoles::slots).enumerate() {
+                    if let Some(name) = name {
+                        arm.joints[i] = mapped(name, ARM_TURNS[i])?;
+                    }
+                }
+            }
+        } else if arm_files.iter().any(|a| a.is_some()) {
+            return Err(bad("the robot's arms were not found: a joint map must name all three roles of both arms".to_owned()));
+        }
+        // One role a joint.
+        let mut seen: Vec<(usize, String)> = Vec::new();
+        let legs = map.legs.iter().flat_map(|l| LegRole::ALL.iter().zip(&l.joints).map(move |(r, m)| (format!("{:?} {r:?}", l.side), m.joint)));
+        let arms = map.arms.iter().flatten().flat_map(|a| ArmRole::ALL.iter().zip(&a.joints).map(move |(r, m)| (format!("{:?} {r:?}", a.side), m.joint)));
+        for (role, joint) in legs.chain(arms) {
+            if let Some((_, first)) = seen.iter().find(|(j, _)| *j == joint) {
+                return Err(bad(format!("joint `{}` is given two roles: {first} and {role}", model.joints[joint].name)));
+            }
+            seen.push((joint, role));
+        }
+        map.held = (0..model.njoints()).filter(|j| !seen.iter().any(|(s, _)| s == j)).collect();
+        Ok(map)
+    }
+
+    /// This map as a joint map file, every role named.
+    pub fn to_file(&self, model: &Model) -> JointMapFile {
+        let name = |m: &Mapped| Some(model.joints[m.joint].name.clone());
+        let leg = |l: &Leg| LegRoles {
+            hip_yaw: name(&l.joints[0]),
+            hip_roll: name(&l.joints[1]),
+            hip_pitch: name(&l.joints[2]),
+            knee: name(&l.joints[3]),
+            ankle_pitch: name(&l.joints[4]),
+            ankle_roll: name(&l.joints[5]),
+        };
+        let arm = |a: &Arm| ArmRoles { shoulder_pitch: name(&a.joints[0]), shoulder_roll: name(&a.joints[1]), elbow: name(&a.joints[2]) };
+        JointMapFile {
+            legs: Sides { left: Some(leg(&self.legs[0])), right: Some(leg(&self.legs[1])) },
+            arms: match &self.arms {
+                Some([l, r]) => Sides { left: Some(arm(l)), right: Some(arm(r)) },
+                None => Sides::default(),
+            },
+        }
+    }
+}

@@ -10,4 +10,4 @@ pub mod map;
 
 pub use error::RobotError;
 pub use feet::{find_feet, lowest_point, Foot, Sole};
-pub use map::{Arm, ArmRole, Leg, LegRole, Mapped, RobotMap};
+pub use map::{Arm, ArmRole, ArmRoles, JointMapFile, Leg, LegRole, LegRoles, Mapped, RobotMap, Sides};

@@ -25,6 +25,9 @@ pub struct ServoSpec {
     pub gear_ratio: f64,
 }
 
+/// The `[joints]` key that names the servo of every joint not listed.
+pub const ANY_JOINT: &str = "*";
+
 /// The whole table: servo models, and the model driving each joint.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -67,20 +70,26 @@ impl ServoTable {
         Self::from_toml_str(super::SERVOS_TOML).expect("the shipped servo table is valid (tested)")
     }
 
-    /// The servo of each of `model`'s actuated joints, in joint order.
+    /// The servo of each of `model`'s actuated joints, in joint order. The key `"*"` in
+    /// `[joints]` names the servo of every joint not listed (a real robot's 29 joints need not
+    /// be listed one by one).
     ///
     /// # Errors
-    /// An entry for a joint the model does not have, a joint without an entry, or an entry
-    /// naming an undefined servo.
+    /// An entry for a joint the model does not have, a joint without an entry (and no `"*"`),
+    /// or an entry naming an undefined servo.
     pub fn servos_for(&self, model: &Model) -> Result<Vec<Servo>, ServoError> {
-        if let Some(j) = self.joints.keys().find(|j| model.joint_index(j).is_none()) {
+        if let Some(j) = self.joints.keys().find(|j| *j != ANY_JOINT && model.joint_index(j).is_none()) {
             return Err(ServoError::UnknownJoint(j.clone()));
         }
         model
             .joints
             .iter()
             .map(|joint| {
-                let name = self.joints.get(&joint.name).ok_or_else(|| ServoError::MissingJoint(joint.name.clone()))?;
+                let name = self
+                    .joints
+                    .get(&joint.name)
+                    .or_else(|| self.joints.get(ANY_JOINT))
+                    .ok_or_else(|| ServoError::MissingJoint(joint.name.clone()))?;
                 let spec = self
                     .servos
                     .get(name)
@@ -139,6 +148,9 @@ mod tests {
             ServoTable::from_toml_str(&undefined).unwrap().servos_for(&biped()),
             Err(ServoError::UnknownServo { .. })
         ));
+        // "*" covers every joint not listed.
+        let star = SERVOS.replace("r_elbow = \"xm430-w350\"\n", "\"*\" = \"xm430-w350\"\n");
+        assert_eq!(ServoTable::from_toml_str(&star).unwrap().servos_for(&biped()).unwrap().len(), 18);
         let typo = SERVOS.replace("gear_ratio", "gear_ration");
         let e = ServoTable::from_toml_str(&typo).unwrap_err().to_string();
         assert!(e.starts_with("servo table TOML:") && !e.contains('\n'), "{e}");
