@@ -179,6 +179,8 @@ struct EvaluateArgs {
     training_runs: Option<usize>,
     #[command(flatten)]
     plant: PlantArgs,
+    #[command(flatten)]
+    robot: RobotArgs,
 }
 
 impl EvaluateArgs {
@@ -202,6 +204,7 @@ impl EvaluateArgs {
             sink,
             plant: self.plant.choice()?,
             batch,
+            robot: self.robot.source(),
         })
     }
 }
@@ -221,6 +224,8 @@ enum SlurmCommand {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         #[command(flatten)]
+        robot: RobotArgs,
+        #[command(flatten)]
         slurm: SlurmArgs,
     },
     /// `gaitlab reproduce` as a job array.
@@ -233,6 +238,8 @@ enum SlurmCommand {
         seed: u64,
         #[command(flatten)]
         plant: PlantArgs,
+        #[command(flatten)]
+        robot: RobotArgs,
         #[command(flatten)]
         slurm: SlurmArgs,
     },
@@ -320,6 +327,8 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         plant: PlantArgs,
+        #[command(flatten)]
+        robot: RobotArgs,
     },
     /// The optimiser comparison (Figs. 7-8), or the optimisers on benchmark functions.
     Optimizers {
@@ -336,7 +345,7 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Run the benchmark functions instead of training ANFFOPID (writes no files).
-        #[arg(long, conflicts_with_all = ["preset", "out", "rrd", "spawn", "connect", "shard", "resume"])]
+        #[arg(long, conflicts_with_all = ["preset", "out", "rrd", "spawn", "connect", "shard", "resume", "urdf", "robot", "package_dirs"])]
         benchmark: bool,
         /// Benchmark function (e.g. rastrigin, shifted-f9; default: F1-F13 plain and shifted).
         #[arg(long)]
@@ -357,6 +366,8 @@ enum Command {
         live: LiveArgs,
         #[command(flatten)]
         batch: BatchArgs,
+        #[command(flatten)]
+        robot: RobotArgs,
     },
     /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
     Compare {
@@ -368,6 +379,8 @@ enum Command {
         metrics: Option<PathBuf>,
         #[command(flatten)]
         plant: PlantArgs,
+        #[command(flatten)]
+        robot: RobotArgs,
         #[command(flatten)]
         record: RecordArgs,
     },
@@ -388,6 +401,8 @@ enum Command {
         live: LiveArgs,
         #[command(flatten)]
         plant: PlantArgs,
+        #[command(flatten)]
+        robot: RobotArgs,
         #[command(flatten)]
         batch: BatchArgs,
     },
@@ -493,7 +508,18 @@ fn main() -> ExitCode {
                 robot: robot.source(),
             })
         }),
-        Some(Command::Train { controller, optimizer, terrain, population, iterations, seed, duration, out, plant }) => {
+        Some(Command::Train {
+            controller,
+            optimizer,
+            terrain,
+            population,
+            iterations,
+            seed,
+            duration,
+            out,
+            plant,
+            robot,
+        }) => {
             plant.choice().and_then(|plant| {
                 app::train(&app::TrainOptions {
                     controller,
@@ -506,6 +532,7 @@ fn main() -> ExitCode {
                     out,
                     command: std::env::args().collect::<Vec<_>>().join(" "),
                     plant,
+                    robot: robot.source(),
                 })
             })
         }
@@ -522,6 +549,7 @@ fn main() -> ExitCode {
             rrd,
             live,
             batch,
+            robot,
         }) => {
             // Checked here rather than with clap's `requires`, which let them through next to
             // the comparison's own options (`--preset quick --dim 5` ran the comparison).
@@ -547,34 +575,38 @@ fn main() -> ExitCode {
                 preset.parse().and_then(|preset| {
                     let batch = batch.options()?;
                     let plant = app::PlantChoice::default();
-                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink, plant, batch }).map(drop)
+                    let robot = robot.source();
+                    app::optimizers(&app::OptimizersOptions { preset, runs, out, seed, sink, plant, batch, robot })
+                        .map(drop)
                 })
             }
         }
-        Some(Command::Compare { terrain, metrics, plant, record }) => {
+        Some(Command::Compare { terrain, metrics, plant, robot, record }) => {
             let sink = record.sink().or_else(|| Some(app::Sink::File(app::compare::DEFAULT_RECORDING.into())));
             plant.choice().and_then(|plant| {
-                app::compare(&app::CompareOptions { terrains: terrain, sink, metrics, plant }).map(drop)
+                let robot = robot.source();
+                app::compare(&app::CompareOptions { terrains: terrain, sink, metrics, plant, robot }).map(drop)
             })
         }
-        Some(Command::Reproduce { preset, out, seed, live, plant, batch }) => {
+        Some(Command::Reproduce { preset, out, seed, live, plant, robot, batch }) => {
             let live = live.sink(None);
             plant.choice().and_then(|plant| {
                 preset.parse().and_then(|preset| {
                     let batch = batch.options()?;
-                    app::reproduce(&app::ReproduceOptions { preset, out, seed, live, plant, batch }).map(drop)
+                    let robot = robot.source();
+                    app::reproduce(&app::ReproduceOptions { preset, out, seed, live, plant, batch, robot }).map(drop)
                 })
             })
         }
         Some(Command::Merge { dir, out }) => app::merge(&app::MergeOptions { dir, out }),
         Some(Command::Slurm { command }) => match command {
-            SlurmCommand::Optimizers { preset, runs, seed, slurm } => preset.parse().and_then(|preset| {
-                let job = app::SlurmJob::Optimizers { preset, runs, seed };
+            SlurmCommand::Optimizers { preset, runs, seed, robot, slurm } => preset.parse().and_then(|preset| {
+                let job = app::SlurmJob::Optimizers { preset, runs, seed, robot: robot.source() };
                 app::slurm(&slurm.options(job, "recordings/optimizers")).map(drop)
             }),
-            SlurmCommand::Reproduce { preset, seed, plant, slurm } => plant.choice().and_then(|plant| {
+            SlurmCommand::Reproduce { preset, seed, plant, robot, slurm } => plant.choice().and_then(|plant| {
                 preset.parse().and_then(|preset| {
-                    let job = app::SlurmJob::Reproduce { preset, seed, plant };
+                    let job = app::SlurmJob::Reproduce { preset, seed, plant, robot: robot.source() };
                     app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
                 })
             }),

@@ -35,6 +35,7 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
         live: None,
         plant: Default::default(),
         batch: Default::default(),
+        robot: Default::default(),
     };
     let summary = reproduce(&options).expect("reproduce runs").expect("a run without --shard writes the outputs");
 

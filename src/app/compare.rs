@@ -4,9 +4,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{controller_params, load_model, load_terrain, PlantChoice, TERRAINS};
+use super::inputs::{controller_params, load_terrain, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
+use super::robot::RobotSource;
 use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ControllerKind;
 use crate::record::Sink;
@@ -31,6 +32,8 @@ pub struct CompareOptions {
     pub metrics: Option<PathBuf>,
     /// Plant and stabiliser.
     pub plant: PlantChoice,
+    /// The robot (default: the shipped biped).
+    pub robot: RobotSource,
 }
 
 /// The file of terrain `name` when `base` is given for `n` terrains.
@@ -49,7 +52,7 @@ pub fn per_terrain_path(base: &Path, name: &str, n: usize) -> PathBuf {
 /// written, no later episode runs, and it fails with [`Interrupted`].
 pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
     super::interrupt::interrupt_flag()?;
-    let model = load_model(None)?;
+    let model = o.robot.load_walking()?;
     let terrains = if o.terrains.is_empty() {
         TERRAINS.iter().map(|(n, _)| load_terrain(Path::new(n))).collect::<Result<Vec<_>>>()?
     } else {
@@ -145,6 +148,7 @@ pub fn default_run() -> Result<()> {
         sink: Some(Sink::File(dir.join("compare.rrd"))),
         metrics: Some(dir.join("compare-metrics.json")),
         plant: PlantChoice::default(),
+        robot: RobotSource::biped(),
     })?;
     println!("\nOpen all three together: rerun recordings/compare-*.rrd");
     Ok(())

@@ -16,6 +16,7 @@ use super::inputs::PlantChoice;
 use super::interrupt::Interrupted;
 use super::optimizers::Preset;
 use super::output::{check_writable_dir, count, write_json};
+use super::robot::RobotSource;
 use super::simulate::{episode, open_recording, plan_for};
 use super::units::{estimate, run_units, BatchOptions, Ran};
 use crate::batch::{Finished, Plan as _};
@@ -59,6 +60,8 @@ pub struct EvaluateOptions {
     pub plant: PlantChoice,
     /// `--shard` and `--resume`.
     pub batch: BatchOptions,
+    /// The robot (default: the shipped biped).
+    pub robot: RobotSource,
 }
 
 /// Most episodes per cell `--episodes` may ask for, 10 000: 33 times the paper preset's largest
@@ -86,6 +89,7 @@ impl Default for EvaluateOptions {
             sink: None,
             plant: PlantChoice::default(),
             batch: BatchOptions::default(),
+            robot: RobotSource::biped(),
         }
     }
 }
@@ -117,6 +121,8 @@ impl EvaluateOptions {
         }
         push("--plant", self.plant.plant.name().into());
         push("--balance", if self.plant.balance { "on" } else { "off" }.into());
+        // Its files absolute: the tasks run elsewhere.
+        a.extend(self.robot.args());
         a
     }
 }

@@ -15,12 +15,13 @@ use sha2::{Digest, Sha256};
 
 use super::evaluate::EvaluateOptions;
 use super::inputs::{
-    controller_kind, given_once, load_model, load_terrain, shipped_runs, MORE_TRAINING_RUNS, TERRAINS, UNSEEN_TERRAINS,
+    controller_kind, given_once, load_terrain, shipped_runs, MORE_TRAINING_RUNS, TERRAINS, UNSEEN_TERRAINS,
     WEIGHTS,
 };
 use super::interrupt::{interrupted, Interrupted};
 use super::optimizer_runs::plant_of;
 use super::optimizers::Preset;
+use super::robot::RobotSource;
 use super::simulate::plan_for;
 use crate::batch::{Experiment, Pending, Plan, UnitId};
 use crate::control::params::{ControllerKind, ParamFile};
@@ -194,7 +195,7 @@ impl EvaluatePlan {
         if let Some(n) = o.episodes.filter(|n| !(1..=super::evaluate::MAX_EPISODES).contains(n)) {
             bail!("--episodes must be from 1 to {} per cell, got {n}", super::evaluate::MAX_EPISODES);
         }
-        let model = load_model(None)?;
+        let model = o.robot.load_walking()?;
         let base: Vec<PathBuf> = if o.terrains.is_empty() {
             TERRAINS.iter().map(|(n, _)| PathBuf::from(n)).collect()
         } else {
@@ -263,7 +264,7 @@ impl EvaluatePlan {
         let text = |v: &[PathBuf]| v.iter().map(|p| p.display().to_string()).collect::<Vec<_>>();
         let weights: Vec<(String, String)> =
             o.weights.iter().map(|(c, p)| (c.clone(), p.display().to_string())).collect();
-        let experiment = Experiment {
+        let mut experiment = Experiment {
             command: command.to_owned(),
             preset: o.preset.name().to_owned(),
             seed: o.seed,
@@ -284,6 +285,7 @@ impl EvaluatePlan {
             ]
             .into(),
         };
+        experiment.settings.extend(o.robot.settings(&model)?);
         let blocks = spec.blocks(BLOCK);
         let mut units: Vec<UnitId> = Vec::with_capacity(blocks.len());
         // A set, not `units.contains`: a scan per block made planning quadratic (58 s for
@@ -332,6 +334,7 @@ impl EvaluatePlan {
             // As given: only a count other than the preset's was an option.
             training_runs: Some(runs as usize).filter(|&r| r != runs_for(preset)),
             plant: plant_of(experiment)?,
+            robot: RobotSource::of_experiment(experiment)?,
             ..Default::default()
         })
     }

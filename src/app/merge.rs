@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 
 use super::evaluate;
 use super::evaluate_units::EvaluatePlan;
@@ -12,6 +12,7 @@ use super::optimizers;
 use super::output::check_writable_dir;
 use super::reproduce::assemble;
 use super::reproduce_units::ReproducePlan;
+use super::robot::{check_unchanged_robot, RobotSource};
 use super::train::CODE_VERSION;
 use crate::batch::{collect, experiment_of, Plan, Store};
 use crate::train::RunOutcome;
@@ -39,9 +40,15 @@ pub fn merge(o: &MergeOptions) -> Result<()> {
             o.dir.display()
         );
     }
+    // The robot is rebuilt from its recorded files: one that is gone is named as the units'.
+    let robot = RobotSource::of_experiment(&experiment)?;
+    if !robot.is_biped() {
+        robot.load().with_context(|| format!("the robot the units in `{}` were made with", o.dir.display()))?;
+    }
     let units = match experiment.command.as_str() {
         "optimizers" => {
             let plan = OptimizerRuns::of(&experiment)?;
+            check_unchanged_robot(&o.dir, &experiment, plan.experiment())?;
             let finished = collect(&plan, &store)?;
             check_writable_dir(&out)?;
             let outcomes: Vec<RunOutcome> = finished.into_iter().map(|f| f.outcome).collect();
@@ -50,6 +57,7 @@ pub fn merge(o: &MergeOptions) -> Result<()> {
         }
         "reproduce" => {
             let plan = ReproducePlan::of(&experiment)?;
+            check_unchanged_robot(&o.dir, &experiment, plan.experiment())?;
             let finished = collect(&plan, &store)?;
             check_writable_dir(&out)?;
             assemble(&plan, finished, &out, None)?;
@@ -57,6 +65,7 @@ pub fn merge(o: &MergeOptions) -> Result<()> {
         }
         "evaluate" => {
             let plan = EvaluatePlan::of(&experiment)?;
+            check_unchanged_robot(&o.dir, &experiment, plan.experiment())?;
             let finished = collect(&plan, &store)?;
             check_writable_dir(&out)?;
             evaluate::assemble(&plan, finished, &out, None)?;

@@ -9,6 +9,7 @@ use anyhow::{bail, Context, Result};
 use super::inputs::PlantChoice;
 use super::interrupt::{interrupted, Interrupted};
 use super::optimizers::{Preset, PresetSpec};
+use super::robot::RobotSource;
 use super::train::Walks;
 use crate::batch::{Experiment, Pending, Plan, UnitId};
 use crate::control::params::ControllerKind;
@@ -41,12 +42,20 @@ pub struct OptimizerRuns {
     runs: Vec<(OptimizerKind, usize)>,
     walks: Walks,
     plant: PlantChoice,
+    robot: RobotSource,
 }
 
 impl OptimizerRuns {
     /// The runs of `command` (`optimizers` or `reproduce`) for a preset, optionally with
-    /// another number of runs, from a first seed, training on `plant`.
-    pub fn new(command: &str, preset: Preset, runs: Option<usize>, seed: u64, plant: PlantChoice) -> Result<Self> {
+    /// another number of runs, from a first seed, training `robot` on `plant`.
+    pub fn new(
+        command: &str,
+        preset: Preset,
+        runs: Option<usize>,
+        seed: u64,
+        plant: PlantChoice,
+        robot: &RobotSource,
+    ) -> Result<Self> {
         let mut spec = preset.spec();
         if let Some(r) = runs {
             check_runs(r)?;
@@ -56,7 +65,9 @@ impl OptimizerRuns {
         if seed.checked_add(spec.runs.saturating_sub(1) as u64).is_none() {
             bail!("--seed {seed} + {} runs overflows the seeds (run r uses seed + r)", spec.runs);
         }
-        let experiment = Experiment {
+        // First the robot: one the gait cannot walk is refused before anything else.
+        let walks = Walks::load_for(&spec.terrains, robot)?;
+        let mut experiment = Experiment {
             command: command.to_owned(),
             preset: preset.name().to_owned(),
             seed,
@@ -67,11 +78,11 @@ impl OptimizerRuns {
             ]
             .into(),
         };
+        experiment.settings.extend(robot.settings(&walks.model)?);
         let runs: Vec<(OptimizerKind, usize)> =
             OptimizerKind::ALL.iter().flat_map(|&k| (0..spec.runs).map(move |r| (k, r))).collect();
         let units = runs.iter().map(|(k, r)| UnitId::new(format!("run-{k}-{r:03}"))).collect::<Result<_, _>>()?;
-        let walks = Walks::load(&spec.terrains)?;
-        Ok(OptimizerRuns { experiment, preset, spec, units, runs, walks, plant })
+        Ok(OptimizerRuns { experiment, preset, spec, units, runs, walks, plant, robot: robot.clone() })
     }
 
     /// The runs of a stored experiment (for `gaitlab merge`).
@@ -79,7 +90,13 @@ impl OptimizerRuns {
         let preset: Preset = experiment.preset.parse()?;
         let runs = experiment.settings.get("runs").and_then(serde_json::Value::as_u64);
         let runs = runs.with_context(|| format!("experiment `{experiment}` has no `runs` setting"))?;
-        Self::new(&experiment.command, preset, Some(runs as usize), experiment.seed, plant_of(experiment)?)
+        let robot = RobotSource::of_experiment(experiment)?;
+        Self::new(&experiment.command, preset, Some(runs as usize), experiment.seed, plant_of(experiment)?, &robot)
+    }
+
+    /// The robot trained.
+    pub fn robot(&self) -> &RobotSource {
+        &self.robot
     }
 
     /// The preset.

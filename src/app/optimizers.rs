@@ -10,6 +10,7 @@ use anyhow::{bail, Context, Result};
 use super::inputs::PlantChoice;
 use super::optimizer_runs::{check_runs, OptimizerRuns};
 use super::output::{check_distinct, check_writable_dir, count, write_json};
+use super::robot::RobotSource;
 use super::train::budget;
 use super::units::{run_units, BatchOptions, Ran};
 use crate::batch::{Finished, UnitId};
@@ -109,6 +110,8 @@ pub struct OptimizersOptions {
     pub plant: PlantChoice,
     /// `--shard` and `--resume`.
     pub batch: BatchOptions,
+    /// The robot trained (default: the shipped biped).
+    pub robot: RobotSource,
 }
 
 /// Runs the comparison (one unit file per optimiser run in `OUT/units`) and writes its files;
@@ -127,7 +130,7 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
     if o.batch.shard.is_some() && o.sink.is_some() {
         bail!("--rrd, --spawn and --connect do nothing with --shard: a shard writes only unit files, `gaitlab merge` writes the recording");
     }
-    let plan = OptimizerRuns::new("optimizers", o.preset, o.runs, o.seed, o.plant)?;
+    let plan = OptimizerRuns::new("optimizers", o.preset, o.runs, o.seed, o.plant, &o.robot)?;
     if let Some(sink) = &o.sink {
         if let Sink::File(rrd) = sink {
             let files = OUTPUT_FILES.map(|name| (name, o.out.join(name)));

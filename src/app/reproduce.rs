@@ -18,6 +18,7 @@ use super::optimizers::{self, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
 use super::progress::bar;
 use super::reproduce_units::{ReproduceOutcome, ReproducePlan, RECORDING};
+use super::robot::RobotSource;
 use super::simulate::{plan_for, root_of};
 use super::units::{estimate, run_units, BatchOptions, Ran};
 use crate::batch::{Finished, Plan};
@@ -45,6 +46,8 @@ pub struct ReproduceOptions {
     pub plant: PlantChoice,
     /// `--shard` and `--resume`.
     pub batch: BatchOptions,
+    /// The robot (default: the shipped biped).
+    pub robot: RobotSource,
 }
 
 /// One of the paper's claims and whether this run supports it.
@@ -113,7 +116,7 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     if let Some(sink) = &live {
         sink.check()?;
     }
-    let plan = ReproducePlan::new(o.preset, o.seed, live.clone(), o.plant)?;
+    let plan = ReproducePlan::new(o.preset, o.seed, live.clone(), o.plant, &o.robot)?;
     check_writable_dir(&o.out)?;
     let runs = plan.runs();
     let blocks = plan.evaluation().units().len();

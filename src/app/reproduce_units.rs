@@ -11,10 +11,11 @@ use serde::{Deserialize, Serialize};
 use super::compare::CONTESTANTS;
 use super::evaluate::EvaluateOptions;
 use super::evaluate_units::{EpisodeBlock, EvaluatePlan};
-use super::inputs::{controller_params, load_model, load_terrain, PlantChoice, TERRAINS};
+use super::inputs::{controller_params, load_terrain, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::optimizer_runs::{plant_of, OptimizerRuns};
 use super::optimizers::Preset;
+use super::robot::RobotSource;
 use super::simulate::{episode, open_recording, plan_for, RECORD_EVERY};
 use crate::batch::{Experiment, Pending, Plan, UnitId};
 use crate::model::Model;
@@ -63,12 +64,13 @@ pub struct ReproducePlan {
 }
 
 impl ReproducePlan {
-    /// The plan of `reproduce --preset P --seed S`; `live` streams the walks to a viewer
-    /// instead of recording them into unit files.
-    pub fn new(preset: Preset, seed: u64, live: Option<Sink>, plant: PlantChoice) -> Result<Self> {
-        let runs = OptimizerRuns::new("reproduce", preset, None, seed, plant)?;
+    /// The plan of `reproduce --preset P --seed S` on `robot`; `live` streams the walks to a
+    /// viewer instead of recording them into unit files.
+    pub fn new(preset: Preset, seed: u64, live: Option<Sink>, plant: PlantChoice, robot: &RobotSource) -> Result<Self> {
+        let runs = OptimizerRuns::new("reproduce", preset, None, seed, plant, robot)?;
         // `evaluate --preset P` exactly: its seeds, controllers, training runs and scenarios.
-        let evaluation = EvaluatePlan::new("reproduce", &EvaluateOptions { preset, plant, ..Default::default() })?;
+        let options = EvaluateOptions { preset, plant, robot: robot.clone(), ..Default::default() };
+        let evaluation = EvaluatePlan::new("reproduce", &options)?;
         let mut units = runs.units().to_vec();
         for (name, _) in TERRAINS {
             units.push(UnitId::new(format!("walk-{name}"))?);
@@ -79,12 +81,14 @@ impl ReproducePlan {
         let settings = serde_json::json!({ "seed": e.seed, "settings": e.settings });
         experiment.settings.insert("evaluation".to_owned(), settings);
         let params = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
-        Ok(ReproducePlan { experiment, runs, evaluation, units, model: load_model(None)?, params, live, plant })
+        let model = evaluation.model().clone();
+        Ok(ReproducePlan { experiment, runs, evaluation, units, model, params, live, plant })
     }
 
     /// The plan of a stored experiment (for `gaitlab merge`).
     pub fn of(experiment: &Experiment) -> Result<Self> {
-        Self::new(experiment.preset.parse()?, experiment.seed, None, plant_of(experiment)?)
+        let robot = RobotSource::of_experiment(experiment)?;
+        Self::new(experiment.preset.parse()?, experiment.seed, None, plant_of(experiment)?, &robot)
     }
 
     /// The comparison half.

@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use anyhow::{bail, Context, Result};
+use sha2::{Digest, Sha256};
 
+use crate::batch::Experiment;
+use crate::control::NUM_JOINTS;
 use crate::model::{Model, ModelOptions, PackageSearch};
 
 /// The wheel the zoo robots come from.
@@ -99,6 +102,266 @@ impl RobotSource {
 
 fn absolute(path: &Path) -> PathBuf {
     std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
+/// Why a robot cannot run a walking command, or does not match the robot a batch was made with.
+#[derive(Debug, thiserror::Error)]
+pub enum RobotSourceError {
+    /// The robot's joints are not the layout the gait and the controllers are sized for.
+    #[error(
+        "robot `{label}` ({joints} joints{detail}): walking needs the paper's 18-joint layout (12 leg joints, 6 arm \
+         joints{named}) until the robot map lands; `gaitlab simulate {args} --controller hold` stands it"
+    )]
+    NotWalkable {
+        /// The robot as the user named it (zoo name or URDF path).
+        label: String,
+        /// Its actuated joints.
+        joints: usize,
+        /// What differs when the count is right (`, joint 4 is `knee`, not `l_knee``).
+        detail: String,
+        /// How the joints must be named, when that is what differs.
+        named: &'static str,
+        /// The arguments naming the robot, for the `simulate` hint.
+        args: String,
+    },
+    /// The URDF (or a file it refers to) cannot be read for its digest.
+    #[error("cannot read `{}` for the robot's digest: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The system's reason.
+        source: std::io::Error,
+    },
+    /// A batch folder holds units made with another robot than the one asked for.
+    #[error("`{}` holds units made with {found}, not with {wanted}: use another --out, or remove {}", dir.display(), units.display())]
+    OtherRobot {
+        /// The output folder.
+        dir: PathBuf,
+        /// The robot of its units.
+        found: String,
+        /// The robot of this run.
+        wanted: String,
+        /// Its unit folder (what to remove to start afresh).
+        units: PathBuf,
+    },
+    /// A merge's robot is not the robot its units were made with any more: the URDF or a file
+    /// it refers to changed.
+    #[error(
+        "the robot `{}` of the units in `{}` changed since they were made (URDF and meshes sha256 {was}, now {now}): \
+         merge with the files they were made with, or rerun them",
+        urdf.display(),
+        dir.display()
+    )]
+    Changed {
+        /// The URDF.
+        urdf: PathBuf,
+        /// The folder merged.
+        dir: PathBuf,
+        /// The digest recorded.
+        was: String,
+        /// The digest now.
+        now: String,
+    },
+    /// A stored experiment's robot setting is not what gaitlab writes.
+    #[error("experiment `{experiment}`: its `{key}` setting is not {expected}")]
+    BadSetting {
+        /// The experiment.
+        experiment: String,
+        /// The setting.
+        key: &'static str,
+        /// What it should be.
+        expected: &'static str,
+    },
+}
+
+/// The experiment settings naming a batch's robot (absent for the shipped biped, so that its
+/// plans and unit files stay as they were): its URDF file, absolute...
+pub const ROBOT_SETTING: &str = "robot";
+/// ... a digest of the URDF text and of every file it refers to (a changed file is another
+/// robot) ...
+pub const ROBOT_DIGEST_SETTING: &str = "robot_sha256";
+/// ... and its `--package-dir` folders, absolute (only when given).
+pub const PACKAGE_DIRS_SETTING: &str = "package_dirs";
+
+impl RobotSource {
+    /// The robot as the user named it: the zoo name, the URDF path, or `biped`.
+    pub fn label(&self) -> String {
+        match (&self.robot, &self.urdf) {
+            (Some(r), _) => r.clone(),
+            (None, Some(p)) => p.display().to_string(),
+            (None, None) => "biped".to_owned(),
+        }
+    }
+
+    /// The arguments naming this robot as the user gave them (for a hint), quoted for a shell.
+    fn given_args(&self) -> String {
+        let mut out = Vec::new();
+        if let Some(p) = &self.urdf {
+            out.extend(["--urdf".to_owned(), shell_word(&p.display().to_string())]);
+        }
+        if let Some(r) = &self.robot {
+            out.extend(["--robot".to_owned(), shell_word(r)]);
+        }
+        for d in &self.package_dirs {
+            out.extend(["--package-dir".to_owned(), shell_word(&d.display().to_string())]);
+        }
+        out.join(" ")
+    }
+
+    /// Loads the model for a command that walks it (`compare`, `train`, `optimizers`,
+    /// `evaluate`, `reproduce`, `slurm`): [`RobotSource::load`], then [`RobotSource::check_walks`].
+    pub fn load_walking(&self) -> Result<Model> {
+        let model = self.load()?;
+        self.check_walks(&model)?;
+        Ok(model)
+    }
+
+    /// Refuses, in one line and before any work, a robot the walking commands cannot walk yet:
+    /// the gait, the servo table and the controllers are sized for the shipped biped's 18 joints
+    /// (its names, in its order) and its `torso`, `l_foot` and `r_foot` links, until the robot
+    /// map (the next issue) maps any humanoid onto them.
+    pub fn check_walks(&self, model: &Model) -> Result<(), RobotSourceError> {
+        let biped = biped_layout();
+        let names = model.joint_names();
+        let refuse = |detail: String, named: &'static str| RobotSourceError::NotWalkable {
+            label: self.label(),
+            joints: names.len(),
+            detail,
+            named,
+            args: self.given_args(),
+        };
+        if names.len() != NUM_JOINTS {
+            return Err(refuse(String::new(), ""));
+        }
+        let named = ", named and ordered as in assets/biped.urdf";
+        if names.iter().ne(biped.joints.iter()) {
+            let first = names.iter().zip(&biped.joints).enumerate().find(|(_, (a, b))| **a != b.as_str());
+            let detail = first.map_or(String::new(), |(k, (a, b))| format!(", joint {} is `{a}`, not `{b}`", k + 1));
+            return Err(refuse(detail, named));
+        }
+        if let Some(link) = biped.links.iter().find(|l| model.link_index(l).is_none()) {
+            return Err(refuse(format!(", no link `{link}`"), named));
+        }
+        Ok(())
+    }
+
+    /// The settings that record this robot in a batch experiment ([`ROBOT_SETTING`],
+    /// [`ROBOT_DIGEST_SETTING`], [`PACKAGE_DIRS_SETTING`]), `model` being what it loaded; none for
+    /// the shipped biped.
+    pub fn settings(&self, model: &Model) -> Result<Vec<(String, serde_json::Value)>> {
+        let Some(urdf) = self.urdf_path()? else { return Ok(Vec::new()) };
+        let urdf = absolute(&urdf);
+        let mut digest = Sha256::new();
+        let read = |p: &Path| std::fs::read(p).map_err(|source| RobotSourceError::Read { path: p.to_owned(), source });
+        digest.update(read(&urdf)?);
+        digest.update(b"\0");
+        for (reference, path) in &model.files {
+            digest.update(format!("{reference}\0"));
+            digest.update(read(path)?);
+            digest.update(b"\0");
+        }
+        let hex: String = digest.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect();
+        let mut out = vec![
+            (ROBOT_SETTING.to_owned(), serde_json::json!(urdf.display().to_string())),
+            (ROBOT_DIGEST_SETTING.to_owned(), serde_json::json!(hex)),
+        ];
+        if !self.package_dirs.is_empty() {
+            let dirs: Vec<String> = self.package_dirs.iter().map(|d| absolute(d).display().to_string()).collect();
+            out.push((PACKAGE_DIRS_SETTING.to_owned(), serde_json::json!(dirs)));
+        }
+        Ok(out)
+    }
+
+    /// The robot a stored experiment was made with (for `merge`): its URDF and package folders
+    /// as recorded; the biped when it records none. Its digest is checked when the plan is
+    /// rebuilt from it (the rebuilt experiment must equal the stored one).
+    pub fn of_experiment(experiment: &Experiment) -> Result<Self, RobotSourceError> {
+        let bad = |key, expected| RobotSourceError::BadSetting { experiment: experiment.to_string(), key, expected };
+        let urdf = match experiment.settings.get(ROBOT_SETTING) {
+            None => None,
+            Some(v) => Some(PathBuf::from(v.as_str().ok_or_else(|| bad(ROBOT_SETTING, "a file name"))?)),
+        };
+        let package_dirs = match experiment.settings.get(PACKAGE_DIRS_SETTING) {
+            None => Vec::new(),
+            Some(v) => serde_json::from_value::<Vec<PathBuf>>(v.clone())
+                .map_err(|_| bad(PACKAGE_DIRS_SETTING, "a list of folders"))?,
+        };
+        Ok(RobotSource { urdf, robot: None, package_dirs })
+    }
+}
+
+/// The robot an experiment's settings record, for a message: `the shipped biped`, or
+/// `robot `/abs/x.urdf` (sha256 …)`.
+fn recorded_robot(experiment: &Experiment) -> String {
+    let text = |key: &str| experiment.settings.get(key).map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_owned));
+    match text(ROBOT_SETTING) {
+        None => "the shipped biped".to_owned(),
+        Some(urdf) => {
+            let digest = text(ROBOT_DIGEST_SETTING).unwrap_or_else(|| "none".into());
+            let dirs = experiment.settings.get(PACKAGE_DIRS_SETTING).map_or(String::new(), |d| format!(", package dirs {d}"));
+            format!("robot `{urdf}` (URDF and meshes sha256 {digest}{dirs})")
+        }
+    }
+}
+
+/// The robot settings of `experiment` (or of a stored experiment nested in it, none here).
+fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 3] {
+    [ROBOT_SETTING, ROBOT_DIGEST_SETTING, PACKAGE_DIRS_SETTING].map(|k| experiment.settings.get(k))
+}
+
+/// Refuses a batch folder `dir` whose units were made with another robot than `wanted`'s
+/// (`--resume`, a new run or shard into a used folder, `gaitlab slurm`), naming both robots;
+/// `found` is the experiment of its units, if it holds any. Other differences are left to the
+/// batch layer's own check.
+pub fn check_same_robot(dir: &Path, found: Option<&Experiment>, wanted: &Experiment) -> Result<(), RobotSourceError> {
+    match found {
+        Some(found) if robot_settings(found) != robot_settings(wanted) => Err(RobotSourceError::OtherRobot {
+            dir: dir.to_owned(),
+            found: recorded_robot(found),
+            wanted: recorded_robot(wanted),
+            units: dir.join("units"),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Refuses a merge of `dir` whose units (of experiment `found`) were made with a robot whose
+/// files have changed since: `rebuilt` is the experiment planned again from `found`'s settings.
+pub fn check_unchanged_robot(dir: &Path, found: &Experiment, rebuilt: &Experiment) -> Result<(), RobotSourceError> {
+    let digest = |e: &Experiment| e.settings.get(ROBOT_DIGEST_SETTING).map(|v| v.as_str().unwrap_or_default().to_owned());
+    match (found.settings.get(ROBOT_SETTING).and_then(|v| v.as_str()), digest(found), digest(rebuilt)) {
+        (Some(urdf), Some(was), Some(now)) if was != now => {
+            Err(RobotSourceError::Changed { urdf: urdf.into(), dir: dir.to_owned(), was, now })
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The shipped biped's joint names in order and the links the walking code looks up by name.
+struct BipedLayout {
+    joints: Vec<String>,
+    links: [&'static str; 3],
+}
+
+fn biped_layout() -> &'static BipedLayout {
+    static LAYOUT: std::sync::OnceLock<BipedLayout> = std::sync::OnceLock::new();
+    LAYOUT.get_or_init(|| {
+        // The shipped URDF is compiled in and loads (tests/cli.rs, every command): an empty list
+        // here would only refuse every robot, never panic.
+        let joints = Model::from_urdf_str(super::inputs::BIPED_URDF, &ModelOptions::default())
+            .map(|m| m.joint_names().into_iter().map(str::to_owned).collect())
+            .unwrap_or_default();
+        BipedLayout { joints, links: ["torso", crate::sim::plant::FEET[0], crate::sim::plant::FEET[1]] }
+    })
+}
+
+/// `s` as one shell word.
+fn shell_word(s: &str) -> String {
+    if !s.is_empty() && s.bytes().all(|b| b.is_ascii_alphanumeric() || b"-_./=:,+@".contains(&b)) {
+        s.to_owned()
+    } else {
+        format!("'{}'", s.replace('\'', r"'\''"))
+    }
 }
 
 /// The cache folder (see the module docs).

@@ -15,6 +15,7 @@ use super::optimizer_runs::OptimizerRuns;
 use super::optimizers::Preset;
 use super::output::{check_writable_dir, count};
 use super::reproduce_units::ReproducePlan;
+use super::robot::{check_same_robot, RobotSource};
 use super::train::CODE_VERSION;
 use crate::batch::{Experiment, Plan, Shard, Store};
 
@@ -25,7 +26,7 @@ pub const MAX_CPUS_PER_TASK: usize = 4096;
 /// The command a job array runs.
 #[derive(Clone, Debug)]
 pub enum SlurmJob {
-    /// `gaitlab optimizers --preset P [--runs R] --seed S`.
+    /// `gaitlab optimizers --preset P [--runs R] --seed S [robot]`.
     Optimizers {
         /// Size preset.
         preset: Preset,
@@ -33,8 +34,10 @@ pub enum SlurmJob {
         runs: Option<usize>,
         /// First seed.
         seed: u64,
+        /// The robot.
+        robot: RobotSource,
     },
-    /// `gaitlab reproduce --preset P --seed S --plant K --balance B`.
+    /// `gaitlab reproduce --preset P --seed S --plant K --balance B [robot]`.
     Reproduce {
         /// Size preset.
         preset: Preset,
@@ -42,6 +45,8 @@ pub enum SlurmJob {
         seed: u64,
         /// Plant and stabiliser.
         plant: PlantChoice,
+        /// The robot.
+        robot: RobotSource,
     },
     /// `gaitlab evaluate [its options]` (its `out`, `sink` and `batch` are not used: the
     /// tasks write into [`SlurmOptions::out`]).
@@ -127,24 +132,31 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             bail!("--out `{}`: Slurm's #SBATCH lines cannot hold a path with spaces", out.display());
         }
         check_writable_dir(&out)?;
-        Store::create(&out)?.finished(experiment, CODE_VERSION)?;
+        let store = Store::create(&out)?;
+        let found = store.scan()?.into_iter().next().map(|h| h.experiment);
+        check_same_robot(store.dir(), found.as_ref(), experiment)?;
+        store.finished(experiment, CODE_VERSION)?;
         Ok(out)
     };
     // Each unit's seconds on one core, for the per-task estimate.
     let (name, args, experiment, out, unit_seconds): (&str, Vec<String>, Experiment, PathBuf, Vec<f64>) = match &o.job {
-        &SlurmJob::Optimizers { preset, runs, seed } => {
-            let plan = OptimizerRuns::new("optimizers", preset, runs, seed, PlantChoice::default())?;
+        SlurmJob::Optimizers { preset, runs, seed, robot } => {
+            let (preset, runs, seed) = (*preset, *runs, *seed);
+            let plan = OptimizerRuns::new("optimizers", preset, runs, seed, PlantChoice::default(), robot)?;
             let out = check(plan.units().len(), plan.experiment())?;
             let mut args = vec!["optimizers".to_owned(), "--preset".into(), preset.name().into()];
             if let Some(r) = runs {
                 args.extend(["--runs".into(), r.to_string()]);
             }
             args.extend(["--seed".into(), seed.to_string()]);
+            // Its files absolute: the tasks run elsewhere.
+            args.extend(robot.args());
             let seconds = plan.evaluations_per_run() as f64 * plan.seconds_per_evaluation();
             ("optimizers", args, plan.experiment().clone(), out, vec![seconds; plan.units().len()])
         }
-        &SlurmJob::Reproduce { preset, seed, plant } => {
-            let plan = ReproducePlan::new(preset, seed, None, plant)?;
+        SlurmJob::Reproduce { preset, seed, plant, robot } => {
+            let (preset, seed, plant) = (*preset, *seed, *plant);
+            let plan = ReproducePlan::new(preset, seed, None, plant, robot)?;
             let out = check(plan.units().len(), plan.experiment())?;
             let balance = if plant.balance { "on" } else { "off" };
             let args = [
@@ -160,6 +172,7 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             ]
             .map(String::from)
             .to_vec();
+            let args = [args, robot.args()].concat();
             let seconds = plan.unit_seconds()?;
             ("reproduce", args, plan.experiment().clone(), out, seconds)
         }

@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 use anyhow::{anyhow, bail, Context, Result};
 
-use super::inputs::{controller_kind, duration, given_once, load_model, load_terrain, PlantChoice};
+use super::inputs::{controller_kind, duration, given_once, load_terrain, PlantChoice};
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::check_writable;
 use super::progress::bar;
+use super::robot::RobotSource;
 use super::simulate::plan_for;
 use crate::control::params::{ControllerKind, ParamFile, Provenance};
 use crate::gait::GaitPlan;
@@ -40,6 +41,8 @@ pub struct TrainOptions {
     pub command: String,
     /// Plant and stabiliser of the training episodes.
     pub plant: PlantChoice,
+    /// The robot (default: the shipped biped).
+    pub robot: RobotSource,
 }
 
 /// The robot, terrains and plans of a training cost, loaded once.
@@ -51,8 +54,15 @@ pub struct Walks {
 }
 
 impl Walks {
-    /// Loads the terrains (empty = all three shipped ones) and plans them.
+    /// The shipped biped's walks on the terrains (empty = all three shipped ones).
     pub fn load(terrains: &[PathBuf]) -> Result<Walks> {
+        Self::load_for(terrains, &RobotSource::biped())
+    }
+
+    /// Loads the robot (refusing one the gait cannot walk yet, before anything else) and the
+    /// terrains (empty = all three shipped ones), and plans them.
+    pub fn load_for(terrains: &[PathBuf], robot: &RobotSource) -> Result<Walks> {
+        let model = robot.load_walking()?;
         let names: Vec<PathBuf> = if terrains.is_empty() {
             super::inputs::TERRAINS.iter().map(|(n, _)| PathBuf::from(n)).collect()
         } else {
@@ -67,7 +77,7 @@ impl Walks {
             })
             .collect::<Result<Vec<_>>>()?;
         given_once("--terrain", walks.iter().map(|(t, _): &(Terrain, _)| t.name.as_str()))?;
-        Ok(Walks { model: load_model(None)?, walks })
+        Ok(Walks { model, walks })
     }
 
     /// The cost of `kind` over these walks, each episode `duration` s long (default: the whole
@@ -111,7 +121,7 @@ pub fn train(o: &TrainOptions) -> Result<()> {
         duration("--duration", d, o.plant.config(None).dt)?;
     }
     check_writable(&o.out)?;
-    let walks = Walks::load(&o.terrains)?;
+    let walks = Walks::load_for(&o.terrains, &o.robot)?;
     let cost = walks.cost(kind, o.duration, o.plant);
     let space = kind.search_space();
     let b = space.search_box();
@@ -153,6 +163,9 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     ]
     .into_iter()
     .chain(o.plant.provenance())
+    // The robot trained on, when it is not the shipped biped (whose weights files stay as
+    // they were): its URDF and the digest of its files.
+    .chain(o.robot.settings(&walks.model)?)
     .collect();
     if res.stopped {
         extra.insert("interrupted".into(), serde_json::json!(true));

@@ -43,6 +43,10 @@ pub fn run_units<P: Plan>(
 ) -> Result<Ran<P::Outcome>> {
     let flag = interrupt_flag()?;
     let store = Store::create(out)?;
+    // Units of another robot: one line naming both robots, before the batch layer's check of
+    // every setting (which would show the robot's files only as differing settings).
+    let found = store.scan()?.into_iter().next().map(|h| h.experiment);
+    super::robot::check_same_robot(store.dir(), found.as_ref(), plan.experiment())?;
     let shard = o.shard.unwrap_or(Shard::ALL);
     let pb = bar(0, label, "units");
     let on_start = |todo: &[&UnitId], skipped: usize| {

@@ -1,0 +1,279 @@
+//! `--urdf`, `--robot` and `--package-dir` on every command that builds a plant: the shipped
+//! biped given as a file gives the default's results; a batch records its robot (absolute URDF
+//! path and a digest of its files), so shards merge from another folder, a folder of another
+//! robot (or of a changed file) is refused naming both, and Slurm tasks name the robot
+//! absolutely; a robot the gait cannot walk yet is refused in one line before any work.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use common::{assert_same_outputs, gaitlab, scratch_dir};
+use gaitlab::record::read_back;
+
+const MANIFEST: &str = env!("CARGO_MANIFEST_DIR");
+
+/// Runs gaitlab in `dir`.
+fn run_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(args).current_dir(dir).output().unwrap()
+}
+
+/// Runs gaitlab in `dir`, failing the test unless it succeeds; returns its standard output.
+fn ok_in(dir: &Path, args: &[&str]) -> String {
+    let out = run_in(dir, args);
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{args:?} failed: {stdout}{stderr}");
+    stdout.into_owned()
+}
+
+/// Runs gaitlab in `dir`, which must fail with one stderr line holding every needle and no
+/// panic; returns the line.
+fn refused_in(dir: &Path, args: &[&str], needles: &[&str]) -> String {
+    refused_with_output(dir, args, needles).0
+}
+
+/// [`refused_in`], also returning what the command printed on stdout.
+fn refused_with_output(dir: &Path, args: &[&str], needles: &[&str]) -> (String, String) {
+    let out = run_in(dir, args);
+    let (stdout, err) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(!out.status.success(), "{args:?} succeeded: {stdout}");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    for n in needles {
+        assert!(lines[0].contains(n), "{args:?}: `{}` lacks `{n}`", lines[0]);
+    }
+    (lines[0].to_owned(), stdout.into_owned())
+}
+
+/// [`refused_in`] before any work: nothing printed on stdout.
+fn refused_first(dir: &Path, args: &[&str], needles: &[&str]) {
+    let (_, stdout) = refused_with_output(dir, args, needles);
+    assert!(stdout.trim().is_empty(), "{args:?}: work started before the refusal: {stdout}");
+}
+
+fn manifest() -> &'static Path {
+    Path::new(MANIFEST)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))).unwrap()
+}
+
+/// A copy of the shipped biped at `dir/name`.
+fn biped_copy(dir: &Path, name: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+    std::fs::copy(manifest().join("assets/biped.urdf"), &p).unwrap();
+    p
+}
+
+/// Two recordings with the same entities and scalar series.
+fn same_recording(a: &Path, b: &Path) {
+    let (ra, rb) = (read_back(a).unwrap(), read_back(b).unwrap());
+    assert_eq!(ra.entity_paths, rb.entity_paths, "{} and {}: entities differ", a.display(), b.display());
+    for e in &ra.entity_paths {
+        assert_eq!(ra.scalar_rows(e), rb.scalar_rows(e), "{e} differs");
+    }
+}
+
+#[test]
+fn compare_and_train_on_the_biped_urdf_give_the_default_results() {
+    let dir = scratch_dir("robot-compare");
+    let at = |n: &str| dir.join(n).to_str().unwrap().to_owned();
+    let compare = |extra: &[&str], tag: &str| {
+        let (metrics, rrd) = (at(&format!("{tag}.json")), at(&format!("{tag}.rrd")));
+        let mut args = vec!["compare", "--terrain", "flat", "--metrics", &metrics, "--out", &rrd];
+        args.extend_from_slice(extra);
+        ok_in(manifest(), &args)
+    };
+    let plain = compare(&[], "plain");
+    let file = compare(&["--urdf", "assets/biped.urdf"], "file");
+    assert_eq!(plain.replace("plain.rrd", "X"), file.replace("file.rrd", "X"), "the tables differ");
+    assert!(
+        std::fs::read(dir.join("plain.json")).unwrap() == std::fs::read(dir.join("file.json")).unwrap(),
+        "compare --urdf assets/biped.urdf wrote other metrics"
+    );
+    same_recording(&dir.join("plain.rrd"), &dir.join("file.rrd"));
+
+    let train = |extra: &[&str], tag: &str| {
+        let out = at(&format!("{tag}-weights.json"));
+        let mut args = vec!["train", "--controller", "pid", "--terrain", "flat", "--population", "2"];
+        args.extend_from_slice(&["--iterations", "1", "--duration", "0.3", "--out", &out]);
+        args.extend_from_slice(extra);
+        ok_in(manifest(), &args);
+        json(Path::new(&out))
+    };
+    let (plain, file) = (train(&[], "plain"), train(&["--urdf", "assets/biped.urdf"], "file"));
+    assert_eq!(plain["values"], file["values"]);
+    assert_eq!(plain["provenance"]["cost"], file["provenance"]["cost"]);
+    // The weights file says which robot they were trained on; the default's stays as it was.
+    let biped = manifest().join("assets/biped.urdf");
+    assert!(plain["provenance"].get("robot").is_none(), "{plain}");
+    assert_eq!(file["provenance"]["robot"], serde_json::json!(s(&biped)), "{file}");
+    assert_eq!(file["provenance"]["robot_sha256"].as_str().map(str::len), Some(16), "{file}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn evaluate_and_reproduce_on_the_biped_urdf_give_the_default_results() {
+    let dir = scratch_dir("robot-evaluate");
+    let evaluate = |extra: &[&str], out: &Path| {
+        let mut args = vec!["evaluate", "--preset", "quick", "--scenario", "nominal", "--terrain", "flat"];
+        args.extend_from_slice(&["--controller", "pid", "--episodes", "2", "--out", s(out)]);
+        args.extend_from_slice(extra);
+        ok_in(manifest(), &args);
+    };
+    let (plain, file) = (dir.join("plain"), dir.join("file"));
+    evaluate(&[], &plain);
+    evaluate(&["--urdf", "assets/biped.urdf"], &file);
+    assert_same_outputs(&plain, &file);
+
+    // reproduce's walk on flat (unit 10, after the 10 optimiser runs), alone as a shard.
+    let walk = |extra: &[&str], out: &Path| {
+        let mut args = vec!["reproduce", "--preset", "quick", "--shard", "10/1000", "--out", s(out)];
+        args.extend_from_slice(extra);
+        ok_in(manifest(), &args);
+        json(&out.join("units/walk-flat.shard-10-of-1000.json"))
+    };
+    let (plain_walk, file_walk) =
+        (walk(&[], &dir.join("rplain")), walk(&["--urdf", "assets/biped.urdf"], &dir.join("rfile")));
+    assert_eq!(plain_walk["outcome"], file_walk["outcome"], "reproduce's walk differs on the biped's file");
+    assert!(plain_walk["experiment"]["settings"].get("robot").is_none());
+    let biped = manifest().join("assets/biped.urdf");
+    assert_eq!(file_walk["experiment"]["settings"]["robot"], serde_json::json!(s(&biped)));
+    // Its evaluation half records the robot too.
+    assert_eq!(file_walk["experiment"]["settings"]["evaluation"]["settings"]["robot"], serde_json::json!(s(&biped)));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn shards_on_a_urdf_merge_from_another_folder_and_another_robot_is_refused_naming_both() {
+    let root = scratch_dir("robot-shards");
+    let (here, elsewhere) = (root.join("here"), root.join("elsewhere"));
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let urdf = biped_copy(&here, "robot/biped.urdf");
+    let other = biped_copy(&here, "other/biped.urdf");
+    let (whole, shards, merged) = (root.join("whole"), root.join("shards"), root.join("merged"));
+    let quick = |out: &Path, extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = ["optimizers", "--preset", "quick", "--runs", "1", "--out"].map(String::from).to_vec();
+        v.push(s(out).to_owned());
+        v.extend(extra.iter().map(|e| e.to_string()));
+        v
+    };
+    gaitlab(&quick(&whole, &[]), &[]);
+    // The robot given relative to the shards' folder: the units record it absolute.
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        let a = quick(&shards, &["--urdf", "robot/biped.urdf", "--shard", &shard]);
+        ok_in(&here, &a.iter().map(String::as_str).collect::<Vec<_>>());
+    }
+    let unit = json(&shards.join("units/run-isma-000.shard-0-of-2.json"));
+    assert_eq!(unit["experiment"]["settings"]["robot"], serde_json::json!(s(&urdf)), "{unit}");
+    ok_in(&elsewhere, &["merge", s(&shards), "--out", s(&merged)]);
+    assert_same_outputs(&whole, &merged);
+
+    // --resume (or another shard) with another robot: refused, naming both, nothing run.
+    let refused = |extra: &[&str], needles: &[&str]| {
+        let a = quick(&shards, &[&["--resume"][..], extra].concat());
+        refused_in(&here, &a.iter().map(String::as_str).collect::<Vec<_>>(), needles)
+    };
+    let line = refused(&[], &["holds units made with robot `", s(&urdf), "not with the shipped biped"]);
+    assert!(line.contains("use another --out, or remove"), "{line}");
+    refused(&["--urdf", s(&other)], &[s(&urdf), s(&other), "not with robot"]);
+    // The same robot, named from another folder, resumes: every unit is skipped.
+    let a = quick(&shards, &["--resume", "--urdf", s(&urdf)]);
+    let out = ok_in(&elsewhere, &a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(out.contains("(5 finished ones skipped)"), "{out}");
+
+    // A changed URDF is another robot: merge and --resume refuse it.
+    let text = std::fs::read_to_string(&urdf).unwrap();
+    std::fs::write(&urdf, format!("{text}<!-- edited -->\n")).unwrap();
+    let remerged = root.join("remerged");
+    refused_in(&elsewhere, &["merge", s(&shards), "--out", s(&remerged)], &[s(&urdf), "changed since they were made"]);
+    refused(&["--urdf", s(&urdf)], &["holds units made with robot", s(&urdf), "sha256"]);
+    // A URDF that is gone is named as the units' robot.
+    std::fs::remove_file(&urdf).unwrap();
+    refused_in(&elsewhere, &["merge", s(&shards), "--out", s(&remerged)], &[s(&urdf), "the robot the units in"]);
+    assert!(!remerged.exists(), "a refused merge wrote outputs");
+    std::fs::remove_dir_all(&root).ok();
+}
+
+#[test]
+fn slurm_tasks_name_the_robot_by_its_absolute_path() {
+    let dir = scratch_dir("robot-slurm");
+    let biped = manifest().join("assets/biped.urdf");
+    let packages = manifest().join("assets");
+    let robot = ["--urdf", "assets/biped.urdf", "--package-dir", "assets", "--array-size", "2"];
+    let evaluate = ["--preset", "quick", "--scenario", "nominal", "--terrain", "flat", "--controller", "pid"];
+    for (command, extra) in
+        [("optimizers", &["--preset", "quick"][..]), ("reproduce", &["--preset", "quick"]), ("evaluate", &evaluate)]
+    {
+        let out = dir.join(command);
+        let mut args = vec!["slurm", command];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&robot);
+        args.extend_from_slice(&["--out", s(&out)]);
+        ok_in(manifest(), &args);
+        let script = std::fs::read_to_string(out.join(format!("slurm/{command}-array.sbatch"))).unwrap();
+        let wanted = format!("--urdf {} --package-dir {}", s(&biped), s(&packages));
+        assert!(script.contains(&wanted), "{command}: {script}");
+    }
+    // A folder of another robot's units is refused before any script is written.
+    let shards = dir.join("shards");
+    ok_in(manifest(), &["optimizers", "--preset", "quick", "--runs", "1", "--shard", "0/5", "--out", s(&shards)]);
+    let args = ["slurm", "optimizers", "--preset", "quick", "--runs", "1", "--urdf", "assets/biped.urdf"];
+    let line = refused_in(
+        manifest(),
+        &[&args[..], &["--array-size", "2", "--out", s(&shards)]].concat(),
+        &["holds units made with the shipped biped", s(&biped)],
+    );
+    assert!(!shards.join("slurm").exists(), "{line}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
+    let dir = scratch_dir("robot-refused");
+    let out = dir.join("out");
+    let o = s(&out);
+    let weights = dir.join("w.json");
+    let slurm = ["--array-size", "2", "--out", o];
+    let commands: [Vec<&str>; 8] = [
+        vec!["compare", "--terrain", "flat", "--out", o],
+        vec!["train", "--controller", "pid", "--population", "2", "--iterations", "1", "--out", s(&weights)],
+        vec!["optimizers", "--preset", "quick", "--out", o],
+        vec!["evaluate", "--preset", "quick", "--out", o],
+        vec!["reproduce", "--preset", "quick", "--out", o],
+        [&["slurm", "optimizers", "--preset", "quick"][..], &slurm].concat(),
+        [&["slurm", "reproduce", "--preset", "quick"][..], &slurm].concat(),
+        [&["slurm", "evaluate", "--preset", "quick"][..], &slurm].concat(),
+    ];
+    let g1 = [
+        "robot `g1` (29 joints): walking needs the paper's 18-joint layout (12 leg joints, 6 arm joints)",
+        "until the robot map lands; `gaitlab simulate --robot g1 --controller hold` stands it",
+    ];
+    // An 18-joint robot whose joints are not the biped's, in order.
+    let renamed = dir.join("renamed.urdf");
+    let text = std::fs::read_to_string(manifest().join("assets/biped.urdf")).unwrap();
+    std::fs::write(&renamed, text.replace(r#"<joint name="l_knee""#, r#"<joint name="knee_l""#)).unwrap();
+    let renamed_needles = [
+        format!("robot `{}` (18 joints, joint 4 is `knee_l`, not `l_knee`)", s(&renamed)),
+        "named and ordered as in assets/biped.urdf".to_owned(),
+        format!("`gaitlab simulate --urdf {} --controller hold`", s(&renamed)),
+    ];
+    let renamed_needles: Vec<&str> = renamed_needles.iter().map(String::as_str).collect();
+    for command in &commands {
+        refused_first(manifest(), &[&command[..], &["--robot", "g1"]].concat(), &g1);
+        refused_first(manifest(), &[&command[..], &["--urdf", s(&renamed)]].concat(), &renamed_needles);
+    }
+    assert!(!out.exists() && !weights.exists(), "a refused command wrote something");
+    // The benchmark functions have no robot.
+    refused_in(manifest(), &["optimizers", "--benchmark", "--urdf", "assets/biped.urdf"], &["--benchmark", "--urdf"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
