@@ -519,23 +519,21 @@ fn main() -> ExitCode {
             out,
             plant,
             robot,
-        }) => {
-            plant.choice().and_then(|plant| {
-                app::train(&app::TrainOptions {
-                    controller,
-                    optimizer,
-                    terrains: terrain,
-                    population,
-                    iterations,
-                    seed,
-                    duration,
-                    out,
-                    command: std::env::args().collect::<Vec<_>>().join(" "),
-                    plant,
-                    robot: robot.source(),
-                })
+        }) => plant.choice().and_then(|plant| {
+            app::train(&app::TrainOptions {
+                controller,
+                optimizer,
+                terrains: terrain,
+                population,
+                iterations,
+                seed,
+                duration,
+                out,
+                command: std::env::args().collect::<Vec<_>>().join(" "),
+                plant,
+                robot: robot.source(),
             })
-        }
+        }),
         Some(Command::Optimizers {
             preset,
             runs,

@@ -210,7 +210,8 @@ fn slurm_tasks_name_the_robot_by_its_absolute_path() {
     let biped = manifest().join("assets/biped.urdf");
     let packages = manifest().join("assets");
     let robot = ["--urdf", "assets/biped.urdf", "--package-dir", "assets", "--array-size", "2"];
-    let evaluate = ["--preset", "quick", "--scenario", "nominal", "--terrain", "flat", "--controller", "pid"];
+    let evaluate =
+        ["--preset", "quick", "--scenario", "nominal", "--terrain", "flat", "--controller", "pid", "--episodes", "20"];
     for (command, extra) in
         [("optimizers", &["--preset", "quick"][..]), ("reproduce", &["--preset", "quick"]), ("evaluate", &evaluate)]
     {

@@ -15,8 +15,7 @@ use sha2::{Digest, Sha256};
 
 use super::evaluate::EvaluateOptions;
 use super::inputs::{
-    controller_kind, given_once, load_terrain, shipped_runs, MORE_TRAINING_RUNS, TERRAINS, UNSEEN_TERRAINS,
-    WEIGHTS,
+    controller_kind, given_once, load_terrain, shipped_runs, MORE_TRAINING_RUNS, TERRAINS, UNSEEN_TERRAINS, WEIGHTS,
 };
 use super::interrupt::{interrupted, Interrupted};
 use super::optimizer_runs::plant_of;

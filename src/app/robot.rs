@@ -293,12 +293,14 @@ impl RobotSource {
 /// The robot an experiment's settings record, for a message: `the shipped biped`, or
 /// `robot `/abs/x.urdf` (sha256 …)`.
 fn recorded_robot(experiment: &Experiment) -> String {
-    let text = |key: &str| experiment.settings.get(key).map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_owned));
+    let text =
+        |key: &str| experiment.settings.get(key).map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_owned));
     match text(ROBOT_SETTING) {
         None => "the shipped biped".to_owned(),
         Some(urdf) => {
             let digest = text(ROBOT_DIGEST_SETTING).unwrap_or_else(|| "none".into());
-            let dirs = experiment.settings.get(PACKAGE_DIRS_SETTING).map_or(String::new(), |d| format!(", package dirs {d}"));
+            let dirs =
+                experiment.settings.get(PACKAGE_DIRS_SETTING).map_or(String::new(), |d| format!(", package dirs {d}"));
             format!("robot `{urdf}` (URDF and meshes sha256 {digest}{dirs})")
         }
     }
@@ -328,7 +330,8 @@ pub fn check_same_robot(dir: &Path, found: Option<&Experiment>, wanted: &Experim
 /// Refuses a merge of `dir` whose units (of experiment `found`) were made with a robot whose
 /// files have changed since: `rebuilt` is the experiment planned again from `found`'s settings.
 pub fn check_unchanged_robot(dir: &Path, found: &Experiment, rebuilt: &Experiment) -> Result<(), RobotSourceError> {
-    let digest = |e: &Experiment| e.settings.get(ROBOT_DIGEST_SETTING).map(|v| v.as_str().unwrap_or_default().to_owned());
+    let digest =
+        |e: &Experiment| e.settings.get(ROBOT_DIGEST_SETTING).map(|v| v.as_str().unwrap_or_default().to_owned());
     match (found.settings.get(ROBOT_SETTING).and_then(|v| v.as_str()), digest(found), digest(rebuilt)) {
         (Some(urdf), Some(was), Some(now)) if was != now => {
             Err(RobotSourceError::Changed { urdf: urdf.into(), dir: dir.to_owned(), was, now })
@@ -394,7 +397,8 @@ pub fn zoo_dir() -> Result<PathBuf> {
     if robots.is_dir() {
         return Ok(robots);
     }
-    fetch_zoo(&cache, &unpacked).with_context(|| format!("fetching the robot zoo ({ZOO_PACKAGE}) into `{}`", cache.display()))?;
+    fetch_zoo(&cache, &unpacked)
+        .with_context(|| format!("fetching the robot zoo ({ZOO_PACKAGE}) into `{}`", cache.display()))?;
     Ok(robots)
 }
 
@@ -417,7 +421,11 @@ fn fetch_zoo(cache: &Path, unpacked: &Path) -> Result<()> {
     let result = (|| -> Result<()> {
         eprintln!("gaitlab: fetching {ZOO_PACKAGE} (once) with pip into {}", cache.display());
         let wheels = work.join("wheel");
-        run(Command::new("python3").args(["-m", "pip", "download", "--quiet", "--no-deps", "--only-binary=:all:"]).arg("-d").arg(&wheels).arg(ZOO_PACKAGE))?;
+        run(Command::new("python3")
+            .args(["-m", "pip", "download", "--quiet", "--no-deps", "--only-binary=:all:"])
+            .arg("-d")
+            .arg(&wheels)
+            .arg(ZOO_PACKAGE))?;
         let wheel = std::fs::read_dir(&wheels)?
             .filter_map(Result::ok)
             .map(|e| e.path())
