@@ -178,19 +178,10 @@ pub fn model(robot: &RobotSource, json: bool) -> Result<()> {
 pub fn text(s: &ModelSummary) -> String {
     use std::fmt::Write;
     let mut o = String::new();
-    let _ = writeln!(
-        o,
-        "{}: {} actuated joints + {} base DOF (nq = {}, nv = {})",
-        s.name, s.actuated_dof, s.base_dof, s.nq, s.nv
-    );
+    let _ = writeln!(o, "{}: {} actuated joints + {} base DOF (nq = {}, nv = {})", s.name, s.actuated_dof, s.base_dof, s.nq, s.nv);
     let [x, y, z] = s.com_at_zero_pose_m;
-    let _ =
-        writeln!(o, "total mass {:.3} kg, centre of mass at the zero pose ({x:.4}, {y:.4}, {z:.4}) m", s.total_mass_kg);
-    let _ = writeln!(
-        o,
-        "\njoints\n{:>3}  {:<24} {:<10} {:>20}  {:>17}  {:>7}  {:>9}",
-        "q", "joint", "type", "axis", "limits (rad)", "effort", "velocity"
-    );
+    let _ = writeln!(o, "total mass {:.3} kg, centre of mass at the zero pose ({x:.4}, {y:.4}, {z:.4}) m", s.total_mass_kg);
+    let _ = writeln!(o, "\njoints\n{:>3}  {:<24} {:<10} {:>20}  {:>17}  {:>7}  {:>9}", "q", "joint", "type", "axis", "limits (rad)", "effort", "velocity");
     for j in &s.joints {
         let [ax, ay, az] = j.axis;
         let _ = writeln!(
@@ -199,20 +190,12 @@ pub fn text(s: &ModelSummary) -> String {
             j.index, j.name, j.kind, j.limits_rad[0], j.limits_rad[1], j.effort_nm, j.velocity_rad_s
         );
     }
-    let _ = writeln!(
-        o,
-        "\nlinks (fixed children merged)\n{:<28} {:>8}  {:<28} geometry",
-        "link", "mass", "at the zero pose (m)"
-    );
+    let _ = writeln!(o, "\nlinks (fixed children merged)\n{:<28} {:>8}  {:<28} geometry", "link", "mass", "at the zero pose (m)");
     for l in &s.links {
         let [px, py, pz] = l.position_at_zero_pose_m;
         let collision = if l.collision.is_empty() { "none".to_owned() } else { l.collision.join(", ") };
         let visual = if l.visual.is_empty() { String::new() } else { format!("; visual: {}", l.visual.join(", ")) };
-        let _ = writeln!(
-            o,
-            "{:<28} {:>5.3} kg  ({px:>7.3}, {py:>7.3}, {pz:>7.3})  collision: {collision}{visual}",
-            l.name, l.mass_kg
-        );
+        let _ = writeln!(o, "{:<28} {:>5.3} kg  ({px:>7.3}, {py:>7.3}, {pz:>7.3})  collision: {collision}{visual}", l.name, l.mass_kg);
     }
     if !s.merged_links.is_empty() {
         let _ = writeln!(o, "\nmerged or dropped URDF links");

@@ -125,11 +125,7 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<TriMesh, MeshError> {
             if f.iter().any(|&i| i as usize >= mesh.vertices.len()) {
                 return Err(MeshError::Invalid {
                     path: path.to_path_buf(),
-                    problem: format!(
-                        "a triangle names vertex {} of {}",
-                        f.iter().max().unwrap_or(&0),
-                        mesh.vertices.len()
-                    ),
+                    problem: format!("a triangle names vertex {} of {}", f.iter().max().unwrap_or(&0), mesh.vertices.len()),
                 });
             }
             let index = |i: u32| u32::try_from(base + u64::from(i)).unwrap_or(u32::MAX);
@@ -229,11 +225,10 @@ fn hull_of(points: &[Point3<f64>]) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
 /// Whether the points span a volume (not all within 1 µm of one plane through three of them).
 fn has_volume(points: &[Point3<f64>]) -> bool {
     let extent = points.iter().fold(0.0_f64, |m, p| m.max((p - points[0]).norm()));
-    extent > 0.0
-        && parry3d_f64::shape::ConvexPolyhedron::from_convex_hull(
-            &points.iter().map(|p| parry3d_f64::math::Vector::new(p.x, p.y, p.z)).collect::<Vec<_>>(),
-        )
-        .is_some()
+    extent > 0.0 && parry3d_f64::shape::ConvexPolyhedron::from_convex_hull(
+        &points.iter().map(|p| parry3d_f64::math::Vector::new(p.x, p.y, p.z)).collect::<Vec<_>>(),
+    )
+    .is_some()
 }
 
 /// `n` of `points`: the extremes along ±x, ±y, ±z first, then each time the point farthest
@@ -254,10 +249,8 @@ fn farthest_points(points: &[Point3<f64>], n: usize) -> Vec<Point3<f64>> {
             }
         }
     }
-    let mut nearest: Vec<f64> = points
-        .iter()
-        .map(|p| taken.iter().map(|&t| (p - points[t]).norm_squared()).fold(f64::INFINITY, f64::min))
-        .collect();
+    let mut nearest: Vec<f64> =
+        points.iter().map(|p| taken.iter().map(|&t| (p - points[t]).norm_squared()).fold(f64::INFINITY, f64::min)).collect();
     while taken.len() < n {
         let Some((far, d)) = nearest.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)) else { break };
         if *d <= 0.0 {
@@ -340,8 +333,7 @@ mod tests {
         let tetra = temp("t.stl", TETRA.as_bytes());
         assert!(matches!(load(&tetra, [0.0, 1.0, 1.0]), Err(MeshError::Scale { .. })));
         assert!(matches!(load(&tetra, [f64::NAN, 1.0, 1.0]), Err(MeshError::Scale { .. })));
-        let flat =
-            load(&temp("flat.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"), [1.0; 3]).unwrap();
+        let flat = load(&temp("flat.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"), [1.0; 3]).unwrap();
         assert!(matches!(convex_hull(&flat.vertices, Path::new("flat.obj")), Err(MeshError::Degenerate { .. })));
     }
 
