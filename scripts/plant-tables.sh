@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# Regenerates the README's plant and stabiliser table (between the `plant-tables` markers): the
+# Regenerates the plant and stabiliser table of docs/results.md (between the `plant-tables` markers): the
 # PID preset and the shipped weights on the real plant with the stabiliser on and off, and on
 # the ideal plant without it, over the initial-pose seeds 0–9 of each terrain (training uses the
 # unperturbed start only, so none of these episodes is a training episode): 270 episodes.
 # Environment: RESULTS_DIR (default recordings/plant), BIN (default: the release build),
-# README (default README.md; empty: print only).
+# DOC (default docs/results.md; empty: print only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir="${RESULTS_DIR:-recordings/plant}"
-readme="${README-README.md}"
+readme="${DOC-docs/results.md}"
 if [ -z "${BIN:-}" ]; then
     cargo build --release --quiet
     BIN=./target/release/gaitlab

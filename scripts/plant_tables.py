@@ -1,6 +1,6 @@
-"""Formats the README's plant and stabiliser table from the JSON of scripts/plant-tables.sh.
+"""Formats docs/results.md's plant and stabiliser table from the JSON of scripts/plant-tables.sh.
 
-usage: plant_tables.py RESULTS_DIR [README]; with README, replaces the text between its
+usage: plant_tables.py RESULTS_DIR [DOC]; with DOC, replaces the text between its
 `<!-- plant-tables:begin -->` and `<!-- plant-tables:end -->` markers, else prints.
 """
 import json

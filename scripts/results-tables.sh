@@ -1,21 +1,21 @@
 #!/usr/bin/env bash
-# Regenerates the README's results tables (section "Results") and writes them into README.md
+# Regenerates the results tables of docs/results.md and writes them into that file
 # between the `results-tables` markers:
 #   1. the shipped weights (assets/weights/), one unperturbed walk per terrain (`gaitlab compare`);
 #   2. the cross-training table: each controller trained by each of the two paper optimisers.
 #      The diagonal is the shipped weights; the off-diagonal cells (ANFFOPID by MCIWO, MCIWO-NN
 #      by ISMA) are trained here with the shipped weights' budget, seed and terrains, unless
 #      their weights are already in $RESULTS_DIR (delete them to retrain). Training both takes
-#      tens of minutes of CPU (see the README).
+#      tens of minutes of CPU (see docs/results.md).
 # Environment: RESULTS_DIR (default recordings/results), POPULATION and ITERATIONS (default 30
-# and 50, the shipped weights' budget), README (default README.md; empty: print only), GAITLAB
+# and 50, the shipped weights' budget), DOC (default docs/results.md; empty: print only), GAITLAB
 # (a gaitlab binary to use instead of building the release one).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir="${RESULTS_DIR:-recordings/results}"
 population="${POPULATION:-30}"
 iterations="${ITERATIONS:-50}"
-readme="${README-README.md}"
+readme="${DOC-docs/results.md}"
 mkdir -p "$dir"
 if [ -n "${GAITLAB:-}" ]; then
     bin="$GAITLAB"

@@ -1,6 +1,6 @@
-"""Formats the README's results tables from the JSON that scripts/results-tables.sh collects.
+"""Formats docs/results.md's results tables from the JSON that scripts/results-tables.sh collects.
 
-usage: results_tables.py RESULTS_DIR [README]; with README, replaces the text between its
+usage: results_tables.py RESULTS_DIR [DOC]; with DOC, replaces the text between its
 `<!-- results-tables:begin -->` and `<!-- results-tables:end -->` markers, else prints.
 """
 import json

@@ -7,11 +7,14 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use gaitlab::app;
 
+mod help;
+
 #[derive(Parser)]
 #[command(
     name = "gaitlab",
     version,
-    about = "ANFFOPID vs MCIWO-NN on an 18-DOF biped: simulate, train, compare, reproduce"
+    about = "ANFFOPID vs MCIWO-NN on an 18-DOF biped: simulate, train, compare, reproduce",
+    after_help = help::GAITLAB
 )]
 struct Cli {
     #[command(subcommand)]
@@ -189,6 +192,7 @@ impl EvaluateArgs {
 #[derive(Subcommand)]
 enum SlurmCommand {
     /// `gaitlab optimizers` as a job array.
+    #[command(after_help = help::SLURM_OPTIMIZERS)]
     Optimizers {
         /// Size: quick (seconds), default (minutes) or paper (hours).
         #[arg(long, default_value = "default")]
@@ -203,6 +207,7 @@ enum SlurmCommand {
         slurm: SlurmArgs,
     },
     /// `gaitlab reproduce` as a job array.
+    #[command(after_help = help::SLURM_REPRODUCE)]
     Reproduce {
         /// Size of the optimiser comparison: quick, default or paper.
         #[arg(long, default_value = "default")]
@@ -216,6 +221,7 @@ enum SlurmCommand {
         slurm: SlurmArgs,
     },
     /// `gaitlab evaluate` as a job array.
+    #[command(after_help = help::SLURM_EVALUATE)]
     Evaluate {
         #[command(flatten)]
         evaluate: EvaluateArgs,
@@ -227,6 +233,7 @@ enum SlurmCommand {
 #[derive(Subcommand)]
 enum Command {
     /// Print the robot model: joints in coordinate order, DOF, mass, centre of mass.
+    #[command(after_help = help::MODEL)]
     Model {
         /// URDF file (default: the built-in biped, assets/biped.urdf).
         #[arg(long)]
@@ -236,6 +243,7 @@ enum Command {
         json: bool,
     },
     /// Run one episode of a controller on a terrain.
+    #[command(after_help = help::SIMULATE)]
     Simulate {
         /// Terrain: a shipped name (flat, stairs-up, stairs-down, …) or a TOML file.
         #[arg(long, default_value = "flat")]
@@ -269,6 +277,7 @@ enum Command {
         record: RecordArgs,
     },
     /// Train a controller's parameters with an optimiser.
+    #[command(after_help = help::TRAIN)]
     Train {
         /// Controller: anffopid, mciwo-nn or pid.
         #[arg(long)]
@@ -298,6 +307,7 @@ enum Command {
         plant: PlantArgs,
     },
     /// The optimiser comparison (Figs. 7-8), or the optimisers on benchmark functions.
+    #[command(after_help = help::OPTIMIZERS)]
     Optimizers {
         /// Size: quick (seconds), default (minutes) or paper (hours).
         #[arg(long, default_value = "default")]
@@ -335,6 +345,7 @@ enum Command {
         batch: BatchArgs,
     },
     /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
+    #[command(after_help = help::COMPARE)]
     Compare {
         /// Terrain (repeat for several; default: all three).
         #[arg(long)]
@@ -349,6 +360,7 @@ enum Command {
     },
     /// Reproduce the paper's section 6: Figs. 7-16 as PNGs, metrics, recordings and a report
     /// that checks each claim.
+    #[command(after_help = help::REPRODUCE)]
     Reproduce {
         /// Size of the optimiser comparison: quick (seconds), default (minutes) or paper (hours).
         #[arg(long, default_value = "default")]
@@ -369,6 +381,7 @@ enum Command {
     },
     /// Build the outputs of a sharded run from its unit files (DIR/units/*.json): the same
     /// files the command writes in one process.
+    #[command(after_help = help::MERGE)]
     Merge {
         /// The folder the shards wrote.
         dir: PathBuf,
@@ -378,12 +391,14 @@ enum Command {
     },
     /// Write (and with --submit, submit) a Slurm job array of a command's shards and a merge
     /// job that runs when every shard has succeeded.
+    #[command(after_help = help::SLURM)]
     Slurm {
         #[command(subcommand)]
         command: SlurmCommand,
     },
     /// Held-out evaluation: every controller, terrain and scenario on seeds the training never
     /// saw; statistics, report, figures and the worst episodes' recordings.
+    #[command(after_help = help::EVALUATE)]
     Evaluate {
         #[command(flatten)]
         evaluate: EvaluateArgs,
@@ -397,11 +412,15 @@ enum Command {
         batch: BatchArgs,
     },
     /// Benchmarks: dynamics, controllers, simulation speed.
+    #[command(after_help = help::BENCH)]
     Bench {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
     },
+    /// Print the command reference as Markdown (docs/cli.md: `cargo run --release -- docs-cli > docs/cli.md`).
+    #[command(hide = true)]
+    DocsCli,
 }
 
 /// `CONTROLLER=FILE` of `evaluate --weights`.
@@ -562,6 +581,10 @@ fn main() -> ExitCode {
             .and_then(|batch| evaluate.options(out, live.sink(None), batch))
             .and_then(|o| app::evaluate(&o).map(drop)),
         Some(Command::Bench { json }) => app::bench(json),
+        Some(Command::DocsCli) => {
+            print!("{}", clap_markdown::help_markdown::<Cli>());
+            Ok(())
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -578,12 +601,43 @@ fn main() -> ExitCode {
 
 #[cfg(test)]
 mod tests {
-    use clap::CommandFactory;
+    use clap::{CommandFactory, Parser};
 
     /// clap's own consistency checks (unique names, valid conflicts and requirements), which
     /// otherwise only run, as a panic, when a debug build parses that subcommand.
     #[test]
     fn the_command_line_passes_claps_debug_checks() {
         super::Cli::command().debug_assert();
+    }
+
+    /// Every example that ends a help text (`after_help`, of every command and subcommand)
+    /// parses as a gaitlab command line, so a renamed or removed flag cannot leave one stale.
+    #[test]
+    fn every_help_example_parses() {
+        fn examples(c: &clap::Command, out: &mut Vec<String>) {
+            out.extend(c.get_after_help().map(|h| h.to_string()));
+            for s in c.get_subcommands() {
+                examples(s, out);
+            }
+        }
+        let mut texts = Vec::new();
+        examples(&super::Cli::command(), &mut texts);
+        let mut parsed = 0;
+        for line in texts.iter().flat_map(|t| t.lines()) {
+            // A command up to its comment, pipe or redirection; `cargo run --release -- ARGS`
+            // is `gaitlab ARGS`.
+            let words: Vec<&str> = line.split_whitespace().take_while(|w| !["#", "|", ">"].contains(w)).collect();
+            let args: Vec<&str> = match words.as_slice() {
+                ["gaitlab", ..] => words.clone(),
+                ["cargo", "run", .., "--", rest @ ..] => std::iter::once("gaitlab").chain(rest.iter().copied()).collect(),
+                _ => continue,
+            };
+            if let Err(e) = super::Cli::try_parse_from(&args) {
+                panic!("the help example `{}` does not parse: {e}", line.trim());
+            }
+            parsed += 1;
+        }
+        // Two or three examples per command and subcommand (14 of them) parse.
+        assert!(parsed >= 28, "only {parsed} examples parsed");
     }
 }

@@ -140,9 +140,18 @@ fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
 fn ctrl_c_stops_reproduce_and_its_report_says_what_is_missing() {
     let out = interrupted_quick("reproduce");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("INTERRUPTED") && report.contains("No claim was checked"), "{report}");
-    // Nothing ran after the stop: no figure was drawn.
+    assert!(report.starts_with("# gaitlab reproduce — paper section 6 — INTERRUPTED"), "{report}");
+    // The stop came before the walks and the evaluation: their claims and figures say so,
+    // and the metrics of what finished are written.
+    assert!(report.contains("so far — INCOMPLETE: ") && report.contains(" cells incomplete."), "{report}");
+    assert!(report.contains("(`fig09_errors.png`): INCOMPLETE, not drawn"), "{report}");
     assert!(!out.join("fig09_errors.png").exists());
+    let episodes: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert!(episodes.as_array().unwrap().is_empty());
+    let evaluation: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("evaluate/evaluation.json")).unwrap()).unwrap();
+    assert_eq!(evaluation["interrupted"], true);
 }
 
 #[test]

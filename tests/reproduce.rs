@@ -5,7 +5,10 @@ mod common;
 
 use std::path::PathBuf;
 
+use gaitlab::app::reproduce::assemble;
+use gaitlab::app::reproduce_units::ReproducePlan;
 use gaitlab::app::{merge, reproduce, BatchOptions, MergeOptions, Preset, ReproduceOptions};
+use gaitlab::batch::{collect_finished, Store};
 
 const FIGURES: [&str; 10] = [
     "fig07_convergence.png",
@@ -83,14 +86,51 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
     // Two shards (10 optimiser runs, 3 walks, 78 blocks of evaluation episodes) and a merge
     // write the same files.
     let (shards, merged) = (out_dir(), out_dir());
+    let partial = out_dir();
     for index in 0..2 {
         let batch = BatchOptions { shard: Some(format!("{index}/2").parse().unwrap()), resume: false };
         let o = ReproduceOptions { out: shards.clone(), batch, ..options.clone() };
         assert!(reproduce(&o).unwrap().is_none(), "a shard returned the outputs");
+        if index == 0 {
+            partial_outputs_are_marked_incomplete(&shards, &partial);
+        }
     }
     merge(&MergeOptions { dir: shards.clone(), out: Some(merged.clone()) }).unwrap();
     common::assert_same_outputs(&out, &merged);
-    for d in [out, shards, merged] {
+    for d in [out, shards, merged, partial] {
         std::fs::remove_dir_all(d).ok();
     }
+}
+
+/// What an interrupted `reproduce` writes, from the units of shard 0/2 in `shards` (5 of the 10
+/// optimiser runs, the flat and stairs-down walks, half the evaluation's blocks), into `out`:
+/// the figures those units make, the pooled ones and every claim marked INCOMPLETE, metrics of
+/// the two walks, and a report titled INTERRUPTED that names what is missing.
+fn partial_outputs_are_marked_incomplete(shards: &std::path::Path, out: &std::path::Path) {
+    let plan = ReproducePlan::new(Preset::Quick, 1, None, Default::default()).unwrap();
+    let finished = collect_finished(&plan, &Store::create(shards).unwrap()).unwrap();
+    assert_eq!((finished.len(), plan.units().len()), (46, 91));
+    let summary = assemble(&plan, finished, out, None).unwrap();
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.starts_with("# gaitlab reproduce — paper section 6 — INTERRUPTED"), "{report}");
+    assert!(report.contains("with 46 of its 91 units finished"), "{report}");
+    assert!(summary.claims.iter().all(|c| c.incomplete.is_some()), "a claim on part of its units is not marked");
+    assert!(report.contains("INCOMPLETE: 5 of 10 optimiser runs."), "{report}");
+    assert_eq!(report.matches("so far — INCOMPLETE:").count(), 6, "{report}");
+    assert!(report.contains("### stairs-up\n\nINCOMPLETE: not walked"), "{report}");
+    for f in FIGURES {
+        let stairs_up = f.contains("stairs_up");
+        assert_eq!(out.join(f).is_file(), !stairs_up, "{f}");
+        assert_eq!(report.contains(&format!("(`{f}`): INCOMPLETE, not drawn")), stairs_up, "{f}");
+    }
+    let episodes: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(episodes.as_array().unwrap().len(), 4, "2 walks × 2 controllers");
+    let comparison: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(comparison["interrupted"], true);
+    let evaluation: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("evaluate/evaluation.json")).unwrap()).unwrap();
+    assert_eq!(evaluation["interrupted"], true);
+    assert!(!out.join("evaluate/worst-anffopid-nominal.rrd").exists(), "worst episodes of a partial evaluation");
 }

@@ -145,7 +145,7 @@ fn uneven_floor_footholds_rest_on_the_highest_patch() {
     }
 }
 
-/// Stairs the planner refuses, with the limit each violates (README, "Terrain kinds").
+/// Stairs the planner refuses, with the limit each violates (docs/terrains.md).
 #[test]
 fn refused_stairs_name_the_limit() {
     let stairs = |rise: f64, tread: f64, dir: &str| {

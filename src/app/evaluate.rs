@@ -68,7 +68,7 @@ pub struct EvaluateOptions {
 pub const MAX_EPISODES: u64 = 10_000;
 
 /// First evaluation seed by default: far above the training episodes' seeds (0, the unperturbed
-/// pose) and the 0–9 seeds tests and README tables use.
+/// pose) and the 0–9 seeds tests and the docs/results.md tables use.
 pub const DEFAULT_SEED: u64 = 1000;
 
 impl Default for EvaluateOptions {
@@ -202,7 +202,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
     );
     let seconds = estimate(plan.units(), plan.unit_seconds()?);
     match run_units(&plan, &o.out, o.batch, "evaluate", &seconds)? {
-        Ran::Complete(finished) => assemble(&plan, finished, &o.out, o.sink.as_ref()).map(Some).map_err(|e| {
+        Ran::Complete(finished) => assemble(&plan, finished, &o.out, o.sink.as_ref(), true).map(Some).map_err(|e| {
             match e.downcast::<Interrupted>() {
                 Ok(Interrupted(why)) => {
                     Interrupted(format!("{why}; `gaitlab merge {}` makes them all", o.out.display())).into()
@@ -211,7 +211,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
             }
         }),
         Ran::Interrupted(finished, e) => {
-            let r = assemble(&plan, finished, &o.out, o.sink.as_ref())?;
+            let r = assemble(&plan, finished, &o.out, o.sink.as_ref(), true)?;
             Err(Interrupted(format!(
                 "{} cells incomplete (evaluation.json and report.md in {} name them; no worst-episode recordings until every unit is done); {}",
                 r.incomplete.len(),
@@ -226,8 +226,9 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
 
 /// Writes the evaluation's outputs into `out` from its finished units (canonical order; a
 /// complete run has them all): `evaluation.json`, `evaluation.csv`, `report.md`, the figures,
-/// and — when every unit is there — the worst episode of each (controller, scenario), re-run
-/// recorded into `sink` or `out/worst-<controller>-<scenario>.rrd`. What `evaluate` ends with,
+/// and — when every unit is there and `worst` asks for them — the worst episode of each
+/// (controller, scenario), re-run recorded into `sink` or `out/worst-<controller>-<scenario>.rrd`
+/// (an interrupted `reproduce` does not: its Ctrl-C would cut the re-runs). What `evaluate` ends with,
 /// what `gaitlab merge` runs, and the evaluation half of `reproduce`.
 ///
 /// The worst episodes are re-run rather than recorded by every unit: an episode is a function
@@ -238,6 +239,7 @@ pub fn assemble(
     finished: Vec<Finished<EpisodeBlock>>,
     out: &Path,
     sink: Option<&Sink>,
+    worst: bool,
 ) -> Result<EvaluationResult> {
     let spec = plan.spec();
     let units = plan.units();
@@ -310,7 +312,7 @@ pub fn assemble(
     let report = report(spec, &result, !complete);
     std::fs::write(out.join("report.md"), &report)
         .with_context(|| format!("cannot write `{}`", out.join("report.md").display()))?;
-    if complete {
+    if complete && worst {
         record_worst(plan, out, sink, &result.rows)?;
     }
     println!("{report}");

@@ -39,7 +39,7 @@ pub const UNSEEN_TERRAINS: [(&str, &str); 8] = [
     ("stairs-down-r20-t150", include_str!("../../terrains/stairs-down-r20-t150.toml")),
 ];
 
-/// The shipped trained weights by controller (written by `gaitlab train`, see the README): the
+/// The shipped trained weights by controller (written by `gaitlab train`, see docs/decisions.md): the
 /// training run of optimiser seed 1, what every command uses unless told otherwise.
 pub const WEIGHTS: [(ControllerKind, &str, &str); 2] = [
     (ControllerKind::Anffopid, "assets/weights/anffopid.json", include_str!("../../assets/weights/anffopid.json")),

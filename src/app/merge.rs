@@ -59,7 +59,7 @@ pub fn merge(o: &MergeOptions) -> Result<()> {
             let plan = EvaluatePlan::of(&experiment)?;
             let finished = collect(&plan, &store)?;
             check_writable_dir(&out)?;
-            evaluate::assemble(&plan, finished, &out, None)?;
+            evaluate::assemble(&plan, finished, &out, None, true)?;
             plan.units().len()
         }
         other => bail!("`{}` holds units of `{other}`, which this gaitlab cannot merge", o.dir.display()),

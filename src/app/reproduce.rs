@@ -58,6 +58,9 @@ pub struct Claim {
     pub holds: bool,
     /// The numbers behind the verdict.
     pub evidence: String,
+    /// What the verdict lacks when the run was interrupted (`k of n optimiser runs`, the
+    /// evaluation's incomplete cells): the verdict is then one on the units that finished.
+    pub incomplete: Option<String>,
 }
 
 /// What `reproduce` produced.
@@ -101,8 +104,10 @@ enum View {
 /// only and returns `None`.
 ///
 /// Ctrl-C stops it after the unit in flight, which is lost: the finished units stay in
-/// `out/units`, `report.md` says the run was interrupted (no claim checked, no figure drawn),
-/// and it fails with [`Interrupted`].
+/// `out/units`, and the outputs are written from them as [`assemble`] writes a complete run's,
+/// each marked incomplete where it lacks units (the report's title and claims, the pooled
+/// figures' captions, the comparison's and the evaluation's JSON); it fails with
+/// [`Interrupted`].
 pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     // First: a Ctrl-C while the plan is built (a second or more) must stop the run, not kill it.
     super::interrupt::interrupt_flag()?;
@@ -128,7 +133,15 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     let seconds = estimate(plan.units(), plan.unit_seconds()?);
     match run_units(&plan, &o.out, o.batch, "reproduce", &seconds)? {
         Ran::Complete(finished) => assemble(&plan, finished, &o.out, live.as_ref()).map(Some),
-        Ran::Interrupted(finished, e) => Err(interrupted_report(&o.out, e, finished.len(), plan.units().len())),
+        Ran::Interrupted(finished, e) => match assemble(&plan, finished, &o.out, live.as_ref()) {
+            Ok(_) => Err(Interrupted(format!(
+                "{}; the figures, metrics and report.md of the finished units are in {} (marked INCOMPLETE)",
+                e.0,
+                o.out.display()
+            ))
+            .into()),
+            Err(w) => Err(w.context(e.0)),
+        },
         Ran::Shard => Ok(None),
     }
 }
@@ -137,6 +150,10 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
 /// comparison's files, each terrain's recording, the figures, metrics and `report.md`. What
 /// `reproduce` ends with and what `gaitlab merge` runs; `live` streams the comparison's
 /// recording to a viewer instead of `out/optimizers.rrd`.
+///
+/// With only some of the units (an interrupted run) it writes what they make: the figures of
+/// the walks that finished and, captioned INCOMPLETE, the figures pooling over runs or terrains;
+/// the claims decided on what finished, each saying what it lacks; a report titled INTERRUPTED.
 pub fn assemble(
     plan: &ReproducePlan,
     finished: Vec<Finished<ReproduceOutcome>>,
@@ -144,6 +161,7 @@ pub fn assemble(
     live: Option<&Sink>,
 ) -> Result<ReproduceSummary> {
     let seconds: f64 = finished.iter().map(|f| f.provenance.seconds).sum();
+    let (done, total) = (finished.len(), plan.units().len());
     let (mut outcomes, mut walks, mut episodes, mut blocks) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for f in finished {
         match f.outcome {
@@ -176,7 +194,7 @@ pub fn assemble(
     let report = optimizers::assemble(plan.runs(), &outcomes, out, live.cloned())?;
     println!("\n== held-out evaluation (the controller claims of Figs. 9–16) ==");
     let evaluation =
-        evaluate::assemble(plan.evaluation(), blocks, &out.join(EVALUATION_DIR), live).map_err(|e| match e
+        evaluate::assemble(plan.evaluation(), blocks, &out.join(EVALUATION_DIR), live, done == total).map_err(|e| match e
             .downcast::<Interrupted>()
         {
             Ok(Interrupted(why)) => Interrupted(format!(
@@ -186,11 +204,13 @@ pub fn assemble(
             .into(),
             Err(e) => e,
         })?;
-    draw_figures(out, &report, &walks)?;
-    let claims = check_claims(&report, &evaluation);
+    let missing = Missing::of(plan, &report, &evaluation, &walks);
+    let drawn = draw_figures(out, &report, &walks, &missing)?;
+    let claims = check_claims(&report, &evaluation, &missing);
     write_json(&out.join("metrics.json"), &episodes)?;
     write_file(&out.join("metrics.csv"), &metrics_csv(&episodes))?;
-    let text = report_markdown(plan, &report, &episodes, &claims, &evaluation, seconds);
+    let interrupted = (done < total).then_some((done, total));
+    let text = report_markdown(plan, &report, &episodes, &claims, &evaluation, seconds, &drawn, interrupted);
     write_file(&out.join("report.md"), &text)?;
     let files = list_files(out)?;
     print_summary(out, &claims, &files, seconds);
@@ -201,43 +221,67 @@ pub fn assemble(
 /// `gaitlab evaluate --preset P`).
 pub const EVALUATION_DIR: &str = "evaluate";
 
-/// Writes a `report.md` into `dir` saying that the run was interrupted (Ctrl-C) with `done` of
-/// `total` units finished and that no claim was checked; returns `e`.
-fn interrupted_report(dir: &Path, e: Interrupted, done: usize, total: usize) -> anyhow::Error {
-    let text = format!(
-        "# gaitlab reproduce — INTERRUPTED\n\nThis run was interrupted (Ctrl-C) with {done} of its {total} units \
-         finished (in `units/`; the same command with `--resume` continues from them). No claim was checked and \
-         no figure drawn.\n"
-    );
-    match write_file(&dir.join("report.md"), &text) {
-        Ok(()) => e.into(),
-        Err(w) => w.context(e.to_string()),
+/// What an interrupted run's outputs lack, per part: `None` where the part is complete.
+#[derive(Debug, Default)]
+struct Missing {
+    /// The optimiser comparison's (Figs. 7–8): `k of n optimiser runs`.
+    runs: Option<String>,
+    /// The terrain walks' (Figs. 9–16's trajectories): `k of n terrains walked`.
+    walks: Option<String>,
+    /// The held-out evaluation's (the controller claims): `k of n cells incomplete`.
+    evaluation: Option<String>,
+}
+
+impl Missing {
+    fn of(plan: &ReproducePlan, report: &ComparisonReport, evaluation: &EvaluationResult, walks: &[Walk]) -> Self {
+        let runs_done: usize = report.summaries.iter().map(|s| s.best_costs.len()).sum();
+        let runs_total = plan.runs().units().len();
+        let spec = plan.evaluation().spec();
+        let cells = spec.scenarios.iter().map(|s| s.terrains.len()).sum::<usize>() * spec.kinds().len();
+        Missing {
+            runs: (runs_done < runs_total).then(|| format!("{runs_done} of {runs_total} optimiser runs")),
+            walks: (walks.len() < TERRAINS.len()).then(|| format!("{} of {} terrains walked", walks.len(), TERRAINS.len())),
+            evaluation: (!evaluation.incomplete.is_empty()).then(|| {
+                format!("{} of the evaluation's {cells} cells incomplete", evaluation.incomplete.len())
+            }),
+        }
     }
 }
 
-/// Writes Figs. 7–16 into `dir`.
-fn draw_figures(dir: &Path, report: &ComparisonReport, walks: &[Walk]) -> Result<()> {
+/// Writes Figs. 7–16 into `dir`, those that the finished units make (`missing` says what is
+/// missing: the comparison's figures need a run, a walk's figures its walk, the pooled ones at
+/// least one walk, and their captions say what they lack); returns the files drawn.
+fn draw_figures(dir: &Path, report: &ComparisonReport, walks: &[Walk], missing: &Missing) -> Result<Vec<&'static str>> {
     let pb = bar((SUMMARY_FIGURES.len() + TRAJECTORY_FIGURES.len() + 1) as u64, "figures", "PNGs");
-    let [f7, f8, f9, f10] = SUMMARY_FIGURES.map(|(_, f)| dir.join(f));
-    figures::fig07_convergence(&f7, report)?;
-    figures::fig08_torque(&f8, report)?;
-    figures::fig09_errors(&f9, walks)?;
-    figures::fig10_torques(&f10, walks)?;
+    let mut drawn = Vec::new();
+    let [f7, f8, f9, f10] = SUMMARY_FIGURES.map(|(_, f)| f);
+    if !report.summaries.is_empty() {
+        figures::fig07_convergence(&dir.join(f7), report, missing.runs.as_deref())?;
+        figures::fig08_torque(&dir.join(f8), report, missing.runs.as_deref())?;
+        drawn.extend([f7, f8]);
+    }
+    if !walks.is_empty() {
+        figures::fig09_errors(&dir.join(f9), walks, missing.walks.as_deref())?;
+        figures::fig10_torques(&dir.join(f10), walks, missing.walks.as_deref())?;
+        drawn.extend([f9, f10]);
+    }
     pb.inc(4);
     for (n, terrain, view, file) in TRAJECTORY_FIGURES {
-        let walk = walks
-            .iter()
-            .find(|w| w.terrain.name == terrain)
-            .with_context(|| format!("no walk on terrain `{terrain}`"))?;
-        match view {
-            View::Side => figures::side_view(&dir.join(file), n, walk)?,
-            View::Top => figures::top_view(&dir.join(file), n, walk)?,
+        if let Some(walk) = walks.iter().find(|w| w.terrain.name == terrain) {
+            match view {
+                View::Side => figures::side_view(&dir.join(file), n, walk)?,
+                View::Top => figures::top_view(&dir.join(file), n, walk)?,
+            }
+            drawn.push(file);
         }
         pb.inc(1);
     }
-    figures::fig16_zmp(&dir.join(ZMP_FIGURE), walks)?;
+    if !walks.is_empty() {
+        figures::fig16_zmp(&dir.join(ZMP_FIGURE), walks, missing.walks.as_deref())?;
+        drawn.push(ZMP_FIGURE);
+    }
     pb.finish_and_clear();
-    Ok(())
+    Ok(drawn)
 }
 
 /// A controller claim of the paper decided by the evaluation: ANFFOPID better than MCIWO-NN in
@@ -289,7 +333,7 @@ fn evaluated_claim(
         "held-out nominal episodes; per training run a Wilcoxon signed-rank test on the pairs where neither fell, Holm-corrected over the evaluation's {} claims ({EVALUATION_DIR}/report.md).",
         e.claims.len()
     );
-    Claim { figures, statement, holds, evidence }
+    Claim { figures, statement, holds, evidence, incomplete: None }
 }
 
 /// The evaluation's nominal scenario: the training conditions on unseen initial poses.
@@ -359,6 +403,7 @@ fn zmp_claim(e: &EvaluationResult) -> Claim {
         statement: "The ZMP stays inside the support polygon, closer to its centre on flat ground than on the stairs.",
         holds: inside && centred,
         evidence,
+        incomplete: None,
     }
 }
 
@@ -442,22 +487,25 @@ fn isma_lowest(
 }
 
 /// Each of the paper's section-6 claims against this run: the optimisers' from the comparison,
-/// the controllers' from the held-out evaluation.
-fn check_claims(report: &ComparisonReport, e: &EvaluationResult) -> Vec<Claim> {
+/// the controllers' from the held-out evaluation; `missing` marks those decided on part of
+/// their units.
+fn check_claims(report: &ComparisonReport, e: &EvaluationResult, missing: &Missing) -> Vec<Claim> {
     let (cost_holds, cost) = isma_lowest(report, "", |s| &s.best_costs);
     let (torque_holds, torque) = isma_lowest(report, " N·m", |s| &s.torque_per_run);
-    vec![
+    let mut claims = vec![
         Claim {
             figures: "Fig. 7",
             statement: "ISMA reaches the lowest cost of the five optimisers.",
             holds: cost_holds,
             evidence: format!("{cost} {}", report.verdict),
+            incomplete: missing.runs.clone(),
         },
         Claim {
             figures: "Fig. 8",
             statement: "ISMA's controllers need the least joint torque.",
             holds: torque_holds,
             evidence: torque,
+            incomplete: missing.runs.clone(),
         },
         evaluated_claim(
             "Fig. 9",
@@ -481,7 +529,11 @@ fn check_claims(report: &ComparisonReport, e: &EvaluationResult) -> Vec<Claim> {
             e,
         ),
         zmp_claim(e),
-    ]
+    ];
+    for c in &mut claims[2..] {
+        c.incomplete = missing.evaluation.clone();
+    }
+    claims
 }
 
 fn yes(b: bool) -> &'static str {
@@ -524,7 +576,9 @@ fn metrics_csv(episodes: &[EpisodeMetrics]) -> String {
     s
 }
 
-/// `report.md`: every claim with its verdict and numbers, the metrics, and the figures.
+/// `report.md`: every claim with its verdict and numbers, the metrics, and the figures `drawn`;
+/// `interrupted` (finished units, all units) titles an interrupted run's report so.
+#[allow(clippy::too_many_arguments)]
 fn report_markdown(
     plan: &ReproducePlan,
     r: &ComparisonReport,
@@ -532,10 +586,21 @@ fn report_markdown(
     claims: &[Claim],
     e: &EvaluationResult,
     seconds: f64,
+    drawn: &[&str],
+    interrupted: Option<(usize, usize)>,
 ) -> String {
     let preset = plan.runs().preset();
     let spec = plan.evaluation().spec();
-    let mut s = format!(
+    let mut s = match interrupted {
+        Some((done, total)) => format!(
+            "# gaitlab reproduce — paper section 6 — INTERRUPTED\n\n**INCOMPLETE: this run was interrupted (Ctrl-C) \
+             with {done} of its {total} units finished** (in `units/`; the same command with `--resume` continues \
+             from them, `gaitlab merge` then writes the complete outputs). Below is what the finished units make; \
+             every claim, section and figure that lacks units says so.\n\n"
+        ),
+        None => String::new(),
+    };
+    s += &format!(
         "# gaitlab reproduce — paper section 6\n\nPreset `{}`: {} runs per optimiser, population {} × {} iterations, seed {}. \
          The controller claims (Figs. 9–16) are decided by the held-out evaluation of `gaitlab evaluate --preset {}` \
          (its files are in `{EVALUATION_DIR}/`): {} shipped training run(s) of each controller on {} paired nominal \
@@ -554,15 +619,24 @@ fn report_markdown(
     let held = claims.iter().filter(|c| c.holds).count();
     let _ = writeln!(s, "{held} of {} claims are supported by this run.\n", claims.len());
     for c in claims {
-        let verdict = if c.holds { "supported" } else { "NOT supported" };
-        let _ = writeln!(s, "- **{}** — {} **{verdict}.** {}\n", c.figures, c.statement, c.evidence);
+        let verdict = match (c.holds, &c.incomplete) {
+            (true, None) => "supported.".to_owned(),
+            (false, None) => "NOT supported.".to_owned(),
+            (true, Some(what)) => format!("supported so far — INCOMPLETE: {what}."),
+            (false, Some(what)) => format!("NOT supported so far — INCOMPLETE: {what}."),
+        };
+        let _ = writeln!(s, "- **{}** — {} **{verdict}** {}\n", c.figures, c.statement, c.evidence);
     }
     s += &claims_section(spec, &e.claims, &e.across_runs);
     s += &robustness_section(spec, &e.cells, &e.across_runs, &e.pooled_falls);
     s += "\n## Episodes of the figures (shipped weights, unperturbed pose)\n\n";
     for (t, _) in TERRAINS {
         let rows: Vec<&EpisodeMetrics> = episodes.iter().filter(|m| m.terrain == t).collect();
-        let _ = writeln!(s, "### {t}\n\n{}", metrics_markdown(&rows));
+        if rows.is_empty() {
+            let _ = writeln!(s, "### {t}\n\nINCOMPLETE: not walked (the run was interrupted before this unit).\n");
+        } else {
+            let _ = writeln!(s, "### {t}\n\n{}", metrics_markdown(&rows));
+        }
     }
     s += "## Figures\n\n";
     let mut all: Vec<(u32, &str)> = SUMMARY_FIGURES.to_vec();
@@ -570,7 +644,11 @@ fn report_markdown(
     all.push((16, ZMP_FIGURE));
     all.sort();
     for (n, f) in all {
-        let _ = writeln!(s, "![Fig. {n}]({f})\n");
+        if drawn.contains(&f) {
+            let _ = writeln!(s, "![Fig. {n}]({f})\n");
+        } else {
+            let _ = writeln!(s, "Fig. {n} (`{f}`): INCOMPLETE, not drawn: its units did not finish.\n");
+        }
     }
     s += "Files: `metrics.json`, `metrics.csv` (one row per terrain × controller), `report.json`, `convergence.csv`, \
           `torque.csv`, `rank_sum.csv` (optimisers); recordings `optimizers.rrd` and one `.rrd` per terrain; the \
@@ -593,7 +671,8 @@ fn list_files(dir: &Path) -> Result<Vec<PathBuf>> {
 fn print_summary(dir: &Path, claims: &[Claim], files: &[PathBuf], seconds: f64) {
     println!("\n== the paper's claims ==");
     for c in claims {
-        println!("  [{}] {:<17} {}", if c.holds { "holds" } else { "FAILS" }, c.figures, c.statement);
+        let incomplete = c.incomplete.as_ref().map_or(String::new(), |what| format!(" (INCOMPLETE: {what})"));
+        println!("  [{}] {:<17} {}{incomplete}", if c.holds { "holds" } else { "FAILS" }, c.figures, c.statement);
     }
     println!("\n{} files in {} ({seconds:.1} s):", files.len(), dir.display());
     for f in files {

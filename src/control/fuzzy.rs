@@ -21,7 +21,7 @@
 //! LARGE and hip SMALL"), and one joint's error moves a gain by at most 1/12 of its range. The
 //! alternative, a grid rule base with eq. 17's product over all 12 inputs, needs 3¹² = 531 441
 //! rules (6.4 million w1 weights), against the paper's own count of 36 rules and 36 × 12 w1;
-//! so we keep the paper's 36 single-input rules and say what they amount to (README,
+//! so we keep the paper's 36 single-input rules and say what they amount to (docs/decisions.md,
 //! "Decisions").
 
 use super::membership::{pimf, smf, zmf};

@@ -46,8 +46,18 @@ const GRID: (u32, u32) = (1600, 1200);
 const GREY: RGBColor = RGBColor(90, 90, 90);
 const OUTLINE: RGBColor = RGBColor(150, 150, 150);
 
-/// Fig. 7: mean (solid) and median (dashed) best-so-far cost per iteration, per optimiser.
-pub fn fig07_convergence(path: &Path, r: &ComparisonReport) -> Result<(), PlotError> {
+/// A figure's caption: `title`, and what the figure lacks (`incomplete`) when the run that drew
+/// it was cut short, so that a partial figure cannot pass for a whole one.
+fn caption(title: &str, incomplete: Option<&str>) -> String {
+    match incomplete {
+        Some(what) => format!("{title} — INCOMPLETE: {what}"),
+        None => title.to_owned(),
+    }
+}
+
+/// Fig. 7: mean (solid) and median (dashed) best-so-far cost per iteration, per optimiser;
+/// `incomplete` says what is missing from an interrupted comparison.
+pub fn fig07_convergence(path: &Path, r: &ComparisonReport, incomplete: Option<&str>) -> Result<(), PlotError> {
     let mut series = Vec::new();
     for s in &r.summaries {
         let c = color(color_of(&s.optimizer));
@@ -66,11 +76,11 @@ pub fn fig07_convergence(path: &Path, r: &ComparisonReport) -> Result<(), PlotEr
         legend: true,
         ..Default::default()
     };
-    save(path, SINGLE, "Fig. 7 — average best cost vs iteration", |a| panel.draw(a))
+    save(path, SINGLE, &caption("Fig. 7 — average best cost vs iteration", incomplete), |a| panel.draw(a))
 }
 
 /// Fig. 8: distribution over runs of the mean |τ| of the leg joints of each run's best controller.
-pub fn fig08_torque(path: &Path, r: &ComparisonReport) -> Result<(), PlotError> {
+pub fn fig08_torque(path: &Path, r: &ComparisonReport, incomplete: Option<&str>) -> Result<(), PlotError> {
     let groups: Vec<BoxGroup> = r
         .summaries
         .iter()
@@ -81,7 +91,7 @@ pub fn fig08_torque(path: &Path, r: &ComparisonReport) -> Result<(), PlotError> 
         })
         .collect();
     let title = format!("best controller of each run ({} runs per optimiser)", r.runs);
-    save(path, SINGLE, "Fig. 8 — required joint torque per optimiser", |a| {
+    save(path, SINGLE, &caption("Fig. 8 — required joint torque per optimiser", incomplete), |a| {
         box_plot(a, &title, "mean |τ| of the leg joints (N·m)", &groups)
     })
 }
@@ -113,8 +123,9 @@ fn joint_grid(
     y_label: &str,
     walks: &[Walk],
     value: fn(&Trace, usize, usize) -> f64,
+    incomplete: Option<&str>,
 ) -> Result<(), PlotError> {
-    save(path, GRID, title, |area| {
+    save(path, GRID, &caption(title, incomplete), |area| {
         let cells = area.split_evenly((walks.len(), FIGURE_JOINTS.len()));
         for (row, walk) in walks.iter().enumerate() {
             for (col, &(j, name)) in FIGURE_JOINTS.iter().enumerate() {
@@ -133,14 +144,15 @@ fn joint_grid(
     })
 }
 
-/// Fig. 9: joint tracking errors q_des − q over time.
-pub fn fig09_errors(path: &Path, walks: &[Walk]) -> Result<(), PlotError> {
-    joint_grid(path, "Fig. 9 — joint angle errors q_des − q", "error (rad)", walks, |t, k, j| t.error[k][j])
+/// Fig. 9: joint tracking errors q_des − q over time, one row per walk of `walks`.
+pub fn fig09_errors(path: &Path, walks: &[Walk], incomplete: Option<&str>) -> Result<(), PlotError> {
+    let title = "Fig. 9 — joint angle errors q_des − q";
+    joint_grid(path, title, "error (rad)", walks, |t, k, j| t.error[k][j], incomplete)
 }
 
-/// Fig. 10: joint torques over time.
-pub fn fig10_torques(path: &Path, walks: &[Walk]) -> Result<(), PlotError> {
-    joint_grid(path, "Fig. 10 — joint torques", "torque τ (N·m)", walks, |t, k, j| t.torque[k][j])
+/// Fig. 10: joint torques over time, one row per walk of `walks`.
+pub fn fig10_torques(path: &Path, walks: &[Walk], incomplete: Option<&str>) -> Result<(), PlotError> {
+    joint_grid(path, "Fig. 10 — joint torques", "torque τ (N·m)", walks, |t, k, j| t.torque[k][j], incomplete)
 }
 
 /// Terrain height along the reference line as a filled x–z profile over `x`.
@@ -278,8 +290,9 @@ fn zmp_panel(walk: &Walk, axis: usize, legend: bool) -> Panel {
 }
 
 /// Fig. 16: measured ZMP x and y over time against the support polygon's bounds, per terrain.
-pub fn fig16_zmp(path: &Path, walks: &[Walk]) -> Result<(), PlotError> {
-    save(path, GRID, "Fig. 16 — ZMP in x and y against the support polygon", |area: &Area| -> Result<(), DrawError> {
+pub fn fig16_zmp(path: &Path, walks: &[Walk], incomplete: Option<&str>) -> Result<(), PlotError> {
+    let title = caption("Fig. 16 — ZMP in x and y against the support polygon", incomplete);
+    save(path, GRID, &title, |area: &Area| -> Result<(), DrawError> {
         let cells = area.split_evenly((walks.len(), 2));
         for (row, walk) in walks.iter().enumerate() {
             for axis in 0..2 {
