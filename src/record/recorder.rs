@@ -1,5 +1,7 @@
 //! The recording stream of one run: sink setup, static scene, optimiser results.
 
+use std::sync::OnceLock;
+
 use nalgebra::Vector3;
 use rerun::{
     BarChart, Boxes3D, FillMode, LineStrips2D, LineStrips3D, RecordingStreamBuilder, TimeColumn, ViewCoordinates,
@@ -45,6 +47,8 @@ pub struct Recorder {
     worker: Worker,
     pub(crate) out: Outbox,
     pub(crate) optimizers: Vec<String>,
+    /// The reference line's first point, once logged: where the 3D views' eyes start.
+    pub(crate) route_start: OnceLock<Vector3<f64>>,
     flush_every: f64,
 }
 
@@ -84,7 +88,7 @@ impl Recorder {
         rec.set_log_time_enabled(false);
         let (worker, out) = Worker::spawn(rec, file)?;
         send_static(&out, "/", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
-        Ok(Self { worker, out, optimizers: Vec::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
+        Ok(Self { worker, out, optimizers: Vec::new(), route_start: OnceLock::new(), flush_every: DEFAULT_FLUSH_INTERVAL })
     }
 
     /// Changes how often (simulated seconds) episodes opened afterwards send their buffers.
@@ -126,6 +130,10 @@ impl Recorder {
 
     /// Logs the reference line (the route the robot should follow), cyan, in 3D and top view.
     pub fn reference_line(&self, points: &[Vector3<f64>]) -> Result<()> {
+        if let Some(start) = points.first() {
+            // The first line logged is the course's; a second one would not move the eyes.
+            let _ = self.route_start.set(*start);
+        }
         send_static(
             &self.out,
             paths::REFERENCE_LINE,
@@ -155,15 +163,18 @@ impl Recorder {
     /// optimiser's values, so that the bars compare. `runs` pairs a name with its values.
     ///
     /// Rerun 0.36 has no box-plot view; histograms on shared bins show the same spread (and
-    /// the shape, which a box plot hides). The abscissa is the bin centre in N·m.
+    /// the shape, which a box plot hides). The abscissa is the bin centre in mN·m: the 0.36
+    /// viewer labels a bar chart's x axis at whole numbers only (and at powers of ten far
+    /// enough apart), so in N·m the 0.4–1.6 N·m of a comparison got one label, "1".
     pub fn torque_distributions(&mut self, runs: &[(&str, &[f64])]) -> Result<()> {
         let bins = Bins::spanning(runs.iter().flat_map(|(_, v)| v.iter().map(|x| x.abs())), TORQUE_BINS);
         for (name, torques) in runs {
             self.note_optimizer(name);
             // The SDK's default bar width is 1 x-unit, which would pile every bar on the others.
+            let (centers, widths) = bins.axis(MILLI);
             let chart = BarChart::new(bins.counts(torques))
-                .with_abscissa(bins.centers())
-                .with_widths(vec![bins.width as f32; bins.n])
+                .with_abscissa(centers)
+                .with_widths(widths)
                 .with_color(color_of(name));
             send_static(&self.out, &paths::torque(name), &chart)?;
         }
@@ -191,6 +202,9 @@ impl Recorder {
 fn top_xy(p: &Vector3<f64>) -> [f32; 2] {
     [p.x as f32, -p.y as f32]
 }
+
+/// mN·m per N·m: the torque histograms' abscissa unit.
+const MILLI: f64 = 1000.0;
 
 /// Equal-width histogram bins `[lo + i·width, lo + (i+1)·width)`, the last one closed.
 #[derive(Debug, PartialEq)]
@@ -232,6 +246,12 @@ impl Bins {
     fn centers(&self) -> Vec<f64> {
         (0..self.n).map(|i| self.lo + (i as f64 + 0.5) * self.width).collect()
     }
+
+    /// The bar chart's abscissa (the bins' centres) and bar widths, in units of `1/scale`.
+    fn axis(&self, scale: f64) -> (Vec<f64>, Vec<f32>) {
+        (self.centers().into_iter().map(|c| c * scale).collect(), vec![(self.width * scale) as f32; self.n])
+    }
+
 }
 
 #[cfg(test)]
@@ -248,6 +268,19 @@ mod tests {
         assert_eq!(bins.counts(&values), vec![1.0, 1.0, 1.0, 0.0, 1.0]);
         let c = bins.centers();
         assert!((c[0] - 0.41).abs() < 1e-12 && (c[4] - 0.49).abs() < 1e-12);
+    }
+
+    /// The viewer labels a bar chart's x axis at whole numbers only: the abscissa must span
+    /// many of them for the bins' values to be read off it, so it is in mN·m.
+    #[test]
+    fn the_histogram_axis_spans_many_whole_numbers() {
+        let torques = [0.395, 0.42, 0.447, 0.584, 0.997];
+        let bins = Bins::spanning(torques.into_iter(), super::TORQUE_BINS);
+        let (centers, widths) = bins.axis(super::MILLI);
+        let whole_numbers = centers[centers.len() - 1].floor() - centers[0].ceil();
+        assert!(whole_numbers >= 100.0, "the abscissa spans {whole_numbers} whole numbers");
+        assert!((centers[0] - 1000.0 * (0.395 + bins.width / 2.0)).abs() < 1e-9);
+        assert!(widths.iter().all(|&w| (f64::from(w) - 1000.0 * bins.width).abs() < 1e-3));
     }
 
     #[test]
