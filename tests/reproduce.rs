@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use gaitlab::app::reproduce::assemble;
 use gaitlab::app::reproduce_units::ReproducePlan;
 use gaitlab::app::{merge, reproduce, BatchOptions, MergeOptions, Preset, ReproduceOptions};
-use gaitlab::batch::{collect_finished, Store};
+use gaitlab::batch::{collect_finished, Plan, Store};
 
 const FIGURES: [&str; 10] = [
     "fig07_convergence.png",
@@ -60,6 +60,18 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
     for section in ["## The paper's controller claims", "## Robustness: who holds up better, per scenario"] {
         assert!(report.contains(section), "report.md lacks {section}");
     }
+    // The pooled ANFFOPID-vs-MCIWO-NN columns of the robustness table are on ANFFOPID's row,
+    // never on PID's or MCIWO-NN's.
+    for scenario in ["nominal", "sensing"] {
+        let row = |c: &str| {
+            let start = format!("| {scenario} | {c} |");
+            report.lines().find(|l| l.starts_with(&start)).unwrap_or_else(|| panic!("no row `{start}`")).to_owned()
+        };
+        assert!(row("anffopid").contains(" pairs, p = "), "{}", row("anffopid"));
+        for other in ["pid", "mciwo-nn"] {
+            assert!(row(other).ends_with("|  |  |"), "{}", row(other));
+        }
+    }
     for c in &summary.claims[2..] {
         assert!(c.evidence.contains("training runs") || c.evidence.contains("tests)"), "{}", c.evidence);
     }
@@ -110,6 +122,7 @@ fn partial_outputs_are_marked_incomplete(shards: &std::path::Path, out: &std::pa
     let plan = ReproducePlan::new(Preset::Quick, 1, None, Default::default()).unwrap();
     let finished = collect_finished(&plan, &Store::create(shards).unwrap()).unwrap();
     assert_eq!((finished.len(), plan.units().len()), (46, 91));
+    std::fs::create_dir_all(out).unwrap();
     let summary = assemble(&plan, finished, out, None).unwrap();
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.starts_with("# gaitlab reproduce — paper section 6 — INTERRUPTED"), "{report}");

@@ -50,7 +50,7 @@ fn the_tour_is_read_from_the_readme() {
 
 /// The files in `dir` whose names match `pattern` with one `*` in it.
 fn glob(dir: &Path, pattern: &str) -> Vec<std::path::PathBuf> {
-    let (folder, name) = pattern.rsplit_once('/').map_or(("", pattern), |(f, n)| (f, n));
+    let (folder, name) = pattern.rsplit_once('/').unwrap_or(("", pattern));
     let (prefix, suffix) = name.split_once('*').unwrap_or((name, ""));
     let mut found: Vec<_> = std::fs::read_dir(dir.join(folder))
         .unwrap()

@@ -97,16 +97,31 @@ impl OptimizerRuns {
         self.units.contains(unit)
     }
 
-    /// Seconds of one training-cost evaluation here (one timed evaluation of the untrained
-    /// preset controller): the unit of the run-time estimates. An untimed evaluation first
-    /// builds what every later one shares (the plans' [`crate::gait::PlannedIk`] tables, a
-    /// tenth of an evaluation), so the figure is what each of a run's evaluations costs.
+    /// Seconds of one training-cost evaluation here (the median of [`TIMED_EVALUATIONS`]
+    /// timed evaluations of the untrained preset controller, which walks every terrain to its
+    /// end): the unit of the run-time estimates. An untimed evaluation first builds what every
+    /// later one shares (the plans' [`crate::gait::PlannedIk`] tables, a tenth of an
+    /// evaluation), so the figure is what each of a run's evaluations costs at most.
     pub fn seconds_per_evaluation(&self) -> f64 {
         let cost = self.walks.cost(TRAINED, self.spec.duration, self.plant);
         cost.cost(&TRAINED.preset());
-        let t0 = Instant::now();
-        cost.cost(&TRAINED.preset());
-        t0.elapsed().as_secs_f64()
+        let mut times: Vec<f64> = (0..TIMED_EVALUATIONS)
+            .map(|_| {
+                let t0 = Instant::now();
+                cost.cost(&TRAINED.preset());
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times[times.len() / 2]
+    }
+
+    /// Seconds of one core for each unit, in the order of [`Plan::units`]: a run's evaluations
+    /// at [`Self::seconds_per_evaluation`], scaled by the share of full walks its candidates
+    /// simulate ([`walked_share`]).
+    pub fn unit_seconds(&self) -> Vec<f64> {
+        let per_run = self.evaluations_per_run() as f64 * self.seconds_per_evaluation();
+        self.runs.iter().map(|&(kind, _)| per_run * walked_share(self.preset, kind)).collect()
     }
 
     /// Evaluations in one run (and one more for its best point's episodes).
@@ -118,6 +133,29 @@ impl OptimizerRuns {
     pub fn report(&self, outcomes: &[RunOutcome]) -> Result<ComparisonReport> {
         let s = &self.spec;
         Ok(summarise(TRAINED.name(), &OptimizerKind::ALL, s.budget, s.runs, self.experiment.seed, outcomes)?)
+    }
+}
+
+/// Evaluations timed for [`OptimizerRuns::seconds_per_evaluation`] (the median is taken: one
+/// evaluation on a machine shared with other work read up to 1.5× the unit's real pace).
+const TIMED_EVALUATIONS: usize = 3;
+
+/// The share of its evaluations' full walks that a run of `kind` simulates: candidates that
+/// fall end their walks early, and some optimisers propose more of them. Measured for the
+/// paper preset, from the simulated steps of run 0 of each optimiser (docs/cluster.md,
+/// "Expected wall time of the paper preset") over 1501 evaluations × the 42 600 steps of the
+/// three full walks: ISMA 49.6 M, SMA 51.8 M, PSO 60.5 M, GA 61.6 M, MCIWO 60.5 M of 63.9 M.
+/// The smaller presets' estimates keep the full walks (an upper bound): their candidates'
+/// falls were not measured.
+pub fn walked_share(preset: Preset, kind: OptimizerKind) -> f64 {
+    if preset != Preset::Paper {
+        return 1.0;
+    }
+    match kind {
+        OptimizerKind::Isma => 0.78,
+        OptimizerKind::Sma => 0.81,
+        OptimizerKind::Pso | OptimizerKind::Mciwo => 0.95,
+        OptimizerKind::Ga => 0.96,
     }
 }
 

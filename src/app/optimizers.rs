@@ -11,8 +11,8 @@ use super::inputs::PlantChoice;
 use super::optimizer_runs::{check_runs, OptimizerRuns};
 use super::output::{check_distinct, check_writable_dir, count, write_json};
 use super::train::budget;
-use super::units::{run_units, BatchOptions, Ran};
-use crate::batch::{Finished, UnitId};
+use super::units::{estimate, run_units, BatchOptions, Ran};
+use crate::batch::{Finished, Plan};
 use crate::optim::benchmark::{benchmark_report, Benchmark, TestFunction};
 use crate::optim::{Budget, OptimizerKind};
 use crate::record::{Recorder, Sink};
@@ -146,9 +146,7 @@ pub fn optimizers(o: &OptimizersOptions) -> Result<Option<ComparisonReport>> {
         spec.budget.population,
         spec.budget.iterations,
     );
-    let threads = rayon::current_num_threads() as f64;
-    let seconds =
-        |todo: &[&UnitId]| (todo.len() * plan.evaluations_per_run()) as f64 * plan.seconds_per_evaluation() / threads;
+    let seconds = estimate(plan.units(), plan.unit_seconds());
     let outcomes = |finished: Vec<Finished<RunOutcome>>| finished.into_iter().map(|f| f.outcome).collect::<Vec<_>>();
     match run_units(&plan, &o.out, o.batch, "optimizers", &seconds)? {
         Ran::Complete(finished) => assemble(&plan, &outcomes(finished), &o.out, o.sink.clone()).map(Some),

@@ -101,9 +101,11 @@ impl ReproducePlan {
     /// evaluation's blocks as [`EvaluatePlan::unit_seconds`] says; the walks take seconds and
     /// count as none.
     pub fn unit_seconds(&self) -> Result<Vec<f64>> {
-        let per_run = self.runs.evaluations_per_run() as f64 * self.runs.seconds_per_evaluation();
+        let runs = self.runs.unit_seconds();
         let blocks = self.evaluation.unit_seconds()?;
-        let mut seconds: Vec<f64> = self.units.iter().map(|u| if self.runs.has(u) { per_run } else { 0.0 }).collect();
+        let mut seconds = vec![0.0; self.units.len()];
+        // The runs come first in the canonical order, then the walks, then the blocks.
+        seconds[..runs.len()].copy_from_slice(&runs);
         let first = self.units.len() - blocks.len();
         seconds[first..].copy_from_slice(&blocks);
         Ok(seconds)

@@ -140,8 +140,7 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
                 args.extend(["--runs".into(), r.to_string()]);
             }
             args.extend(["--seed".into(), seed.to_string()]);
-            let seconds = plan.evaluations_per_run() as f64 * plan.seconds_per_evaluation();
-            ("optimizers", args, plan.experiment().clone(), out, vec![seconds; plan.units().len()])
+            ("optimizers", args, plan.experiment().clone(), out, plan.unit_seconds())
         }
         &SlurmJob::Reproduce { preset, seed, plant } => {
             let plan = ReproducePlan::new(preset, seed, None, plant)?;

@@ -32,7 +32,7 @@ pub enum Ran<T> {
 }
 
 /// Runs the units of `plan` that `o` selects into `out/units`, after printing how many there
-/// are and `seconds(units)`, a bound on their time. Ctrl-C stops it after the unit in flight
+/// are and `seconds(units)`, an estimate of their time. Ctrl-C stops it after the unit in flight
 /// (which is lost: a cut unit is no result), keeping every finished unit.
 pub fn run_units<P: Plan>(
     plan: &P,
@@ -52,8 +52,8 @@ pub fn run_units<P: Plan>(
         // `suspend`, not `println`: a hidden bar (no terminal, as in a batch job) prints nothing.
         pb.suspend(|| {
             println!(
-                "{}{of_shard} to compute{resumed}, about {:.0} s on {} at most (walks timed to their end: a fall \
-                 ends one early)",
+                "{}{of_shard} to compute{resumed}, about {:.0} s on {} (walks timed to their end; falls end some \
+                 early)",
                 count(todo.len() as u64, "unit"),
                 // `+ 0.0`: no "-0 s" when nothing is left.
                 seconds(todo) + 0.0,
