@@ -7,11 +7,14 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use gaitlab::app;
 
+mod help;
+
 #[derive(Parser)]
 #[command(
     name = "gaitlab",
     version,
-    about = "ANFFOPID vs MCIWO-NN on an 18-DOF biped: simulate, train, compare, reproduce"
+    about = "ANFFOPID vs MCIWO-NN on an 18-DOF biped: simulate, train, compare, reproduce",
+    after_help = help::GAITLAB
 )]
 struct Cli {
     #[command(subcommand)]
@@ -213,6 +216,7 @@ impl EvaluateArgs {
 #[derive(Subcommand)]
 enum SlurmCommand {
     /// `gaitlab optimizers` as a job array.
+    #[command(after_help = help::SLURM_OPTIMIZERS)]
     Optimizers {
         /// Size: quick (seconds), default (minutes) or paper (hours).
         #[arg(long, default_value = "default")]
@@ -229,6 +233,7 @@ enum SlurmCommand {
         slurm: SlurmArgs,
     },
     /// `gaitlab reproduce` as a job array.
+    #[command(after_help = help::SLURM_REPRODUCE)]
     Reproduce {
         /// Size of the optimiser comparison: quick, default or paper.
         #[arg(long, default_value = "default")]
@@ -244,6 +249,7 @@ enum SlurmCommand {
         slurm: SlurmArgs,
     },
     /// `gaitlab evaluate` as a job array.
+    #[command(after_help = help::SLURM_EVALUATE)]
     Evaluate {
         #[command(flatten)]
         evaluate: EvaluateArgs,
@@ -255,7 +261,8 @@ enum SlurmCommand {
 #[derive(Subcommand)]
 enum Command {
     /// Print the robot model: joints in coordinate order, DOF, mass, centre of mass, links
-    /// with their geometry, the feet, and every file the URDF refers to.
+    /// with their geometry, the feet, the robot map, and every file the URDF refers to.
+    #[command(after_help = help::MODEL)]
     Model {
         #[command(flatten)]
         robot: RobotArgs,
@@ -271,6 +278,7 @@ enum Command {
     },
     /// Run one episode of a controller on a terrain (`--controller hold`: stand any robot with
     /// every joint held).
+    #[command(after_help = help::SIMULATE)]
     Simulate {
         #[command(flatten)]
         robot: RobotArgs,
@@ -306,6 +314,7 @@ enum Command {
         record: RecordArgs,
     },
     /// Train a controller's parameters with an optimiser.
+    #[command(after_help = help::TRAIN)]
     Train {
         /// Controller: anffopid, mciwo-nn or pid.
         #[arg(long)]
@@ -337,6 +346,7 @@ enum Command {
         robot: RobotArgs,
     },
     /// The optimiser comparison (Figs. 7-8), or the optimisers on benchmark functions.
+    #[command(after_help = help::OPTIMIZERS)]
     Optimizers {
         /// Size: quick (seconds), default (minutes) or paper (hours).
         #[arg(long, default_value = "default")]
@@ -376,6 +386,7 @@ enum Command {
         robot: RobotArgs,
     },
     /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
+    #[command(after_help = help::COMPARE)]
     Compare {
         /// Terrain (repeat for several; default: all three).
         #[arg(long)]
@@ -392,6 +403,7 @@ enum Command {
     },
     /// Reproduce the paper's section 6: Figs. 7-16 as PNGs, metrics, recordings and a report
     /// that checks each claim.
+    #[command(after_help = help::REPRODUCE)]
     Reproduce {
         /// Size of the optimiser comparison: quick (seconds), default (minutes) or paper (hours).
         #[arg(long, default_value = "default")]
@@ -414,6 +426,7 @@ enum Command {
     },
     /// Build the outputs of a sharded run from its unit files (DIR/units/*.json): the same
     /// files the command writes in one process.
+    #[command(after_help = help::MERGE)]
     Merge {
         /// The folder the shards wrote.
         dir: PathBuf,
@@ -423,12 +436,14 @@ enum Command {
     },
     /// Write (and with --submit, submit) a Slurm job array of a command's shards and a merge
     /// job that runs when every shard has succeeded.
+    #[command(after_help = help::SLURM)]
     Slurm {
         #[command(subcommand)]
         command: SlurmCommand,
     },
     /// Held-out evaluation: every controller, terrain and scenario on seeds the training never
     /// saw; statistics, report, figures and the worst episodes' recordings.
+    #[command(after_help = help::EVALUATE)]
     Evaluate {
         #[command(flatten)]
         evaluate: EvaluateArgs,
@@ -443,6 +458,7 @@ enum Command {
     },
     /// Benchmarks: dynamics, controllers, simulation speed (with --urdf or --robot: that
     /// robot's loading time, ABA and standing rate).
+    #[command(after_help = help::BENCH)]
     Bench {
         #[command(flatten)]
         robot: RobotArgs,
@@ -450,6 +466,9 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Print the command reference as Markdown (docs/cli.md: `cargo run --release -- docs-cli > docs/cli.md`).
+    #[command(hide = true)]
+    DocsCli,
 }
 
 /// `CONTROLLER=FILE` of `evaluate --weights`.
@@ -636,6 +655,10 @@ fn main() -> ExitCode {
                 app::bench::bench_robot(&source, json)
             }
         }
+        Some(Command::DocsCli) => {
+            print!("{}", clap_markdown::help_markdown::<Cli>());
+            Ok(())
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -652,12 +675,43 @@ fn main() -> ExitCode {
 
 #[cfg(test)]
 mod tests {
-    use clap::CommandFactory;
+    use clap::{CommandFactory, Parser};
 
     /// clap's own consistency checks (unique names, valid conflicts and requirements), which
     /// otherwise only run, as a panic, when a debug build parses that subcommand.
     #[test]
     fn the_command_line_passes_claps_debug_checks() {
         super::Cli::command().debug_assert();
+    }
+
+    /// Every example that ends a help text (`after_help`, of every command and subcommand)
+    /// parses as a gaitlab command line, so a renamed or removed flag cannot leave one stale.
+    #[test]
+    fn every_help_example_parses() {
+        fn examples(c: &clap::Command, out: &mut Vec<String>) {
+            out.extend(c.get_after_help().map(|h| h.to_string()));
+            for s in c.get_subcommands() {
+                examples(s, out);
+            }
+        }
+        let mut texts = Vec::new();
+        examples(&super::Cli::command(), &mut texts);
+        let mut parsed = 0;
+        for line in texts.iter().flat_map(|t| t.lines()) {
+            // A command up to its comment, pipe or redirection; `cargo run --release -- ARGS`
+            // is `gaitlab ARGS`.
+            let words: Vec<&str> = line.split_whitespace().take_while(|w| !["#", "|", ">"].contains(w)).collect();
+            let args: Vec<&str> = match (words.first(), words.iter().position(|w| *w == "--")) {
+                (Some(&"gaitlab"), _) => words.clone(),
+                (Some(&"cargo"), Some(dashes)) => std::iter::once("gaitlab").chain(words[dashes + 1..].iter().copied()).collect(),
+                _ => continue,
+            };
+            if let Err(e) = super::Cli::try_parse_from(&args) {
+                panic!("the help example `{}` does not parse: {e}", line.trim());
+            }
+            parsed += 1;
+        }
+        // Two or three examples per command and subcommand (14 of them) parse.
+        assert!(parsed >= 28, "only {parsed} examples parsed");
     }
 }

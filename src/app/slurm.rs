@@ -151,8 +151,7 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             args.extend(["--seed".into(), seed.to_string()]);
             // Its files absolute: the tasks run elsewhere.
             args.extend(robot.args());
-            let seconds = plan.evaluations_per_run() as f64 * plan.seconds_per_evaluation();
-            ("optimizers", args, plan.experiment().clone(), out, vec![seconds; plan.units().len()])
+            ("optimizers", args, plan.experiment().clone(), out, plan.unit_seconds())
         }
         SlurmJob::Reproduce { preset, seed, plant, robot } => {
             let (preset, seed, plant) = (*preset, *seed, *plant);
