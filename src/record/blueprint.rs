@@ -40,7 +40,7 @@ impl Recorder {
     pub fn send_blueprint(&self, roots: &[&str], joints: &[&str], include_optimizers: bool) -> Result<()> {
         let mut tabs: Vec<ContainerLike> = Vec::new();
         let start = self.route_start.get().copied();
-        let eyes: Vec<(String, EyeControls3D)> = roots.iter().map(|r| (label_of(r), eye_following(r, start))).collect();
+        let eyes: Vec<(String, EyeControls3D)> = roots.iter().map(|r| (label_of(r), eye_following(r, start, self.scale))).collect();
         if !roots.is_empty() {
             tabs.push(walk_tab(roots, &self.hidden));
             tabs.push(course_tab(roots, &self.hidden));
@@ -74,13 +74,14 @@ const EYE_OFFSET: [f64; 3] = [0.2, -0.8, 0.25];
 const COM_HEIGHT: f64 = 0.2;
 
 /// The eye of `root`'s walk view: orbiting, tracking `<root>/com`, starting at [`EYE_OFFSET`]
-/// from the course's `start` (without it, where the viewer puts it).
-fn eye_following(root: &str, start: Option<Vector3<f64>>) -> EyeControls3D {
+/// (times the robot's `scale` relative to the shipped biped) from the course's `start`
+/// (without it, where the viewer puts it).
+fn eye_following(root: &str, start: Option<Vector3<f64>>, scale: f64) -> EyeControls3D {
     let eye = EyeControls3D::new().with_kind(Eye3DKind::Orbital).with_tracking_entity(format!("{root}/com"));
     match start {
         Some(s) => {
-            let target = s + Vector3::z() * COM_HEIGHT;
-            let position = target + Vector3::from(EYE_OFFSET);
+            let target = s + Vector3::z() * COM_HEIGHT * scale;
+            let position = target + Vector3::from(EYE_OFFSET) * scale;
             let f = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];
             eye.with_look_target(f(target)).with_position(f(position))
         }

@@ -51,8 +51,13 @@ pub struct Recorder {
     pub(crate) hidden: Vec<String>,
     /// The reference line's first point, once logged: where the 3D views' eyes start.
     pub(crate) route_start: OnceLock<Vector3<f64>>,
+    /// The robot's size relative to the shipped biped's, for the eyes' distance.
+    pub(crate) scale: f64,
     flush_every: f64,
 }
+
+/// The shipped biped's base (torso origin) height above its soles at the zero pose (m).
+const BIPED_BASE_HEIGHT_M: f64 = 0.25;
 
 impl Recorder {
     /// Opens the sink and logs the world's coordinate convention (z up).
@@ -96,6 +101,7 @@ impl Recorder {
             optimizers: Vec::new(),
             hidden: Vec::new(),
             route_start: OnceLock::new(),
+            scale: 1.0,
             flush_every: DEFAULT_FLUSH_INTERVAL,
         })
     }
@@ -119,9 +125,19 @@ impl Recorder {
         EpisodeRecorder::new(self.out.clone(), root, link_names, shapes, joint_names, self.flush_every)
     }
 
-    /// Leaves the collision shapes of `model`'s links out of the 3D views of the next
-    /// blueprint, when the robot is drawn by its URDF visuals (they are logged all the same).
+    /// Fits the next blueprint to `model`: its collision shapes are left out of the 3D views
+    /// when the robot is drawn by its URDF visuals (they are logged all the same), and the
+    /// views' eyes keep their distance in proportion to the robot's height (the base's height
+    /// above its lowest collision point at the zero pose; the shipped biped's is 1).
     pub fn hide_collision(&mut self, roots: &[&str], model: &crate::model::Model) {
+        let mut data = crate::model::Data::new(model);
+        crate::algorithm::forward_kinematics(model, &mut data, &model.neutral_configuration());
+        let low = (0..model.nlinks())
+            .map(|l| crate::robot::lowest_point(model, l, &data.omi[l]))
+            .fold(f64::INFINITY, f64::min);
+        if low.is_finite() && low < 0.0 {
+            self.scale = -low / BIPED_BASE_HEIGHT_M;
+        }
         if model.links.iter().any(|l| !l.visuals.is_empty()) {
             for root in roots {
                 let links = model.links.iter().filter(|l| !l.shapes.is_empty());
