@@ -136,8 +136,8 @@ impl OptimizerRuns {
     }
 }
 
-/// Evaluations timed for [`OptimizerRuns::seconds_per_evaluation`] (the median is taken: one
-/// evaluation on a machine shared with other work read up to 1.5× the unit's real pace).
+/// Evaluations timed for [`OptimizerRuns::seconds_per_evaluation`]; the median is taken, so
+/// that one evaluation disturbed by other work on the machine does not set the estimate.
 const TIMED_EVALUATIONS: usize = 3;
 
 /// The share of its evaluations' full walks that a run of `kind` simulates: candidates that
