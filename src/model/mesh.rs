@@ -308,8 +308,7 @@ mod tests {
         let obj = temp("tri.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
         assert_eq!(load(&obj, [1.0; 3]).unwrap().vertices[2], Point3::new(0.0, 1.0, 0.0));
         // One triangle with a vertex at y = 1 in a Y_UP file, in centimetres.
-        let dae = format!(
-            r##"<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+        let dae = r##"<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
 <asset><unit meter="0.01"/><up_axis>Y_UP</up_axis></asset>
 <library_geometries><geometry id="g"><mesh>
 <source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 1 0</float_array>
@@ -318,8 +317,7 @@ mod tests {
 <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
 </mesh></geometry></library_geometries>
 <library_visual_scenes><visual_scene id="s"><node><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
-<scene><instance_visual_scene url="#s"/></scene></COLLADA>"##
-        );
+<scene><instance_visual_scene url="#s"/></scene></COLLADA>"##;
         let mesh = load(&temp("tri.dae", dae.as_bytes()), [1.0; 3]).unwrap();
         let top = mesh.vertices.iter().map(|v| v.z).fold(f64::NEG_INFINITY, f64::max);
         assert!((top - 0.01).abs() < 1e-9, "{:?}", mesh.vertices);

@@ -70,8 +70,11 @@ struct Builder<'a> {
     options: &'a ModelOptions,
     /// Meshes loaded so far by (reference, scale bits): visual and collision often share one,
     /// and the files in URDF order for [`Model::files`].
-    meshes: RefCell<(HashMap<(String, [u64; 3]), Arc<TriMesh>>, Vec<(String, PathBuf)>)>,
+    meshes: RefCell<(LoadedMeshes, Vec<(String, PathBuf)>)>,
 }
+
+/// Meshes by (reference, scale bits).
+type LoadedMeshes = HashMap<(String, [u64; 3]), Arc<TriMesh>>;
 
 impl Builder<'_> {
     fn build(&self) -> Result<Model, ModelError> {
