@@ -313,7 +313,7 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
         return simulate_hold(o);
     }
     let kind = controller_kind(&o.controller)?;
-    let model = o.robot.load()?;
+    let model = o.robot.load_walking()?;
     let terrain = load_terrain(&o.terrain)?;
     let params = controller_params(kind, o.weights.as_deref())?;
     let gait = plan_for(&terrain)?;
