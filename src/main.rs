@@ -703,7 +703,9 @@ mod tests {
             let words: Vec<&str> = line.split_whitespace().take_while(|w| !["#", "|", ">"].contains(w)).collect();
             let args: Vec<&str> = match (words.first(), words.iter().position(|w| *w == "--")) {
                 (Some(&"gaitlab"), _) => words.clone(),
-                (Some(&"cargo"), Some(dashes)) => std::iter::once("gaitlab").chain(words[dashes + 1..].iter().copied()).collect(),
+                (Some(&"cargo"), Some(dashes)) => {
+                    std::iter::once("gaitlab").chain(words[dashes + 1..].iter().copied()).collect()
+                }
                 _ => continue,
             };
             if let Err(e) = super::Cli::try_parse_from(&args) {

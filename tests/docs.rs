@@ -65,12 +65,18 @@ fn the_readme_is_short_and_its_links_resolve() {
     assert!(lines <= 200, "README.md has {lines} lines (at most 200: move the rest into docs/)");
     let head: Vec<&str> = readme.lines().take(12).collect();
     assert!(head.iter().any(|l| l.starts_with("![") && l.contains("docs/")), "README does not open with the picture");
-    assert!(head.iter().any(|l| l.starts_with("cargo run --release")), "README does not open with `cargo run --release`");
+    assert!(
+        head.iter().any(|l| l.starts_with("cargo run --release")),
+        "README does not open with `cargo run --release`"
+    );
     assert!(head.iter().any(|l| l.starts_with("cargo test")), "README does not open with the test command");
     let mut docs: Vec<std::path::PathBuf> = vec![repo("README.md")];
-    docs.extend(std::fs::read_dir(repo("docs")).unwrap().map(|e| e.unwrap().path()).filter(|p| {
-        p.extension().is_some_and(|x| x == "md")
-    }));
+    docs.extend(
+        std::fs::read_dir(repo("docs"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "md")),
+    );
     for doc in docs {
         let text = std::fs::read_to_string(&doc).unwrap();
         // Each docs page (the generated reference aside) opens with its one-paragraph summary.

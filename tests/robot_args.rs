@@ -9,7 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{assert_same_outputs, gaitlab, scratch_dir};
+use common::{assert_same_outputs, gaitlab, scratch_dir, zoo_fetched};
 use gaitlab::record::read_back;
 
 const MANIFEST: &str = env!("CARGO_MANIFEST_DIR");
@@ -240,6 +240,7 @@ fn slurm_tasks_name_the_robot_by_its_absolute_path() {
 
 #[test]
 fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
+    zoo_fetched();
     let dir = scratch_dir("robot-refused");
     let out = dir.join("out");
     let o = s(&out);

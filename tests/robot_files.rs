@@ -2,6 +2,8 @@
 //! `--package-dir` and relative paths, and every kind of bad file refused in one line naming
 //! it, with a non-zero exit and no panic.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -12,7 +14,11 @@ fn gaitlab(args: &[&str], env: &[(&str, &str)]) -> (bool, String, String) {
         cmd.env(k, v);
     }
     let out = cmd.output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn fails_with(args: &[&str], env: &[(&str, &str)], needles: &[&str]) {
@@ -99,7 +105,11 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 #[test]
 fn a_robot_with_package_meshes_loads_and_prints_its_files_and_feet() {
     let dir = package("good");
-    let urdf = write(&dir.join("pkg/urdf"), "r.urdf", &robot(r#"<mesh filename="package://pkg/meshes/box.stl"/>"#, "revolute", ""));
+    let urdf = write(
+        &dir.join("pkg/urdf"),
+        "r.urdf",
+        &robot(r#"<mesh filename="package://pkg/meshes/box.stl"/>"#, "revolute", ""),
+    );
     // Found from the folders above the URDF (the extension's case forgiven)...
     let (ok, out, err) = gaitlab(&["model", "--urdf", &urdf], &[]);
     assert!(ok, "{err}");
@@ -129,7 +139,11 @@ fn bad_robot_files_are_one_line_each() {
     let mesh = |f: &str| format!(r#"<mesh filename="{f}"/>"#);
     write(&dir.join("pkg/meshes"), "empty.stl", "solid e\nendsolid e\n");
     write(&dir.join("pkg/meshes"), "nan.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    write(&dir.join("pkg/meshes"), "garbage.stl", "\u{1}\u{2} this is not an STL file at all, nor is it binary STL-sized");
+    write(
+        &dir.join("pkg/meshes"),
+        "garbage.stl",
+        "\u{1}\u{2} this is not an STL file at all, nor is it binary STL-sized",
+    );
     write(&dir.join("pkg/meshes"), "garbage.obj", "v 0 0\nf 1 2 9\n");
     write(&dir.join("pkg/meshes"), "garbage.dae", "<COLLADA><library_geometries><geometry><mesh><source>");
     let cases: Vec<(String, Vec<&str>)> = vec![
@@ -144,7 +158,10 @@ fn bad_robot_files_are_one_line_each() {
         (robot(r#"<mesh filename="../meshes/box.STL" scale="nan 1 1"/>"#, "revolute", ""), vec!["scale"]),
         (robot(&mesh("../meshes/box.STL"), "prismatic", ""), vec!["l_knee", "prismatic"]),
         (robot(&mesh("../meshes/box.STL"), "floating", ""), vec!["l_knee", "floating"]),
-        (robot(&mesh("../meshes/box.STL"), "revolute", r#"<mimic joint="nobody"/>"#), vec!["l_knee", "unknown joint `nobody`"]),
+        (
+            robot(&mesh("../meshes/box.STL"), "revolute", r#"<mimic joint="nobody"/>"#),
+            vec!["l_knee", "unknown joint `nobody`"],
+        ),
         (robot(&mesh("../meshes/box.STL"), "revolute", r#"<mimic joint="l_hip"/>"#), vec!["l_knee", "mimics `l_hip`"]),
     ];
     for (i, (text, needles)) in cases.iter().enumerate() {
@@ -159,9 +176,14 @@ fn bad_robot_files_are_one_line_each() {
     fails_with(&["model", "--urdf", &sdf], &[], &["SDF"]);
     fails_with(&["model", "--robot", "op3"], &[], &["unknown robot `op3`", "g1"]);
     // Walking a zoo robot waits for the gait sized from its map: said in one line.
+    common::zoo_fetched();
     fails_with(&["simulate", "--robot", "g1"], &[], &["robot `g1", "walking needs", "--controller hold"]);
     // A cache that cannot be made: the fetch says where and why, in one line.
-    fails_with(&["model", "--robot", "g1"], &[("GAITLAB_CACHE", "/proc/gaitlab-cache")], &["fetching the robot zoo", "/proc/gaitlab-cache"]);
+    fails_with(
+        &["model", "--robot", "g1"],
+        &[("GAITLAB_CACHE", "/proc/gaitlab-cache")],
+        &["fetching the robot zoo", "/proc/gaitlab-cache"],
+    );
     fails_with(&["model", "--urdf", &xacro, "--package-dir", "/no/such/dir"], &[], &["--package-dir", "/no/such/dir"]);
 }
 

@@ -28,7 +28,9 @@ fn the_biped_map_is_its_documented_joint_order_and_leg_geometry() {
         let g = LegGeometry::default();
         assert!((leg.thigh - g.thigh).abs() < 1e-12 && (leg.shank - g.shank).abs() < 1e-12, "{leg:?}");
         assert!((leg.sole_depth - g.sole_depth).abs() < 1e-12, "{leg:?}");
-        assert!((leg.foot.sole.length - g.foot_length).abs() < 1e-12 && (leg.foot.sole.width - g.foot_width).abs() < 1e-12);
+        assert!(
+            (leg.foot.sole.length - g.foot_length).abs() < 1e-12 && (leg.foot.sole.width - g.foot_width).abs() < 1e-12
+        );
     }
     assert!((map.hip_width - 2.0 * LegGeometry::default().hip_offset_y).abs() < 1e-12);
     assert!(map.faces_plus_x && map.held.is_empty());
@@ -44,14 +46,20 @@ fn the_zoo_maps_name_each_role_whatever_the_order_names_and_signs() {
         assert_eq!(names(&g1, leg.joints.iter().map(|m| m.joint)), expected);
     }
     let arms = map.arms.as_ref().unwrap();
-    assert_eq!(names(&g1, arms[0].joints.iter().map(|m| m.joint)), ["left_shoulder_pitch_joint", "left_shoulder_roll_joint", "left_elbow_joint"]);
+    assert_eq!(
+        names(&g1, arms[0].joints.iter().map(|m| m.joint)),
+        ["left_shoulder_pitch_joint", "left_shoulder_roll_joint", "left_elbow_joint"]
+    );
     assert_eq!(map.held.len(), 29 - 18);
     // G1's hip order is pitch–roll–yaw; the map puts yaw first all the same.
     assert_eq!(map.legs[0].joints[0].joint, 2);
 
     let talos = zoo("talos");
     let map = RobotMap::find(&talos).unwrap();
-    assert_eq!(names(&talos, map.legs[1].joints.iter().map(|m| m.joint)), (1..=6).map(|i| format!("leg_right_{i}_joint")).collect::<Vec<_>>());
+    assert_eq!(
+        names(&talos, map.legs[1].joints.iter().map(|m| m.joint)),
+        (1..=6).map(|i| format!("leg_right_{i}_joint")).collect::<Vec<_>>()
+    );
     // Talos's shoulder turns about up and forward only at its zero pose: no arms mapped.
     assert!(map.arms.is_none() && map.held.len() == 32 - 12);
 
@@ -64,7 +72,9 @@ fn the_zoo_maps_name_each_role_whatever_the_order_names_and_signs() {
     assert!(map.legs[0].joints[3].sign < 0.0, "iCub's knee axis points against the robot's left");
     // With its sign, a knee's flexion (toward its larger limit) is a positive angle on every
     // robot, as on the biped.
-    for model in [zoo("g1"), zoo("talos"), icub.clone(), Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap()] {
+    for model in
+        [zoo("g1"), zoo("talos"), icub.clone(), Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap()]
+    {
         for leg in RobotMap::find(&model).unwrap().legs {
             let (knee, limits) = (leg.joints[3], model.joints[leg.joints[3].joint].limits);
             let flexion = if limits.upper.abs() >= limits.lower.abs() { limits.upper } else { limits.lower };
@@ -79,15 +89,23 @@ fn legs_that_are_not_six_joints_are_refused_naming_the_leg_and_its_joints() {
     let err = RobotMap::find(&zoo("bolt")).unwrap_err();
     assert!(matches!(err, RobotError::Leg { .. }), "{err}");
     let text = err.to_string();
-    assert!(text.contains("Left leg") && text.contains("fl_haa") && text.contains("fl_kfe") && text.contains("3 actuated"), "{text}");
+    assert!(
+        text.contains("Left leg") && text.contains("fl_haa") && text.contains("fl_kfe") && text.contains("3 actuated"),
+        "{text}"
+    );
 
-    let five = BIPED_URDF.replace(r#"<joint name="l_ankle_roll" type="revolute">"#, r#"<joint name="l_ankle_roll" type="fixed">"#);
+    let five = BIPED_URDF
+        .replace(r#"<joint name="l_ankle_roll" type="revolute">"#, r#"<joint name="l_ankle_roll" type="fixed">"#);
     let err = RobotMap::find(&Model::from_urdf_str(&five, &ModelOptions::default()).unwrap()).unwrap_err().to_string();
     assert!(err.contains("Left leg") && err.contains("5 actuated") && err.contains("l_ankle_pitch"), "{err}");
 
-    let (a, b) = (BIPED_URDF.find(r#"<joint name="r_hip_yaw""#).unwrap(), BIPED_URDF.find(r#"<joint name="l_shoulder_pitch""#).unwrap());
+    let (a, b) = (
+        BIPED_URDF.find(r#"<joint name="r_hip_yaw""#).unwrap(),
+        BIPED_URDF.find(r#"<joint name="l_shoulder_pitch""#).unwrap(),
+    );
     let one_leg = format!("{}{}", &BIPED_URDF[..a], &BIPED_URDF[b..]);
-    let err = RobotMap::find(&Model::from_urdf_str(&one_leg, &ModelOptions::default()).unwrap()).unwrap_err().to_string();
+    let err =
+        RobotMap::find(&Model::from_urdf_str(&one_leg, &ModelOptions::default()).unwrap()).unwrap_err().to_string();
     assert!(err.contains("two feet") && err.contains("l_foot") && err.contains("l_knee"), "{err}");
 }
 
@@ -102,7 +120,10 @@ fn a_joint_map_overrides_roles_and_refuses_unknown_joints_and_double_roles() {
     let back: JointMapFile = toml::from_str(&text).unwrap();
     assert_eq!(RobotMap::with_overrides(&g1, &back).unwrap(), found);
     // Naming the wrist pitch as the left elbow moves the elbow to the held joints.
-    let arms = Sides { left: Some(ArmRoles { elbow: Some("left_wrist_pitch_joint".into()), ..Default::default() }), right: None };
+    let arms = Sides {
+        left: Some(ArmRoles { elbow: Some("left_wrist_pitch_joint".into()), ..Default::default() }),
+        right: None,
+    };
     let map = RobotMap::with_overrides(&g1, &JointMapFile { arms, ..Default::default() }).unwrap();
     let elbow = g1.joint_index("left_elbow_joint").unwrap();
     assert_eq!(map.arms.as_ref().unwrap()[0].joints[2].joint, g1.joint_index("left_wrist_pitch_joint").unwrap());
@@ -113,7 +134,10 @@ fn a_joint_map_overrides_roles_and_refuses_unknown_joints_and_double_roles() {
     assert!(err.contains("no joint `left_knee`"), "{err}");
     let twice = legs(LegRoles { hip_yaw: Some("left_knee_joint".into()), ..Default::default() });
     let err = RobotMap::with_overrides(&g1, &twice).unwrap_err().to_string();
-    assert!(err.contains("`left_knee_joint` is given two roles") && err.contains("HipYaw") && err.contains("Knee"), "{err}");
+    assert!(
+        err.contains("`left_knee_joint` is given two roles") && err.contains("HipYaw") && err.contains("Knee"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -123,7 +147,11 @@ fn model_writes_the_joint_map_and_reads_it_back() {
     let file = dir.join("g1.toml");
     let run = |args: &[&str]| {
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(args).output().unwrap();
-        (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
     };
     let f = file.to_str().unwrap();
     let (ok, first, err) = run(&["model", "--robot", "g1", "--write-joint-map", f]);

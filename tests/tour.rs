@@ -39,7 +39,8 @@ fn tour(readme: &str) -> Vec<Step> {
 
 #[test]
 fn the_tour_is_read_from_the_readme() {
-    let readme = "# x\n\n## A five-minute tour\n\n```sh\ncargo run --release\n```\n\n```text\nline one\n…\n  two  \n```\n\n\
+    let readme =
+        "# x\n\n## A five-minute tour\n\n```sh\ncargo run --release\n```\n\n```text\nline one\n…\n  two  \n```\n\n\
                   ```sh\nrerun recordings/*.rrd\n```\n\n## Next\n\n```sh\nnot this\n```\n";
     let want = vec![
         Step { command: "cargo run --release".into(), quoted: vec!["line one".into(), "two".into()] },

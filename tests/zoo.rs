@@ -22,7 +22,9 @@ fn reference() -> Value {
 }
 
 fn load(name: &str) -> Model {
-    RobotSource { robot: Some(name.to_owned()), ..Default::default() }.load().unwrap_or_else(|e| panic!("{name}: {e:#}"))
+    RobotSource { robot: Some(name.to_owned()), ..Default::default() }
+        .load()
+        .unwrap_or_else(|e| panic!("{name}: {e:#}"))
 }
 
 fn vec3(v: &Value) -> [f64; 3] {
@@ -59,7 +61,11 @@ fn mass_com_joints_and_link_frames_equal_pinocchios() {
             assert_eq!(ours.limits.effort, j["effort"].as_f64().unwrap(), "{name} {jn}");
             // Joint j moves link j + 1, whose frame is the joint's.
             let at = data.omi[index + 1].translation.vector;
-            assert!(close(at.into(), vec3(&j["position_world"]), 1e-9), "{name} {jn}: {at:?} vs {}", j["position_world"]);
+            assert!(
+                close(at.into(), vec3(&j["position_world"]), 1e-9),
+                "{name} {jn}: {at:?} vs {}",
+                j["position_world"]
+            );
             let axis = data.omi[index + 1].rotation * ours.axis.into_inner();
             assert!(close(axis.into(), vec3(&j["axis_world"]), 1e-9), "{name} {jn}: axis {axis:?}");
         }
@@ -114,7 +120,8 @@ fn every_zoo_robot_loads_with_its_meshes_in_under_two_seconds() {
         let took = start.elapsed().as_secs_f64();
         assert!(took < 20.0, "{name}: {took} s");
         assert!(!model.files.is_empty(), "{name}: no mesh files");
-        let hulls = model.links.iter().flat_map(|l| &l.shapes).filter(|s| matches!(s.shape, Shape::ConvexHull { .. })).count();
+        let hulls =
+            model.links.iter().flat_map(|l| &l.shapes).filter(|s| matches!(s.shape, Shape::ConvexHull { .. })).count();
         let visuals = model.links.iter().map(|l| l.visuals.len()).sum::<usize>();
         assert!(visuals > 0, "{name}: no visuals");
         if name != "g1" {

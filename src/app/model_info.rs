@@ -238,7 +238,12 @@ pub fn load_joint_map(path: &std::path::Path) -> Result<JointMapFile> {
 }
 
 /// `gaitlab model [--urdf PATH | --robot NAME] [--joint-map FILE] [--write-joint-map FILE] [--json]`.
-pub fn model(robot: &RobotSource, json: bool, joint_map: Option<&std::path::Path>, write: Option<&std::path::Path>) -> Result<()> {
+pub fn model(
+    robot: &RobotSource,
+    json: bool,
+    joint_map: Option<&std::path::Path>,
+    write: Option<&std::path::Path>,
+) -> Result<()> {
     if let Some(w) = write {
         super::output::check_writable(w)?;
     }
@@ -253,7 +258,8 @@ pub fn model(robot: &RobotSource, json: bool, joint_map: Option<&std::path::Path
     if let Some(w) = write {
         let map = map.as_ref().map_err(|e| anyhow::anyhow!("no joint map to write: {e}"))?;
         let text = toml::to_string(&map.to_file(&model))?;
-        let head = format!("# Joint map of `{}` as gaitlab found it: edit, then pass it with --joint-map.\n", model.name);
+        let head =
+            format!("# Joint map of `{}` as gaitlab found it: edit, then pass it with --joint-map.\n", model.name);
         std::fs::write(w, head + &text).with_context(|| format!("cannot write `{}`", w.display()))?;
     }
     let s = summary_with(&model, map);
@@ -272,9 +278,14 @@ pub fn model(robot: &RobotSource, json: bool, joint_map: Option<&std::path::Path
 pub fn text(s: &ModelSummary) -> String {
     use std::fmt::Write;
     let mut o = String::new();
-    let _ = writeln!(o, "{}: {} actuated joints + {} base DOF (nq = {}, nv = {})", s.name, s.actuated_dof, s.base_dof, s.nq, s.nv);
+    let _ = writeln!(
+        o,
+        "{}: {} actuated joints + {} base DOF (nq = {}, nv = {})",
+        s.name, s.actuated_dof, s.base_dof, s.nq, s.nv
+    );
     let [x, y, z] = s.com_at_zero_pose_m;
-    let _ = writeln!(o, "total mass {:.3} kg, centre of mass at the zero pose ({x:.4}, {y:.4}, {z:.4}) m", s.total_mass_kg);
+    let _ =
+        writeln!(o, "total mass {:.3} kg, centre of mass at the zero pose ({x:.4}, {y:.4}, {z:.4}) m", s.total_mass_kg);
     let w = s.joints.iter().map(|j| j.name.len()).max().unwrap_or(5).max(5);
     let _ = writeln!(
         o,
@@ -289,12 +300,20 @@ pub fn text(s: &ModelSummary) -> String {
             j.index, j.name, j.kind, j.limits_rad[0], j.limits_rad[1], j.effort_nm, j.velocity_rad_s
         );
     }
-    let _ = writeln!(o, "\nlinks (fixed children merged)\n{:<28} {:>8}  {:<28} geometry", "link", "mass", "at the zero pose (m)");
+    let _ = writeln!(
+        o,
+        "\nlinks (fixed children merged)\n{:<28} {:>8}  {:<28} geometry",
+        "link", "mass", "at the zero pose (m)"
+    );
     for l in &s.links {
         let [px, py, pz] = l.position_at_zero_pose_m;
         let collision = if l.collision.is_empty() { "none".to_owned() } else { l.collision.join(", ") };
         let visual = if l.visual.is_empty() { String::new() } else { format!("; visual: {}", l.visual.join(", ")) };
-        let _ = writeln!(o, "{:<28} {:>5.3} kg  ({px:>7.3}, {py:>7.3}, {pz:>7.3})  collision: {collision}{visual}", l.name, l.mass_kg);
+        let _ = writeln!(
+            o,
+            "{:<28} {:>5.3} kg  ({px:>7.3}, {py:>7.3}, {pz:>7.3})  collision: {collision}{visual}",
+            l.name, l.mass_kg
+        );
     }
     if !s.merged_links.is_empty() {
         let _ = writeln!(o, "\nmerged or dropped URDF links");
@@ -323,8 +342,11 @@ pub fn text(s: &ModelSummary) -> String {
             let facing = if m.faces_plus_x { "+x" } else { "-x" };
             let _ = writeln!(o, "\nrobot map (faces {facing} of its base frame, hips {:.3} m apart)", m.hip_width_m);
             for l in &m.legs {
-                let roles: Vec<String> =
-                    l.joints.iter().map(|(r, j, s)| format!("{r:?} {j}{}", if *s < 0.0 { " (−)" } else { "" })).collect();
+                let roles: Vec<String> = l
+                    .joints
+                    .iter()
+                    .map(|(r, j, s)| format!("{r:?} {j}{}", if *s < 0.0 { " (−)" } else { "" }))
+                    .collect();
                 let _ = writeln!(o, "  {:?} leg: {}", l.side, roles.join(", "));
                 let _ = writeln!(
                     o,

@@ -196,10 +196,8 @@ pub fn assemble(
     println!("\n== optimiser comparison (Figs. 7–8) ==");
     let report = optimizers::assemble(plan.runs(), &outcomes, out, live.cloned())?;
     println!("\n== held-out evaluation (the controller claims of Figs. 9–16) ==");
-    let evaluation =
-        evaluate::assemble(plan.evaluation(), blocks, &out.join(EVALUATION_DIR), live, done == total).map_err(|e| match e
-            .downcast::<Interrupted>()
-        {
+    let evaluation = evaluate::assemble(plan.evaluation(), blocks, &out.join(EVALUATION_DIR), live, done == total)
+        .map_err(|e| match e.downcast::<Interrupted>() {
             Ok(Interrupted(why)) => Interrupted(format!(
                 "{why}; the figures, metrics and report.md were not written; `gaitlab merge {}` writes everything",
                 out.display()
@@ -243,10 +241,10 @@ impl Missing {
         let cells = spec.scenarios.iter().map(|s| s.terrains.len()).sum::<usize>() * spec.kinds().len();
         Missing {
             runs: (runs_done < runs_total).then(|| format!("{runs_done} of {runs_total} optimiser runs")),
-            walks: (walks.len() < TERRAINS.len()).then(|| format!("{} of {} terrains walked", walks.len(), TERRAINS.len())),
-            evaluation: (!evaluation.incomplete.is_empty()).then(|| {
-                format!("{} of the evaluation's {cells} cells incomplete", evaluation.incomplete.len())
-            }),
+            walks: (walks.len() < TERRAINS.len())
+                .then(|| format!("{} of {} terrains walked", walks.len(), TERRAINS.len())),
+            evaluation: (!evaluation.incomplete.is_empty())
+                .then(|| format!("{} of the evaluation's {cells} cells incomplete", evaluation.incomplete.len())),
         }
     }
 }

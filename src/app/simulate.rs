@@ -7,10 +7,10 @@ use anyhow::{bail, Context, Result};
 use super::inputs::{
     build_controller, controller_kind, controller_params, duration, load_servos, load_terrain, PlantChoice,
 };
-use super::robot::RobotSource;
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
+use super::robot::RobotSource;
 use crate::control::params::ControllerKind;
 use crate::control::NUM_LEG_JOINTS;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
@@ -70,8 +70,12 @@ fn simulate_hold(o: &SimulateOptions) -> Result<()> {
     }
     let servos = servos_of(&model, o.servos.as_deref())?;
     let name = format!("simulate hold {} {}", model.name, terrain.name);
-    let mut rec = o.sink.as_ref().map(|s| open_roots(s, &name, &model, &terrain, &[HOLD], &model.joint_names())).transpose()?;
-    let mut ep = rec.as_mut().map(|r| r.episode(HOLD, &link_names(&model), &link_shapes(&model), &model.joint_names())).transpose()?;
+    let mut rec =
+        o.sink.as_ref().map(|s| open_roots(s, &name, &model, &terrain, &[HOLD], &model.joint_names())).transpose()?;
+    let mut ep = rec
+        .as_mut()
+        .map(|r| r.episode(HOLD, &link_names(&model), &link_shapes(&model), &model.joint_names()))
+        .transpose()?;
     if let Some(e) = ep.as_ref().filter(|_| model.links.iter().any(|l| !l.visuals.is_empty())) {
         e.collision(&link_names(&model), &collision_shapes(&model))?;
     }
@@ -114,7 +118,11 @@ fn simulate_hold(o: &SimulateOptions) -> Result<()> {
     print!("{report}");
     finish_outputs(o, &m)?;
     if m.interrupted {
-        return Err(Interrupted(format!("standing was cut at {:.2} s simulated; its files cover that part", m.duration_s)).into());
+        return Err(Interrupted(format!(
+            "standing was cut at {:.2} s simulated; its files cover that part",
+            m.duration_s
+        ))
+        .into());
     }
     Ok(())
 }
@@ -248,7 +256,14 @@ pub fn open_recording(
 }
 
 /// [`open_recording`] for recording roots `roots` whose joint signals are those of `joints`.
-fn open_roots(sink: &Sink, name: &str, model: &Model, terrain: &Terrain, roots: &[&str], joints: &[&str]) -> Result<Recorder> {
+fn open_roots(
+    sink: &Sink,
+    name: &str,
+    model: &Model,
+    terrain: &Terrain,
+    roots: &[&str],
+    joints: &[&str],
+) -> Result<Recorder> {
     let mut rec = Recorder::new(sink.clone(), "gaitlab", name)?;
     log_world(&rec, terrain)?;
     rec.hide_collision(roots, model);

@@ -10,7 +10,11 @@ pub enum IkError {
     OutOfReach { distance: f64, max: f64 },
     /// A joint angle outside its position limit.
     #[error("IK joint limit: {joint} = {value:.4} rad outside [{lo}, {hi}]")]
-    JointLimit { joint: &'static str, value: f64, lo: f64, hi: f64 },
+    JointLimit { joint: String, value: f64, lo: f64, hi: f64 },
+    /// The numeric IK did not reach the target (a pose the leg cannot take, or a warm start
+    /// too far from it); `residual` is the 6-D pose error left (m, rad).
+    #[error("IK found no solution: pose error {residual:.2e} left")]
+    NoSolution { residual: f64 },
 }
 
 /// Why a gait could not be planned (names the violated limit and the value).

@@ -62,7 +62,7 @@ pub fn leg_ik(
     let names = &LEG_JOINT_NAMES[side.leg_offset() / 6];
     for ((&value, &(lo, hi)), &joint) in q.iter().zip(&geom.leg_limits).zip(names) {
         if !(lo..=hi).contains(&value) {
-            return Err(IkError::JointLimit { joint, value, lo, hi });
+            return Err(IkError::JointLimit { joint: joint.to_owned(), value, lo, hi });
         }
     }
     Ok(q)

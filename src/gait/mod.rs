@@ -1,4 +1,5 @@
 //! Gait planning: footsteps, swing trajectories, ZMP preview control and leg IK.
+pub mod chain_ik;
 mod error;
 pub mod footsteps;
 mod geometry;
@@ -11,6 +12,7 @@ pub mod preview;
 pub mod swing;
 mod timeline;
 
+pub use chain_ik::LegChain;
 pub use error::{GaitError, IkError};
 pub use geometry::{LegGeometry, Side, LEG_JOINT_NAMES};
 pub use params::GaitParams;

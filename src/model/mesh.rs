@@ -125,7 +125,11 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<TriMesh, MeshError> {
             if f.iter().any(|&i| i as usize >= mesh.vertices.len()) {
                 return Err(MeshError::Invalid {
                     path: path.to_path_buf(),
-                    problem: format!("a triangle names vertex {} of {}", f.iter().max().unwrap_or(&0), mesh.vertices.len()),
+                    problem: format!(
+                        "a triangle names vertex {} of {}",
+                        f.iter().max().unwrap_or(&0),
+                        mesh.vertices.len()
+                    ),
                 });
             }
             let index = |i: u32| u32::try_from(base + u64::from(i)).unwrap_or(u32::MAX);
@@ -255,8 +259,10 @@ fn farthest_points(points: &[Point3<f64>], n: usize) -> Vec<Point3<f64>> {
             }
         }
     }
-    let mut nearest: Vec<f64> =
-        points.iter().map(|p| taken.iter().map(|&t| (p - points[t]).norm_squared()).fold(f64::INFINITY, f64::min)).collect();
+    let mut nearest: Vec<f64> = points
+        .iter()
+        .map(|p| taken.iter().map(|&t| (p - points[t]).norm_squared()).fold(f64::INFINITY, f64::min))
+        .collect();
     while taken.len() < n {
         let Some((far, d)) = nearest.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)) else { break };
         if *d <= 0.0 {
@@ -337,7 +343,8 @@ mod tests {
         let tetra = temp("t.stl", TETRA.as_bytes());
         assert!(matches!(load(&tetra, [0.0, 1.0, 1.0]), Err(MeshError::Scale { .. })));
         assert!(matches!(load(&tetra, [f64::NAN, 1.0, 1.0]), Err(MeshError::Scale { .. })));
-        let flat = load(&temp("flat.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"), [1.0; 3]).unwrap();
+        let flat =
+            load(&temp("flat.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"), [1.0; 3]).unwrap();
         assert!(matches!(convex_hull(&flat.vertices, Path::new("flat.obj")), Err(MeshError::Degenerate { .. })));
     }
 

@@ -126,11 +126,7 @@ impl PackageSearch {
 /// without one, the folder is called `name`.
 fn names_package(dir: &Path, name: &str) -> bool {
     match std::fs::read_to_string(dir.join("package.xml")) {
-        Ok(xml) => xml
-            .split("<name>")
-            .nth(1)
-            .and_then(|s| s.split("</name>").next())
-            .is_some_and(|n| n.trim() == name),
+        Ok(xml) => xml.split("<name>").nth(1).and_then(|s| s.split("</name>").next()).is_some_and(|n| n.trim() == name),
         Err(_) => dir.file_name().is_some_and(|n| n == name),
     }
 }
@@ -160,7 +156,11 @@ mod tests {
     /// A folder tree: `root/share/pkg/meshes/Foot.STL`, `root/share/pkg/urdf/`, and
     /// `root/other/package.xml` naming `renamed`, with `root/other/m.obj`.
     fn tree() -> (PathBuf, PathBuf) {
-        let root = std::env::temp_dir().join(format!("gaitlab-resolve-{}-{:?}", std::process::id(), std::thread::current().id()));
+        let root = std::env::temp_dir().join(format!(
+            "gaitlab-resolve-{}-{:?}",
+            std::process::id(),
+            std::thread::current().id()
+        ));
         let _ = std::fs::remove_dir_all(&root);
         std::fs::create_dir_all(root.join("share/pkg/meshes")).unwrap();
         std::fs::create_dir_all(root.join("share/pkg/urdf")).unwrap();

@@ -282,7 +282,12 @@ impl Builder<'_> {
     }
 
     /// The mesh `filename` names, scaled, loaded once per (file, scale).
-    fn mesh(&self, link: &str, filename: &str, scale: Option<&urdf_rs::Vec3>) -> Result<(Arc<TriMesh>, PathBuf), ModelError> {
+    fn mesh(
+        &self,
+        link: &str,
+        filename: &str,
+        scale: Option<&urdf_rs::Vec3>,
+    ) -> Result<(Arc<TriMesh>, PathBuf), ModelError> {
         let scale = scale.map_or([1.0; 3], |s| s.0);
         let path = self.options.packages.resolve(filename, self.dir).map_err(|source| ModelError::Resolve {
             origin: self.origin.to_owned(),
@@ -325,7 +330,11 @@ impl Builder<'_> {
                 (VisualGeometry::Primitive(shape), turn, None)
             }
         };
-        Ok(Visual { geometry, placement: iso * pose_to_isometry(&visual.origin) * turn, color: urdf_color.or(file_color) })
+        Ok(Visual {
+            geometry,
+            placement: iso * pose_to_isometry(&visual.origin) * turn,
+            color: urdf_color.or(file_color),
+        })
     }
 
     fn not_a_tree(&self, problem: String) -> ModelError {
@@ -379,7 +388,8 @@ impl Builder<'_> {
             let (shape, turn) = match &collision.geometry {
                 urdf_rs::Geometry::Mesh { filename, scale } => {
                     let (mesh, path) = self.mesh(&source.name, filename, scale.as_ref())?;
-                    let hull = mesh::convex_hull(&mesh.vertices, &path).map_err(|e| self.mesh_error(&source.name, e))?;
+                    let hull =
+                        mesh::convex_hull(&mesh.vertices, &path).map_err(|e| self.mesh_error(&source.name, e))?;
                     (Shape::ConvexHull { hull }, Isometry3::identity())
                 }
                 other => self.shape(&source.name, other)?,
@@ -418,7 +428,9 @@ impl Builder<'_> {
             }
             Geometry::Capsule { .. } => Err(unsupported("capsule".to_owned())),
             // Loaded by the callers; a primitive is what is asked for here.
-            Geometry::Mesh { filename, .. } => Err(unsupported(format!("mesh `{filename}` where a primitive is needed"))),
+            Geometry::Mesh { filename, .. } => {
+                Err(unsupported(format!("mesh `{filename}` where a primitive is needed")))
+            }
         }
     }
 }

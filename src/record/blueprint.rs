@@ -1,7 +1,6 @@
 //! The viewer layout reviewers open: one tab per group of the paper's figures.
 
 use nalgebra::Vector3;
-use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, ViewBlueprint};
 use rerun::blueprint::components::{Eye3DKind, ViewClass};
 use rerun::blueprint::{
     BarChartView, Blueprint, BlueprintActivation, ContainerLike, Grid, Horizontal, Spatial2DView, Spatial3DView, Tabs,
@@ -9,6 +8,7 @@ use rerun::blueprint::{
 };
 use rerun::components::Name;
 use rerun::external::re_log_types::{BlueprintActivationCommand, LogMsg};
+use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, ViewBlueprint};
 use rerun::log::{Chunk, RowId};
 use rerun::{RecordingStream, RecordingStreamBuilder, StoreKind, TimePoint, Timeline};
 
@@ -40,7 +40,8 @@ impl Recorder {
     pub fn send_blueprint(&self, roots: &[&str], joints: &[&str], include_optimizers: bool) -> Result<()> {
         let mut tabs: Vec<ContainerLike> = Vec::new();
         let start = self.route_start.get().copied();
-        let eyes: Vec<(String, EyeControls3D)> = roots.iter().map(|r| (label_of(r), eye_following(r, start, self.scale))).collect();
+        let eyes: Vec<(String, EyeControls3D)> =
+            roots.iter().map(|r| (label_of(r), eye_following(r, start, self.scale))).collect();
         if !roots.is_empty() {
             tabs.push(walk_tab(roots, &self.hidden));
             tabs.push(course_tab(roots, &self.hidden));
@@ -98,9 +99,12 @@ fn with_eyes(
     rec: &RecordingStream,
     eyes: &[(String, EyeControls3D)],
 ) -> Result<(Vec<LogMsg>, BlueprintActivationCommand)> {
-    let app = rec.store_info().map(|i| i.application_id().clone()).ok_or_else(|| RecordError::rerun("no store info"))?;
+    let app =
+        rec.store_info().map(|i| i.application_id().clone()).ok_or_else(|| RecordError::rerun("no store info"))?;
     let (memory, storage) = RecordingStreamBuilder::new(app).memory().map_err(RecordError::rerun)?;
-    blueprint.send(&memory, BlueprintActivation { make_active: true, make_default: true }).map_err(RecordError::rerun)?;
+    blueprint
+        .send(&memory, BlueprintActivation { make_active: true, make_default: true })
+        .map_err(RecordError::rerun)?;
     memory.flush_blocking().map_err(RecordError::rerun)?;
     let mut messages = Vec::new();
     let mut activation = None;

@@ -53,7 +53,8 @@ pub fn link_shapes(model: &Model) -> Vec<Vec<LinkShape>> {
                     }
                     VisualGeometry::Mesh(mesh) => LinkShape::Mesh {
                         local: v.placement,
-                        mesh: meshes.get(Arc::as_ptr(mesh) as usize, || ViewerMesh::new(&mesh.vertices, &mesh.triangles)),
+                        mesh: meshes
+                            .get(Arc::as_ptr(mesh) as usize, || ViewerMesh::new(&mesh.vertices, &mesh.triangles)),
                         color: v.color.map(rgba),
                     },
                 })
@@ -71,7 +72,9 @@ pub fn collision_shapes(model: &Model) -> Vec<Vec<LinkShape>> {
         .map(|l| {
             l.shapes
                 .iter()
-                .map(|s| primitive(&s.shape, &s.placement).unwrap_or_else(|| hull_shape(&s.shape, &s.placement, &mut meshes)))
+                .map(|s| {
+                    primitive(&s.shape, &s.placement).unwrap_or_else(|| hull_shape(&s.shape, &s.placement, &mut meshes))
+                })
                 .collect()
         })
         .collect()

@@ -287,7 +287,6 @@ impl Bins {
     fn axis(&self, scale: f64) -> (Vec<f64>, Vec<f32>) {
         (self.centers().into_iter().map(|c| c * scale).collect(), vec![(self.width * scale) as f32; self.n])
     }
-
 }
 
 #[cfg(test)]

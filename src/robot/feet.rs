@@ -86,15 +86,16 @@ pub fn find_feet(model: &Model) -> Result<([Foot; 2], bool), RobotError> {
     }
     let soles = [first, second].map(|l| sole(model, l, &poses[l]));
     let lateral = (poses[first].translation.vector - poses[second].translation.vector).normalize();
-    let faces_plus_x = match [first, second].map(|l| knee_swing(model, poses, l, &lateral)).iter().flatten().sum::<f64>() {
-        // Knees bend so that the feet swing back.
-        swing if swing.abs() > 1e-6 => swing < 0.0,
-        // No knee found: the soles' reach past the ankles.
-        _ => {
-            let reach = |(l, s): (&usize, &Sole)| (poses[*l] * s.center).x - poses[*l].translation.vector.x;
-            [first, second].iter().zip(&soles).map(reach).sum::<f64>() >= -1e-3
-        }
-    };
+    let faces_plus_x =
+        match [first, second].map(|l| knee_swing(model, poses, l, &lateral)).iter().flatten().sum::<f64>() {
+            // Knees bend so that the feet swing back.
+            swing if swing.abs() > 1e-6 => swing < 0.0,
+            // No knee found: the soles' reach past the ankles.
+            _ => {
+                let reach = |(l, s): (&usize, &Sole)| (poses[*l] * s.center).x - poses[*l].translation.vector.x;
+                [first, second].iter().zip(&soles).map(reach).sum::<f64>() >= -1e-3
+            }
+        };
     let y = |l: usize| poses[l].translation.vector.y;
     let first_is_left = (y(first) > y(second)) == faces_plus_x;
     let [s1, s2] = soles;
@@ -153,11 +154,7 @@ fn sole(model: &Model, link: usize, pose: &Isometry3<f64>) -> Sole {
     let shapes = &model.links[link].shapes;
     if let [s] = shapes.as_slice() {
         if let Shape::Cuboid { half_extents: h } = s.shape {
-            return Sole {
-                center: s.placement * Point3::new(0.0, 0.0, -h.z),
-                length: 2.0 * h.x,
-                width: 2.0 * h.y,
-            };
+            return Sole { center: s.placement * Point3::new(0.0, 0.0, -h.z), length: 2.0 * h.x, width: 2.0 * h.y };
         }
     }
     // The band and its rectangle in world axes at the zero pose, then into the foot frame.

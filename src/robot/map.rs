@@ -149,8 +149,11 @@ impl RobotMap {
             [Some(l), Some(r)] => Some([l, r]),
             _ => None,
         };
-        let mapped: Vec<usize> =
-            in_legs.iter().copied().chain(arms.iter().flatten().flat_map(|a| a.joints.iter().map(|m| m.joint))).collect();
+        let mapped: Vec<usize> = in_legs
+            .iter()
+            .copied()
+            .chain(arms.iter().flatten().flat_map(|a| a.joints.iter().map(|m| m.joint)))
+            .collect();
         let held = (0..model.njoints()).filter(|j| !mapped.contains(j)).collect();
         Ok(RobotMap { legs, arms, held, faces_plus_x, hip_width })
     }
@@ -174,14 +177,18 @@ struct Frame {
 impl Frame {
     /// The role class and sign of a world axis: the robot axis it is nearest.
     fn turn(&self, axis: &Vector3<f64>) -> (Turn, f64) {
-        let parts = [(Turn::Yaw, axis.dot(&self.up)), (Turn::Roll, axis.dot(&self.forward)), (Turn::Pitch, axis.dot(&self.left))];
+        let parts = [
+            (Turn::Yaw, axis.dot(&self.up)),
+            (Turn::Roll, axis.dot(&self.forward)),
+            (Turn::Pitch, axis.dot(&self.left)),
+        ];
         let (turn, c) = parts.into_iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).unwrap_or((Turn::Pitch, 1.0));
         (turn, c.signum())
     }
 }
 
 /// The chain of actuated joints from the base to `link`, base first.
-fn chain(model: &Model, link: usize) -> Vec<usize> {
+pub(crate) fn chain(model: &Model, link: usize) -> Vec<usize> {
     let mut joints = Vec::new();
     let mut l = link;
     while let Some(parent) = model.links[l].parent {
@@ -206,7 +213,11 @@ fn leg(model: &Model, poses: &[Isometry3<f64>], frame: &Frame, foot: Foot) -> Re
             .iter()
             .map(|&j| {
                 let (turn, _) = frame.turn(&axis_at(model, poses, j).0);
-                format!("{} ({turn:?})", model.joints[j].name).to_lowercase().replace("(yaw)", "(yaw axis)").replace("(roll)", "(roll axis)").replace("(pitch)", "(pitch axis)")
+                format!("{} ({turn:?})", model.joints[j].name)
+                    .to_lowercase()
+                    .replace("(yaw)", "(yaw axis)")
+                    .replace("(roll)", "(roll axis)")
+                    .replace("(pitch)", "(pitch axis)")
             })
             .collect::<Vec<_>>()
             .join(", ")
@@ -223,7 +234,12 @@ fn leg(model: &Model, poses: &[Isometry3<f64>], frame: &Frame, foot: Foot) -> Re
     let turns: Vec<(Turn, f64)> = joints.iter().map(|&j| frame.turn(&axis_at(model, poses, j).0)).collect();
     let of = |t: Turn| -> Vec<usize> { (0..6).filter(|&i| turns[i].0 == t).collect() };
     let (yaw, roll, pitch) = (of(Turn::Yaw), of(Turn::Roll), of(Turn::Pitch));
-    let wrong = || refuse(format!("its joints {} are not one yaw, two roll and three pitch axes with the knee between the hip and the ankle", describe(&joints)));
+    let wrong = || {
+        refuse(format!(
+            "its joints {} are not one yaw, two roll and three pitch axes with the knee between the hip and the ankle",
+            describe(&joints)
+        ))
+    };
     let ([y], [r1, r2], [p1, k, p3]) = (&yaw[..], &roll[..], &pitch[..]) else { return Err(wrong()) };
     if !(*y < *k && *r1 < *k && *k < *r2 && *p1 < *k) {
         return Err(wrong());
@@ -406,15 +422,24 @@ impl RobotMap {
                 }
             }
         } else if arm_files.iter().any(|a| a.is_some()) {
-            return Err(bad("the robot's arms were not found: a joint map must name all three roles of both arms".to_owned()));
+            return Err(bad(
+                "the robot's arms were not found: a joint map must name all three roles of both arms".to_owned()
+            ));
         }
         // One role a joint.
         let mut seen: Vec<(usize, String)> = Vec::new();
-        let legs = map.legs.iter().flat_map(|l| LegRole::ALL.iter().zip(&l.joints).map(move |(r, m)| (format!("{:?} {r:?}", l.side), m.joint)));
-        let arms = map.arms.iter().flatten().flat_map(|a| ArmRole::ALL.iter().zip(&a.joints).map(move |(r, m)| (format!("{:?} {r:?}", a.side), m.joint)));
+        let legs = map.legs.iter().flat_map(|l| {
+            LegRole::ALL.iter().zip(&l.joints).map(move |(r, m)| (format!("{:?} {r:?}", l.side), m.joint))
+        });
+        let arms = map.arms.iter().flatten().flat_map(|a| {
+            ArmRole::ALL.iter().zip(&a.joints).map(move |(r, m)| (format!("{:?} {r:?}", a.side), m.joint))
+        });
         for (role, joint) in legs.chain(arms) {
             if let Some((_, first)) = seen.iter().find(|(j, _)| *j == joint) {
-                return Err(bad(format!("joint `{}` is given two roles: {first} and {role}", model.joints[joint].name)));
+                return Err(bad(format!(
+                    "joint `{}` is given two roles: {first} and {role}",
+                    model.joints[joint].name
+                )));
             }
             seen.push((joint, role));
         }
@@ -433,7 +458,11 @@ impl RobotMap {
             ankle_pitch: name(&l.joints[4]),
             ankle_roll: name(&l.joints[5]),
         };
-        let arm = |a: &Arm| ArmRoles { shoulder_pitch: name(&a.joints[0]), shoulder_roll: name(&a.joints[1]), elbow: name(&a.joints[2]) };
+        let arm = |a: &Arm| ArmRoles {
+            shoulder_pitch: name(&a.joints[0]),
+            shoulder_roll: name(&a.joints[1]),
+            elbow: name(&a.joints[2]),
+        };
         JointMapFile {
             legs: Sides { left: Some(leg(&self.legs[0])), right: Some(leg(&self.legs[1])) },
             arms: match &self.arms {

@@ -339,7 +339,12 @@ fn route_normal(terrain: &Terrain) -> Vector2<f64> {
 
 /// A fall or divergence of the state after the step (its configuration, not the step's
 /// start), if any.
-pub(super) fn detect_fall(plant: &mut Plant, state: &SimState, terrain: &Terrain, c: &FallCriteria) -> Option<FallReason> {
+pub(super) fn detect_fall(
+    plant: &mut Plant,
+    state: &SimState,
+    terrain: &Terrain,
+    c: &FallCriteria,
+) -> Option<FallReason> {
     // On the slices: nalgebra's iterators cost 16 instructions an entry here, every step.
     if !state.q.as_slice().iter().chain(state.v.as_slice()).all(|x| x.is_finite()) {
         return Some(FallReason::Diverged { step: state.step });
@@ -359,10 +364,10 @@ pub(super) fn detect_fall(plant: &mut Plant, state: &SimState, terrain: &Terrain
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::plant::FEET;
     use crate::app::inputs::{load_model, load_terrain};
     use crate::control::params::ControllerKind;
     use crate::gait::{plan, GaitParams, LegGeometry};
+    use crate::sim::plant::FEET;
     use std::path::Path;
 
     #[test]

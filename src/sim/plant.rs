@@ -267,9 +267,8 @@ pub fn parry_shape(s: &Shape) -> SharedShape {
             let points: Vec<_> = hull.vertices.iter().map(|p| parry3d_f64::math::Vector::new(p.x, p.y, p.z)).collect();
             // The loader checked that the hull has a volume, so parry builds it; a ball of its
             // extent is the stand-in were it ever to refuse.
-            SharedShape::convex_hull(&points).unwrap_or_else(|| {
-                SharedShape::ball(hull.vertices.iter().map(|p| p.coords.norm()).fold(0.0, f64::max))
-            })
+            SharedShape::convex_hull(&points)
+                .unwrap_or_else(|| SharedShape::ball(hull.vertices.iter().map(|p| p.coords.norm()).fold(0.0, f64::max)))
         }
     }
 }
