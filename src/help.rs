@@ -44,7 +44,8 @@ Examples:
 
     gaitlab compare                      # 3 terrains → recordings/compare-<terrain>.rrd and the metrics table
     gaitlab compare --terrain stairs-up --out up.rrd --metrics up.json
-    gaitlab compare --terrain flat --spawn                 # stream to a new viewer instead of a file";
+    gaitlab compare --terrain flat --spawn                 # stream to a new viewer instead of a file
+    gaitlab compare --urdf my.urdf --weights anffopid=a.json --weights mciwo-nn=m.json   # weights trained for my.urdf";
 
 pub const REPRODUCE: &str = "\
 Examples:

@@ -241,6 +241,10 @@ enum SlurmCommand {
         /// First optimiser seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Weights of a contestant, `CONTROLLER=FILE` (repeat; default: the shipped weights,
+        /// which are the shipped biped's: another robot needs its own, from `gaitlab train`).
+        #[arg(long, value_parser = parse_weights)]
+        weights: Vec<(String, PathBuf)>,
         #[command(flatten)]
         plant: PlantArgs,
         #[command(flatten)]
@@ -385,12 +389,16 @@ enum Command {
         #[command(flatten)]
         robot: RobotArgs,
     },
-    /// ANFFOPID against MCIWO-NN with the shipped weights, metrics side by side.
+    /// ANFFOPID against MCIWO-NN (the shipped weights, or --weights), metrics side by side.
     #[command(after_help = help::COMPARE)]
     Compare {
         /// Terrain (repeat for several; default: all three).
         #[arg(long)]
         terrain: Vec<PathBuf>,
+        /// Weights of a contestant, `CONTROLLER=FILE` (repeat; default: the shipped weights,
+        /// which are the shipped biped's: another robot needs its own, from `gaitlab train`).
+        #[arg(long, value_parser = parse_weights)]
+        weights: Vec<(String, PathBuf)>,
         /// Metrics of every episode as JSON.
         #[arg(long)]
         metrics: Option<PathBuf>,
@@ -414,6 +422,10 @@ enum Command {
         /// First optimiser seed (run r uses seed + r).
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Weights of a contestant, `CONTROLLER=FILE` (repeat; default: the shipped weights,
+        /// which are the shipped biped's: another robot needs its own, from `gaitlab train`).
+        #[arg(long, value_parser = parse_weights)]
+        weights: Vec<(String, PathBuf)>,
         /// Stream the recordings to a viewer instead of writing them.
         #[command(flatten)]
         live: LiveArgs,
@@ -606,20 +618,21 @@ fn main() -> ExitCode {
                 })
             }
         }
-        Some(Command::Compare { terrain, metrics, plant, robot, record }) => {
+        Some(Command::Compare { terrain, weights, metrics, plant, robot, record }) => {
             let sink = record.sink().or_else(|| Some(app::Sink::File(app::compare::DEFAULT_RECORDING.into())));
             plant.choice().and_then(|plant| {
                 let robot = robot.source();
-                app::compare(&app::CompareOptions { terrains: terrain, sink, metrics, plant, robot }).map(drop)
+                app::compare(&app::CompareOptions { terrains: terrain, sink, metrics, plant, robot, weights }).map(drop)
             })
         }
-        Some(Command::Reproduce { preset, out, seed, live, plant, robot, batch }) => {
+        Some(Command::Reproduce { preset, out, seed, weights, live, plant, robot, batch }) => {
             let live = live.sink(None);
             plant.choice().and_then(|plant| {
                 preset.parse().and_then(|preset| {
                     let batch = batch.options()?;
                     let robot = robot.source();
-                    app::reproduce(&app::ReproduceOptions { preset, out, seed, live, plant, batch, robot }).map(drop)
+                    let o = app::ReproduceOptions { preset, out, seed, live, plant, batch, robot, weights };
+                    app::reproduce(&o).map(drop)
                 })
             })
         }
@@ -629,12 +642,14 @@ fn main() -> ExitCode {
                 let job = app::SlurmJob::Optimizers { preset, runs, seed, robot: robot.source() };
                 app::slurm(&slurm.options(job, "recordings/optimizers")).map(drop)
             }),
-            SlurmCommand::Reproduce { preset, seed, plant, robot, slurm } => plant.choice().and_then(|plant| {
-                preset.parse().and_then(|preset| {
-                    let job = app::SlurmJob::Reproduce { preset, seed, plant, robot: robot.source() };
-                    app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
+            SlurmCommand::Reproduce { preset, seed, weights, plant, robot, slurm } => {
+                plant.choice().and_then(|plant| {
+                    preset.parse().and_then(|preset| {
+                        let job = app::SlurmJob::Reproduce { preset, seed, plant, robot: robot.source(), weights };
+                        app::slurm(&slurm.options(job, "recordings/reproduce")).map(drop)
+                    })
                 })
-            }),
+            }
             SlurmCommand::Evaluate { evaluate, slurm } => {
                 let out = slurm.out.clone().unwrap_or_else(|| "recordings/evaluate".into());
                 evaluate.options(out, None, app::BatchOptions::default()).and_then(|o| {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use gaitlab::app::inputs::{controller_params, load_model, load_terrain};
-use gaitlab::app::{evaluate, EvaluateOptions, Preset};
+use gaitlab::app::{evaluate, EvaluateOptions, Preset, RobotSource};
 use gaitlab::control::params::ControllerKind;
 use gaitlab::eval::{run, Contestant, EvalSpec, ScenarioRun};
 use gaitlab::scenario::Scenario;
@@ -111,7 +111,7 @@ fn evaluation_rows_do_not_depend_on_the_thread_count() {
             .map(|kind| Contestant {
                 kind,
                 run: 0,
-                params: controller_params(kind, None).unwrap(),
+                params: controller_params(kind, None, &RobotSource::biped(), &model).unwrap(),
                 source: "shipped".into(),
                 training_seed: None,
             })

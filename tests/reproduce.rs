@@ -39,6 +39,7 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
         plant: Default::default(),
         batch: Default::default(),
         robot: Default::default(),
+        weights: Vec::new(),
     };
     let summary = reproduce(&options).expect("reproduce runs").expect("a run without --shard writes the outputs");
 
@@ -120,7 +121,7 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
 /// the figures those units make, the pooled ones and every claim marked INCOMPLETE, metrics of
 /// the two walks, and a report titled INTERRUPTED that names what is missing.
 fn partial_outputs_are_marked_incomplete(shards: &std::path::Path, out: &std::path::Path) {
-    let plan = ReproducePlan::new(Preset::Quick, 1, None, Default::default(), &Default::default()).unwrap();
+    let plan = ReproducePlan::new(Preset::Quick, 1, None, Default::default(), &Default::default(), &[]).unwrap();
     let finished = collect_finished(&plan, &Store::create(shards).unwrap()).unwrap();
     assert_eq!((finished.len(), plan.units().len()), (46, 91));
     std::fs::create_dir_all(out).unwrap();

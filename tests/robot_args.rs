@@ -279,3 +279,59 @@ fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
     refused_in(manifest(), &["optimizers", "--benchmark", "--urdf", "assets/biped.urdf"], &["--benchmark", "--urdf"]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn weights_are_the_robots_they_were_trained_for() {
+    let dir = scratch_dir("robot-weights");
+    let at = |n: &str| dir.join(n).to_str().unwrap().to_owned();
+    // Another robot of the biped's layout: its torso 10 % heavier.
+    let heavy = dir.join("heavy.urdf");
+    let text = std::fs::read_to_string(manifest().join("assets/biped.urdf")).unwrap();
+    let torso = text.find(r#"<link name="torso">"#).unwrap();
+    let mass = torso + text[torso..].find(r#"<mass value=""#).unwrap() + r#"<mass value=""#.len();
+    let end = mass + text[mass..].find('"').unwrap();
+    let m: f64 = text[mass..end].parse().unwrap();
+    std::fs::write(&heavy, format!("{}{}{}", &text[..mass], m * 1.1, &text[end..])).unwrap();
+    let h = s(&heavy);
+    // The shipped weights are the shipped biped's: refused on it, naming both and the remedy.
+    let needles = [
+        "weights `assets/weights/anffopid.json` were trained for the shipped biped (sha256 ",
+        &format!("not for `{h}`"),
+        &format!("`gaitlab train --urdf {h} --controller anffopid --out FILE`"),
+    ];
+    let flat = ["--terrain", "flat", "--out", &at("c.rrd")];
+    refused_first(manifest(), &[&["compare", "--urdf", h][..], &flat].concat(), &needles);
+    refused_first(manifest(), &["simulate", "--urdf", h, "--controller", "anffopid", "--out", &at("s.rrd")], &needles);
+    refused_first(manifest(), &["evaluate", "--preset", "quick", "--urdf", h, "--out", &at("e")], &needles);
+    // Its own weights (tiny trainings) run, and are refused on the shipped biped.
+    let trained: Vec<String> = ["anffopid", "mciwo-nn"]
+        .iter()
+        .map(|c| {
+            let out = at(&format!("{c}.json"));
+            let args = ["train", "--controller", c, "--terrain", "flat", "--population", "2", "--iterations", "1"];
+            ok_in(manifest(), &[&args[..], &["--duration", "0.3", "--urdf", h, "--out", &out]].concat());
+            assert_eq!(json(Path::new(&out))["provenance"]["robot"], s(&std::path::absolute(&heavy).unwrap()));
+            format!("{c}={out}")
+        })
+        .collect();
+    let weights = ["--weights", &trained[0], "--weights", &trained[1]];
+    let table = ok_in(manifest(), &[&["compare", "--urdf", h][..], &flat, &weights].concat());
+    assert!(table.contains("anffopid") && table.contains("mciwo-nn"), "{table}");
+    let biped_needles =
+        [&format!("were trained for robot `{}`", s(&std::path::absolute(&heavy).unwrap()))[..], "not for `biped`"];
+    refused_first(manifest(), &[&["compare"][..], &flat, &weights].concat(), &biped_needles);
+    let pid = format!("pid={}", &trained[0][9..]);
+    refused_first(
+        manifest(),
+        &[&["compare"][..], &flat, &["--weights", &pid]].concat(),
+        &["`pid` is not one of the compared controllers"],
+    );
+    // `reproduce` takes them too: its Slurm tasks name them, and the shipped ones are refused.
+    let out = at("slurm");
+    let reproduce = ["reproduce", "--preset", "quick", "--urdf", h, "--array-size", "2", "--out", &out];
+    refused_first(manifest(), &[&["slurm"][..], &reproduce].concat(), &needles);
+    ok_in(manifest(), &[&["slurm"][..], &reproduce, &weights].concat());
+    let script = std::fs::read_to_string(Path::new(&out).join("slurm/reproduce-array.sbatch")).unwrap();
+    assert!(script.contains(&format!("--weights {} --weights {}", trained[0], trained[1])), "{script}");
+    std::fs::remove_dir_all(&dir).ok();
+}

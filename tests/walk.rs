@@ -6,7 +6,7 @@ use std::path::Path;
 
 use gaitlab::app::inputs::{controller_params, effort_limits, load_model, load_terrain, shipped_runs};
 use gaitlab::app::simulate::plan_for;
-use gaitlab::app::PlantChoice;
+use gaitlab::app::{PlantChoice, RobotSource};
 use gaitlab::control::params::{ControllerKind, ParamFile};
 use gaitlab::model::Model;
 use gaitlab::sim::{Episode, EpisodeMetrics, PlantKind};
@@ -16,7 +16,7 @@ const TERRAINS: [&str; 3] = ["flat", "stairs-up", "stairs-down"];
 const CONTROLLERS: [ControllerKind; 3] = [ControllerKind::Pid, ControllerKind::Anffopid, ControllerKind::MciwoNn];
 
 fn walk(model: &Model, terrain: &str, kind: ControllerKind, seed: Option<u64>, plant: PlantChoice) -> EpisodeMetrics {
-    walk_with(model, terrain, kind, &controller_params(kind, None).unwrap(), seed, plant)
+    walk_with(model, terrain, kind, &controller_params(kind, None, &RobotSource::biped(), model).unwrap(), seed, plant)
 }
 
 fn walk_with(
@@ -181,7 +181,7 @@ fn shipped_anffopid_walks_the_same_with_the_exact_gl_sum() {
     use gaitlab::control::fractional::{GlMemory, GlMethod, DEFAULT_MEMORY};
     use gaitlab::control::gain::NonlinearGain;
     let model = load_model(None).unwrap();
-    let params = controller_params(ControllerKind::Anffopid, None).unwrap();
+    let params = controller_params(ControllerKind::Anffopid, None, &RobotSource::biped(), &model).unwrap();
     let mut worst: f64 = 0.0;
     for terrain_name in TERRAINS {
         let terrain = load_terrain(Path::new(terrain_name)).unwrap();

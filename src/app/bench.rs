@@ -19,6 +19,7 @@ use serde::Serialize;
 use rayon::prelude::*;
 
 use super::inputs::{build_controller, controller_params, load_model, load_terrain, PlantChoice};
+use super::robot::RobotSource;
 use super::simulate::{episode, open_recording, plan_for};
 use super::train::Walks;
 use crate::algorithm::{aba, crba, rnea};
@@ -134,7 +135,7 @@ pub fn run() -> Result<BenchReport> {
     let controller_us = |kind: ControllerKind| -> Result<f64> {
         // The shipped weights: their orders λ = 0.51, μ = 1.05 both need exponentials (the
         // preset's integer μ = 1 would need none).
-        let mut c = build_controller(&model, kind, &controller_params(kind, None)?)?;
+        let mut c = build_controller(&model, kind, &controller_params(kind, None, &RobotSource::biped(), &model)?)?;
         let mut out = vec![0.0; model.njoints()];
         let mut t = 0.0;
         Ok(time_us(20_000, || {
@@ -224,7 +225,7 @@ fn seconds_per_step(
     config: &EpisodeConfig,
     tries: usize,
 ) -> Result<f64> {
-    let params = controller_params(kind, None)?;
+    let params = controller_params(kind, None, &RobotSource::biped(), model)?;
     let mut best = f64::INFINITY;
     for _ in 0..tries {
         let mut c = build_controller(model, kind, &params)?;

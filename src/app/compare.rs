@@ -10,6 +10,7 @@ use super::output::{check_distinct, check_writable, metrics_markdown, write_json
 use super::robot::RobotSource;
 use super::simulate::{episode, open_recording, plan_for};
 use crate::control::params::ControllerKind;
+use crate::model::Model;
 use crate::record::Sink;
 use crate::sim::{Episode, EpisodeMetrics};
 
@@ -34,6 +35,30 @@ pub struct CompareOptions {
     pub plant: PlantChoice,
     /// The robot (default: the shipped biped).
     pub robot: RobotSource,
+    /// Weights files by controller (`anffopid=FILE`), in place of the shipped weights: a robot
+    /// other than the shipped biped needs its own ([`RobotSource::check_weights`]).
+    pub weights: Vec<(String, PathBuf)>,
+}
+
+/// The contestants' parameters for `robot`: each from its `--weights C=FILE` when given, else
+/// the shipped weights; a controller that is not a contestant, or given twice, is refused.
+pub fn contestant_params(weights: &[(String, PathBuf)], robot: &RobotSource, model: &Model) -> Result<Vec<Vec<f64>>> {
+    let names: Vec<&str> = CONTESTANTS.iter().map(|k| k.name()).collect();
+    for (i, (name, _)) in weights.iter().enumerate() {
+        if !names.contains(&name.as_str()) {
+            bail!("--weights {name}=…: `{name}` is not one of the compared controllers ({})", names.join(", "));
+        }
+        if weights[..i].iter().any(|(n, _)| n == name) {
+            bail!("--weights {name}=… is given twice");
+        }
+    }
+    CONTESTANTS
+        .iter()
+        .map(|&k| {
+            let file = weights.iter().find(|(n, _)| n == k.name()).map(|(_, p)| p.as_path());
+            controller_params(k, file, robot, model)
+        })
+        .collect()
 }
 
 /// The file of terrain `name` when `base` is given for `n` terrains.
@@ -58,7 +83,7 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
     } else {
         o.terrains.iter().map(|p| load_terrain(p)).collect::<Result<Vec<_>>>()?
     };
-    let params: Vec<Vec<f64>> = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
+    let params = contestant_params(&o.weights, &o.robot, &model)?;
     let sinks: Vec<Option<Sink>> = terrains
         .iter()
         .map(|t| match &o.sink {
@@ -149,6 +174,7 @@ pub fn default_run() -> Result<()> {
         metrics: Some(dir.join("compare-metrics.json")),
         plant: PlantChoice::default(),
         robot: RobotSource::biped(),
+        weights: Vec::new(),
     })?;
     println!("\nOpen all three together: rerun recordings/compare-*.rrd");
     Ok(())

@@ -99,6 +99,7 @@ fn contestants(
     names: &[String],
     runs: usize,
     seeds: &std::ops::RangeInclusive<u64>,
+    model: &Model,
 ) -> Result<(Vec<Contestant>, String)> {
     for (name, _) in &o.weights {
         if !names.iter().any(|n| n == name) {
@@ -131,6 +132,7 @@ fn contestants(
         for (run, (source, text)) in texts.into_iter().enumerate() {
             let p = Path::new(&source);
             let file = ParamFile::parse(p, &text)?.expecting(p, kind)?;
+            o.robot.check_weights(model, kind, p, &file.provenance)?;
             if let Some(seed) = training_seeds(&file).into_iter().find(|s| seeds.contains(s)) {
                 return Err(EvalError::SeedOverlap {
                     controller: kind.name().into(),
@@ -244,7 +246,7 @@ impl EvaluatePlan {
         let seeds = spec.seeds()?;
         let names = controller_names(o);
         let runs = o.training_runs.unwrap_or_else(|| runs_for(o.preset));
-        let (contestants, weights_sha256) = contestants(o, &names, runs, &seeds)?;
+        let (contestants, weights_sha256) = contestants(o, &names, runs, &seeds, &model)?;
         spec.contestants = contestants;
         for t in &spec.terrains {
             plan_for(t)?;

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use anyhow::{bail, Result};
 
+use super::robot::RobotSource;
 use crate::control::params::{ControllerKind, ParamFile};
 use crate::control::Controller;
 use crate::model::Model;
@@ -124,19 +125,25 @@ pub fn controller_kind(name: &str) -> Result<ControllerKind> {
     Ok(name.parse::<ControllerKind>()?)
 }
 
-/// A controller's parameters: from `weights`, else the shipped trained weights, else (PID) the
-/// hand-set preset.
-pub fn controller_params(kind: ControllerKind, weights: Option<&Path>) -> Result<Vec<f64>> {
-    if let Some(p) = weights {
-        return Ok(ParamFile::load_expecting(p, kind)?.values);
-    }
-    match WEIGHTS.iter().find(|(k, _, _)| *k == kind) {
-        Some((_, path, text)) => {
+/// A controller's parameters for `robot` (`model` its loaded model): from `weights`, else the
+/// shipped trained weights, else (PID) the hand-set preset. Weights trained for another robot
+/// are refused ([`RobotSource::check_weights`]).
+pub fn controller_params(
+    kind: ControllerKind,
+    weights: Option<&Path>,
+    robot: &RobotSource,
+    model: &Model,
+) -> Result<Vec<f64>> {
+    let (path, file) = match (weights, WEIGHTS.iter().find(|(k, _, _)| *k == kind)) {
+        (Some(p), _) => (p, ParamFile::load_expecting(p, kind)?),
+        (None, Some((_, path, text))) => {
             let path = Path::new(path);
-            Ok(ParamFile::parse(path, text)?.expecting(path, kind)?.values)
+            (path, ParamFile::parse(path, text)?.expecting(path, kind)?)
         }
-        None => Ok(kind.preset()),
-    }
+        (None, None) => return Ok(kind.preset()),
+    };
+    robot.check_weights(model, kind, path, &file.provenance)?;
+    Ok(file.values)
 }
 
 /// Builds a controller for `model`'s effort limits.

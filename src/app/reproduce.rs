@@ -48,6 +48,9 @@ pub struct ReproduceOptions {
     pub batch: BatchOptions,
     /// The robot (default: the shipped biped).
     pub robot: RobotSource,
+    /// Weights files by contestant (`anffopid=FILE`) in place of the shipped weights, for the
+    /// walks and the evaluation (where that controller then has one training run).
+    pub weights: Vec<(String, PathBuf)>,
 }
 
 /// One of the paper's claims and whether this run supports it.
@@ -121,7 +124,7 @@ pub fn reproduce(o: &ReproduceOptions) -> Result<Option<ReproduceSummary>> {
     if let Some(sink) = &live {
         sink.check()?;
     }
-    let plan = ReproducePlan::new(o.preset, o.seed, live.clone(), o.plant, &o.robot)?;
+    let plan = ReproducePlan::new(o.preset, o.seed, live.clone(), o.plant, &o.robot, &o.weights)?;
     check_writable_dir(&o.out)?;
     let runs = plan.runs();
     let blocks = plan.evaluation().units().len();
@@ -604,9 +607,9 @@ fn report_markdown(
     s += &format!(
         "# gaitlab reproduce — paper section 6\n\nPreset `{}`: {} runs per optimiser, population {} × {} iterations, seed {}. \
          The controller claims (Figs. 9–16) are decided by the held-out evaluation of `gaitlab evaluate --preset {}` \
-         (its files are in `{EVALUATION_DIR}/`): {} shipped training run(s) of each controller on {} paired nominal \
-         episodes per terrain (seeds {}..), never by one episode; the one-episode walks with the shipped weights draw \
-         the trajectory figures. Compute time {seconds:.1} s (wall clock, summed over the units).\n\n## The paper's claims\n\n",
+         (its files are in `{EVALUATION_DIR}/`): {} training run(s) of each controller on {} paired nominal \
+         episodes per terrain (seeds {}..), never by one episode; the one-episode walks with each contestant's first \
+         run draw the trajectory figures. Compute time {seconds:.1} s (wall clock, summed over the units).\n\n## The paper's claims\n\n",
         preset.name(),
         r.runs,
         r.population,
@@ -630,7 +633,7 @@ fn report_markdown(
     }
     s += &claims_section(spec, &e.claims, &e.across_runs);
     s += &robustness_section(spec, &e.cells, &e.across_runs, &e.pooled_falls);
-    s += "\n## Episodes of the figures (shipped weights, unperturbed pose)\n\n";
+    s += "\n## Episodes of the figures (first training run, unperturbed pose)\n\n";
     for (t, _) in TERRAINS {
         let rows: Vec<&EpisodeMetrics> = episodes.iter().filter(|m| m.terrain == t).collect();
         if rows.is_empty() {

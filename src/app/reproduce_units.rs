@@ -3,15 +3,15 @@
 //! the blocks of episodes of the held-out evaluation that decides the controller claims (the
 //! units of `evaluate --preset P`).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
-use super::compare::CONTESTANTS;
+use super::compare::{contestant_params, CONTESTANTS};
 use super::evaluate::EvaluateOptions;
 use super::evaluate_units::{EpisodeBlock, EvaluatePlan};
-use super::inputs::{controller_params, load_terrain, PlantChoice, TERRAINS};
+use super::inputs::{load_terrain, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::optimizer_runs::{plant_of, OptimizerRuns};
 use super::optimizers::Preset;
@@ -66,10 +66,21 @@ pub struct ReproducePlan {
 impl ReproducePlan {
     /// The plan of `reproduce --preset P --seed S` on `robot`; `live` streams the walks to a
     /// viewer instead of recording them into unit files.
-    pub fn new(preset: Preset, seed: u64, live: Option<Sink>, plant: PlantChoice, robot: &RobotSource) -> Result<Self> {
+    pub fn new(
+        preset: Preset,
+        seed: u64,
+        live: Option<Sink>,
+        plant: PlantChoice,
+        robot: &RobotSource,
+        weights: &[(String, PathBuf)],
+    ) -> Result<Self> {
         let runs = OptimizerRuns::new("reproduce", preset, None, seed, plant, robot)?;
-        // `evaluate --preset P` exactly: its seeds, controllers, training runs and scenarios.
-        let options = EvaluateOptions { preset, plant, robot: robot.clone(), ..Default::default() };
+        // `evaluate --preset P --weights …` exactly: its seeds, controllers, training runs and
+        // scenarios, the weights files made absolute as it records them.
+        let weights: Vec<(String, PathBuf)> =
+            weights.iter().map(|(c, p)| (c.clone(), std::path::absolute(p).unwrap_or_else(|_| p.clone()))).collect();
+        let options =
+            EvaluateOptions { preset, plant, robot: robot.clone(), weights: weights.clone(), ..Default::default() };
         let evaluation = EvaluatePlan::new("reproduce", &options)?;
         let mut units = runs.units().to_vec();
         for (name, _) in TERRAINS {
@@ -80,15 +91,21 @@ impl ReproducePlan {
         let e = evaluation.experiment();
         let settings = serde_json::json!({ "seed": e.seed, "settings": e.settings });
         experiment.settings.insert("evaluation".to_owned(), settings);
-        let params = CONTESTANTS.iter().map(|&k| controller_params(k, None)).collect::<Result<_>>()?;
         let model = evaluation.model().clone();
+        let params = contestant_params(&weights, robot, &model)?;
         Ok(ReproducePlan { experiment, runs, evaluation, units, model, params, live, plant })
     }
 
     /// The plan of a stored experiment (for `gaitlab merge`).
     pub fn of(experiment: &Experiment) -> Result<Self> {
         let robot = RobotSource::of_experiment(experiment)?;
-        Self::new(experiment.preset.parse()?, experiment.seed, None, plant_of(experiment)?, &robot)
+        let weights = match experiment.settings.get("evaluation").and_then(|e| e["settings"].get("weights")) {
+            Some(w) => {
+                serde_json::from_value(w.clone()).with_context(|| format!("experiment `{experiment}`: `weights`"))?
+            }
+            None => Vec::new(),
+        };
+        Self::new(experiment.preset.parse()?, experiment.seed, None, plant_of(experiment)?, &robot, &weights)
     }
 
     /// The comparison half.

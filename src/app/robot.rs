@@ -12,6 +12,7 @@ use anyhow::{bail, Context, Result};
 use sha2::{Digest, Sha256};
 
 use crate::batch::Experiment;
+use crate::control::params::{ControllerKind, Provenance};
 use crate::control::NUM_JOINTS;
 use crate::model::{Model, ModelOptions, PackageSearch};
 
@@ -162,6 +163,21 @@ pub enum RobotSourceError {
         /// The digest now.
         now: String,
     },
+    /// A weights file trained for another robot.
+    #[error(
+        "weights `{}` were trained for {trained_for}, not for {robot}: train its own with `{train}`",
+        path.display()
+    )]
+    OtherRobotWeights {
+        /// The weights file (or the shipped one's name).
+        path: PathBuf,
+        /// The robot it records, with its digest.
+        trained_for: String,
+        /// The robot of this command, with its digest.
+        robot: String,
+        /// The command that trains weights for it.
+        train: String,
+    },
     /// A stored experiment's robot setting is not what gaitlab writes.
     #[error("experiment `{experiment}`: its `{key}` setting is not {expected}")]
     BadSetting {
@@ -251,25 +267,66 @@ impl RobotSource {
     pub fn settings(&self, model: &Model) -> Result<Vec<(String, serde_json::Value)>> {
         let Some(urdf) = self.urdf_path()? else { return Ok(Vec::new()) };
         let urdf = absolute(&urdf);
-        let mut digest = Sha256::new();
-        let read = |p: &Path| std::fs::read(p).map_err(|source| RobotSourceError::Read { path: p.to_owned(), source });
-        digest.update(read(&urdf)?);
-        digest.update(b"\0");
-        for (reference, path) in &model.files {
-            digest.update(format!("{reference}\0"));
-            digest.update(read(path)?);
-            digest.update(b"\0");
-        }
-        let hex: String = digest.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect();
         let mut out = vec![
             (ROBOT_SETTING.to_owned(), serde_json::json!(urdf.display().to_string())),
-            (ROBOT_DIGEST_SETTING.to_owned(), serde_json::json!(hex)),
+            (ROBOT_DIGEST_SETTING.to_owned(), serde_json::json!(self.digest(model)?)),
         ];
         if !self.package_dirs.is_empty() {
             let dirs: Vec<String> = self.package_dirs.iter().map(|d| absolute(d).display().to_string()).collect();
             out.push((PACKAGE_DIRS_SETTING.to_owned(), serde_json::json!(dirs)));
         }
         Ok(out)
+    }
+
+    /// A digest (sha256, 16 hex digits) of the URDF text and of every file it refers to, `model`
+    /// being what it loaded: a changed mesh is another robot. The shipped biped's is that of its
+    /// built-in text, so `--urdf assets/biped.urdf` is the same robot as the default.
+    pub fn digest(&self, model: &Model) -> Result<String> {
+        let read = |p: &Path| std::fs::read(p).map_err(|source| RobotSourceError::Read { path: p.to_owned(), source });
+        let urdf = match self.urdf_path()? {
+            Some(path) => read(&path)?,
+            None => super::inputs::BIPED_URDF.as_bytes().to_vec(),
+        };
+        let mut digest = Sha256::new();
+        digest.update(urdf);
+        digest.update(b"\0");
+        for (reference, path) in &model.files {
+            digest.update(format!("{reference}\0"));
+            digest.update(read(path)?);
+            digest.update(b"\0");
+        }
+        Ok(digest.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect())
+    }
+
+    /// Refuses weights trained for another robot than this one (`model` its loaded model):
+    /// `provenance` is the weights file's, which records the robot it was trained on
+    /// ([`ROBOT_SETTING`], [`ROBOT_DIGEST_SETTING`]); a file that records none (the shipped
+    /// weights, files written before robots were inputs) was trained on the shipped biped.
+    pub fn check_weights(
+        &self,
+        model: &Model,
+        kind: ControllerKind,
+        path: &Path,
+        provenance: &Provenance,
+    ) -> Result<()> {
+        let text = |key: &str| provenance.extra.get(key).and_then(|v| v.as_str()).map(str::to_owned);
+        let trained = match (text(ROBOT_SETTING), text(ROBOT_DIGEST_SETTING)) {
+            (Some(urdf), Some(digest)) => (format!("robot `{urdf}`"), digest),
+            _ => ("the shipped biped".to_owned(), RobotSource::biped().digest(model)?),
+        };
+        let here = self.digest(model)?;
+        if trained.1 != here {
+            let args = self.given_args();
+            let args = if args.is_empty() { String::new() } else { format!("{args} ") };
+            return Err(RobotSourceError::OtherRobotWeights {
+                path: path.to_owned(),
+                trained_for: format!("{} (sha256 {})", trained.0, trained.1),
+                robot: format!("`{}` (sha256 {here})", self.label()),
+                train: format!("gaitlab train {args}--controller {} --out FILE", kind.name()),
+            }
+            .into());
+        }
+        Ok(())
     }
 
     /// The robot a stored experiment was made with (for `merge`): its URDF and package folders

@@ -330,7 +330,7 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     let kind = controller_kind(&o.controller)?;
     let model = o.robot.load_walking()?;
     let terrain = load_terrain(&o.terrain)?;
-    let params = controller_params(kind, o.weights.as_deref())?;
+    let params = controller_params(kind, o.weights.as_deref(), &o.robot, &model)?;
     let gait = plan_for(&terrain)?;
     outputs_checked(o)?;
     let mut config = o.plant.config(o.duration);

@@ -47,6 +47,8 @@ pub enum SlurmJob {
         plant: PlantChoice,
         /// The robot.
         robot: RobotSource,
+        /// Weights files by contestant (`--weights C=FILE`).
+        weights: Vec<(String, PathBuf)>,
     },
     /// `gaitlab evaluate [its options]` (its `out`, `sink` and `batch` are not used: the
     /// tasks write into [`SlurmOptions::out`]).
@@ -153,9 +155,9 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             args.extend(robot.args());
             ("optimizers", args, plan.experiment().clone(), out, plan.unit_seconds())
         }
-        SlurmJob::Reproduce { preset, seed, plant, robot } => {
+        SlurmJob::Reproduce { preset, seed, plant, robot, weights } => {
             let (preset, seed, plant) = (*preset, *seed, *plant);
-            let plan = ReproducePlan::new(preset, seed, None, plant, robot)?;
+            let plan = ReproducePlan::new(preset, seed, None, plant, robot, weights)?;
             let out = check(plan.units().len(), plan.experiment())?;
             let balance = if plant.balance { "on" } else { "off" };
             let args = [
@@ -171,7 +173,14 @@ pub fn slurm(o: &SlurmOptions) -> Result<SlurmScripts> {
             ]
             .map(String::from)
             .to_vec();
-            let args = [args, robot.args()].concat();
+            // The files absolute, as the plan records them: the tasks run elsewhere.
+            let weights = weights.iter().flat_map(|(c, p)| {
+                [
+                    "--weights".to_owned(),
+                    format!("{c}={}", std::path::absolute(p).unwrap_or_else(|_| p.clone()).display()),
+                ]
+            });
+            let args = [args, robot.args(), weights.collect()].concat();
             let seconds = plan.unit_seconds()?;
             ("reproduce", args, plan.experiment().clone(), out, seconds)
         }

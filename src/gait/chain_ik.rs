@@ -114,7 +114,7 @@ impl LegChain {
             }
         }
         let residual = e.norm();
-        if !(residual < 1e-9) {
+        if residual.is_nan() || residual >= 1e-9 {
             return Err(IkError::NoSolution { residual });
         }
         for (k, (&value, &(lo, hi))) in q.iter().zip(&self.limits).enumerate() {
