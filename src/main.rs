@@ -73,11 +73,15 @@ struct RobotArgs {
     /// ROS_PACKAGE_PATH and the folders above the URDF).
     #[arg(long = "package-dir", value_name = "DIR")]
     package_dirs: Vec<PathBuf>,
+    /// Servo table of the robot (TOML; default: the shipped assets/servos.toml for the shipped
+    /// biped, else servos from the URDF's effort and velocity limits).
+    #[arg(long)]
+    servos: Option<PathBuf>,
 }
 
 impl RobotArgs {
     fn source(self) -> app::RobotSource {
-        app::RobotSource { urdf: self.urdf, robot: self.robot, package_dirs: self.package_dirs }
+        app::RobotSource { urdf: self.urdf, robot: self.robot, package_dirs: self.package_dirs, servos: self.servos }
     }
 }
 
@@ -307,9 +311,6 @@ enum Command {
         metrics: Option<PathBuf>,
         #[command(flatten)]
         plant: PlantArgs,
-        /// Servo table (TOML; default: the shipped assets/servos.toml).
-        #[arg(long)]
-        servos: Option<PathBuf>,
         /// Sensing-to-actuation latency in seconds, a whole number of 1 ms control periods
         /// (real plant; default 0.001).
         #[arg(long, allow_negative_numbers = true)]
@@ -529,7 +530,6 @@ fn main() -> ExitCode {
             seed,
             metrics,
             plant,
-            servos,
             latency,
             record,
         }) => plant.choice().and_then(|plant| {
@@ -542,7 +542,6 @@ fn main() -> ExitCode {
                 metrics,
                 sink: record.sink(),
                 plant,
-                servos,
                 latency,
                 robot: robot.source(),
             })

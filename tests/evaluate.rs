@@ -122,6 +122,7 @@ fn evaluation_rows_do_not_depend_on_the_thread_count() {
             .to_vec(),
         first_seed: 5000,
         config: EpisodeConfig { duration: Some(4.0), ..Default::default() },
+        servos: RobotSource::biped().servos(&model).unwrap(),
     };
     let with = |threads| {
         rayon::ThreadPoolBuilder::new()

@@ -9,7 +9,6 @@ use std::time::Instant;
 
 use gaitlab::algorithm::{center_of_mass, forward_kinematics};
 use gaitlab::app::robot::{zoo_urdf, ZOO};
-use gaitlab::app::simulate::servos_of;
 use gaitlab::app::RobotSource;
 use gaitlab::gait::Side;
 use gaitlab::model::{Data, Model, Shape};
@@ -135,7 +134,7 @@ fn g1_talos_and_icub_stand_with_every_joint_held_on_the_real_plant() {
     let terrain = gaitlab::app::inputs::load_terrain(std::path::Path::new("flat")).unwrap();
     for name in ["g1", "talos", "icub"] {
         let model = load(name);
-        let servos = servos_of(&model, None).unwrap();
+        let servos = RobotSource::default().servos(&model).unwrap();
         let m = stand(&model, &terrain, servos, &StandConfig::for_model(&model, 2.0), &mut |_| {}, None).unwrap();
         assert!(m.stood, "{name}: {m:?}");
         assert!(m.max_tilt_rad < 0.1, "{name}: {m:?}");

@@ -433,7 +433,7 @@ pub fn bench_robot(source: &super::RobotSource, json: bool) -> Result<()> {
     let mut rates = Vec::new();
     let mut stood = true;
     for _ in 0..5 {
-        let servos = super::simulate::servos_of(&model, None)?;
+        let servos = source.servos(&model)?;
         let t0 = Instant::now();
         let m = stand(&model, &terrain, servos, &config, &mut |_| {}, None)?;
         rates.push(m.steps as f64 / t0.elapsed().as_secs_f64());

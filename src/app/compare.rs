@@ -84,6 +84,7 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
         o.terrains.iter().map(|p| load_terrain(p)).collect::<Result<Vec<_>>>()?
     };
     let params = contestant_params(&o.weights, &o.robot, &model)?;
+    let servos = o.robot.plant_servos(&model, o.plant)?;
     let sinks: Vec<Option<Sink>> = terrains
         .iter()
         .map(|t| match &o.sink {
@@ -127,7 +128,7 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
     let mut all = Vec::new();
     for (terrain, sink) in terrains.iter().zip(sinks) {
         let gait = plan_for(terrain)?;
-        let ep = Episode::new(&model, terrain, &gait, &config).map_err(anyhow::Error::msg)?;
+        let ep = Episode::new(&model, terrain, &gait, &config).map_err(anyhow::Error::msg)?.with_servos(servos.clone());
         let name = format!("compare {}", terrain.name);
         let mut rec = sink.as_ref().map(|s| open_recording(s, &name, &model, terrain, &CONTESTANTS)).transpose()?;
         let mut rows = Vec::new();

@@ -483,7 +483,7 @@ fn record_worst(plan: &EvaluatePlan, out: &Path, sink: Option<&Sink>, rows: &[Ep
                 row.seed
             );
             let mut rec = open_recording(&sink, &name, &plant_model, &plant_terrain, &[kind])?;
-            let ep = Episode::new(&plant_model, &plant_terrain, &gait, &config)?;
+            let ep = Episode::new(&plant_model, &plant_terrain, &gait, &config)?.with_servos(spec.servos.clone());
             let m = episode(&ep, kind, &c.params, Some(row.seed), Some(&mut rec), false, None)?;
             rec.finish()?;
             if m.interrupted {

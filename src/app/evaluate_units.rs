@@ -241,8 +241,14 @@ impl EvaluatePlan {
             let episodes = o.episodes.unwrap_or_else(|| episodes_for(o.preset, &scenario));
             scenarios.push(ScenarioRun { scenario, episodes, terrains: indices });
         }
-        let mut spec =
-            EvalSpec { contestants: Vec::new(), terrains, scenarios, first_seed: o.seed, config: o.plant.config(None) };
+        let mut spec = EvalSpec {
+            contestants: Vec::new(),
+            terrains,
+            scenarios,
+            first_seed: o.seed,
+            config: o.plant.config(None),
+            servos: o.robot.plant_servos(&model, o.plant)?,
+        };
         let seeds = spec.seeds()?;
         let names = controller_names(o);
         let runs = o.training_runs.unwrap_or_else(|| runs_for(o.preset));
@@ -379,7 +385,7 @@ impl EvaluatePlan {
         for kind in self.spec.kinds() {
             let c = self.spec.contestants.iter().find(|c| c.kind == kind).context("a contestant per kind")?;
             let config = crate::sim::EpisodeConfig { duration: Some(TIMED_S), ..self.spec.config };
-            let ep = Episode::new(&self.model, terrain, &self.plans[0], &config)?;
+            let ep = Episode::new(&self.model, terrain, &self.plans[0], &config)?.with_servos(self.spec.servos.clone());
             let mut controller = c.kind.build(&c.params, &super::inputs::effort_limits(&self.model))?;
             let t0 = Instant::now();
             ep.run(controller.as_mut(), Some(self.spec.first_seed), &mut (), None)?;

@@ -262,12 +262,23 @@ pub fn model(
             format!("# Joint map of `{}` as gaitlab found it: edit, then pass it with --joint-map.\n", model.name);
         std::fs::write(w, head + &text).with_context(|| format!("cannot write `{}`", w.display()))?;
     }
+    // A `--servos` table is checked against the joints (and summed up in the text).
+    let servos = robot.servos.as_ref().map(|_| robot.servos(&model)).transpose()?;
     let s = summary_with(&model, map);
     if json {
         println!("{}", serde_json::to_string_pretty(&s)?);
         return Ok(());
     }
     print!("{}", text(&s));
+    if let (Some(table), Some(servos)) = (&robot.servos, servos) {
+        let weakest = servos.iter().map(|s| s.stall_torque).fold(f64::INFINITY, f64::min);
+        println!(
+            "servos: {} joints from `{}` (stall torque {weakest:.3}–{:.3} N·m)",
+            servos.len(),
+            table.display(),
+            servos.iter().map(|s| s.stall_torque).fold(0.0, f64::max)
+        );
+    }
     if let Some(w) = write {
         println!("joint map written to {}", w.display());
     }

@@ -66,7 +66,7 @@ impl OptimizerRuns {
             bail!("--seed {seed} + {} runs overflows the seeds (run r uses seed + r)", spec.runs);
         }
         // First the robot: one the gait cannot walk is refused before anything else.
-        let walks = Walks::load_for(&spec.terrains, robot)?;
+        let walks = Walks::load_for(&spec.terrains, robot, plant)?;
         let mut experiment = Experiment {
             command: command.to_owned(),
             preset: preset.name().to_owned(),

@@ -140,7 +140,8 @@ impl ReproducePlan {
         let (mut episodes, mut traces) = (Vec::new(), Vec::new());
         for (&kind, x) in CONTESTANTS.iter().zip(&self.params) {
             let mut trace = Trace::new(&self.model, RECORD_EVERY)?;
-            let ep = Episode::new(&self.model, &terrain, &plan, &self.plant.config(None))?;
+            let ep = Episode::new(&self.model, &terrain, &plan, &self.plant.config(None))?
+                .with_servos(self.evaluation.spec().servos.clone());
             let m = episode(&ep, kind, x, None, Some(&mut rec), true, Some(&mut trace))?;
             let cut = m.interrupted;
             episodes.push(m);

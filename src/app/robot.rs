@@ -15,6 +15,8 @@ use crate::batch::Experiment;
 use crate::control::params::{ControllerKind, Provenance};
 use crate::control::NUM_JOINTS;
 use crate::model::{Model, ModelOptions, PackageSearch};
+use crate::servo::{Servo, ServoTable};
+use crate::sim::stand::servos_from_limits;
 
 /// The wheel the zoo robots come from.
 pub const ZOO_PACKAGE: &str = "example-robot-data==6.0.0";
@@ -39,6 +41,8 @@ pub struct RobotSource {
     pub robot: Option<String>,
     /// Extra `package://` roots, searched first.
     pub package_dirs: Vec<PathBuf>,
+    /// Its servo table (`--servos`); default: [`RobotSource::servos`]'s.
+    pub servos: Option<PathBuf>,
 }
 
 impl RobotSource {
@@ -97,8 +101,54 @@ impl RobotSource {
         for d in &self.package_dirs {
             out.extend(["--package-dir".to_owned(), absolute(d).display().to_string()]);
         }
+        if let Some(s) = &self.servos {
+            out.extend(["--servos".to_owned(), absolute(s).display().to_string()]);
+        }
         out
     }
+
+    /// [`RobotSource::servos`] for an episode on `plant`: a `--servos` table on the ideal plant,
+    /// which has no actuators, is refused.
+    pub fn plant_servos(&self, model: &Model, plant: super::inputs::PlantChoice) -> Result<Vec<Servo>> {
+        if self.servos.is_some() && plant.plant == crate::sim::PlantKind::Ideal {
+            bail!("--servos is the real plant's actuators; the ideal plant has none (use --plant real)");
+        }
+        self.servos(model)
+    }
+
+    /// The servos of `model` (this robot's), joint order: from the `--servos` table when given,
+    /// else the shipped table when it names the model's joints (the shipped biped), else from
+    /// the joints' URDF effort and velocity limits ([`servos_from_limits`], with one warning
+    /// line when they look like placeholders).
+    pub fn servos(&self, model: &Model) -> Result<Vec<Servo>> {
+        match &self.servos {
+            Some(p) => Ok(super::inputs::load_servos(Some(p))?
+                .servos_for(model)
+                .with_context(|| format!("`{}`", p.display()))?),
+            None => Ok(ServoTable::shipped().servos_for(model).unwrap_or_else(|_| {
+                if let Some(w) = placeholder_limits(model) {
+                    eprintln!("warning: {w}");
+                }
+                servos_from_limits(model)
+            })),
+        }
+    }
+}
+
+/// A warning when the URDF limits the servos are made from look like placeholders: a velocity
+/// of 100 rad/s or more, or an effort above what ten times the robot's weight on a 1 m lever
+/// needs (Bolt's 1000 N·m on a 1.25 kg robot).
+pub fn placeholder_limits(model: &Model) -> Option<String> {
+    let weight = model.total_mass() * model.gravity.norm();
+    let fast = model.joints.iter().filter(|j| j.limits.velocity >= 100.0).count();
+    let strong = model.joints.iter().filter(|j| j.limits.effort > 10.0 * weight).count();
+    (fast + strong > 0).then(|| {
+        format!(
+            "`{}`: the servo envelopes come from the URDF limits, and {fast} velocity limit(s) of 100 rad/s or more and \
+             {strong} effort limit(s) above 10× the robot's weight × 1 m look like placeholders (give a servo table: --servos FILE)",
+            model.name
+        )
+    })
 }
 
 fn absolute(path: &Path) -> PathBuf {
@@ -196,8 +246,12 @@ pub const ROBOT_SETTING: &str = "robot";
 /// ... a digest of the URDF text and of every file it refers to (a changed file is another
 /// robot) ...
 pub const ROBOT_DIGEST_SETTING: &str = "robot_sha256";
-/// ... and its `--package-dir` folders, absolute (only when given).
+/// ... and its `--package-dir` folders, absolute (only when given) ...
 pub const PACKAGE_DIRS_SETTING: &str = "package_dirs";
+/// ... and its `--servos` table, absolute, with a digest of its text (only when given).
+pub const SERVOS_SETTING: &str = "servos";
+/// See [`SERVOS_SETTING`].
+pub const SERVOS_DIGEST_SETTING: &str = "servos_sha256";
 
 impl RobotSource {
     /// The robot as the user named it: the zoo name, the URDF path, or `biped`.
@@ -265,15 +319,20 @@ impl RobotSource {
     /// [`ROBOT_DIGEST_SETTING`], [`PACKAGE_DIRS_SETTING`]), `model` being what it loaded; none for
     /// the shipped biped.
     pub fn settings(&self, model: &Model) -> Result<Vec<(String, serde_json::Value)>> {
-        let Some(urdf) = self.urdf_path()? else { return Ok(Vec::new()) };
-        let urdf = absolute(&urdf);
-        let mut out = vec![
-            (ROBOT_SETTING.to_owned(), serde_json::json!(urdf.display().to_string())),
-            (ROBOT_DIGEST_SETTING.to_owned(), serde_json::json!(self.digest(model)?)),
-        ];
+        let mut out = Vec::new();
+        if let Some(urdf) = self.urdf_path()? {
+            out.push((ROBOT_SETTING.to_owned(), serde_json::json!(absolute(&urdf).display().to_string())));
+            out.push((ROBOT_DIGEST_SETTING.to_owned(), serde_json::json!(self.digest(model)?)));
+        }
         if !self.package_dirs.is_empty() {
             let dirs: Vec<String> = self.package_dirs.iter().map(|d| absolute(d).display().to_string()).collect();
             out.push((PACKAGE_DIRS_SETTING.to_owned(), serde_json::json!(dirs)));
+        }
+        if let Some(table) = &self.servos {
+            let text = std::fs::read(table).map_err(|source| RobotSourceError::Read { path: table.clone(), source })?;
+            let digest: String = Sha256::digest(&text).iter().take(8).map(|b| format!("{b:02x}")).collect();
+            out.push((SERVOS_SETTING.to_owned(), serde_json::json!(absolute(table).display().to_string())));
+            out.push((SERVOS_DIGEST_SETTING.to_owned(), serde_json::json!(digest)));
         }
         Ok(out)
     }
@@ -343,7 +402,11 @@ impl RobotSource {
             Some(v) => serde_json::from_value::<Vec<PathBuf>>(v.clone())
                 .map_err(|_| bad(PACKAGE_DIRS_SETTING, "a list of folders"))?,
         };
-        Ok(RobotSource { urdf, robot: None, package_dirs })
+        let servos = match experiment.settings.get(SERVOS_SETTING) {
+            None => None,
+            Some(v) => Some(PathBuf::from(v.as_str().ok_or_else(|| bad(SERVOS_SETTING, "a file name"))?)),
+        };
+        Ok(RobotSource { urdf, robot: None, package_dirs, servos })
     }
 }
 
@@ -352,7 +415,7 @@ impl RobotSource {
 fn recorded_robot(experiment: &Experiment) -> String {
     let text =
         |key: &str| experiment.settings.get(key).map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_owned));
-    match text(ROBOT_SETTING) {
+    let robot = match text(ROBOT_SETTING) {
         None => "the shipped biped".to_owned(),
         Some(urdf) => {
             let digest = text(ROBOT_DIGEST_SETTING).unwrap_or_else(|| "none".into());
@@ -360,12 +423,20 @@ fn recorded_robot(experiment: &Experiment) -> String {
                 experiment.settings.get(PACKAGE_DIRS_SETTING).map_or(String::new(), |d| format!(", package dirs {d}"));
             format!("robot `{urdf}` (URDF and meshes sha256 {digest}{dirs})")
         }
+    };
+    match text(SERVOS_SETTING) {
+        None => robot,
+        Some(table) => {
+            let digest = text(SERVOS_DIGEST_SETTING).unwrap_or_else(|| "none".into());
+            format!("{robot} with the servos of `{table}` (sha256 {digest})")
+        }
     }
 }
 
 /// The robot settings of `experiment` (or of a stored experiment nested in it, none here).
-fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 3] {
-    [ROBOT_SETTING, ROBOT_DIGEST_SETTING, PACKAGE_DIRS_SETTING].map(|k| experiment.settings.get(k))
+fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 5] {
+    [ROBOT_SETTING, ROBOT_DIGEST_SETTING, PACKAGE_DIRS_SETTING, SERVOS_SETTING, SERVOS_DIGEST_SETTING]
+        .map(|k| experiment.settings.get(k))
 }
 
 /// Refuses a batch folder `dir` whose units were made with another robot than `wanted`'s

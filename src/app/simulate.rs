@@ -1,12 +1,10 @@
 //! `gaitlab simulate`: one episode of one controller on one terrain.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{
-    build_controller, controller_kind, controller_params, duration, load_servos, load_terrain, PlantChoice,
-};
+use super::inputs::{build_controller, controller_kind, controller_params, duration, load_terrain, PlantChoice};
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
@@ -16,8 +14,7 @@ use crate::control::NUM_LEG_JOINTS;
 use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
 use crate::model::Model;
 use crate::record::{collision_shapes, link_shapes, EpisodeObserver, Recorder, Sink};
-use crate::servo::ServoTable;
-use crate::sim::stand::{servos_from_limits, stand, StandConfig, StandFrame, StandMetrics};
+use crate::sim::stand::{stand, StandConfig, StandFrame, StandMetrics};
 use crate::sim::{Episode, EpisodeMetrics, Observer, PlantKind};
 use crate::terrain::Terrain;
 
@@ -40,8 +37,6 @@ pub struct SimulateOptions {
     pub sink: Option<Sink>,
     /// Plant and stabiliser.
     pub plant: PlantChoice,
-    /// Servo table file (default: the shipped `assets/servos.toml`).
-    pub servos: Option<PathBuf>,
     /// Sensing-to-actuation latency (s) of the real plant (default: one 1 ms control period).
     pub latency: Option<f64>,
     /// The robot (default: the shipped biped).
@@ -65,10 +60,7 @@ fn simulate_hold(o: &SimulateOptions) -> Result<()> {
     outputs_checked(o)?;
     let mut config = StandConfig::for_model(&model, o.duration.unwrap_or(HOLD_DURATION_S));
     config.real = o.plant.plant == PlantKind::Real;
-    if o.servos.is_some() && !config.real {
-        bail!("--servos is the real plant's actuators; the ideal plant has none (use --plant real)");
-    }
-    let servos = servos_of(&model, o.servos.as_deref())?;
+    let servos = o.robot.plant_servos(&model, o.plant)?;
     let name = format!("simulate hold {} {}", model.name, terrain.name);
     let mut rec =
         o.sink.as_ref().map(|s| open_roots(s, &name, &model, &terrain, &[HOLD], &model.joint_names())).transpose()?;
@@ -125,37 +117,6 @@ fn simulate_hold(o: &SimulateOptions) -> Result<()> {
         .into());
     }
     Ok(())
-}
-
-/// The servos of `model`: from `table` when given, else the shipped table when it names
-/// exactly the model's joints (the shipped biped), else from the joints' URDF limits
-/// ([`servos_from_limits`]).
-pub fn servos_of(model: &Model, table: Option<&Path>) -> Result<Vec<crate::servo::Servo>> {
-    match table {
-        Some(p) => Ok(load_servos(Some(p))?.servos_for(model).with_context(|| format!("`{}`", p.display()))?),
-        None => Ok(ServoTable::shipped().servos_for(model).unwrap_or_else(|_| {
-            if let Some(w) = placeholder_limits(model) {
-                eprintln!("warning: {w}");
-            }
-            servos_from_limits(model)
-        })),
-    }
-}
-
-/// A warning when the URDF limits the servos are made from look like placeholders: a velocity
-/// of 100 rad/s or more, or an effort above what ten times the robot's weight on a 1 m lever
-/// needs (Bolt's 1000 N·m on a 1.25 kg robot).
-pub fn placeholder_limits(model: &Model) -> Option<String> {
-    let weight = model.total_mass() * model.gravity.norm();
-    let fast = model.joints.iter().filter(|j| j.limits.velocity >= 100.0).count();
-    let strong = model.joints.iter().filter(|j| j.limits.effort > 10.0 * weight).count();
-    (fast + strong > 0).then(|| {
-        format!(
-            "`{}`: the servo envelopes come from the URDF limits, and {fast} velocity limit(s) of 100 rad/s or more and \
-             {strong} effort limit(s) above 10× the robot's weight × 1 m look like placeholders (give a servo table: --servos FILE)",
-            model.name
-        )
-    })
 }
 
 fn link_names(model: &Model) -> Vec<&str> {
@@ -342,13 +303,7 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
         }
         config.plant.timing.latency_s = l;
     }
-    if o.servos.is_some() && o.plant.plant == PlantKind::Ideal {
-        bail!("--servos is the real plant's actuators; the ideal plant has none (use --plant real)");
-    }
-    let servos = load_servos(o.servos.as_deref())?;
-    let ep = Episode::new(&model, &terrain, &gait, &config)?.with_servo_table(&servos).with_context(|| {
-        o.servos.as_ref().map_or_else(|| "the shipped servo table".to_owned(), |p| format!("`{}`", p.display()))
-    })?;
+    let ep = Episode::new(&model, &terrain, &gait, &config)?.with_servos(o.robot.plant_servos(&model, o.plant)?);
     let seed = o.seed.map_or("unperturbed".to_string(), |s| format!("seed {s}"));
     let name = format!("simulate {} {} {seed}", kind.name(), terrain.name);
     let mut rec = o.sink.as_ref().map(|s| open_recording(s, &name, &model, &terrain, &[kind])).transpose()?;

@@ -14,6 +14,7 @@ use crate::control::params::{ControllerKind, ParamFile, Provenance};
 use crate::gait::GaitPlan;
 use crate::model::Model;
 use crate::optim::{run_until, Bounds, Budget, OptimError, OptimizerKind};
+use crate::servo::Servo;
 use crate::terrain::Terrain;
 use crate::train::cost::TRAINING_SEED;
 use crate::train::TrainingCost;
@@ -51,18 +52,21 @@ pub struct Walks {
     pub model: Model,
     /// Terrains and their plans.
     pub walks: Vec<(Terrain, GaitPlan)>,
+    /// The robot's servos ([`RobotSource::servos`]).
+    pub servos: Vec<Servo>,
 }
 
 impl Walks {
     /// The shipped biped's walks on the terrains (empty = all three shipped ones).
     pub fn load(terrains: &[PathBuf]) -> Result<Walks> {
-        Self::load_for(terrains, &RobotSource::biped())
+        Self::load_for(terrains, &RobotSource::biped(), PlantChoice::default())
     }
 
-    /// Loads the robot (refusing one the gait cannot walk yet, before anything else) and the
-    /// terrains (empty = all three shipped ones), and plans them.
-    pub fn load_for(terrains: &[PathBuf], robot: &RobotSource) -> Result<Walks> {
+    /// Loads the robot (refusing one the gait cannot walk yet, before anything else) and its
+    /// servos for `plant`, and the terrains (empty = all three shipped ones), and plans them.
+    pub fn load_for(terrains: &[PathBuf], robot: &RobotSource, plant: PlantChoice) -> Result<Walks> {
         let model = robot.load_walking()?;
+        let servos = robot.plant_servos(&model, plant)?;
         let names: Vec<PathBuf> = if terrains.is_empty() {
             super::inputs::TERRAINS.iter().map(|(n, _)| PathBuf::from(n)).collect()
         } else {
@@ -77,13 +81,14 @@ impl Walks {
             })
             .collect::<Result<Vec<_>>>()?;
         given_once("--terrain", walks.iter().map(|(t, _): &(Terrain, _)| t.name.as_str()))?;
-        Ok(Walks { model, walks })
+        Ok(Walks { model, walks, servos })
     }
 
     /// The cost of `kind` over these walks, each episode `duration` s long (default: the whole
     /// walk) on `plant`.
     pub fn cost(&self, kind: ControllerKind, duration: Option<f64>, plant: PlantChoice) -> TrainingCost<'_> {
-        TrainingCost::new(&self.model, self.walks.iter().map(|(t, p)| (t, p)).collect(), kind, plant.config(duration))
+        let walks = self.walks.iter().map(|(t, p)| (t, p)).collect();
+        TrainingCost::new(&self.model, &self.servos, walks, kind, plant.config(duration))
     }
 }
 
@@ -121,7 +126,7 @@ pub fn train(o: &TrainOptions) -> Result<()> {
         duration("--duration", d, o.plant.config(None).dt)?;
     }
     check_writable(&o.out)?;
-    let walks = Walks::load_for(&o.terrains, &o.robot)?;
+    let walks = Walks::load_for(&o.terrains, &o.robot, o.plant)?;
     let cost = walks.cost(kind, o.duration, o.plant);
     let space = kind.search_space();
     let b = space.search_box();

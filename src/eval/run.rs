@@ -1,5 +1,6 @@
 //! Running the episodes of an evaluation.
 
+use crate::servo::Servo;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
@@ -43,6 +44,8 @@ pub struct EvalSpec {
     pub first_seed: u64,
     /// Episode settings.
     pub config: EpisodeConfig,
+    /// The robot's servos, joint order (the varied robot of a scenario keeps them).
+    pub servos: Vec<Servo>,
 }
 
 impl EvalSpec {
@@ -197,6 +200,7 @@ pub fn run_block(
                 .map_err(|e| EvalError::Controller(e.to_string()))
                 .and_then(|mut controller| {
                     Episode::new(&plant_model, &plant_terrain, gait, &config)
+                        .map(|ep| ep.with_servos(spec.servos.clone()))
                         .and_then(|ep| ep.run(controller.as_mut(), Some(seed), &mut (), stop))
                         .map_err(|e| EvalError::Episode {
                             controller: c.kind.name().into(),

@@ -163,10 +163,11 @@ impl<'a> Episode<'a> {
         (self.config.duration.unwrap_or(self.plan.duration()) / self.config.dt).round() as u64
     }
 
-    /// The same episode with the servos of `table`.
-    pub fn with_servo_table(mut self, table: &ServoTable) -> Result<Self, crate::servo::ServoError> {
-        self.servos = table.servos_for(self.model)?;
-        Ok(self)
+    /// The same episode with `servos` (joint order; the robot's, see
+    /// [`crate::app::RobotSource::servos`]).
+    pub fn with_servos(mut self, servos: Vec<Servo>) -> Self {
+        self.servos = servos;
+        self
     }
 
     /// Runs the episode and returns its metrics.

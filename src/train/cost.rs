@@ -18,6 +18,7 @@ use crate::control::params::ControllerKind;
 use crate::control::ControlError;
 use crate::gait::GaitPlan;
 use crate::model::Model;
+use crate::servo::Servo;
 use crate::sim::{Episode, EpisodeConfig, EpisodeMetrics, SimError};
 use crate::terrain::Terrain;
 
@@ -52,6 +53,8 @@ pub fn cost_of(m: &EpisodeMetrics, planned_s: f64) -> f64 {
 pub struct TrainingCost<'a> {
     /// The robot.
     pub model: &'a Model,
+    /// Its servos, joint order.
+    pub servos: &'a [Servo],
     /// Terrains with their gait plans.
     pub walks: Vec<(&'a Terrain, &'a GaitPlan)>,
     /// Controller being trained.
@@ -66,11 +69,12 @@ impl<'a> TrainingCost<'a> {
     /// The cost of `kind` on `walks` with episode settings `config`.
     pub fn new(
         model: &'a Model,
+        servos: &'a [Servo],
         walks: Vec<(&'a Terrain, &'a GaitPlan)>,
         kind: ControllerKind,
         config: EpisodeConfig,
     ) -> Self {
-        Self { model, walks, kind, config, failure: OnceLock::new(), steps: AtomicU64::new(0) }
+        Self { model, servos, walks, kind, config, failure: OnceLock::new(), steps: AtomicU64::new(0) }
     }
 
     /// Simulation steps of every episode run so far through this cost: the work of a training
@@ -88,7 +92,7 @@ impl<'a> TrainingCost<'a> {
             .iter()
             .map(|(terrain, plan)| {
                 let mut c = self.kind.build(theta, &effort)?;
-                let m = Episode::new(self.model, terrain, plan, &self.config)?.run(
+                let m = Episode::new(self.model, terrain, plan, &self.config)?.with_servos(self.servos.to_vec()).run(
                     c.as_mut(),
                     TRAINING_SEED,
                     &mut (),
@@ -182,11 +186,13 @@ mod tests {
     #[test]
     fn simulated_steps_count_every_episode_of_every_evaluation() {
         let model = load_model(None).unwrap();
+        let servos = crate::servo::ServoTable::shipped().servos_for(&model).unwrap();
         let terrain = load_terrain(std::path::Path::new("flat")).unwrap();
         let plan = plan_for(&terrain).unwrap();
         // 50 steps a walk (no fall in 50 ms from the plan's exact pose), two walks an evaluation.
         let config = EpisodeConfig { duration: Some(0.05), ..Default::default() };
-        let cost = TrainingCost::new(&model, vec![(&terrain, &plan), (&terrain, &plan)], ControllerKind::Pid, config);
+        let cost =
+            TrainingCost::new(&model, &servos, vec![(&terrain, &plan), (&terrain, &plan)], ControllerKind::Pid, config);
         assert_eq!(cost.simulated_steps(), 0);
         let theta = ControllerKind::Pid.preset();
         cost.cost(&theta);
@@ -200,11 +206,12 @@ mod tests {
     #[test]
     fn a_systemic_error_stops_the_training_run_after_its_first_iteration() {
         let model = load_model(None).unwrap();
+        let servos = crate::servo::ServoTable::shipped().servos_for(&model).unwrap();
         let terrain = load_terrain(std::path::Path::new("flat")).unwrap();
         let plan = plan_for(&terrain).unwrap();
         // An impossible setting fails every episode whatever θ is.
         let config = EpisodeConfig { dt: -1e-3, duration: Some(0.05), ..Default::default() };
-        let cost = TrainingCost::new(&model, vec![(&terrain, &plan)], ControllerKind::Pid, config);
+        let cost = TrainingCost::new(&model, &servos, vec![(&terrain, &plan)], ControllerKind::Pid, config);
         let b = ControllerKind::Pid.bounds();
         let bounds = Bounds::new(b.lower, b.upper).unwrap();
         let budget = Budget { population: 4, iterations: 50 };
@@ -214,7 +221,8 @@ mod tests {
         assert_eq!(res.evaluations.len(), 4, "only the first iteration ran");
         assert!(matches!(cost.failure(), Some(SimError::Config(_))), "{:?}", cost.failure());
         // A θ outside the domain is no systemic error.
-        let ok = TrainingCost::new(&model, vec![(&terrain, &plan)], ControllerKind::Pid, EpisodeConfig::default());
+        let ok =
+            TrainingCost::new(&model, &servos, vec![(&terrain, &plan)], ControllerKind::Pid, EpisodeConfig::default());
         assert_eq!(ok.cost(&[f64::NAN; 3]), f64::INFINITY);
         assert!(!ok.failed());
     }
