@@ -282,6 +282,9 @@ impl RobotSource {
     /// `evaluate`, `reproduce`, `slurm`): [`RobotSource::load`], then [`RobotSource::check_walks`].
     pub fn load_walking(&self) -> Result<Model> {
         let model = self.load()?;
+        // A robot without two six-joint legs is refused naming the leg and its joints (Bolt's
+        // three a leg), before the layout the gait is sized for.
+        crate::robot::RobotMap::find(&model)?;
         self.check_walks(&model)?;
         Ok(model)
     }
