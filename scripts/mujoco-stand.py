@@ -4,7 +4,9 @@
 What MuJoCo is asked to do is what `gaitlab simulate --urdf X --controller hold` does: the
 robot on a flat floor with a free base, every joint held at its zero pose by a position servo
 (kp = effort / 0.1 rad, critically damped), 1 ms steps, the collision geometry of the URDF
-(meshes as MuJoCo's convex hulls), visuals discarded. The rate is simulation steps per second
+(meshes as MuJoCo's convex hulls), visuals discarded, every link colliding with the floor and
+none with each other (gaitlab's contact set). MuJoCo's defaults otherwise (implicitfast
+integrator, Newton solver, pyramidal friction cones). The rate is simulation steps per second
 of `mj_step` on one thread, the median of five runs.
 
     python -m venv /tmp/mj && /tmp/mj/bin/pip install mujoco==3.14.0
@@ -91,7 +93,13 @@ def mjcf_of(urdf_path: str) -> tuple[str, dict]:
     mujoco.mj_saveLastXML(tmp, model)
     mj = ET.parse(tmp).getroot()
     world = mj.find("worldbody")
-    world.insert(0, ET.Element("geom", {"name": "floor", "type": "plane", "size": "0 0 1"}))
+    # The contacts gaitlab computes: every link against the ground, no self-collision (a robot
+    # geom's contype 1 meets only the floor's conaffinity 1).
+    for geom in world.iter("geom"):
+        geom.set("contype", "1")
+        geom.set("conaffinity", "0")
+    world.insert(0, ET.Element("geom", {"name": "floor", "type": "plane", "size": "0 0 1", "contype": "0",
+                                        "conaffinity": "1"}))
     opt = mj.find("option")
     if opt is None:
         opt = ET.SubElement(mj, "option")

@@ -432,8 +432,9 @@ pub fn bench_robot(source: &super::RobotSource, json: bool) -> Result<()> {
     let config = StandConfig::for_model(&model, 1.0);
     let mut rates = Vec::new();
     let mut stood = true;
+    let servos = source.servos(&model)?;
     for _ in 0..5 {
-        let servos = source.servos(&model)?;
+        let servos = servos.clone();
         let t0 = Instant::now();
         let m = stand(&model, &terrain, servos, &config, &mut |_| {}, None)?;
         rates.push(m.steps as f64 / t0.elapsed().as_secs_f64());
