@@ -324,7 +324,7 @@ enum Command {
         /// Controller: anffopid, mciwo-nn or pid.
         #[arg(long)]
         controller: String,
-        /// Optimiser: isma, sma, pso, ga or mciwo.
+        /// Optimiser: isma, sma, pso, ga, mciwo or cmaes (CMA-ES, not in the paper).
         #[arg(long, default_value = "isma")]
         optimizer: String,
         /// Terrain of the cost (repeat for several; default: all three).

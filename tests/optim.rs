@@ -9,7 +9,7 @@ use gaitlab::optim::{run, Bounds, Budget, OptimError, OptimizerKind, RunResult};
 /// 30 × 300 budget, per optimiser, plain or shifted.
 ///
 /// Measured worst of 10 runs (seeds 1000–1009, shifted): PSO 2.6e-5, MCIWO 2.0e-3, SMA 1.7e-2,
-/// GA 6.3e-2, ISMA 1.5. The tolerances leave a margin of about 3× above these. SMA and ISMA
+/// GA 6.3e-2, ISMA 1.5, CMA-ES below 1e-30. The tolerances leave a margin of about 3× above these. SMA and ISMA
 /// reach 0 on the plain sphere because `vc·X` contracts towards the origin; on the shifted one
 /// the same term pulls away from the optimum, and ISMA takes it for about half of its agents
 /// (p < 0 in eq. 28), hence its loose tolerance.
@@ -20,6 +20,7 @@ fn sphere_tolerance(kind: OptimizerKind) -> f64 {
         OptimizerKind::Sma => 5e-2,
         OptimizerKind::Ga => 0.2,
         OptimizerKind::Isma => 5.0,
+        OptimizerKind::Cmaes => 1e-12,
     }
 }
 
@@ -33,7 +34,7 @@ fn sphere_run(kind: OptimizerKind, shifted: bool, seed: u64) -> (Problem, RunRes
 
 #[test]
 fn every_optimizer_finds_the_sphere_optimum_plain_and_shifted() {
-    for kind in OptimizerKind::ALL {
+    for kind in OptimizerKind::EVERY {
         for shifted in [false, true] {
             for seed in 0..3 {
                 let (problem, result) = sphere_run(kind, shifted, seed);
@@ -53,7 +54,7 @@ fn same_seed_is_bit_identical_on_one_and_two_threads() {
     let problem = Problem::new("shifted-rastrigin".parse().unwrap(), 12, 4).unwrap();
     let objective = |x: &[f64]| problem.cost(x);
     let budget = Budget { population: 17, iterations: 40 };
-    for kind in OptimizerKind::ALL {
+    for kind in OptimizerKind::EVERY {
         let with_threads = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             pool.install(|| run(kind, &objective, &problem.bounds(), budget, 99, None)).unwrap()
@@ -70,7 +71,7 @@ fn same_seed_is_bit_identical_on_one_and_two_threads() {
 #[test]
 fn budgets_are_exact_and_histories_consistent() {
     let bounds = Bounds::uniform(6, -5.0, 5.0).unwrap();
-    for kind in OptimizerKind::ALL {
+    for kind in OptimizerKind::EVERY {
         for (population, iterations) in [(1, 1), (1, 7), (2, 5), (7, 1), (13, 9), (30, 4)] {
             let count = AtomicUsize::new(0);
             let objective = |x: &[f64]| {
@@ -113,7 +114,7 @@ fn non_finite_costs_are_treated_as_infinite() {
             x.iter().map(|v| (v - 0.5).powi(2)).sum()
         }
     };
-    for kind in OptimizerKind::ALL {
+    for kind in OptimizerKind::EVERY {
         let result = run(kind, &objective, &bounds, Budget { population: 20, iterations: 60 }, 1, None).unwrap();
         assert!(result.evaluations.iter().all(|c| !c.is_nan()), "{kind}");
         assert!(result.evaluations.contains(&f64::INFINITY), "{kind}: the NaN half was never sampled?");
@@ -126,7 +127,7 @@ fn invalid_inputs_are_errors() {
     let objective = |x: &[f64]| x[0];
     let ok = Bounds::uniform(2, 0.0, 1.0).unwrap();
     let budget = Budget { population: 4, iterations: 3 };
-    for kind in OptimizerKind::ALL {
+    for kind in OptimizerKind::EVERY {
         let bad = Bounds { lower: vec![0.0, 2.0], upper: vec![1.0, 1.0] };
         assert!(matches!(run(kind, &objective, &bad, budget, 0, None), Err(OptimError::InvalidBounds { dim: 1, .. })));
         let empty = Bounds { lower: vec![], upper: vec![] };
@@ -183,5 +184,36 @@ fn sma_and_isma_no_longer_pile_agents_on_a_bound() {
         // large at first), a property of the rule that the box does not change.
         assert!(raw > 0.05, "{}: the raw box should show the pile-up ({raw:.3})", kind.name());
         assert!(mapped < raw / 3.0 && mapped < 0.04, "{}: {mapped:.3} of the coordinates on a bound", kind.name());
+    }
+}
+
+/// Evaluations CMA-ES takes to reach 1e-8 on the 10-D sphere and Rosenbrock function, against
+/// pycma 4.6.0 run once to record them (11 seeds, x0 = 3·1, σ0 = 2, λ = 10, `ftarget` 1e-8:
+/// sphere median 1 430, range 1 250–1 580; Rosenbrock median 5 310, range 4 730–6 760): ours
+/// (mean uniform in [−5, 5]¹⁰, σ0 = 0.3 of the box, λ = 10) within 1.5× of those medians.
+/// Measured: sphere median 1 515 (1 374–1 608), Rosenbrock 6 279 (5 549–6 911), every seed
+/// reaching 1e-8.
+#[test]
+fn cmaes_reaches_1e_8_about_as_fast_as_pycma() {
+    let bounds = Bounds::uniform(10, -5.0, 5.0).unwrap();
+    let sphere = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+    let rosenbrock =
+        |x: &[f64]| x.windows(2).map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (1.0 - w[0]).powi(2)).sum::<f64>();
+    let objectives: [(&str, &gaitlab::optim::Objective, f64); 2] =
+        [("sphere", &sphere, 1430.0), ("rosenbrock", &rosenbrock, 5310.0)];
+    for (name, f, pycma) in objectives {
+        let mut reached: Vec<usize> = (1..=11)
+            .map(|seed| {
+                let r = run(OptimizerKind::Cmaes, f, &bounds, Budget { population: 10, iterations: 2000 }, seed, None)
+                    .unwrap();
+                r.evaluations.iter().position(|&c| c <= 1e-8).map_or(usize::MAX, |k| k + 1)
+            })
+            .collect();
+        reached.sort_unstable();
+        let median = reached[5] as f64;
+        assert!(
+            median <= 1.5 * pycma && median >= pycma / 1.5,
+            "{name}: median {median} evaluations ({reached:?}) vs pycma's {pycma}"
+        );
     }
 }

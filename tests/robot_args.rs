@@ -274,7 +274,11 @@ fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
         refused_first(manifest(), &[&command[..], &["--robot", "g1"]].concat(), &g1);
         refused_first(manifest(), &[&command[..], &["--urdf", s(&renamed)]].concat(), &renamed_needles);
         // Bolt's legs are three joints each: the refusal names the leg and its joints.
-        refused_first(manifest(), &[&command[..], &["--robot", "bolt"]].concat(), &["Left leg", "fl_kfe", "3 actuated"]);
+        refused_first(
+            manifest(),
+            &[&command[..], &["--robot", "bolt"]].concat(),
+            &["Left leg", "fl_kfe", "3 actuated"],
+        );
     }
     assert!(!out.exists() && !weights.exists(), "a refused command wrote something");
     // The benchmark functions have no robot.

@@ -69,7 +69,8 @@ fn a_servo_table_reaches_every_command() {
 
     let evaluate = |tag: &str, servos: &Path| {
         let out = dir.join(format!("eval-{tag}"));
-        let args = ["evaluate", "--preset", "quick", "--scenario", "nominal", "--terrain", "flat", "--controller", "pid"];
+        let args =
+            ["evaluate", "--preset", "quick", "--scenario", "nominal", "--terrain", "flat", "--controller", "pid"];
         ok(&[&args[..], &["--episodes", "2", "--servos", s(servos), "--out", s(&out)]].concat());
         let e: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(out.join("evaluation.json")).unwrap()).unwrap();
@@ -84,7 +85,10 @@ fn a_servo_table_reaches_every_command() {
     assert!(script.contains(&format!("--servos {}", s(&std::path::absolute(&weak).unwrap()))), "{script}");
 
     refused(&["compare", "--plant", "ideal", "--servos", s(&weak), "--out", s(&dir.join("x.rrd"))], "ideal plant");
-    refused(&["train", "--controller", "pid", "--plant", "ideal", "--servos", s(&weak), "--out", s(&dir.join("x.json"))], "ideal plant");
+    refused(
+        &["train", "--controller", "pid", "--plant", "ideal", "--servos", s(&weak), "--out", s(&dir.join("x.json"))],
+        "ideal plant",
+    );
     let short = dir.join("short.toml");
     std::fs::write(&short, shipped.replace("r_elbow = \"xm430-w350\"\n", "")).unwrap();
     refused(&["compare", "--servos", s(&short), "--out", s(&dir.join("x.rrd"))], "r_elbow");

@@ -163,7 +163,7 @@ const TIMED_EVALUATIONS: usize = 3;
 /// "Expected wall time of the paper preset") over 1501 evaluations × the 42 600 steps of the
 /// three full walks: ISMA 49.6 M, SMA 51.8 M, PSO 60.5 M, GA 61.6 M, MCIWO 60.5 M of 63.9 M.
 /// The smaller presets' estimates keep the full walks (an upper bound): their candidates'
-/// falls were not measured.
+/// falls were not measured, nor CMA-ES's, which is not in the study yet.
 pub fn walked_share(preset: Preset, kind: OptimizerKind) -> f64 {
     if preset != Preset::Paper {
         return 1.0;
@@ -173,6 +173,7 @@ pub fn walked_share(preset: Preset, kind: OptimizerKind) -> f64 {
         OptimizerKind::Sma => 0.81,
         OptimizerKind::Pso | OptimizerKind::Mciwo => 0.95,
         OptimizerKind::Ga => 0.96,
+        OptimizerKind::Cmaes => 1.0,
     }
 }
 

@@ -1,7 +1,7 @@
 //! Population-based optimisers behind one interface (paper section 5, DESIGN.md "Optimisers").
 //!
-//! [`run`] minimises a black-box objective over a box with one of five algorithms
-//! ([`OptimizerKind`]). All of them share these rules, so that comparisons between them are fair:
+//! [`run`] minimises a black-box objective over a box with one of six algorithms
+//! ([`OptimizerKind`]: the paper's five and CMA-ES). All of them share these rules, so that comparisons between them are fair:
 //!
 //! - **Budget.** A [`Budget`] of `population × iterations` allows exactly that many objective
 //!   evaluations, never more. Iteration 0 evaluates the initial population; every later iteration
@@ -13,6 +13,8 @@
 //!     without being re-evaluated (their cost is known).
 //!   - MCIWO: the colony (at most `population` weeds) sows exactly `population` seeds per
 //!     iteration; the seed count per weed is scaled down to that total (see `mciwo.rs`).
+//!   - CMA-ES: λ = `population` samples of the current distribution per iteration, iteration 0
+//!     included; the update after the last evaluation is skipped (see `cmaes.rs`).
 //! - **Parallelism and determinism.** Each iteration's points are evaluated as one batch with
 //!   rayon (order preserved); every random number is drawn on the calling thread from one
 //!   xoshiro256++ generator seeded with `seed`, so a result is bit-identical for any thread count.
@@ -29,6 +31,7 @@ pub mod benchmark;
 pub mod chaos;
 pub mod stats;
 
+mod cmaes;
 mod evaluation;
 mod ga;
 mod mciwo;
@@ -103,7 +106,7 @@ pub enum OptimError {
         dim: usize,
     },
     /// An optimiser name that is not one of [`OptimizerKind::name`]'s values.
-    #[error("unknown optimiser '{0}': expected one of isma, sma, pso, ga, mciwo")]
+    #[error("unknown optimiser '{0}': expected one of isma, sma, pso, ga, mciwo, cmaes")]
     UnknownOptimizer(String),
     /// A benchmark function name that [`benchmark::TestFunction`] does not know.
     #[error("unknown benchmark function '{0}': expected f1..f13 or a name such as sphere, rastrigin (optionally prefixed by 'shifted-')")]
@@ -267,12 +270,25 @@ pub enum OptimizerKind {
     Ga,
     /// Modified chaotic invasive weed optimisation.
     Mciwo,
+    /// CMA-ES, the (μ/μ_w, λ) evolution strategy with covariance matrix adaptation (Hansen's
+    /// defaults): not in the paper, the reviewer's first question about ISMA.
+    Cmaes,
 }
 
 impl OptimizerKind {
-    /// All kinds, in the paper's order of presentation.
+    /// The five the paper compares, in its order of presentation: the optimiser study's.
     pub const ALL: [OptimizerKind; 5] =
         [OptimizerKind::Isma, OptimizerKind::Sma, OptimizerKind::Pso, OptimizerKind::Ga, OptimizerKind::Mciwo];
+
+    /// Every optimiser `train --optimizer` takes: the paper's five and CMA-ES.
+    pub const EVERY: [OptimizerKind; 6] = [
+        OptimizerKind::Isma,
+        OptimizerKind::Sma,
+        OptimizerKind::Pso,
+        OptimizerKind::Ga,
+        OptimizerKind::Mciwo,
+        OptimizerKind::Cmaes,
+    ];
 
     /// The lowercase name of this kind.
     pub fn name(self) -> &'static str {
@@ -282,6 +298,7 @@ impl OptimizerKind {
             OptimizerKind::Pso => "pso",
             OptimizerKind::Ga => "ga",
             OptimizerKind::Mciwo => "mciwo",
+            OptimizerKind::Cmaes => "cmaes",
         }
     }
 }
@@ -298,7 +315,7 @@ impl FromStr for OptimizerKind {
     /// Parses a name case-insensitively ("ISMA" and "isma" both work).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let lower = s.trim().to_ascii_lowercase();
-        OptimizerKind::ALL
+        OptimizerKind::EVERY
             .into_iter()
             .find(|kind| kind.name() == lower)
             .ok_or_else(|| OptimError::UnknownOptimizer(s.to_string()))
@@ -365,6 +382,7 @@ pub fn run_until(
         OptimizerKind::Pso => pso::run(&mut tracker, bounds, budget, &mut rng),
         OptimizerKind::Ga => ga::run(&mut tracker, bounds, budget, &mut rng),
         OptimizerKind::Mciwo => mciwo::run(&mut tracker, bounds, budget, &mut rng),
+        OptimizerKind::Cmaes => cmaes::run(&mut tracker, bounds, budget, &mut rng),
     }
     Ok(tracker.finish())
 }
