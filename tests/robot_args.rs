@@ -240,6 +240,8 @@ fn slurm_tasks_name_the_robot_by_its_absolute_path() {
 
 #[test]
 fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
+    // Other names, orders, signs and extra joints walk (tests/robot_layout.rs); other sizes
+    // wait for the gait sized from the robot map.
     zoo_fetched();
     let dir = scratch_dir("robot-refused");
     let out = dir.join("out");
@@ -257,22 +259,27 @@ fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
         [&["slurm", "evaluate", "--preset", "quick"][..], &slurm].concat(),
     ];
     let g1 = [
-        "robot `g1` (29 joints): walking needs the paper's 18-joint layout (12 leg joints, 6 arm joints)",
-        "until the robot map lands; `gaitlab simulate --robot g1 --controller hold` stands it",
+        "robot `g1`: its thigh is 0.341 m (left), 0.341 m (right); until the gait is sized from the robot map,",
+        "walking needs the shipped biped's legs (thigh and shank 0.110 m, hips 0.100 m apart",
+        "`gaitlab simulate --robot g1 --controller hold` stands it",
     ];
-    // An 18-joint robot whose joints are not the biped's, in order.
-    let renamed = dir.join("renamed.urdf");
-    let text = std::fs::read_to_string(manifest().join("assets/biped.urdf")).unwrap();
-    std::fs::write(&renamed, text.replace(r#"<joint name="l_knee""#, r#"<joint name="knee_l""#)).unwrap();
-    let renamed_needles = [
-        format!("robot `{}` (18 joints, joint 4 is `knee_l`, not `l_knee`)", s(&renamed)),
-        "named and ordered as in assets/biped.urdf".to_owned(),
-        format!("`gaitlab simulate --urdf {} --controller hold`", s(&renamed)),
+    // The biped with longer shanks.
+    let long = dir.join("long.urdf");
+    let mut text = std::fs::read_to_string(manifest().join("assets/biped.urdf")).unwrap();
+    for joint in ["l_ankle_pitch", "r_ankle_pitch"] {
+        let ankle = text.find(&format!(r#"<joint name="{joint}""#)).unwrap();
+        let origin = ankle + text[ankle..].find(r#"<origin xyz="0 0 -0.11""#).unwrap();
+        text = format!("{}{}{}", &text[..origin], r#"<origin xyz="0 0 -0.13""#, &text[origin + 23..]);
+    }
+    std::fs::write(&long, text).unwrap();
+    let long_needles = [
+        format!("robot `{}`: its shank is 0.130 m (left), 0.130 m (right)", s(&long)),
+        format!("`gaitlab simulate --urdf {} --controller hold`", s(&long)),
     ];
-    let renamed_needles: Vec<&str> = renamed_needles.iter().map(String::as_str).collect();
+    let long_needles: Vec<&str> = long_needles.iter().map(String::as_str).collect();
     for command in &commands {
         refused_first(manifest(), &[&command[..], &["--robot", "g1"]].concat(), &g1);
-        refused_first(manifest(), &[&command[..], &["--urdf", s(&renamed)]].concat(), &renamed_needles);
+        refused_first(manifest(), &[&command[..], &["--urdf", s(&long)]].concat(), &long_needles);
         // Bolt's legs are three joints each: the refusal names the leg and its joints.
         refused_first(
             manifest(),

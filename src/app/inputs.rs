@@ -151,9 +151,11 @@ pub fn build_controller(model: &Model, kind: ControllerKind, params: &[f64]) -> 
     Ok(kind.build(params, &effort_limits(model))?)
 }
 
-/// The actuated joints' effort limits (N·m), joint order.
+/// The effort limits (N·m) the controllers saturate at: the paper's 18 joints', in its order
+/// ([`crate::robot::JointLayout::efforts`]); a robot without that layout (walking refuses it)
+/// gets its joints' in joint order.
 pub fn effort_limits(model: &Model) -> Vec<f64> {
-    model.joints.iter().map(|j| j.limits.effort).collect()
+    crate::robot::layout::controller_efforts(model)
 }
 
 /// Longest simulated duration accepted (s): an hour of walking, about a minute of wall time.

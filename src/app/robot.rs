@@ -13,8 +13,9 @@ use sha2::{Digest, Sha256};
 
 use crate::batch::Experiment;
 use crate::control::params::{ControllerKind, Provenance};
-use crate::control::NUM_JOINTS;
+use crate::gait::LegGeometry;
 use crate::model::{Model, ModelOptions, PackageSearch};
+use crate::robot::RobotMap;
 use crate::servo::{Servo, ServoTable};
 use crate::sim::stand::servos_from_limits;
 
@@ -158,20 +159,17 @@ fn absolute(path: &Path) -> PathBuf {
 /// Why a robot cannot run a walking command, or does not match the robot a batch was made with.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotSourceError {
-    /// The robot's joints are not the layout the gait and the controllers are sized for.
+    /// The robot is not what the gait, sized for the shipped biped, can walk yet.
     #[error(
-        "robot `{label}` ({joints} joints{detail}): walking needs the paper's 18-joint layout (12 leg joints, 6 arm \
-         joints{named}) until the robot map lands; `gaitlab simulate {args} --controller hold` stands it"
+        "robot `{label}`: {why}; until the gait is sized from the robot map, walking needs the shipped biped's legs \
+         (thigh and shank 0.110 m, hips 0.100 m apart, ankle 0.030 m above the sole, facing +x) and arms; \
+         `gaitlab simulate {args} --controller hold` stands it"
     )]
     NotWalkable {
         /// The robot as the user named it (zoo name or URDF path).
         label: String,
-        /// Its actuated joints.
-        joints: usize,
-        /// What differs when the count is right (`, joint 4 is `knee`, not `l_knee``).
-        detail: String,
-        /// How the joints must be named, when that is what differs.
-        named: &'static str,
+        /// What differs.
+        why: String,
         /// The arguments naming the robot, for the `simulate` hint.
         args: String,
     },
@@ -240,6 +238,10 @@ pub enum RobotSourceError {
     },
 }
 
+/// How far (m) a walking robot's leg sizes may be from the shipped biped's: the gait is planned
+/// with the biped's numbers until it is sized from the robot map.
+pub const WALKING_SIZE_TOLERANCE_M: f64 = 1e-3;
+
 /// The experiment settings naming a batch's robot (absent for the shipped biped, so that its
 /// plans and unit files stay as they were): its URDF file, absolute...
 pub const ROBOT_SETTING: &str = "robot";
@@ -283,37 +285,37 @@ impl RobotSource {
     pub fn load_walking(&self) -> Result<Model> {
         let model = self.load()?;
         // A robot without two six-joint legs is refused naming the leg and its joints (Bolt's
-        // three a leg), before the layout the gait is sized for.
-        crate::robot::RobotMap::find(&model)?;
+        // three a leg), before the sizes the gait is made for.
+        RobotMap::find(&model)?;
         self.check_walks(&model)?;
         Ok(model)
     }
 
-    /// Refuses, in one line and before any work, a robot the walking commands cannot walk yet:
-    /// the gait, the servo table and the controllers are sized for the shipped biped's 18 joints
-    /// (its names, in its order) and its `torso`, `l_foot` and `r_foot` links, until the robot
-    /// map (the next issue) maps any humanoid onto them.
+    /// Refuses, in one line and before any work, a robot the walking commands cannot walk yet.
+    /// The robot map puts any robot's joints in the paper's order ([`JointLayout`]: other
+    /// names, orders, axis signs, and extra joints, which are held), but the gait, the
+    /// stabiliser and the controllers' gains are still sized for the shipped biped: its leg
+    /// lengths, hip width and ankle height (to 1 mm), its forward direction, and six arm joints.
     pub fn check_walks(&self, model: &Model) -> Result<(), RobotSourceError> {
-        let biped = biped_layout();
-        let names = model.joint_names();
-        let refuse = |detail: String, named: &'static str| RobotSourceError::NotWalkable {
-            label: self.label(),
-            joints: names.len(),
-            detail,
-            named,
-            args: self.given_args(),
-        };
-        if names.len() != NUM_JOINTS {
-            return Err(refuse(String::new(), ""));
+        let refuse = |why: String| RobotSourceError::NotWalkable { label: self.label(), why, args: self.given_args() };
+        let map = RobotMap::find(model).map_err(|e| refuse(e.to_string()))?;
+        let geom = LegGeometry::default();
+        let sizes = [
+            ("thigh", map.legs.each_ref().map(|l| l.thigh), geom.thigh),
+            ("shank", map.legs.each_ref().map(|l| l.shank), geom.shank),
+            ("ankle above the sole", map.legs.each_ref().map(|l| l.sole_depth), geom.sole_depth),
+            ("hip width", [map.hip_width; 2], 2.0 * geom.hip_offset_y),
+        ];
+        for (what, found, wanted) in sizes {
+            if found.iter().any(|x| (x - wanted).abs() > WALKING_SIZE_TOLERANCE_M) {
+                return Err(refuse(format!("its {what} is {:.3} m (left), {:.3} m (right)", found[0], found[1])));
+            }
         }
-        let named = ", named and ordered as in assets/biped.urdf";
-        if names.iter().ne(biped.joints.iter()) {
-            let first = names.iter().zip(&biped.joints).enumerate().find(|(_, (a, b))| **a != b.as_str());
-            let detail = first.map_or(String::new(), |(k, (a, b))| format!(", joint {} is `{a}`, not `{b}`", k + 1));
-            return Err(refuse(detail, named));
+        if !map.faces_plus_x {
+            return Err(refuse("it faces −x of its base frame".to_owned()));
         }
-        if let Some(link) = biped.links.iter().find(|l| model.link_index(l).is_none()) {
-            return Err(refuse(format!(", no link `{link}`"), named));
+        if map.arms.is_none() {
+            return Err(refuse("its arms (shoulder pitch, shoulder roll, elbow) were not found".to_owned()));
         }
         Ok(())
     }
@@ -469,24 +471,6 @@ pub fn check_unchanged_robot(dir: &Path, found: &Experiment, rebuilt: &Experimen
         }
         _ => Ok(()),
     }
-}
-
-/// The shipped biped's joint names in order and the links the walking code looks up by name.
-struct BipedLayout {
-    joints: Vec<String>,
-    links: [&'static str; 3],
-}
-
-fn biped_layout() -> &'static BipedLayout {
-    static LAYOUT: std::sync::OnceLock<BipedLayout> = std::sync::OnceLock::new();
-    LAYOUT.get_or_init(|| {
-        // The shipped URDF is compiled in and loads (tests/cli.rs, every command): an empty list
-        // here would only refuse every robot, never panic.
-        let joints = Model::from_urdf_str(super::inputs::BIPED_URDF, &ModelOptions::default())
-            .map(|m| m.joint_names().into_iter().map(str::to_owned).collect())
-            .unwrap_or_default();
-        BipedLayout { joints, links: ["torso", crate::sim::plant::FEET[0], crate::sim::plant::FEET[1]] }
-    })
 }
 
 /// `s` as one shell word.

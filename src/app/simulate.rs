@@ -212,7 +212,7 @@ pub fn open_recording(
     let roots: Vec<String> = kinds.iter().map(|&k| root_of(k)).collect();
     let roots: Vec<&str> = roots.iter().map(String::as_str).collect();
     // Tabs for the leg joints, the ones whose signals `EpisodeObserver` logs.
-    let joints = model.joint_names();
+    let joints = crate::robot::layout::paper_joint_names(model);
     open_roots(sink, name, model, terrain, &roots, &joints[..NUM_LEG_JOINTS.min(joints.len())])
 }
 

@@ -182,7 +182,7 @@ pub fn run_block(
     let (terrain, scenario, gait) =
         (&spec.terrains[block.terrain], &spec.scenarios[block.scenario].scenario, &plans[block.terrain]);
     let c = &spec.contestants[block.contestant];
-    let effort: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
+    let effort = crate::robot::layout::controller_efforts(model);
     let rows: Vec<Option<Result<EpisodeRow, EvalError>>> = (block.first..block.first + block.count)
         .into_par_iter()
         .map(|episode| {

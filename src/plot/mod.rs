@@ -26,7 +26,7 @@ pub enum PlotError {
     /// The embedded font could not be parsed (a corrupt build).
     #[error("the embedded DejaVu Sans font is invalid")]
     Font,
-    /// The robot lacks a link the trace needs.
-    #[error("the robot has no link `{0}` (needed for the trajectory figures)")]
-    MissingLink(String),
+    /// The robot's feet, which the trace follows, cannot be found.
+    #[error("the trajectory figures follow the feet: {0}")]
+    NoFeet(String),
 }

@@ -72,10 +72,11 @@ pub struct Trace {
 impl Trace {
     /// An empty trace of `model`'s torso and feet, sampled every `every` steps.
     pub fn new(model: &Model, every: u64) -> Result<Self, PlotError> {
-        let link = |name: &str| model.link_index(name).ok_or_else(|| PlotError::MissingLink(name.to_owned()));
+        // The base (the torso of a walking robot) and the feet as the robot map finds them.
+        let (feet, _) = crate::robot::find_feet(model).map_err(|e| PlotError::NoFeet(e.to_string()))?;
         Ok(Self {
             every: every.max(1),
-            links: [link("torso")?, link("l_foot")?, link("r_foot")?],
+            links: [0, feet[0].link, feet[1].link],
             t: Vec::new(),
             error: Vec::new(),
             torque: Vec::new(),

@@ -123,7 +123,8 @@ impl EpisodeObserver {
     /// Starts logging `model` under `root` of `recorder`, every `every` steps.
     pub fn new(recorder: &mut Recorder, root: &str, model: &Model, every: u64) -> Result<Self> {
         let links: Vec<&str> = model.links.iter().map(|l| l.name.as_str()).collect();
-        let joints = model.joint_names();
+        // The frames' joint signals are the paper's joints', in its order.
+        let joints = crate::robot::layout::paper_joint_names(model);
         // Joint signals of the legs only (Figs. 9–10 are the legs'): every controller drives
         // the arms with the same PD, and each series costs a chunk per flush.
         let logged = NUM_LEG_JOINTS.min(joints.len());

@@ -6,8 +6,10 @@
 
 mod error;
 mod feet;
+pub mod layout;
 pub mod map;
 
 pub use error::RobotError;
 pub use feet::{find_feet, lowest_point, Foot, Sole};
+pub use layout::JointLayout;
 pub use map::{Arm, ArmRole, ArmRoles, JointMapFile, Leg, LegRole, LegRoles, Mapped, RobotMap, Sides};

@@ -2,7 +2,7 @@
 //! sensors, lets the stabiliser correct the plan's references, asks the joint controller for
 //! torques, and sends them over the bus, where they arrive after the latency.
 
-use nalgebra::Isometry3;
+use nalgebra::{DVector, Isometry3};
 
 use super::latency::TorqueDelay;
 use super::plant::SimState;
@@ -64,16 +64,18 @@ impl<'c> ControlLoop<'c> {
     /// Runs the loop for simulation step `state.step`: at the start of a control period it reads
     /// the sensors and computes a new command; the servos' torques ([`Self::command`]) are held
     /// between periods. `sample` is the plan's sample at `state.t`, `contacts` are the last
-    /// step's, `soles` the feet's sole poses.
+    /// step's, `soles` the feet's sole poses; `q`, `v` are the state's configuration and
+    /// velocity with the paper's 18 joints last ([`crate::robot::JointLayout`]).
     pub fn update(
         &mut self,
         sample: &GaitSample,
         state: &SimState,
+        (q, v): (&DVector<f64>, &DVector<f64>),
         contacts: &[ContactPoint],
         soles: &[Isometry3<f64>; 2],
     ) {
         if state.step.is_multiple_of(self.period_steps) {
-            self.sensors.read(&state.q, &state.v, contacts, soles, &mut self.readings);
+            self.sensors.read(q, v, contacts, soles, &mut self.readings);
             self.q_ref = sample.q_des;
             if let Some(s) = &mut self.stabilizer {
                 let planned = self.planned.and_then(|p| p.at(state.step, state.t));

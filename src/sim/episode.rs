@@ -18,14 +18,16 @@ use super::fall::{FallCriteria, FallReason};
 use super::limits::JointStops;
 use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader};
 use super::observer::{Frame, Observer};
+use super::paper_view::PaperView;
 use super::plant::{base_tilt, Plant, SimState};
 use super::realism::{PlantConfig, PlantKind};
 use super::touchdown::Touchdowns;
 use crate::balance::{Balance, Stabilizer, StabilizerGains};
 use crate::contact::ContactParams;
-use crate::control::Controller;
+use crate::control::{Controller, NUM_JOINTS};
 use crate::gait::{GaitPlan, LegGeometry};
 use crate::model::Model;
+use crate::robot::JointLayout;
 use crate::sensing::Sensors;
 use crate::servo::{Servo, ServoTable};
 use crate::shown::Shown;
@@ -117,6 +119,7 @@ pub struct Episode<'a> {
     /// (simulation steps per control period, latency in periods) of the real plant.
     timing: (u64, usize),
     feet: [(usize, Point3<f64>); 2],
+    layout: JointLayout,
 }
 
 impl<'a> Episode<'a> {
@@ -128,9 +131,13 @@ impl<'a> Episode<'a> {
         config: &EpisodeConfig,
     ) -> Result<Self, SimError> {
         config.validate()?;
-        let servos = ServoTable::shipped().servos_for(model)?;
+        // The shipped table when it names the robot's joints, else the URDF's limits; the
+        // commands give the robot's own with `with_servos` (`RobotSource::servos`).
+        let servos =
+            ServoTable::shipped().servos_for(model).unwrap_or_else(|_| super::stand::servos_from_limits(model));
         let timing = config.plant.timing.in_steps(config.dt)?;
         let (found, _) = crate::robot::find_feet(model)?;
+        let layout = JointLayout::find(model)?;
         Ok(Self {
             model,
             terrain,
@@ -140,6 +147,7 @@ impl<'a> Episode<'a> {
             stops: JointStops::new(model),
             timing,
             feet: found.map(|f| (f.link, f.sole.center)),
+            layout,
         })
     }
 
@@ -190,7 +198,8 @@ impl<'a> Episode<'a> {
         let mut plant = Plant::new(model, self.terrain, config.contact, config.dt, &feet)?;
         let (sensors, (period_steps, latency)) = if real {
             plant = plant.with_servos(self.servos.clone()).with_stops(self.stops.clone());
-            let resolution = self.servos.iter().map(|s| s.encoder_resolution).collect();
+            // The encoders of the paper's joints, in its order.
+            let resolution = self.layout.paper.iter().map(|m| self.servos[m.joint].encoder_resolution).collect();
             let period = self.timing.0 as f64 * config.dt;
             (Sensors::real(resolution, period, config.plant.sensing, seed.unwrap_or(0)), self.timing)
         } else {
@@ -203,10 +212,13 @@ impl<'a> Episode<'a> {
         let duration = config.duration.unwrap_or(self.plan.duration());
         let n_steps = self.steps();
         let (nq0, nv0, nj) = (model.base_nq(), model.base_nv(), model.njoints());
+        // The paper's view of the state, unless the robot's joints are the paper's already.
+        let layout = &self.layout;
+        let mut paper = (!layout.is_identity()).then(|| PaperView::new(model, config.dt));
 
         let mut touchdowns = Touchdowns::new(self.plan, route_normal(self.terrain));
-        let mut acc = MetricsAccumulator::new(nj);
-        let mut err = vec![0.0; nj];
+        let mut acc = MetricsAccumulator::new(NUM_JOINTS);
+        let mut err = vec![0.0; NUM_JOINTS];
         let mut v_start = vec![0.0; nj];
         let mut fall = None;
         let mut interrupted = false;
@@ -227,23 +239,31 @@ impl<'a> Episode<'a> {
             }
             let sample = self.plan.sample(t);
             let soles = self.feet.map(|(link, p)| plant.link_poses()[link] * Isometry3::translation(p.x, p.y, p.z));
-            control.update(&sample, &state, plant.contacts(), &soles);
-            for (((e, r), q), (vs, v)) in err
-                .iter_mut()
-                .zip(control.reference())
-                .zip(&state.q.as_slice()[nq0..])
-                .zip(v_start.iter_mut().zip(&state.v.as_slice()[nv0..]))
-            {
-                *e = r - q;
-                *vs = *v;
+            if let Some(p) = &mut paper {
+                p.read(layout, &state);
             }
+            let (q, v) = paper.as_ref().map_or((&state.q, &state.v), |p| (&p.q, &p.v));
+            control.update(&sample, &state, (q, v), plant.contacts(), &soles);
+            for (e, (r, q)) in err.iter_mut().zip(control.reference().iter().zip(&q.as_slice()[nq0..])) {
+                *e = r - q;
+            }
+            v_start.copy_from_slice(&state.v.as_slice()[nv0..]);
             // The pre-step configuration is kept only for a step the observer will look at: a
             // clone of q every step would be an allocation on the hot path for nothing.
-            let q_start = observer.wants_frame(state.step).then(|| state.q.clone());
-            plant.step(&mut state, control.command());
-            let applied = plant.applied();
+            let q_start = observer.wants_frame(state.step).then(|| q.clone());
+            match &mut paper {
+                Some(p) => {
+                    let command = p.command(layout, control.command(), &state);
+                    plant.step(&mut state, command);
+                }
+                None => plant.step(&mut state, control.command()),
+            }
+            let applied = match &mut paper {
+                Some(p) => &p.applied(layout, plant.applied())[..],
+                None => plant.applied(),
+            };
             acc.step(applied, &err);
-            self.realism(&mut acc, &state, applied, &v_start, real);
+            self.realism(&mut acc, &state, plant.applied(), &v_start, real);
 
             let contacts = plant.contacts();
             balance.update(contacts, &mut hull_points);
@@ -305,17 +325,31 @@ impl<'a> Episode<'a> {
         }))
     }
 
-    /// The plan's initial pose, perturbed by `seed` if given, at rest.
+    /// The plan's initial pose, perturbed by `seed` if given, at rest: the paper's joints
+    /// perturbed in the paper's order (the same draws on every robot), held joints at their
+    /// posture.
     fn initial_state(&self, plant: &Plant, seed: Option<u64>) -> SimState {
         let mut q = DVector::from_row_slice(&self.plan.initial_q());
+        let nq0 = self.model.base_nq();
         if let Some(seed) = seed {
             let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
             let p = self.config.perturbation;
-            for qi in q.as_mut_slice()[self.model.base_nq()..].iter_mut() {
+            for qi in q.as_mut_slice()[nq0..].iter_mut() {
                 *qi += rng.random_range(-p..=p);
             }
         }
-        plant.state_at(q)
+        if self.layout.is_identity() {
+            return plant.state_at(q);
+        }
+        let mut model_q = self.model.neutral_configuration();
+        model_q.as_mut_slice()[..nq0].copy_from_slice(&q.as_slice()[..nq0]);
+        let joints = &mut model_q.as_mut_slice()[nq0..];
+        for &j in &self.layout.held {
+            let limits = &self.model.joints[j].limits;
+            joints[j] = 0.0_f64.clamp(limits.lower, limits.upper);
+        }
+        self.layout.to_model(&q.as_slice()[nq0..], joints);
+        plant.state_at(model_q)
     }
 
     /// The realism metrics of a step: joint-limit overshoot (on either plant), joint speed,

@@ -13,6 +13,7 @@ pub mod latency;
 pub mod limits;
 pub mod metrics;
 pub mod observer;
+mod paper_view;
 pub mod plant;
 pub mod realism;
 pub mod stand;

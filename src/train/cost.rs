@@ -87,7 +87,7 @@ impl<'a> TrainingCost<'a> {
 
     /// The episodes of θ, one per terrain (unperturbed).
     pub fn episodes(&self, theta: &[f64]) -> Result<Vec<EpisodeMetrics>, CostError> {
-        let effort: Vec<f64> = self.model.joints.iter().map(|j| j.limits.effort).collect();
+        let effort = crate::robot::layout::controller_efforts(self.model);
         self.walks
             .iter()
             .map(|(terrain, plan)| {
