@@ -288,6 +288,9 @@ fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
         );
     }
     assert!(!out.exists() && !weights.exists(), "a refused command wrote something");
+    // `gaitlab model` says the same before anyone tries.
+    let model = ok_in(manifest(), &["model", "--robot", "g1"]);
+    assert!(model.contains(&format!("\nwalking: not yet: {}", g1[0])), "{model}");
     // The benchmark functions have no robot.
     refused_in(manifest(), &["optimizers", "--benchmark", "--urdf", "assets/biped.urdf"], &["--benchmark", "--urdf"]);
     std::fs::remove_dir_all(&dir).ok();

@@ -106,6 +106,7 @@ fn reordered_with_a_held_head_the_biped_walks_every_terrain() {
     // The model's order starts with the right leg and the head is held.
     let model = gaitlab(&["model".into(), "--urdf".into(), u.into()], &[]);
     assert!(model.contains("  0  j_r_hip_yaw") && model.contains("held at their posture (1): head_pan"), "{model}");
+    assert!(model.contains("\nwalking: the walking commands take it"), "{model}");
     let robot = ["--urdf", u, "--servos", servos.to_str().unwrap()];
     for terrain in ["flat", "stairs-up", "stairs-down"] {
         let (m, biped) = (metrics(&dir, "reordered", terrain, &robot), metrics(&dir, "biped", terrain, &[]));

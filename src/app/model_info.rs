@@ -39,6 +39,8 @@ pub struct ModelSummary {
     pub files: Vec<(String, PathBuf)>,
     /// The robot map, or why it could not be built.
     pub map: Result<MapSummary, String>,
+    /// Whether the walking commands take the robot, or why not ([`RobotSource::check_walks`]).
+    pub walking: Result<(), String>,
 }
 
 /// The robot map ([`RobotMap`]) by joint names.
@@ -160,13 +162,12 @@ fn shape_text(shape: &Shape) -> String {
     }
 }
 
-/// Summarises `model`.
-pub fn summary(model: &Model) -> ModelSummary {
-    summary_with(model, RobotMap::find(model))
-}
-
-/// Summarises `model` with `map` (found, or with a joint map's overrides).
-fn summary_with(model: &Model, map: Result<RobotMap, crate::robot::RobotError>) -> ModelSummary {
+/// Summarises `model` with `map` (found, or with a joint map's overrides) and whether it walks.
+fn summary_with(
+    model: &Model,
+    map: Result<RobotMap, crate::robot::RobotError>,
+    walking: Result<(), String>,
+) -> ModelSummary {
     let q0 = model.neutral_configuration();
     let mut data = Data::new(model);
     let com = center_of_mass(model, &mut data, &q0);
@@ -227,6 +228,7 @@ fn summary_with(model: &Model, map: Result<RobotMap, crate::robot::RobotError>) 
         feet,
         files: model.files.clone(),
         map: map.map(|m| map_summary(model, &m)).map_err(|e| e.to_string()),
+        walking,
     }
 }
 
@@ -264,7 +266,8 @@ pub fn model(
     }
     // A `--servos` table is checked against the joints (and summed up in the text).
     let servos = robot.servos.as_ref().map(|_| robot.servos(&model)).transpose()?;
-    let s = summary_with(&model, map);
+    let walking = robot.check_walks(&model).map_err(|e| e.to_string());
+    let s = summary_with(&model, map, walking);
     if json {
         println!("{}", serde_json::to_string_pretty(&s)?);
         return Ok(());
@@ -377,6 +380,14 @@ pub fn text(s: &ModelSummary) -> String {
         }
         Err(why) => {
             let _ = writeln!(o, "\nrobot map: none: {why}");
+        }
+    }
+    match &s.walking {
+        Ok(()) => {
+            let _ = writeln!(o, "\nwalking: the walking commands take it (compare, train, evaluate, reproduce, …)");
+        }
+        Err(why) => {
+            let _ = writeln!(o, "\nwalking: not yet: {why}");
         }
     }
     if !s.files.is_empty() {
