@@ -35,7 +35,7 @@ Examples:
 pub const OPTIMIZERS: &str = "\
 Examples:
 
-    gaitlab optimizers --preset quick    # 2 runs × 5 optimisers in seconds → recordings/optimizers/
+    gaitlab optimizers --preset quick    # 2 runs × 6 optimisers (the paper's five, CMA-ES) in seconds → recordings/optimizers/
     gaitlab optimizers                   # preset default: 5 runs, 10 × 10 evaluations, minutes
     gaitlab optimizers --benchmark --function shifted-f9 --dim 10   # F9 only; prints a table, writes nothing";
 

@@ -350,7 +350,8 @@ enum Command {
         #[command(flatten)]
         robot: RobotArgs,
     },
-    /// The optimiser comparison (Figs. 7-8), or the optimisers on benchmark functions.
+    /// The optimiser comparison (Figs. 7-8: the paper's five and CMA-ES), or the optimisers on
+    /// benchmark functions.
     #[command(after_help = help::OPTIMIZERS)]
     Optimizers {
         /// Size: quick (seconds), default (minutes) or paper (hours).

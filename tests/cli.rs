@@ -163,6 +163,22 @@ fn an_absent_viewer_fails_before_any_work() {
 }
 
 #[test]
+fn the_benchmark_table_has_every_optimiser_on_every_function_plain_and_shifted() {
+    let tiny = ["optimizers", "--benchmark", "--dim", "2", "--runs", "1", "--population", "4", "--iterations", "3"];
+    let (ok, out, err) = gaitlab(&tiny);
+    assert!(ok, "{err}");
+    let rows: Vec<Vec<&str>> = out.lines().skip(2).map(|l| l.split_whitespace().collect()).collect();
+    // 13 functions, plain and shifted, each with the study's six optimisers in order.
+    assert_eq!(rows.len(), 26 * 6, "{out}");
+    for block in rows.chunks(6) {
+        let names: Vec<&str> = block.iter().map(|r| r[1]).collect();
+        assert_eq!(names, ["isma", "sma", "pso", "ga", "mciwo", "cmaes"], "{out}");
+        assert!(block.iter().all(|r| r[0] == block[0][0] && r.len() == 6), "{out}");
+    }
+    assert_eq!(rows.iter().filter(|r| r[0].starts_with("shifted-")).count(), 13 * 6, "{out}");
+}
+
+#[test]
 fn benchmark_mode_refuses_the_comparison_flags_instead_of_ignoring_them() {
     for flag in
         [&["--preset", "quick"][..], &["--out", "/tmp/x"], &["--rrd", "/tmp/x.rrd"], &["--spawn"], &["--connect"]]
@@ -310,7 +326,7 @@ fn merge_refuses_empty_foreign_and_inconsistent_folders_and_writes_nothing() {
     fails_with(&["merge", foreign.to_str().unwrap()], &["notes.json", "is not a gaitlab unit file"]);
     let units = [("run-isma-000.shard-0-of-4.json", unit_json("run-isma-000", "quick", 1.5))];
     let missing = unit_folder("missing", &units);
-    fails_with(&["merge", missing.to_str().unwrap()], &["lacks 9 of 10 units", "run-isma-001, run-sma-000"]);
+    fails_with(&["merge", missing.to_str().unwrap()], &["lacks 11 of 12 units", "run-isma-001, run-sma-000"]);
     let mut mixed = units.to_vec();
     mixed.push(("run-sma-000.shard-1-of-4.json", unit_json("run-sma-000", "default", 1.5)));
     let mixed = unit_folder("mixed", &mixed);
@@ -358,7 +374,7 @@ fn bad_slurm_jobs_are_refused_before_any_script_is_written() {
     let small = ["slurm", "evaluate", "--preset", "quick", "--scenario", "nominal", "--terrain", "flat"];
     fails_with(&[&small[..], &["--array-size", "4", "--out", o]].concat(), &["--array-size 4 exceeds the 3 units"]);
     fails_with(&job(&["--array-size", "0"]), &["--array-size must be at least 1"]);
-    fails_with(&job(&["--array-size", "11"]), &["--array-size 11", "10 units"]);
+    fails_with(&job(&["--array-size", "13"]), &["--array-size 13", "12 units"]);
     fails_with(&job(&[]), &["--array-size"]);
     for time in ["1h", "1:00", "00:61:00", "00:00:00", "x-01:00:00"] {
         fails_with(&job(&["--array-size", "4", "--time", time]), &["--time", time]);

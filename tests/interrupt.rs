@@ -132,7 +132,7 @@ fn ctrl_c_stops_the_optimiser_comparison_with_a_report_that_says_so() {
     assert_eq!(report["interrupted"], true);
     let runs: usize =
         report["summaries"].as_array().unwrap().iter().map(|s| s["best_costs"].as_array().unwrap().len()).sum();
-    assert!(runs < 10, "{runs} runs of 10 completed after Ctrl-C");
+    assert!(runs < 12, "{runs} runs of 12 completed after Ctrl-C");
     finished_recording(&out.join("optimizers.rrd"));
 }
 

@@ -34,7 +34,7 @@ fn sphere_run(kind: OptimizerKind, shifted: bool, seed: u64) -> (Problem, RunRes
 
 #[test]
 fn every_optimizer_finds_the_sphere_optimum_plain_and_shifted() {
-    for kind in OptimizerKind::EVERY {
+    for kind in OptimizerKind::ALL {
         for shifted in [false, true] {
             for seed in 0..3 {
                 let (problem, result) = sphere_run(kind, shifted, seed);
@@ -54,7 +54,7 @@ fn same_seed_is_bit_identical_on_one_and_two_threads() {
     let problem = Problem::new("shifted-rastrigin".parse().unwrap(), 12, 4).unwrap();
     let objective = |x: &[f64]| problem.cost(x);
     let budget = Budget { population: 17, iterations: 40 };
-    for kind in OptimizerKind::EVERY {
+    for kind in OptimizerKind::ALL {
         let with_threads = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             pool.install(|| run(kind, &objective, &problem.bounds(), budget, 99, None)).unwrap()
@@ -71,7 +71,7 @@ fn same_seed_is_bit_identical_on_one_and_two_threads() {
 #[test]
 fn budgets_are_exact_and_histories_consistent() {
     let bounds = Bounds::uniform(6, -5.0, 5.0).unwrap();
-    for kind in OptimizerKind::EVERY {
+    for kind in OptimizerKind::ALL {
         for (population, iterations) in [(1, 1), (1, 7), (2, 5), (7, 1), (13, 9), (30, 4)] {
             let count = AtomicUsize::new(0);
             let objective = |x: &[f64]| {
@@ -114,7 +114,7 @@ fn non_finite_costs_are_treated_as_infinite() {
             x.iter().map(|v| (v - 0.5).powi(2)).sum()
         }
     };
-    for kind in OptimizerKind::EVERY {
+    for kind in OptimizerKind::ALL {
         let result = run(kind, &objective, &bounds, Budget { population: 20, iterations: 60 }, 1, None).unwrap();
         assert!(result.evaluations.iter().all(|c| !c.is_nan()), "{kind}");
         assert!(result.evaluations.contains(&f64::INFINITY), "{kind}: the NaN half was never sampled?");
@@ -127,7 +127,7 @@ fn invalid_inputs_are_errors() {
     let objective = |x: &[f64]| x[0];
     let ok = Bounds::uniform(2, 0.0, 1.0).unwrap();
     let budget = Budget { population: 4, iterations: 3 };
-    for kind in OptimizerKind::EVERY {
+    for kind in OptimizerKind::ALL {
         let bad = Bounds { lower: vec![0.0, 2.0], upper: vec![1.0, 1.0] };
         assert!(matches!(run(kind, &objective, &bad, budget, 0, None), Err(OptimError::InvalidBounds { dim: 1, .. })));
         let empty = Bounds { lower: vec![], upper: vec![] };

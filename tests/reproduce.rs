@@ -85,6 +85,20 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
     for c in &summary.claims {
         assert!(report.contains(c.statement), "report.md lacks the claim `{}`", c.statement);
     }
+    // CMA-ES is in the comparison and has its own line beside the claims, which it does not
+    // decide: the optimiser claims' evidence names the paper's five only.
+    let comparison: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let names: Vec<&str> =
+        comparison["summaries"].as_array().unwrap().iter().map(|s| s["optimizer"].as_str().unwrap()).collect();
+    assert_eq!(names, ["isma", "sma", "pso", "ga", "mciwo", "cmaes"]);
+    let section = "## Beside the paper: ISMA against CMA-ES\n\nISMA against CMA-ES (not in the paper";
+    assert!(report.contains(section), "report.md lacks the CMA-ES line: {report}");
+    assert!(summary.versus_cmaes.contains("median best cost ISMA ") && summary.versus_cmaes.contains("leg torque"));
+    for c in &summary.claims[..2] {
+        assert!(!c.evidence.contains("CMA-ES"), "{}", c.evidence);
+    }
+    assert!(std::fs::read_to_string(out.join("rank_sum.csv")).unwrap().contains("\nisma,cmaes,"));
 
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).expect("metrics.json"))
@@ -97,7 +111,7 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
         assert!(out.join(format!("{t}.rrd")).is_file(), "{t}.rrd missing");
     }
 
-    // Two shards (10 optimiser runs, 3 walks, 78 blocks of evaluation episodes) and a merge
+    // Two shards (12 optimiser runs, 3 walks, 78 blocks of evaluation episodes) and a merge
     // write the same files.
     let (shards, merged) = (out_dir(), out_dir());
     let partial = out_dir();
@@ -116,21 +130,24 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
     }
 }
 
-/// What an interrupted `reproduce` writes, from the units of shard 0/2 in `shards` (5 of the 10
+/// What an interrupted `reproduce` writes, from the units of shard 0/2 in `shards` (6 of the 12
 /// optimiser runs, the flat and stairs-down walks, half the evaluation's blocks), into `out`:
 /// the figures those units make, the pooled ones and every claim marked INCOMPLETE, metrics of
 /// the two walks, and a report titled INTERRUPTED that names what is missing.
 fn partial_outputs_are_marked_incomplete(shards: &std::path::Path, out: &std::path::Path) {
     let plan = ReproducePlan::new(Preset::Quick, 1, None, Default::default(), &Default::default(), &[]).unwrap();
     let finished = collect_finished(&plan, &Store::create(shards).unwrap()).unwrap();
-    assert_eq!((finished.len(), plan.units().len()), (46, 91));
+    assert_eq!((finished.len(), plan.units().len()), (47, 93));
     std::fs::create_dir_all(out).unwrap();
     let summary = assemble(&plan, finished, out, None).unwrap();
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.starts_with("# gaitlab reproduce — paper section 6 — INTERRUPTED"), "{report}");
-    assert!(report.contains("with 46 of its 91 units finished"), "{report}");
+    assert!(report.contains("with 47 of its 93 units finished"), "{report}");
     assert!(summary.claims.iter().all(|c| c.incomplete.is_some()), "a claim on part of its units is not marked");
-    assert!(report.contains("INCOMPLETE: 5 of 10 optimiser runs."), "{report}");
+    assert!(report.contains("INCOMPLETE: 6 of 12 optimiser runs."), "{report}");
+    // Shard 0/2 holds CMA-ES's run 0 and ISMA's: the CMA-ES line is there, and says it lacks runs.
+    assert!(summary.versus_cmaes.starts_with("ISMA against CMA-ES"), "{}", summary.versus_cmaes);
+    assert!(summary.versus_cmaes.ends_with("INCOMPLETE: 6 of 12 optimiser runs."), "{}", summary.versus_cmaes);
     assert_eq!(report.matches("so far — INCOMPLETE:").count(), 6, "{report}");
     assert!(report.contains("### stairs-up\n\nINCOMPLETE: not walked"), "{report}");
     for f in FIGURES {

@@ -134,12 +134,12 @@ fn evaluate_and_reproduce_on_the_biped_urdf_give_the_default_results() {
     evaluate(&["--urdf", "assets/biped.urdf"], &file);
     assert_same_outputs(&plain, &file);
 
-    // reproduce's walk on flat (unit 10, after the 10 optimiser runs), alone as a shard.
+    // reproduce's walk on flat (unit 12, after the 12 optimiser runs), alone as a shard.
     let walk = |extra: &[&str], out: &Path| {
-        let mut args = vec!["reproduce", "--preset", "quick", "--shard", "10/1000", "--out", s(out)];
+        let mut args = vec!["reproduce", "--preset", "quick", "--shard", "12/1000", "--out", s(out)];
         args.extend_from_slice(extra);
         ok_in(manifest(), &args);
-        json(&out.join("units/walk-flat.shard-10-of-1000.json"))
+        json(&out.join("units/walk-flat.shard-12-of-1000.json"))
     };
     let (plain_walk, file_walk) =
         (walk(&[], &dir.join("rplain")), walk(&["--urdf", "assets/biped.urdf"], &dir.join("rfile")));
@@ -189,7 +189,7 @@ fn shards_on_a_urdf_merge_from_another_folder_and_another_robot_is_refused_namin
     // The same robot, named from another folder, resumes: every unit is skipped.
     let a = quick(&shards, &["--resume", "--urdf", s(&urdf)]);
     let out = ok_in(&elsewhere, &a.iter().map(String::as_str).collect::<Vec<_>>());
-    assert!(out.contains("(5 finished ones skipped)"), "{out}");
+    assert!(out.contains("(6 finished ones skipped)"), "{out}");
 
     // A changed URDF is another robot: merge and --resume refuse it.
     let text = std::fs::read_to_string(&urdf).unwrap();

@@ -18,7 +18,7 @@ fn sharded_merged_killed_and_resumed_runs_write_the_one_process_files() {
         ["optimizers", "--preset", "quick", "--out", out.to_str().unwrap()].map(String::from).to_vec()
     };
     let out = gaitlab(&quick(&whole), &[("RAYON_NUM_THREADS", "2")]);
-    assert_eq!(finished_units(&whole), 10, "{out}");
+    assert_eq!(finished_units(&whole), 12, "{out}");
 
     // Three shards on one thread each into one folder, merged into another.
     for i in 0..3 {
@@ -56,7 +56,7 @@ fn sharded_merged_killed_and_resumed_runs_write_the_one_process_files() {
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     let left = finished_units(&killed);
-    assert!((2..10).contains(&left), "{left} units at the kill");
+    assert!((2..12).contains(&left), "{left} units at the kill");
     assert!(!killed.join("report.json").exists());
     let mut args = quick(&killed);
     args.push("--resume".into());

@@ -79,5 +79,12 @@ fn quick_optimizer_comparison_on_anffopid() {
         &|| false,
     )
     .unwrap();
+    // The study is the paper's five and CMA-ES: a row, its tests against the others and the
+    // line on ISMA against it, which stays out of the paper's verdict.
+    let names: Vec<&str> = report.summaries.iter().map(|s| s.optimizer.as_str()).collect();
+    assert_eq!(names, OptimizerKind::ALL.map(OptimizerKind::name));
+    assert!(report.rank_sum.iter().any(|t| (t.a.as_str(), t.b.as_str()) == ("isma", "cmaes")));
+    assert!(report.versus_cmaes.as_deref().is_some_and(|l| l.starts_with("ISMA against CMA-ES")));
+    assert!(!report.verdict.contains("CMA"), "{}", report.verdict);
     insta::assert_json_snapshot!(round(serde_json::to_value(&report).unwrap()));
 }

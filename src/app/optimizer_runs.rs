@@ -36,7 +36,8 @@ pub struct OptimizerRuns {
     experiment: Experiment,
     preset: Preset,
     spec: PresetSpec,
-    /// Unit ids, optimiser-major in the paper's order, runs in order.
+    /// Unit ids, optimiser-major in [`OptimizerKind::ALL`]'s order (the paper's five, then
+    /// CMA-ES), runs in order.
     units: Vec<UnitId>,
     /// (optimiser, run) of each unit.
     runs: Vec<(OptimizerKind, usize)>,

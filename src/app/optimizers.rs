@@ -16,6 +16,7 @@ use super::units::{estimate, run_units, BatchOptions, Ran};
 use crate::batch::{Finished, Plan};
 use crate::optim::benchmark::{benchmark_report, Benchmark, TestFunction};
 use crate::optim::{Budget, OptimizerKind};
+use crate::record::style::label_of;
 use crate::record::{Recorder, Sink};
 use crate::train::{ComparisonReport, RunOutcome};
 
@@ -234,7 +235,7 @@ fn print_report(r: &ComparisonReport) {
         let falls: usize = s.falls_per_run.iter().sum();
         println!(
             "{:<8} {:>5} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>12.3} {:>6}",
-            s.optimizer.to_uppercase(),
+            label_of(&s.optimizer),
             s.best_costs.len(),
             s.mean,
             s.median,
@@ -249,9 +250,12 @@ fn print_report(r: &ComparisonReport) {
         println!("\nrank-sum p-values (two-sided):");
     }
     for t in &r.rank_sum {
-        println!("  {:<6} vs {:<6} p = {:.4}", t.a.to_uppercase(), t.b.to_uppercase(), t.p_value);
+        println!("  {:<6} vs {:<6} p = {:.4}", label_of(&t.a), label_of(&t.b), t.p_value);
     }
     println!("\n{}", r.verdict);
+    if let Some(line) = &r.versus_cmaes {
+        println!("{line}");
+    }
 }
 
 /// Options of `gaitlab optimizers --benchmark`.

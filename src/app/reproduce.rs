@@ -25,6 +25,7 @@ use crate::batch::{Finished, Plan};
 use crate::eval::{EpisodeRow, ALPHA};
 use crate::optim::stats::{median, rank_sum_test};
 use crate::plot::figures::{self, Run, Walk};
+use crate::record::style::label_of;
 use crate::record::Sink;
 use crate::sim::EpisodeMetrics;
 use crate::stats::{holm_adjust, rank_biserial, signed_rank_test};
@@ -78,6 +79,9 @@ pub struct ReproduceSummary {
     pub files: Vec<PathBuf>,
     /// The paper's claims, checked.
     pub claims: Vec<Claim>,
+    /// Where ISMA stands against CMA-ES, which the paper does not compare: reported beside the
+    /// claims, never part of them.
+    pub versus_cmaes: String,
     /// Every (terrain, controller) episode, terrains in the paper's order.
     pub episodes: Vec<EpisodeMetrics>,
     /// Compute time: the units' wall-clock times added up (s).
@@ -211,14 +215,16 @@ pub fn assemble(
     let missing = Missing::of(plan, &report, &evaluation, &walks);
     let drawn = draw_figures(out, &report, &walks, &missing)?;
     let claims = check_claims(&report, &evaluation, &missing);
+    let versus_cmaes = versus_cmaes(&report, missing.runs.as_deref());
     write_json(&out.join("metrics.json"), &episodes)?;
     write_file(&out.join("metrics.csv"), &metrics_csv(&episodes))?;
     let interrupted = (done < total).then_some((done, total));
-    let text = report_markdown(plan, &report, &episodes, &claims, &evaluation, seconds, &drawn, interrupted);
+    let text =
+        report_markdown(plan, &report, &episodes, &claims, &versus_cmaes, &evaluation, seconds, &drawn, interrupted);
     write_file(&out.join("report.md"), &text)?;
     let files = list_files(out)?;
-    print_summary(out, &claims, &files, seconds);
-    Ok(ReproduceSummary { out: out.to_owned(), files, claims, episodes, seconds })
+    print_summary(out, &claims, &versus_cmaes, &files, seconds);
+    Ok(ReproduceSummary { out: out.to_owned(), files, claims, versus_cmaes, episodes, seconds })
 }
 
 /// The subfolder of `reproduce`'s output with the evaluation's files (those of
@@ -470,24 +476,38 @@ fn margin_tests(rows: &[EpisodeRow]) -> Vec<MarginTest> {
     out
 }
 
-/// "name median (p vs ISMA)" for each optimiser's `values`, and whether ISMA's median is lowest.
+/// "name median (p vs ISMA)" for each of the paper's optimisers' `values`, and whether ISMA's
+/// median is the lowest of them: the paper's claims are about its five, so CMA-ES is left out
+/// here (its line is [`ComparisonReport::versus_cmaes`]).
 fn isma_lowest(
     report: &ComparisonReport,
     unit: &str,
     values: fn(&crate::train::OptimizerSummary) -> &[f64],
 ) -> (bool, String) {
-    let isma = report.summaries.iter().find(|s| s.optimizer == "isma");
+    let paper: Vec<&crate::train::OptimizerSummary> = report.summaries.iter().filter(|s| s.in_paper()).collect();
+    let isma = paper.iter().copied().find(|s| s.optimizer == "isma");
     let mut evidence = String::from("median over runs: ");
-    for s in &report.summaries {
+    for &s in &paper {
         let p = isma.filter(|i| i.optimizer != s.optimizer).and_then(|i| rank_sum_test(values(i), values(s)).ok());
         let p = p.map_or(String::new(), |t| format!(", rank-sum p vs ISMA = {:.3}", t.p_value));
         let falls: usize = s.falls_per_run.iter().sum();
-        let _ = write!(evidence, "{} {:.4}{unit} ({falls} falls{p}); ", s.optimizer.to_uppercase(), median(values(s)));
+        let _ = write!(evidence, "{} {:.4}{unit} ({falls} falls{p}); ", label_of(&s.optimizer), median(values(s)));
     }
-    let lowest = report.summaries.iter().min_by(|a, b| median(values(a)).total_cmp(&median(values(b))));
+    let lowest = paper.iter().copied().min_by(|a, b| median(values(a)).total_cmp(&median(values(b))));
     let holds = lowest.is_some_and(|s| s.optimizer == "isma");
     let _ = write!(evidence, "{} runs per optimiser.", report.runs);
     (holds, evidence)
+}
+
+/// The report's line on ISMA against CMA-ES (the comparison's [`ComparisonReport::versus_cmaes`]),
+/// saying so when a run is missing (`incomplete`: what the comparison lacks) or either has none.
+fn versus_cmaes(report: &ComparisonReport, incomplete: Option<&str>) -> String {
+    let line =
+        report.versus_cmaes.clone().unwrap_or_else(|| "ISMA or CMA-ES has no finished run: no comparison.".into());
+    match incomplete {
+        Some(what) => format!("{line} INCOMPLETE: {what}."),
+        None => line,
+    }
 }
 
 /// Each of the paper's section-6 claims against this run: the optimisers' from the comparison,
@@ -499,14 +519,14 @@ fn check_claims(report: &ComparisonReport, e: &EvaluationResult, missing: &Missi
     let mut claims = vec![
         Claim {
             figures: "Fig. 7",
-            statement: "ISMA reaches the lowest cost of the five optimisers.",
+            statement: "ISMA reaches the lowest cost of the paper's five optimisers.",
             holds: cost_holds,
             evidence: format!("{cost} {}", report.verdict),
             incomplete: missing.runs.clone(),
         },
         Claim {
             figures: "Fig. 8",
-            statement: "ISMA's controllers need the least joint torque.",
+            statement: "ISMA's controllers need the least joint torque (of the paper's five optimisers).",
             holds: torque_holds,
             evidence: torque,
             incomplete: missing.runs.clone(),
@@ -588,6 +608,7 @@ fn report_markdown(
     r: &ComparisonReport,
     episodes: &[EpisodeMetrics],
     claims: &[Claim],
+    versus_cmaes: &str,
     e: &EvaluationResult,
     seconds: f64,
     drawn: &[&str],
@@ -631,6 +652,8 @@ fn report_markdown(
         };
         let _ = writeln!(s, "- **{}** — {} **{verdict}** {}\n", c.figures, c.statement, c.evidence);
     }
+    // Its own section, after the claims and not counted in them: the paper never ran CMA-ES.
+    let _ = writeln!(s, "## Beside the paper: ISMA against CMA-ES\n\n{versus_cmaes}\n");
     s += &claims_section(spec, &e.claims, &e.across_runs);
     s += &robustness_section(spec, &e.cells, &e.across_runs, &e.pooled_falls);
     s += "\n## Episodes of the figures (first training run, unperturbed pose)\n\n";
@@ -672,12 +695,13 @@ fn list_files(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
-fn print_summary(dir: &Path, claims: &[Claim], files: &[PathBuf], seconds: f64) {
+fn print_summary(dir: &Path, claims: &[Claim], versus_cmaes: &str, files: &[PathBuf], seconds: f64) {
     println!("\n== the paper's claims ==");
     for c in claims {
         let incomplete = c.incomplete.as_ref().map_or(String::new(), |what| format!(" (INCOMPLETE: {what})"));
         println!("  [{}] {:<17} {}{incomplete}", if c.holds { "holds" } else { "FAILS" }, c.figures, c.statement);
     }
+    println!("\n== beside the paper ==\n  {versus_cmaes}");
     println!("\n{} files in {} ({seconds:.1} s):", files.len(), dir.display());
     for f in files {
         println!("  {}", f.display());

@@ -24,7 +24,7 @@ use crate::train::TrainingCost;
 pub struct TrainOptions {
     /// Controller to train (`anffopid`, `mciwo-nn`, `pid`).
     pub controller: String,
-    /// Optimiser (`isma`, `sma`, `pso`, `ga`, `mciwo`).
+    /// Optimiser (`isma`, `sma`, `pso`, `ga`, `mciwo`, `cmaes`).
     pub optimizer: String,
     /// Terrains of the cost (files or built-in names); empty = all three.
     pub terrains: Vec<PathBuf>,

@@ -256,7 +256,7 @@ impl Budget {
     }
 }
 
-/// The five optimisers compared in the paper (section 6, Fig. 7).
+/// The optimisers: the five the paper compares (section 6, Fig. 7) and CMA-ES.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum OptimizerKind {
@@ -276,12 +276,10 @@ pub enum OptimizerKind {
 }
 
 impl OptimizerKind {
-    /// The five the paper compares, in its order of presentation: the optimiser study's.
-    pub const ALL: [OptimizerKind; 5] =
-        [OptimizerKind::Isma, OptimizerKind::Sma, OptimizerKind::Pso, OptimizerKind::Ga, OptimizerKind::Mciwo];
-
-    /// Every optimiser `train --optimizer` takes: the paper's five and CMA-ES.
-    pub const EVERY: [OptimizerKind; 6] = [
+    /// Every optimiser, the paper's five in its order of presentation and then CMA-ES: what
+    /// `train --optimizer` takes and what the optimiser study (`gaitlab optimizers`, `reproduce`)
+    /// and the benchmark table run.
+    pub const ALL: [OptimizerKind; 6] = [
         OptimizerKind::Isma,
         OptimizerKind::Sma,
         OptimizerKind::Pso,
@@ -289,6 +287,16 @@ impl OptimizerKind {
         OptimizerKind::Mciwo,
         OptimizerKind::Cmaes,
     ];
+
+    /// The five the paper compares: the paper's claims about ISMA are decided among these only,
+    /// so that CMA-ES, a check beside the paper, cannot change their verdict.
+    pub const PAPER: [OptimizerKind; 5] =
+        [OptimizerKind::Isma, OptimizerKind::Sma, OptimizerKind::Pso, OptimizerKind::Ga, OptimizerKind::Mciwo];
+
+    /// Whether the paper compares this optimiser (one of [`OptimizerKind::PAPER`]).
+    pub fn in_paper(self) -> bool {
+        OptimizerKind::PAPER.contains(&self)
+    }
 
     /// The lowercase name of this kind.
     pub fn name(self) -> &'static str {
@@ -299,6 +307,18 @@ impl OptimizerKind {
             OptimizerKind::Ga => "ga",
             OptimizerKind::Mciwo => "mciwo",
             OptimizerKind::Cmaes => "cmaes",
+        }
+    }
+
+    /// The name as figures, tables and reports print it (`ISMA`, `CMA-ES`).
+    pub fn label(self) -> &'static str {
+        match self {
+            OptimizerKind::Isma => "ISMA",
+            OptimizerKind::Sma => "SMA",
+            OptimizerKind::Pso => "PSO",
+            OptimizerKind::Ga => "GA",
+            OptimizerKind::Mciwo => "MCIWO",
+            OptimizerKind::Cmaes => "CMA-ES",
         }
     }
 }
@@ -315,7 +335,7 @@ impl FromStr for OptimizerKind {
     /// Parses a name case-insensitively ("ISMA" and "isma" both work).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let lower = s.trim().to_ascii_lowercase();
-        OptimizerKind::EVERY
+        OptimizerKind::ALL
             .into_iter()
             .find(|kind| kind.name() == lower)
             .ok_or_else(|| OptimError::UnknownOptimizer(s.to_string()))
@@ -393,10 +413,12 @@ mod tests {
 
     #[test]
     fn kind_names_round_trip_and_unknown_is_an_error() {
-        for (kind, name) in OptimizerKind::ALL.into_iter().zip(["isma", "sma", "pso", "ga", "mciwo"]) {
+        for (kind, name) in OptimizerKind::ALL.into_iter().zip(["isma", "sma", "pso", "ga", "mciwo", "cmaes"]) {
             assert_eq!(kind.to_string(), name);
             assert_eq!(name.parse::<OptimizerKind>(), Ok(kind));
+            assert_eq!(kind.in_paper(), kind != OptimizerKind::Cmaes, "{kind}");
         }
+        assert_eq!(OptimizerKind::Cmaes.label(), "CMA-ES");
         assert_eq!("ISMA".parse::<OptimizerKind>(), Ok(OptimizerKind::Isma));
         let err = "de".parse::<OptimizerKind>().unwrap_err();
         assert!(err.to_string().contains("'de'"), "{err}");

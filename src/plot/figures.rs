@@ -58,13 +58,6 @@ fn caption(title: &str, incomplete: Option<&str>) -> String {
 /// Fig. 7: mean (solid) and median (dashed) best-so-far cost per iteration, per optimiser;
 /// `incomplete` says what is missing from an interrupted comparison.
 pub fn fig07_convergence(path: &Path, r: &ComparisonReport, incomplete: Option<&str>) -> Result<(), PlotError> {
-    let mut series = Vec::new();
-    for s in &r.summaries {
-        let c = color(color_of(&s.optimizer));
-        let curve = |v: &[f64]| v.iter().enumerate().map(|(i, &y)| ((i + 1) as f64, y)).collect();
-        series.push(Series::new(Some(s.optimizer.to_uppercase()), c, Style::Line, curve(&s.mean_curve)));
-        series.push(Series::new(None, c, Style::Dashed, curve(&s.median_curve)));
-    }
     let panel = Panel {
         title: format!(
             "ANFFOPID trained by each optimiser, {} runs × population {}: solid = mean, dashed = median over runs",
@@ -72,24 +65,40 @@ pub fn fig07_convergence(path: &Path, r: &ComparisonReport, incomplete: Option<&
         ),
         x_label: "iteration".into(),
         y_label: "best cost J so far (dimensionless)".into(),
-        series,
+        series: convergence_series(r),
         legend: true,
         ..Default::default()
     };
     save(path, SINGLE, &caption("Fig. 7 — average best cost vs iteration", incomplete), |a| panel.draw(a))
 }
 
-/// Fig. 8: distribution over runs of the mean |τ| of the leg joints of each run's best controller.
-pub fn fig08_torque(path: &Path, r: &ComparisonReport, incomplete: Option<&str>) -> Result<(), PlotError> {
-    let groups: Vec<BoxGroup> = r
-        .summaries
+/// Fig. 7's curves: each optimiser of the comparison's mean (in the legend) and median.
+fn convergence_series(r: &ComparisonReport) -> Vec<Series> {
+    let mut series = Vec::new();
+    for s in &r.summaries {
+        let c = color(color_of(&s.optimizer));
+        let curve = |v: &[f64]| v.iter().enumerate().map(|(i, &y)| ((i + 1) as f64, y)).collect();
+        series.push(Series::new(Some(label_of(&s.optimizer)), c, Style::Line, curve(&s.mean_curve)));
+        series.push(Series::new(None, c, Style::Dashed, curve(&s.median_curve)));
+    }
+    series
+}
+
+/// Fig. 8's boxes: one per optimiser of the comparison.
+fn torque_groups(r: &ComparisonReport) -> Vec<BoxGroup> {
+    r.summaries
         .iter()
         .map(|s| BoxGroup {
-            label: s.optimizer.to_uppercase(),
+            label: label_of(&s.optimizer),
             color: color(color_of(&s.optimizer)),
             values: s.torque_per_run.clone(),
         })
-        .collect();
+        .collect()
+}
+
+/// Fig. 8: distribution over runs of the mean |τ| of the leg joints of each run's best controller.
+pub fn fig08_torque(path: &Path, r: &ComparisonReport, incomplete: Option<&str>) -> Result<(), PlotError> {
+    let groups = torque_groups(r);
     let title = format!("best controller of each run ({} runs per optimiser)", r.runs);
     save(path, SINGLE, &caption("Fig. 8 — required joint torque per optimiser", incomplete), |a| {
         box_plot(a, &title, "mean |τ| of the leg joints (N·m)", &groups)
@@ -301,4 +310,35 @@ pub fn fig16_zmp(path: &Path, walks: &[Walk], incomplete: Option<&str>) -> Resul
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::{Budget, OptimizerKind};
+    use crate::train::{summarise, RunOutcome};
+
+    #[test]
+    fn figs_7_and_8_show_every_optimiser_of_the_study_cmaes_included() {
+        let outcomes: Vec<RunOutcome> = OptimizerKind::ALL
+            .iter()
+            .enumerate()
+            .map(|(k, &optimizer)| RunOutcome {
+                optimizer,
+                run: 0,
+                best_cost: 1.0 + k as f64,
+                best_per_iteration: vec![2.0 + k as f64, 1.0 + k as f64],
+                best_x: vec![0.0],
+                torque: 0.5,
+                falls: 0,
+                simulated_steps: 0,
+            })
+            .collect();
+        let r = summarise("anffopid", &OptimizerKind::ALL, Budget { population: 2, iterations: 2 }, 1, 1, &outcomes)
+            .unwrap();
+        let legend: Vec<String> = convergence_series(&r).into_iter().filter_map(|s| s.label).collect();
+        assert_eq!(legend, ["ISMA", "SMA", "PSO", "GA", "MCIWO", "CMA-ES"]);
+        let boxes: Vec<String> = torque_groups(&r).into_iter().map(|g| g.label).collect();
+        assert_eq!(boxes, legend);
+    }
 }

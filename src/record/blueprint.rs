@@ -250,7 +250,7 @@ fn optimizer_tab(optimizers: &[String]) -> ContainerLike {
         .with_origin(paths::OPTIMIZERS)
         .with_contents([format!("+ {}/**", paths::OPTIMIZERS)]);
     let bars = optimizers.iter().map(|name| {
-        BarChartView::new(format!("{} |τ| histogram (mN·m)", name.to_uppercase()))
+        BarChartView::new(format!("{} |τ| histogram (mN·m)", super::style::label_of(name)))
             .with_origin(paths::torque(name))
             .into()
     });

@@ -27,7 +27,7 @@
 //! | `optimizers/<name>/best_cost` | Scalars | iteration | mean best-so-far cost (Fig. 7) |
 //! | `optimizers/<name>/torque` | BarChart | static | histogram of the runs' mean \|τ\|, bins shared by all optimisers (Fig. 8) |
 //!
-//! Colours are fixed per name (see [`style`]): ANFFOPID/ISMA orange, MCIWO-NN/MCIWO blue,
+//! Colours are fixed per name (see [`style`]): ANFFOPID/ISMA orange, MCIWO-NN/MCIWO blue, CMA-ES brown,
 //! PID grey, reference cyan.
 
 mod blueprint;

@@ -17,7 +17,7 @@ use super::series::{send_rows, series_style, ITERATION};
 use super::shapes::{quat, vec3, LinkShape};
 use super::sink::Sink;
 use super::stable_ids::StableIdSink;
-use super::style::{color_of, REFERENCE, TERRAIN};
+use super::style::{color_of, label_of, REFERENCE, TERRAIN};
 use crate::terrain::TerrainBox;
 
 /// Seconds of simulated time between two bulk sends of an episode's buffers.
@@ -186,7 +186,7 @@ impl Recorder {
     pub fn optimizer_curve(&mut self, name: &str, mean_best_cost: &[f64]) -> Result<()> {
         self.note_optimizer(name);
         let path = paths::best_cost(name);
-        send_static(&self.out, &path, &series_style(&name.to_uppercase(), color_of(name), 2.0))?;
+        send_static(&self.out, &path, &series_style(&label_of(name), color_of(name), 2.0))?;
         let values = mean_best_cost.to_vec();
         self.out.post(Box::new(move |e| {
             let time = TimeColumn::new_sequence(ITERATION, 0..values.len() as i64);

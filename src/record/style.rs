@@ -1,5 +1,7 @@
 //! Colours shared by every view, so a controller looks the same in 3D, top view and plots.
 
+use crate::optim::OptimizerKind;
+
 /// RGBA colour.
 pub type Rgba = [u8; 4];
 
@@ -37,6 +39,7 @@ pub fn color_of(name: &str) -> Rgba {
         "sma" => [44, 160, 44, 255],
         "pso" => [214, 39, 40, 255],
         "ga" => [148, 103, 189, 255],
+        "cmaes" => [140, 86, 75, 255],
         other => {
             let hash = other.bytes().fold(0u32, |h, b| h.wrapping_mul(31).wrapping_add(b as u32));
             PALETTE[hash as usize % PALETTE.len()]
@@ -44,12 +47,13 @@ pub fn color_of(name: &str) -> Rgba {
     }
 }
 
-/// Display label of a root: the paper's spelling for the known controllers.
+/// Display label of a root or an optimiser name: the paper's spelling for the known
+/// controllers, [`OptimizerKind::label`] for the optimisers (`CMA-ES`).
 pub fn label_of(name: &str) -> String {
     match name {
         "anffopid" => "ANFFOPID".to_owned(),
         "mciwo_nn" => "MCIWO-NN".to_owned(),
-        other => other.to_uppercase(),
+        other => other.parse::<OptimizerKind>().map_or_else(|_| other.to_uppercase(), |k| k.label().to_owned()),
     }
 }
 
@@ -68,6 +72,16 @@ mod tests {
         assert_eq!(color_of("anffopid"), color_of("ISMA"));
         assert_eq!(color_of("mciwo_nn"), color_of("MCIWO"));
         assert_ne!(color_of("anffopid"), color_of("mciwo_nn"));
+    }
+
+    #[test]
+    fn every_optimizer_has_its_own_colour_and_label() {
+        let colours: Vec<Rgba> = OptimizerKind::ALL.iter().map(|k| color_of(k.name())).collect();
+        for (i, c) in colours.iter().enumerate() {
+            assert!(!colours[..i].contains(c), "{} shares a colour", OptimizerKind::ALL[i]);
+        }
+        assert_eq!(label_of("cmaes"), "CMA-ES");
+        assert_eq!(label_of("isma"), "ISMA");
     }
 
     #[test]

@@ -38,6 +38,14 @@ pub struct OptimizerSummary {
     pub best_x: Vec<Vec<f64>>,
 }
 
+impl OptimizerSummary {
+    /// Whether the paper compares this optimiser ([`OptimizerKind::PAPER`]): its claims are
+    /// decided among those only.
+    pub fn in_paper(&self) -> bool {
+        self.optimizer.parse::<OptimizerKind>().is_ok_and(OptimizerKind::in_paper)
+    }
+}
+
 /// A two-sided Wilcoxon rank-sum test between two optimisers' best costs.
 #[derive(Clone, Debug, Serialize)]
 pub struct PairTest {
@@ -70,10 +78,16 @@ pub struct ComparisonReport {
     pub summaries: Vec<OptimizerSummary>,
     /// Every pair.
     pub rank_sum: Vec<PairTest>,
-    /// The optimiser with the lowest median best cost.
+    /// The optimiser with the lowest median best cost among the paper's five (the one the
+    /// verdict names; CMA-ES's standing is in `versus_cmaes`).
     pub best_by_median: String,
-    /// Plain-language verdict on the paper's claim that ISMA beats the others.
+    /// Plain-language verdict on the paper's claim that ISMA beats the other four of the paper's
+    /// optimisers, decided among those five only.
     pub verdict: String,
+    /// Where ISMA stands against CMA-ES in best cost and in its controllers' torque: a
+    /// reviewer's check beside the paper's claim, never folded into `verdict`; `None` when ISMA
+    /// or CMA-ES has no finished run.
+    pub versus_cmaes: Option<String>,
     /// Whether the comparison was stopped early: then the summaries hold the runs completed
     /// before (the run in flight is left out), and later optimisers are missing.
     pub interrupted: bool,
@@ -230,9 +244,9 @@ pub fn summarise(
             });
         }
     }
-    let best_by_median =
-        summaries.iter().min_by(|a, b| a.median.total_cmp(&b.median)).map(|s| s.optimizer.clone()).unwrap_or_default();
-    let mut verdict = verdict(&summaries, &rank_sum, &best_by_median);
+    let best_by_median = paper_best(&summaries).map(|s| s.optimizer.clone()).unwrap_or_default();
+    let mut verdict = verdict(&summaries, &rank_sum);
+    let versus_cmaes = versus(&summaries, OptimizerKind::Cmaes);
     if interrupted {
         verdict = format!("INTERRUPTED: only the runs completed before the stop are counted. {verdict}");
     }
@@ -246,6 +260,7 @@ pub fn summarise(
         rank_sum,
         best_by_median,
         verdict,
+        versus_cmaes,
         interrupted,
     })
 }
@@ -254,26 +269,51 @@ pub fn summarise(
 /// runs each the smallest p is 0.1; with 4 it is 0.029).
 const MIN_RUNS_FOR_SIGNIFICANCE: usize = 4;
 
-/// Whether the paper's claim (ISMA has the lowest cost) holds here, and how firmly: it "does
-/// not hold" only where another optimiser is significantly cheaper than ISMA; a lower median
-/// alone leaves it "not supported".
-fn verdict(summaries: &[OptimizerSummary], tests: &[PairTest], best: &str) -> String {
-    if summaries.is_empty() {
-        return "No optimiser run finished: nothing to compare.".into();
+/// The paper's optimiser with the lowest median best cost.
+fn paper_best(summaries: &[OptimizerSummary]) -> Option<&OptimizerSummary> {
+    summaries.iter().filter(|s| s.in_paper()).min_by(|a, b| a.median.total_cmp(&b.median))
+}
+
+/// Whether ISMA's is the lower median in `t` (a test with ISMA as `a` or `b`).
+fn isma_lower(t: &PairTest) -> bool {
+    if t.a == "isma" {
+        t.median_a < t.median_b
+    } else {
+        t.median_b < t.median_a
     }
-    let best_name = best.to_uppercase();
-    if !summaries.iter().any(|s| s.optimizer == "isma") {
-        return format!("ISMA was not run; lowest median best cost: {best_name}.");
-    }
-    let vs_isma: Vec<&PairTest> = tests.iter().filter(|t| t.a == "isma" || t.b == "isma").collect();
-    let isma_lower = |t: &PairTest| if t.a == "isma" { t.median_a < t.median_b } else { t.median_b < t.median_a };
-    let significant_wins = vs_isma.iter().filter(|t| isma_lower(t) && t.p_value < 0.05).count();
-    let fewest = summaries.iter().map(|s| s.best_costs.len()).min().unwrap_or(0);
-    let few = if fewest < MIN_RUNS_FOR_SIGNIFICANCE {
+}
+
+/// " With k run(s) …" when the fewest runs of `summaries` cannot reach p < 0.05, else "".
+fn too_few_runs<'a>(summaries: impl IntoIterator<Item = &'a OptimizerSummary>) -> String {
+    let fewest = summaries.into_iter().map(|s| s.best_costs.len()).min().unwrap_or(0);
+    if fewest < MIN_RUNS_FOR_SIGNIFICANCE {
         format!(" With {fewest} run(s) of an optimiser no difference can reach p < 0.05: run more to decide.")
     } else {
         String::new()
+    }
+}
+
+/// Whether the paper's claim (ISMA has the lowest cost of its five optimisers) holds here, and
+/// how firmly: it "does not hold" only where another of the paper's optimisers is significantly
+/// cheaper than ISMA; a lower median alone leaves it "not supported". Optimisers the paper does
+/// not compare (CMA-ES) are left out, whatever they reach: the claim is about the paper's rivals.
+fn verdict(summaries: &[OptimizerSummary], tests: &[PairTest]) -> String {
+    if summaries.is_empty() {
+        return "No optimiser run finished: nothing to compare.".into();
+    }
+    let paper: Vec<&OptimizerSummary> = summaries.iter().filter(|s| s.in_paper()).collect();
+    let Some(best) = paper_best(summaries) else {
+        return "No run of the paper's five optimisers finished: nothing to decide its claim on.".into();
     };
+    let (best, best_name) = (best.optimizer.as_str(), best.optimizer.to_uppercase());
+    if !paper.iter().any(|s| s.optimizer == "isma") {
+        return format!("ISMA was not run; lowest median best cost of the paper's optimisers: {best_name}.");
+    }
+    let in_paper = |name: &str| paper.iter().any(|s| s.optimizer == name);
+    let vs_isma: Vec<&PairTest> =
+        tests.iter().filter(|t| (t.a == "isma" || t.b == "isma") && in_paper(&t.a) && in_paper(&t.b)).collect();
+    let significant_wins = vs_isma.iter().filter(|t| isma_lower(t) && t.p_value < 0.05).count();
+    let few = too_few_runs(paper.iter().copied());
     let wins = format!("ISMA is significantly lower than {significant_wins} of {} other optimisers", vs_isma.len());
     if best == "isma" {
         return format!("ISMA has the lowest median best cost, as the paper claims; {wins} (rank-sum p < 0.05).{few}");
@@ -290,6 +330,39 @@ fn verdict(summaries: &[OptimizerSummary], tests: &[PairTest], best: &str) -> St
              significantly higher (rank-sum p = {against_best:.3}); {wins} at p < 0.05.{few}"
         )
     }
+}
+
+/// Where ISMA stands against `other`, an optimiser the paper does not compare: its median best
+/// cost and its controllers' median torque against ISMA's, each with the two-sided rank-sum p
+/// and which side is significantly lower, whichever it is. `None` without runs of both.
+fn versus(summaries: &[OptimizerSummary], other: OptimizerKind) -> Option<String> {
+    let isma = summaries.iter().find(|s| s.optimizer == OptimizerKind::Isma.name())?;
+    let rival = summaries.iter().find(|s| s.optimizer == other.name())?;
+    let name = other.label();
+    let standing = |values: fn(&OptimizerSummary) -> &[f64], what: &str, unit: &str| {
+        let (a, b) = (median(values(isma)), median(values(rival)));
+        let side = match rank_sum_test(values(isma), values(rival)) {
+            Ok(t) if t.p_value < 0.05 && a < b => {
+                format!("ISMA's is significantly lower (rank-sum p = {:.3})", t.p_value)
+            }
+            Ok(t) if t.p_value < 0.05 && b < a => {
+                format!("ISMA's is significantly higher (rank-sum p = {:.3})", t.p_value)
+            }
+            Ok(t) => format!("no significant difference (rank-sum p = {:.3})", t.p_value),
+            // A NaN torque (a best point that could not be simulated) leaves nothing to test.
+            Err(e) => format!("not tested: {e}"),
+        };
+        format!("median {what} ISMA {a:.4}{unit} against {name} {b:.4}{unit}, {side}")
+    };
+    Some(format!(
+        "ISMA against {name} (not in the paper: a check beside its claim, not part of the verdict): {}; {}; {} and \
+         {} runs.{}",
+        standing(|s| &s.best_costs, "best cost", ""),
+        standing(|s| &s.torque_per_run, "leg torque", " N·m"),
+        isma.best_costs.len(),
+        rival.best_costs.len(),
+        too_few_runs([isma, rival]),
+    ))
 }
 
 #[cfg(test)]
@@ -330,13 +403,56 @@ mod tests {
     fn the_claim_fails_only_on_a_significant_difference() {
         let isma = summary("isma", &[5.0, 6.0, 7.0, 8.0, 9.0]);
         let clearly = summary("pso", &[1.0, 2.0, 3.0, 4.0, 4.5]);
-        let v = verdict(&[isma.clone(), clearly.clone()], &[test(&isma, &clearly)], "pso");
+        let v = verdict(&[isma.clone(), clearly.clone()], &[test(&isma, &clearly)]);
         assert!(v.starts_with("The paper's claim does not hold here: PSO has a significantly lower"), "{v}");
         let barely = summary("ga", &[4.9, 6.1, 6.9, 8.1, 9.1]);
-        let v = verdict(&[isma.clone(), barely.clone()], &[test(&isma, &barely)], "ga");
+        let v = verdict(&[isma.clone(), barely.clone()], &[test(&isma, &barely)]);
         assert!(v.starts_with("The paper's claim is not supported here: GA has the lowest"), "{v}");
         let (one_a, one_b) = (summary("isma", &[2.0]), summary("sma", &[1.0]));
-        let v = verdict(&[one_a.clone(), one_b.clone()], &[test(&one_a, &one_b)], "sma");
+        let v = verdict(&[one_a.clone(), one_b.clone()], &[test(&one_a, &one_b)]);
         assert!(v.contains("not supported") && v.contains("With 1 run(s)"), "{v}");
+    }
+
+    /// Builds the summaries and every pair's test as `summarise` does.
+    fn with_tests(summaries: &[OptimizerSummary]) -> Vec<PairTest> {
+        let mut tests = Vec::new();
+        for (i, a) in summaries.iter().enumerate() {
+            tests.extend(summaries[i + 1..].iter().map(|b| test(a, b)));
+        }
+        tests
+    }
+
+    #[test]
+    fn cmaes_is_reported_beside_the_claim_and_never_decides_it() {
+        let mut isma = summary("isma", &[1.0, 1.1, 1.2, 1.3, 1.4]);
+        let sma = summary("sma", &[5.0, 6.0, 7.0, 8.0, 9.0]);
+        let mut cmaes = summary("cmaes", &[0.1, 0.2, 0.3, 0.4, 0.5]);
+        isma.torque_per_run = vec![0.4; 5];
+        cmaes.torque_per_run = vec![0.5, 0.6, 0.7, 0.8, 0.9];
+        let all = [isma.clone(), sma.clone(), cmaes.clone()];
+        // CMA-ES is far cheaper, yet the paper's claim (among its five) holds.
+        let v = verdict(&all, &with_tests(&all));
+        assert!(v.starts_with("ISMA has the lowest median best cost, as the paper claims"), "{v}");
+        assert!(v.contains("than 1 of 1 other optimisers"), "{v}");
+        assert_eq!(paper_best(&all).map(|s| s.optimizer.as_str()), Some("isma"));
+        let line = versus(&all, OptimizerKind::Cmaes).unwrap();
+        assert!(line.starts_with("ISMA against CMA-ES (not in the paper"), "{line}");
+        assert!(
+            line.contains("median best cost ISMA 1.2000 against CMA-ES 0.3000, ISMA's is significantly higher"),
+            "{line}"
+        );
+        assert!(
+            line.contains("leg torque ISMA 0.4000 N·m against CMA-ES 0.7000 N·m, ISMA's is significantly lower"),
+            "{line}"
+        );
+        assert!(line.contains("5 and 5 runs."), "{line}");
+        // Either side, or neither: the line says so.
+        let same = summary("cmaes", &[1.05, 1.15, 1.25, 1.35, 1.45]);
+        let line = versus(&[isma.clone(), same], OptimizerKind::Cmaes).unwrap();
+        assert!(line.contains("no significant difference"), "{line}");
+        assert_eq!(versus(&[isma, sma.clone()], OptimizerKind::Cmaes), None);
+        assert_eq!(versus(&[sma, cmaes.clone()], OptimizerKind::Cmaes), None);
+        let v = verdict(&[cmaes], &[]);
+        assert!(v.starts_with("No run of the paper's five optimisers finished"), "{v}");
     }
 }
