@@ -162,9 +162,9 @@ const TIMED_EVALUATIONS: usize = 3;
 /// fall end their walks early, and some optimisers propose more of them. Measured for the
 /// paper preset, from the simulated steps of run 0 of each optimiser (docs/cluster.md,
 /// "Expected wall time of the paper preset") over 1501 evaluations × the 42 600 steps of the
-/// three full walks: ISMA 49.6 M, SMA 51.8 M, PSO 60.5 M, GA 61.6 M, MCIWO 60.5 M of 63.9 M.
-/// The smaller presets' estimates keep the full walks (an upper bound): their candidates'
-/// falls were not measured, nor CMA-ES's, which is not in the study yet.
+/// three full walks: ISMA 49.6 M, SMA 51.8 M, PSO 60.5 M, GA 61.6 M, MCIWO 60.5 M, CMA-ES
+/// 53.7 M (its unit file's `simulated_steps`) of 63.9 M. The smaller presets' estimates keep the
+/// full walks (an upper bound): their candidates' falls were not measured.
 pub fn walked_share(preset: Preset, kind: OptimizerKind) -> f64 {
     if preset != Preset::Paper {
         return 1.0;
@@ -172,9 +172,9 @@ pub fn walked_share(preset: Preset, kind: OptimizerKind) -> f64 {
     match kind {
         OptimizerKind::Isma => 0.78,
         OptimizerKind::Sma => 0.81,
+        OptimizerKind::Cmaes => 0.84,
         OptimizerKind::Pso | OptimizerKind::Mciwo => 0.95,
         OptimizerKind::Ga => 0.96,
-        OptimizerKind::Cmaes => 1.0,
     }
 }
 
