@@ -10,7 +10,7 @@ use gaitlab::sim::{Episode, EpisodeConfig, EpisodeMetrics, Push};
 fn pushed(balance: bool, force_y: f64) -> EpisodeMetrics {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new("flat")).unwrap();
-    let plan = plan_for(&terrain).unwrap();
+    let plan = plan_for(&terrain, &model).unwrap();
     let kind = ControllerKind::Pid;
     let mut c = kind.build(&kind.preset(), &effort_limits(&model)).unwrap();
     let push = Push { start_s: 0.3, duration_s: 0.1, force: [0.0, force_y, 0.0] };

@@ -1,7 +1,7 @@
 //! Plans the three terrains from their TOML files and checks the plan end to end.
 use gaitlab::gait::polygon::signed_distance;
 use gaitlab::gait::preview::GRAVITY;
-use gaitlab::gait::{ik::leg_ik, plan, GaitError, GaitParams, GaitPlan, LegGeometry, Side};
+use gaitlab::gait::{ik::leg_ik, plan, GaitError, GaitParams, GaitPlan, LegGeometry, Side, Legs};
 use gaitlab::terrain::Terrain;
 use std::path::Path;
 
@@ -26,7 +26,7 @@ fn terrain(name: &str) -> Terrain {
 fn planned(name: &str) -> (Terrain, GaitPlan) {
     let t = terrain(name);
     let start = std::time::Instant::now();
-    let p = plan(&t, &GaitParams::default(), &LegGeometry::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let p = plan(&t, &GaitParams::default(), &Legs::biped()).unwrap_or_else(|e| panic!("{name}: {e}"));
     eprintln!(
         "{name}: plan() took {:.1} ms, duration {:.2} s, {} steps",
         start.elapsed().as_secs_f64() * 1e3,
@@ -146,11 +146,11 @@ fn stairs_with(field: &str, value: &str) -> Terrain {
 #[test]
 fn bad_stairs_are_rejected_by_the_planner() {
     let (params, geom) = (GaitParams::default(), LegGeometry::default());
-    match plan(&stairs_with("rise", "0.2"), &params, &geom) {
+    match plan(&stairs_with("rise", "0.2"), &params, &Legs::closed(geom.clone())) {
         Err(e @ GaitError::RiseTooHigh { .. }) => assert!(e.to_string().contains("0.2000")),
         other => panic!("rise 0.2: {:?}", other.map(|p| p.duration())),
     }
-    match plan(&stairs_with("tread", "0.10"), &params, &geom) {
+    match plan(&stairs_with("tread", "0.10"), &params, &Legs::closed(geom.clone())) {
         Err(e @ GaitError::TreadTooShort { .. }) => assert!(e.to_string().contains("0.1000")),
         other => panic!("tread 0.10: {:?}", other.map(|p| p.duration())),
     }

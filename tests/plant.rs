@@ -4,7 +4,7 @@ use gaitlab::app::inputs::{effort_limits, load_model, load_terrain};
 use gaitlab::contact::ContactParams;
 use gaitlab::control::params::ControllerKind;
 use gaitlab::control::ControlInput;
-use gaitlab::gait::{plan, GaitParams, LegGeometry};
+use gaitlab::gait::{plan, GaitParams, Legs};
 use gaitlab::model::{Model, ModelOptions};
 use gaitlab::sim::plant::{base_tilt, FEET};
 use gaitlab::sim::Plant;
@@ -40,7 +40,7 @@ fn a_dropped_box_comes_to_rest_at_the_right_height() {
 fn stand(terrain_name: &str, dx: f64, dz: f64, seconds: f64) -> (f64, f64, f64, f64) {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new(terrain_name)).unwrap();
-    let gait = plan(&terrain, &GaitParams::default(), &LegGeometry::default()).unwrap();
+    let gait = plan(&terrain, &GaitParams::default(), &Legs::biped()).unwrap();
     let mut q = DVector::from_row_slice(&gait.initial_q());
     q[0] += dx;
     q[2] += dz;

@@ -2,7 +2,7 @@
 //! biped given as a file gives the default's results; a batch records its robot (absolute URDF
 //! path and a digest of its files), so shards merge from another folder, a folder of another
 //! robot (or of a changed file) is refused naming both, and Slurm tasks name the robot
-//! absolutely; a robot the gait cannot walk yet is refused in one line before any work.
+//! absolutely; a robot the walking commands cannot walk is refused in one line before any work.
 
 mod common;
 
@@ -239,9 +239,9 @@ fn slurm_tasks_name_the_robot_by_its_absolute_path() {
 }
 
 #[test]
-fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
-    // Other names, orders, signs and extra joints walk (tests/robot_layout.rs); other sizes
-    // wait for the gait sized from the robot map.
+fn robots_the_walking_commands_cannot_walk_are_refused_in_one_line_before_any_work() {
+    // Other names, orders, signs, extra joints (tests/robot_layout.rs) and sizes (the gait is
+    // sized from the robot map) walk; a robot without arms or six-joint legs does not.
     zoo_fetched();
     let dir = scratch_dir("robot-refused");
     let out = dir.join("out");
@@ -258,28 +258,14 @@ fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
         [&["slurm", "reproduce", "--preset", "quick"][..], &slurm].concat(),
         [&["slurm", "evaluate", "--preset", "quick"][..], &slurm].concat(),
     ];
-    let g1 = [
-        "robot `g1`: its thigh is 0.341 m (left), 0.341 m (right); until the gait is sized from the robot map,",
-        "walking needs the shipped biped's legs (thigh and shank 0.110 m, hips 0.100 m apart",
-        "`gaitlab simulate --robot g1 --controller hold` stands it",
+    // Talos's shoulders are yaw-roll-yaw with the elbow after: no shoulder pitch to map.
+    let talos = [
+        "robot `talos`: its arms (shoulder pitch, shoulder roll, elbow) were not found;",
+        "--write-joint-map map.toml",
+        "`gaitlab simulate --robot talos --controller hold` stands it",
     ];
-    // The biped with longer shanks.
-    let long = dir.join("long.urdf");
-    let mut text = std::fs::read_to_string(manifest().join("assets/biped.urdf")).unwrap();
-    for joint in ["l_ankle_pitch", "r_ankle_pitch"] {
-        let ankle = text.find(&format!(r#"<joint name="{joint}""#)).unwrap();
-        let origin = ankle + text[ankle..].find(r#"<origin xyz="0 0 -0.11""#).unwrap();
-        text = format!("{}{}{}", &text[..origin], r#"<origin xyz="0 0 -0.13""#, &text[origin + 23..]);
-    }
-    std::fs::write(&long, text).unwrap();
-    let long_needles = [
-        format!("robot `{}`: its shank is 0.130 m (left), 0.130 m (right)", s(&long)),
-        format!("`gaitlab simulate --urdf {} --controller hold`", s(&long)),
-    ];
-    let long_needles: Vec<&str> = long_needles.iter().map(String::as_str).collect();
     for command in &commands {
-        refused_first(manifest(), &[&command[..], &["--robot", "g1"]].concat(), &g1);
-        refused_first(manifest(), &[&command[..], &["--urdf", s(&long)]].concat(), &long_needles);
+        refused_first(manifest(), &[&command[..], &["--robot", "talos"]].concat(), &talos);
         // Bolt's legs are three joints each: the refusal names the leg and its joints.
         refused_first(
             manifest(),
@@ -288,9 +274,22 @@ fn robots_the_gait_cannot_walk_yet_are_refused_in_one_line_before_any_work() {
         );
     }
     assert!(!out.exists() && !weights.exists(), "a refused command wrote something");
-    // `gaitlab model` says the same before anyone tries.
-    let model = ok_in(manifest(), &["model", "--robot", "g1"]);
-    assert!(model.contains(&format!("\nwalking: not yet: {}", g1[0])), "{model}");
+    // `gaitlab model` says the same before anyone tries, and that the G1 and a biped with
+    // longer shanks (another size) are taken.
+    let model = ok_in(manifest(), &["model", "--robot", "talos"]);
+    assert!(model.contains(&format!("\nwalking: no: {}", talos[0])), "{model}");
+    let long = dir.join("long.urdf");
+    let mut text = std::fs::read_to_string(manifest().join("assets/biped.urdf")).unwrap();
+    for joint in ["l_ankle_pitch", "r_ankle_pitch"] {
+        let ankle = text.find(&format!(r#"<joint name="{joint}""#)).unwrap();
+        let origin = ankle + text[ankle..].find(r#"<origin xyz="0 0 -0.11""#).unwrap();
+        text = format!("{}{}{}", &text[..origin], r#"<origin xyz="0 0 -0.13""#, &text[origin + 23..]);
+    }
+    std::fs::write(&long, text).unwrap();
+    for robot in [vec!["--robot", "g1"], vec!["--urdf", s(&long)]] {
+        let model = ok_in(manifest(), &[&["model"][..], &robot].concat());
+        assert!(model.contains("\nwalking: the walking commands take it"), "{robot:?}: {model}");
+    }
     // The benchmark functions have no robot.
     refused_in(manifest(), &["optimizers", "--benchmark", "--urdf", "assets/biped.urdf"], &["--benchmark", "--urdf"]);
     std::fs::remove_dir_all(&dir).ok();

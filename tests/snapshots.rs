@@ -26,7 +26,7 @@ const IDEAL: PlantChoice = PlantChoice { plant: PlantKind::Ideal, balance: false
 fn episode(terrain: &str, kind: ControllerKind, seconds: f64, seed: Option<u64>, plant: PlantChoice) -> Value {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new(terrain)).unwrap();
-    let plan = plan_for(&terrain).unwrap();
+    let plan = plan_for(&terrain, &model).unwrap();
     let params = kind.preset();
     let mut c = kind.build(&params, &effort_limits(&model)).unwrap();
     let config = plant.config(Some(seconds));

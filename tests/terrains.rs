@@ -11,7 +11,7 @@ use gaitlab::app::simulate::plan_for;
 use gaitlab::control::params::ControllerKind;
 use gaitlab::gait::ik::leg_fk;
 use gaitlab::gait::preview::PREVIEW_DT;
-use gaitlab::gait::{plan, GaitError, GaitParams, IkError, LegGeometry, Side};
+use gaitlab::gait::{plan, GaitError, GaitParams, IkError, LegGeometry, Side, Legs};
 use gaitlab::sim::{Episode, EpisodeConfig};
 use gaitlab::terrain::Terrain;
 
@@ -20,7 +20,7 @@ use gaitlab::terrain::Terrain;
 fn pid_walks(name: &str, seed: Option<u64>) {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new(name)).unwrap();
-    let gait = plan_for(&terrain).unwrap();
+    let gait = plan_for(&terrain, &model).unwrap();
     let kind = ControllerKind::Pid;
     let mut c = kind.build(&kind.preset(), &effort_limits(&model)).unwrap();
     let m = Episode::new(&model, &terrain, &gait, &EpisodeConfig::default())
@@ -85,7 +85,7 @@ fn a_slopes_reference_line_and_plan_rise_with_pitched_soles() {
         assert!(line.windows(2).all(|w| sign * (w[1].z - w[0].z) >= -1e-15), "{name}: not monotonic");
         // Hand value: 0.35·tan 5° = 0.030621 m.
         assert!((slope.rise() - 0.030621).abs() < 1e-6);
-        let p = plan(&t, &GaitParams::default(), &geom).unwrap();
+        let p = plan(&t, &GaitParams::default(), &Legs::closed(geom.clone())).unwrap();
         let com_climb = p.sample(p.duration()).com.z - p.sample(0.0).com.z;
         assert!((com_climb - sign * slope.rise()).abs() < 1e-9, "{name}: CoM climbs {com_climb}");
         let mut pitched = 0;
@@ -126,7 +126,7 @@ fn a_slopes_reference_line_and_plan_rise_with_pitched_soles() {
 fn uneven_floor_footholds_rest_on_the_highest_patch() {
     let (params, geom) = (GaitParams::default(), LegGeometry::default());
     let t = load_terrain(Path::new("uneven-4mm")).unwrap();
-    let p = plan(&t, &params, &geom).unwrap();
+    let p = plan(&t, &params, &Legs::closed(geom.clone())).unwrap();
     let heights: Vec<f64> = p.footsteps().iter().map(|f| f.pose.translation.z).collect();
     assert!(heights.iter().any(|&z| (z - heights[0]).abs() > 1e-4), "footholds all at one height");
     for f in p.footsteps() {
@@ -154,7 +154,7 @@ fn refused_stairs_name_the_limit() {
              count = 4\ndirection = \"{dir}\"\n[route]\nstart = [0.0, 0.0]\nend = [{}, 0.0]\n",
             0.15 + 4.0 * tread + 0.04
         );
-        plan(&Terrain::from_toml_str(&text).unwrap(), &GaitParams::default(), &LegGeometry::default())
+        plan(&Terrain::from_toml_str(&text).unwrap(), &GaitParams::default(), &Legs::biped())
     };
     for dir in ["up", "down"] {
         match stairs(0.025, 0.13, dir) {

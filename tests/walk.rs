@@ -28,7 +28,7 @@ fn walk_with(
     plant: PlantChoice,
 ) -> EpisodeMetrics {
     let terrain = load_terrain(Path::new(terrain)).unwrap();
-    let plan = plan_for(&terrain).unwrap();
+    let plan = plan_for(&terrain, &model).unwrap();
     let mut c = kind.build(params, &effort_limits(model)).unwrap();
     let config = plant.config(None);
     Episode::new(model, &terrain, &plan, &config).unwrap().run(c.as_mut(), seed, &mut (), None).unwrap()
@@ -134,7 +134,7 @@ fn the_ideal_plant_unstabilised_still_walks() {
 fn hand_set_presets_walk_the_flat_route() {
     let model = load_model(None).unwrap();
     let terrain = load_terrain(Path::new("flat")).unwrap();
-    let plan = plan_for(&terrain).unwrap();
+    let plan = plan_for(&terrain, &model).unwrap();
     let config = PlantChoice::default().config(None);
     let episode = Episode::new(&model, &terrain, &plan, &config).unwrap();
     for kind in [ControllerKind::Anffopid, ControllerKind::MciwoNn] {
@@ -185,7 +185,7 @@ fn shipped_anffopid_walks_the_same_with_the_exact_gl_sum() {
     let mut worst: f64 = 0.0;
     for terrain_name in TERRAINS {
         let terrain = load_terrain(Path::new(terrain_name)).unwrap();
-        let plan = plan_for(&terrain).unwrap();
+        let plan = plan_for(&terrain, &model).unwrap();
         let metrics = |method| {
             let memory = GlMemory { samples: DEFAULT_MEMORY, method };
             let mut c = Anffopid::new(&params, &effort_limits(&model), NonlinearGain::default(), memory).unwrap();

@@ -18,7 +18,7 @@ use serde::Serialize;
 
 use rayon::prelude::*;
 
-use super::inputs::{build_controller, controller_params, load_model, load_terrain, PlantChoice};
+use super::inputs::{build_controller, controller_params, load_model, load_terrain, load_terrain_for, PlantChoice};
 use super::robot::RobotSource;
 use super::simulate::{episode, open_recording, plan_for};
 use super::train::Walks;
@@ -158,8 +158,8 @@ pub fn run() -> Result<BenchReport> {
     pb.inc(1);
 
     // Standing: the plan's first second holds the initial pose.
-    let terrain = load_terrain(std::path::Path::new("flat"))?;
-    let gait = plan_for(&terrain)?;
+    let terrain = load_terrain_for(std::path::Path::new("flat"), &model)?;
+    let gait = plan_for(&terrain, &model)?;
     let config = EpisodeConfig { duration: Some(1.0), ..Default::default() };
     let ideal = PlantChoice { plant: PlantKind::Ideal, balance: false }.config(Some(1.0));
     let unstabilised = PlantChoice { plant: PlantKind::Real, balance: false }.config(Some(1.0));

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{controller_params, load_terrain, PlantChoice, TERRAINS};
+use super::inputs::{controller_params, load_terrain_for, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::robot::RobotSource;
@@ -79,9 +79,9 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
     super::interrupt::interrupt_flag()?;
     let model = o.robot.load_walking()?;
     let terrains = if o.terrains.is_empty() {
-        TERRAINS.iter().map(|(n, _)| load_terrain(Path::new(n))).collect::<Result<Vec<_>>>()?
+        TERRAINS.iter().map(|(n, _)| load_terrain_for(Path::new(n), &model)).collect::<Result<Vec<_>>>()?
     } else {
-        o.terrains.iter().map(|p| load_terrain(p)).collect::<Result<Vec<_>>>()?
+        o.terrains.iter().map(|p| load_terrain_for(p, &model)).collect::<Result<Vec<_>>>()?
     };
     let params = contestant_params(&o.weights, &o.robot, &model)?;
     let servos = o.robot.plant_servos(&model, o.plant)?;
@@ -127,7 +127,7 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
     let config = o.plant.config(None);
     let mut all = Vec::new();
     for (terrain, sink) in terrains.iter().zip(sinks) {
-        let gait = plan_for(terrain)?;
+        let gait = plan_for(terrain, &model)?;
         let ep = Episode::new(&model, terrain, &gait, &config).map_err(anyhow::Error::msg)?.with_servos(servos.clone());
         let name = format!("compare {}", terrain.name);
         let mut rec = sink.as_ref().map(|s| open_recording(s, &name, &model, terrain, &CONTESTANTS)).transpose()?;

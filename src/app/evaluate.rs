@@ -471,7 +471,7 @@ fn record_worst(plan: &EvaluatePlan, out: &Path, sink: Option<&Sink>, rows: &[Ep
             };
             let plant_model = row.variation.plant_model(model);
             let plant_terrain = row.variation.plant_terrain(terrain);
-            let gait = plan_for(terrain)?;
+            let gait = plan_for(terrain, model)?;
             let config =
                 row.variation.plant_config(&spec.config, terrain, spec.config.duration.unwrap_or(gait.duration()));
             let name = format!(

@@ -15,7 +15,7 @@ use sha2::{Digest, Sha256};
 
 use super::evaluate::EvaluateOptions;
 use super::inputs::{
-    controller_kind, given_once, load_terrain, shipped_runs, MORE_TRAINING_RUNS, TERRAINS, UNSEEN_TERRAINS, WEIGHTS,
+    controller_kind, given_once, load_terrain_for, shipped_runs, MORE_TRAINING_RUNS, TERRAINS, UNSEEN_TERRAINS, WEIGHTS,
 };
 use super::interrupt::{interrupted, Interrupted};
 use super::optimizer_runs::plant_of;
@@ -210,7 +210,7 @@ impl EvaluatePlan {
         given_once("--scenario", scenario_names.iter().map(String::as_str))?;
         given_once("--controller", o.controllers.iter().map(String::as_str))?;
         given_once("--weights for", o.weights.iter().map(|(c, _)| c.as_str()))?;
-        let base_terrains = base.iter().map(|p| load_terrain(p)).collect::<Result<Vec<_>>>()?;
+        let base_terrains = base.iter().map(|p| load_terrain_for(p, &model)).collect::<Result<Vec<_>>>()?;
         given_once("--terrain", base_terrains.iter().map(|t| t.name.as_str()))?;
         let mut terrains: Vec<Terrain> = Vec::new();
         let mut scenarios = Vec::new();
@@ -222,7 +222,7 @@ impl EvaluatePlan {
             };
             let mut indices = Vec::new();
             for p in &paths {
-                let t = load_terrain(p).with_context(|| format!("scenario `{}`", scenario.name))?;
+                let t = load_terrain_for(p, &model).with_context(|| format!("scenario `{}`", scenario.name))?;
                 let i = match terrains.iter().position(|x| x.name == t.name) {
                     // One name, one terrain: cells, unit ids and files are named by it.
                     Some(i) if format!("{:?}", terrains[i]) != format!("{t:?}") => bail!(
@@ -255,9 +255,9 @@ impl EvaluatePlan {
         let (contestants, weights_sha256) = contestants(o, &names, runs, &seeds, &model)?;
         spec.contestants = contestants;
         for t in &spec.terrains {
-            plan_for(t)?;
+            plan_for(t, &model)?;
         }
-        let plans = spec.plans()?;
+        let plans = spec.plans(&model)?;
 
         // What decides the episodes besides the code: the terrains and scenarios as loaded
         // (a file edited between two shards changes this) and the weights files' text.

@@ -106,6 +106,18 @@ pub fn load_terrain(arg: &Path) -> Result<Terrain> {
     }
 }
 
+/// [`load_terrain`] for `model`: a built-in terrain given by its bare name (`stairs-up`) is
+/// sized for the robot ([`crate::robot::Walker::terrain`]: the biped's as shipped); a file is
+/// used as written.
+pub fn load_terrain_for(arg: &Path, model: &Model) -> Result<Terrain> {
+    let name = arg.to_string_lossy();
+    let bare = TERRAINS.iter().chain(&UNSEEN_TERRAINS).find(|(n, _)| *n == name);
+    match (bare, crate::robot::Walker::find(model)) {
+        (Some((_, text)), Ok(walker)) => Ok(walker.terrain(text)?),
+        _ => load_terrain(arg),
+    }
+}
+
 /// Refuses an option given twice with the same value (`--controller pid --controller pid`): an
 /// evaluation's cells, and a training's walks, are named by these values, and a second one
 /// would either collide, be silently dropped or count twice.

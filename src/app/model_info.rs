@@ -387,7 +387,7 @@ pub fn text(s: &ModelSummary) -> String {
             let _ = writeln!(o, "\nwalking: the walking commands take it (compare, train, evaluate, reproduce, …)");
         }
         Err(why) => {
-            let _ = writeln!(o, "\nwalking: not yet: {why}");
+            let _ = writeln!(o, "\nwalking: no: {why}");
         }
     }
     if !s.files.is_empty() {

@@ -12,7 +12,7 @@ use super::compare::CONTESTANTS;
 use super::evaluate::{
     self, claims_section, is_paper_claim, pairs_per_run, robustness_section, verdict, EvaluationResult,
 };
-use super::inputs::{load_terrain, PlantChoice, TERRAINS};
+use super::inputs::{PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::optimizers::{self, Preset};
 use super::output::{check_writable_dir, metrics_markdown, write_json};
@@ -181,8 +181,8 @@ pub fn assemble(
                     std::fs::copy(rrd, &to)
                         .with_context(|| format!("cannot copy `{}` to `{}`", rrd.display(), to.display()))?;
                 }
-                let terrain = load_terrain(Path::new(&w.terrain))?;
-                let gait = plan_for(&terrain)?;
+                let terrain = super::inputs::load_terrain_for(Path::new(&w.terrain), plan.model())?;
+                let gait = plan_for(&terrain, plan.model())?;
                 let runs = CONTESTANTS.iter().zip(w.traces).zip(&w.episodes);
                 let runs = runs
                     .map(|((&kind, trace), m)| Run {

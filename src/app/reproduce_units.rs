@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::compare::{contestant_params, CONTESTANTS};
 use super::evaluate::EvaluateOptions;
 use super::evaluate_units::{EpisodeBlock, EvaluatePlan};
-use super::inputs::{load_terrain, PlantChoice, TERRAINS};
+use super::inputs::{load_terrain_for, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::optimizer_runs::{plant_of, OptimizerRuns};
 use super::optimizers::Preset;
@@ -64,6 +64,11 @@ pub struct ReproducePlan {
 }
 
 impl ReproducePlan {
+    /// The robot the study runs on.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
     /// The plan of `reproduce --preset P --seed S` on `robot`; `live` streams the walks to a
     /// viewer instead of recording them into unit files.
     pub fn new(
@@ -134,8 +139,8 @@ impl ReproducePlan {
 
     /// Walks `terrain` with both contestants, recording into `sink`.
     fn walk(&self, name: &str, sink: &Sink) -> Result<WalkOutcome> {
-        let terrain = load_terrain(Path::new(name))?;
-        let plan = plan_for(&terrain)?;
+        let terrain = load_terrain_for(Path::new(name), &self.model)?;
+        let plan = plan_for(&terrain, &self.model)?;
         let mut rec = open_recording(sink, &format!("reproduce {name}"), &self.model, &terrain, &CONTESTANTS)?;
         let (mut episodes, mut traces) = (Vec::new(), Vec::new());
         for (&kind, x) in CONTESTANTS.iter().zip(&self.params) {

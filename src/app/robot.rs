@@ -13,9 +13,8 @@ use sha2::{Digest, Sha256};
 
 use crate::batch::Experiment;
 use crate::control::params::{ControllerKind, Provenance};
-use crate::gait::LegGeometry;
 use crate::model::{Model, ModelOptions, PackageSearch};
-use crate::robot::RobotMap;
+use crate::robot::{RobotMap, Walker};
 use crate::servo::{Servo, ServoTable};
 use crate::sim::stand::servos_from_limits;
 
@@ -159,11 +158,10 @@ fn absolute(path: &Path) -> PathBuf {
 /// Why a robot cannot run a walking command, or does not match the robot a batch was made with.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotSourceError {
-    /// The robot is not what the gait, sized for the shipped biped, can walk yet.
+    /// The walking commands cannot walk the robot: no arms found, or no plan for its gait.
     #[error(
-        "robot `{label}`: {why}; until the gait is sized from the robot map, walking needs the shipped biped's legs \
-         (thigh and shank 0.110 m, hips 0.100 m apart, ankle 0.030 m above the sole, facing +x) and arms; \
-         `gaitlab simulate {args} --controller hold` stands it"
+        "robot `{label}`: {why}; a joint map (`gaitlab model {args} --write-joint-map map.toml`, edited, then \
+         --joint-map map.toml) names what was not found; `gaitlab simulate {args} --controller hold` stands it"
     )]
     NotWalkable {
         /// The robot as the user named it (zoo name or URDF path).
@@ -238,10 +236,6 @@ pub enum RobotSourceError {
     },
 }
 
-/// How far (m) a walking robot's leg sizes may be from the shipped biped's: the gait is planned
-/// with the biped's numbers until it is sized from the robot map.
-pub const WALKING_SIZE_TOLERANCE_M: f64 = 1e-3;
-
 /// The experiment settings naming a batch's robot (absent for the shipped biped, so that its
 /// plans and unit files stay as they were): its URDF file, absolute...
 pub const ROBOT_SETTING: &str = "robot";
@@ -291,32 +285,19 @@ impl RobotSource {
         Ok(model)
     }
 
-    /// Refuses, in one line and before any work, a robot the walking commands cannot walk yet.
-    /// The robot map puts any robot's joints in the paper's order ([`JointLayout`]: other
-    /// names, orders, axis signs, and extra joints, which are held), but the gait, the
-    /// stabiliser and the controllers' gains are still sized for the shipped biped: its leg
-    /// lengths, hip width and ankle height (to 1 mm), its forward direction, and six arm joints.
+    /// Refuses, in one line and before any work, a robot the walking commands cannot walk: one
+    /// whose map has no arms (the controllers drive six arm joints; name them with a joint
+    /// map), or whose gait sized for it ([`Walker`]) cannot be planned on the flat floor.
     pub fn check_walks(&self, model: &Model) -> Result<(), RobotSourceError> {
         let refuse = |why: String| RobotSourceError::NotWalkable { label: self.label(), why, args: self.given_args() };
         let map = RobotMap::find(model).map_err(|e| refuse(e.to_string()))?;
-        let geom = LegGeometry::default();
-        let sizes = [
-            ("thigh", map.legs.each_ref().map(|l| l.thigh), geom.thigh),
-            ("shank", map.legs.each_ref().map(|l| l.shank), geom.shank),
-            ("ankle above the sole", map.legs.each_ref().map(|l| l.sole_depth), geom.sole_depth),
-            ("hip width", [map.hip_width; 2], 2.0 * geom.hip_offset_y),
-        ];
-        for (what, found, wanted) in sizes {
-            if found.iter().any(|x| (x - wanted).abs() > WALKING_SIZE_TOLERANCE_M) {
-                return Err(refuse(format!("its {what} is {:.3} m (left), {:.3} m (right)", found[0], found[1])));
-            }
-        }
-        if !map.faces_plus_x {
-            return Err(refuse("it faces −x of its base frame".to_owned()));
-        }
         if map.arms.is_none() {
             return Err(refuse("its arms (shoulder pitch, shoulder roll, elbow) were not found".to_owned()));
         }
+        let walker = Walker::of(model, &map).map_err(|e| refuse(e.to_string()))?;
+        let flat = super::inputs::TERRAINS.iter().find(|(n, _)| *n == "flat").map(|(_, t)| *t).unwrap_or_default();
+        let terrain = walker.terrain(flat).map_err(|e| refuse(e.to_string()))?;
+        walker.plan(model, &terrain).map_err(|e| refuse(format!("its gait cannot be planned: {e}")))?;
         Ok(())
     }
 

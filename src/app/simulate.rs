@@ -4,14 +4,14 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{build_controller, controller_kind, controller_params, duration, load_terrain, PlantChoice};
+use super::inputs::{build_controller, controller_kind, controller_params, duration, load_terrain, load_terrain_for, PlantChoice};
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
 use super::robot::RobotSource;
 use crate::control::params::ControllerKind;
 use crate::control::NUM_LEG_JOINTS;
-use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
+use crate::gait::GaitPlan;
 use crate::model::Model;
 use crate::record::{collision_shapes, link_shapes, EpisodeObserver, Recorder, Sink};
 use crate::sim::stand::{stand, StandConfig, StandFrame, StandMetrics};
@@ -188,10 +188,11 @@ fn finish_outputs(o: &SimulateOptions, metrics: &impl serde::Serialize) -> Resul
 /// 0.6 s step; 100 Hz doubled the recording's cost for no visible gain in the viewer.
 pub const RECORD_EVERY: u64 = 20;
 
-/// The gait plan of a terrain with the default gait parameters.
-pub fn plan_for(terrain: &Terrain) -> Result<GaitPlan> {
-    plan(terrain, &GaitParams::default(), &LegGeometry::default())
-        .with_context(|| format!("planning the walk on terrain `{}`", terrain.name))
+/// The gait plan of `model` walking `terrain`, with the gait sized for it
+/// ([`crate::robot::Walker`]).
+pub fn plan_for(terrain: &Terrain, model: &Model) -> Result<GaitPlan> {
+    let walker = crate::robot::Walker::find(model).with_context(|| format!("walking `{}`", model.name))?;
+    walker.plan(model, terrain).with_context(|| format!("planning the walk on terrain `{}`", terrain.name))
 }
 
 /// The recording root of a controller (`anffopid`, `mciwo_nn`, `pid`).
@@ -290,9 +291,9 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     }
     let kind = controller_kind(&o.controller)?;
     let model = o.robot.load_walking()?;
-    let terrain = load_terrain(&o.terrain)?;
+    let terrain = load_terrain_for(&o.terrain, &model)?;
     let params = controller_params(kind, o.weights.as_deref(), &o.robot, &model)?;
-    let gait = plan_for(&terrain)?;
+    let gait = plan_for(&terrain, &model)?;
     outputs_checked(o)?;
     let mut config = o.plant.config(o.duration);
     if let Some(l) = o.latency {

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{anyhow, bail, Context, Result};
 
-use super::inputs::{controller_kind, duration, given_once, load_terrain, PlantChoice};
+use super::inputs::{controller_kind, duration, given_once, load_terrain_for, PlantChoice};
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::check_writable;
 use super::progress::bar;
@@ -75,8 +75,8 @@ impl Walks {
         let walks = names
             .iter()
             .map(|p| {
-                let t = load_terrain(p)?;
-                let plan = plan_for(&t)?;
+                let t = load_terrain_for(p, &model)?;
+                let plan = plan_for(&t, &model)?;
                 Ok((t, plan))
             })
             .collect::<Result<Vec<_>>>()?;

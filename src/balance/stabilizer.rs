@@ -17,8 +17,9 @@
 //! `p = c − c̈/ω²` the error e = c − c_ref obeys `(k_zmp/ω²)·ë + ė + (k_com − k_zmp)·e = 0`,
 //! stable for `k_com > k_zmp > 0`.
 //!
-//! The corrected torso pose and the planned soles go through the plan's analytic leg IK
-//! ([`crate::gait::ik`]); the stabiliser adds the difference to the planned references, and
+//! The corrected torso pose and the planned soles go through the plan's leg IK
+//! ([`crate::gait::Legs`]: the closed form on the shipped biped, the model's chains elsewhere,
+//! warm-started from the planned solution); the stabiliser adds the difference to the planned references, and
 //! leaves the planned rates and the arms alone.
 //!
 //! Kajita's other two parts were tried and left out: foot damping control (ankle roll/pitch
@@ -27,9 +28,11 @@
 //! feedback (k = 2 and 5 /s) left the PID preset's falls going down the stairs as they were
 //! (2 of 10 either way, in an earlier version of this controller).
 
+use std::sync::Arc;
+
 use nalgebra::{Isometry3, Point3, Translation3, Vector2};
 
-use crate::gait::{ik, GaitSample, LegGeometry, Side, Support};
+use crate::gait::{GaitSample, Legs, Side, Support};
 use crate::sensing::Readings;
 
 /// Gains and limits of the stabiliser (one set for every controller).
@@ -69,14 +72,14 @@ pub struct Correction {
 #[derive(Clone, Debug)]
 pub struct Stabilizer {
     gains: StabilizerGains,
-    geom: LegGeometry,
+    legs: Arc<Legs>,
     last: Correction,
 }
 
 impl Stabilizer {
-    /// A stabiliser with `gains` for legs of geometry `geom`.
-    pub fn new(gains: StabilizerGains, geom: LegGeometry) -> Self {
-        Self { gains, geom, last: Correction::default() }
+    /// A stabiliser with `gains` for `legs` (the plan's, [`crate::gait::GaitPlan::legs`]).
+    pub fn new(gains: StabilizerGains, legs: Arc<Legs>) -> Self {
+        Self { gains, legs, last: Correction::default() }
     }
 
     /// Back to no correction.
@@ -89,9 +92,9 @@ impl Stabilizer {
         &self.last
     }
 
-    /// The leg geometry its IK solves with.
-    pub fn geometry(&self) -> &LegGeometry {
-        &self.geom
+    /// The legs its IK solves with.
+    pub fn legs(&self) -> &Legs {
+        &self.legs
     }
 
     /// One control period of `period` s: updates the correction from `sensed` against the plan
@@ -124,7 +127,7 @@ impl Stabilizer {
                 let leg = side_of(side);
                 let o = leg.leg_offset();
                 let q_leg: [f64; 6] = sensed.q[o..o + 6].try_into().expect("6 leg joints");
-                let sole_in_torso = ik::leg_fk(&self.geom, leg, &Isometry3::identity(), &q_leg);
+                let sole_in_torso = self.legs.fk(leg, &Isometry3::identity(), &q_leg);
                 let sensed_rel = sensed.imu.orientation * (com_in_torso - sole_in_torso.translation.vector);
                 let planned_rel = sample.com - soles[side].translation.vector;
                 com_err += loads[side] / stance_load * (sensed_rel - planned_rel).xy();
@@ -140,10 +143,14 @@ impl Stabilizer {
             let dq = &mut c.dq[6 * side..6 * side + 6];
             let base = match planned {
                 Some(legs) => legs[side],
-                None => ik::leg_ik(&self.geom, leg, &sample.torso, sole).ok(),
+                None => {
+                    let warm: [f64; 6] = sample.q_des[leg.leg_offset()..leg.leg_offset() + 6].try_into().expect("6");
+                    self.legs.ik(leg, &sample.torso, sole, &warm).ok()
+                }
             };
-            match (base, ik::leg_ik(&self.geom, leg, &torso, sole)) {
-                (Some(base), Ok(corrected)) => {
+            let corrected = base.map(|warm| self.legs.ik(leg, &torso, sole, &warm));
+            match (base, corrected) {
+                (Some(base), Some(Ok(corrected))) => {
                     for (k, d) in dq.iter_mut().enumerate() {
                         *d = corrected[k] - base[k];
                         q_des[leg.leg_offset() + k] += *d;
@@ -200,13 +207,12 @@ mod tests {
     /// put `offset` away from the planned one on the stance (left) sole.
     fn single_support(offset: Vector2<f64>) -> (GaitSample, Readings) {
         let terrain = crate::app::inputs::load_terrain(std::path::Path::new("flat")).unwrap();
-        let geom = LegGeometry::default();
-        let gait = plan(&terrain, &GaitParams::default(), &geom).unwrap();
+        let gait = plan(&terrain, &GaitParams::default(), &Legs::biped()).unwrap();
         let t = (0..2000).map(|k| k as f64 * 5e-3).find(|&t| gait.support(t) == Support::Left).unwrap() + 0.1;
         let sample = gait.sample(t);
         let mut sensed = Readings::new(18);
         let o = Side::Left.leg_offset();
-        let left = ik::leg_ik(&geom, Side::Left, &sample.torso, &sample.left_foot).unwrap();
+        let left = Legs::biped().ik(Side::Left, &sample.torso, &sample.left_foot, &[0.0; 6]).unwrap();
         sensed.q[o..o + 6].copy_from_slice(&left);
         sensed.imu.orientation = sample.torso.rotation;
         let p = sample.zmp + offset;
@@ -222,7 +228,7 @@ mod tests {
     #[test]
     fn no_error_no_correction() {
         let (sample, sensed) = single_support(Vector2::zeros());
-        let mut s = Stabilizer::new(StabilizerGains::default(), LegGeometry::default());
+        let mut s = Stabilizer::new(StabilizerGains::default(), Arc::new(Legs::biped()));
         let mut q = sample.q_des;
         s.correct(&sample, &sensed, 1e-3, None, &mut q);
         assert!(s.correction().torso.norm() < 1e-9, "{}", s.correction().torso);
@@ -237,8 +243,8 @@ mod tests {
         let offset = Vector2::new(0.01, -0.005);
         let (sample, sensed) = single_support(offset);
         let g = StabilizerGains::default();
-        let geom = LegGeometry::default();
-        let mut s = Stabilizer::new(g, geom.clone());
+        let legs = Legs::biped();
+        let mut s = Stabilizer::new(g, Arc::new(legs.clone()));
         let mut q = sample.q_des;
         let dt = 1e-3;
         s.correct(&sample, &sensed, dt, None, &mut q);
@@ -248,7 +254,7 @@ mod tests {
         let o = Side::Left.leg_offset();
         let before: [f64; 6] = sensed.q[o..o + 6].try_into().unwrap();
         let after: [f64; 6] = std::array::from_fn(|k| before[k] + s.correction().dq[k]);
-        let fk = |q: &[f64; 6]| ik::leg_fk(&geom, Side::Left, &sample.torso, q).translation.vector;
+        let fk = |q: &[f64; 6]| legs.fk(Side::Left, &sample.torso, q).translation.vector;
         // The sole stays where it is when the torso moves by Δ: in the old torso frame it moves
         // by −Δ.
         let moved = fk(&after) - fk(&before);

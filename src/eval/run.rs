@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::EvalError;
 use crate::control::params::ControllerKind;
-use crate::gait::{plan, GaitParams, GaitPlan, LegGeometry};
+use crate::gait::GaitPlan;
 use crate::model::Model;
 use crate::scenario::{Scenario, Variation};
 use crate::sim::{Episode, EpisodeConfig, EpisodeMetrics};
@@ -155,14 +155,14 @@ impl EvalSpec {
         out
     }
 
-    /// The gait plan of each terrain (nominal model and terrain), in [`EvalSpec::terrains`]'
-    /// order.
-    pub fn plans(&self) -> Result<Vec<GaitPlan>, EvalError> {
+    /// The gait plan of each terrain for `model` (nominal model and terrain), in
+    /// [`EvalSpec::terrains`]' order.
+    pub fn plans(&self, model: &Model) -> Result<Vec<GaitPlan>, EvalError> {
+        let walker = crate::robot::Walker::find(model).map_err(|e| EvalError::Controller(e.to_string()))?;
         self.terrains
             .iter()
             .map(|t| {
-                plan(t, &GaitParams::default(), &LegGeometry::default())
-                    .map_err(|source| EvalError::Plan { terrain: t.name.clone(), source })
+                walker.plan(model, t).map_err(|source| EvalError::Plan { terrain: t.name.clone(), source })
             })
             .collect()
     }
@@ -253,7 +253,7 @@ pub fn run(
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<EpisodeRow>, EvalError> {
     spec.seeds()?;
-    let plans = spec.plans()?;
+    let plans = spec.plans(model)?;
     let blocks = spec.blocks(u64::MAX);
     let rows = blocks.iter().map(|b| run_block(model, spec, &plans, b, stop, done)).collect::<Result<Vec<_>, _>>()?;
     Ok(in_row_order(spec, &blocks, rows))

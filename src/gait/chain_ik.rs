@@ -28,7 +28,7 @@ const MAX_ITERATIONS: usize = 200;
 const TOLERANCE: f64 = 1e-12;
 
 /// One leg's chain, taken from the model (an immutable model: build once, solve often).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct LegChain {
     /// Each joint's placement in its parent's frame and its axis, base first.
     joints: [(Isometry3<f64>, Vector3<f64>); 6],
@@ -85,6 +85,29 @@ impl LegChain {
     /// if the iteration does not reach the target, [`IkError::JointLimit`] naming the first
     /// joint of the solution outside its limits.
     pub fn solve(&self, base: &Isometry3<f64>, sole: &Isometry3<f64>, warm: &[f64; 6]) -> Result<[f64; 6], IkError> {
+        let q = self.iterate(base, sole, warm)?;
+        for (k, (&value, &(lo, hi))) in q.iter().zip(&self.limits).enumerate() {
+            if !(lo..=hi).contains(&value) {
+                return Err(IkError::JointLimit { joint: self.names[k].clone(), value, lo, hi });
+            }
+        }
+        Ok(self.chain_of_role.map(|k| q[k]))
+    }
+
+    /// [`Self::solve`] without the joint limits: what a planner asks to see how far past a limit
+    /// a pose would take a joint.
+    pub fn solve_unlimited(
+        &self,
+        base: &Isometry3<f64>,
+        sole: &Isometry3<f64>,
+        warm: &[f64; 6],
+    ) -> Result<[f64; 6], IkError> {
+        let q = self.iterate(base, sole, warm)?;
+        Ok(self.chain_of_role.map(|k| q[k]))
+    }
+
+    /// The Levenberg–Marquardt iteration: chain angles with the sole at `sole`, or why not.
+    fn iterate(&self, base: &Isometry3<f64>, sole: &Isometry3<f64>, warm: &[f64; 6]) -> Result<[f64; 6], IkError> {
         let first = base * nalgebra::Point3::from(self.joints[0].0.translation.vector);
         let distance = (sole.translation.vector - first.coords).norm();
         if distance > self.reach {
@@ -117,12 +140,7 @@ impl LegChain {
         if residual.is_nan() || residual >= 1e-9 {
             return Err(IkError::NoSolution { residual });
         }
-        for (k, (&value, &(lo, hi))) in q.iter().zip(&self.limits).enumerate() {
-            if !(lo..=hi).contains(&value) {
-                return Err(IkError::JointLimit { joint: self.names[k].clone(), value, lo, hi });
-            }
-        }
-        Ok(self.chain_of_role.map(|k| q[k]))
+        Ok(q)
     }
 
     fn to_chain(&self, q: &[f64; 6]) -> [f64; 6] {

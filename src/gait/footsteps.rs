@@ -188,7 +188,7 @@ fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Res
     if stairs.direction == StairDirection::Down && stairs.tread < min_descent {
         return Err(GaitError::DescentTreadTooShort { tread: stairs.tread, limit: min_descent });
     }
-    let hip_height = params.com_height - geom.com_offset.z - geom.sole_depth;
+    let hip_height = params.com_height - geom.com_offset.z + geom.hip_height - geom.sole_depth;
     let aside = params.step_width - geom.hip_offset_y;
     let shortest_vertical = (geom.min_leg_length().powi(2) - aside * aside).max(0.0).sqrt();
     let climb = if stairs.direction == StairDirection::Up { stairs.rise } else { 0.0 };
@@ -196,7 +196,7 @@ fn check_stairs(stairs: &Stairs, params: &GaitParams, geom: &LegGeometry) -> Res
     if stairs.rise > rise_limit {
         let reason =
             "h − apex clearance (ascent_step_height up, step_height down) − √(l_min² − (step_width − hip_offset_y)²), \
-            h = com_height − com_offset.z − sole_depth, \
+            h = com_height − com_offset.z + hip_height − sole_depth, \
             l_min = √(thigh² + shank² + 2·thigh·shank·cos(knee_max)) (swing foot lifted under the hip)";
         return Err(GaitError::RiseTooHigh { rise: stairs.rise, limit: rise_limit, reason });
     }

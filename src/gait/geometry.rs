@@ -49,6 +49,9 @@ pub const LEG_JOINT_NAMES: [[&str; 6]; 2] = [
 pub struct LegGeometry {
     /// |y| of the hip joint centre in the torso frame (m).
     pub hip_offset_y: f64,
+    /// Height (m) of the hip-pitch joints in the torso frame (0 on the biped: its hips are at
+    /// the torso's origin; −0.10 m on the G1, whose hips hang below the pelvis frame).
+    pub hip_height: f64,
     /// Hip-pitch to knee length (m), the paper's B4/B10.
     pub thigh: f64,
     /// Knee to ankle length (m), the paper's B3/B9.
@@ -72,6 +75,7 @@ impl Default for LegGeometry {
     fn default() -> Self {
         LegGeometry {
             hip_offset_y: 0.05,
+            hip_height: 0.0,
             thigh: 0.11,
             shank: 0.11,
             sole_depth: 0.030,

@@ -1,8 +1,8 @@
 //! The gait plan: footsteps + ZMP-preview CoM + swing feet + leg IK, tabulated at
 //! [`PREVIEW_DT`] and linearly interpolated when sampled (every 1 ms by the simulator).
 use super::footsteps::{plan_footsteps, Step};
-use super::geometry::{LegGeometry, Side};
-use super::ik::{leg_ik, leg_ik_unlimited};
+use super::geometry::Side;
+use super::legs::{Legs, CROUCH};
 use super::planned_ik::PlannedIkCell;
 use super::polygon::convex_hull;
 use super::preview::{PreviewController, PREVIEW_DT, PREVIEW_HORIZON};
@@ -10,6 +10,7 @@ use super::timeline::{support_at, Support, Timeline};
 use super::{GaitError, GaitParams};
 use crate::terrain::Terrain;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector2, Vector3};
+use std::sync::Arc;
 
 /// A planned touchdown: which foot, its sole pose (world) and when.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,6 +64,7 @@ pub struct GaitPlan {
     swings: Vec<(f64, f64, Side)>,
     duration: f64,
     foot_size: Vector2<f64>,
+    legs: Arc<Legs>,
     /// The planned legs' IK at one episode clock's instants, built on first use.
     pub(super) planned_ik: PlannedIkCell,
 }
@@ -113,12 +115,36 @@ fn set_arms(rows: &mut [Row], params: &GaitParams) {
 /// the rear foot's surface (`Timeline::base_z`); the LIPM ignores the vertical acceleration
 /// of the CoM climbing a riser (a 0.025 m min-jerk rise over one swing and double support,
 /// 1.2 s, peaks at ≈ 0.1 m/s², 1 % of g; the tests bound its effect). The torso is
-/// upright with the route's yaw, at CoM − R·`com_offset`.
+/// upright with the route's yaw, at CoM − R·`com_offset`. The legs' IK is `legs`' (the
+/// numeric one warm-started from the previous row, every 5 ms).
 ///
 /// # Errors
 /// Footstep errors (stairs too high or too short, bad route) and [`GaitError::Ik`] if a planned
 /// pose is out of the legs' reach or joint limits.
-pub fn plan(terrain: &Terrain, params: &GaitParams, robot: &LegGeometry) -> Result<GaitPlan, GaitError> {
+pub fn plan(terrain: &Terrain, params: &GaitParams, legs: &Legs) -> Result<GaitPlan, GaitError> {
+    plan_with_body(terrain, params, legs, None)
+}
+
+/// Rounds of the whole-body CoM correction of [`plan_with_body`]: the correction moves the legs,
+/// which moves the CoM again by a fraction; three rounds leave under 0.1 mm on the G1.
+const BODY_ROUNDS: usize = 3;
+
+/// A function giving the whole body's CoM (world) for a torso pose and the paper's 18 joint
+/// angles.
+pub type BodyCom<'a> = &'a mut dyn FnMut(&Isometry3<f64>, &[f64; 18]) -> Vector3<f64>;
+
+/// [`plan`], and with `body` the torso moved horizontally at every instant so that the whole
+/// body's CoM, swinging legs and arms included, is the preview's CoM (not the torso plus a fixed
+/// offset): a robot with heavy legs (the G1's are 40 % of its mass) otherwise walks a CoM
+/// centimetres off the planned one, and its ZMP off the plan's. Angular momentum is not
+/// corrected.
+pub fn plan_with_body(
+    terrain: &Terrain,
+    params: &GaitParams,
+    legs: &Legs,
+    body: Option<BodyCom<'_>>,
+) -> Result<GaitPlan, GaitError> {
+    let robot = legs.geometry();
     let steps = plan_footsteps(terrain, params, robot)?;
     let timeline = Timeline::new(&steps, params);
     let swings: Vec<(f64, f64, Side)> = steps.steps.iter().map(|s| (s.lift_off, s.touchdown, s.side)).collect();
@@ -136,25 +162,43 @@ pub fn plan(terrain: &Terrain, params: &GaitParams, robot: &LegGeometry) -> Resu
         terrain.route.direction().y.atan2(terrain.route.direction().x),
     );
     let mut rows = Vec::with_capacity(n);
+    let mut warm = [CROUCH; 2];
     for (i, &t) in times.iter().enumerate() {
         let com = Vector3::new(cx[i].x, cy[i].x, timeline.base_z(t) + params.com_height);
         let torso = Isometry3::from_parts(Translation3::from(com - yaw * robot.com_offset), yaw);
         let mut feet = timeline.feet(t);
         match support_at(&swings, t) {
-            Support::Left => feet[1] = tilt_swing_foot(robot, Side::Right, &torso, &feet[1]),
-            Support::Right => feet[0] = tilt_swing_foot(robot, Side::Left, &torso, &feet[0]),
+            Support::Left => feet[1] = tilt_swing_foot(legs, Side::Right, &torso, &feet[1], &warm[1]),
+            Support::Right => feet[0] = tilt_swing_foot(legs, Side::Left, &torso, &feet[0], &warm[0]),
             Support::Double => {}
         }
         let mut q = [0.0; 18];
         for side in [Side::Left, Side::Right] {
-            let leg = leg_ik(robot, side, &torso, &feet[(side == Side::Right) as usize])
-                .map_err(|source| GaitError::Ik { t, side, source })?;
+            let k = usize::from(side == Side::Right);
+            let leg = legs.ik(side, &torso, &feet[k], &warm[k]).map_err(|source| GaitError::Ik { t, side, source })?;
             q[side.leg_offset()..side.leg_offset() + 6].copy_from_slice(&leg);
+            warm[k] = leg;
         }
         let zmp = Vector2::new(preview.zmp(&cx[i]), preview.zmp(&cy[i]));
         rows.push(Row { com, zmp, torso, feet, q, v: [0.0; 18] });
     }
     set_arms(&mut rows, params);
+    if let Some(com_of) = body {
+        for _ in 0..BODY_ROUNDS {
+            for (row, &t) in rows.iter_mut().zip(&times) {
+                let d = com_of(&row.torso, &row.q) - row.com;
+                row.torso.translation.vector -= Vector3::new(d.x, d.y, 0.0);
+                for side in [Side::Left, Side::Right] {
+                    let (k, o) = (usize::from(side == Side::Right), side.leg_offset());
+                    let warm: [f64; 6] = row.q[o..o + 6].try_into().expect("6 leg joints");
+                    let leg = legs
+                        .ik(side, &row.torso, &row.feet[k], &warm)
+                        .map_err(|source| GaitError::Ik { t, side, source })?;
+                    row.q[o..o + 6].copy_from_slice(&leg);
+                }
+            }
+        }
+    }
     for i in 0..n {
         let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
         let span = (b - a).max(1) as f64 * PREVIEW_DT;
@@ -163,7 +207,15 @@ pub fn plan(terrain: &Terrain, params: &GaitParams, robot: &LegGeometry) -> Resu
     let footsteps =
         steps.steps.iter().map(|s: &Step| Footstep { side: s.side, pose: s.to, time: s.touchdown }).collect();
     let foot_size = Vector2::new(robot.foot_length, robot.foot_width);
-    Ok(GaitPlan { rows, footsteps, swings, duration: steps.duration, foot_size, planned_ik: PlannedIkCell::new() })
+    Ok(GaitPlan {
+        rows,
+        footsteps,
+        swings,
+        duration: steps.duration,
+        foot_size,
+        legs: Arc::new(legs.clone()),
+        planned_ik: PlannedIkCell::new(),
+    })
 }
 
 /// Ankle-pitch margin (rad) inside which a swinging foot is tilted instead of held flat.
@@ -178,8 +230,15 @@ const ANKLE_MARGIN: f64 = 0.05;
 /// and the swing foot is flat at lift-off and touchdown, but without the tilt the rear foot of
 /// a 0.08–0.14 m step, lifted while the hip is ahead of it at the 0.15 m hip-to-ankle height,
 /// needs −1.202 rad of ankle pitch (stairs, both directions) beyond the ±1.2 rad limit.
-fn tilt_swing_foot(robot: &LegGeometry, side: Side, torso: &Isometry3<f64>, sole: &Isometry3<f64>) -> Isometry3<f64> {
-    let Ok(q) = leg_ik_unlimited(robot, torso, sole, side) else { return *sole };
+fn tilt_swing_foot(
+    legs: &Legs,
+    side: Side,
+    torso: &Isometry3<f64>,
+    sole: &Isometry3<f64>,
+    warm: &[f64; 6],
+) -> Isometry3<f64> {
+    let robot = legs.geometry();
+    let Ok(q) = legs.ik_unlimited(side, torso, sole, warm) else { return *sole };
     let (lo, hi) = robot.leg_limits[4];
     let tilt = (lo + ANKLE_MARGIN - q[4]).max(0.0) + (hi - ANKLE_MARGIN - q[4]).min(0.0);
     let ankle = Isometry3::translation(0.0, 0.0, robot.sole_depth);
@@ -195,6 +254,11 @@ impl GaitPlan {
     /// Total duration (s), standing phases included.
     pub fn duration(&self) -> f64 {
         self.duration
+    }
+
+    /// The legs it was planned for (the stabiliser solves with them).
+    pub fn legs(&self) -> &Arc<Legs> {
+        &self.legs
     }
 
     /// The planned touchdowns in time order.
@@ -228,10 +292,12 @@ impl GaitPlan {
     }
 
     /// Floating-base configuration at t = 0 (nq = 25: base position, base quaternion stored
-    /// x, y, z, w, then the 18 joints): standing with both soles on the start surface.
+    /// x, y, z, w, then the 18 joints in the paper's order): standing with both soles on the
+    /// start surface. The base is where [`Legs::base_pose`] puts it.
     pub fn initial_q(&self) -> [f64; 25] {
         let row = &self.rows[0];
-        let (p, r) = (row.torso.translation.vector, row.torso.rotation.coords);
+        let base = self.legs.base_pose(&row.torso);
+        let (p, r) = (base.translation.vector, base.rotation.coords);
         let mut q = [0.0; 25];
         q[..3].copy_from_slice(p.as_slice());
         q[3..7].copy_from_slice(r.as_slice());

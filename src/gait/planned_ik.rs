@@ -7,12 +7,12 @@
 //! training run: 1 501 evaluations a paper unit, each walking the same three plans) asks for the
 //! same instants, so [`GaitPlan::planned_ik`] solves it once for all of them. The table holds
 //! exactly what [`leg_ik`] returns on [`GaitPlan::sample`]'s poses at those instants, so a
-//! stabiliser that reads it computes the same bits as one that solves itself.
+//! stabiliser that reads it computes the same bits as one that solves itself: each leg solved
+//! with the plan's legs ([`GaitPlan::legs`]), warm-started from the sample's own references.
 
 use std::sync::OnceLock;
 
-use super::geometry::{LegGeometry, Side};
-use super::ik::leg_ik;
+use super::geometry::Side;
 use super::plan::GaitPlan;
 
 /// Most control instants tabulated (at 1 ms, 200 s of walking; 23 MB): a finer step or a
@@ -25,19 +25,17 @@ const MAX_INSTANTS: usize = 200_000;
 #[derive(Debug, Clone)]
 pub struct PlannedIk {
     dt: f64,
-    geom: LegGeometry,
     /// The bits of each instant t_k, to check that a caller's clock is this one.
     t: Vec<u64>,
     /// Left and right leg angles (joint order) at each instant.
     legs: Vec<[Option<[f64; 6]>; 2]>,
 }
 
-/// The lazily built table of a plan ([`GaitPlan::planned_ik`]): the first (dt, geometry) asked
-/// for; `None` inside when that needs more than [`MAX_INSTANTS`] instants.
+/// The lazily built table of a plan ([`GaitPlan::planned_ik`]): the first dt asked for; `None` inside when that needs more than [`MAX_INSTANTS`] instants.
 pub(super) type PlannedIkCell = OnceLock<Option<PlannedIk>>;
 
 impl PlannedIk {
-    fn new(plan: &GaitPlan, dt: f64, geom: &LegGeometry) -> Option<Self> {
+    fn new(plan: &GaitPlan, dt: f64) -> Option<Self> {
         // Past the plan's end the samples stop changing; episodes that stand on solve
         // themselves there.
         let instants = (plan.duration() / dt).ceil();
@@ -48,12 +46,12 @@ impl PlannedIk {
         let (mut t, mut times, mut legs) = (0.0, Vec::with_capacity(n), Vec::with_capacity(n));
         for _ in 0..n {
             let sample = plan.sample(t);
-            let solve = |side: Side, sole| leg_ik(geom, side, &sample.torso, sole).ok();
+            let solve = |side: Side, sole| planned_leg(plan, &sample, side, sole);
             times.push(f64::to_bits(t));
             legs.push([solve(Side::Left, &sample.left_foot), solve(Side::Right, &sample.right_foot)]);
             t += dt;
         }
-        Some(Self { dt, geom: geom.clone(), t: times, legs })
+        Some(Self { dt, t: times, legs })
     }
 
     /// The left and right planned leg angles at simulation step `step` and time `t`, if this
@@ -65,14 +63,27 @@ impl PlannedIk {
 }
 
 impl GaitPlan {
-    /// The [`PlannedIk`] of this plan for control instants `dt` apart and legs `geom`, built on
-    /// the first call (one leg IK pair per instant) and shared by every later one, from any
-    /// thread. `None` for another `dt` or geometry than the first call's, or a table too long:
-    /// the caller then solves the IK itself.
-    pub fn planned_ik(&self, dt: f64, geom: &LegGeometry) -> Option<&PlannedIk> {
-        let table = self.planned_ik.get_or_init(|| PlannedIk::new(self, dt, geom)).as_ref()?;
-        (table.dt.to_bits() == dt.to_bits() && table.geom == *geom).then_some(table)
+    /// The [`PlannedIk`] of this plan for control instants `dt` apart, built on the first call
+    /// (one leg IK pair per instant) and shared by every later one, from any thread. `None` for
+    /// another `dt` than the first call's, or a table too long: the caller then solves the IK
+    /// itself ([`planned_leg`]).
+    pub fn planned_ik(&self, dt: f64) -> Option<&PlannedIk> {
+        let table = self.planned_ik.get_or_init(|| PlannedIk::new(self, dt)).as_ref()?;
+        (table.dt.to_bits() == dt.to_bits()).then_some(table)
     }
+}
+
+/// The IK of `side` on `sample`'s own torso and `sole`, warm-started from the sample's
+/// references: what [`PlannedIk`] tabulates.
+pub fn planned_leg(
+    plan: &GaitPlan,
+    sample: &crate::gait::GaitSample,
+    side: Side,
+    sole: &nalgebra::Isometry3<f64>,
+) -> Option<[f64; 6]> {
+    let o = side.leg_offset();
+    let warm: [f64; 6] = sample.q_des[o..o + 6].try_into().expect("6 leg joints");
+    plan.legs().ik(side, &sample.torso, sole, &warm).ok()
 }
 
 #[cfg(test)]
@@ -83,10 +94,9 @@ mod tests {
     #[test]
     fn the_table_is_the_ik_of_the_samples_bit_for_bit() {
         let terrain = crate::app::inputs::load_terrain(std::path::Path::new("flat")).unwrap();
-        let geom = LegGeometry::default();
-        let gait = plan(&terrain, &GaitParams::default(), &geom).unwrap();
+        let gait = plan(&terrain, &GaitParams::default(), &crate::gait::Legs::biped()).unwrap();
         let dt = 1e-3;
-        let table = gait.planned_ik(dt, &geom).expect("a table for the first dt");
+        let table = gait.planned_ik(dt).expect("a table for the first dt");
         let mut t = 0.0;
         for step in 0..(gait.duration() / dt) as u64 {
             let sample = gait.sample(t);
@@ -94,15 +104,13 @@ mod tests {
             for (side, sole, leg) in
                 [(Side::Left, &sample.left_foot, legs[0]), (Side::Right, &sample.right_foot, legs[1])]
             {
-                let direct = leg_ik(&geom, side, &sample.torso, sole).ok();
+                let direct = planned_leg(&gait, &sample, side, sole);
                 assert_eq!(leg.map(|q| q.map(f64::to_bits)), direct.map(|q| q.map(f64::to_bits)), "step {step}");
             }
             t += dt;
         }
-        // Another clock or geometry is not this table's.
+        // Another clock is not this table's.
         assert!(table.at(1, 1e-3 * 1.0000001).is_none());
-        assert!(gait.planned_ik(5e-4, &geom).is_none());
-        let longer = LegGeometry { thigh: geom.thigh + 0.01, ..geom.clone() };
-        assert!(gait.planned_ik(dt, &longer).is_none());
+        assert!(gait.planned_ik(5e-4).is_none());
     }
 }

@@ -78,12 +78,12 @@ impl JointLayout {
     }
 }
 
-/// The effort limits (N·m) the controllers saturate at: the paper's 18 joints', in its order
-/// ([`JointLayout::efforts`]); a robot without that layout (walking refuses it) gets its
-/// joints' in joint order.
+/// The effort limits the controllers saturate at: the paper's 18 joints', in its order and in
+/// the controllers' torque units ([`super::Walker::controller_efforts`]: on a robot of another
+/// size, the biped's); a robot that cannot walk gets its joints' in joint order.
 pub fn controller_efforts(model: &Model) -> Vec<f64> {
-    match JointLayout::find(model) {
-        Ok(layout) => layout.efforts(model),
+    match super::Walker::find(model) {
+        Ok(walker) => walker.controller_efforts(model),
         Err(_) => model.joints.iter().map(|j| j.limits.effort).collect(),
     }
 }

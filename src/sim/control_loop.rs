@@ -25,6 +25,7 @@ pub struct ControlLoop<'c> {
     q_ref: [f64; NUM_JOINTS],
     computed: Vec<f64>,
     command: Vec<f64>,
+    torque_scale: Option<[f64; NUM_JOINTS]>,
 }
 
 impl<'c> ControlLoop<'c> {
@@ -45,7 +46,7 @@ impl<'c> ControlLoop<'c> {
         if let Some(s) = &mut stabilizer {
             s.reset();
         }
-        let planned = stabilizer.as_ref().and_then(|s| plan.planned_ik(dt, s.geometry()));
+        let planned = stabilizer.as_ref().and_then(|_| plan.planned_ik(dt));
         Self {
             controller,
             sensors,
@@ -58,7 +59,15 @@ impl<'c> ControlLoop<'c> {
             q_ref: [0.0; NUM_JOINTS],
             computed: vec![0.0; NUM_JOINTS],
             command: vec![0.0; NUM_JOINTS],
+            torque_scale: None,
         }
+    }
+
+    /// The same loop with the controller's torques multiplied joint by joint by `scale` before
+    /// they go on the bus ([`crate::robot::Walker::torque_scale`]).
+    pub fn with_torque_scale(mut self, scale: [f64; NUM_JOINTS]) -> Self {
+        self.torque_scale = Some(scale);
+        self
     }
 
     /// Runs the loop for simulation step `state.step`: at the start of a control period it reads
@@ -90,6 +99,9 @@ impl<'c> ControlLoop<'c> {
                 v_des: &sample.v_des,
             };
             self.controller.torques(&input, &mut self.computed);
+            if let Some(scale) = &self.torque_scale {
+                self.computed.iter_mut().zip(scale).for_each(|(tau, s)| *tau *= s);
+            }
             self.delay.send(&self.computed, &mut self.command);
         }
     }

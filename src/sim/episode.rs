@@ -25,9 +25,9 @@ use super::touchdown::Touchdowns;
 use crate::balance::{Balance, Stabilizer, StabilizerGains};
 use crate::contact::ContactParams;
 use crate::control::{Controller, NUM_JOINTS};
-use crate::gait::{GaitPlan, LegGeometry};
+use crate::gait::GaitPlan;
 use crate::model::Model;
-use crate::robot::JointLayout;
+use crate::robot::Walker;
 use crate::sensing::Sensors;
 use crate::servo::{Servo, ServoTable};
 use crate::shown::Shown;
@@ -119,7 +119,7 @@ pub struct Episode<'a> {
     /// (simulation steps per control period, latency in periods) of the real plant.
     timing: (u64, usize),
     feet: [(usize, Point3<f64>); 2],
-    layout: JointLayout,
+    walker: Walker,
 }
 
 impl<'a> Episode<'a> {
@@ -137,7 +137,7 @@ impl<'a> Episode<'a> {
             ServoTable::shipped().servos_for(model).unwrap_or_else(|_| super::stand::servos_from_limits(model));
         let timing = config.plant.timing.in_steps(config.dt)?;
         let (found, _) = crate::robot::find_feet(model)?;
-        let layout = JointLayout::find(model)?;
+        let walker = Walker::find(model)?;
         Ok(Self {
             model,
             terrain,
@@ -147,7 +147,7 @@ impl<'a> Episode<'a> {
             stops: JointStops::new(model),
             timing,
             feet: found.map(|f| (f.link, f.sole.center)),
-            layout,
+            walker,
         })
     }
 
@@ -195,26 +195,32 @@ impl<'a> Episode<'a> {
         let (model, config) = (self.model, &self.config);
         let real = config.plant.kind == PlantKind::Real;
         let feet = self.feet.map(|(link, _)| model.links[link].name.as_str());
-        let mut plant = Plant::new(model, self.terrain, config.contact, config.dt, &feet)?;
+        // The contact settings are the biped's; the robot's weight sizes them.
+        let contact = self.walker.scale.contact(&config.contact);
+        let mut plant = Plant::new(model, self.terrain, contact, config.dt, &feet)?;
         let (sensors, (period_steps, latency)) = if real {
             plant = plant.with_servos(self.servos.clone()).with_stops(self.stops.clone());
             // The encoders of the paper's joints, in its order.
-            let resolution = self.layout.paper.iter().map(|m| self.servos[m.joint].encoder_resolution).collect();
+            let resolution = self.walker.layout.paper.iter().map(|m| self.servos[m.joint].encoder_resolution).collect();
             let period = self.timing.0 as f64 * config.dt;
             (Sensors::real(resolution, period, config.plant.sensing, seed.unwrap_or(0)), self.timing)
         } else {
             (Sensors::exact(), (1, 0))
         };
-        let stabilizer = config.balance.then(|| Stabilizer::new(StabilizerGains::default(), LegGeometry::default()));
+        let gains = self.walker.scale.stabilizer(&StabilizerGains::default());
+        let stabilizer = config.balance.then(|| Stabilizer::new(gains, self.plan.legs().clone()));
         let mut control =
             ControlLoop::new(controller, sensors, stabilizer, self.plan, period_steps, config.dt, latency);
+        if !self.walker.unit_torques() {
+            control = control.with_torque_scale(self.walker.torque_scale);
+        }
         let mut state = self.initial_state(&plant, seed);
         let duration = config.duration.unwrap_or(self.plan.duration());
         let n_steps = self.steps();
         let (nq0, nv0, nj) = (model.base_nq(), model.base_nv(), model.njoints());
         // The paper's view of the state, unless the robot's joints are the paper's already.
-        let layout = &self.layout;
-        let mut paper = (!layout.is_identity()).then(|| PaperView::new(model, config.dt));
+        let layout = &self.walker.layout;
+        let mut paper = (!layout.is_identity()).then(|| PaperView::new(model, config.dt, self.walker.legs.turn()));
 
         let mut touchdowns = Touchdowns::new(self.plan, route_normal(self.terrain));
         let mut acc = MetricsAccumulator::new(NUM_JOINTS);
@@ -338,17 +344,18 @@ impl<'a> Episode<'a> {
                 *qi += rng.random_range(-p..=p);
             }
         }
-        if self.layout.is_identity() {
+        let layout = &self.walker.layout;
+        if layout.is_identity() {
             return plant.state_at(q);
         }
         let mut model_q = self.model.neutral_configuration();
         model_q.as_mut_slice()[..nq0].copy_from_slice(&q.as_slice()[..nq0]);
         let joints = &mut model_q.as_mut_slice()[nq0..];
-        for &j in &self.layout.held {
+        for &j in &layout.held {
             let limits = &self.model.joints[j].limits;
             joints[j] = 0.0_f64.clamp(limits.lower, limits.upper);
         }
-        self.layout.to_model(&q.as_slice()[nq0..], joints);
+        layout.to_model(&q.as_slice()[nq0..], joints);
         plant.state_at(model_q)
     }
 
@@ -401,7 +408,7 @@ mod tests {
     use super::*;
     use crate::app::inputs::{load_model, load_terrain};
     use crate::control::params::ControllerKind;
-    use crate::gait::{plan, GaitParams, LegGeometry};
+    use crate::gait::{plan, GaitParams};
     use crate::sim::plant::FEET;
     use std::path::Path;
 
@@ -418,7 +425,7 @@ mod tests {
     fn setup(terrain: &str) -> (Model, Terrain, GaitPlan) {
         let model = load_model(None).unwrap();
         let terrain = load_terrain(Path::new(terrain)).unwrap();
-        let gait = plan(&terrain, &GaitParams::default(), &LegGeometry::default()).unwrap();
+        let gait = plan(&terrain, &GaitParams::default(), &crate::gait::Legs::biped()).unwrap();
         (model, terrain, gait)
     }
 

@@ -3,7 +3,7 @@
 //! stabiliser, the controllers and the metrics work on this view; the torques go back to the
 //! plant's joints, and the held joints get their hold PD ([`Hold`]).
 
-use nalgebra::DVector;
+use nalgebra::{DVector, Quaternion, UnitQuaternion, Vector3};
 
 use super::plant::SimState;
 use super::stand::Hold;
@@ -23,11 +23,15 @@ pub(super) struct PaperView {
     command: Vec<f64>,
     hold: Hold,
     base: (usize, usize),
+    /// The base's rotation in the torso frame, when it is not the identity (a robot facing −x
+    /// of its base frame): the view's base is the torso, facing the walk.
+    turn: Option<UnitQuaternion<f64>>,
 }
 
 impl PaperView {
-    /// The view of `model`'s state, with the hold PD sized for time step `dt`.
-    pub fn new(model: &Model, dt: f64) -> PaperView {
+    /// The view of `model`'s state, with the hold PD sized for time step `dt`, its base turned
+    /// by `turn` ([`crate::gait::Legs::turn`]) into the torso frame.
+    pub fn new(model: &Model, dt: f64, turn: UnitQuaternion<f64>) -> PaperView {
         let base = (model.base_nq(), model.base_nv());
         PaperView {
             q: DVector::zeros(base.0 + NUM_JOINTS),
@@ -36,6 +40,7 @@ impl PaperView {
             command: vec![0.0; model.njoints()],
             hold: Hold::new(model, dt),
             base,
+            turn: (turn != UnitQuaternion::identity()).then_some(turn),
         }
     }
 
@@ -46,6 +51,16 @@ impl PaperView {
         self.v.as_mut_slice()[..nv].copy_from_slice(&state.v.as_slice()[..nv]);
         layout.to_paper(&state.q.as_slice()[nq..], &mut self.q.as_mut_slice()[nq..]);
         layout.to_paper(&state.v.as_slice()[nv..], &mut self.v.as_mut_slice()[nv..]);
+        if let (Some(turn), 7, 6) = (self.turn, nq, nv) {
+            // Torso = base · turn⁻¹; body-frame vectors turn with it (x_torso = turn · x_base).
+            let q = &mut self.q;
+            let base = UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]));
+            let torso = base * turn.inverse();
+            (q[3], q[4], q[5], q[6]) = (torso.i, torso.j, torso.k, torso.w);
+            let v = &mut self.v;
+            let (lin, ang) = (turn * Vector3::new(v[0], v[1], v[2]), turn * Vector3::new(v[3], v[4], v[5]));
+            (v[0], v[1], v[2], v[3], v[4], v[5]) = (lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
+        }
     }
 
     /// The plant's joint torques for the paper joints' `paper` torques, the held joints' from

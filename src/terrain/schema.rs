@@ -108,6 +108,42 @@ fn interval(field: &str, [lo, hi]: [f64; 2], strict: bool) -> Result<(), Terrain
 }
 
 impl TerrainToml {
+    /// Every length multiplied by `scale` (angles, friction and counts unchanged), then each
+    /// stair tread lengthened to at least `min_tread`: a terrain sized for a robot `scale`
+    /// times the shipped biped's leg length (see [`Terrain::sized_from_toml_str`]).
+    pub(super) fn sized(mut self, scale: f64, min_tread: f64) -> TerrainToml {
+        let all = |v: &mut [f64]| v.iter_mut().for_each(|x| *x *= scale);
+        for b in &mut self.boxes {
+            all(&mut b.center);
+            all(&mut b.size);
+        }
+        all(&mut self.route.start);
+        all(&mut self.route.end);
+        if let Some(st) = &mut self.stairs {
+            st.start_x *= scale;
+            st.rise *= scale;
+            st.width *= scale;
+            let tread = (st.tread * scale).max(min_tread);
+            // The route's end keeps its distance past the stairs' last riser.
+            let count = st.count.max(0) as f64;
+            self.route.end[0] += count * (tread - st.tread * scale);
+            st.tread = tread;
+        }
+        if let Some(sl) = &mut self.slope {
+            sl.start_x *= scale;
+            sl.length *= scale;
+            sl.transition *= scale;
+            sl.width *= scale;
+        }
+        if let Some(p) = &mut self.patches {
+            p.size *= scale;
+            all(&mut p.height);
+            all(&mut p.extent_x);
+            all(&mut p.extent_y);
+        }
+        self
+    }
+
     /// Checks every field and builds the terrain (generated boxes appended after explicit ones).
     pub(super) fn validate(self) -> Result<Terrain, TerrainError> {
         crate::writable::check_name(&self.name).map_err(|reason| TerrainError::invalid("name", reason))?;

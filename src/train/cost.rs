@@ -188,7 +188,7 @@ mod tests {
         let model = load_model(None).unwrap();
         let servos = crate::servo::ServoTable::shipped().servos_for(&model).unwrap();
         let terrain = load_terrain(std::path::Path::new("flat")).unwrap();
-        let plan = plan_for(&terrain).unwrap();
+        let plan = plan_for(&terrain, &model).unwrap();
         // 50 steps a walk (no fall in 50 ms from the plan's exact pose), two walks an evaluation.
         let config = EpisodeConfig { duration: Some(0.05), ..Default::default() };
         let cost =
@@ -208,7 +208,7 @@ mod tests {
         let model = load_model(None).unwrap();
         let servos = crate::servo::ServoTable::shipped().servos_for(&model).unwrap();
         let terrain = load_terrain(std::path::Path::new("flat")).unwrap();
-        let plan = plan_for(&terrain).unwrap();
+        let plan = plan_for(&terrain, &model).unwrap();
         // An impossible setting fails every episode whatever θ is.
         let config = EpisodeConfig { dt: -1e-3, duration: Some(0.05), ..Default::default() };
         let cost = TrainingCost::new(&model, &servos, vec![(&terrain, &plan)], ControllerKind::Pid, config);

@@ -1,0 +1,307 @@
+//! A robot made ready to walk: its joint layout, its legs, and the gait, contact, stabiliser
+//! and controller numbers sized for it from the shipped biped's by one rule, dynamic
+//! similarity.
+//!
+//! With `s` the robot's leg length (thigh + shank) over the biped's and `m` its mass over the
+//! biped's (both measured on the biped by this same code, so on the biped they are exactly 1):
+//! - lengths × s: step length and heights, nose clearance, heel gap, the crouch (hip height
+//!   above the ankle), the torso correction's cap, the built-in terrains (stair rise and tread,
+//!   routes); the stance width is the robot's own (its soles' lateral distance at the zero
+//!   pose, the biped's 0.10 m);
+//! - times × √s (the pendulum's time √(l/g)): step, stair-step and standing durations; rates
+//!   ÷ √s: the stabiliser's k_zmp and k_com;
+//! - forces × m: contact stiffnesses (so the static sinkage is the biped's ≈ 1 mm, × s would
+//!   keep it similar but a 2.5 mm sink on the G1 gains nothing), the stabiliser's minimum foot
+//!   load; contact dampings × √m (see [`crate::sim::stand::contact_for_mass`] for why not × m);
+//! - torques × each joint's torque limit over the biped joint's: the controllers work in the
+//!   biped's torque units (their gains, presets, search boxes and trained weights), and the
+//!   command to joint k is `effort_k / effort_biped_k` times theirs.
+//!
+//! A robot whose legs the closed form describes (the biped, renamed, reordered or with axes
+//! flipped) walks exactly as the biped does: its scales are 1 and its plan is the biped's.
+
+use std::sync::{Arc, LazyLock};
+
+use nalgebra::{Isometry3, Vector3};
+
+use super::{JointLayout, RobotError, RobotMap};
+use crate::balance::StabilizerGains;
+use crate::contact::ContactParams;
+use crate::control::NUM_JOINTS;
+use crate::gait::{GaitError, GaitParams, GaitPlan, Legs, Side, CROUCH};
+use crate::model::{Model, ModelOptions};
+use crate::terrain::{Terrain, TerrainError};
+
+/// The robot's size relative to the shipped biped's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyScale {
+    /// Leg length (thigh + shank) over the biped's.
+    pub length: f64,
+    /// Mass over the biped's.
+    pub mass: f64,
+}
+
+impl BodyScale {
+    /// The time scale √s of dynamic similarity.
+    pub fn time(&self) -> f64 {
+        self.length.sqrt()
+    }
+
+    /// Whether this is the biped's size (both scales exactly 1).
+    pub fn is_unit(&self) -> bool {
+        self.length == 1.0 && self.mass == 1.0
+    }
+
+    /// `base` (sized for the biped) sized for this robot: stiffnesses × m, dampings × √m.
+    pub fn contact(&self, base: &ContactParams) -> ContactParams {
+        let m = self.mass;
+        ContactParams {
+            stiffness: base.stiffness * m,
+            damping: base.damping * m.sqrt(),
+            tangential_stiffness: base.tangential_stiffness * m,
+            tangential_damping: base.tangential_damping * m.sqrt(),
+            prediction: base.prediction,
+        }
+    }
+
+    /// `base` (tuned on the biped) for this robot: rates ÷ √s, the correction's cap × s, the
+    /// minimum load × m.
+    pub fn stabilizer(&self, base: &StabilizerGains) -> StabilizerGains {
+        let t = self.time();
+        StabilizerGains {
+            k_zmp: base.k_zmp / t,
+            k_com: base.k_com / t,
+            torso_max: base.torso_max * self.length,
+            min_load: base.min_load * self.mass,
+        }
+    }
+}
+
+/// What the biped measures, the reference of every scale.
+struct Reference {
+    leg: f64,
+    mass: f64,
+    efforts: Vec<f64>,
+    gait: GaitParams,
+}
+
+static REFERENCE: LazyLock<Reference> = LazyLock::new(|| {
+    let model = Model::from_urdf_str(crate::app::inputs::BIPED_URDF, &ModelOptions::default())
+        .expect("the shipped biped loads");
+    let map = RobotMap::find(&model).expect("the shipped biped has a map");
+    let layout = JointLayout::of(&model, &map).expect("the shipped biped has arms");
+    Reference {
+        leg: leg_length(&map),
+        mass: model.total_mass(),
+        efforts: layout.efforts(&model),
+        gait: GaitParams::default(),
+    }
+});
+
+fn leg_length(map: &RobotMap) -> f64 {
+    map.legs[0].thigh + map.legs[0].shank
+}
+
+/// A robot ready to walk (immutable; build once per model).
+#[derive(Clone, Debug)]
+pub struct Walker {
+    /// The paper's 18 joints on the robot.
+    pub layout: JointLayout,
+    /// Its legs.
+    pub legs: Arc<Legs>,
+    /// Its size relative to the biped.
+    pub scale: BodyScale,
+    /// Per paper joint, the robot's torque per unit of the controllers' (biped) torque.
+    pub torque_scale: [f64; NUM_JOINTS],
+    /// Its gait parameters.
+    pub gait: GaitParams,
+}
+
+impl Walker {
+    /// The walker of `model` with its found map.
+    pub fn find(model: &Model) -> Result<Walker, RobotError> {
+        Walker::of(model, &RobotMap::find(model)?)
+    }
+
+    /// The walker of `model` with `map`.
+    ///
+    /// # Errors
+    /// [`RobotError::NoArms`] when the map has no arms (the controllers drive six arm joints).
+    pub fn of(model: &Model, map: &RobotMap) -> Result<Walker, RobotError> {
+        let layout = JointLayout::of(model, map)?;
+        let chains = Legs::of(model, map);
+        let legs = if closed_form_fits(&chains) { Legs::biped() } else { chains };
+        let r = &*REFERENCE;
+        let scale = BodyScale { length: leg_length(map) / r.leg, mass: model.total_mass() / r.mass };
+        let efforts = layout.efforts(model);
+        let torque_scale = std::array::from_fn(|k| efforts[k] / r.efforts[k]);
+        if scale.is_unit() && legs.is_closed_form() {
+            return Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, gait: r.gait.clone() });
+        }
+        // The CoM's place in the torso frame at the standing posture, which the crouch moves:
+        // found by fixed-point iteration from the zero pose's (three rounds settle it to 0.1 mm).
+        let (mut legs, biped) = (legs, Legs::biped());
+        let mut gait = sized_from(&r.gait, &biped, &legs, scale.length);
+        for _ in 0..3 {
+            let Some(com) = standing_com(model, &layout, &legs, &gait) else { break };
+            legs = legs.with_com_offset(com);
+            gait = sized_from(&r.gait, &biped, &legs, scale.length);
+        }
+        Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, gait })
+    }
+
+    /// The whole body's CoM (world) of `model` (this walker's) at torso pose `torso` and the
+    /// paper's joints `paper`, held joints at their posture.
+    pub fn body_com(&self, model: &Model, torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS]) -> Vector3<f64> {
+        BodyPose::new(model, &self.layout, &self.legs).com(torso, paper)
+    }
+
+    /// The effort limits the controllers saturate at, in their (the biped's) torque units.
+    pub fn controller_efforts(&self, model: &Model) -> Vec<f64> {
+        let efforts = self.layout.efforts(model);
+        efforts.iter().zip(&self.torque_scale).map(|(e, s)| e / s).collect()
+    }
+
+    /// Whether the controllers' torques reach the joints unscaled.
+    pub fn unit_torques(&self) -> bool {
+        self.torque_scale.iter().all(|&s| s == 1.0)
+    }
+
+    /// The walk of `model` (this walker's) over `terrain` with this robot's gait and legs; on a
+    /// robot other than the biped the torso follows the whole body's CoM
+    /// ([`crate::gait::plan_with_body`]).
+    pub fn plan(&self, model: &Model, terrain: &Terrain) -> Result<GaitPlan, GaitError> {
+        if self.legs.is_closed_form() && self.scale.is_unit() {
+            return crate::gait::plan(terrain, &self.gait, &self.legs);
+        }
+        let mut body = BodyPose::new(model, &self.layout, &self.legs);
+        let mut com = |torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS]| body.com(torso, paper);
+        crate::gait::plan_with_body(terrain, &self.gait, &self.legs, Some(&mut com))
+    }
+
+    /// A built-in terrain's TOML `text` sized for this robot: lengths × s, treads at least the
+    /// biped's tread-to-foot ratio times this robot's foot; the text as is on the biped.
+    pub fn terrain(&self, text: &str) -> Result<Terrain, TerrainError> {
+        if self.scale.length == 1.0 {
+            return Terrain::from_toml_str(text);
+        }
+        let biped = Legs::biped();
+        let ratio = 0.14 / biped.geometry().foot_length;
+        Terrain::sized_from_toml_str(text, self.scale.length, ratio * self.legs.geometry().foot_length)
+    }
+}
+
+/// The shipped biped's gait parameters sized by `s` for `legs` (see the module docs): what
+/// [`Walker::gait`] is on a robot other than the biped.
+pub fn sized_gait(legs: &Legs, s: f64) -> GaitParams {
+    sized_from(&GaitParams::default(), &Legs::biped(), legs, s)
+}
+
+/// `base` (the biped's gait on `biped`) sized by `s` for `legs`.
+///
+/// The crouch (hip height above the ankle) is the biped's relative to the leg, unless that
+/// bends the ankle further toward its limit than the biped's does: the shank's lean from the
+/// vertical with the foot flat under the hip, φ, is at most the biped's share of its ankle's
+/// range (φ_biped / |ankle limit|, 0.82 / 1.2 rad), so the G1 (ankle to −0.87 rad) and the iCub
+/// (−0.73 rad) stand taller than the biped, which bends its knees to 68 % of the leg.
+fn sized_from(base: &GaitParams, biped: &Legs, legs: &Legs, s: f64) -> GaitParams {
+    let (g, b) = (legs.geometry(), biped.geometry());
+    let hip_above_ankle = |p: &GaitParams, g: &crate::gait::LegGeometry| {
+        p.com_height - g.com_offset.z + g.hip_height - g.sole_depth
+    };
+    let h_biped = hip_above_ankle(base, b);
+    let lean = |h: f64, g: &crate::gait::LegGeometry| {
+        ((h * h + g.shank * g.shank - g.thigh * g.thigh) / (2.0 * h * g.shank)).clamp(-1.0, 1.0).acos()
+    };
+    let share = lean(h_biped, b) / b.leg_limits[4].0.abs();
+    let phi = share * g.leg_limits[4].0.abs();
+    let h_ankle = g.shank * phi.cos() + (g.thigh.powi(2) - (g.shank * phi.sin()).powi(2)).max(0.0).sqrt();
+    let h = (h_biped * s).max(h_ankle).min(0.95 * (g.thigh + g.shank));
+    let t = s.sqrt();
+    GaitParams {
+        step_length: base.step_length * s,
+        step_width: stance_width(legs),
+        step_height: base.step_height * s,
+        ascent_step_height: base.ascent_step_height * s,
+        step_duration: base.step_duration * t,
+        stair_step_duration: base.stair_step_duration * t,
+        com_height: h + g.com_offset.z - g.hip_height + g.sole_depth,
+        nose_clearance: base.nose_clearance * s,
+        descent_heel_gap: base.descent_heel_gap * s,
+        stand_duration: base.stand_duration * t,
+        ..base.clone()
+    }
+}
+
+/// The whole body's CoM in the torso frame standing on flat ground with `gait`'s crouch and
+/// stance and arm posture, the held joints at their posture; `None` if the legs cannot reach.
+fn standing_com(model: &Model, layout: &JointLayout, legs: &Legs, gait: &GaitParams) -> Option<Vector3<f64>> {
+    let paper = standing_posture(legs, gait)?;
+    Some(BodyPose::new(model, layout, legs).com(&Isometry3::identity(), &paper))
+}
+
+/// The paper's joints standing on flat ground with `gait`'s crouch, stance and arm posture,
+/// the torso at the origin.
+fn standing_posture(legs: &Legs, gait: &GaitParams) -> Option<[f64; NUM_JOINTS]> {
+    let off = legs.geometry().com_offset;
+    let mut paper = [0.0; NUM_JOINTS];
+    for (side, sign) in [(Side::Left, 1.0), (Side::Right, -1.0)] {
+        let sole = Isometry3::translation(off.x, off.y + sign * 0.5 * gait.step_width, off.z - gait.com_height);
+        let q = legs.ik(side, &Isometry3::identity(), &sole, &CROUCH).ok()?;
+        paper[side.leg_offset()..side.leg_offset() + 6].copy_from_slice(&q);
+    }
+    paper[12..18].copy_from_slice(&[0.0, gait.shoulder_roll, gait.elbow, 0.0, -gait.shoulder_roll, gait.elbow]);
+    Some(paper)
+}
+
+/// The model's configuration for a torso pose and the paper's joints (held joints at their
+/// posture), and its CoM.
+struct BodyPose<'a> {
+    model: &'a Model,
+    layout: &'a JointLayout,
+    turn: nalgebra::UnitQuaternion<f64>,
+    q: nalgebra::DVector<f64>,
+    data: crate::model::Data,
+}
+
+impl<'a> BodyPose<'a> {
+    fn new(model: &'a Model, layout: &'a JointLayout, legs: &Legs) -> Self {
+        let mut q = model.neutral_configuration();
+        let nq0 = model.base_nq();
+        for &j in &layout.held {
+            let limits = &model.joints[j].limits;
+            q[nq0 + j] = 0.0_f64.clamp(limits.lower, limits.upper);
+        }
+        BodyPose { model, layout, turn: legs.turn(), q, data: crate::model::Data::new(model) }
+    }
+
+    fn com(&mut self, torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS]) -> Vector3<f64> {
+        let nq0 = self.model.base_nq();
+        if nq0 == 7 {
+            let base = torso * self.turn;
+            let (p, r) = (base.translation.vector, base.rotation);
+            self.q.as_mut_slice()[..7].copy_from_slice(&[p.x, p.y, p.z, r.i, r.j, r.k, r.w]);
+        }
+        self.layout.to_model(paper, &mut self.q.as_mut_slice()[nq0..]);
+        crate::algorithm::center_of_mass(self.model, &mut self.data, &self.q)
+    }
+}
+
+/// The soles' lateral distance at the zero pose.
+fn stance_width(legs: &Legs) -> f64 {
+    let y = |side| legs.fk(side, &Isometry3::identity(), &[0.0; 6]).translation.y;
+    y(Side::Left) - y(Side::Right)
+}
+
+/// Whether the closed form with the biped's geometry is these legs' kinematics: their forward
+/// kinematics agree to 1e-9 at a few poses of each leg.
+fn closed_form_fits(chains: &Legs) -> bool {
+    let biped = Legs::biped();
+    let poses = [CROUCH, [0.1, -0.05, -0.5, 0.9, -0.35, 0.04], [-0.2, 0.1, 0.3, 0.2, 0.5, -0.1]];
+    [Side::Left, Side::Right].iter().all(|&side| {
+        poses.iter().all(|q| {
+            let (a, b) = (chains.fk(side, &Isometry3::identity(), q), biped.fk(side, &Isometry3::identity(), q));
+            (a.translation.vector - b.translation.vector).norm() < 1e-9 && a.rotation.angle_to(&b.rotation) < 1e-9
+        })
+    })
+}

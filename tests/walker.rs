@@ -1,0 +1,106 @@
+//! The gait, terrains and plans sized for a robot from its map ([`gaitlab::robot::Walker`]):
+//! the rule gives the biped's own numbers on the biped; on the zoo robots the stairs are sized
+//! by the rule, the planner's numeric leg IK puts the soles where the plan says to 1e-9, the
+//! torso follows the whole body's CoM, and a robot facing −x walks forward with its base turned.
+
+mod common;
+
+use common::zoo_fetched;
+use gaitlab::app::inputs::{load_terrain_for, BIPED_URDF};
+use gaitlab::app::RobotSource;
+use gaitlab::gait::preview::PREVIEW_DT;
+use gaitlab::gait::{GaitParams, Legs, Side};
+use gaitlab::model::{Model, ModelOptions};
+use gaitlab::robot::walker::{sized_gait, Walker};
+use std::path::Path;
+
+fn load(robot: &str) -> Model {
+    RobotSource { robot: Some(robot.to_owned()), ..Default::default() }.load().unwrap()
+}
+
+#[test]
+fn the_rule_gives_the_bipeds_numbers_on_the_biped() {
+    let biped = Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap();
+    let walker = Walker::find(&biped).unwrap();
+    assert!(walker.scale.is_unit() && walker.legs.is_closed_form() && walker.unit_torques());
+    assert_eq!(walker.gait, GaitParams::default());
+    // The formula itself, applied to the biped's legs at scale 1, is the shipped numbers.
+    let rule = sized_gait(&Legs::biped(), 1.0);
+    let d = GaitParams::default();
+    for (name, a, b) in [
+        ("step_length", rule.step_length, d.step_length),
+        ("step_width", rule.step_width, d.step_width),
+        ("step_height", rule.step_height, d.step_height),
+        ("ascent_step_height", rule.ascent_step_height, d.ascent_step_height),
+        ("step_duration", rule.step_duration, d.step_duration),
+        ("stair_step_duration", rule.stair_step_duration, d.stair_step_duration),
+        ("com_height", rule.com_height, d.com_height),
+        ("nose_clearance", rule.nose_clearance, d.nose_clearance),
+        ("descent_heel_gap", rule.descent_heel_gap, d.descent_heel_gap),
+        ("stand_duration", rule.stand_duration, d.stand_duration),
+    ] {
+        assert!((a - b).abs() < 1e-12, "{name}: {a} vs {b}");
+    }
+    // Twice the legs: lengths double, times grow by √2.
+    let twice = sized_gait(&Legs::biped(), 2.0);
+    assert!((twice.step_length - 2.0 * d.step_length).abs() < 1e-12);
+    assert!((twice.step_duration - 2f64.sqrt() * d.step_duration).abs() < 1e-12);
+    // The biped's terrains are the shipped ones.
+    let stairs = load_terrain_for(Path::new("stairs-up"), &biped).unwrap().stairs.unwrap();
+    assert_eq!((stairs.rise, stairs.tread), (0.025, 0.14));
+}
+
+#[test]
+fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
+    zoo_fetched();
+    for robot in ["g1", "icub"] {
+        let model = load(robot);
+        let walker = Walker::find(&model).unwrap();
+        let s = walker.scale.length;
+        assert!(s > 1.5, "{robot}: {s}");
+        let g = walker.legs.geometry();
+        for name in ["flat", "stairs-up", "stairs-down"] {
+            let terrain = load_terrain_for(Path::new(name), &model).unwrap();
+            if let Some(st) = &terrain.stairs {
+                assert!((st.rise - 0.025 * s).abs() < 1e-12, "{robot} {name}: rise {}", st.rise);
+                assert!(st.tread >= 0.14 * s - 1e-12 && st.tread >= 0.14 / 0.127 * g.foot_length - 1e-12);
+            }
+            let plan = walker.plan(&model, &terrain).unwrap_or_else(|e| panic!("{robot} {name}: {e}"));
+            let mut worst_sole: f64 = 0.0;
+            let mut worst_com: f64 = 0.0;
+            let rows = (plan.duration() / PREVIEW_DT) as usize;
+            for i in (0..rows).step_by(7) {
+                let sample = plan.sample(i as f64 * PREVIEW_DT);
+                for (side, sole) in [(Side::Left, sample.left_foot), (Side::Right, sample.right_foot)] {
+                    let o = side.leg_offset();
+                    let q: [f64; 6] = sample.q_des[o..o + 6].try_into().unwrap();
+                    let fk = walker.legs.fk(side, &sample.torso, &q);
+                    worst_sole = worst_sole.max((fk.translation.vector - sole.translation.vector).norm());
+                    worst_sole = worst_sole.max(fk.rotation.angle_to(&sole.rotation));
+                }
+                let com = walker.body_com(&model, &sample.torso, &sample.q_des);
+                worst_com = worst_com.max((com - sample.com).xy().norm());
+            }
+            assert!(worst_sole < 1e-9, "{robot} {name}: sole {worst_sole}");
+            // The whole body's CoM is the preview's, to the rounds' residual.
+            assert!(worst_com < 5e-4, "{robot} {name}: CoM {worst_com}");
+        }
+    }
+}
+
+#[test]
+fn a_robot_facing_minus_x_walks_forward_with_its_base_turned() {
+    zoo_fetched();
+    let model = load("icub");
+    let walker = Walker::find(&model).unwrap();
+    let turn = walker.legs.turn();
+    assert!((turn.angle() - std::f64::consts::PI).abs() < 1e-12);
+    let terrain = load_terrain_for(Path::new("flat"), &model).unwrap();
+    let plan = walker.plan(&model, &terrain).unwrap();
+    let q = plan.initial_q();
+    let base = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));
+    // The base is the torso turned a half turn; the route goes along +x.
+    assert!(base.angle_to(&(plan.sample(0.0).torso.rotation * turn)) < 1e-12);
+    let last = plan.footsteps().last().unwrap().pose.translation.x;
+    assert!(last > 0.5 * terrain.route.end.x, "{last}");
+}
