@@ -18,6 +18,6 @@ pub use error::{GaitError, IkError};
 pub use geometry::{LegGeometry, Side, LEG_JOINT_NAMES};
 pub use legs::{Legs, CROUCH};
 pub use params::GaitParams;
-pub use plan::{plan, plan_with_body, BodyCom, Footstep, GaitPlan, GaitSample};
+pub use plan::{plan, plan_with_body, BodyMasses, Footstep, GaitPlan, GaitSample};
 pub use planned_ik::{planned_leg, PlannedIk};
 pub use timeline::Support;

@@ -65,6 +65,7 @@ pub struct GaitPlan {
     duration: f64,
     foot_size: Vector2<f64>,
     legs: Arc<Legs>,
+    scale: crate::robot::BodyScale,
     /// The planned legs' IK at one episode clock's instants, built on first use.
     pub(super) planned_ik: PlannedIkCell,
 }
@@ -129,20 +130,25 @@ pub fn plan(terrain: &Terrain, params: &GaitParams, legs: &Legs) -> Result<GaitP
 /// which moves the CoM again by a fraction; three rounds leave under 0.1 mm on the G1.
 const BODY_ROUNDS: usize = 3;
 
-/// A function giving the whole body's CoM (world) for a torso pose and the paper's 18 joint
-/// angles.
-pub type BodyCom<'a> = &'a mut dyn FnMut(&Isometry3<f64>, &[f64; 18]) -> Vector3<f64>;
+/// Passes of the multibody ZMP correction of [`plan_with_body`].
+const ZMP_PASSES: usize = 2;
 
-/// [`plan`], and with `body` the torso moved horizontally at every instant so that the whole
-/// body's CoM, swinging legs and arms included, is the preview's CoM (not the torso plus a fixed
-/// offset): a robot with heavy legs (the G1's are 40 % of its mass) otherwise walks a CoM
-/// centimetres off the planned one, and its ZMP off the plan's. Angular momentum is not
-/// corrected.
+/// A function giving the bodies' masses (kg) and centres of mass (world) for a torso pose and
+/// the paper's 18 joint angles, into the vector it is given (cleared first).
+pub type BodyMasses<'a> = &'a mut dyn FnMut(&Isometry3<f64>, &[f64; 18], &mut Vec<(f64, Vector3<f64>)>);
+
+/// [`plan`], and with `body` two corrections for a robot whose limbs are heavy (the G1's legs are
+/// 40 % of its mass), both after Kajita et al.'s two-stage preview control (IROS 2003): the
+/// torso moves at every instant so that the whole body's CoM, swinging legs and arms included,
+/// is the preview's CoM (not the torso plus a fixed offset); then the ZMP of the planned motion
+/// of all the bodies (point masses: `Σ mᵢ((z̈ᵢ + g)xᵢ − zᵢẍᵢ) / Σ mᵢ(z̈ᵢ + g)`, the lift of a
+/// swing leg included) is compared with the plan's, and the preview controller run on the
+/// difference moves the CoM so as to cancel it. The planned ZMP stays the cart-table's.
 pub fn plan_with_body(
     terrain: &Terrain,
     params: &GaitParams,
     legs: &Legs,
-    body: Option<BodyCom<'_>>,
+    body: Option<BodyMasses<'_>>,
 ) -> Result<GaitPlan, GaitError> {
     let robot = legs.geometry();
     let steps = plan_footsteps(terrain, params, robot)?;
@@ -183,18 +189,19 @@ pub fn plan_with_body(
         rows.push(Row { com, zmp, torso, feet, q, v: [0.0; 18] });
     }
     set_arms(&mut rows, params);
-    if let Some(com_of) = body {
-        for _ in 0..BODY_ROUNDS {
-            for (row, &t) in rows.iter_mut().zip(&times) {
-                let d = com_of(&row.torso, &row.q) - row.com;
-                row.torso.translation.vector -= Vector3::new(d.x, d.y, 0.0);
-                for side in [Side::Left, Side::Right] {
-                    let (k, o) = (usize::from(side == Side::Right), side.leg_offset());
-                    let warm: [f64; 6] = row.q[o..o + 6].try_into().expect("6 leg joints");
-                    let leg = legs
-                        .ik(side, &row.torso, &row.feet[k], &warm)
-                        .map_err(|source| GaitError::Ik { t, side, source })?;
-                    row.q[o..o + 6].copy_from_slice(&leg);
+    if let Some(masses) = body {
+        let mut points = Vec::new();
+        for pass in 0..ZMP_PASSES {
+            follow_body_com(&mut rows, &times, legs, masses, &mut points)?;
+            if pass + 1 == ZMP_PASSES {
+                break;
+            }
+            let error = zmp_error(&rows, &times, &timeline, masses, &mut points);
+            for (k, axis) in [0, 1].into_iter().enumerate() {
+                let reference: Vec<f64> = error.iter().map(|e| -e[axis]).collect();
+                let shift = preview.track(&reference, Vector3::zeros());
+                for (row, s) in rows.iter_mut().zip(&shift) {
+                    row.com[k] += s.x;
                 }
             }
         }
@@ -214,8 +221,83 @@ pub fn plan_with_body(
         duration: steps.duration,
         foot_size,
         legs: Arc::new(legs.clone()),
+        scale: crate::robot::BodyScale::UNIT,
         planned_ik: PlannedIkCell::new(),
     })
+}
+
+/// The whole body's CoM of `points` (mass, position).
+fn com_of(points: &[(f64, Vector3<f64>)]) -> Vector3<f64> {
+    let mass: f64 = points.iter().map(|p| p.0).sum();
+    points.iter().map(|(m, p)| p * *m).sum::<Vector3<f64>>() / mass
+}
+
+/// Moves each row's torso horizontally until the whole body's CoM is the row's CoM
+/// ([`BODY_ROUNDS`] rounds), the legs re-solved on the planned soles.
+fn follow_body_com(
+    rows: &mut [Row],
+    times: &[f64],
+    legs: &Legs,
+    masses: BodyMasses<'_>,
+    points: &mut Vec<(f64, Vector3<f64>)>,
+) -> Result<(), GaitError> {
+    for _ in 0..BODY_ROUNDS {
+        for (row, &t) in rows.iter_mut().zip(times) {
+            masses(&row.torso, &row.q, points);
+            let d = com_of(points) - row.com;
+            row.torso.translation.vector -= Vector3::new(d.x, d.y, 0.0);
+            for side in [Side::Left, Side::Right] {
+                let (k, o) = (usize::from(side == Side::Right), side.leg_offset());
+                let warm: [f64; 6] = row.q[o..o + 6].try_into().expect("6 leg joints");
+                let leg =
+                    legs.ik(side, &row.torso, &row.feet[k], &warm).map_err(|source| GaitError::Ik { t, side, source })?;
+                row.q[o..o + 6].copy_from_slice(&leg);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The multibody ZMP of the rows' motion (point masses, accelerations by central differences at
+/// [`PREVIEW_DT`], heights above the rear foot's surface) minus the rows' planned ZMP.
+fn zmp_error(
+    rows: &[Row],
+    times: &[f64],
+    timeline: &Timeline,
+    masses: BodyMasses<'_>,
+    points: &mut Vec<(f64, Vector3<f64>)>,
+) -> Vec<Vector2<f64>> {
+    let bodies: Vec<Vec<(f64, Vector3<f64>)>> = rows
+        .iter()
+        .map(|row| {
+            masses(&row.torso, &row.q, points);
+            points.clone()
+        })
+        .collect();
+    let n = rows.len();
+    let h2 = PREVIEW_DT * PREVIEW_DT;
+    let mut error: Vec<Vector2<f64>> = (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            if a == i || b == i {
+                return Vector2::zeros();
+            }
+            let ground = timeline.base_z(times[i]);
+            let (mut num, mut den) = (Vector2::zeros(), 0.0);
+            for k in 0..bodies[i].len() {
+                let (m, p) = bodies[i][k];
+                let acc = (bodies[b][k].1 - 2.0 * p + bodies[a][k].1) / h2;
+                let lift = m * (acc.z + super::preview::GRAVITY);
+                num += lift * p.xy() - m * (p.z - ground) * acc.xy();
+                den += lift;
+            }
+            num / den - rows[i].zmp
+        })
+        .collect();
+    if n >= 3 {
+        (error[0], error[n - 1]) = (error[1], error[n - 2]);
+    }
+    error
 }
 
 /// Ankle-pitch margin (rad) inside which a swinging foot is tilted instead of held flat.
@@ -254,6 +336,18 @@ impl GaitPlan {
     /// Total duration (s), standing phases included.
     pub fn duration(&self) -> f64 {
         self.duration
+    }
+
+    /// The same plan for a robot of size `scale` (what [`crate::robot::Walker::plan`] stamps).
+    pub fn with_scale(mut self, scale: crate::robot::BodyScale) -> Self {
+        self.scale = scale;
+        self
+    }
+
+    /// The size of the robot it was planned for: an episode sizes its contact and stabiliser
+    /// by it, so a scenario that perturbs the plant's masses keeps the nominal robot's.
+    pub fn scale(&self) -> crate::robot::BodyScale {
+        self.scale
     }
 
     /// The legs it was planned for (the stabiliser solves with them).

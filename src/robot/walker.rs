@@ -42,6 +42,9 @@ pub struct BodyScale {
 }
 
 impl BodyScale {
+    /// The shipped biped's size.
+    pub const UNIT: BodyScale = BodyScale { length: 1.0, mass: 1.0 };
+
     /// The time scale √s of dynamic similarity.
     pub fn time(&self) -> f64 {
         self.length.sqrt()
@@ -135,7 +138,9 @@ impl Walker {
         let scale = BodyScale { length: leg_length(map) / r.leg, mass: model.total_mass() / r.mass };
         let efforts = layout.efforts(model);
         let torque_scale = std::array::from_fn(|k| efforts[k] / r.efforts[k]);
-        if scale.is_unit() && legs.is_closed_form() {
+        // The biped's legs (renamed, reordered, with extra joints or mass): the biped's plan; the
+        // mass still sizes the contact and the stabiliser.
+        if scale.length == 1.0 && legs.is_closed_form() {
             return Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, gait: r.gait.clone() });
         }
         // The CoM's place in the torso frame at the standing posture, which the crouch moves:
@@ -171,25 +176,40 @@ impl Walker {
     /// robot other than the biped the torso follows the whole body's CoM
     /// ([`crate::gait::plan_with_body`]).
     pub fn plan(&self, model: &Model, terrain: &Terrain) -> Result<GaitPlan, GaitError> {
-        if self.legs.is_closed_form() && self.scale.is_unit() {
-            return crate::gait::plan(terrain, &self.gait, &self.legs);
+        if self.legs.is_closed_form() && self.scale.length == 1.0 {
+            return Ok(crate::gait::plan(terrain, &self.gait, &self.legs)?.with_scale(self.scale));
         }
         let mut body = BodyPose::new(model, &self.layout, &self.legs);
-        let mut com = |torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS]| body.com(torso, paper);
-        crate::gait::plan_with_body(terrain, &self.gait, &self.legs, Some(&mut com))
+        let mut masses = |torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS], out: &mut Vec<(f64, Vector3<f64>)>| {
+            body.masses(torso, paper, out)
+        };
+        Ok(crate::gait::plan_with_body(terrain, &self.gait, &self.legs, Some(&mut masses))?.with_scale(self.scale))
     }
 
-    /// A built-in terrain's TOML `text` sized for this robot: lengths × s, treads at least the
-    /// biped's tread-to-foot ratio times this robot's foot; the text as is on the biped.
+    /// A built-in terrain's TOML `text` sized for this robot: lengths × s, then each tread kept
+    /// in the biped's proportions to the foot (0.14 m treads for its 0.127 m foot, as a lower
+    /// bound) and to the rear leg's reach across a tread at the crouch (√(l² − h²), 0.161 m on
+    /// the biped, as an upper bound: a robot standing taller than the biped reaches less far);
+    /// the text as is on the biped.
     pub fn terrain(&self, text: &str) -> Result<Terrain, TerrainError> {
-        if self.scale.length == 1.0 {
+        if self.scale.length == 1.0 && self.legs.is_closed_form() {
             return Terrain::from_toml_str(text);
         }
         let biped = Legs::biped();
-        let ratio = 0.14 / biped.geometry().foot_length;
-        Terrain::sized_from_toml_str(text, self.scale.length, ratio * self.legs.geometry().foot_length)
+        let (b, g) = (biped.geometry(), self.legs.geometry());
+        let reach = |p: &GaitParams, g: &crate::gait::LegGeometry| {
+            let h = p.com_height - g.com_offset.z + g.hip_height - g.sole_depth;
+            ((g.thigh + g.shank).powi(2) - h * h).max(0.0).sqrt()
+        };
+        let tread = BIPED_TREAD_M;
+        let shortest = tread / b.foot_length * g.foot_length;
+        let longest = tread / reach(&GaitParams::default(), b) * reach(&self.gait, g);
+        Terrain::sized_from_toml_str(text, self.scale.length, (shortest, longest.max(shortest)))
     }
 }
+
+/// The tread (m) of the shipped stairs, `terrains/stairs-up.toml` and `stairs-down.toml`.
+const BIPED_TREAD_M: f64 = 0.14;
 
 /// The shipped biped's gait parameters sized by `s` for `legs` (see the module docs): what
 /// [`Walker::gait`] is on a robot other than the biped.
@@ -276,6 +296,21 @@ impl<'a> BodyPose<'a> {
     }
 
     fn com(&mut self, torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS]) -> Vector3<f64> {
+        self.set(torso, paper);
+        crate::algorithm::center_of_mass(self.model, &mut self.data, &self.q)
+    }
+
+    /// Each link's mass and CoM (world).
+    fn masses(&mut self, torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS], out: &mut Vec<(f64, Vector3<f64>)>) {
+        self.set(torso, paper);
+        crate::algorithm::forward_kinematics(self.model, &mut self.data, &self.q);
+        out.clear();
+        out.extend(self.model.links.iter().zip(&self.data.omi).map(|(link, pose)| {
+            (link.inertia.mass, pose.transform_point(&link.inertia.com.into()).coords)
+        }));
+    }
+
+    fn set(&mut self, torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS]) {
         let nq0 = self.model.base_nq();
         if nq0 == 7 {
             let base = torso * self.turn;
@@ -283,7 +318,6 @@ impl<'a> BodyPose<'a> {
             self.q.as_mut_slice()[..7].copy_from_slice(&[p.x, p.y, p.z, r.i, r.j, r.k, r.w]);
         }
         self.layout.to_model(paper, &mut self.q.as_mut_slice()[nq0..]);
-        crate::algorithm::center_of_mass(self.model, &mut self.data, &self.q)
     }
 }
 

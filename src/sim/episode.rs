@@ -195,8 +195,8 @@ impl<'a> Episode<'a> {
         let (model, config) = (self.model, &self.config);
         let real = config.plant.kind == PlantKind::Real;
         let feet = self.feet.map(|(link, _)| model.links[link].name.as_str());
-        // The contact settings are the biped's; the robot's weight sizes them.
-        let contact = self.walker.scale.contact(&config.contact);
+        // The contact settings are the biped's; the planned robot's weight sizes them.
+        let contact = self.plan.scale().contact(&config.contact);
         let mut plant = Plant::new(model, self.terrain, contact, config.dt, &feet)?;
         let (sensors, (period_steps, latency)) = if real {
             plant = plant.with_servos(self.servos.clone()).with_stops(self.stops.clone());
@@ -207,7 +207,7 @@ impl<'a> Episode<'a> {
         } else {
             (Sensors::exact(), (1, 0))
         };
-        let gains = self.walker.scale.stabilizer(&StabilizerGains::default());
+        let gains = self.plan.scale().stabilizer(&StabilizerGains::default());
         let stabilizer = config.balance.then(|| Stabilizer::new(gains, self.plan.legs().clone()));
         let mut control =
             ControlLoop::new(controller, sensors, stabilizer, self.plan, period_steps, config.dt, latency);

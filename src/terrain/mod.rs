@@ -74,13 +74,13 @@ impl Terrain {
         raw.validate()
     }
 
-    /// [`Self::from_toml_str`] with every length multiplied by `scale` and each stair tread at
-    /// least `min_tread` (m): a built-in terrain sized for a robot whose legs are `scale` times
-    /// the shipped biped's (rise ∝ leg length, tread ∝ leg length but longer than the foot).
-    pub fn sized_from_toml_str(s: &str, scale: f64, min_tread: f64) -> Result<Terrain, TerrainError> {
+    /// [`Self::from_toml_str`] with every length multiplied by `scale` and each stair tread
+    /// brought into `treads` (shortest, longest; m): a built-in terrain sized for a robot whose
+    /// legs are `scale` times the shipped biped's.
+    pub fn sized_from_toml_str(s: &str, scale: f64, treads: (f64, f64)) -> Result<Terrain, TerrainError> {
         let raw: schema::TerrainToml =
             toml::from_str(s).map_err(|e| TerrainError::Parse(crate::toml_error::one_line(s, &e)))?;
-        raw.sized(scale, min_tread).validate()
+        raw.sized(scale, treads).validate()
     }
 
     /// The highest surface over (x, y): the top of the box a vertical line from above enters

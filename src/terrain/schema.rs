@@ -109,9 +109,9 @@ fn interval(field: &str, [lo, hi]: [f64; 2], strict: bool) -> Result<(), Terrain
 
 impl TerrainToml {
     /// Every length multiplied by `scale` (angles, friction and counts unchanged), then each
-    /// stair tread lengthened to at least `min_tread`: a terrain sized for a robot `scale`
-    /// times the shipped biped's leg length (see [`Terrain::sized_from_toml_str`]).
-    pub(super) fn sized(mut self, scale: f64, min_tread: f64) -> TerrainToml {
+    /// stair tread brought into `treads` (shortest, longest): a terrain sized for a robot
+    /// `scale` times the shipped biped's leg length (see [`Terrain::sized_from_toml_str`]).
+    pub(super) fn sized(mut self, scale: f64, treads: (f64, f64)) -> TerrainToml {
         let all = |v: &mut [f64]| v.iter_mut().for_each(|x| *x *= scale);
         for b in &mut self.boxes {
             all(&mut b.center);
@@ -123,7 +123,7 @@ impl TerrainToml {
             st.start_x *= scale;
             st.rise *= scale;
             st.width *= scale;
-            let tread = (st.tread * scale).max(min_tread);
+            let tread = (st.tread * scale).min(treads.1).max(treads.0);
             // The route's end keeps its distance past the stairs' last riser.
             let count = st.count.max(0) as f64;
             self.route.end[0] += count * (tread - st.tread * scale);
