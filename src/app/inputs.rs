@@ -113,7 +113,7 @@ pub fn load_terrain_for(arg: &Path, model: &Model) -> Result<Terrain> {
     let name = arg.to_string_lossy();
     let bare = TERRAINS.iter().chain(&UNSEEN_TERRAINS).find(|(n, _)| *n == name);
     match (bare, crate::robot::Walker::find(model)) {
-        (Some((_, text)), Ok(walker)) => Ok(walker.terrain(text)?),
+        (Some((_, text)), Ok(walker)) => Ok(walker.terrain(model, text)?),
         _ => load_terrain(arg),
     }
 }

@@ -296,7 +296,7 @@ impl RobotSource {
         }
         let walker = Walker::of(model, &map).map_err(|e| refuse(e.to_string()))?;
         let flat = super::inputs::TERRAINS.iter().find(|(n, _)| *n == "flat").map(|(_, t)| *t).unwrap_or_default();
-        let terrain = walker.terrain(flat).map_err(|e| refuse(e.to_string()))?;
+        let terrain = walker.terrain(model, flat).map_err(|e| refuse(e.to_string()))?;
         walker.plan(model, &terrain).map_err(|e| refuse(format!("its gait cannot be planned: {e}")))?;
         Ok(())
     }

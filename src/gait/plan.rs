@@ -192,7 +192,7 @@ pub fn plan_with_body(
     if let Some(masses) = body {
         let mut points = Vec::new();
         for pass in 0..ZMP_PASSES {
-            follow_body_com(&mut rows, &times, legs, masses, &mut points)?;
+            follow_body_com(&mut rows, &times, &swings, legs, masses, &mut points)?;
             if pass + 1 == ZMP_PASSES {
                 break;
             }
@@ -233,10 +233,12 @@ fn com_of(points: &[(f64, Vector3<f64>)]) -> Vector3<f64> {
 }
 
 /// Moves each row's torso horizontally until the whole body's CoM is the row's CoM
-/// ([`BODY_ROUNDS`] rounds), the legs re-solved on the planned soles.
+/// ([`BODY_ROUNDS`] rounds), the legs re-solved on the planned soles (a swinging one tilted
+/// again for the moved torso, [`tilt_swing_foot`]).
 fn follow_body_com(
     rows: &mut [Row],
     times: &[f64],
+    swings: &[(f64, f64, Side)],
     legs: &Legs,
     masses: BodyMasses<'_>,
     points: &mut Vec<(f64, Vector3<f64>)>,
@@ -246,9 +248,17 @@ fn follow_body_com(
             masses(&row.torso, &row.q, points);
             let d = com_of(points) - row.com;
             row.torso.translation.vector -= Vector3::new(d.x, d.y, 0.0);
+            let swinging = match support_at(swings, t) {
+                Support::Left => Some(Side::Right),
+                Support::Right => Some(Side::Left),
+                Support::Double => None,
+            };
             for side in [Side::Left, Side::Right] {
                 let (k, o) = (usize::from(side == Side::Right), side.leg_offset());
                 let warm: [f64; 6] = row.q[o..o + 6].try_into().expect("6 leg joints");
+                if swinging == Some(side) {
+                    row.feet[k] = tilt_swing_foot(legs, side, &row.torso, &row.feet[k], &warm);
+                }
                 let leg =
                     legs.ik(side, &row.torso, &row.feet[k], &warm).map_err(|source| GaitError::Ik { t, side, source })?;
                 row.q[o..o + 6].copy_from_slice(&leg);

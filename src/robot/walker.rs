@@ -6,8 +6,9 @@
 //! biped's (both measured on the biped by this same code, so on the biped they are exactly 1):
 //! - lengths × s: step length and heights, nose clearance, heel gap, the crouch (hip height
 //!   above the ankle), the torso correction's cap, the built-in terrains (stair rise and tread,
-//!   routes); the stance width is the robot's own (its soles' lateral distance at the zero
-//!   pose, the biped's 0.10 m);
+//!   routes); the feet stand under the hip joints (the stance width is the hips' distance, the
+//!   biped's 0.10 m: the G1's soles hang 0.24 m apart at its zero pose, and that stance asked
+//!   more ankle roll than its ±0.26 rad on the stairs);
 //! - times × √s (the pendulum's time √(l/g)): step, stair-step and standing durations; rates
 //!   ÷ √s: the stabiliser's k_zmp and k_com;
 //! - forces × m: contact stiffnesses (so the static sinkage is the biped's ≈ 1 mm, × s would
@@ -186,27 +187,47 @@ impl Walker {
         Ok(crate::gait::plan_with_body(terrain, &self.gait, &self.legs, Some(&mut masses))?.with_scale(self.scale))
     }
 
-    /// A built-in terrain's TOML `text` sized for this robot: lengths × s, then each tread kept
-    /// in the biped's proportions to the foot (0.14 m treads for its 0.127 m foot, as a lower
-    /// bound) and to the rear leg's reach across a tread at the crouch (√(l² − h²), 0.161 m on
-    /// the biped, as an upper bound: a robot standing taller than the biped reaches less far);
-    /// the text as is on the biped.
-    pub fn terrain(&self, text: &str) -> Result<Terrain, TerrainError> {
+    /// A built-in terrain's TOML `text` sized for `model` (this walker's): lengths × s, then
+    /// each tread kept longer than the foot (the biped's 0.14 m treads for its 0.127 m foot,
+    /// the planner's nose clearances and heel gap) and within the rear leg's reach across a
+    /// tread at the crouch in the biped's proportion (√(l² − h²), 0.161 m on the biped: a robot
+    /// standing taller reaches less far). When the gait cannot be planned on those stairs (a
+    /// joint limit: the G1's ankle pitches to −0.87 rad where the biped's goes to −1.2), rise
+    /// and longest tread shrink together by 5 % steps until it can, down to half the rise. The
+    /// text as is on the biped.
+    pub fn terrain(&self, model: &Model, text: &str) -> Result<Terrain, TerrainError> {
         if self.scale.length == 1.0 && self.legs.is_closed_form() {
             return Terrain::from_toml_str(text);
         }
         let biped = Legs::biped();
-        let (b, g) = (biped.geometry(), self.legs.geometry());
+        let (b, g, p) = (biped.geometry(), self.legs.geometry(), &self.gait);
         let reach = |p: &GaitParams, g: &crate::gait::LegGeometry| {
             let h = p.com_height - g.com_offset.z + g.hip_height - g.sole_depth;
             ((g.thigh + g.shank).powi(2) - h * h).max(0.0).sqrt()
         };
-        let tread = BIPED_TREAD_M;
-        let shortest = tread / b.foot_length * g.foot_length;
-        let longest = tread / reach(&GaitParams::default(), b) * reach(&self.gait, g);
-        Terrain::sized_from_toml_str(text, self.scale.length, (shortest, longest.max(shortest)))
+        let shortest = (BIPED_TREAD_M / b.foot_length * g.foot_length)
+            .max(g.foot_length + 2.0 * p.nose_clearance)
+            .max(p.descent_heel_gap + 0.75 * g.foot_length)
+            * (1.0 + 1e-9);
+        let longest = (BIPED_TREAD_M / reach(&GaitParams::default(), b) * reach(p, g)).max(shortest);
+        let s = self.scale.length;
+        let mut shrink = 1.0;
+        loop {
+            let treads = (shortest, (longest * shrink).max(shortest));
+            let terrain = Terrain::sized_from_toml_str(text, s, s * shrink, treads)?;
+            let limited = terrain.stairs.is_some()
+                && shrink * 0.95 >= MIN_SHRINK
+                && matches!(self.plan(model, &terrain), Err(GaitError::Ik { .. }));
+            if !limited {
+                return Ok(terrain);
+            }
+            shrink *= 0.95;
+        }
     }
 }
+
+/// The smallest share of its scaled rise a robot's stairs shrink to (see [`Walker::terrain`]).
+const MIN_SHRINK: f64 = 0.5;
 
 /// The tread (m) of the shipped stairs, `terrains/stairs-up.toml` and `stairs-down.toml`.
 const BIPED_TREAD_M: f64 = 0.14;
@@ -240,7 +261,7 @@ fn sized_from(base: &GaitParams, biped: &Legs, legs: &Legs, s: f64) -> GaitParam
     let t = s.sqrt();
     GaitParams {
         step_length: base.step_length * s,
-        step_width: stance_width(legs),
+        step_width: 2.0 * g.hip_offset_y,
         step_height: base.step_height * s,
         ascent_step_height: base.ascent_step_height * s,
         step_duration: base.step_duration * t,
@@ -319,12 +340,6 @@ impl<'a> BodyPose<'a> {
         }
         self.layout.to_model(paper, &mut self.q.as_mut_slice()[nq0..]);
     }
-}
-
-/// The soles' lateral distance at the zero pose.
-fn stance_width(legs: &Legs) -> f64 {
-    let y = |side| legs.fk(side, &Isometry3::identity(), &[0.0; 6]).translation.y;
-    y(Side::Left) - y(Side::Right)
 }
 
 /// Whether the closed form with the biped's geometry is these legs' kinematics: their forward

@@ -74,13 +74,18 @@ impl Terrain {
         raw.validate()
     }
 
-    /// [`Self::from_toml_str`] with every length multiplied by `scale` and each stair tread
-    /// brought into `treads` (shortest, longest; m): a built-in terrain sized for a robot whose
-    /// legs are `scale` times the shipped biped's.
-    pub fn sized_from_toml_str(s: &str, scale: f64, treads: (f64, f64)) -> Result<Terrain, TerrainError> {
+    /// [`Self::from_toml_str`] with every length multiplied by `scale`, stair rises by
+    /// `rise_scale`, and each stair tread brought into `treads` (shortest, longest; m): a
+    /// built-in terrain sized for a robot whose legs are `scale` times the shipped biped's.
+    pub fn sized_from_toml_str(
+        s: &str,
+        scale: f64,
+        rise_scale: f64,
+        treads: (f64, f64),
+    ) -> Result<Terrain, TerrainError> {
         let raw: schema::TerrainToml =
             toml::from_str(s).map_err(|e| TerrainError::Parse(crate::toml_error::one_line(s, &e)))?;
-        raw.sized(scale, treads).validate()
+        raw.sized(scale, rise_scale, treads).validate()
     }
 
     /// The highest surface over (x, y): the top of the box a vertical line from above enters

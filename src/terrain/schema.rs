@@ -108,10 +108,11 @@ fn interval(field: &str, [lo, hi]: [f64; 2], strict: bool) -> Result<(), Terrain
 }
 
 impl TerrainToml {
-    /// Every length multiplied by `scale` (angles, friction and counts unchanged), then each
-    /// stair tread brought into `treads` (shortest, longest): a terrain sized for a robot
-    /// `scale` times the shipped biped's leg length (see [`Terrain::sized_from_toml_str`]).
-    pub(super) fn sized(mut self, scale: f64, treads: (f64, f64)) -> TerrainToml {
+    /// Every length multiplied by `scale` (angles, friction and counts unchanged) but the stair
+    /// rises, multiplied by `rise_scale`, then each stair tread brought into `treads`
+    /// (shortest, longest): a terrain sized for a robot `scale` times the shipped biped's leg
+    /// length (see [`Terrain::sized_from_toml_str`]).
+    pub(super) fn sized(mut self, scale: f64, rise_scale: f64, treads: (f64, f64)) -> TerrainToml {
         let all = |v: &mut [f64]| v.iter_mut().for_each(|x| *x *= scale);
         for b in &mut self.boxes {
             all(&mut b.center);
@@ -121,13 +122,17 @@ impl TerrainToml {
         all(&mut self.route.end);
         if let Some(st) = &mut self.stairs {
             st.start_x *= scale;
-            st.rise *= scale;
+            st.rise *= rise_scale;
             st.width *= scale;
             let tread = (st.tread * scale).min(treads.1).max(treads.0);
             // The route's end keeps its distance past the stairs' last riser.
             let count = st.count.max(0) as f64;
             self.route.end[0] += count * (tread - st.tread * scale);
             st.tread = tread;
+            // The generated landing is LANDING_LENGTH long whatever the scale: the route starts
+            // at least a shortest tread (longer than the foot) onto it.
+            let on_landing = st.start_x - super::LANDING_LENGTH + treads.0;
+            self.route.start[0] = self.route.start[0].max(on_landing);
         }
         if let Some(sl) = &mut self.slope {
             sl.start_x *= scale;
