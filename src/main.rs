@@ -77,11 +77,21 @@ struct RobotArgs {
     /// biped, else servos from the URDF's effort and velocity limits).
     #[arg(long)]
     servos: Option<PathBuf>,
+    /// Joint map (TOML) naming roles in place of the found ones (`gaitlab model
+    /// --write-joint-map` writes the found one for editing).
+    #[arg(long = "joint-map", value_name = "FILE")]
+    joint_map: Option<PathBuf>,
 }
 
 impl RobotArgs {
     fn source(self) -> app::RobotSource {
-        app::RobotSource { urdf: self.urdf, robot: self.robot, package_dirs: self.package_dirs, servos: self.servos }
+        app::RobotSource {
+            urdf: self.urdf,
+            robot: self.robot,
+            package_dirs: self.package_dirs,
+            servos: self.servos,
+            joint_map: self.joint_map,
+        }
     }
 }
 
@@ -274,9 +284,6 @@ enum Command {
     Model {
         #[command(flatten)]
         robot: RobotArgs,
-        /// Joint map (TOML) naming roles in place of the found ones (see --write-joint-map).
-        #[arg(long, value_name = "FILE")]
-        joint_map: Option<PathBuf>,
         /// Write the robot map as found (or as overridden) to this TOML file, for editing.
         #[arg(long, value_name = "FILE")]
         write_joint_map: Option<PathBuf>,
@@ -519,8 +526,8 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         None => app::default_run(),
-        Some(Command::Model { robot, joint_map, write_joint_map, json }) => {
-            app::model(&robot.source(), json, joint_map.as_deref(), write_joint_map.as_deref())
+        Some(Command::Model { robot, write_joint_map, json }) => {
+            app::model(&robot.source(), json, write_joint_map.as_deref())
         }
         Some(Command::Simulate {
             robot,

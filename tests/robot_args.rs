@@ -350,3 +350,37 @@ fn weights_are_the_robots_they_were_trained_for() {
     assert!(script.contains(&format!("--weights {} --weights {}", trained[0], trained[1])), "{script}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_joint_map_is_taken_by_the_walking_commands_and_a_bad_one_refused_in_one_line() {
+    zoo_fetched();
+    let dir = scratch_dir("robot-joint-map");
+    let map = dir.join("icub.toml");
+    ok_in(manifest(), &["model", "--robot", "icub", "--write-joint-map", s(&map)]);
+    // The found map, given back, walks as the found one does.
+    let with = ok_in(manifest(), &["simulate", "--robot", "icub", "--joint-map", s(&map), "--duration", "0.3"]);
+    let without = ok_in(manifest(), &["simulate", "--robot", "icub", "--duration", "0.3"]);
+    assert_eq!(with, without);
+    // A joint the model does not have, or a joint given two roles, is refused before any work.
+    let text = std::fs::read_to_string(&map).unwrap();
+    let unknown = dir.join("unknown.toml");
+    std::fs::write(&unknown, text.replace("\"l_knee\"", "\"l_kneee\"")).unwrap();
+    let twice = dir.join("twice.toml");
+    std::fs::write(&twice, text.replace("\"l_knee\"", "\"l_hip_pitch\"")).unwrap();
+    let weights = dir.join("w.json");
+    let train = vec!["train", "--controller", "pid", "--population", "2", "--iterations", "1", "--out", s(&weights)];
+    for command in [vec!["simulate"], vec!["compare", "--terrain", "flat"], train] {
+        refused_first(
+            manifest(),
+            &[&command[..], &["--robot", "icub", "--joint-map", s(&unknown)]].concat(),
+            &["joint map", "no joint `l_kneee`"],
+        );
+        refused_first(
+            manifest(),
+            &[&command[..], &["--robot", "icub", "--joint-map", s(&twice)]].concat(),
+            &["joint map", "l_hip_pitch"],
+        );
+    }
+    assert!(!weights.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

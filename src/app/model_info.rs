@@ -240,23 +240,12 @@ pub fn load_joint_map(path: &std::path::Path) -> Result<JointMapFile> {
 }
 
 /// `gaitlab model [--urdf PATH | --robot NAME] [--joint-map FILE] [--write-joint-map FILE] [--json]`.
-pub fn model(
-    robot: &RobotSource,
-    json: bool,
-    joint_map: Option<&std::path::Path>,
-    write: Option<&std::path::Path>,
-) -> Result<()> {
+pub fn model(robot: &RobotSource, json: bool, write: Option<&std::path::Path>) -> Result<()> {
     if let Some(w) = write {
         super::output::check_writable(w)?;
     }
     let model = robot.load()?;
-    let map = match joint_map {
-        Some(p) => {
-            let file = load_joint_map(p)?;
-            Ok(RobotMap::with_overrides(&model, &file)?)
-        }
-        None => RobotMap::find(&model),
-    };
+    let map = RobotMap::find(&model);
     if let Some(w) = write {
         let map = map.as_ref().map_err(|e| anyhow::anyhow!("no joint map to write: {e}"))?;
         let text = toml::to_string(&map.to_file(&model))?;

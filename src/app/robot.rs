@@ -43,6 +43,8 @@ pub struct RobotSource {
     pub package_dirs: Vec<PathBuf>,
     /// Its servo table (`--servos`); default: [`RobotSource::servos`]'s.
     pub servos: Option<PathBuf>,
+    /// Its `--joint-map` file, if any.
+    pub joint_map: Option<PathBuf>,
 }
 
 impl RobotSource {
@@ -82,10 +84,16 @@ impl RobotSource {
             packages: PackageSearch::with_environment(self.package_dirs.clone()),
             ..ModelOptions::default()
         };
-        Ok(match self.urdf_path()? {
+        let mut model = match self.urdf_path()? {
             Some(path) => Model::from_urdf_file(&path, &options)?,
             None => Model::from_urdf_str(super::inputs::BIPED_URDF, &options).context("built-in biped")?,
-        })
+        };
+        if let Some(path) = &self.joint_map {
+            model.joint_map = Some(super::model_info::load_joint_map(path)?);
+            // A map naming an unknown joint, or a joint twice, is refused before any work.
+            RobotMap::find(&model).with_context(|| format!("joint map `{}`", path.display()))?;
+        }
+        Ok(model)
     }
 
     /// The arguments that name this robot again (for shards' and Slurm tasks' command lines),
@@ -103,6 +111,9 @@ impl RobotSource {
         }
         if let Some(s) = &self.servos {
             out.extend(["--servos".to_owned(), absolute(s).display().to_string()]);
+        }
+        if let Some(m) = &self.joint_map {
+            out.extend(["--joint-map".to_owned(), absolute(m).display().to_string()]);
         }
         out
     }
@@ -248,6 +259,8 @@ pub const PACKAGE_DIRS_SETTING: &str = "package_dirs";
 pub const SERVOS_SETTING: &str = "servos";
 /// See [`SERVOS_SETTING`].
 pub const SERVOS_DIGEST_SETTING: &str = "servos_sha256";
+/// ... and its `--joint-map`, absolute (only when given; its roles enter the robot's digest).
+pub const JOINT_MAP_SETTING: &str = "joint_map";
 
 impl RobotSource {
     /// The robot as the user named it: the zoo name, the URDF path, or `biped`.
@@ -320,6 +333,9 @@ impl RobotSource {
             out.push((SERVOS_SETTING.to_owned(), serde_json::json!(absolute(table).display().to_string())));
             out.push((SERVOS_DIGEST_SETTING.to_owned(), serde_json::json!(digest)));
         }
+        if let Some(map) = &self.joint_map {
+            out.push((JOINT_MAP_SETTING.to_owned(), serde_json::json!(absolute(map).display().to_string())));
+        }
         Ok(out)
     }
 
@@ -339,6 +355,11 @@ impl RobotSource {
             digest.update(format!("{reference}\0"));
             digest.update(read(path)?);
             digest.update(b"\0");
+        }
+        // The roles a joint map gives are part of the robot the weights were trained for.
+        if let Some(map) = &model.joint_map {
+            digest.update(b"joint map\0");
+            digest.update(toml::to_string(map).unwrap_or_default());
         }
         Ok(digest.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect())
     }
@@ -392,7 +413,11 @@ impl RobotSource {
             None => None,
             Some(v) => Some(PathBuf::from(v.as_str().ok_or_else(|| bad(SERVOS_SETTING, "a file name"))?)),
         };
-        Ok(RobotSource { urdf, robot: None, package_dirs, servos })
+        let joint_map = match experiment.settings.get(JOINT_MAP_SETTING) {
+            None => None,
+            Some(v) => Some(PathBuf::from(v.as_str().ok_or_else(|| bad(JOINT_MAP_SETTING, "a file name"))?)),
+        };
+        Ok(RobotSource { urdf, robot: None, package_dirs, servos, joint_map })
     }
 }
 
@@ -420,8 +445,8 @@ fn recorded_robot(experiment: &Experiment) -> String {
 }
 
 /// The robot settings of `experiment` (or of a stored experiment nested in it, none here).
-fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 5] {
-    [ROBOT_SETTING, ROBOT_DIGEST_SETTING, PACKAGE_DIRS_SETTING, SERVOS_SETTING, SERVOS_DIGEST_SETTING]
+fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 6] {
+    [ROBOT_SETTING, ROBOT_DIGEST_SETTING, PACKAGE_DIRS_SETTING, SERVOS_SETTING, SERVOS_DIGEST_SETTING, JOINT_MAP_SETTING]
         .map(|k| experiment.settings.get(k))
 }
 

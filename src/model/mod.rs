@@ -117,6 +117,9 @@ pub struct Model {
     /// URDF links that are not model links, as (name, why): fixed children merged into their
     /// parent, or a massless `world` link dropped above a floating base.
     pub merged: Vec<(String, String)>,
+    /// The user's joint map (`--joint-map`), applied wherever the robot map is found
+    /// ([`crate::robot::RobotMap::find`]); part of the robot as the URDF is.
+    pub joint_map: Option<crate::robot::JointMapFile>,
 }
 
 /// What the algorithms may assume of joint `j` and its placement `links[j + 1].placement`.

@@ -193,6 +193,7 @@ impl Builder<'_> {
             floating_base: self.options.floating_base,
             files,
             merged,
+            joint_map: None,
         })
     }
 

@@ -131,8 +131,17 @@ pub struct RobotMap {
 }
 
 impl RobotMap {
-    /// Finds the map of `model` (see the module docs).
+    /// The map of `model`: found from its tree (see the module docs), with the roles of its
+    /// joint map in place of the found ones when it has one ([`Model::joint_map`]).
     pub fn find(model: &Model) -> Result<RobotMap, RobotError> {
+        match &model.joint_map {
+            Some(file) => RobotMap::with_overrides(model, file),
+            None => RobotMap::from_tree(model),
+        }
+    }
+
+    /// The map found from `model`'s tree alone.
+    fn from_tree(model: &Model) -> Result<RobotMap, RobotError> {
         let (feet, faces_plus_x) = find_feet(model)?;
         let mut data = Data::new(model);
         forward_kinematics(model, &mut data, &model.neutral_configuration());
@@ -384,7 +393,7 @@ impl RobotMap {
     /// What [`RobotMap::find`] refuses, a joint the model does not have, or a joint given
     /// two roles.
     pub fn with_overrides(model: &Model, file: &JointMapFile) -> Result<RobotMap, RobotError> {
-        let mut map = RobotMap::find(model)?;
+        let mut map = RobotMap::from_tree(model)?;
         let mut data = Data::new(model);
         forward_kinematics(model, &mut data, &model.neutral_configuration());
         let forward = Vector3::x() * if map.faces_plus_x { 1.0 } else { -1.0 };
