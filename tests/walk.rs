@@ -28,7 +28,7 @@ fn walk_with(
     plant: PlantChoice,
 ) -> EpisodeMetrics {
     let terrain = load_terrain(Path::new(terrain)).unwrap();
-    let plan = plan_for(&terrain, &model).unwrap();
+    let plan = plan_for(&terrain, model).unwrap();
     let mut c = kind.build(params, &effort_limits(model)).unwrap();
     let config = plant.config(None);
     Episode::new(model, &terrain, &plan, &config).unwrap().run(c.as_mut(), seed, &mut (), None).unwrap()

@@ -39,8 +39,9 @@ pub struct ModelSummary {
     pub files: Vec<(String, PathBuf)>,
     /// The robot map, or why it could not be built.
     pub map: Result<MapSummary, String>,
-    /// Whether the walking commands take the robot, or why not ([`RobotSource::check_walks`]).
-    pub walking: Result<(), String>,
+    /// Whether the walking commands take the robot, with the gait sized for it, or why not
+    /// ([`RobotSource::check_walks`], [`crate::robot::Walker`]).
+    pub walking: Result<String, String>,
 }
 
 /// The robot map ([`RobotMap`]) by joint names.
@@ -166,7 +167,7 @@ fn shape_text(shape: &Shape) -> String {
 fn summary_with(
     model: &Model,
     map: Result<RobotMap, crate::robot::RobotError>,
-    walking: Result<(), String>,
+    walking: Result<String, String>,
 ) -> ModelSummary {
     let q0 = model.neutral_configuration();
     let mut data = Data::new(model);
@@ -255,7 +256,16 @@ pub fn model(robot: &RobotSource, json: bool, write: Option<&std::path::Path>) -
     }
     // A `--servos` table is checked against the joints (and summed up in the text).
     let servos = robot.servos.as_ref().map(|_| robot.servos(&model)).transpose()?;
-    let walking = robot.check_walks(&model).map_err(|e| e.to_string());
+    let walking = robot.check_walks(&model).map_err(|e| e.to_string()).and_then(|()| {
+        let w = crate::robot::Walker::find(&model).map_err(|e| e.to_string())?;
+        let g = &w.gait;
+        Ok(format!(
+            "leg {:.2} × the biped's, mass {:.2} ×: steps {:.3} m in {:.2} s (stairs {:.2} s), stance {:.3} m, \
+             CoM {:.3} m above the sole, swing apex {:.3} m ({:.3} m up stairs)",
+            w.scale.length, w.scale.mass, g.step_length, g.step_duration, g.stair_step_duration, g.step_width,
+            g.com_height, g.step_height, g.ascent_step_height
+        ))
+    });
     let s = summary_with(&model, map, walking);
     if json {
         println!("{}", serde_json::to_string_pretty(&s)?);
@@ -372,8 +382,9 @@ pub fn text(s: &ModelSummary) -> String {
         }
     }
     match &s.walking {
-        Ok(()) => {
+        Ok(sizes) => {
             let _ = writeln!(o, "\nwalking: the walking commands take it (compare, train, evaluate, reproduce, …)");
+            let _ = writeln!(o, "  gait: {sizes}");
         }
         Err(why) => {
             let _ = writeln!(o, "\nwalking: no: {why}");

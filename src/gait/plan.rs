@@ -294,9 +294,8 @@ fn zmp_error(
             }
             let ground = timeline.base_z(times[i]);
             let (mut num, mut den) = (Vector2::zeros(), 0.0);
-            for k in 0..bodies[i].len() {
-                let (m, p) = bodies[i][k];
-                let acc = (bodies[b][k].1 - 2.0 * p + bodies[a][k].1) / h2;
+            for ((&(m, p), before), after) in bodies[i].iter().zip(&bodies[a]).zip(&bodies[b]) {
+                let acc = (after.1 - 2.0 * p + before.1) / h2;
                 let lift = m * (acc.z + super::preview::GRAVITY);
                 num += lift * p.xy() - m * (p.z - ground) * acc.xy();
                 den += lift;
