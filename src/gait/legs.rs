@@ -137,10 +137,7 @@ impl Legs {
         sole: &Isometry3<f64>,
         warm: &[f64; 6],
     ) -> Result<[f64; 6], IkError> {
-        match &self.chains {
-            None => leg_ik(&self.geometry, side, torso, sole),
-            Some(c) => c.solve(side, torso, sole, warm, true),
-        }
+        self.solve(side, torso, sole, warm, true)
     }
 
     /// [`Self::ik`] without the joint limits.
@@ -151,9 +148,21 @@ impl Legs {
         sole: &Isometry3<f64>,
         warm: &[f64; 6],
     ) -> Result<[f64; 6], IkError> {
+        self.solve(side, torso, sole, warm, false)
+    }
+
+    fn solve(
+        &self,
+        side: Side,
+        torso: &Isometry3<f64>,
+        sole: &Isometry3<f64>,
+        warm: &[f64; 6],
+        limited: bool,
+    ) -> Result<[f64; 6], IkError> {
         match &self.chains {
+            None if limited => leg_ik(&self.geometry, side, torso, sole),
             None => leg_ik_unlimited(&self.geometry, torso, sole, side),
-            Some(c) => c.solve(side, torso, sole, warm, false),
+            Some(c) => c.solve(side, torso, sole, warm, limited),
         }
     }
 

@@ -132,15 +132,7 @@ impl StandConfig {
 /// bounced off the floor on its first contact. With √mass it stands, and so do the G1 and
 /// iCub (tests/zoo.rs).
 pub fn contact_for_mass(mass: f64) -> ContactParams {
-    let s = mass / CONTACT_REFERENCE_MASS_KG;
-    let d = ContactParams::default();
-    ContactParams {
-        stiffness: d.stiffness * s,
-        damping: d.damping * s.sqrt(),
-        tangential_stiffness: d.tangential_stiffness * s,
-        tangential_damping: d.tangential_damping * s.sqrt(),
-        prediction: d.prediction,
-    }
+    crate::robot::BodyScale { length: 1.0, mass: mass / CONTACT_REFERENCE_MASS_KG }.contact(&ContactParams::default())
 }
 
 /// What a standing run found.
