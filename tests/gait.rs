@@ -1,7 +1,7 @@
 //! Plans the three terrains from their TOML files and checks the plan end to end.
 use gaitlab::gait::polygon::signed_distance;
 use gaitlab::gait::preview::GRAVITY;
-use gaitlab::gait::{ik::leg_ik, plan, GaitError, GaitParams, GaitPlan, LegGeometry, Side, Legs};
+use gaitlab::gait::{ik::leg_ik, plan, GaitError, GaitParams, GaitPlan, LegGeometry, Legs, Side};
 use gaitlab::terrain::Terrain;
 use std::path::Path;
 

@@ -384,3 +384,37 @@ fn a_joint_map_is_taken_by_the_walking_commands_and_a_bad_one_refused_in_one_lin
     assert!(!weights.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_whole_study_runs_on_the_g1_with_its_own_weights() {
+    // Small budgets: what is checked is that train, compare and evaluate take the G1 end to end
+    // (its walks are sized for it; they fall, see docs/robots.md), and refuse the biped's weights.
+    zoo_fetched();
+    let dir = scratch_dir("robot-g1-study");
+    let (a, m) = (dir.join("a.json"), dir.join("m.json"));
+    for (kind, file) in [("anffopid", &a), ("mciwo-nn", &m)] {
+        let args = ["train", "--robot", "g1", "--controller", kind, "--population", "2", "--iterations", "1"];
+        ok_in(manifest(), &[&args[..], &["--out", s(file)]].concat());
+    }
+    let weights = ["--weights", &format!("anffopid={}", s(&a)), "--weights", &format!("mciwo-nn={}", s(&m))]
+        .map(|x| x.to_owned());
+    let weights: Vec<&str> = weights.iter().map(String::as_str).collect();
+    let metrics = dir.join("compare.json");
+    let compare = ["compare", "--robot", "g1", "--terrain", "flat", "--metrics", s(&metrics)];
+    ok_in(manifest(), &[&compare[..], &weights, &["--out", s(&dir.join("c.rrd"))]].concat());
+    let rows: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&metrics).unwrap()).unwrap();
+    assert_eq!(rows.as_array().map(Vec::len), Some(2), "{rows}");
+    let out = dir.join("ev");
+    ok_in(
+        manifest(),
+        &[&["evaluate", "--robot", "g1", "--preset", "quick"][..], &weights, &["--out", s(&out)]].concat(),
+    );
+    assert!(out.join("evaluation.json").is_file());
+    // The shipped weights are the biped's.
+    refused_first(
+        manifest(),
+        &["compare", "--robot", "g1", "--terrain", "flat"],
+        &["trained for the shipped biped", "`g1`"],
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -11,7 +11,7 @@ use gaitlab::app::simulate::plan_for;
 use gaitlab::control::params::ControllerKind;
 use gaitlab::gait::ik::leg_fk;
 use gaitlab::gait::preview::PREVIEW_DT;
-use gaitlab::gait::{plan, GaitError, GaitParams, IkError, LegGeometry, Side, Legs};
+use gaitlab::gait::{plan, GaitError, GaitParams, IkError, LegGeometry, Legs, Side};
 use gaitlab::sim::{Episode, EpisodeConfig};
 use gaitlab::terrain::Terrain;
 

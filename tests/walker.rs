@@ -62,7 +62,11 @@ fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
         for name in ["flat", "stairs-up", "stairs-down"] {
             let terrain = load_terrain_for(Path::new(name), &model).unwrap();
             if let Some(st) = &terrain.stairs {
-                assert!(st.rise <= 0.025 * s + 1e-12 && st.rise >= 0.5 * 0.025 * s - 1e-12, "{robot} {name}: rise {}", st.rise);
+                assert!(
+                    st.rise <= 0.025 * s + 1e-12 && st.rise >= 0.5 * 0.025 * s - 1e-12,
+                    "{robot} {name}: rise {}",
+                    st.rise
+                );
                 println!("{robot} {name}: rise {:.4} m, tread {:.4} m (s = {s:.3})", st.rise, st.tread);
                 // Longer than the foot as the biped's, no longer than the biped's scaled by s.
                 assert!(st.tread >= 0.14 / 0.127 * g.foot_length - 1e-12, "{robot} {name}: tread {}", st.tread);

@@ -262,8 +262,15 @@ pub fn model(robot: &RobotSource, json: bool, write: Option<&std::path::Path>) -
         Ok(format!(
             "leg {:.2} × the biped's, mass {:.2} ×: steps {:.3} m in {:.2} s (stairs {:.2} s), stance {:.3} m, \
              CoM {:.3} m above the sole, swing apex {:.3} m ({:.3} m up stairs)",
-            w.scale.length, w.scale.mass, g.step_length, g.step_duration, g.stair_step_duration, g.step_width,
-            g.com_height, g.step_height, g.ascent_step_height
+            w.scale.length,
+            w.scale.mass,
+            g.step_length,
+            g.step_duration,
+            g.stair_step_duration,
+            g.step_width,
+            g.com_height,
+            g.step_height,
+            g.ascent_step_height
         ))
     });
     let s = summary_with(&model, map, walking);

@@ -446,8 +446,15 @@ fn recorded_robot(experiment: &Experiment) -> String {
 
 /// The robot settings of `experiment` (or of a stored experiment nested in it, none here).
 fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 6] {
-    [ROBOT_SETTING, ROBOT_DIGEST_SETTING, PACKAGE_DIRS_SETTING, SERVOS_SETTING, SERVOS_DIGEST_SETTING, JOINT_MAP_SETTING]
-        .map(|k| experiment.settings.get(k))
+    [
+        ROBOT_SETTING,
+        ROBOT_DIGEST_SETTING,
+        PACKAGE_DIRS_SETTING,
+        SERVOS_SETTING,
+        SERVOS_DIGEST_SETTING,
+        JOINT_MAP_SETTING,
+    ]
+    .map(|k| experiment.settings.get(k))
 }
 
 /// Refuses a batch folder `dir` whose units were made with another robot than `wanted`'s

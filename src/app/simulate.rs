@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{build_controller, controller_kind, controller_params, duration, load_terrain, load_terrain_for, PlantChoice};
+use super::inputs::{
+    build_controller, controller_kind, controller_params, duration, load_terrain, load_terrain_for, PlantChoice,
+};
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};

@@ -161,9 +161,7 @@ impl EvalSpec {
         let walker = crate::robot::Walker::find(model).map_err(|e| EvalError::Controller(e.to_string()))?;
         self.terrains
             .iter()
-            .map(|t| {
-                walker.plan(model, t).map_err(|source| EvalError::Plan { terrain: t.name.clone(), source })
-            })
+            .map(|t| walker.plan(model, t).map_err(|source| EvalError::Plan { terrain: t.name.clone(), source }))
             .collect()
     }
 }

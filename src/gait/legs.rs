@@ -195,11 +195,8 @@ impl Chains {
         let warm: [f64; 6] = std::array::from_fn(|i| signs[i] * warm[i]);
         let (base, target) = (torso * self.turn, sole * self.turn);
         let chain = &self.legs[k];
-        let q = if limited {
-            chain.solve(&base, &target, &warm)?
-        } else {
-            chain.solve_unlimited(&base, &target, &warm)?
-        };
+        let q =
+            if limited { chain.solve(&base, &target, &warm)? } else { chain.solve_unlimited(&base, &target, &warm)? };
         Ok(std::array::from_fn(|i| signs[i] * q[i]))
     }
 }

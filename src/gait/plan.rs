@@ -259,8 +259,11 @@ fn follow_body_com(
                 if swinging == Some(side) {
                     row.feet[k] = tilt_swing_foot(legs, side, &row.torso, &row.feet[k], &warm);
                 }
-                let leg =
-                    legs.ik(side, &row.torso, &row.feet[k], &warm).map_err(|source| GaitError::Ik { t, side, source })?;
+                let leg = legs.ik(side, &row.torso, &row.feet[k], &warm).map_err(|source| GaitError::Ik {
+                    t,
+                    side,
+                    source,
+                })?;
                 row.q[o..o + 6].copy_from_slice(&leg);
             }
         }

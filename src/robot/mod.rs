@@ -13,5 +13,5 @@ pub mod walker;
 pub use error::RobotError;
 pub use feet::{find_feet, lowest_point, Foot, Sole};
 pub use layout::JointLayout;
-pub use walker::{BodyScale, Walker};
 pub use map::{Arm, ArmRole, ArmRoles, JointMapFile, Leg, LegRole, LegRoles, Mapped, RobotMap, Sides};
+pub use walker::{BodyScale, Walker};

@@ -247,9 +247,8 @@ pub fn sized_gait(legs: &Legs, s: f64) -> GaitParams {
 /// (−0.73 rad) stand taller than the biped, which bends its knees to 68 % of the leg.
 fn sized_from(base: &GaitParams, biped: &Legs, legs: &Legs, s: f64) -> GaitParams {
     let (g, b) = (legs.geometry(), biped.geometry());
-    let hip_above_ankle = |p: &GaitParams, g: &crate::gait::LegGeometry| {
-        p.com_height - g.com_offset.z + g.hip_height - g.sole_depth
-    };
+    let hip_above_ankle =
+        |p: &GaitParams, g: &crate::gait::LegGeometry| p.com_height - g.com_offset.z + g.hip_height - g.sole_depth;
     let h_biped = hip_above_ankle(base, b);
     let lean = |h: f64, g: &crate::gait::LegGeometry| {
         ((h * h + g.shank * g.shank - g.thigh * g.thigh) / (2.0 * h * g.shank)).clamp(-1.0, 1.0).acos()
@@ -326,9 +325,13 @@ impl<'a> BodyPose<'a> {
         self.set(torso, paper);
         crate::algorithm::forward_kinematics(self.model, &mut self.data, &self.q);
         out.clear();
-        out.extend(self.model.links.iter().zip(&self.data.omi).map(|(link, pose)| {
-            (link.inertia.mass, pose.transform_point(&link.inertia.com.into()).coords)
-        }));
+        out.extend(
+            self.model
+                .links
+                .iter()
+                .zip(&self.data.omi)
+                .map(|(link, pose)| (link.inertia.mass, pose.transform_point(&link.inertia.com.into()).coords)),
+        );
     }
 
     fn set(&mut self, torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS]) {

@@ -127,18 +127,26 @@ impl TerrainToml {
             let tread = (st.tread * scale).min(treads.1).max(treads.0);
             // The route's end keeps its distance past the stairs' last riser.
             let count = st.count.max(0) as f64;
-            self.route.end[0] += count * (tread - st.tread * scale);
+            self.route.end[0] += (count - 1.0).max(0.0) * (tread - st.tread * scale);
             st.tread = tread;
-            // The generated landing is LANDING_LENGTH long whatever the scale: the route starts
-            // at least a shortest tread (longer than the foot) onto it.
+            // The generated landing is LANDING_LENGTH long whatever the scale (the slope's too,
+            // below): the route starts and ends at least a shortest tread (longer than the foot)
+            // onto the landing and the platform.
             let on_landing = st.start_x - super::LANDING_LENGTH + treads.0;
             self.route.start[0] = self.route.start[0].max(on_landing);
+            let last_riser = st.start_x + (count - 1.0).max(0.0) * tread;
+            let on_platform = last_riser + super::LANDING_LENGTH - treads.0;
+            self.route.end[0] = self.route.end[0].min(on_platform);
         }
         if let Some(sl) = &mut self.slope {
             sl.start_x *= scale;
             sl.length *= scale;
             sl.transition *= scale;
             sl.width *= scale;
+            let on_landing = sl.start_x - super::LANDING_LENGTH + treads.0;
+            self.route.start[0] = self.route.start[0].max(on_landing);
+            let on_platform = sl.start_x + 2.0 * sl.transition + sl.length + super::LANDING_LENGTH - treads.0;
+            self.route.end[0] = self.route.end[0].min(on_platform);
         }
         if let Some(p) = &mut self.patches {
             p.size *= scale;
