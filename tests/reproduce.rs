@@ -85,6 +85,11 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
     for c in &summary.claims {
         assert!(report.contains(c.statement), "report.md lacks the claim `{}`", c.statement);
     }
+    // Every weights file used says whether it was trained on the current code.
+    assert!(report.contains("## Weights files and the current code"), "{report}");
+    for f in ["assets/weights/anffopid.json", "assets/weights/mciwo-nn.json"] {
+        assert!(report.contains(&format!("- `{f}`: ")), "report.md does not state {f}'s fingerprint");
+    }
     // CMA-ES is in the comparison and has its own line beside the claims, which it does not
     // decide: the optimiser claims' evidence names the paper's five only.
     let comparison: serde_json::Value =

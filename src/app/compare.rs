@@ -4,12 +4,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{controller_params, load_terrain_for, PlantChoice, TERRAINS};
+use super::inputs::{load_terrain_for, weights_file, PlantChoice, TERRAINS};
 use super::interrupt::Interrupted;
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::robot::RobotSource;
 use super::simulate::{episode, open_recording, plan_for};
-use crate::control::params::ControllerKind;
+use crate::control::params::{ControllerKind, ParamFile};
 use crate::model::Model;
 use crate::record::Sink;
 use crate::sim::{Episode, EpisodeMetrics};
@@ -43,6 +43,20 @@ pub struct CompareOptions {
 /// The contestants' parameters for `robot`: each from its `--weights C=FILE` when given, else
 /// the shipped weights; a controller that is not a contestant, or given twice, is refused.
 pub fn contestant_params(weights: &[(String, PathBuf)], robot: &RobotSource, model: &Model) -> Result<Vec<Vec<f64>>> {
+    Ok(contestant_files(weights, robot, model)?
+        .into_iter()
+        .zip(CONTESTANTS)
+        .map(|(f, k)| f.map_or_else(|| k.preset(), |(_, f)| f.values))
+        .collect())
+}
+
+/// The weights files of [`contestant_params`], with their names ([`weights_file`]), in
+/// [`CONTESTANTS`] order.
+pub fn contestant_files(
+    weights: &[(String, PathBuf)],
+    robot: &RobotSource,
+    model: &Model,
+) -> Result<Vec<Option<(String, ParamFile)>>> {
     let names: Vec<&str> = CONTESTANTS.iter().map(|k| k.name()).collect();
     for (i, (name, _)) in weights.iter().enumerate() {
         if !names.contains(&name.as_str()) {
@@ -56,7 +70,7 @@ pub fn contestant_params(weights: &[(String, PathBuf)], robot: &RobotSource, mod
         .iter()
         .map(|&k| {
             let file = weights.iter().find(|(n, _)| n == k.name()).map(|(_, p)| p.as_path());
-            controller_params(k, file, robot, model)
+            weights_file(k, file, robot, model)
         })
         .collect()
 }
@@ -83,7 +97,11 @@ pub fn compare(o: &CompareOptions) -> Result<Vec<EpisodeMetrics>> {
     } else {
         o.terrains.iter().map(|p| load_terrain_for(p, &model)).collect::<Result<Vec<_>>>()?
     };
-    let params = contestant_params(&o.weights, &o.robot, &model)?;
+    let files = contestant_files(&o.weights, &o.robot, &model)?;
+    let checks: Vec<_> = files.iter().flatten().map(|(name, f)| super::weights_check::check(name, f)).collect();
+    super::weights_check::warn(&checks);
+    let params: Vec<Vec<f64>> =
+        files.into_iter().zip(CONTESTANTS).map(|(f, k)| f.map_or_else(|| k.preset(), |(_, f)| f.values)).collect();
     let servos = o.robot.plant_servos(&model, o.plant)?;
     let sinks: Vec<Option<Sink>> = terrains
         .iter()

@@ -188,6 +188,7 @@ pub fn evaluate(o: &EvaluateOptions) -> Result<Option<EvaluationResult>> {
         bail!("--spawn and --connect do nothing with --shard: a shard writes only unit files, `gaitlab merge` writes the outputs");
     }
     let plan = EvaluatePlan::new("evaluate", o)?;
+    super::weights_check::warn(plan.weights_checks());
     if let Some(s) = &o.sink {
         s.check()?;
     }

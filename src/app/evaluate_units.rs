@@ -22,6 +22,7 @@ use super::optimizer_runs::plant_of;
 use super::optimizers::Preset;
 use super::robot::RobotSource;
 use super::simulate::plan_for;
+use super::weights_check::WeightsCheck;
 use crate::batch::{Experiment, Pending, Plan, UnitId};
 use crate::control::params::{ControllerKind, ParamFile};
 use crate::eval::{run_block, Block, Contestant, EpisodeRow, EvalError, EvalSpec, ScenarioRun};
@@ -93,14 +94,14 @@ fn controller_names(o: &EvaluateOptions) -> Vec<String> {
 
 /// The controllers to evaluate with their parameters (a trained controller once per training
 /// run: the `--weights` file, else the shipped runs), refusing seeds that overlap training;
-/// with the digest of every weights file read.
+/// with the digest of every weights file read and each file's fingerprint check.
 fn contestants(
     o: &EvaluateOptions,
     names: &[String],
     runs: usize,
     seeds: &std::ops::RangeInclusive<u64>,
     model: &Model,
-) -> Result<(Vec<Contestant>, String)> {
+) -> Result<(Vec<Contestant>, String, Vec<WeightsCheck>)> {
     for (name, _) in &o.weights {
         if !names.iter().any(|n| n == name) {
             bail!("--weights {name}=…: `{name}` is not one of the evaluated controllers ({})", names.join(", "));
@@ -116,7 +117,7 @@ fn contestants(
         bail!("--training-runs does nothing here: no evaluated controller uses the shipped trained weights");
     }
     let mut digest = Sha256::new();
-    let mut out = Vec::new();
+    let (mut out, mut checks) = (Vec::new(), Vec::new());
     for name in names {
         let kind = controller_kind(name)?;
         let texts: Vec<(String, String)> = match o.weights.iter().find(|(n, _)| n == name) {
@@ -133,6 +134,7 @@ fn contestants(
             let p = Path::new(&source);
             let file = ParamFile::parse(p, &text)?.expecting(p, kind)?;
             o.robot.check_weights(model, kind, p, &file.provenance)?;
+            checks.push(super::weights_check::check(&source, &file));
             if let Some(seed) = training_seeds(&file).into_iter().find(|s| seeds.contains(s)) {
                 return Err(EvalError::SeedOverlap {
                     controller: kind.name().into(),
@@ -148,7 +150,7 @@ fn contestants(
             out.push(Contestant { kind, run, params: file.values, source, training_seed });
         }
     }
-    Ok((out, hex(digest)))
+    Ok((out, hex(digest), checks))
 }
 
 /// The first 16 hex digits of a SHA-256: enough to tell two inputs apart, short enough for
@@ -185,6 +187,7 @@ pub struct EvaluatePlan {
     plans: Vec<GaitPlan>,
     units: Vec<UnitId>,
     blocks: Vec<Block>,
+    weights_checks: Vec<WeightsCheck>,
 }
 
 impl EvaluatePlan {
@@ -252,7 +255,7 @@ impl EvaluatePlan {
         let seeds = spec.seeds()?;
         let names = controller_names(o);
         let runs = o.training_runs.unwrap_or_else(|| runs_for(o.preset));
-        let (contestants, weights_sha256) = contestants(o, &names, runs, &seeds, &model)?;
+        let (contestants, weights_sha256, weights_checks) = contestants(o, &names, runs, &seeds, &model)?;
         spec.contestants = contestants;
         for t in &spec.terrains {
             plan_for(t, &model)?;
@@ -305,7 +308,7 @@ impl EvaluatePlan {
             }
             units.push(id);
         }
-        Ok(EvaluatePlan { experiment, preset: o.preset, model, spec, plans, units, blocks })
+        Ok(EvaluatePlan { experiment, preset: o.preset, model, spec, plans, units, blocks, weights_checks })
     }
 
     /// The options of a stored experiment (for `gaitlab merge`): [`EvaluatePlan::new`] on them
@@ -359,6 +362,11 @@ impl EvaluatePlan {
     /// The robot.
     pub fn model(&self) -> &Model {
         &self.model
+    }
+
+    /// The fingerprint check of every weights file evaluated, in the contestants' order.
+    pub fn weights_checks(&self) -> &[WeightsCheck] {
+        &self.weights_checks
     }
 
     /// What is evaluated.

@@ -146,16 +146,27 @@ pub fn controller_params(
     robot: &RobotSource,
     model: &Model,
 ) -> Result<Vec<f64>> {
+    Ok(weights_file(kind, weights, robot, model)?.map_or_else(|| kind.preset(), |(_, f)| f.values))
+}
+
+/// The weights file [`controller_params`] takes `kind`'s parameters from, with its name (the
+/// path given, or the shipped file's `assets/weights/…`); `None` for the PID's preset.
+pub fn weights_file(
+    kind: ControllerKind,
+    weights: Option<&Path>,
+    robot: &RobotSource,
+    model: &Model,
+) -> Result<Option<(String, ParamFile)>> {
     let (path, file) = match (weights, WEIGHTS.iter().find(|(k, _, _)| *k == kind)) {
         (Some(p), _) => (p, ParamFile::load_expecting(p, kind)?),
         (None, Some((_, path, text))) => {
             let path = Path::new(path);
             (path, ParamFile::parse(path, text)?.expecting(path, kind)?)
         }
-        (None, None) => return Ok(kind.preset()),
+        (None, None) => return Ok(None),
     };
     robot.check_weights(model, kind, path, &file.provenance)?;
-    Ok(file.values)
+    Ok(Some((path.display().to_string(), file)))
 }
 
 /// Builds a controller for `model`'s effort limits.

@@ -20,6 +20,7 @@ pub mod simulate;
 pub mod slurm;
 pub mod train;
 pub mod units;
+pub mod weights_check;
 
 pub use crate::record::Sink;
 pub use bench::bench;

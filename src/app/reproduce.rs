@@ -21,6 +21,7 @@ use super::reproduce_units::{ReproduceOutcome, ReproducePlan, RECORDING};
 use super::robot::RobotSource;
 use super::simulate::{plan_for, root_of};
 use super::units::{estimate, run_units, BatchOptions, Ran};
+use super::weights_check::WeightsCheck;
 use crate::batch::{Finished, Plan};
 use crate::eval::{EpisodeRow, ALPHA};
 use crate::optim::stats::{median, rank_sum_test};
@@ -652,6 +653,7 @@ fn report_markdown(
         };
         let _ = writeln!(s, "- **{}** — {} **{verdict}** {}\n", c.figures, c.statement, c.evidence);
     }
+    s += &weights_section(plan.evaluation().weights_checks());
     // Its own section, after the claims and not counted in them: the paper never ran CMA-ES.
     let _ = writeln!(s, "## Beside the paper: ISMA against CMA-ES\n\n{versus_cmaes}\n");
     s += &claims_section(spec, &e.claims, &e.across_runs);
@@ -680,6 +682,34 @@ fn report_markdown(
     s += "Files: `metrics.json`, `metrics.csv` (one row per terrain × controller), `report.json`, `convergence.csv`, \
           `torque.csv`, `rank_sum.csv` (optimisers); recordings `optimizers.rrd` and one `.rrd` per terrain; the \
           evaluation's `evaluation.json`, `evaluation.csv`, `report.md`, figures and worst episodes in `evaluate/`.\n";
+    s
+}
+
+/// The report's section on the weights files used: whether each one's fingerprint matches the
+/// current code ([`super::weights_check`]), and what differs.
+fn weights_section(checks: &[WeightsCheck]) -> String {
+    let mut s = "## Weights files and the current code
+
+"
+    .to_owned();
+    if checks.is_empty() {
+        s += "No trained weights were used.
+
+";
+        return s;
+    }
+    let matching = checks.iter().filter(|c| c.matches()).count();
+    let _ = writeln!(
+        s,
+        "{matching} of {} weights files were trained on the robot, servos, plant, plans, cost and controller of the \
+         current code (their recorded fingerprint matches the one recomputed now):\n",
+        checks.len()
+    );
+    for c in checks {
+        let regenerate = if c.matches() { String::new() } else { format!("; regenerate with `{}`", c.regenerate) };
+        let _ = writeln!(s, "- `{}`: {}{regenerate}", c.file, c.status());
+    }
+    s += "\n";
     s
 }
 

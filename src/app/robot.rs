@@ -343,6 +343,12 @@ impl RobotSource {
     /// being what it loaded: a changed mesh is another robot. The shipped biped's is that of its
     /// built-in text, so `--urdf assets/biped.urdf` is the same robot as the default.
     pub fn digest(&self, model: &Model) -> Result<String> {
+        Ok(self.content_sha256(model)?[..16].to_owned())
+    }
+
+    /// The whole SHA-256 (64 hex digits) of what [`RobotSource::digest`] digests: the robot
+    /// component of a training setting's fingerprint ([`crate::train::Fingerprint`]).
+    pub fn content_sha256(&self, model: &Model) -> Result<String> {
         let read = |p: &Path| std::fs::read(p).map_err(|source| RobotSourceError::Read { path: p.to_owned(), source });
         let urdf = match self.urdf_path()? {
             Some(path) => read(&path)?,
@@ -361,7 +367,7 @@ impl RobotSource {
             digest.update(b"joint map\0");
             digest.update(toml::to_string(map).unwrap_or_default());
         }
-        Ok(digest.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect())
+        Ok(digest.finalize().iter().map(|b| format!("{b:02x}")).collect())
     }
 
     /// Refuses weights trained for another robot than this one (`model` its loaded model):

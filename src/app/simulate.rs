@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 
 use super::inputs::{
-    build_controller, controller_kind, controller_params, duration, load_terrain, load_terrain_for, PlantChoice,
+    build_controller, controller_kind, duration, load_terrain, load_terrain_for, weights_file, PlantChoice,
 };
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
@@ -294,7 +294,11 @@ pub fn simulate(o: &SimulateOptions) -> Result<()> {
     let kind = controller_kind(&o.controller)?;
     let model = o.robot.load_walking()?;
     let terrain = load_terrain_for(&o.terrain, &model)?;
-    let params = controller_params(kind, o.weights.as_deref(), &o.robot, &model)?;
+    let weights = weights_file(kind, o.weights.as_deref(), &o.robot, &model)?;
+    if let Some((name, file)) = &weights {
+        super::weights_check::warn(&[super::weights_check::check(name, file)]);
+    }
+    let params = weights.map_or_else(|| kind.preset(), |(_, f)| f.values);
     let gait = plan_for(&terrain, &model)?;
     outputs_checked(o)?;
     let mut config = o.plant.config(o.duration);

@@ -17,7 +17,7 @@ use crate::optim::{run_until, Bounds, Budget, OptimError, OptimizerKind};
 use crate::servo::Servo;
 use crate::terrain::Terrain;
 use crate::train::cost::TRAINING_SEED;
-use crate::train::TrainingCost;
+use crate::train::{Fingerprint, TrainingCost, TrainingSetting};
 
 /// Options of `gaitlab train`.
 #[derive(Clone, Debug)]
@@ -84,6 +84,29 @@ impl Walks {
         Ok(Walks { model, walks, servos })
     }
 
+    /// The fingerprint of training `kind` on these walks ([`Fingerprint`]), `robot` being the
+    /// robot they were loaded for, each episode `duration` s long (default: the whole walk) on
+    /// `plant`.
+    pub fn fingerprint(
+        &self,
+        robot: &RobotSource,
+        kind: ControllerKind,
+        duration: Option<f64>,
+        plant: PlantChoice,
+    ) -> Result<Fingerprint> {
+        let digest = robot.content_sha256(&self.model)?;
+        let config = plant.config(duration);
+        let setting = TrainingSetting {
+            robot_digest: &digest,
+            model: &self.model,
+            servos: &self.servos,
+            walks: self.walks.iter().map(|(t, p)| (t, p)).collect(),
+            config: &config,
+            kind,
+        };
+        Ok(Fingerprint::of(&setting)?)
+    }
+
     /// The cost of `kind` over these walks, each episode `duration` s long (default: the whole
     /// walk) on `plant`.
     pub fn cost(&self, kind: ControllerKind, duration: Option<f64>, plant: PlantChoice) -> TrainingCost<'_> {
@@ -110,6 +133,25 @@ pub fn budget(population: usize, iterations: usize, dim: usize, dim_option: Opti
     Ok(budget)
 }
 
+/// The terrain arguments of a training run, files made absolute, when one of them is a file
+/// (not a built-in name); `None` when every one is a built-in terrain.
+fn terrain_files(terrains: &[PathBuf]) -> Option<Vec<String>> {
+    let builtin = |p: &PathBuf| {
+        let name = p.to_string_lossy();
+        super::inputs::TERRAINS.iter().chain(&super::inputs::UNSEEN_TERRAINS).any(|(n, _)| *n == name)
+    };
+    let file = |p: &PathBuf| !builtin(p) && p.exists();
+    terrains.iter().any(file).then(|| {
+        terrains
+            .iter()
+            .map(|p| match file(p) {
+                true => std::path::absolute(p).unwrap_or_else(|_| p.clone()).display().to_string(),
+                false => p.display().to_string(),
+            })
+            .collect()
+    })
+}
+
 /// The version of the code: the crate version and the git commit it was built from
 /// (`-dirty` when the tree had uncommitted changes), recorded in every weights file.
 pub const CODE_VERSION: &str =
@@ -127,6 +169,7 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     }
     check_writable(&o.out)?;
     let walks = Walks::load_for(&o.terrains, &o.robot, o.plant)?;
+    let fingerprint = walks.fingerprint(&o.robot, kind, o.duration, o.plant)?;
     let cost = walks.cost(kind, o.duration, o.plant);
     let space = kind.search_space();
     let b = space.search_box();
@@ -172,6 +215,15 @@ pub fn train(o: &TrainOptions) -> Result<()> {
     // they were): its URDF and the digest of its files.
     .chain(o.robot.settings(&walks.model)?)
     .collect();
+    // What `weights_check` rebuilds the setting from: the duration, and terrains given as files
+    // (their names alone would not find them again).
+    if let Some(d) = o.duration {
+        extra.insert(super::weights_check::DURATION_KEY.into(), serde_json::json!(d));
+    }
+    if let Some(files) = terrain_files(&o.terrains) {
+        extra.insert(super::weights_check::TERRAIN_FILES_KEY.into(), serde_json::json!(files));
+    }
+    extra.insert(super::weights_check::FINGERPRINT_KEY.into(), serde_json::to_value(&fingerprint)?);
     if res.stopped {
         extra.insert("interrupted".into(), serde_json::json!(true));
         extra.insert("iterations_completed".into(), serde_json::json!(done));

@@ -33,7 +33,7 @@ pub const NUM_TERMS: usize = 3;
 pub const NUM_RULES: usize = NUM_TERMS * NUM_LEG_JOINTS;
 
 /// Breakpoints (rad) of the membership functions (see the module docs).
-const BREAKS: [f64; 3] = [0.02, 0.10, 0.25];
+pub const BREAKS: [f64; 3] = [0.02, 0.10, 0.25];
 
 /// Memberships (SMALL, MEDIUM, LARGE) of one scaled error λ (Fig. 6), on |λ|.
 pub fn memberships(lambda: f64) -> [f64; NUM_TERMS] {

@@ -36,7 +36,7 @@ pub const NUM_OUTPUTS: usize = 3 * NUM_GROUPS;
 pub const MCIWO_NN_PARAM_COUNT: usize =
     NUM_HIDDEN * NUM_LEG_JOINTS + NUM_HIDDEN + NUM_OUTPUTS * NUM_HIDDEN + NUM_OUTPUTS;
 /// Input normalisation (rad).
-const INPUT_SCALE: f64 = 0.1;
+pub const INPUT_SCALE: f64 = 0.1;
 /// Largest gain per (P, D, I) output.
 const KMAX: [f64; 3] = [GAIN_MAX.kp, GAIN_MAX.kd, GAIN_MAX.ki];
 
