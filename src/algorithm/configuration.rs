@@ -34,8 +34,7 @@ pub fn integrate_in_place(model: &Model, q: &mut DVector<f64>, v: &DVector<f64>,
         let linear = Vector3::new(v[0], v[1], v[2]) * dt;
         let base = base_placement(q);
         let p = base.translation + base.rotation * (left_jacobian(&omega) * linear);
-        let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]))
-            * UnitQuaternion::from_scaled_axis(omega);
+        let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5])) * exp_rotation(&omega);
         let quat = UnitQuaternion::new_normalize(quat.into_inner());
         q.fixed_rows_mut::<3>(0).copy_from(&p);
         q.fixed_rows_mut::<4>(3).copy_from(&quat.coords); // nalgebra stores (x, y, z, w)
@@ -66,6 +65,19 @@ pub fn difference(model: &Model, q0: &DVector<f64>, q1: &DVector<f64>) -> DVecto
     v
 }
 
+/// The unit quaternion of the rotation vector `omega` (`exp`), as nalgebra's
+/// `from_scaled_axis` but with `libm`'s sincos (glibc's saves and restores the rounding mode at
+/// every call; this runs every step).
+fn exp_rotation(omega: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let theta = omega.norm();
+    if theta == 0.0 {
+        return UnitQuaternion::identity();
+    }
+    let (s, c) = libm::sincos(0.5 * theta);
+    let v = omega * (s / theta);
+    UnitQuaternion::new_unchecked(Quaternion::new(c, v.x, v.y, v.z))
+}
+
 /// The SO(3) left Jacobian `V(φ) = 1 + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²`, which
 /// maps a body twist's linear part to the translation of its SE(3) exponential. Taylor
 /// series below θ = 1e-4 where the closed form loses precision.
@@ -75,7 +87,8 @@ fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
         (0.5 - theta2 / 24.0, 1.0 / 6.0 - theta2 / 120.0)
     } else {
         let theta = theta2.sqrt();
-        ((1.0 - theta.cos()) / theta2, (theta - theta.sin()) / (theta2 * theta))
+        let (sin, cos) = libm::sincos(theta);
+        ((1.0 - cos) / theta2, (theta - sin) / (theta2 * theta))
     };
     let k = skew(phi);
     Matrix3::identity() + k * a + k * k * b

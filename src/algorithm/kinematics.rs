@@ -42,9 +42,11 @@ pub(crate) fn base_placement(q: &DVector<f64>) -> Se3 {
 }
 
 /// Rotation by `angle` about the unit `axis` (Rodrigues: `cos 1 + sin [a]× + (1 − cos) a aᵀ`).
+/// `libm`'s sincos: glibc's saves and restores the rounding mode at every call, which made it a
+/// twentieth of a simulation step.
 #[inline]
 fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = libm::sincos(angle);
     let (x, y, z) = (axis.x, axis.y, axis.z);
     let k = 1.0 - c;
     Matrix3::new(

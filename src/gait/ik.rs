@@ -31,14 +31,23 @@
 //!   ankle roll = −hip roll (test `frontal_case_is_atan_of_the_lateral_offset_with_a_flat_foot`).
 use super::geometry::{LegGeometry, Side, LEG_JOINT_NAMES};
 use super::IkError;
-use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Quaternion, Rotation3, Translation3, UnitQuaternion};
+
+/// The turn by `angle` about coordinate axis `k` (0 x, 1 y, 2 z), from one `libm` sincos of the
+/// half angle: the stabiliser solves and checks legs every control period, and glibc's
+/// trigonometry (with its rounding-mode save and restore) cost more than the rest of the IK.
+#[inline]
+fn turn(k: usize, angle: f64) -> UnitQuaternion<f64> {
+    let (s, c) = libm::sincos(0.5 * angle);
+    let mut v = [0.0; 3];
+    v[k] = s;
+    UnitQuaternion::new_unchecked(Quaternion::new(c, v[0], v[1], v[2]))
+}
 
 /// Pose of the sole centre of `side` in the world for leg joint angles `q` (joint order: hip
 /// yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll) and the torso pose `torso`.
 pub fn leg_fk(geom: &LegGeometry, side: Side, torso: &Isometry3<f64>, q: &[f64; 6]) -> Isometry3<f64> {
-    let rot =
-        |axis: Vector3<f64>, angle: f64| UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), angle);
-    let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+    let (rot, x, y, z) = (turn, 0, 1, 2);
     let hip = torso * Isometry3::from_parts(Translation3::from(geom.hip_in_torso(side)), UnitQuaternion::identity());
     let thigh = hip * rot(z, q[0]) * rot(x, q[1]) * rot(y, q[2]);
     let knee = thigh * Translation3::new(0.0, 0.0, -geom.thigh) * rot(y, q[3]);
@@ -85,27 +94,28 @@ pub(crate) fn leg_ik_unlimited(
     if c > a + b {
         return Err(IkError::OutOfReach { distance: c, max: a + b });
     }
-    let knee = ((c * c - a * a - b * b) / (2.0 * a * b)).clamp(-1.0, 1.0).acos();
-    let ankle_roll = r.y.atan2(r.z);
+    let knee = libm::acos(((c * c - a * a - b * b) / (2.0 * a * b)).clamp(-1.0, 1.0));
+    let ankle_roll = libm::atan2(r.y, r.z);
     let in_plane = (r.y * r.y + r.z * r.z).sqrt().copysign(r.z);
     // Angle of the hip seen from the ankle in the leg plane = ankle pitch + knee-triangle angle.
-    let ankle_pitch = (-r.x).atan2(in_plane) - (a * knee.sin()).atan2(b + a * knee.cos());
+    let (sin_knee, cos_knee) = libm::sincos(knee);
+    let ankle_pitch = libm::atan2(-r.x, in_plane) - libm::atan2(a * sin_knee, b + a * cos_knee);
     // Rz(yaw)·Rx(roll)·Ry(pitch) = R_torsoᵀ R_foot Rx(−ankle_roll) Ry(−knee − ankle_pitch).
-    let m: Rotation3<f64> = (torso.rotation.inverse()
-        * sole.rotation
-        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -ankle_roll)
-        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -knee - ankle_pitch))
-    .to_rotation_matrix();
+    let m: Rotation3<f64> =
+        (torso.rotation.inverse() * sole.rotation * turn(0, -ankle_roll) * turn(1, -knee - ankle_pitch))
+            .to_rotation_matrix();
     let m = m.matrix();
-    let yaw = (-m[(0, 1)]).atan2(m[(1, 1)]);
-    let roll = m[(2, 1)].atan2(-yaw.sin() * m[(0, 1)] + yaw.cos() * m[(1, 1)]);
-    let pitch = (-m[(2, 0)]).atan2(m[(2, 2)]);
+    let yaw = libm::atan2(-m[(0, 1)], m[(1, 1)]);
+    let (sin_yaw, cos_yaw) = libm::sincos(yaw);
+    let roll = libm::atan2(m[(2, 1)], -sin_yaw * m[(0, 1)] + cos_yaw * m[(1, 1)]);
+    let pitch = libm::atan2(-m[(2, 0)], m[(2, 2)]);
     Ok([yaw, roll, pitch, knee, ankle_pitch, ankle_roll])
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     /// Deterministic uniform numbers in [0, 1) (SplitMix64) so the test needs no rand crate.
     struct SplitMix(u64);

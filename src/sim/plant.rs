@@ -281,5 +281,5 @@ fn same_bits(a: &DVector<f64>, b: &DVector<f64>) -> bool {
 /// Torso tilt: the angle between the base's z axis and the world vertical (rad).
 pub fn base_tilt(q: &DVector<f64>) -> f64 {
     let quat = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));
-    (quat * Vector3::z()).z.clamp(-1.0, 1.0).acos()
+    libm::acos((quat * Vector3::z()).z.clamp(-1.0, 1.0))
 }
