@@ -22,6 +22,14 @@
 //! warm-started from the planned solution); the stabiliser adds the difference to the planned references, and
 //! leaves the planned rates and the arms alone.
 //!
+//! Kajita's foot force difference control is part of it: the soles' planned height
+//! difference (left minus right) moves by `Δż = k_f·(f_L/(f_L + f_R) − s) − Δz/T_f`, with s the
+//! share of the load the plan's ZMP asks of the left foot (its place between the soles in double
+//! support, 1 or 0 in single support), half of it raising the left sole and half lowering the
+//! right. Position-controlled legs in double support otherwise hold the load where it was:
+//! on the G1 the trailing foot still carried 30 % of the weight when its lift-off came, and
+//! the body rolled over the stance foot's edge in the first single support.
+//!
 //! Kajita's other two parts were tried and left out: foot damping control (ankle roll/pitch
 //! references from each foot's CoP error, D = 1.5 N·m·s/rad, T = 0.2 s) made all three
 //! controllers fall going down the stairs (30 of 30 episodes, seeds 0–9), and IMU torso-posture
@@ -46,14 +54,22 @@ pub struct StabilizerGains {
     pub torso_max: f64,
     /// A foot with less normal force (N) counts neither for the ZMP nor for the CoM estimate.
     pub min_load: f64,
+    /// k_f (m/s): rate of the soles' height difference per unit error of the left foot's
+    /// share of the load (foot force difference control).
+    pub k_force: f64,
+    /// T_f (s): the height difference's decay time.
+    pub force_decay: f64,
 }
 
 impl Default for StabilizerGains {
     /// k_com = 12 /s is above ω = √(g/0.21 m) ≈ 6.8 /s and k_zmp = 4 /s below it, as Choi et
     /// al. ask; chosen among (k_zmp, k_com) ∈ {2…6} × {8…16} on seeds 1–3 of the PID preset
-    /// (the weakest tracker). Δ is capped at 3 cm, a quarter of the foot's length.
+    /// (the weakest tracker). Δ is capped at 3 cm, a quarter of the foot's length. k_f = 0.4 m/s
+    /// and T_f = 0.2 s: chosen among k_f ∈ {0.02…0.8}, T_f ∈ {0.1, 0.2, 0.5} on the G1's flat
+    /// walk (ideal plant), where the weight transfer is what fails (1 → 3 of 13 footsteps); on
+    /// the biped the 90 walks of seeds 0–9 stay without a fall.
     fn default() -> Self {
-        Self { k_zmp: 4.0, k_com: 12.0, torso_max: 0.03, min_load: 5.0 }
+        Self { k_zmp: 4.0, k_com: 12.0, torso_max: 0.03, min_load: 5.0, k_force: 0.4, force_decay: 0.2 }
     }
 }
 
@@ -66,6 +82,8 @@ pub struct Correction {
     pub zmp: Option<Vector2<f64>>,
     /// Added to the 12 leg joints' references (rad).
     pub dq: [f64; 12],
+    /// Left sole height minus right sole height added to the plan (m).
+    pub dz: f64,
 }
 
 /// The stabiliser's state.
@@ -136,6 +154,28 @@ impl Stabilizer {
             c.torso = if next.norm() > g.torso_max { next * (g.torso_max / next.norm()) } else { next };
         }
 
+        // Foot force difference control: the share of the load each foot carries follows the
+        // planned ZMP's place between the soles.
+        let total = loads[0] + loads[1];
+        if total > 0.0 {
+            let (pl, pr) = (soles[0].translation.vector.xy(), soles[1].translation.vector.xy());
+            let share = match sample.support {
+                Support::Left => 1.0,
+                Support::Right => 0.0,
+                Support::Double => {
+                    let d = pl - pr;
+                    ((sample.zmp - pr).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+                }
+            };
+            let err = loads[0] / total - share;
+            c.dz += (g.k_force * err - c.dz / g.force_decay) * period;
+        } else {
+            c.dz -= c.dz / g.force_decay * period;
+        }
+        let planned_soles = soles;
+        let mut soles = soles;
+        soles[0].translation.vector.z += 0.5 * c.dz;
+        soles[1].translation.vector.z -= 0.5 * c.dz;
         let shift = Translation3::new(c.torso.x, c.torso.y, 0.0);
         let torso = Isometry3::from_parts(shift * sample.torso.translation, sample.torso.rotation);
         for (side, sole) in soles.iter().enumerate() {
@@ -145,7 +185,7 @@ impl Stabilizer {
                 Some(legs) => legs[side],
                 None => {
                     let warm: [f64; 6] = sample.q_des[leg.leg_offset()..leg.leg_offset() + 6].try_into().expect("6");
-                    self.legs.ik(leg, &sample.torso, sole, &warm).ok()
+                    self.legs.ik(leg, &sample.torso, &planned_soles[side], &warm).ok()
                 }
             };
             let corrected = base.map(|warm| self.legs.ik(leg, &torso, sole, &warm));
@@ -223,6 +263,57 @@ mod tests {
             cop_sole: Some(cop.coords.xy()),
         };
         (sample, sensed)
+    }
+
+    /// Foot force difference control, one period: with the left foot carrying 80 % of the
+    /// load where the planned ZMP asks for the share s of the plan, the soles' height difference
+    /// grows by k_f·(0.8 − s)·T, and the corrected left leg lifts its sole by half of it (leg
+    /// forward kinematics), the right leg lowers its own by the other half.
+    #[test]
+    fn an_unbalanced_double_support_moves_the_soles_apart_by_the_law() {
+        let terrain = crate::app::inputs::load_terrain(std::path::Path::new("flat")).unwrap();
+        let legs = Legs::biped();
+        let gait = plan(&terrain, &GaitParams::default(), &legs).unwrap();
+        let sample = gait.sample(0.5);
+        assert_eq!(sample.support, Support::Double);
+        let mut sensed = Readings::new(18);
+        sensed.imu.orientation = sample.torso.rotation;
+        let soles = [sample.left_foot, sample.right_foot];
+        for (side, load) in [(0, 80.0), (1, 20.0)] {
+            let leg = side_of(side);
+            let q = legs.ik(leg, &sample.torso, &soles[side], &[0.0; 6]).unwrap();
+            sensed.q[leg.leg_offset()..leg.leg_offset() + 6].copy_from_slice(&q);
+            let c = soles[side].translation.vector;
+            sensed.feet[side] = FootReading {
+                force: Vector3::new(0.0, 0.0, load),
+                cop: Some(Vector3::new(c.x, c.y, 0.0)),
+                cop_sole: Some(Vector2::zeros()),
+            };
+        }
+        let (pl, pr) = (soles[0].translation.vector.xy(), soles[1].translation.vector.xy());
+        let share = (sample.zmp - pr).dot(&(pl - pr)) / (pl - pr).norm_squared();
+        let g = StabilizerGains::default();
+        let mut s = Stabilizer::new(g, Arc::new(legs.clone()));
+        let mut q = sample.q_des;
+        let dt = 1e-3;
+        s.correct(&sample, &sensed, dt, None, &mut q);
+        let expect = g.k_force * (0.8 - share) * dt;
+        let dz = s.correction().dz;
+        assert!((dz - expect).abs() < 1e-15, "{dz} vs {expect}");
+        // Each sole relative to the torso it is solved from: the torso's horizontal shift does
+        // not change the height.
+        let c = s.correction();
+        let torso = Isometry3::from_parts(
+            Translation3::new(c.torso.x, c.torso.y, 0.0) * sample.torso.translation,
+            sample.torso.rotation,
+        );
+        for (side, sign) in [(0, 0.5), (1, -0.5)] {
+            let leg = side_of(side);
+            let o = leg.leg_offset();
+            let z = legs.fk(leg, &torso, &q[o..o + 6].try_into().unwrap()).translation.z;
+            let dz_sole = z - soles[side].translation.z;
+            assert!((dz_sole - sign * dz).abs() < 1e-9, "{side}: {dz_sole} vs {}", sign * dz);
+        }
     }
 
     #[test]

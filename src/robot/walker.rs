@@ -77,6 +77,8 @@ impl BodyScale {
             k_com: base.k_com / t,
             torso_max: base.torso_max * self.length,
             min_load: base.min_load * self.mass,
+            k_force: base.k_force * self.length / t,
+            force_decay: base.force_decay * t,
         }
     }
 }

@@ -276,8 +276,10 @@ fn plant(config: &EpisodeConfig, walks: &[(&Terrain, &GaitPlan)]) -> Result<Stri
     for (_, plan) in walks {
         let scale = plan.scale();
         h.json(&serde_json::to_value(scale.contact(&config.contact))?);
-        let g = scale.stabilizer(&StabilizerGains::default());
-        h.fs(&[g.k_zmp, g.k_com, g.torso_max, g.min_load]);
+        // Destructured, so that a new gain cannot be left out of the hash.
+        let StabilizerGains { k_zmp, k_com, torso_max, min_load, k_force, force_decay } =
+            scale.stabilizer(&StabilizerGains::default());
+        h.fs(&[k_zmp, k_com, torso_max, min_load, k_force, force_decay]);
     }
     h.fs(&[crate::sim::limits::STOP_STIFFNESS, crate::sim::limits::STOP_DAMPING]);
     Ok(h.hex())
