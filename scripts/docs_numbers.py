@@ -499,9 +499,10 @@ def zmp_claim(ev, evidence, holds):
     centre = (
         f"flat ground more centred in all {tests} tests"
         if centred
-        else "flat ground is not more centred" + (f" (shown in {shown} of {tests} tests)" if shown else "")
+        else "flat ground is not more centred" + (f" (shown in {shown} of {tests} tests;" if shown else " (")
     )
-    return f"**not supported**: {where}, {'and' if centred else 'but'} {centre} (median margins {margin_span} mm on every terrain)"
+    close = "(" if centred else ""
+    return f"**not supported**: {where}, {'and' if centred else 'but'} {centre} {close}median margins {margin_span} mm on every terrain)"
 
 
 def cmaes_row(r):
@@ -598,9 +599,9 @@ def findings(ev):
             DOES[m] for m in mixed
         )
     if not_shown:
-        sentence += ("; " if sentence else "") + "no run shows either controller better in " + ", ".join(
-            METRICS[m][1] if m != "falls" else "falls" for m in not_shown
-        ) + " (nominal episodes)"
+        nouns = [METRICS[m][1] for m in not_shown]
+        listed = nouns[0] if len(nouns) == 1 else f"{', '.join(nouns[:-1])} or {nouns[-1]}"
+        sentence += ("; " if sentence else "") + f"no run shows either controller better in {listed} (nominal episodes)"
     answer = "Yes" if len(shown) == len(DOES) else "No" if not shown else "Partly"
     return answer, sentence + ". " + robustness_row(ev) + "."
 
