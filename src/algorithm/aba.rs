@@ -1,17 +1,21 @@
-use nalgebra::{DVector, Vector6};
+use nalgebra::{DVector, Vector3, Vector6};
 
-use super::kinematics::{
-    check_external_forces, force_to_parent, inertia_times_motion_subspace, joint_motion, joint_projection,
-    local_external_force, motion_to_child, parent, root_gravity, update_placements, update_velocities,
-};
+use super::kinematics::{check_external_forces, parent, update_placements, update_velocities};
 use crate::model::{Data, Model};
-use crate::spatial::{Force, Motion};
+use crate::spatial::{symmetric_congruence, ArticulatedInertia, Force, Motion};
 
 /// Forward dynamics by Featherstone's articulated-body algorithm: the accelerations `v̇`
 /// solving `M v̇ + b + D v = τ + Σ Jᵢᵀ fᵢ` — the paper's eqs. 9–11 (eq. 10's F̂ = R⁻¹τ is the τ part) without ever forming
 /// `R(q)⁻¹`. `tau` has length `nv` (its 6 base entries are a wrench applied to the base,
 /// normally zero); `f_ext` is world-frame about the world origin, one per link, or `&[]`.
 /// Stored in `data.ddq`; does not allocate.
+///
+/// It works in one frame for all links, as Pinocchio 3's `aba` does (`Convention::WORLD`):
+/// world-aligned axes, with the origin at the base's current position (the same inertial
+/// frame up to a shift, kept near the robot so that inertias about its origin stay well
+/// scaled however far the robot walks). Each link's inertia and joint axis are expressed in it
+/// once, and the articulated inertias add up in the parent by plain addition, with no
+/// link-to-parent congruence per joint. The base's result is converted back to its body frame.
 ///
 /// If the base articulated inertia is not positive definite (only possible for hand-edited
 /// models with non-physical inertias) the base accelerations are NaN.
@@ -28,13 +32,16 @@ pub fn aba<'a>(
     f_ext: &[Force],
 ) -> &'a DVector<f64> {
     update_placements(model, data, q);
+    // Not needed by ABA itself, which forms the twists in its own frame; the link-frame twists
+    // are kept current for `point_velocity` as after every algorithm that takes `v`.
     update_velocities(model, data, Some(v));
     aba_after_kinematics(model, data, v, tau, f_ext)
 }
 
 /// [`aba`] for a `data` that already holds the kinematics of `(q, v)`, from
 /// [`super::forward_kinematics_velocity`]: a simulator that needs the link poses and twists
-/// for its contacts anyway saves the second kinematic pass (a fifth of ABA's time).
+/// for its contacts anyway saves the second kinematic pass. (Only the world placements are
+/// read; the twists are formed in ABA's frame here.)
 ///
 /// # Panics
 /// As [`aba`], for `v`, `tau` and `f_ext`.
@@ -50,34 +57,72 @@ pub fn aba_after_kinematics<'a>(
     assert_eq!(v.len(), nv, "v has length {}, model nv is {nv}", v.len());
     check_external_forces(model, f_ext);
     let base_nv = model.base_nv();
+    let floating = model.is_floating_base();
+    // ABA's frame: world axes, origin at the root's position (a welded root sits at the world
+    // origin with the world's axes).
+    let origin = data.oxi[0].translation;
+    let r0 = data.oxi[0].rotation;
 
-    // Pass 1: rigid-body inertias and bias forces p = v ×* I v − f_ext. The inertias in one
-    // copy: one by one they were a `memcpy` call each.
-    data.ia.copy_from_slice(&data.ia_body);
+    // Pass 1 (root to leaves): twists `v`, joint motion subspaces `S`, velocity-product
+    // accelerations `c = v_parent ×ₘ S q̇`, rigid-body inertias and bias forces
+    // `p = v ×* I v − f_ext`, all in the one frame.
+    data.ov[0] = if floating {
+        Motion::new(r0 * Vector3::new(v[0], v[1], v[2]), r0 * Vector3::new(v[3], v[4], v[5]))
+    } else {
+        Motion::zero()
+    };
+    data.oc[0] = Motion::zero();
     for i in 0..model.nlinks() {
-        let inertia = &model.links[i].inertia;
-        data.f[i] = data.v[i].cross_force(&inertia.mul_motion(&data.v[i])) - local_external_force(data, f_ext, i);
+        let x = &data.oxi[i];
+        let t = x.translation - origin;
+        if i > 0 {
+            let j = i - 1;
+            let axis = match model.frames[j].sparse {
+                Some(axis) => x.rotation.column(axis.index()).into_owned(),
+                None => x.rotation * model.joints[j].axis.into_inner(),
+            };
+            let s = Motion::new(t.cross(&axis), axis);
+            let vp = data.ov[parent(model, i)];
+            let s_qd = s * v[base_nv + j];
+            data.oc[i] = vp.cross(&s_qd);
+            data.ov[i] = vp + s_qd;
+            data.os[j] = s;
+        }
+        let body = &model.links[i].inertia;
+        let com = x.rotation * body.com + t;
+        let rotational = symmetric_congruence(&x.rotation, &body.rotational);
+        let ia = ArticulatedInertia::rigid(body.mass, &com, &rotational);
+        let vi = &data.ov[i];
+        // Momentum from the compact form: m (v + ω × c), I_c ω + c × h.
+        let linear = (vi.linear + vi.angular.cross(&com)) * body.mass;
+        let momentum = Force::new(linear, rotational * vi.angular + com.cross(&linear));
+        let mut p = vi.cross_force(&momentum);
+        if let Some(f) = f_ext.get(i) {
+            if *f != Force::zero() {
+                // About the frame's origin rather than the world's.
+                p -= Force::new(f.linear, f.angular - origin.cross(&f.linear));
+            }
+        }
+        data.f[i] = p;
+        data.ia[i] = ia;
     }
-    // Pass 2 (leaves to root): project across each joint and accumulate in the parent.
+    // Pass 2 (leaves to root): project across each joint and accumulate in the parent, by
+    // plain addition (one frame).
     for i in (1..model.nlinks()).rev() {
         let j = i - 1;
         let joint = &model.joints[j];
         let k = base_nv + j;
-        let u = inertia_times_motion_subspace(model, j, &data.ia[i]);
-        let d = joint_projection(model, j, &u) + joint.armature;
-        let uu = tau[k] - joint.damping * v[k] - joint_projection(model, j, &data.f[i]);
-        let inv_d = 1.0 / d;
+        let s = &data.os[j];
         let mut ia = data.ia[i];
+        let u = ia.mul_motion(s);
+        let d = s.dot(&u) + joint.armature;
+        let uu = tau[k] - joint.damping * v[k] - s.dot(&data.f[i]);
+        let inv_d = 1.0 / d;
         ia.subtract_outer(&u, inv_d);
         let bias =
-            data.f[i] + ia.mul_motion(&data.c[i]) + Force::new(u.linear * (uu * inv_d), u.angular * (uu * inv_d));
+            data.f[i] + ia.mul_motion(&data.oc[i]) + Force::new(u.linear * (uu * inv_d), u.angular * (uu * inv_d));
         let p = parent(model, i);
-        let frame = &model.frames[j];
-        data.ia[p] += match frame.sparse {
-            Some(axis) => ia.transformed_about(&data.limi[i], axis, frame.at_origin),
-            None => ia.transformed(&data.limi[i]),
-        };
-        let bias = force_to_parent(model, &data.limi, j, &bias);
+        data.ia[p] += ia;
         data.f[p] += bias;
         data.u[j] = u;
         data.d[j] = d;
@@ -85,24 +130,27 @@ pub fn aba_after_kinematics<'a>(
     }
     // Root: solve the base's 6×6 articulated system, or the welded root's known motion; both
     // offset by gravity's acceleration (a' = a − a_g) as in RNEA.
-    let gravity = root_gravity(model, data);
-    if model.is_floating_base() {
-        let rhs = -data.f[0].to_vector() + tau.fixed_rows::<6>(0);
+    if floating {
+        let wrench = Force::new(r0 * Vector3::new(tau[0], tau[1], tau[2]), r0 * Vector3::new(tau[3], tau[4], tau[5]));
+        let rhs = (wrench - data.f[0]).to_vector();
         let a0 = match data.ia[0].to_matrix().cholesky() {
             Some(chol) => chol.solve(&rhs),
             None => Vector6::repeat(f64::NAN),
         };
         data.a[0] = Motion::from_vector(&a0);
-        data.ddq.fixed_rows_mut::<6>(0).copy_from(&(data.a[0] + gravity).to_vector());
+        // The base's body-frame acceleration: its origin is the frame's, so only a rotation.
+        let linear = r0.tr_mul(&(data.a[0].linear + model.gravity));
+        let angular = r0.tr_mul(&data.a[0].angular);
+        data.ddq.fixed_rows_mut::<6>(0).copy_from(&Motion::new(linear, angular).to_vector());
     } else {
-        data.a[0] = -gravity;
+        data.a[0] = Motion::new(-model.gravity, Vector3::zeros());
     }
     // Pass 3 (root to leaves): joint accelerations.
     for i in 1..model.nlinks() {
         let j = i - 1;
-        let a = motion_to_child(model, &data.limi, j, &data.a[parent(model, i)]) + data.c[i];
+        let a = data.a[parent(model, i)] + data.oc[i];
         let qdd = (data.uu[j] - data.u[j].linear.dot(&a.linear) - data.u[j].angular.dot(&a.angular)) / data.d[j];
-        data.a[i] = a + joint_motion(model, j, qdd);
+        data.a[i] = a + data.os[j] * qdd;
         data.ddq[base_nv + j] = qdd;
     }
     &data.ddq

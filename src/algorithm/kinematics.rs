@@ -1,7 +1,7 @@
 use nalgebra::{DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::model::{Data, Model};
-use crate::spatial::{ArticulatedInertia, Force, Motion, OriginInertia, Se3};
+use crate::spatial::{Force, Motion, OriginInertia, Se3};
 
 /// Computes the world placement of every link, `data.omi[link]`, for configuration `q`.
 ///
@@ -129,15 +129,6 @@ pub(crate) fn inertia_to_parent(model: &Model, limi: &[Se3], j: usize, inertia: 
     match model.frames[j].sparse {
         Some(axis) => inertia.moved(t, |m| axis.congruence(r, m), |v| axis.mul_vector(r, v)),
         None => inertia.moved(t, |m| r * m * r.transpose(), |v| r * v),
-    }
-}
-
-/// `Iᴬ S` for joint `j`: with a coordinate axis k, the k-th columns (a column selection).
-#[inline]
-pub(crate) fn inertia_times_motion_subspace(model: &Model, j: usize, ia: &ArticulatedInertia) -> Force {
-    match model.frames[j].sparse {
-        Some(axis) => Force::new(ia.la.column(axis.index()).into(), ia.aa.column(axis.index()).into()),
-        None => ia.mul_motion(&joint_motion(model, j, 1.0)),
     }
 }
 

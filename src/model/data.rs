@@ -24,18 +24,22 @@ pub struct Data {
     pub(crate) limi: Vec<Se3>,
     /// Link twists.
     pub(crate) v: Vec<Motion>,
-    /// Link spatial accelerations minus gravity's (`a − a_g`).
+    /// Link spatial accelerations minus gravity's (`a − a_g`): link frame (RNEA), or ABA's
+    /// frame (world axes, origin at the root: see [`aba`](crate::algorithm::aba)).
     pub(crate) a: Vec<Motion>,
     /// Velocity-product accelerations `v ×ₘ S q̇`.
     pub(crate) c: Vec<Motion>,
-    /// Link forces (RNEA) or articulated bias forces (ABA).
+    /// Link forces (RNEA) or articulated bias forces (ABA, in its frame).
     pub(crate) f: Vec<Force>,
-    /// Articulated-body inertias (ABA).
+    /// Articulated-body inertias (ABA, in its frame).
     pub(crate) ia: Vec<ArticulatedInertia>,
-    /// Each link's own rigid-body inertia in articulated form, ABA's starting point: a constant
-    /// of the model, converted once here rather than at every ABA call.
-    pub(crate) ia_body: Vec<ArticulatedInertia>,
-    /// `Iᴬ S` per joint (ABA).
+    /// Link twists in ABA's frame.
+    pub(crate) ov: Vec<Motion>,
+    /// Velocity-product accelerations `v_parent ×ₘ S q̇` in ABA's frame.
+    pub(crate) oc: Vec<Motion>,
+    /// Joint motion subspaces `S` in ABA's frame, per joint.
+    pub(crate) os: Vec<Motion>,
+    /// `Iᴬ S` per joint (ABA, in its frame).
     pub(crate) u: Vec<Force>,
     /// `Sᵀ Iᴬ S + armature` per joint (ABA).
     pub(crate) d: Vec<f64>,
@@ -63,7 +67,9 @@ impl Data {
             c: vec![Motion::zero(); nl],
             f: vec![Force::zero(); nl],
             ia: vec![ArticulatedInertia::default(); nl],
-            ia_body: model.links.iter().map(|l| ArticulatedInertia::from(&l.inertia)).collect(),
+            ov: vec![Motion::zero(); nl],
+            oc: vec![Motion::zero(); nl],
+            os: vec![Motion::zero(); nj],
             u: vec![Force::zero(); nj],
             d: vec![0.0; nj],
             uu: vec![0.0; nj],

@@ -22,13 +22,20 @@ impl From<&Inertia> for ArticulatedInertia {
     /// converts every link's inertia at every call; the skew-matrix product cost a tenth of it).
     #[inline]
     fn from(i: &Inertia) -> Self {
-        let mc = i.com * i.mass;
-        let aa = i.rotational + Matrix3::from_diagonal_element(mc.dot(&i.com)) - mc * i.com.transpose();
-        Self { ll: Matrix3::from_diagonal_element(i.mass), la: -skew(&mc), aa }
+        Self::rigid(i.mass, &i.com, &i.rotational)
     }
 }
 
 impl ArticulatedInertia {
+    /// The rigid-body inertia of mass `mass`, centre of mass `com` and rotational inertia
+    /// `rotational` about it, all in one frame, in articulated form (as [`From<&Inertia>`]).
+    #[inline]
+    pub fn rigid(mass: f64, com: &Vector3<f64>, rotational: &Matrix3<f64>) -> Self {
+        let mc = com * mass;
+        let aa = rotational + Matrix3::from_diagonal_element(mc.dot(com)) - mc * com.transpose();
+        Self { ll: Matrix3::from_diagonal_element(mass), la: -skew(&mc), aa }
+    }
+
     /// The product `Iᴬ m`.
     #[inline]
     pub fn mul_motion(&self, m: &Motion) -> Force {
@@ -41,9 +48,10 @@ impl ArticulatedInertia {
     pub fn subtract_outer(&mut self, u: &Force, inv_d: f64) {
         let ul = u.linear * inv_d;
         let ua = u.angular * inv_d;
-        self.ll -= ul * u.linear.transpose();
+        // `ll` and `aa` stay symmetric: their six distinct entries, mirrored.
+        subtract_symmetric_outer(&mut self.ll, &ul, &u.linear);
         self.la -= ul * u.angular.transpose();
-        self.aa -= ua * u.angular.transpose();
+        subtract_symmetric_outer(&mut self.aa, &ua, &u.angular);
     }
 
     /// The same inertia expressed in frame A given the placement `ᴬX_B`:
@@ -96,6 +104,24 @@ impl ArticulatedInertia {
         out.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.aa);
         out
     }
+}
+
+/// `m −= a bᵀ` for an `m` that stays symmetric (`a ∥ b`): the upper triangle, mirrored.
+#[inline(always)]
+fn subtract_symmetric_outer(m: &mut Matrix3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) {
+    let (xx, yy, zz) = (m.m11 - a.x * b.x, m.m22 - a.y * b.y, m.m33 - a.z * b.z);
+    let (xy, xz, yz) = (m.m12 - a.x * b.y, m.m13 - a.x * b.z, m.m23 - a.y * b.z);
+    *m = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+}
+
+/// `r m rᵀ` for a symmetric `m`: `r m` in full, then the upper triangle of the product with
+/// `rᵀ`, mirrored.
+#[inline]
+pub fn symmetric_congruence(r: &Matrix3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
+    let a = r * m;
+    let e = |i: usize, c: usize| a[(i, 0)] * r[(c, 0)] + a[(i, 1)] * r[(c, 1)] + a[(i, 2)] * r[(c, 2)];
+    let (xx, yy, zz, xy, xz, yz) = (e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2));
+    Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
 }
 
 impl AddAssign for ArticulatedInertia {
@@ -151,5 +177,28 @@ mod tests {
         // And a rigid-body inertia transforms like its compact form.
         let rigid = ArticulatedInertia::from(&body).transformed(&x).to_matrix();
         assert!((rigid - body.transformed(&x).to_matrix()).norm() < 1e-14);
+    }
+
+    #[test]
+    fn symmetric_products_match_dense_ones() {
+        let body = Inertia::new(
+            0.8,
+            Vector3::new(0.05, 0.02, -0.1),
+            Matrix3::new(0.01, 0.0, 0.001, 0.0, 0.02, 0.0, 0.001, 0.0, 0.015),
+        );
+        let r = *Rotation3::from_euler_angles(0.2, -0.4, 0.9).matrix();
+        let dense = r * body.rotational * r.transpose();
+        let sym = symmetric_congruence(&r, &body.rotational);
+        assert!((sym - dense).amax() < 1e-17, "{}", (sym - dense).amax());
+        assert_eq!(sym, sym.transpose());
+        let mut ia = ArticulatedInertia::from(&body).transformed(&Se3::new(r, Vector3::new(0.1, -0.3, 0.25)));
+        let u = ia.mul_motion(&Motion::new(Vector3::new(0.1, 0.0, 0.2), Vector3::y()));
+        let mut reference = ia.to_matrix();
+        let uv = nalgebra::Vector6::new(u.linear.x, u.linear.y, u.linear.z, u.angular.x, u.angular.y, u.angular.z);
+        reference -= uv * uv.transpose() * 0.5;
+        ia.subtract_outer(&u, 0.5);
+        assert!((ia.to_matrix() - reference).amax() < 1e-15);
+        assert_eq!(ia.ll, ia.ll.transpose());
+        assert_eq!(ia.aa, ia.aa.transpose());
     }
 }

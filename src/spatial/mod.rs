@@ -13,6 +13,7 @@ mod inertia;
 mod motion;
 mod se3;
 
+pub(crate) use articulated::symmetric_congruence;
 pub use articulated::ArticulatedInertia;
 pub use axis::CoordinateAxis;
 pub use force::Force;
