@@ -40,7 +40,9 @@ fn a_servo_table_reaches_every_command() {
     let dir = scratch_dir("servos");
     let shipped = std::fs::read_to_string(Path::new(MANIFEST).join("assets/servos.toml")).unwrap();
     let weak = dir.join("weak.toml");
-    std::fs::write(&weak, shipped.replace("stall_torque_nm = 4.1", "stall_torque_nm = 1.5")).unwrap();
+    // 0.8 N·m: weak enough that the 1 s training walk feels it (with the foot force difference
+    // control the walk's first second stays within 1.5 N·m, the value this test used before).
+    std::fs::write(&weak, shipped.replace("stall_torque_nm = 4.1", "stall_torque_nm = 0.8")).unwrap();
     let same = dir.join("same.toml");
     std::fs::write(&same, &shipped).unwrap();
     let metrics = |tag: &str, servos: Option<&Path>| {
