@@ -25,7 +25,7 @@ fn run(c: &mut dyn Controller, steps: usize, amplitude: f64) -> Vec<[f64; NUM_JO
             let q: [f64; NUM_JOINTS] = std::array::from_fn(|i| q_des[i] - amplitude * (9.0 * t + 0.5 * i as f64).sin());
             let v = [0.0; NUM_JOINTS];
             let mut tau = [0.0; NUM_JOINTS];
-            c.torques(&ControlInput { t, dt: h, q: &q, v: &v, q_des: &q_des, v_des: &v_des }, &mut tau);
+            c.torques(&ControlInput { d_scale: &[], t, dt: h, q: &q, v: &v, q_des: &q_des, v_des: &v_des }, &mut tau);
             tau
         })
         .collect()
@@ -159,7 +159,15 @@ fn timing_per_step() {
         let mut checksum = 0.0;
         let start = Instant::now();
         for n in 0..steps {
-            let input = ControlInput { t: n as f64 * h, dt: h, q: &q, v: &v, q_des: &q_des[n % 1000], v_des: &v_des };
+            let input = ControlInput {
+                d_scale: &[],
+                t: n as f64 * h,
+                dt: h,
+                q: &q,
+                v: &v,
+                q_des: &q_des[n % 1000],
+                v_des: &v_des,
+            };
             c.torques(&input, &mut tau);
             checksum += tau[3];
         }

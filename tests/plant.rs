@@ -56,6 +56,7 @@ fn stand(terrain_name: &str, dx: f64, dz: f64, seconds: f64) -> (f64, f64, f64, 
     let mut lowest: f64 = 0.0;
     for _ in 0..(seconds * 1000.0) as usize {
         let input = ControlInput {
+            d_scale: &[],
             t: state.t,
             dt: 1e-3,
             q: &state.q.as_slice()[7..],

@@ -51,6 +51,35 @@ fn the_rule_gives_the_bipeds_numbers_on_the_biped() {
 }
 
 #[test]
+fn the_damping_scale_is_one_on_the_biped_and_follows_the_joint_inertias_elsewhere() {
+    let biped = Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap();
+    assert_eq!(Walker::find(&biped).unwrap().damping_scale, [1.0; 18]);
+    zoo_fetched();
+    // Each paper joint's CRBA diagonal at the zero pose, the robot's over the biped's, ÷ √s ÷
+    // the torque scale: computed here from the two mass matrices.
+    let inertias = |model: &Model, walker: &Walker| -> Vec<f64> {
+        let mut data = gaitlab::model::Data::new(model);
+        let m = gaitlab::algorithm::crba(model, &mut data, &model.neutral_configuration());
+        let b = model.base_nv();
+        walker.layout.paper.iter().map(|p| m[(b + p.joint, b + p.joint)]).collect()
+    };
+    let reference = inertias(&biped, &Walker::find(&biped).unwrap());
+    let g1 = load("g1");
+    let walker = Walker::find(&g1).unwrap();
+    let own = inertias(&g1, &walker);
+    for k in 0..18 {
+        let expected = own[k] / reference[k] / walker.scale.time() / walker.torque_scale[k];
+        let got = walker.damping_scale[k];
+        assert!((got - expected).abs() <= 1e-12 * expected.abs(), "joint {k}: {got} vs {expected}");
+        assert!(got.is_finite() && got > 0.0, "joint {k}: {got}");
+    }
+    // The G1's ankles: their effort grew far more than their inertia, so their damping is cut.
+    for k in [4, 5, 10, 11] {
+        assert!(walker.damping_scale[k] < 0.5, "ankle {k}: {}", walker.damping_scale[k]);
+    }
+}
+
+#[test]
 fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
     zoo_fetched();
     for robot in ["g1", "icub"] {

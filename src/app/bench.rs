@@ -141,6 +141,7 @@ pub fn run() -> Result<BenchReport> {
         Ok(time_us(20_000, || {
             t += 1e-3;
             let input = ControlInput {
+                d_scale: &[],
                 t,
                 dt: 1e-3,
                 q: &q.as_slice()[nb.0..],

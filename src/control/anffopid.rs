@@ -196,7 +196,8 @@ impl Controller for Anffopid {
             _ => self.scales.insert((input.dt, self.fopid.scales(input.dt))).1,
         };
         for (j, state) in self.joints.iter_mut().enumerate() {
-            let terms = self.fopid.terms(state, lambda[j], scales);
+            let mut terms = self.fopid.terms(state, lambda[j], scales);
+            terms.d *= input.d_factor(j);
             tau[j] = gains[LEG_GROUPS[j].index()].torque(&terms);
         }
         finish_step(input, tau, &self.effort);
@@ -289,7 +290,8 @@ mod tests {
         let mut tau = [0.0; 18];
         for n in 0..400 {
             let q: [f64; 18] = std::array::from_fn(|i| 0.2 * ((n as f64) * h * 3.0 + i as f64).sin());
-            let input = ControlInput { t: n as f64 * h, dt: h, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
+            let input =
+                ControlInput { d_scale: &[], t: n as f64 * h, dt: h, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
             c.torques(&input, &mut tau);
             for j in 0..NUM_LEG_JOINTS {
                 let terms = fopid.terms(&mut states[j], gain.scaled(-q[j]), fopid.scales(h));

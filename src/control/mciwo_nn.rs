@@ -143,7 +143,8 @@ impl Controller for MciwoNn {
         for j in 0..NUM_LEG_JOINTS {
             let prev = self.prev[j].replace(lambda[j]).unwrap_or(lambda[j]);
             self.integral[j] += input.dt * lambda[j];
-            let terms = Terms { p: lambda[j], d: (lambda[j] - prev) / input.dt, i: self.integral[j] };
+            let terms =
+                Terms { p: lambda[j], d: input.d_factor(j) * ((lambda[j] - prev) / input.dt), i: self.integral[j] };
             tau[j] = gains[LEG_GROUPS[j].index()].torque(&terms);
         }
         finish_step(input, tau, &self.effort);
@@ -198,7 +199,7 @@ mod tests {
         let h = 1e-3;
         let k = JointGroup::Knee.preset_gains();
         q_des[3] = 0.05;
-        let input = ControlInput { t: 0.0, dt: h, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
+        let input = ControlInput { d_scale: &[], t: 0.0, dt: h, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
         c.torques(&input, &mut tau);
         let l1 = g.scaled(0.05);
         assert!((tau[3] - (k.kp * l1 + k.ki * h * l1)).abs() < 1e-12); // no derivative kick

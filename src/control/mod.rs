@@ -45,6 +45,17 @@ pub struct ControlInput<'a> {
     pub q_des: &'a [f64],
     /// Desired joint rates (rad/s).
     pub v_des: &'a [f64],
+    /// Factor on each joint's derivative term (empty: 1 everywhere), from the robot's
+    /// [`crate::robot::Walker::damping_scale`].
+    pub d_scale: &'a [f64],
+}
+
+impl ControlInput<'_> {
+    /// The factor on joint `j`'s derivative term.
+    #[inline]
+    pub fn d_factor(&self, j: usize) -> f64 {
+        self.d_scale.get(j).copied().unwrap_or(1.0)
+    }
 }
 
 /// A joint-space torque controller for the 18 actuated joints.

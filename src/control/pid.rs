@@ -20,7 +20,8 @@ pub const ARM_GAINS: PidGains = PidGains { kp: 6.0, kd: 0.3, ki: 0.0 };
 /// (unsaturated; the caller saturates all 18).
 pub fn arm_pd(input: &ControlInput, tau: &mut [f64]) {
     for (t, i) in tau[NUM_LEG_JOINTS..NUM_JOINTS].iter_mut().zip(NUM_LEG_JOINTS..) {
-        let terms = Terms { p: input.q_des[i] - input.q[i], d: input.v_des[i] - input.v[i], i: 0.0 };
+        let terms =
+            Terms { p: input.q_des[i] - input.q[i], d: input.d_factor(i) * (input.v_des[i] - input.v[i]), i: 0.0 };
         *t = ARM_GAINS.torque(&terms);
     }
 }
@@ -86,7 +87,7 @@ impl Controller for Pid {
         for (j, t) in tau[..NUM_LEG_JOINTS].iter_mut().enumerate() {
             let e = input.q_des[j] - input.q[j];
             self.integral[j] += e * input.dt;
-            let terms = Terms { p: e, d: input.v_des[j] - input.v[j], i: self.integral[j] };
+            let terms = Terms { p: e, d: input.d_factor(j) * (input.v_des[j] - input.v[j]), i: self.integral[j] };
             *t = self.gains[j].torque(&terms);
         }
         finish_step(input, tau, &self.effort);
@@ -106,7 +107,7 @@ mod tests {
         v_des[3] = 0.5;
         q[14] = -0.2; // elbow: arm PD pulls back to 0
         let mut tau = [0.0; 18];
-        let input = ControlInput { t: 0.0, dt: 1e-3, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
+        let input = ControlInput { d_scale: &[], t: 0.0, dt: 1e-3, q: &q, v: &v, q_des: &q_des, v_des: &v_des };
         pid.torques(&input, &mut tau);
         assert!((tau[3] - (k.kp * 0.05 + k.kd * 0.5 + k.ki * 0.05 * 1e-3)).abs() < 1e-12);
         assert!((tau[14] - 1.2).abs() < 1e-12);

@@ -88,7 +88,17 @@ struct Reference {
     leg: f64,
     mass: f64,
     efforts: Vec<f64>,
+    inertias: [f64; NUM_JOINTS],
     gait: GaitParams,
+}
+
+/// Each paper joint's inertia: its diagonal entry of the joint-space mass matrix (CRBA, with
+/// the armature) at the zero pose, the subtree it moves about its axis.
+fn joint_inertias(model: &Model, layout: &JointLayout) -> [f64; NUM_JOINTS] {
+    let mut data = crate::model::Data::new(model);
+    let m = crate::algorithm::crba(model, &mut data, &model.neutral_configuration());
+    let base = model.base_nv();
+    std::array::from_fn(|k| m[(base + layout.paper[k].joint, base + layout.paper[k].joint)])
 }
 
 static REFERENCE: LazyLock<Reference> = LazyLock::new(|| {
@@ -100,6 +110,7 @@ static REFERENCE: LazyLock<Reference> = LazyLock::new(|| {
         leg: leg_length(&map),
         mass: model.total_mass(),
         efforts: layout.efforts(&model),
+        inertias: joint_inertias(&model, &layout),
         gait: GaitParams::default(),
     }
 });
@@ -119,6 +130,13 @@ pub struct Walker {
     pub scale: BodyScale,
     /// Per paper joint, the robot's torque per unit of the controllers' (biped) torque.
     pub torque_scale: [f64; NUM_JOINTS],
+    /// Per paper joint, the factor on the controllers' derivative terms on top of
+    /// `torque_scale`, so that the damping gains scale as dynamic similarity has them (the
+    /// joint's inertia over the biped's, ÷ √s for the time scale) rather than with the torque
+    /// limit: a joint whose limit grew more than its inertia (the G1's ankles: 8.5 × the limit
+    /// on 1.0–1.2 × the inertia) otherwise gets a derivative loop that the servo bus's 1 ms
+    /// latency makes unstable. Exactly 1 on the biped.
+    pub damping_scale: [f64; NUM_JOINTS],
     /// Its gait parameters.
     pub gait: GaitParams,
 }
@@ -140,11 +158,19 @@ impl Walker {
         let r = &*REFERENCE;
         let scale = BodyScale { length: leg_length(map) / r.leg, mass: model.total_mass() / r.mass };
         let efforts = layout.efforts(model);
-        let torque_scale = std::array::from_fn(|k| efforts[k] / r.efforts[k]);
+        let torque_scale: [f64; NUM_JOINTS] = std::array::from_fn(|k| efforts[k] / r.efforts[k]);
         // The biped's legs (renamed, reordered, with extra joints or mass): the biped's plan; the
         // mass still sizes the contact and the stabiliser.
         if scale.length == 1.0 && legs.is_closed_form() {
-            return Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, gait: r.gait.clone() });
+            let damping_scale = [1.0; NUM_JOINTS];
+            return Ok(Walker {
+                layout,
+                legs: Arc::new(legs),
+                scale,
+                torque_scale,
+                damping_scale,
+                gait: r.gait.clone(),
+            });
         }
         // The CoM's place in the torso frame at the standing posture, which the crouch moves:
         // found by fixed-point iteration from the zero pose's (three rounds settle it to 0.1 mm).
@@ -155,7 +181,9 @@ impl Walker {
             legs = legs.with_com_offset(com);
             gait = sized_from(&r.gait, &biped, &legs, scale.length);
         }
-        Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, gait })
+        let inertia = joint_inertias(model, &layout);
+        let damping_scale = std::array::from_fn(|k| inertia[k] / r.inertias[k] / scale.time() / torque_scale[k]);
+        Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, damping_scale, gait })
     }
 
     /// The whole body's CoM (world) of `model` (this walker's) at torso pose `torso` and the

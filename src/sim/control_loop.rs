@@ -26,6 +26,7 @@ pub struct ControlLoop<'c> {
     computed: Vec<f64>,
     command: Vec<f64>,
     torque_scale: Option<[f64; NUM_JOINTS]>,
+    d_scale: Option<[f64; NUM_JOINTS]>,
 }
 
 impl<'c> ControlLoop<'c> {
@@ -60,13 +61,16 @@ impl<'c> ControlLoop<'c> {
             computed: vec![0.0; NUM_JOINTS],
             command: vec![0.0; NUM_JOINTS],
             torque_scale: None,
+            d_scale: None,
         }
     }
 
     /// The same loop with the controller's torques multiplied joint by joint by `scale` before
-    /// they go on the bus ([`crate::robot::Walker::torque_scale`]).
-    pub fn with_torque_scale(mut self, scale: [f64; NUM_JOINTS]) -> Self {
+    /// they go on the bus ([`crate::robot::Walker::torque_scale`]), their derivative terms by
+    /// `d_scale` on top ([`crate::robot::Walker::damping_scale`]).
+    pub fn with_torque_scale(mut self, scale: [f64; NUM_JOINTS], d_scale: [f64; NUM_JOINTS]) -> Self {
         self.torque_scale = Some(scale);
+        self.d_scale = Some(d_scale);
         self
     }
 
@@ -97,6 +101,7 @@ impl<'c> ControlLoop<'c> {
                 v: &self.readings.v,
                 q_des: &self.q_ref,
                 v_des: &sample.v_des,
+                d_scale: self.d_scale.as_ref().map_or(&[], |d| &d[..]),
             };
             self.controller.torques(&input, &mut self.computed);
             if let Some(scale) = &self.torque_scale {

@@ -212,7 +212,7 @@ impl<'a> Episode<'a> {
         let mut control =
             ControlLoop::new(controller, sensors, stabilizer, self.plan, period_steps, config.dt, latency);
         if !self.walker.unit_torques() {
-            control = control.with_torque_scale(self.walker.torque_scale);
+            control = control.with_torque_scale(self.walker.torque_scale, self.walker.damping_scale);
         }
         let mut state = self.initial_state(&plant, seed);
         let duration = config.duration.unwrap_or(self.plan.duration());
