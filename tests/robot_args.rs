@@ -241,7 +241,8 @@ fn slurm_tasks_name_the_robot_by_its_absolute_path() {
 #[test]
 fn robots_the_walking_commands_cannot_walk_are_refused_in_one_line_before_any_work() {
     // Other names, orders, signs, extra joints (tests/robot_layout.rs) and sizes (the gait is
-    // sized from the robot map) walk; a robot without arms or six-joint legs does not.
+    // sized from the robot map) walk, and so does a robot without arms; one without six-joint
+    // legs does not.
     zoo_fetched();
     let dir = scratch_dir("robot-refused");
     let out = dir.join("out");
@@ -258,14 +259,7 @@ fn robots_the_walking_commands_cannot_walk_are_refused_in_one_line_before_any_wo
         [&["slurm", "reproduce", "--preset", "quick"][..], &slurm].concat(),
         [&["slurm", "evaluate", "--preset", "quick"][..], &slurm].concat(),
     ];
-    // Talos's shoulders are yaw-roll-yaw with the elbow after: no shoulder pitch to map.
-    let talos = [
-        "robot `talos`: its arms (shoulder pitch, shoulder roll, elbow) were not found;",
-        "--write-joint-map map.toml",
-        "`gaitlab simulate --robot talos --controller hold` stands it",
-    ];
     for command in &commands {
-        refused_first(manifest(), &[&command[..], &["--robot", "talos"]].concat(), &talos);
         // Bolt's legs are three joints each: the refusal names the leg and its joints.
         refused_first(
             manifest(),
@@ -274,10 +268,10 @@ fn robots_the_walking_commands_cannot_walk_are_refused_in_one_line_before_any_wo
         );
     }
     assert!(!out.exists() && !weights.exists(), "a refused command wrote something");
-    // `gaitlab model` says the same before anyone tries, and that the G1 and a biped with
-    // longer shanks (another size) are taken.
-    let model = ok_in(manifest(), &["model", "--robot", "talos"]);
-    assert!(model.contains(&format!("\nwalking: no: {}", talos[0])), "{model}");
+    // `gaitlab model` says the same before anyone tries, and that the G1, Talos (no mapped arms:
+    // it walks with none) and a biped with longer shanks (another size) are taken.
+    let model = ok_in(manifest(), &["model", "--robot", "bolt"]);
+    assert!(model.contains("\nwalking: no: robot `bolt`"), "{model}");
     let long = dir.join("long.urdf");
     let mut text = std::fs::read_to_string(manifest().join("assets/biped.urdf")).unwrap();
     for joint in ["l_ankle_pitch", "r_ankle_pitch"] {
@@ -286,7 +280,7 @@ fn robots_the_walking_commands_cannot_walk_are_refused_in_one_line_before_any_wo
         text = format!("{}{}{}", &text[..origin], r#"<origin xyz="0 0 -0.13""#, &text[origin + 23..]);
     }
     std::fs::write(&long, text).unwrap();
-    for robot in [vec!["--robot", "g1"], vec!["--urdf", s(&long)]] {
+    for robot in [vec!["--robot", "g1"], vec!["--robot", "talos"], vec!["--urdf", s(&long)]] {
         let model = ok_in(manifest(), &[&["model"][..], &robot].concat());
         assert!(model.contains("\nwalking: the walking commands take it"), "{robot:?}: {model}");
     }

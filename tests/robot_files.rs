@@ -175,9 +175,9 @@ fn bad_robot_files_are_one_line_each() {
     let sdf = write(&urdf_dir, "r.sdf", "<?xml version='1.0'?><sdf version='1.7'><model name='m'/></sdf>");
     fails_with(&["model", "--urdf", &sdf], &[], &["SDF"]);
     fails_with(&["model", "--robot", "op3"], &[], &["unknown robot `op3`", "g1"]);
-    // A zoo robot the walking commands cannot walk (Talos: no shoulder pitch): said in one line.
+    // A zoo robot the walking commands cannot walk (Bolt: three-joint legs): said in one line.
     common::zoo_fetched();
-    fails_with(&["simulate", "--robot", "talos"], &[], &["robot `talos", "arms", "--controller hold"]);
+    fails_with(&["simulate", "--robot", "bolt"], &[], &["robot `bolt", "Left leg", "--controller hold"]);
     // A cache that cannot be made: the fetch says where and why, in one line.
     fails_with(
         &["model", "--robot", "g1"],

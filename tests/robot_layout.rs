@@ -1,7 +1,8 @@
 //! A robot whose joints are the paper's under other names, in another order, with other axis
 //! signs and with extra joints walks: the robot map puts its joints in the paper's order
 //! (`gaitlab::robot::JointLayout`). Renamed with a knee axis flipped, the shipped biped walks
-//! bit for bit as itself; reordered and with a held head joint it walks all three terrains.
+//! bit for bit as itself; reordered and with a held head joint it walks all three terrains;
+//! without its arms it walks them too, and Talos (no shoulder pitch) walks with no mapped arms.
 
 mod common;
 
@@ -117,4 +118,62 @@ fn reordered_with_a_held_head_the_biped_walks_every_terrain() {
         assert!(m["zmp_inside_fraction"].as_f64().unwrap() >= 0.95, "{terrain}: {m}");
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The shipped biped with both arms (shoulder pitch, shoulder roll, elbow and their links) cut
+/// off: a robot without arms.
+fn armless() -> String {
+    let start = BIPED.find(r#"  <joint name="l_shoulder_pitch""#).unwrap();
+    format!("{}{}", &BIPED[..start], &BIPED[BIPED.rfind("</robot>").unwrap()..])
+}
+
+#[test]
+fn a_robot_without_arms_walks_with_none() {
+    let dir = scratch_dir("layout-armless");
+    let urdf = dir.join("armless.urdf");
+    std::fs::write(&urdf, armless()).unwrap();
+    let servos = star_servos(&dir);
+    let u = urdf.to_str().unwrap();
+    let model = gaitlab(&["model".into(), "--urdf".into(), u.into()], &[]);
+    assert!(model.contains("no arms mapped") && model.contains("\nwalking: the walking commands take it"), "{model}");
+    let robot = ["--urdf", u, "--servos", servos.to_str().unwrap()];
+    for terrain in ["flat", "stairs-up", "stairs-down"] {
+        let m = metrics(&dir, "armless", terrain, &robot);
+        assert_eq!(m["fell"], false, "{terrain}: {m}");
+        assert_eq!(m["route_completed"], true, "{terrain}: {m}");
+        assert!(m["zmp_inside_fraction"].as_f64().unwrap() >= 0.95, "{terrain}: {m}");
+        // Scored on the 12 joints it has: "all" is the legs.
+        assert_eq!(m["rms_joint_error_overall_rad"], m["rms_leg_error_rad"], "{terrain}: {m}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn without_mapped_arms_the_arm_entries_are_empty_their_references_zero_and_the_arms_held() {
+    use gaitlab::model::{Model, ModelOptions};
+    use gaitlab::robot::Walker;
+    let check = |model: &Model, held: usize| {
+        let walker = Walker::find(model).unwrap();
+        assert!(!walker.layout.has_arms() && walker.layout.paper[12..].iter().all(Option::is_none));
+        assert!(walker.layout.paper[..12].iter().all(Option::is_some));
+        assert_eq!(walker.layout.held.len(), held);
+        assert_eq!(walker.torque_scale[12..], [1.0; 6]);
+        let terrain = gaitlab::app::inputs::load_terrain_for(Path::new("flat"), model).unwrap();
+        let plan = walker.plan(model, &terrain).unwrap();
+        let end = plan.duration();
+        for k in 0..=100 {
+            let s = plan.sample(end * k as f64 / 100.0);
+            assert_eq!(s.q_des[12..], [0.0; 6], "at {k} %");
+            assert!(s.q_des[..12].iter().any(|&q| q != 0.0));
+        }
+        // The paper's state reads zero for the joints the robot does not have.
+        let mut paper = [1.0; 18];
+        walker.layout.to_paper(&vec![0.5; model.njoints()], &mut paper);
+        assert_eq!((&paper[..12], &paper[12..]), (&[0.5; 12][..], &[0.0; 6][..]));
+    };
+    check(&Model::from_urdf_str(&armless(), &ModelOptions::default()).unwrap(), 0);
+    common::zoo_fetched();
+    let talos = gaitlab::app::RobotSource { robot: Some("talos".into()), ..Default::default() }.load().unwrap();
+    // Talos: head, waist, both seven-joint arms and grippers held.
+    check(&talos, 20);
 }

@@ -61,7 +61,7 @@ fn the_damping_scale_is_one_on_the_biped_and_follows_the_joint_inertias_elsewher
         let mut data = gaitlab::model::Data::new(model);
         let m = gaitlab::algorithm::crba(model, &mut data, &model.neutral_configuration());
         let b = model.base_nv();
-        walker.layout.paper.iter().map(|p| m[(b + p.joint, b + p.joint)]).collect()
+        walker.layout.paper.iter().map(|p| p.map_or(f64::NAN, |p| m[(b + p.joint, b + p.joint)])).collect()
     };
     let reference = inertias(&biped, &Walker::find(&biped).unwrap());
     let g1 = load("g1");

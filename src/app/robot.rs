@@ -169,7 +169,7 @@ fn absolute(path: &Path) -> PathBuf {
 /// Why a robot cannot run a walking command, or does not match the robot a batch was made with.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotSourceError {
-    /// The walking commands cannot walk the robot: no arms found, or no plan for its gait.
+    /// The walking commands cannot walk the robot: no legs found, or no plan for its gait.
     #[error(
         "robot `{label}`: {why}; a joint map (`gaitlab model {args} --write-joint-map map.toml`, edited, then \
          --joint-map map.toml) names what was not found; `gaitlab simulate {args} --controller hold` stands it"
@@ -291,22 +291,16 @@ impl RobotSource {
     /// `evaluate`, `reproduce`, `slurm`): [`RobotSource::load`], then [`RobotSource::check_walks`].
     pub fn load_walking(&self) -> Result<Model> {
         let model = self.load()?;
-        // A robot without two six-joint legs is refused naming the leg and its joints (Bolt's
-        // three a leg), before the sizes the gait is made for.
-        RobotMap::find(&model)?;
         self.check_walks(&model)?;
         Ok(model)
     }
 
     /// Refuses, in one line and before any work, a robot the walking commands cannot walk: one
-    /// whose map has no arms (the controllers drive six arm joints; name them with a joint
-    /// map), or whose gait sized for it ([`Walker`]) cannot be planned on the flat floor.
+    /// without a robot map (two six-joint legs), or whose gait sized for it ([`Walker`]) cannot
+    /// be planned on the flat floor. A robot without mapped arms walks with none.
     pub fn check_walks(&self, model: &Model) -> Result<(), RobotSourceError> {
         let refuse = |why: String| RobotSourceError::NotWalkable { label: self.label(), why, args: self.given_args() };
         let map = RobotMap::find(model).map_err(|e| refuse(e.to_string()))?;
-        if map.arms.is_none() {
-            return Err(refuse("its arms (shoulder pitch, shoulder roll, elbow) were not found".to_owned()));
-        }
         let walker = Walker::of(model, &map).map_err(|e| refuse(e.to_string()))?;
         let flat = super::inputs::TERRAINS.iter().find(|(n, _)| *n == "flat").map(|(_, t)| *t).unwrap_or_default();
         let terrain = walker.terrain(model, flat).map_err(|e| refuse(e.to_string()))?;

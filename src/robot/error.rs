@@ -11,14 +11,6 @@ pub enum RobotError {
         /// What was found instead.
         problem: String,
     },
-    /// A robot without the arms the controllers drive.
-    #[error("robot `{robot}`: {problem}")]
-    NoArms {
-        /// The robot's name.
-        robot: String,
-        /// What is missing.
-        problem: String,
-    },
     /// A joint map file that does not fit the robot.
     #[error("joint map for robot `{robot}`: {problem}")]
     JointMap {

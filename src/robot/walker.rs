@@ -87,7 +87,7 @@ impl BodyScale {
 struct Reference {
     leg: f64,
     mass: f64,
-    efforts: Vec<f64>,
+    efforts: [Option<f64>; NUM_JOINTS],
     inertias: [f64; NUM_JOINTS],
     gait: GaitParams,
 }
@@ -98,14 +98,14 @@ fn joint_inertias(model: &Model, layout: &JointLayout) -> [f64; NUM_JOINTS] {
     let mut data = crate::model::Data::new(model);
     let m = crate::algorithm::crba(model, &mut data, &model.neutral_configuration());
     let base = model.base_nv();
-    std::array::from_fn(|k| m[(base + layout.paper[k].joint, base + layout.paper[k].joint)])
+    std::array::from_fn(|k| layout.paper[k].map_or(f64::NAN, |p| m[(base + p.joint, base + p.joint)]))
 }
 
 static REFERENCE: LazyLock<Reference> = LazyLock::new(|| {
     let model = Model::from_urdf_str(crate::app::inputs::BIPED_URDF, &ModelOptions::default())
         .expect("the shipped biped loads");
     let map = RobotMap::find(&model).expect("the shipped biped has a map");
-    let layout = JointLayout::of(&model, &map).expect("the shipped biped has arms");
+    let layout = JointLayout::of(&model, &map);
     Reference {
         leg: leg_length(&map),
         mass: model.total_mass(),
@@ -114,6 +114,15 @@ static REFERENCE: LazyLock<Reference> = LazyLock::new(|| {
         gait: GaitParams::default(),
     }
 });
+
+/// `gait` with no arm motion when the robot has no mapped arms: their references stay at zero.
+fn arms_for(gait: GaitParams, layout: &JointLayout) -> GaitParams {
+    if layout.has_arms() {
+        gait
+    } else {
+        GaitParams { arm_swing: 0.0, shoulder_roll: 0.0, elbow: 0.0, ..gait }
+    }
+}
 
 fn leg_length(map: &RobotMap) -> f64 {
     map.legs[0].thigh + map.legs[0].shank
@@ -149,28 +158,28 @@ impl Walker {
 
     /// The walker of `model` with `map`.
     ///
+    /// A robot without mapped arms walks with the arms' references at zero (nothing to swing).
+    ///
     /// # Errors
-    /// [`RobotError::NoArms`] when the map has no arms (the controllers drive six arm joints).
+    /// None today (the map and its layout are what a robot needs); the type keeps the door open.
     pub fn of(model: &Model, map: &RobotMap) -> Result<Walker, RobotError> {
-        let layout = JointLayout::of(model, map)?;
+        let layout = JointLayout::of(model, map);
         let chains = Legs::of(model, map);
         let legs = if closed_form_fits(&chains) { Legs::biped() } else { chains };
         let r = &*REFERENCE;
         let scale = BodyScale { length: leg_length(map) / r.leg, mass: model.total_mass() / r.mass };
         let efforts = layout.efforts(model);
-        let torque_scale: [f64; NUM_JOINTS] = std::array::from_fn(|k| efforts[k] / r.efforts[k]);
+        // A joint the robot does not have keeps the biped's units (its torque goes nowhere).
+        let torque_scale: [f64; NUM_JOINTS] = std::array::from_fn(|k| match (efforts[k], r.efforts[k]) {
+            (Some(e), Some(b)) => e / b,
+            _ => 1.0,
+        });
         // The biped's legs (renamed, reordered, with extra joints or mass): the biped's plan; the
         // mass still sizes the contact and the stabiliser.
         if scale.length == 1.0 && legs.is_closed_form() {
             let damping_scale = [1.0; NUM_JOINTS];
-            return Ok(Walker {
-                layout,
-                legs: Arc::new(legs),
-                scale,
-                torque_scale,
-                damping_scale,
-                gait: r.gait.clone(),
-            });
+            let gait = arms_for(r.gait.clone(), &layout);
+            return Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, damping_scale, gait });
         }
         // The CoM's place in the torso frame at the standing posture, which the crouch moves:
         // found by fixed-point iteration from the zero pose's (three rounds settle it to 0.1 mm).
@@ -182,7 +191,15 @@ impl Walker {
             gait = sized_from(&r.gait, &biped, &legs, scale.length);
         }
         let inertia = joint_inertias(model, &layout);
-        let damping_scale = std::array::from_fn(|k| inertia[k] / r.inertias[k] / scale.time() / torque_scale[k]);
+        let damping_scale = std::array::from_fn(|k| {
+            let d = inertia[k] / r.inertias[k] / scale.time() / torque_scale[k];
+            if d.is_nan() {
+                1.0
+            } else {
+                d
+            }
+        });
+        let gait = arms_for(gait, &layout);
         Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, damping_scale, gait })
     }
 
@@ -194,8 +211,9 @@ impl Walker {
 
     /// The effort limits the controllers saturate at, in their (the biped's) torque units.
     pub fn controller_efforts(&self, model: &Model) -> Vec<f64> {
+        let r = &*REFERENCE;
         let efforts = self.layout.efforts(model);
-        efforts.iter().zip(&self.torque_scale).map(|(e, s)| e / s).collect()
+        (0..NUM_JOINTS).map(|k| efforts[k].or(r.efforts[k]).unwrap_or(0.0) / self.torque_scale[k]).collect()
     }
 
     /// Whether the controllers' torques reach the joints unscaled.

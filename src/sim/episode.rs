@@ -24,7 +24,7 @@ use super::realism::{PlantConfig, PlantKind};
 use super::touchdown::Touchdowns;
 use crate::balance::{Balance, Stabilizer, StabilizerGains};
 use crate::contact::ContactParams;
-use crate::control::{Controller, NUM_JOINTS};
+use crate::control::{Controller, NUM_JOINTS, NUM_LEG_JOINTS};
 use crate::gait::GaitPlan;
 use crate::model::Model;
 use crate::robot::Walker;
@@ -201,7 +201,10 @@ impl<'a> Episode<'a> {
         let (sensors, (period_steps, latency)) = if real {
             plant = plant.with_servos(self.servos.clone()).with_stops(self.stops.clone());
             // The encoders of the paper's joints, in its order.
-            let resolution = self.walker.layout.paper.iter().map(|m| self.servos[m.joint].encoder_resolution).collect();
+            // A joint the robot does not have reads zero, exactly at any resolution.
+            let resolution = (self.walker.layout.paper.iter())
+                .map(|m| m.map_or(1.0, |m| self.servos[m.joint].encoder_resolution))
+                .collect();
             let period = self.timing.0 as f64 * config.dt;
             (Sensors::real(resolution, period, config.plant.sensing, seed.unwrap_or(0)), self.timing)
         } else {
@@ -223,7 +226,9 @@ impl<'a> Episode<'a> {
         let mut paper = (!layout.is_identity()).then(|| PaperView::new(model, config.dt, self.walker.legs.turn()));
 
         let mut touchdowns = Touchdowns::new(self.plan, route_normal(self.terrain));
-        let mut acc = MetricsAccumulator::new(NUM_JOINTS);
+        // A robot without arms is scored on the joints it has.
+        let scored = if self.walker.layout.has_arms() { NUM_JOINTS } else { NUM_LEG_JOINTS };
+        let mut acc = MetricsAccumulator::new(scored);
         let mut err = vec![0.0; NUM_JOINTS];
         let mut v_start = vec![0.0; nj];
         let mut fall = None;

@@ -112,14 +112,15 @@ impl MetricsAccumulator {
     /// Adds one step's torques and joint errors (`err = q_des − q`).
     pub fn step(&mut self, tau: &[f64], err: &[f64]) {
         self.steps += 1;
-        for (i, (&t, &e)) in tau.iter().zip(err).enumerate() {
+        // The first `n` joints only: a robot without arms has the 12 leg joints.
+        for (i, ((&t, &e), sq)) in tau.iter().zip(err).zip(&mut self.sum_sq_err).enumerate() {
             let a = t.abs();
             self.sum_abs_tau += a;
             if i < 12 {
                 self.sum_abs_leg_tau += a;
             }
             self.peak_tau = self.peak_tau.max(a);
-            self.sum_sq_err[i] += e * e;
+            *sq += e * e;
         }
     }
 

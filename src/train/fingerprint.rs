@@ -244,8 +244,14 @@ fn robot(digest: &str, model: &Model, walker: &Walker) -> String {
         h.fs(&[j.limits.lower, j.limits.upper, j.limits.effort, j.limits.velocity, j.damping, j.armature]);
     }
     for m in &walker.layout.paper {
-        h.u(m.joint as u64);
-        h.f(m.sign);
+        // A mapped joint as before; one the robot does not have as a marker no joint index takes.
+        match m {
+            Some(m) => {
+                h.u(m.joint as u64);
+                h.f(m.sign);
+            }
+            None => h.u(u64::MAX),
+        }
     }
     h.len(walker.layout.held.len());
     walker.layout.held.iter().for_each(|&j| h.u(j as u64));
