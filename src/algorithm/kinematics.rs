@@ -134,23 +134,19 @@ pub(crate) fn inertia_to_parent(model: &Model, limi: &[Se3], j: usize, inertia: 
     }
 }
 
-/// Fills `data.v` (link twists) and `data.c` (`v ×ₘ S q̇`) from `data.limi` and `v`
+/// Fills `data.v` (link twists) from `data.limi` and `v`
 /// (`None` = all zero). Requires [`update_placements`] first.
 pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: Option<&DVector<f64>>) {
     let Some(v) = v else {
         data.v.fill(Motion::zero());
-        data.c.fill(Motion::zero());
         return;
     };
     assert_eq!(v.len(), model.nv(), "v has length {}, model nv is {}", v.len(), model.nv());
     data.v[0] = if model.is_floating_base() { base_motion(v) } else { Motion::zero() };
-    data.c[0] = Motion::zero();
     for j in 0..model.njoints() {
         let i = j + 1;
         let s_qd = joint_motion(model, j, v[model.base_nv() + j]);
-        let vi = motion_to_child(model, &data.limi, j, &data.v[parent(model, i)]) + s_qd;
-        data.c[i] = vi.cross(&s_qd);
-        data.v[i] = vi;
+        data.v[i] = motion_to_child(model, &data.limi, j, &data.v[parent(model, i)]) + s_qd;
     }
 }
 

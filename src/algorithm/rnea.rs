@@ -85,8 +85,11 @@ fn inverse_dynamics<'a>(
     for i in 0..model.nlinks() {
         if i > 0 {
             let j = i - 1;
+            // The velocity product v ×ₘ S q̇, formed here: the simulator's step (contacts, ABA)
+            // needs the twists only.
+            let c = v.map_or(Motion::zero(), |v| data.v[i].cross(&joint_motion(model, j, v[base_nv + j])));
             data.a[i] = motion_to_child(model, &data.limi, j, &data.a[parent(model, i)])
-                + data.c[i]
+                + c
                 + joint_motion(model, j, accel(base_nv + j));
         }
         let inertia = &model.links[i].inertia;

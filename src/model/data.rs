@@ -27,8 +27,6 @@ pub struct Data {
     /// Link spatial accelerations minus gravity's (`a − a_g`): link frame (RNEA), or ABA's
     /// frame (world axes, origin at the root: see [`aba`](crate::algorithm::aba)).
     pub(crate) a: Vec<Motion>,
-    /// Velocity-product accelerations `v ×ₘ S q̇`.
-    pub(crate) c: Vec<Motion>,
     /// Link forces (RNEA) or articulated bias forces (ABA, in its frame).
     pub(crate) f: Vec<Force>,
     /// Articulated-body inertias (ABA, in its frame).
@@ -64,7 +62,6 @@ impl Data {
             limi: vec![Se3::identity(); nl],
             v: vec![Motion::zero(); nl],
             a: vec![Motion::zero(); nl],
-            c: vec![Motion::zero(); nl],
             f: vec![Force::zero(); nl],
             ia: vec![ArticulatedInertia::default(); nl],
             ov: vec![Motion::zero(); nl],
