@@ -120,18 +120,27 @@ impl OptimizerRuns {
     /// end): the unit of the run-time estimates. An untimed evaluation first builds what every
     /// later one shares (the plans' [`crate::gait::PlannedIk`] tables, a tenth of an
     /// evaluation), so the figure is what each of a run's evaluations costs at most.
+    /// Timed on one thread: an evaluation runs its walks in parallel, and the estimate is in
+    /// seconds of one core.
     pub fn seconds_per_evaluation(&self) -> f64 {
         let cost = self.walks.cost(TRAINED, self.spec.duration, self.plant);
-        cost.cost(&TRAINED.preset());
-        let mut times: Vec<f64> = (0..TIMED_EVALUATIONS)
-            .map(|_| {
-                let t0 = Instant::now();
-                cost.cost(&TRAINED.preset());
-                t0.elapsed().as_secs_f64()
-            })
-            .collect();
-        times.sort_by(f64::total_cmp);
-        times[times.len() / 2]
+        let time = || {
+            cost.cost(&TRAINED.preset());
+            let mut times: Vec<f64> = (0..TIMED_EVALUATIONS)
+                .map(|_| {
+                    let t0 = Instant::now();
+                    cost.cost(&TRAINED.preset());
+                    t0.elapsed().as_secs_f64()
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            times[times.len() / 2]
+        };
+        match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+            Ok(pool) => pool.install(time),
+            // No thread to spare: timed on this pool, an under-estimate on more than one thread.
+            Err(_) => time(),
+        }
     }
 
     /// Seconds of one core for each unit, in the order of [`Plan::units`]: a run's evaluations

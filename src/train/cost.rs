@@ -14,6 +14,8 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::OnceLock;
 
+use rayon::prelude::*;
+
 use crate::control::params::ControllerKind;
 use crate::control::ControlError;
 use crate::gait::GaitPlan;
@@ -88,8 +90,11 @@ impl<'a> TrainingCost<'a> {
     /// The episodes of θ, one per terrain (unperturbed).
     pub fn episodes(&self, theta: &[f64]) -> Result<Vec<EpisodeMetrics>, CostError> {
         let effort = crate::robot::layout::controller_efforts(self.model);
+        // The walks in parallel too (in order, each with its own seed): a batch's work is then
+        // its candidates' walks, whose stragglers at the batch's end are a third of a
+        // candidate's, so the threads idle less.
         self.walks
-            .iter()
+            .par_iter()
             .map(|(terrain, plan)| {
                 let mut c = self.kind.build(theta, &effort)?;
                 let m = Episode::new(self.model, terrain, plan, &self.config)?.with_servos(self.servos.to_vec()).run(
