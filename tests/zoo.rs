@@ -5,6 +5,8 @@
 //! The zoo is fetched on first use (`gaitlab::app::robot::zoo_dir`); `.ci/run` fetches it
 //! before the tests, and a missing zoo is a failure, never a skip.
 
+mod common;
+
 use std::time::Instant;
 
 use gaitlab::algorithm::{center_of_mass, forward_kinematics};
@@ -139,4 +141,19 @@ fn g1_talos_and_icub_stand_with_every_joint_held_on_the_real_plant() {
         assert!(m.stood, "{name}: {m:?}");
         assert!(m.max_tilt_rad < 0.1, "{name}: {m:?}");
     }
+}
+
+#[test]
+fn bench_reports_a_walking_robots_walking_rate_and_none_for_one_it_cannot_walk() {
+    let bench = |robot: &str| -> Value {
+        let args = ["bench", "--robot", robot, "--json"].map(String::from);
+        serde_json::from_str(&common::gaitlab(&args, &[])).unwrap()
+    };
+    let talos = bench("talos");
+    let walk = &talos["walk"];
+    assert!(walk["steps_per_second"].as_f64().unwrap() > 0.0, "{talos}");
+    assert!(walk["sim_time_s"].as_f64().unwrap() > 1.0, "{talos}");
+    assert!(walk["fell"].is_boolean(), "{talos}");
+    // Bolt's legs are three joints: it stands, and has no walk to time.
+    assert!(bench("bolt")["walk"].is_null());
 }

@@ -391,7 +391,7 @@ mod tests {
 }
 
 /// `gaitlab bench --urdf X` / `--robot NAME` (`gaitlab bench --json` with them): a robot's
-/// loading time, ABA time and standing rate on the real plant.
+/// loading time, ABA time, standing rate and walking rate on the real plant.
 #[derive(Debug, Serialize)]
 pub struct RobotBenchReport {
     /// The robot's name.
@@ -407,6 +407,21 @@ pub struct RobotBenchReport {
     pub standing_steps_per_second: f64,
     /// Whether it stood in those runs.
     pub stood: bool,
+    /// Its walk on the flat floor with the PID preset, real plant, stabiliser on; `None` for a
+    /// robot the walking commands refuse.
+    pub walk: Option<RobotWalkBench>,
+}
+
+/// The walking rate of [`RobotBenchReport::walk`].
+#[derive(Debug, Serialize)]
+pub struct RobotWalkBench {
+    /// Simulation steps per second of the walk, until its end or its fall, on one core (median
+    /// of 3 runs, no recording).
+    pub steps_per_second: f64,
+    /// Simulated seconds of each run (all alike: the walk is deterministic).
+    pub sim_time_s: f64,
+    /// Whether it fell (the rate is then that of the steps before the fall).
+    pub fell: bool,
 }
 
 /// Benchmarks one robot (see [`RobotBenchReport`]).
@@ -441,6 +456,10 @@ pub fn bench_robot(source: &super::RobotSource, json: bool) -> Result<()> {
         rates.push(m.steps as f64 / t0.elapsed().as_secs_f64());
         stood &= m.stood;
     }
+    let walk = match source.check_walks(&model) {
+        Ok(()) => Some(walk_rate(source, &model)?),
+        Err(_) => None,
+    };
     let r = RobotBenchReport {
         robot: model.name.clone(),
         joints: model.njoints(),
@@ -448,6 +467,7 @@ pub fn bench_robot(source: &super::RobotSource, json: bool) -> Result<()> {
         aba_us,
         standing_steps_per_second: median(rates),
         stood,
+        walk,
     };
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);
@@ -461,5 +481,39 @@ pub fn bench_robot(source: &super::RobotSource, json: bool) -> Result<()> {
         r.standing_steps_per_second,
         if r.stood { "stood" } else { "did NOT stand" }
     );
+    match &r.walk {
+        Some(w) => println!(
+            "walking sim     {:8.0} steps/s (PID preset, flat, real plant, stabiliser; one core; {})",
+            w.steps_per_second,
+            if w.fell {
+                format!("fell at {:.2} s: the rate of the steps before", w.sim_time_s)
+            } else {
+                "walked".into()
+            }
+        ),
+        None => println!("walking sim     — (the walking commands refuse this robot: `gaitlab model` says why)"),
+    }
     Ok(())
+}
+
+/// [`RobotWalkBench`] of `model`: three PID walks of the flat floor, timed on this thread.
+fn walk_rate(source: &RobotSource, model: &Model) -> Result<RobotWalkBench> {
+    let terrain = load_terrain_for(std::path::Path::new("flat"), model)?;
+    let plan = plan_for(&terrain, model)?;
+    let choice = PlantChoice::default();
+    let config = choice.config(None);
+    let servos = source.plant_servos(model, choice)?;
+    let kind = ControllerKind::Pid;
+    let (mut rates, mut last) = (Vec::new(), None);
+    for _ in 0..3 {
+        let mut c = build_controller(model, kind, &kind.preset())?;
+        let episode = Episode::new(model, &terrain, &plan, &config)?.with_servos(servos.clone());
+        let t0 = Instant::now();
+        let m = episode.run(c.as_mut(), None, &mut (), None)?;
+        rates.push(m.sim_steps as f64 / t0.elapsed().as_secs_f64());
+        last = Some(m);
+    }
+    rates.sort_by(f64::total_cmp);
+    let m = last.expect("three walks");
+    Ok(RobotWalkBench { steps_per_second: rates[1], sim_time_s: m.sim_time_s, fell: m.fell })
 }

@@ -11,8 +11,9 @@ pub enum RobotError {
         /// What was found instead.
         problem: String,
     },
-    /// A joint map file that does not fit the robot.
-    #[error("joint map for robot `{robot}`: {problem}")]
+    /// A joint map file that does not fit the robot (the caller names the file: "joint map
+    /// `F`: robot `X`: …").
+    #[error("robot `{robot}`: {problem}")]
     JointMap {
         /// The robot's name.
         robot: String,
