@@ -92,17 +92,22 @@ pub struct Stabilizer {
     gains: StabilizerGains,
     legs: Arc<Legs>,
     last: Correction,
+    /// Each leg's last corrected angles: the numeric IK's warm start (the closed form ignores
+    /// it). The correction moves little in a control period, so this start is a step or two
+    /// from the answer where the planned angles, up to the correction's cap away, are more.
+    warm: [Option<[f64; 6]>; 2],
 }
 
 impl Stabilizer {
     /// A stabiliser with `gains` for `legs` (the plan's, [`crate::gait::GaitPlan::legs`]).
     pub fn new(gains: StabilizerGains, legs: Arc<Legs>) -> Self {
-        Self { gains, legs, last: Correction::default() }
+        Self { gains, legs, last: Correction::default(), warm: [None; 2] }
     }
 
     /// Back to no correction.
     pub fn reset(&mut self) {
         self.last = Correction::default();
+        self.warm = [None; 2];
     }
 
     /// The last correction.
@@ -188,16 +193,20 @@ impl Stabilizer {
                     self.legs.ik(leg, &sample.torso, &planned_soles[side], &warm).ok()
                 }
             };
-            let corrected = base.map(|warm| self.legs.ik(leg, &torso, sole, &warm));
+            let corrected = base.map(|base| self.legs.ik(leg, &torso, sole, &self.warm[side].unwrap_or(base)));
             match (base, corrected) {
                 (Some(base), Some(Ok(corrected))) => {
                     for (k, d) in dq.iter_mut().enumerate() {
                         *d = corrected[k] - base[k];
                         q_des[leg.leg_offset() + k] += *d;
                     }
+                    self.warm[side] = Some(corrected);
                 }
                 // Out of reach or past a limit: this leg keeps the plan's references.
-                _ => dq.fill(0.0),
+                _ => {
+                    dq.fill(0.0);
+                    self.warm[side] = None;
+                }
             }
         }
     }

@@ -159,7 +159,7 @@ impl LegChain {
             pose *= placement;
             let world_axis = pose.rotation * axis;
             axes[k] = (world_axis, pose.translation.vector);
-            pose *= UnitQuaternion::from_scaled_axis(axis * angle);
+            pose *= turn(axis, angle);
         }
         let sole = pose * self.sole;
         let p = sole.translation.vector;
@@ -170,6 +170,15 @@ impl LegChain {
         }
         (sole, jacobian)
     }
+}
+
+/// The turn by `angle` about the unit `axis`, from one `libm` sincos of the half angle (the
+/// stabiliser solves two legs every control period; nalgebra's `from_scaled_axis` takes a norm
+/// and glibc's sincos, which saves and restores the rounding mode).
+#[inline]
+fn turn(axis: &Vector3<f64>, angle: f64) -> UnitQuaternion<f64> {
+    let (s, c) = libm::sincos(0.5 * angle);
+    UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c, axis.x * s, axis.y * s, axis.z * s))
 }
 
 /// The 6-D error from `pose` to `target`: position difference, then the rotation vector of
