@@ -2,6 +2,8 @@
 //! joints and sizes, on the shipped biped and the zoo robots; legs that are not six joints are
 //! refused naming the leg and its joints.
 
+mod common;
+
 use gaitlab::app::inputs::BIPED_URDF;
 use gaitlab::app::RobotSource;
 use gaitlab::gait::{LegGeometry, LEG_JOINT_NAMES};
@@ -168,4 +170,31 @@ fn model_writes_the_joint_map_and_reads_it_back() {
     std::fs::write(&file, "[legs.middle]\n").unwrap();
     let (ok, _, err) = run(&["model", "--robot", "g1", "--joint-map", f]);
     assert!(!ok && err.lines().count() == 1 && err.contains("g1.toml") && err.contains("line 1"), "{err}");
+}
+
+#[test]
+fn model_prints_each_joints_axis_in_the_base_frame_where_the_map_reads_its_role() {
+    // Yaw about up (z), roll about forward (x), the pitch joints about left (y): in the base
+    // frame at the zero pose, whatever the child frames (iCub's knee turns about its child z;
+    // iCub faces −x, which flips signs, not components).
+    let expected = [2, 0, 1, 1, 1, 0];
+    for robot in ["g1", "talos", "icub"] {
+        let args = ["model", "--robot", robot, "--json"].map(String::from);
+        let v: serde_json::Value = serde_json::from_str(&common::gaitlab(&args, &[])).unwrap();
+        let map = RobotMap::find(&zoo(robot)).unwrap();
+        for leg in &map.legs {
+            for (m, &k) in leg.joints.iter().zip(&expected) {
+                let j = &v["joints"][m.joint];
+                let axis: Vec<f64> = (0..3).map(|i| j["axis_in_base"][i].as_f64().unwrap()).collect();
+                let largest = (0..3).max_by(|&a, &b| axis[a].abs().total_cmp(&axis[b].abs())).unwrap();
+                assert_eq!(largest, k, "{robot} {}: {axis:?}", j["name"]);
+                assert!((axis.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-12, "{robot} {}", j["name"]);
+            }
+        }
+    }
+    // iCub's left knee: about its child frame's z, about the base's y.
+    let args = ["model", "--robot", "icub", "--json"].map(String::from);
+    let v: serde_json::Value = serde_json::from_str(&common::gaitlab(&args, &[])).unwrap();
+    let knee = v["joints"].as_array().unwrap().iter().find(|j| j["name"] == "l_knee").unwrap();
+    assert!(knee["axis"][2].as_f64().unwrap().abs() > 0.99 && knee["axis_in_base"][1].as_f64().unwrap().abs() > 0.99);
 }

@@ -114,6 +114,9 @@ pub struct JointSummary {
     pub kind: &'static str,
     /// Axis in the child link's frame (unit).
     pub axis: [f64; 3],
+    /// The same axis in the base link's frame at the zero pose: what the robot map reads roles
+    /// from (hip yaw about up, roll about forward, …) and a joint map's author compares.
+    pub axis_in_base: [f64; 3],
     /// Lower, upper position limit (rad).
     pub limits_rad: [f64; 2],
     /// Effort limit (N·m).
@@ -200,6 +203,8 @@ fn summary_with(
                 name: j.name.clone(),
                 kind: if j.limits.lower.is_finite() { "revolute" } else { "continuous" },
                 axis: j.axis.into_inner().into(),
+                axis_in_base: (data.omi[0].rotation.inverse() * data.omi[index + 1].rotation * j.axis.into_inner())
+                    .into(),
                 limits_rad: [j.limits.lower, j.limits.upper],
                 effort_nm: j.limits.effort,
                 velocity_rad_s: j.limits.velocity,
@@ -309,14 +314,17 @@ pub fn text(s: &ModelSummary) -> String {
     let w = s.joints.iter().map(|j| j.name.len()).max().unwrap_or(5).max(5);
     let _ = writeln!(
         o,
-        "\njoints\n{:>3}  {:<w$} {:<10} {:<20}  {:<16}  {:>10}  {:>11}",
-        "q", "joint", "type", "axis (child frame)", "limits (rad)", "effort", "velocity"
+        "\njoints\n{:>3}  {:<w$} {:<10} {:<20}  {:<20}  {:<16}  {:>10}  {:>11}",
+        "q", "joint", "type", "axis (child frame)", "axis (base, zero q)", "limits (rad)", "effort", "velocity"
     );
     for j in &s.joints {
-        let [ax, ay, az] = j.axis;
+        // Shown to two decimals, without the "-0.00" of a rounding-level negative.
+        let tidy = |a: [f64; 3]| a.map(|x| (x * 100.0).round() / 100.0 + 0.0);
+        let [ax, ay, az] = tidy(j.axis);
+        let [bx, by, bz] = tidy(j.axis_in_base);
         let _ = writeln!(
             o,
-            "{:>3}  {:<w$} {:<10} ({ax:>5.2}, {ay:>5.2}, {az:>5.2})  [{:>6.2}, {:>6.2}]  {:>6.1} N·m  {:>5.1} rad/s",
+            "{:>3}  {:<w$} {:<10} ({ax:>5.2}, {ay:>5.2}, {az:>5.2})  ({bx:>5.2}, {by:>5.2}, {bz:>5.2})  [{:>6.2}, {:>6.2}]  {:>6.1} N·m  {:>5.1} rad/s",
             j.index, j.name, j.kind, j.limits_rad[0], j.limits_rad[1], j.effort_nm, j.velocity_rad_s
         );
     }
