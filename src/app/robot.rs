@@ -301,7 +301,7 @@ impl RobotSource {
     pub fn check_walks(&self, model: &Model) -> Result<(), RobotSourceError> {
         let refuse = |why: String| RobotSourceError::NotWalkable { label: self.label(), why, args: self.given_args() };
         let map = RobotMap::find(model).map_err(|e| refuse(e.to_string()))?;
-        let walker = Walker::of(model, &map).map_err(|e| refuse(e.to_string()))?;
+        let walker = Walker::of(model, &map);
         let flat = super::inputs::TERRAINS.iter().find(|(n, _)| *n == "flat").map(|(_, t)| *t).unwrap_or_default();
         let terrain = walker.terrain(model, flat).map_err(|e| refuse(e.to_string()))?;
         walker.plan(model, &terrain).map_err(|e| refuse(format!("its gait cannot be planned: {e}")))?;

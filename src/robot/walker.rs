@@ -153,16 +153,13 @@ pub struct Walker {
 impl Walker {
     /// The walker of `model` with its found map.
     pub fn find(model: &Model) -> Result<Walker, RobotError> {
-        Walker::of(model, &RobotMap::find(model)?)
+        Ok(Walker::of(model, &RobotMap::find(model)?))
     }
 
     /// The walker of `model` with `map`.
     ///
     /// A robot without mapped arms walks with the arms' references at zero (nothing to swing).
-    ///
-    /// # Errors
-    /// None today (the map and its layout are what a robot needs); the type keeps the door open.
-    pub fn of(model: &Model, map: &RobotMap) -> Result<Walker, RobotError> {
+    pub fn of(model: &Model, map: &RobotMap) -> Walker {
         let layout = JointLayout::of(model, map);
         let chains = Legs::of(model, map);
         let legs = if closed_form_fits(&chains) { Legs::biped() } else { chains };
@@ -179,7 +176,7 @@ impl Walker {
         if scale.length == 1.0 && legs.is_closed_form() {
             let damping_scale = [1.0; NUM_JOINTS];
             let gait = arms_for(r.gait.clone(), &layout);
-            return Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, damping_scale, gait });
+            return Walker { layout, legs: Arc::new(legs), scale, torque_scale, damping_scale, gait };
         }
         // The CoM's place in the torso frame at the standing posture, which the crouch moves:
         // found by fixed-point iteration from the zero pose's (three rounds settle it to 0.1 mm).
@@ -200,7 +197,7 @@ impl Walker {
             }
         });
         let gait = arms_for(gait, &layout);
-        Ok(Walker { layout, legs: Arc::new(legs), scale, torque_scale, damping_scale, gait })
+        Walker { layout, legs: Arc::new(legs), scale, torque_scale, damping_scale, gait }
     }
 
     /// The whole body's CoM (world) of `model` (this walker's) at torso pose `torso` and the
