@@ -2,20 +2,33 @@
 //! references from the sensed foot forces, joint angles and torso attitude, upstream of the
 //! joint controllers, which still only track references.
 //!
-//! It is the CoM–ZMP controller of the LIPM-tracking stabiliser of Kajita et al., "Biped
-//! walking stabilization based on linear inverted pendulum tracking" (IROS 2010, §III; the law
-//! is Choi et al.'s, IEEE T-RO 23(6), 2007): the torso's horizontal reference moves by Δ with
+//! **Divergent-component (capture point) feedback on the torso.** With e = c − c_ref the CoM
+//! error relative to the planned stance feet and ω = √(g/z) the pendulum's rate at the plan's
+//! CoM height z over the stance soles, the divergent component of motion of the linear inverted
+//! pendulum is ξ = c + ċ/ω (Takenaka et al. 2009; Englsberger et al., IEEE T-RO 31(2), 2015),
+//! and its error ξ − ξ_ref = e + ė/ω is what the ZMP has to act on: the stable part of the
+//! pendulum's motion decays by itself, the divergent part only through the ZMP. The torso's
+//! horizontal reference moves by Δ, which follows
 //!
-//! `Δ̇ = k_zmp·(p − p_ref) − k_com·(c − c_ref)`,
+//! `Δ_target = −k_dcm·(e + ė/ω)`, `Δ̇ = (Δ_target − Δ)/T_r`,
 //!
-//! where p is the ZMP measured by the foot force sensors and c − c_ref the CoM error relative
-//! to the planned stance feet, estimated from the encoders (leg kinematics) and the IMU
-//! (attitude): `c − sole = R_imu·(c_torso − sole_torso(q))`, with c_torso the plan's CoM in the
-//! torso frame. Each planned stance foot's centre of pressure is placed on its planned sole
-//! (the robot knows its feet only relative to itself); a foot that lands early is still on its
-//! swing path in the plan, so it counts for p where it is and not for the CoM error. On the LIPM
-//! `p = c − c̈/ω²` the error e = c − c_ref obeys `(k_zmp/ω²)·ë + ė + (k_com − k_zmp)·e = 0`,
-//! stable for `k_com > k_zmp > 0`.
+//! with ė the error's rate, low-pass filtered with time constant T_f. The CoM error is estimated
+//! from the encoders (leg kinematics) and the IMU (attitude): `c − sole = R_imu·(c_torso −
+//! sole_torso(q))`, with c_torso the plan's CoM in the torso frame; each loaded planned stance
+//! foot counts by its share of the load (the robot knows its feet only relative to itself; a
+//! foot that lands early is still on its swing path in the plan, so it does not count).
+//!
+//! Why not the integrating law this module had before (Kajita et al., IROS 2010, §III, after
+//! Choi et al., IEEE T-RO 23(6), 2007: `Δ̇ = k_zmp·(p − p_ref) − k_com·(c − c_ref)`): an
+//! integrator keeps the correction it built in one single support into the next, where the
+//! lateral error has the other sign. On the G1, Talos and iCub the torso entered each single
+//! support still shifted a few centimetres outward over the new stance foot, whose ZMP then sat
+//! on the sole's outer edge until the robot rolled over it (flat floor, PID preset, real plant,
+//! seeds 0–4: 15 falls in 15 walks, 1–4 of 13 footsteps each). The proportional law has no
+//! memory: the correction is gone when the error is. With it the G1 and the iCub walk their
+//! whole flat route on every seed (0 falls in 10). An integral term on top (0.5–4 /s) and the
+//! measured-ZMP term of the old law (2–4 /s) each made those walks fall again, so neither is
+//! here; the measured ZMP is still logged with the correction.
 //!
 //! The corrected torso pose and the planned soles go through the plan's leg IK
 //! ([`crate::gait::Legs`]: the closed form on the shipped biped, the model's chains elsewhere,
@@ -33,8 +46,9 @@
 //! Kajita's other two parts were tried and left out: foot damping control (ankle roll/pitch
 //! references from each foot's CoP error, D = 1.5 N·m·s/rad, T = 0.2 s) made all three
 //! controllers fall going down the stairs (30 of 30 episodes, seeds 0–9), and IMU torso-posture
-//! feedback (k = 2 and 5 /s) left the PID preset's falls going down the stairs as they were
-//! (2 of 10 either way, in an earlier version of this controller).
+//! feedback (k = 2 and 5 /s on the biped; 2–20 /s on the G1, Talos and iCub) did not help
+//! either: the biped's falls going down the stairs stayed as they were, the zoo robots fell
+//! sooner.
 
 use std::sync::Arc;
 
@@ -46,10 +60,12 @@ use crate::sensing::Readings;
 /// Gains and limits of the stabiliser (one set for every controller).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StabilizerGains {
-    /// k_zmp (1/s): torso reference velocity per metre of ZMP error.
-    pub k_zmp: f64,
-    /// k_com (1/s): torso reference velocity per metre of CoM error.
-    pub k_com: f64,
+    /// k_dcm: torso correction per metre of divergent-component error (dimensionless).
+    pub k_dcm: f64,
+    /// T_r (s): the time constant with which the correction follows its target.
+    pub response: f64,
+    /// T_f (s): the time constant of the low-pass filter on the CoM error's rate.
+    pub rate_filter: f64,
     /// Largest horizontal torso correction (m).
     pub torso_max: f64,
     /// A foot with less normal force (N) counts neither for the ZMP nor for the CoM estimate.
@@ -62,14 +78,24 @@ pub struct StabilizerGains {
 }
 
 impl Default for StabilizerGains {
-    /// k_com = 12 /s is above ω = √(g/0.21 m) ≈ 6.8 /s and k_zmp = 4 /s below it, as Choi et
-    /// al. ask; chosen among (k_zmp, k_com) ∈ {2…6} × {8…16} on seeds 1–3 of the PID preset
-    /// (the weakest tracker). Δ is capped at 3 cm, a quarter of the foot's length. k_f = 0.4 m/s
-    /// and T_f = 0.2 s: chosen among k_f ∈ {0.02…0.8}, T_f ∈ {0.1, 0.2, 0.5} on the G1's flat
-    /// walk (ideal plant), where the weight transfer is what fails (1 → 3 of 13 footsteps); on
-    /// the biped the 90 walks of seeds 0–9 stay without a fall.
+    /// k_dcm = 0.4, T_r = 20 ms and T_f = 50 ms on the biped (times × √s on another robot):
+    /// chosen among k_dcm ∈ {0.2…3}, T_r ∈ {5…100 ms}, T_f ∈ {5…50 ms} on the flat walks of
+    /// the G1, Talos and iCub (PID preset, real plant, seeds 0–4), where every k_dcm from 0.2
+    /// to 0.6 walks the G1 and the iCub without a fall and above 1 none does; on the biped the
+    /// 90 walks of seeds 0–9 (three controllers, three terrains) stay without a fall. Δ is
+    /// capped at 3 cm, a quarter of the foot's length. k_f = 0.4 m/s and T_f = 0.2 s: chosen
+    /// among k_f ∈ {0.02…0.8}, T_f ∈ {0.1, 0.2, 0.5} on the G1's flat walk (ideal plant),
+    /// where the weight transfer is what failed (1 → 3 of 13 footsteps).
     fn default() -> Self {
-        Self { k_zmp: 4.0, k_com: 12.0, torso_max: 0.03, min_load: 5.0, k_force: 0.4, force_decay: 0.2 }
+        Self {
+            k_dcm: 0.4,
+            response: 0.02,
+            rate_filter: 0.05,
+            torso_max: 0.03,
+            min_load: 5.0,
+            k_force: 0.4,
+            force_decay: 0.2,
+        }
     }
 }
 
@@ -78,7 +104,8 @@ impl Default for StabilizerGains {
 pub struct Correction {
     /// Horizontal torso correction Δ (world x, y, m).
     pub torso: Vector2<f64>,
-    /// The measured ZMP it used (world x, y), if a foot was loaded.
+    /// The measured ZMP (world x, y; a planned stance foot's centre of pressure on its planned
+    /// sole), if a foot was loaded: logged with the correction, which does not use it.
     pub zmp: Option<Vector2<f64>>,
     /// Added to the 12 leg joints' references (rad).
     pub dq: [f64; 12],
@@ -96,18 +123,31 @@ pub struct Stabilizer {
     /// it). The correction moves little in a control period, so this start is a step or two
     /// from the answer where the planned angles, up to the correction's cap away, are more.
     warm: [Option<[f64; 6]>; 2],
+    /// The CoM error at the last period it was estimated and the time since (s), and the
+    /// error's filtered rate.
+    com_err: Option<(Vector2<f64>, f64)>,
+    com_rate: Vector2<f64>,
 }
 
 impl Stabilizer {
     /// A stabiliser with `gains` for `legs` (the plan's, [`crate::gait::GaitPlan::legs`]).
     pub fn new(gains: StabilizerGains, legs: Arc<Legs>) -> Self {
-        Self { gains, legs, last: Correction::default(), warm: [None; 2] }
+        Self {
+            gains,
+            legs,
+            last: Correction::default(),
+            warm: [None; 2],
+            com_err: None,
+            com_rate: Vector2::zeros(),
+        }
     }
 
     /// Back to no correction.
     pub fn reset(&mut self) {
         self.last = Correction::default();
         self.warm = [None; 2];
+        self.com_err = None;
+        self.com_rate = Vector2::zeros();
     }
 
     /// The last correction.
@@ -143,9 +183,10 @@ impl Stabilizer {
         let c = &mut self.last;
         c.zmp = measured_zmp(sensed, &soles, &stance, &loads);
         let stance_load: f64 = (0..2).filter(|&s| stance[s]).map(|s| loads[s]).sum();
-        if let (Some(zmp), true) = (c.zmp, stance_load > 0.0) {
+        if stance_load > 0.0 {
             let com_in_torso = sample.torso.inverse_transform_point(&Point3::from(sample.com)).coords;
             let mut com_err = Vector2::zeros();
+            let mut sole_z = 0.0;
             for side in (0..2).filter(|&s| stance[s] && loads[s] > 0.0) {
                 let leg = side_of(side);
                 let o = leg.leg_offset();
@@ -153,10 +194,25 @@ impl Stabilizer {
                 let sole_in_torso = self.legs.fk(leg, &Isometry3::identity(), &q_leg);
                 let sensed_rel = sensed.imu.orientation * (com_in_torso - sole_in_torso.translation.vector);
                 let planned_rel = sample.com - soles[side].translation.vector;
-                com_err += loads[side] / stance_load * (sensed_rel - planned_rel).xy();
+                let w = loads[side] / stance_load;
+                com_err += w * (sensed_rel - planned_rel).xy();
+                sole_z += w * soles[side].translation.z;
             }
-            let next = c.torso + (g.k_zmp * (zmp - sample.zmp) - g.k_com * com_err) * period;
+            if let Some((before, since)) = self.com_err {
+                let a = period / (period + g.rate_filter);
+                self.com_rate += a * ((com_err - before) / (since + period) - self.com_rate);
+            }
+            self.com_err = Some((com_err, 0.0));
+            let omega = (crate::gait::preview::GRAVITY / (sample.com.z - sole_z)).sqrt();
+            let target = -g.k_dcm * (com_err + self.com_rate / omega);
+            let next = c.torso + (target - c.torso) * (period / (period + g.response));
             c.torso = if next.norm() > g.torso_max { next * (g.torso_max / next.norm()) } else { next };
+        } else if let Some((_, since)) = &mut self.com_err {
+            // No loaded stance foot (a bounce, a foot landing early): the last estimate and its
+            // rate hold, and the next rate is taken over the whole gap. Restarting the rate from
+            // zero instead took the derivative term away for the filter's rise time after every
+            // bounce (Talos, flat, seeds 0–4: 5 falls against 3).
+            *since += period;
         }
 
         // Foot force difference control: the share of the load each foot carries follows the
@@ -252,19 +308,21 @@ mod tests {
     use crate::sensing::FootReading;
     use nalgebra::Vector3;
 
-    /// A single-support instant of the flat walk, sensed exactly as planned except for the ZMP,
-    /// put `offset` away from the planned one on the stance (left) sole.
-    fn single_support(offset: Vector2<f64>) -> (GaitSample, Readings) {
+    /// A single-support instant of the flat walk, sensed as planned except for the CoM: the
+    /// stance (left) leg's angles are those of the torso moved by `com_offset`, so the CoM the
+    /// stabiliser estimates is `com_offset` from the planned one relative to the sole.
+    fn single_support(com_offset: Vector2<f64>) -> (GaitSample, Readings) {
         let terrain = crate::app::inputs::load_terrain(std::path::Path::new("flat")).unwrap();
         let gait = plan(&terrain, &GaitParams::default(), &Legs::biped()).unwrap();
         let t = (0..2000).map(|k| k as f64 * 5e-3).find(|&t| gait.support(t) == Support::Left).unwrap() + 0.1;
         let sample = gait.sample(t);
         let mut sensed = Readings::new(18);
         let o = Side::Left.leg_offset();
-        let left = Legs::biped().ik(Side::Left, &sample.torso, &sample.left_foot, &[0.0; 6]).unwrap();
+        let torso = Translation3::new(com_offset.x, com_offset.y, 0.0) * sample.torso;
+        let left = Legs::biped().ik(Side::Left, &torso, &sample.left_foot, &[0.0; 6]).unwrap();
         sensed.q[o..o + 6].copy_from_slice(&left);
         sensed.imu.orientation = sample.torso.rotation;
-        let p = sample.zmp + offset;
+        let p = sample.zmp;
         let cop = sample.left_foot.inverse_transform_point(&Point3::new(p.x, p.y, sample.left_foot.translation.z));
         sensed.feet[0] = FootReading {
             force: Vector3::new(0.0, 0.0, 30.0),
@@ -335,29 +393,43 @@ mod tests {
         assert!(q.iter().zip(&sample.q_des).all(|(a, b)| (a - b).abs() < 1e-9));
     }
 
-    /// One period of Δ̇ = k_zmp·(p − p_ref) − k_com·(c − c_ref) with a 1 cm ZMP error and no CoM
-    /// error: Δ = k_zmp · 0.01 m · T; the corrected leg references move the torso by Δ relative
-    /// to the stance sole (leg forward kinematics).
+    /// Two periods of `Δ̇ = (−k_dcm·(e + ė/ω) − Δ)/T_r` (implicit Euler) with the CoM error e
+    /// going from e₁ to e₂, hand-computed: the first period has no rate yet, so
+    /// Δ₁ = −k_dcm·e₁·a with a = T/(T + T_r); the second's rate is the filtered difference
+    /// ė = b·(e₂ − e₁)/T with b = T/(T + T_f), ω = √(g/z) at the plan's CoM height over the
+    /// sole. The corrected leg references move the torso by Δ relative to the stance sole (leg
+    /// forward kinematics).
     #[test]
-    fn a_zmp_error_moves_the_torso_reference_by_the_law() {
-        let offset = Vector2::new(0.01, -0.005);
-        let (sample, sensed) = single_support(offset);
+    fn a_dcm_error_moves_the_torso_reference_by_the_law() {
+        let (e1, e2) = (Vector2::new(0.01, -0.005), Vector2::new(0.012, -0.004));
         let g = StabilizerGains::default();
         let legs = Legs::biped();
         let mut s = Stabilizer::new(g, Arc::new(legs.clone()));
-        let mut q = sample.q_des;
         let dt = 1e-3;
+        let (a, b) = (dt / (dt + g.response), dt / (dt + g.rate_filter));
+        let (sample, sensed) = single_support(e1);
+        let mut q = sample.q_des;
         s.correct(&sample, &sensed, dt, None, &mut q);
-        let d = s.correction().torso;
-        let expect = g.k_zmp * offset * dt;
-        assert!((d - expect).norm() < 1e-3 * expect.norm(), "{d} vs {expect}");
+        let d1 = s.correction().torso;
+        let expect = -g.k_dcm * e1 * a;
+        assert!((d1 - expect).norm() < 1e-9 * expect.norm().max(1e-3), "{d1} vs {expect}");
         let o = Side::Left.leg_offset();
-        let before: [f64; 6] = sensed.q[o..o + 6].try_into().unwrap();
-        let after: [f64; 6] = std::array::from_fn(|k| before[k] + s.correction().dq[k]);
+        let planned = legs.ik(Side::Left, &sample.torso, &sample.left_foot, &[0.0; 6]).unwrap();
+        let after: [f64; 6] = std::array::from_fn(|k| planned[k] + s.correction().dq[k]);
         let fk = |q: &[f64; 6]| legs.fk(Side::Left, &sample.torso, q).translation.vector;
         // The sole stays where it is when the torso moves by Δ: in the old torso frame it moves
         // by −Δ.
-        let moved = fk(&after) - fk(&before);
-        assert!((moved.xy() + d).norm() < 1e-9, "{moved} vs {d}");
+        let moved = fk(&after) - fk(&planned);
+        assert!((moved.xy() + d1).norm() < 1e-9, "{moved} vs {d1}");
+        assert!((q[o] - after[0]).abs() < 1e-12);
+
+        let (_, sensed) = single_support(e2);
+        let mut q = sample.q_des;
+        s.correct(&sample, &sensed, dt, None, &mut q);
+        let omega = (crate::gait::preview::GRAVITY / (sample.com.z - sample.left_foot.translation.z)).sqrt();
+        let rate = b * (e2 - e1) / dt;
+        let expect = d1 + (-g.k_dcm * (e2 + rate / omega) - d1) * a;
+        let d2 = s.correction().torso;
+        assert!((d2 - expect).norm() < 1e-9, "{d2} vs {expect}");
     }
 }

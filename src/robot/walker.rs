@@ -9,8 +9,8 @@
 //!   routes); the feet stand under the hip joints (the stance width is the hips' distance, the
 //!   biped's 0.10 m: the G1's soles hang 0.24 m apart at its zero pose, and that stance asked
 //!   more ankle roll than its ±0.26 rad on the stairs);
-//! - times × √s (the pendulum's time √(l/g)): step, stair-step and standing durations; rates
-//!   ÷ √s: the stabiliser's k_zmp and k_com;
+//! - times × √s (the pendulum's time √(l/g)): step, stair-step and standing durations, the
+//!   stabiliser's response and rate-filter times (its k_dcm is a ratio of lengths);
 //! - forces × m: contact stiffnesses (so the static sinkage is the biped's ≈ 1 mm, × s would
 //!   keep it similar but a 2.5 mm sink on the G1 gains nothing), the stabiliser's minimum foot
 //!   load; contact dampings × √m (see [`crate::sim::stand::contact_for_mass`] for why not × m);
@@ -68,13 +68,14 @@ impl BodyScale {
         }
     }
 
-    /// `base` (tuned on the biped) for this robot: rates ÷ √s, the correction's cap × s, the
-    /// minimum load × m.
+    /// `base` (tuned on the biped) for this robot: times × √s, the correction's cap × s, the
+    /// minimum load × m (k_dcm is a ratio of lengths).
     pub fn stabilizer(&self, base: &StabilizerGains) -> StabilizerGains {
         let t = self.time();
         StabilizerGains {
-            k_zmp: base.k_zmp / t,
-            k_com: base.k_com / t,
+            k_dcm: base.k_dcm,
+            response: base.response * t,
+            rate_filter: base.rate_filter * t,
             torso_max: base.torso_max * self.length,
             min_load: base.min_load * self.mass,
             k_force: base.k_force * self.length / t,

@@ -283,9 +283,9 @@ fn plant(config: &EpisodeConfig, walks: &[(&Terrain, &GaitPlan)]) -> Result<Stri
         let scale = plan.scale();
         h.json(&serde_json::to_value(scale.contact(&config.contact))?);
         // Destructured, so that a new gain cannot be left out of the hash.
-        let StabilizerGains { k_zmp, k_com, torso_max, min_load, k_force, force_decay } =
+        let StabilizerGains { k_dcm, response, rate_filter, torso_max, min_load, k_force, force_decay } =
             scale.stabilizer(&StabilizerGains::default());
-        h.fs(&[k_zmp, k_com, torso_max, min_load, k_force, force_decay]);
+        h.fs(&[k_dcm, response, rate_filter, torso_max, min_load, k_force, force_decay]);
     }
     h.fs(&[crate::sim::limits::STOP_STIFFNESS, crate::sim::limits::STOP_DAMPING]);
     Ok(h.hex())
