@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Walks every zoo robot the walking commands take over the three built-in terrains with the PID
 # preset on the real plant with the stabiliser, seeds 0-4, and prints one markdown row per robot
-# and terrain: falls, footsteps completed, ZMP inside the support polygon, and when they fell.
+# and terrain: falls, routes completed, footsteps completed, ZMP inside the support polygon, and
+# when they fell.
 # Usage: scripts/zoo-walks.sh [robot ...]   (default: g1 icub)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,8 +12,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 robots=("$@")
 [ ${#robots[@]} -gt 0 ] || robots=(g1 icub)
-echo "| robot | terrain | falls (of 5) | footsteps completed | ZMP inside (mean) | fell at (s) |"
-echo "|---|---|---|---|---|---|"
+echo "| robot | terrain | falls (of 5) | routes completed (of 5) | footsteps completed | ZMP inside (mean) | fell at (s) |"
+echo "|---|---|---|---|---|---|---|"
 for robot in "${robots[@]}"; do
   for terrain in flat stairs-up stairs-down; do
     files=()
@@ -22,7 +23,7 @@ for robot in "${robots[@]}"; do
           --metrics "$m" >/dev/null 2>"$tmp/err"; then
         files+=("$m")
       else
-        echo "| $robot | $terrain | not planned: $(head -c 160 "$tmp/err" | tr '\n|' '  ') | | | |"
+        echo "| $robot | $terrain | not planned: $(head -c 160 "$tmp/err" | tr '\n|' '  ') | | | | |"
         continue 2
       fi
     done
@@ -32,10 +33,11 @@ ms = [json.load(open(f)) for f in sys.argv[1:]]
 name = sys.argv[1].rsplit('/', 1)[1].rsplit('-', 1)[0]
 robot, terrain = name.split('-', 1)
 falls = sum(m['fell'] for m in ms)
+routes = sum(m['route_completed'] for m in ms)
 steps = ', '.join(f"{m['footsteps_completed']}/{m['footsteps_planned']}" for m in ms)
 zmp = sum(m['zmp_inside_fraction'] for m in ms) / len(ms)
 at = ', '.join(f"{m['sim_time_s']:.2f}" for m in ms if m['fell']) or '—'
-print(f"| {robot} | {terrain} | {falls} | {steps} | {100 * zmp:.1f} % | {at} |")
+print(f"| {robot} | {terrain} | {falls} | {routes} | {steps} | {100 * zmp:.1f} % | {at} |")
 PY
   done
 done

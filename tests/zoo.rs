@@ -157,3 +157,34 @@ fn bench_reports_a_walking_robots_walking_rate_and_none_for_one_it_cannot_walk()
     // Bolt's legs are three joints: it stands, and has no walk to time.
     assert!(bench("bolt")["walk"].is_null());
 }
+
+/// Issue 23's walking criterion where it holds today: the G1 walks the flat floor with the PID
+/// preset on the real plant with the stabiliser over seeds 0–4 with no fall, every footstep,
+/// the route completed and the ZMP inside the support polygon on ≥ 90 % of loaded steps; the
+/// iCub the same except the route: it drifts forward and sideways by about a centimetre a step
+/// and ends further than its 9.9 cm (5 cm × s) from the plan's end on four of the five seeds.
+/// (Talos falls on three of these five seeds and no zoo robot walks the stairs yet:
+/// docs/robots.md.)
+#[test]
+fn g1_and_icub_walk_the_flat_floor_with_the_pid_preset_over_seeds_0_to_4() {
+    let dir = common::scratch_dir("zoo-flat-walks");
+    for robot in ["g1", "icub"] {
+        for seed in 0..5 {
+            let m = dir.join(format!("{robot}-{seed}.json"));
+            let args = ["simulate", "--robot", robot, "--controller", "pid", "--seed", &seed.to_string(), "--metrics"]
+                .map(String::from)
+                .into_iter()
+                .chain([m.display().to_string()])
+                .collect::<Vec<_>>();
+            common::gaitlab(&args, &[]);
+            let m: Value = serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
+            assert_eq!(m["fell"], false, "{robot} seed {seed}: {m}");
+            assert_eq!(m["footsteps_completed"], m["footsteps_planned"], "{robot} seed {seed}: {m}");
+            if robot == "g1" {
+                assert_eq!(m["route_completed"], true, "{robot} seed {seed}: {m}");
+            }
+            assert!(m["zmp_inside_fraction"].as_f64().unwrap() >= 0.9, "{robot} seed {seed}: {m}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -33,6 +33,12 @@ use crate::servo::{Servo, ServoTable};
 use crate::shown::Shown;
 use crate::terrain::Terrain;
 
+/// How near the plan's end (horizontally) the torso must end for the route to count as
+/// completed, on the biped (m); a robot of another size has it × its leg-length scale s, like
+/// every other length of its walk ([`crate::robot::Walker`]): the G1's 1.75 m route ends
+/// 8 cm short of the plan on a walk whose every footstep lands, 2.7 cm in the biped's units.
+pub const ROUTE_END_TOLERANCE_M: f64 = 0.05;
+
 /// Settings of an episode that are not the robot, the terrain or the controller.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeConfig {
@@ -320,7 +326,7 @@ impl<'a> Episode<'a> {
         let completed = fall.is_none()
             && state.step >= n_steps
             && duration >= self.plan.duration()
-            && (torso_end - end.torso.translation.vector.xy()).norm() < 0.05;
+            && (torso_end - end.torso.translation.vector.xy()).norm() < ROUTE_END_TOLERANCE_M * self.plan.scale().length;
         Ok(acc.finish(MetricsHeader {
             controller: control.controller().name().to_string(),
             terrain: self.terrain.name.clone(),

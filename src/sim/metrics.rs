@@ -48,7 +48,9 @@ pub struct EpisodeMetrics {
     /// Planned footsteps matched by a measured touchdown of the same foot within 0.5 s of the
     /// planned time, before the episode ended.
     pub footsteps_completed: usize,
-    /// The plan ran to its end without a fall and the torso ended near the route's end.
+    /// The plan ran to its end without a fall and the torso ended within
+    /// [`crate::sim::episode::ROUTE_END_TOLERANCE_M`] (× the robot's leg-length scale) of the
+    /// plan's end.
     pub route_completed: bool,
     /// Fraction of loaded steps whose measured ZMP lies inside the support polygon.
     pub zmp_inside_fraction: f64,
