@@ -132,14 +132,7 @@ pub struct Stabilizer {
 impl Stabilizer {
     /// A stabiliser with `gains` for `legs` (the plan's, [`crate::gait::GaitPlan::legs`]).
     pub fn new(gains: StabilizerGains, legs: Arc<Legs>) -> Self {
-        Self {
-            gains,
-            legs,
-            last: Correction::default(),
-            warm: [None; 2],
-            com_err: None,
-            com_rate: Vector2::zeros(),
-        }
+        Self { gains, legs, last: Correction::default(), warm: [None; 2], com_err: None, com_rate: Vector2::zeros() }
     }
 
     /// Back to no correction.

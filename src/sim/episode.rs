@@ -326,7 +326,8 @@ impl<'a> Episode<'a> {
         let completed = fall.is_none()
             && state.step >= n_steps
             && duration >= self.plan.duration()
-            && (torso_end - end.torso.translation.vector.xy()).norm() < ROUTE_END_TOLERANCE_M * self.plan.scale().length;
+            && (torso_end - end.torso.translation.vector.xy()).norm()
+                < ROUTE_END_TOLERANCE_M * self.plan.scale().length;
         Ok(acc.finish(MetricsHeader {
             controller: control.controller().name().to_string(),
             terrain: self.terrain.name.clone(),
