@@ -48,8 +48,8 @@ fn zmp_target(m: &EpisodeMetrics) -> f64 {
 }
 
 /// What an episode misses of the targets: no fall, route completed, every footstep, ZMP inside
-/// the support polygon on [`zmp_target`] of loaded steps, no joint more than 0.02 rad past a limit, no
-/// torque outside its servo's envelope.
+/// the support polygon on [`zmp_target`] of loaded steps, no joint more than 0.02 rad past a
+/// limit, no torque outside its servo's envelope.
 fn misses(m: &EpisodeMetrics) -> Vec<String> {
     let mut out = Vec::new();
     if m.fell {
@@ -72,7 +72,8 @@ fn misses(m: &EpisodeMetrics) -> Vec<String> {
 
 /// Issue 10 §2: real plant, stabiliser on, seeds 0–9 (training uses the unperturbed start
 /// only), three terrains, PID preset and both shipped weight sets: all 90 episodes meet every
-/// target (the ANFFOPID's flat walks with [`zmp_target`]'s known miss). Before the level swings came down vertically (`gait::swing`) the PID preset ended
+/// target (the ANFFOPID's flat walks with [`zmp_target`]'s known miss). Before the level swings
+/// came down vertically (`gait::swing`) the PID preset ended
 /// more than 5 cm short of the route's end on flat ground from one start, and before the
 /// descent footholds moved forward (`GaitParams::descent_heel_gap`) it also fell going down the
 /// stairs from 3 starts and MCIWO-NN from 1.
