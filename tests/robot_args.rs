@@ -2,7 +2,8 @@
 //! biped given as a file gives the default's results; a batch records its robot (absolute URDF
 //! path and a digest of its files), so shards merge from another folder, a folder of another
 //! robot (or of a changed file) is refused naming both, and Slurm tasks name the robot
-//! absolutely; a robot the walking commands cannot walk is refused in one line before any work.
+//! absolutely; a robot the walking commands cannot walk is refused in one line before any work;
+//! the metrics name the stairs as sized for the robot.
 
 mod common;
 
@@ -10,6 +11,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use common::{assert_same_outputs, gaitlab, scratch_dir, zoo_fetched};
+use gaitlab::app::inputs::load_terrain_for;
+use gaitlab::app::RobotSource;
 use gaitlab::record::read_back;
 
 const MANIFEST: &str = env!("CARGO_MANIFEST_DIR");
@@ -410,5 +413,33 @@ fn the_whole_study_runs_on_the_g1_with_its_own_weights() {
         &["compare", "--robot", "g1", "--terrain", "flat"],
         &["trained for the shipped biped", "`g1`"],
     );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_metrics_name_the_stairs_as_sized_for_the_robot() {
+    // The built-in stairs are sized for the G1 (longer legs, longer feet); a terrain file is as
+    // written, and off stairs the field is absent.
+    zoo_fetched();
+    let dir = scratch_dir("robot-stair-sizes");
+    let metrics = |args: &[&str], name: &str| {
+        let file = dir.join(name);
+        ok_in(manifest(), &[&["simulate", "--duration", "0.2"][..], args, &["--metrics", s(&file)]].concat());
+        json(&file)
+    };
+    let model = RobotSource { robot: Some("g1".to_owned()), ..Default::default() }.load().unwrap();
+    for name in ["stairs-up", "stairs-down"] {
+        let sized = load_terrain_for(Path::new(name), &model).unwrap().stairs.unwrap();
+        let m = metrics(&["--robot", "g1", "--terrain", name], &format!("g1-{name}.json"));
+        let st = &m["stairs"];
+        assert_eq!(st["rise_m"].as_f64(), Some(sized.rise), "{name}: {m}");
+        assert_eq!(st["tread_m"].as_f64(), Some(sized.tread), "{name}: {m}");
+        assert_eq!(st["count"].as_u64(), Some(sized.count as u64), "{name}: {m}");
+        assert_eq!(st["direction"].as_str(), Some(if name == "stairs-up" { "up" } else { "down" }));
+        assert!(sized.rise > 0.03 && sized.tread > 0.2, "{name}: not the biped's {sized:?}");
+        let biped = metrics(&["--terrain", name], &format!("biped-{name}.json"));
+        assert_eq!(biped["stairs"]["rise_m"].as_f64(), Some(0.025), "{biped}");
+    }
+    assert!(metrics(&["--robot", "g1", "--terrain", "flat"], "flat.json").get("stairs").is_none());
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -748,6 +748,7 @@ mod tests {
         let header = MetricsHeader {
             controller: controller.into(),
             terrain: terrain.into(),
+            stairs: None,
             seed: None,
             interrupted: false,
             dt: 1e-3,

@@ -240,6 +240,7 @@ mod tests {
         let header = MetricsHeader {
             controller: String::new(),
             terrain: String::new(),
+            stairs: None,
             seed: None,
             interrupted: false,
             dt: 1e-3,

@@ -16,7 +16,7 @@ use super::control_loop::ControlLoop;
 use super::error::SimError;
 use super::fall::{FallCriteria, FallReason};
 use super::limits::JointStops;
-use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader};
+use super::metrics::{EpisodeMetrics, MetricsAccumulator, MetricsHeader, StairsWalked};
 use super::observer::{Frame, Observer};
 use super::paper_view::PaperView;
 use super::plant::{base_tilt, Plant, SimState};
@@ -331,6 +331,7 @@ impl<'a> Episode<'a> {
         Ok(acc.finish(MetricsHeader {
             controller: control.controller().name().to_string(),
             terrain: self.terrain.name.clone(),
+            stairs: self.terrain.stairs.as_ref().map(StairsWalked::from),
             seed,
             interrupted,
             dt: config.dt,

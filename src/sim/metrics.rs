@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::fall::FallReason;
 use super::realism::PlantKind;
+use crate::terrain::{StairDirection, Stairs};
 
 /// What one episode measured. Every field is documented because the JSON is a published output.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -12,6 +13,10 @@ pub struct EpisodeMetrics {
     pub controller: String,
     /// Terrain name from its TOML file.
     pub terrain: String,
+    /// The staircase walked, as used: a built-in terrain's is sized for the robot
+    /// (`gaitlab model` prints the rule), a terrain file's is as written. Absent off stairs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stairs: Option<StairsWalked>,
     /// Seed of the initial-pose perturbation (`null`: unperturbed).
     pub seed: Option<u64>,
     /// Whether Ctrl-C cut the episode short (its other fields cover the part that ran).
@@ -180,6 +185,7 @@ impl MetricsAccumulator {
         EpisodeMetrics {
             controller: header.controller,
             terrain: header.terrain,
+            stairs: header.stairs,
             seed: header.seed,
             interrupted: header.interrupted,
             fell: header.fall_reason.is_some(),
@@ -221,6 +227,25 @@ impl MetricsAccumulator {
     }
 }
 
+/// The sizes of the staircase an episode walked (see [`EpisodeMetrics::stairs`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StairsWalked {
+    /// Height of one riser (m).
+    pub rise_m: f64,
+    /// Depth of one tread along the route (m).
+    pub tread_m: f64,
+    /// Number of risers.
+    pub count: usize,
+    /// `up` or `down` along the route.
+    pub direction: StairDirection,
+}
+
+impl From<&Stairs> for StairsWalked {
+    fn from(stairs: &Stairs) -> Self {
+        Self { rise_m: stairs.rise, tread_m: stairs.tread, count: stairs.count, direction: stairs.direction }
+    }
+}
+
 /// The identification part of [`EpisodeMetrics`], known only when the episode ends.
 #[derive(Clone, Debug)]
 pub struct MetricsHeader {
@@ -228,6 +253,8 @@ pub struct MetricsHeader {
     pub controller: String,
     /// Terrain name.
     pub terrain: String,
+    /// The staircase walked, if any.
+    pub stairs: Option<StairsWalked>,
     /// Perturbation seed (`None`: unperturbed).
     pub seed: Option<u64>,
     /// Whether the episode was interrupted.

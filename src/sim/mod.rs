@@ -22,7 +22,7 @@ pub mod touchdown;
 pub use episode::{Episode, EpisodeConfig, Push};
 pub use error::SimError;
 pub use fall::{FallCriteria, FallReason};
-pub use metrics::{EpisodeMetrics, MetricsAccumulator};
+pub use metrics::{EpisodeMetrics, MetricsAccumulator, StairsWalked};
 pub use observer::{Frame, Observer};
 pub use plant::{Plant, SimState};
 pub use realism::{PlantConfig, PlantKind};

@@ -9,7 +9,7 @@ pub const LANDING_LENGTH: f64 = 0.5;
 pub const BOX_BOTTOM_Z: f64 = -0.1;
 
 /// Whether a staircase or a slope rises or descends when walked along +x.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StairDirection {
     /// The floor is before the first riser, the top platform after the last.

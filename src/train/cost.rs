@@ -157,6 +157,7 @@ mod tests {
         let mut m = MetricsAccumulator::new(18).finish(MetricsHeader {
             controller: "pid".into(),
             terrain: "flat".into(),
+            stairs: None,
             seed: None,
             interrupted: false,
             dt: 1e-3,
