@@ -14,12 +14,16 @@ of `mj_step` on one thread, the median of five runs.
     /tmp/mj/bin/python scripts/mujoco-stand.py ~/.cache/gaitlab/example-robot-data-6.0.0/cmeel.prefix/share/example-robot-data/robots/g1_description/urdf/g1_29dof_rev_1_0.urdf
 
 `package://NAME/...` is resolved as gaitlab does it without --package-dir: the first folder
-NAME above the URDF. MuJoCo's importer reads STL and OBJ meshes but not Collada: a URDF whose
-collision meshes are .dae (iCub's) is reported as not measurable rather than measured on
-other geometry.
+NAME above the URDF. MuJoCo's importer reads STL and OBJ meshes but not Collada, so a .dae
+collision mesh (iCub's) is written out as a binary STL first, as gaitlab reads it: the scene's
+node transforms and `<unit meter>` applied (pycollada), then `<up_axis>` turned into z-up
+(Y_UP: (x, y, z) → (x, −z, y)); this needs `pip install pycollada==0.9.3` beside mujoco.
+MuJoCo refuses a singular inertia (iCub's ankle links are point masses, eigenvalues < 1e-10, which gaitlab and
+Pinocchio take): such a link gets the inertia of a 1 cm ball of its mass instead.
 """
 
 import argparse
+import hashlib
 import json
 import os
 import re
@@ -51,6 +55,37 @@ def resolve(urdf_path: str, filename: str) -> str:
     return filename if os.path.isabs(filename) else os.path.join(base, filename)
 
 
+def collada_to_stl(path: str) -> str:
+    """A binary STL of the Collada file `path` in gaitlab's frame (see the module docs)."""
+    import collada  # only URDFs with Collada meshes need it
+
+    dae = collada.Collada(path, ignore=[collada.common.DaeUnsupportedError, collada.common.DaeBrokenRefError])
+    tris = []
+    for geom in dae.scene.objects("geometry"):
+        for prim in geom.primitives():
+            if not isinstance(prim, collada.triangleset.BoundTriangleSet):
+                prim = prim.triangleset()
+            if len(prim.vertex_index):
+                tris.append(prim.vertex[prim.vertex_index])
+    if not tris:
+        raise ValueError(f"Collada mesh `{path}` has no triangles")
+    v = np.concatenate(tris).astype(np.float64) * float(dae.assetInfo.unitmeter or 1.0)
+    up = dae.assetInfo.upaxis
+    if up == "Y_UP":
+        v = np.stack([v[..., 0], -v[..., 2], v[..., 1]], axis=-1)
+    elif up == "X_UP":
+        v = np.stack([-v[..., 1], -v[..., 2], v[..., 0]], axis=-1)
+    out = os.path.join("/tmp/gaitlab-mujoco-meshes", hashlib.sha256(path.encode()).hexdigest()[:16] + ".stl")
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    record = np.zeros(len(v), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+    record["v"] = v
+    with open(out, "wb") as f:
+        f.write(b"gaitlab: " + os.path.basename(path).encode()[:70].ljust(71))
+        f.write(np.uint32(len(v)).tobytes())
+        f.write(record.tobytes())
+    return out
+
+
 def mjcf_of(urdf_path: str) -> tuple[str, dict]:
     """The URDF converted to MJCF with a free base, a floor and position servos."""
     tree = ET.parse(urdf_path)
@@ -63,10 +98,19 @@ def mjcf_of(urdf_path: str) -> tuple[str, dict]:
     for link in robot.iter("link"):
         for vis in link.findall("visual"):
             link.remove(vis)
+        inertial = link.find("inertial")
+        inertia = inertial.find("inertia") if inertial is not None else None
+        if inertia is not None:
+            keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+            xx, xy, xz, yy, yz, zz = (float(inertia.get(k, "0")) for k in keys)
+            if np.linalg.eigvalsh(np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])).min() < 1e-10:
+                ball = 0.4 * float(inertial.find("mass").get("value")) * 0.01**2
+                for k in keys:
+                    inertia.set(k, f"{ball if k in ('ixx', 'iyy', 'izz') else 0.0}")
     for mesh in robot.iter("mesh"):
         path = resolve(urdf_path, mesh.get("filename"))
         if path.lower().endswith(".dae"):
-            raise ValueError(f"Collada mesh `{path}`: MuJoCo's importer reads STL and OBJ only")
+            path = collada_to_stl(path)
         mesh.set("filename", path)
     # A massless world link (as G1's URDFs have none, Talos's none) would fix the base: drop it.
     for j in list(robot.findall("joint")):
