@@ -145,10 +145,11 @@ impl OptimizerRuns {
 
     /// Seconds of one core for each unit, in the order of [`Plan::units`]: a run's evaluations
     /// at [`Self::seconds_per_evaluation`], scaled by the share of full walks its candidates
-    /// simulate ([`walked_share`]).
+    /// simulate ([`walked_share`]) and by what a candidate's step costs over the preset's
+    /// ([`CANDIDATE_STEP_COST`]).
     pub fn unit_seconds(&self) -> Vec<f64> {
         let per_run = self.evaluations_per_run() as f64 * self.seconds_per_evaluation();
-        self.runs.iter().map(|&(kind, _)| per_run * walked_share(self.preset, kind)).collect()
+        self.runs.iter().map(|&(kind, _)| per_run * CANDIDATE_STEP_COST * walked_share(self.preset, kind)).collect()
     }
 
     /// Evaluations in one run (and one more for its best point's episodes).
@@ -165,25 +166,36 @@ impl OptimizerRuns {
 
 /// Evaluations timed for [`OptimizerRuns::seconds_per_evaluation`]; the median is taken, so
 /// that one evaluation disturbed by other work on the machine does not set the estimate.
-const TIMED_EVALUATIONS: usize = 3;
+const TIMED_EVALUATIONS: usize = 5;
+
+/// How much more a simulated step of a run's candidates costs than a step of the preset
+/// controller's walks that [`OptimizerRuns::seconds_per_evaluation`] times: measured in the
+/// sixteenth session from run 0 of each of the six optimisers (one core each: 8.66–9.66 µs a
+/// step, mean 9.04, against 7.54 µs for the timed preset on the same machine; the fourteenth
+/// session's ISMA run read 8.94 against 7.48). Where the difference goes was not profiled; the
+/// preset walks every terrain upright, the candidates wobble and fall.
+pub const CANDIDATE_STEP_COST: f64 = 1.2;
 
 /// The share of its evaluations' full walks that a run of `kind` simulates: candidates that
 /// fall end their walks early, and some optimisers propose more of them. Measured for the
-/// paper preset, from the simulated steps of run 0 of each optimiser (docs/cluster.md,
-/// "Expected wall time of the paper preset") over 1501 evaluations × the 42 600 steps of the
-/// three full walks: ISMA 49.6 M, SMA 51.8 M, PSO 60.5 M, GA 61.6 M, MCIWO 60.5 M, CMA-ES
-/// 53.7 M (its unit file's `simulated_steps`) of 63.9 M. The smaller presets' estimates keep the
-/// full walks (an upper bound): their candidates' falls were not measured.
+/// paper preset, from the simulated steps of run 0 of each optimiser (its unit file's
+/// `simulated_steps`; docs/cluster.md, "Expected wall time of the paper preset") over 1501
+/// evaluations × the 42 600 steps of the three full walks (63.9 M), on the sixteenth
+/// session's code (the capture-point stabiliser: fewer candidates fall than before, when ISMA's
+/// share was 0.78): ISMA 60.8 M, SMA 58.3 M, PSO 61.7 M, GA 62.5 M, MCIWO 61.8 M, CMA-ES
+/// 47.2 M. The smaller presets' estimates keep the full walks (an upper bound): their
+/// candidates' falls were not measured.
 pub fn walked_share(preset: Preset, kind: OptimizerKind) -> f64 {
     if preset != Preset::Paper {
         return 1.0;
     }
     match kind {
-        OptimizerKind::Isma => 0.78,
-        OptimizerKind::Sma => 0.81,
-        OptimizerKind::Cmaes => 0.84,
-        OptimizerKind::Pso | OptimizerKind::Mciwo => 0.95,
-        OptimizerKind::Ga => 0.96,
+        OptimizerKind::Isma => 0.95,
+        OptimizerKind::Sma => 0.91,
+        OptimizerKind::Cmaes => 0.74,
+        OptimizerKind::Pso => 0.96,
+        OptimizerKind::Mciwo => 0.97,
+        OptimizerKind::Ga => 0.98,
     }
 }
 
