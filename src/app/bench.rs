@@ -368,7 +368,7 @@ pub fn bench(json: bool) -> Result<()> {
         r.recording_bytes_10s as f64 / 1e6
     );
     println!(
-        "training batch  {:8.1} % parallel efficiency on 2 threads (target ≥ 90 %)",
+        "training batch  {:8.1} % parallel efficiency on 2 threads (target ≥ 95 %)",
         100.0 * r.parallel_efficiency_2_threads
     );
     println!("ISMA overhead   {:8.3} % of an iteration's evaluations (target < 1 %)", 100.0 * r.optimizer_overhead);
