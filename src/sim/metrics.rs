@@ -13,8 +13,9 @@ pub struct EpisodeMetrics {
     pub controller: String,
     /// Terrain name from its TOML file.
     pub terrain: String,
-    /// The staircase walked, as used: a built-in terrain's is sized for the robot
-    /// (`gaitlab model` prints the rule), a terrain file's is as written. Absent off stairs.
+    /// The staircase walked, as used: a built-in terrain's is sized for the robot (the rule is
+    /// `robot::Walker::terrain`'s, docs/robots.md), a terrain file's is as written. Absent off
+    /// stairs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stairs: Option<StairsWalked>,
     /// Seed of the initial-pose perturbation (`null`: unperturbed).
