@@ -23,6 +23,7 @@ fn the_rule_gives_the_bipeds_numbers_on_the_biped() {
     let biped = Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap();
     let walker = Walker::find(&biped).unwrap();
     assert!(walker.scale.is_unit() && walker.legs.is_closed_form() && walker.unit_torques());
+    assert_eq!(gaitlab::robot::walker::leg_gain_factor(&walker.torque_scale, walker.scale), 1.0);
     assert_eq!(walker.gait, GaitParams::default());
     // The formula itself, applied to the biped's legs at scale 1, is the shipped numbers.
     let rule = sized_gait(&Legs::biped(), 1.0);
@@ -147,4 +148,30 @@ fn a_robot_facing_minus_x_walks_forward_with_its_base_turned() {
     assert!(base.angle_to(&(plan.sample(0.0).torso.rotation * turn)) < 1e-12);
     let last = plan.footsteps().last().unwrap().pose.translation.x;
     assert!(last > 0.5 * terrain.route.end.x, "{last}");
+}
+
+/// The legs' torque factor by hand: m·s over the ankle pitch's limit ratio, × every leg joint's
+/// scale and none of the arms'; the derivative terms keep their similarity damping.
+#[test]
+fn the_legs_are_stiffened_until_the_ankle_pitch_has_similaritys_torque_scale() {
+    let biped = Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap();
+    let biped_efforts =
+        gaitlab::robot::JointLayout::of(&biped, &gaitlab::robot::RobotMap::find(&biped).unwrap()).efforts(&biped);
+    let model = load("g1");
+    let walker = Walker::find(&model).unwrap();
+    let efforts = walker.layout.efforts(&model);
+    let ratio = |k: usize| efforts[k].unwrap() / biped_efforts[k].unwrap();
+    let g = walker.scale.mass * walker.scale.length / ratio(4).min(ratio(10));
+    assert!((g - 3.65).abs() < 0.01, "{g}");
+    for k in 0..12 {
+        assert!((walker.torque_scale[k] - g * ratio(k)).abs() < 1e-9 * g * ratio(k), "leg joint {k}");
+    }
+    for k in 12..18 {
+        assert!((walker.torque_scale[k] - ratio(k)).abs() < 1e-12 * ratio(k), "arm joint {k}");
+    }
+    // Saturation at the true limits in the controllers' units.
+    let limits = walker.controller_efforts(&model);
+    for k in 0..18 {
+        assert!((limits[k] * walker.torque_scale[k] - efforts[k].unwrap()).abs() < 1e-9, "joint {k}");
+    }
 }

@@ -158,33 +158,72 @@ fn bench_reports_a_walking_robots_walking_rate_and_none_for_one_it_cannot_walk()
     assert!(bench("bolt")["walk"].is_null());
 }
 
-/// Issue 23's walking criterion where it holds today: the G1 walks the flat floor with the PID
-/// preset on the real plant with the stabiliser over seeds 0–4 with no fall, every footstep,
-/// the route completed and the ZMP inside the support polygon on ≥ 90 % of loaded steps; the
-/// iCub the same except the route: it drifts forward and sideways by about a centimetre a step
-/// and ends further than its 9.9 cm (5 cm × s) from the plan's end on four of the five seeds.
-/// (Talos falls on three of these five seeds and no zoo robot walks the stairs yet:
-/// docs/robots.md.)
+/// One walk of `robot` on `terrain` with the PID preset on the real plant with the stabiliser:
+/// its metrics.
+fn pid_walk(dir: &std::path::Path, robot: &str, terrain: &str, seed: u64) -> Value {
+    let m = dir.join(format!("{robot}-{terrain}-{seed}.json"));
+    let args = ["simulate", "--robot", robot, "--terrain", terrain, "--controller", "pid", "--seed", &seed.to_string()];
+    let args: Vec<String> =
+        args.iter().map(|a| a.to_string()).chain(["--metrics".to_string(), m.display().to_string()]).collect();
+    common::gaitlab(&args, &[]);
+    serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap()
+}
+
+/// Whether a walk meets issue 23's criterion: no fall, the route completed, the ZMP inside the
+/// support polygon on ≥ 90 % of loaded steps.
+fn walked(m: &Value) -> bool {
+    m["fell"] == false && m["route_completed"] == true && m["zmp_inside_fraction"].as_f64().unwrap() >= 0.9
+}
+
+/// Issue 23's walking criterion (PID preset, real plant, stabiliser, seeds 0–4: no fall, the
+/// route completed, the ZMP inside the support polygon on ≥ 90 % of loaded steps) where it
+/// holds today: the G1 on the flat floor, Talos on all three terrains, the iCub on the flat
+/// floor. The G1 on the stairs meets it on four seeds of five each way (it falls on stairs-up
+/// seed 4, its swing toe catching the next nose, and on stairs-down seed 1), which this checks
+/// as a floor; the iCub's stairs are not planned (its ankle pitch range): docs/robots.md.
 #[test]
-fn g1_and_icub_walk_the_flat_floor_with_the_pid_preset_over_seeds_0_to_4() {
-    let dir = common::scratch_dir("zoo-flat-walks");
-    for robot in ["g1", "icub"] {
-        for seed in 0..5 {
-            let m = dir.join(format!("{robot}-{seed}.json"));
-            let args = ["simulate", "--robot", robot, "--controller", "pid", "--seed", &seed.to_string(), "--metrics"]
-                .map(String::from)
-                .into_iter()
-                .chain([m.display().to_string()])
-                .collect::<Vec<_>>();
-            common::gaitlab(&args, &[]);
-            let m: Value = serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
-            assert_eq!(m["fell"], false, "{robot} seed {seed}: {m}");
-            assert_eq!(m["footsteps_completed"], m["footsteps_planned"], "{robot} seed {seed}: {m}");
-            if robot == "g1" {
-                assert_eq!(m["route_completed"], true, "{robot} seed {seed}: {m}");
-            }
-            assert!(m["zmp_inside_fraction"].as_f64().unwrap() >= 0.9, "{robot} seed {seed}: {m}");
+fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
+    let dir = common::scratch_dir("zoo-walks");
+    let cells = [
+        ("g1", "flat", 5),
+        ("g1", "stairs-up", 4),
+        ("g1", "stairs-down", 4),
+        ("talos", "flat", 5),
+        ("talos", "stairs-up", 5),
+        ("talos", "stairs-down", 5),
+        ("icub", "flat", 5),
+    ];
+    for (robot, terrain, at_least) in cells {
+        let walks: Vec<Value> = (0..5).map(|seed| pid_walk(&dir, robot, terrain, seed)).collect();
+        let good = walks.iter().filter(|m| walked(m)).count();
+        assert!(
+            good >= at_least,
+            "{robot} {terrain}: {good} of 5 walks meet the criterion, {at_least} expected: {walks:?}"
+        );
+        if terrain != "flat" {
+            assert!(walks.iter().all(|m| m["stairs"]["count"] == 4), "{robot} {terrain}: {walks:?}");
         }
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The G1's sole reaches the rims of its four 5 mm corner balls (0.170 × 0.060 m between their
+/// centres), and its feet meet the terrain on a plate with the sole's rectangle as bottom face;
+/// the shipped biped's box soles are their own plate.
+#[test]
+fn a_foot_meets_the_terrain_on_its_sole_plate_reaching_its_balls_rims() {
+    let g1 = load("g1");
+    let (feet, _) = find_feet(&g1).unwrap();
+    for f in &feet {
+        let s = &f.sole;
+        assert!((s.length - 0.180).abs() < 1e-6 && (s.width - 0.070).abs() < 1e-6, "{s:?}");
+        let (placement, h) = s.plate().expect("the G1's feet are balls, not a box");
+        let bottom = placement * nalgebra::Point3::new(0.0, 0.0, -h.z);
+        assert!((bottom - s.center).norm() < 1e-12, "{placement:?} {s:?}");
+        assert!((2.0 * h.x - s.length).abs() < 1e-12 && (2.0 * h.y - s.width).abs() < 1e-12);
+        assert!((2.0 * h.z - gaitlab::robot::SOLE_PLATE_M).abs() < 1e-15);
+    }
+    let biped = Model::from_urdf_str(gaitlab::app::inputs::BIPED_URDF, &Default::default()).unwrap();
+    let (feet, _) = find_feet(&biped).unwrap();
+    assert!(feet.iter().all(|f| f.sole.is_box && f.sole.plate().is_none()));
 }

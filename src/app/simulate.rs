@@ -4,9 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use super::inputs::{
-    build_controller, controller_kind, duration, load_terrain, load_terrain_for, weights_file, PlantChoice,
-};
+use super::inputs::{controller_kind, duration, load_terrain, load_terrain_for, weights_file, PlantChoice};
 use super::interrupt::{interrupt_flag, Interrupted};
 use super::output::{check_distinct, check_writable, metrics_markdown, write_json};
 use super::progress::{bar, EpisodeProgress};
@@ -257,7 +255,7 @@ pub fn episode(
     extra: Option<&mut dyn Observer>,
 ) -> Result<EpisodeMetrics> {
     let model = ep.model();
-    let mut controller = build_controller(model, kind, params)?;
+    let mut controller = kind.build(params, &ep.controller_efforts())?;
     let stop = interrupt_flag()?;
     let label = format!("{} {}", kind.name(), ep.terrain().name);
     let progress = show_progress.then(|| EpisodeProgress(bar(ep.steps(), &label, "steps")));

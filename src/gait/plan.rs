@@ -66,6 +66,9 @@ pub struct GaitPlan {
     foot_size: Vector2<f64>,
     legs: Arc<Legs>,
     scale: crate::robot::BodyScale,
+    /// Per paper joint, the robot's torque per unit of the controllers' and the factor on their
+    /// derivative terms ([`crate::robot::Walker::torque_scale`], `damping_scale`).
+    drive: ([f64; 18], [f64; 18]),
     /// The planned legs' IK at one episode clock's instants, built on first use.
     pub(super) planned_ik: PlannedIkCell,
 }
@@ -222,6 +225,7 @@ pub fn plan_with_body(
         foot_size,
         legs: Arc::new(legs.clone()),
         scale: crate::robot::BodyScale::UNIT,
+        drive: ([1.0; 18], [1.0; 18]),
         planned_ik: PlannedIkCell::new(),
     })
 }
@@ -354,6 +358,21 @@ impl GaitPlan {
     pub fn with_scale(mut self, scale: crate::robot::BodyScale) -> Self {
         self.scale = scale;
         self
+    }
+
+    /// The same plan for a robot whose controllers' torques reach its joints × `torque_scale`,
+    /// their derivative terms × `damping_scale` on top (the walker's, see [`Self::drive`]).
+    pub fn with_drive(mut self, torque_scale: [f64; 18], damping_scale: [f64; 18]) -> Self {
+        self.drive = (torque_scale, damping_scale);
+        self
+    }
+
+    /// The torque and damping scales of the robot it was planned for (ones on the biped): an
+    /// episode drives its joints by them, and its controllers saturate at the joints' limits in
+    /// these units, so that a scenario perturbing the plant's masses and inertias leaves the
+    /// controllers' gains as the nominal robot has them.
+    pub fn drive(&self) -> &([f64; 18], [f64; 18]) {
+        &self.drive
     }
 
     /// The size of the robot it was planned for: an episode sizes its contact and stabiliser

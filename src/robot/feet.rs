@@ -11,7 +11,7 @@
 //! [`SOLE_BAND_M`] of its lowest point (a box's bottom corners, a sphere's lowest point, a
 //! hull's lowest vertices), their bounding rectangle in the foot frame.
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 
 use super::RobotError;
 use crate::algorithm::forward_kinematics;
@@ -44,6 +44,39 @@ pub struct Sole {
     pub length: f64,
     /// Extent across it (m).
     pub width: f64,
+    /// The sole's axes in the foot link frame (x along `length`, y across, z out of the ground):
+    /// a box foot's own axes, else the world's at the zero pose.
+    pub axes: UnitQuaternion<f64>,
+    /// Whether the foot's collision geometry is this sole's box alone (the shipped biped's sole
+    /// plate); otherwise the foot meets the terrain through [`Sole::plate`].
+    pub is_box: bool,
+}
+
+/// Thickness (m) of the plate a foot meets the terrain with ([`Sole::plate`]).
+pub const SOLE_PLATE_M: f64 = 0.01;
+
+impl Sole {
+    /// The box a foot meets the terrain with when its collision geometry is not one box: the
+    /// sole's rectangle, [`SOLE_PLATE_M`] thick, its bottom face on the sole's plane; its
+    /// placement in the foot link frame and half extents. `None` for a box foot, whose box is
+    /// already that (and is used as it is, so the biped's contacts keep their bits).
+    ///
+    /// Why not the URDF's own shapes: a real foot stands on a rigid sole, and the shapes that
+    /// stand for it are approximations that differ from it where stairs are concerned. The G1's
+    /// four 5 mm corner balls leave no support at all once the toe balls pass a stair nose (the
+    /// sole's front half rests on that nose), and the mesh hulls of Talos's and the iCub's feet
+    /// meet flat ground on one to three of their bottom vertices, rocking. With the plate,
+    /// walking the PID preset on the real plant (seeds 0–4), Talos's flat walks go from 3 falls
+    /// in 5 to none; the feet above the sole no longer touch the terrain (the swing keeps its
+    /// clearance above the sole).
+    pub fn plate(&self) -> Option<(Isometry3<f64>, Vector3<f64>)> {
+        if self.is_box {
+            return None;
+        }
+        let up = self.axes * Vector3::z();
+        let placement = Isometry3::from_parts((self.center.coords + up * (0.5 * SOLE_PLATE_M)).into(), self.axes);
+        Some((placement, Vector3::new(0.5 * self.length, 0.5 * self.width, 0.5 * SOLE_PLATE_M)))
+    }
 }
 
 /// The feet of `model`, left first, and whether it faces +x (`true`) or −x.
@@ -150,22 +183,40 @@ fn ancestor(model: &Model, a: usize, mut b: usize) -> bool {
 /// The sole of foot link `link` (world placement `pose` at the zero pose) in its frame. A foot
 /// of one box (the shipped biped's sole plate) has its bottom face's centre, computed as it
 /// always was so the biped's numbers keep their bits.
+///
+/// A ball in the band counts with its rim (its lowest point ± its radius across the ground): a
+/// sole whose corners are balls reaches as far as they do (the G1's 0.170 m between the centres
+/// of its corner balls is a 0.180 m sole).
 fn sole(model: &Model, link: usize, pose: &Isometry3<f64>) -> Sole {
     let shapes = &model.links[link].shapes;
     if let [s] = shapes.as_slice() {
         if let Shape::Cuboid { half_extents: h } = s.shape {
-            return Sole { center: s.placement * Point3::new(0.0, 0.0, -h.z), length: 2.0 * h.x, width: 2.0 * h.y };
+            return Sole {
+                center: s.placement * Point3::new(0.0, 0.0, -h.z),
+                length: 2.0 * h.x,
+                width: 2.0 * h.y,
+                axes: s.placement.rotation,
+                is_box: true,
+            };
         }
     }
     // The band and its rectangle in world axes at the zero pose, then into the foot frame.
     let points = link_points(model, link, pose);
     let low = points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
-    let band = points.iter().filter(|p| p.z <= low + SOLE_BAND_M);
+    let rims = shapes.iter().filter_map(|s| match s.shape {
+        Shape::Sphere { radius } => Some((pose * s.placement * Point3::origin() - Vector3::z() * radius, radius)),
+        _ => None,
+    });
+    let rims: Vec<Point3<f64>> = rims
+        .filter(|(p, _)| p.z <= low + SOLE_BAND_M)
+        .flat_map(|(p, r)| [p + Vector3::x() * r, p - Vector3::x() * r, p + Vector3::y() * r, p - Vector3::y() * r])
+        .collect();
+    let band = points.iter().filter(|p| p.z <= low + SOLE_BAND_M).chain(&rims);
     let (lo, hi) = band.fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), p| {
         (lo.inf(&p.coords), hi.sup(&p.coords))
     });
     let center = pose.inverse() * Point3::new((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0, low);
-    Sole { center, length: hi.x - lo.x, width: hi.y - lo.y }
+    Sole { center, length: hi.x - lo.x, width: hi.y - lo.y, axes: pose.rotation.inverse(), is_box: false }
 }
 
 /// The lowest world height (m) of link `link`'s collision shapes at world placement `pose`

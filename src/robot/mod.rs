@@ -11,7 +11,7 @@ pub mod map;
 pub mod walker;
 
 pub use error::RobotError;
-pub use feet::{find_feet, lowest_point, Foot, Sole};
+pub use feet::{find_feet, lowest_point, Foot, Sole, SOLE_PLATE_M};
 pub use layout::JointLayout;
 pub use map::{Arm, ArmRole, ArmRoles, JointMapFile, Leg, LegRole, LegRoles, Mapped, RobotMap, Sides};
 pub use walker::{BodyScale, Walker};

@@ -16,7 +16,9 @@
 //!   load; contact dampings × √m (see [`crate::sim::stand::contact_for_mass`] for why not × m);
 //! - torques × each joint's torque limit over the biped joint's: the controllers work in the
 //!   biped's torque units (their gains, presets, search boxes and trained weights), and the
-//!   command to joint k is `effort_k / effort_biped_k` times theirs.
+//!   command to joint k is `effort_k / effort_biped_k` times theirs; on the legs, times one more
+//!   factor `g ≥ 1` where that leaves the ankles softer than similarity has them (see
+//!   [`leg_gain_factor`]).
 //!
 //! A robot whose legs the closed form describes (the biped, renamed, reordered or with axes
 //! flipped) walks exactly as the biped does: its scales are 1 and its plan is the biped's.
@@ -25,10 +27,10 @@ use std::sync::{Arc, LazyLock};
 
 use nalgebra::{Isometry3, Vector3};
 
-use super::{JointLayout, RobotError, RobotMap};
+use super::{JointLayout, LegRole, RobotError, RobotMap};
 use crate::balance::StabilizerGains;
 use crate::contact::ContactParams;
-use crate::control::NUM_JOINTS;
+use crate::control::{NUM_JOINTS, NUM_LEG_JOINTS};
 use crate::gait::{GaitError, GaitParams, GaitPlan, Legs, Side, CROUCH};
 use crate::model::{Model, ModelOptions};
 use crate::terrain::{Terrain, TerrainError};
@@ -188,6 +190,9 @@ impl Walker {
             legs = legs.with_com_offset(com);
             gait = sized_from(&r.gait, &biped, &legs, scale.length);
         }
+        let g = leg_gain_factor(&torque_scale, scale);
+        let mut torque_scale = torque_scale;
+        torque_scale[..NUM_LEG_JOINTS].iter_mut().for_each(|t| *t *= g);
         let inertia = joint_inertias(model, &layout);
         let damping_scale = std::array::from_fn(|k| {
             let d = inertia[k] / r.inertias[k] / scale.time() / torque_scale[k];
@@ -209,9 +214,15 @@ impl Walker {
 
     /// The effort limits the controllers saturate at, in their (the biped's) torque units.
     pub fn controller_efforts(&self, model: &Model) -> Vec<f64> {
+        self.controller_efforts_for(model, &self.torque_scale)
+    }
+
+    /// [`Self::controller_efforts`] for the joints of `model` (this walker's robot, or a
+    /// perturbed copy of it) driven by `torque_scale` (a plan's, [`GaitPlan::drive`]).
+    pub fn controller_efforts_for(&self, model: &Model, torque_scale: &[f64; NUM_JOINTS]) -> Vec<f64> {
         let r = &*REFERENCE;
         let efforts = self.layout.efforts(model);
-        (0..NUM_JOINTS).map(|k| efforts[k].or(r.efforts[k]).unwrap_or(0.0) / self.torque_scale[k]).collect()
+        (0..NUM_JOINTS).map(|k| efforts[k].or(r.efforts[k]).unwrap_or(0.0) / torque_scale[k]).collect()
     }
 
     /// Whether the controllers' torques reach the joints unscaled.
@@ -224,13 +235,17 @@ impl Walker {
     /// ([`crate::gait::plan_with_body`]).
     pub fn plan(&self, model: &Model, terrain: &Terrain) -> Result<GaitPlan, GaitError> {
         if self.legs.is_closed_form() && self.scale.length == 1.0 {
-            return Ok(crate::gait::plan(terrain, &self.gait, &self.legs)?.with_scale(self.scale));
+            return Ok(crate::gait::plan(terrain, &self.gait, &self.legs)?
+                .with_scale(self.scale)
+                .with_drive(self.torque_scale, self.damping_scale));
         }
         let mut body = BodyPose::new(model, &self.layout, &self.legs);
         let mut masses = |torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS], out: &mut Vec<(f64, Vector3<f64>)>| {
             body.masses(torso, paper, out)
         };
-        Ok(crate::gait::plan_with_body(terrain, &self.gait, &self.legs, Some(&mut masses))?.with_scale(self.scale))
+        Ok(crate::gait::plan_with_body(terrain, &self.gait, &self.legs, Some(&mut masses))?
+            .with_scale(self.scale)
+            .with_drive(self.torque_scale, self.damping_scale))
     }
 
     /// A built-in terrain's TOML `text` sized for `model` (this walker's): lengths × s, then
@@ -270,6 +285,31 @@ impl Walker {
             shrink *= 0.95;
         }
     }
+}
+
+/// The factor on every leg joint's torque scale: the one that brings the weaker ankle pitch's
+/// (its effort limit over the biped's) up to dynamic similarity's torque scale m·s, or 1 where
+/// it is there already; exactly 1 on the biped.
+///
+/// A stance ankle holds the body's weight over the sole: the stiffness it needs against
+/// toppling is m·g·h, × m·s from the biped's. Effort limits do not grow that way: the G1's
+/// ankles have 8.5 × the biped's limit for 31 × its m·s, Talos's 39 × for 93 ×, the iCub's
+/// 5.9 × for 18 ×, so their PID presets held the body at a third to a half of the biped's
+/// stiffness, and the stance ankle let the CoM run out over the toe in the long single supports
+/// of the stairs (every zoo robot fell on them). Every leg joint gets the factor, not only the
+/// ankles, so that the leg keeps the balance of stiffness between its joints that the limits
+/// give; the derivative terms keep their similarity damping ([`Walker::damping_scale`] is taken
+/// after it). Torques still saturate at each joint's limit. With it, the faster joint rates of
+/// finer encoders ([`crate::sensing::encoder::window_for`]) and the feet on their sole plates
+/// ([`super::Sole::plate`]), the PID preset on the real plant (seeds 0–4) walks Talos over the
+/// flat floor and both stairs and the iCub over the flat floor on every seed, the G1 over the
+/// flat floor on every seed and over each stair on four (every zoo robot fell on the stairs
+/// before). The factor is 3.65 on the G1, 2.38 on Talos, 3.08 on the iCub; 0.8 × it left
+/// Talos's flat walks with the ZMP inside the support only 84 % of the time.
+pub fn leg_gain_factor(torque_scale: &[f64; NUM_JOINTS], scale: BodyScale) -> f64 {
+    let ankles = LegRole::AnklePitch as usize;
+    let weaker = torque_scale[ankles].min(torque_scale[NUM_LEG_JOINTS / 2 + ankles]);
+    (scale.mass * scale.length / weaker).max(1.0)
 }
 
 /// The smallest share of its scaled rise a robot's stairs shrink to (see [`Walker::terrain`]).

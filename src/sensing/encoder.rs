@@ -6,8 +6,26 @@
 //! of [`RATE_WINDOW`] control periods, reported in whole velocity units. At 1 ms periods one
 //! count over 8 ms is 0.19 rad/s, the rate resolution the D terms then see.
 
-/// Default rate window (control periods).
+/// Default rate window (control periods), for the XM430's encoder ([`window_for`]).
 pub const RATE_WINDOW: usize = 8;
+
+/// One count of the XM430's encoder (2π/4096 rad), the encoder [`RATE_WINDOW`] is sized for.
+pub const XM430_COUNT_RAD: f64 = std::f64::consts::TAU / 4096.0;
+
+/// The rate window (control periods) encoders of `resolution` rad a count (the coarsest joint's)
+/// use when `window` is sized for the XM430's: `window` for its counts or coarser; finer ones
+/// reach the same rate resolution (one count over the window) in proportionally fewer periods,
+/// and take those, at least one. The D terms then see rates as fine as the XM430's with less
+/// lag: 65 536 counts a turn take one period. The lag matters on robots heavier than the biped:
+/// with 8 periods (4 ms of lag, on top of the bus's 1 ms) the G1's flat walks fell at leg gains
+/// the stairs need (see [`crate::robot::Walker`]).
+pub fn window_for(window: usize, resolution: f64) -> usize {
+    let periods = (window as f64 * resolution / XM430_COUNT_RAD - 1e-9).ceil();
+    if periods.is_nan() {
+        return window;
+    }
+    (periods as usize).clamp(1, window.max(1))
+}
 
 /// The XM430's velocity unit, 0.229 rev/min, in rad/s.
 pub const VELOCITY_UNIT_RAD_S: f64 = 0.229 * std::f64::consts::TAU / 60.0;
@@ -119,6 +137,20 @@ fn round(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn finer_encoders_take_proportionally_fewer_periods_for_the_same_rate_resolution() {
+        let counts = |n: f64| std::f64::consts::TAU / n;
+        // 8 × (2π/n) / (2π/4096) periods, rounded up, between 1 and the window.
+        assert_eq!(window_for(8, counts(4096.0)), 8);
+        assert_eq!(window_for(8, counts(8192.0)), 4);
+        assert_eq!(window_for(8, counts(16384.0)), 2);
+        assert_eq!(window_for(8, counts(65536.0)), 1);
+        assert_eq!(window_for(8, counts(10000.0)), 4); // 3.28 periods
+        assert_eq!(window_for(8, counts(1024.0)), 8); // coarser: never longer than asked
+        assert_eq!(window_for(3, counts(65536.0)), 1);
+        assert_eq!(window_for(8, f64::NAN), 8);
+    }
 
     #[test]
     fn round_is_f64_round_bit_for_bit() {

@@ -8,7 +8,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use nalgebra::{DVector, Isometry3, Point3, Vector2};
+use nalgebra::{DVector, Isometry3, Vector2};
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -124,7 +124,7 @@ pub struct Episode<'a> {
     stops: JointStops,
     /// (simulation steps per control period, latency in periods) of the real plant.
     timing: (u64, usize),
-    feet: [(usize, Point3<f64>); 2],
+    feet: [crate::robot::Foot; 2],
     walker: Walker,
 }
 
@@ -152,9 +152,16 @@ impl<'a> Episode<'a> {
             servos,
             stops: JointStops::new(model),
             timing,
-            feet: found.map(|f| (f.link, f.sole.center)),
+            feet: found,
             walker,
         })
+    }
+
+    /// The effort limits its controller saturates at (in the controllers' units): the robot's
+    /// limits over the plan's torque scale ([`GaitPlan::drive`]), the nominal robot's under a
+    /// scenario that perturbs the plant's masses.
+    pub fn controller_efforts(&self) -> Vec<f64> {
+        self.walker.controller_efforts_for(self.model, &self.plan.drive().0)
     }
 
     /// The robot.
@@ -200,19 +207,23 @@ impl<'a> Episode<'a> {
     ) -> Result<EpisodeMetrics, SimError> {
         let (model, config) = (self.model, &self.config);
         let real = config.plant.kind == PlantKind::Real;
-        let feet = self.feet.map(|(link, _)| model.links[link].name.as_str());
         // The contact settings are the biped's; the planned robot's weight sizes them.
         let contact = self.plan.scale().contact(&config.contact);
-        let mut plant = Plant::new(model, self.terrain, contact, config.dt, &feet)?;
+        let mut plant = Plant::on_feet(model, self.terrain, contact, config.dt, &self.feet)?;
         let (sensors, (period_steps, latency)) = if real {
             plant = plant.with_servos(self.servos.clone()).with_stops(self.stops.clone());
             // The encoders of the paper's joints, in its order.
             // A joint the robot does not have reads zero, exactly at any resolution.
-            let resolution = (self.walker.layout.paper.iter())
+            let resolution: Vec<f64> = (self.walker.layout.paper.iter())
                 .map(|m| m.map_or(1.0, |m| self.servos[m.joint].encoder_resolution))
                 .collect();
+            let coarsest = (self.walker.layout.paper.iter().flatten())
+                .map(|m| self.servos[m.joint].encoder_resolution)
+                .fold(0.0, f64::max);
+            let mut sensing = config.plant.sensing;
+            sensing.rate_window = crate::sensing::encoder::window_for(sensing.rate_window, coarsest);
             let period = self.timing.0 as f64 * config.dt;
-            (Sensors::real(resolution, period, config.plant.sensing, seed.unwrap_or(0)), self.timing)
+            (Sensors::real(resolution, period, sensing, seed.unwrap_or(0)), self.timing)
         } else {
             (Sensors::exact(), (1, 0))
         };
@@ -220,8 +231,10 @@ impl<'a> Episode<'a> {
         let stabilizer = config.balance.then(|| Stabilizer::new(gains, self.plan.legs().clone()));
         let mut control =
             ControlLoop::new(controller, sensors, stabilizer, self.plan, period_steps, config.dt, latency);
-        if !self.walker.unit_torques() {
-            control = control.with_torque_scale(self.walker.torque_scale, self.walker.damping_scale);
+        let (torque_scale, damping_scale) = *self.plan.drive();
+        // The biped's (ones): its torques go on the bus as they are.
+        if torque_scale.iter().any(|&t| t != 1.0) {
+            control = control.with_torque_scale(torque_scale, damping_scale);
         }
         let mut state = self.initial_state(&plant, seed);
         let duration = config.duration.unwrap_or(self.plan.duration());
@@ -255,7 +268,8 @@ impl<'a> Episode<'a> {
                 plant.set_push(push);
             }
             let sample = self.plan.sample(t);
-            let soles = self.feet.map(|(link, p)| plant.link_poses()[link] * Isometry3::translation(p.x, p.y, p.z));
+            let soles =
+                self.feet.each_ref().map(|f| plant.link_poses()[f.link] * Isometry3::from(f.sole.center.coords));
             if let Some(p) = &mut paper {
                 p.read(layout, &state);
             }
@@ -289,7 +303,7 @@ impl<'a> Episode<'a> {
                 acc.zmp_gap((zmp.xy() - sample.zmp).norm());
             }
             acc.sink(contacts.iter().map(|c| c.depth).fold(0.0, f64::max));
-            let centres = self.feet.map(|(link, p)| plant.link_poses()[link] * p);
+            let centres = self.feet.each_ref().map(|f| plant.link_poses()[f.link] * f.sole.center);
             for td in touchdowns.update(t, contacts, &centres) {
                 if let Some((lateral, distance)) = td.error {
                     acc.touchdown(lateral, distance);

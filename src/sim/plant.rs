@@ -79,7 +79,38 @@ impl<'m> Plant<'m> {
         dt: f64,
         feet: &[&str],
     ) -> Result<Self, SimError> {
-        let bodies = contact_bodies(model, feet)?;
+        let mut links = Vec::new();
+        for &foot in feet {
+            let link = model.link_index(foot).ok_or_else(|| SimError::MissingFoot { foot: foot.to_string() })?;
+            if model.links[link].shapes.is_empty() {
+                return Err(SimError::FootShape { foot: foot.to_string() });
+            }
+            links.push((link, None));
+        }
+        Self::with_feet(model, terrain, params, dt, &links)
+    }
+
+    /// [`Plant::new`] for the robot's found `feet` (left, right): each meets the terrain
+    /// through its sole plate ([`crate::robot::Sole::plate`]), or its box when it is one.
+    pub fn on_feet(
+        model: &'m Model,
+        terrain: &Terrain,
+        params: ContactParams,
+        dt: f64,
+        feet: &[crate::robot::Foot],
+    ) -> Result<Self, SimError> {
+        let links: Vec<_> = feet.iter().map(|f| (f.link, f.sole.plate())).collect();
+        Self::with_feet(model, terrain, params, dt, &links)
+    }
+
+    fn with_feet(
+        model: &'m Model,
+        terrain: &Terrain,
+        params: ContactParams,
+        dt: f64,
+        feet: &[(usize, Option<Plate>)],
+    ) -> Result<Self, SimError> {
+        let bodies = contact_bodies(model, feet);
         Ok(Self {
             model,
             data: Data::new(model),
@@ -230,31 +261,34 @@ impl<'m> Plant<'m> {
     }
 }
 
-/// The robot's collision bodies for contact: first the feet's soles in `feet` order (so that a
-/// [`ContactPoint::foot`] index is an index into `feet`), one box each, then every other
-/// link's shapes.
-fn contact_bodies(model: &Model, feet: &[&str]) -> Result<Vec<ContactBody>, SimError> {
-    let mut foot_links = Vec::new();
-    for &foot in feet {
-        let link = model.link_index(foot).ok_or_else(|| SimError::MissingFoot { foot: foot.to_string() })?;
-        if model.links[link].shapes.is_empty() {
-            return Err(SimError::FootShape { foot: foot.to_string() });
-        }
-        foot_links.push(link);
-    }
+/// A foot's sole plate: its placement in the foot link frame and half extents.
+type Plate = (Isometry3<f64>, Vector3<f64>);
+
+/// The robot's collision bodies for contact: first the feet (link, plate) in `feet` order (so
+/// that a [`ContactPoint::foot`] index is an index into `feet`), each its plate or, without
+/// one, its link's shapes; then every other link's shapes.
+fn contact_bodies(model: &Model, feet: &[(usize, Option<Plate>)]) -> Vec<ContactBody> {
     let mut bodies = Vec::new();
     // Feet first, in the order named (their contact manifolds are kept in this order).
-    for (n, &link) in foot_links.iter().enumerate() {
-        for s in &model.links[link].shapes {
-            bodies.push(ContactBody { link, local: s.placement, shape: parry_shape(&s.shape), foot: Some(n) });
+    for (n, &(link, plate)) in feet.iter().enumerate() {
+        match plate {
+            Some((local, h)) => {
+                bodies.push(ContactBody { link, local, shape: SharedShape::cuboid(h.x, h.y, h.z), foot: Some(n) })
+            }
+            None => bodies.extend(model.links[link].shapes.iter().map(|s| ContactBody {
+                link,
+                local: s.placement,
+                shape: parry_shape(&s.shape),
+                foot: Some(n),
+            })),
         }
     }
-    for (link, l) in model.links.iter().enumerate().filter(|(i, _)| !foot_links.contains(i)) {
+    for (link, l) in model.links.iter().enumerate().filter(|(i, _)| !feet.iter().any(|f| f.0 == *i)) {
         for s in &l.shapes {
             bodies.push(ContactBody { link, local: s.placement, shape: parry_shape(&s.shape), foot: None });
         }
     }
-    Ok(bodies)
+    bodies
 }
 
 /// A model shape as parry's.

@@ -98,9 +98,13 @@ pub fn servos_from_limits(model: &Model) -> Vec<Servo> {
         .collect()
 }
 
-/// Encoder counts per revolution of a joint whose servo is not in a table: 12 bits, what the
-/// XM430 and most hobby and research servos have.
-pub const DEFAULT_ENCODER_COUNTS: u32 = 4096;
+/// Encoder counts per revolution of a joint whose servo is not in a table: 16 bits. A URDF
+/// without a servo table is most likely a research robot's, whose joint encoders are finer than
+/// the XM430's 12 bits (absolute encoders of 14–19 bits, or motor encoders behind the gear);
+/// a servo table states a robot's own (`encoder_counts_per_rev`). With 12 bits the 8-period
+/// rate window a finer encoder shortens ([`crate::sensing::encoder::window_for`]) stays, and
+/// the G1 falls on its flat walks at the leg gains its stairs need.
+pub const DEFAULT_ENCODER_COUNTS: u32 = 65536;
 
 /// Settings of a standing run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -211,8 +215,7 @@ pub fn stand(
     q[0] = start.x;
     q[1] = start.y;
     q[2] = terrain.ground_below(start.x, start.y) - low;
-    let name_refs = [names[0].as_str(), names[1].as_str()];
-    let mut plant = Plant::new(model, terrain, config.contact, config.dt, &name_refs)?;
+    let mut plant = Plant::on_feet(model, terrain, config.contact, config.dt, &feet)?;
     if config.real {
         plant = plant.with_servos(servos).with_stops(JointStops::new(model));
     }
