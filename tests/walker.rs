@@ -102,12 +102,11 @@ fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
                 assert!(st.tread >= 0.14 / 0.127 * g.foot_length - 1e-12, "{robot} {name}: tread {}", st.tread);
                 assert!(st.tread <= 0.14 * s + 1e-12, "{robot} {name}: tread {}", st.tread);
             }
-            if robot == "icub" && name != "flat" {
-                // Known limit: the iCub's ankle pitches to −0.733 rad only; even at half the
-                // rise its rear foot needs more near the top of the stairs, and its lead leg
-                // stretches past the numeric IK's reach going down (docs/robots.md).
+            if robot == "icub" && name == "stairs-down" {
+                // Known limit: even at half the rise the iCub's lead leg cannot reach the lower
+                // tread with the torso still at the upper tread's height (docs/robots.md).
                 let err = walker.plan(&model, &terrain).unwrap_err().to_string();
-                assert!(err.contains("ankle_pitch") || err.contains("no solution"), "{name}: {err}");
+                assert!(err.contains("no solution"), "{name}: {err}");
                 continue;
             }
             let plan = walker.plan(&model, &terrain).unwrap_or_else(|e| panic!("{robot} {name}: {e}"));
@@ -122,6 +121,14 @@ fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
                     let fk = walker.legs.fk(side, &sample.torso, &q);
                     worst_sole = worst_sole.max((fk.translation.vector - sole.translation.vector).norm());
                     worst_sole = worst_sole.max(fk.rotation.angle_to(&sole.rotation));
+                }
+                // Every leg joint inside its limits: the planner checks them on the plan's rows,
+                // not on the iterates before (the iCub's stairs-up asks −0.773 rad of its
+                // −0.733 rad ankle in the point-mass first guess, −0.715 in the plan).
+                for (k, m) in walker.layout.paper.iter().enumerate().take(12) {
+                    let Some(m) = m else { continue };
+                    let (limits, q) = (&model.joints[m.joint].limits, m.sign * sample.q_des[k]);
+                    assert!((limits.lower..=limits.upper).contains(&q), "{robot} {name}: joint {k} at {q}");
                 }
                 let com = walker.body_com(&model, &sample.torso, &sample.q_des);
                 worst_com = worst_com.max((com - sample.com).xy().norm());

@@ -178,9 +178,10 @@ fn walked(m: &Value) -> bool {
 /// Issue 23's walking criterion (PID preset, real plant, stabiliser, seeds 0–4: no fall, the
 /// route completed, the ZMP inside the support polygon on ≥ 90 % of loaded steps) where it
 /// holds today: the G1 on the flat floor, Talos on all three terrains, the iCub on the flat
-/// floor. The G1 on the stairs meets it on four seeds of five each way (it falls on stairs-up
-/// seed 4, its swing toe catching the next nose, and on stairs-down seed 1), which this checks
-/// as a floor; the iCub's stairs are not planned (its ankle pitch range): docs/robots.md.
+/// floor and up the stairs. The G1 on the stairs meets it on four seeds of five each way
+/// (stairs-up seed 1 keeps the ZMP inside on 89.5 % of loaded steps; it falls on stairs-down
+/// seed 1), which this checks as a floor; the iCub's stairs-down are not planned (its lead leg
+/// cannot reach the lower tread): docs/robots.md.
 #[test]
 fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
     let dir = common::scratch_dir("zoo-walks");
@@ -192,6 +193,7 @@ fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
         ("talos", "stairs-up", 5),
         ("talos", "stairs-down", 5),
         ("icub", "flat", 5),
+        ("icub", "stairs-up", 5),
     ];
     for (robot, terrain, at_least) in cells {
         let walks: Vec<Value> = (0..5).map(|seed| pid_walk(&dir, robot, terrain, seed)).collect();

@@ -184,7 +184,14 @@ pub fn plan_with_body(
         let mut q = [0.0; 18];
         for side in [Side::Left, Side::Right] {
             let k = usize::from(side == Side::Right);
-            let leg = legs.ik(side, &torso, &feet[k], &warm[k]).map_err(|source| GaitError::Ik { t, side, source })?;
+            // With a body, these rows are only the first guess that `follow_body_com` moves:
+            // the limits hold on what it returns.
+            let leg = if body.is_some() {
+                legs.ik_unlimited(side, &torso, &feet[k], &warm[k])
+            } else {
+                legs.ik(side, &torso, &feet[k], &warm[k])
+            };
+            let leg = leg.map_err(|source| GaitError::Ik { t, side, source })?;
             q[side.leg_offset()..side.leg_offset() + 6].copy_from_slice(&leg);
             warm[k] = leg;
         }
@@ -195,7 +202,7 @@ pub fn plan_with_body(
     if let Some(masses) = body {
         let mut points = Vec::new();
         for pass in 0..ZMP_PASSES {
-            follow_body_com(&mut rows, &times, &swings, legs, masses, &mut points)?;
+            follow_body_com(&mut rows, &times, &swings, legs, masses, &mut points, pass + 1 == ZMP_PASSES)?;
             if pass + 1 == ZMP_PASSES {
                 break;
             }
@@ -238,7 +245,10 @@ fn com_of(points: &[(f64, Vector3<f64>)]) -> Vector3<f64> {
 
 /// Moves each row's torso horizontally until the whole body's CoM is the row's CoM
 /// ([`BODY_ROUNDS`] rounds), the legs re-solved on the planned soles (a swinging one tilted
-/// again for the moved torso, [`tilt_swing_foot`]).
+/// again for the moved torso, [`tilt_swing_foot`]). Joint limits are checked in the `last`
+/// pass's last round only: the rounds before are iterates, and the point-mass torso of the
+/// first guess can ask an ankle past a limit that the body's own CoM does not (the iCub's
+/// stairs: −0.773 rad in the guess, −0.715 in the plan, for its −0.733 rad limit).
 fn follow_body_com(
     rows: &mut [Row],
     times: &[f64],
@@ -246,8 +256,10 @@ fn follow_body_com(
     legs: &Legs,
     masses: BodyMasses<'_>,
     points: &mut Vec<(f64, Vector3<f64>)>,
+    last: bool,
 ) -> Result<(), GaitError> {
-    for _ in 0..BODY_ROUNDS {
+    for round in 0..BODY_ROUNDS {
+        let limited = last && round + 1 == BODY_ROUNDS;
         for (row, &t) in rows.iter_mut().zip(times) {
             masses(&row.torso, &row.q, points);
             let d = com_of(points) - row.com;
@@ -263,11 +275,12 @@ fn follow_body_com(
                 if swinging == Some(side) {
                     row.feet[k] = tilt_swing_foot(legs, side, &row.torso, &row.feet[k], &warm);
                 }
-                let leg = legs.ik(side, &row.torso, &row.feet[k], &warm).map_err(|source| GaitError::Ik {
-                    t,
-                    side,
-                    source,
-                })?;
+                let leg = if limited {
+                    legs.ik(side, &row.torso, &row.feet[k], &warm)
+                } else {
+                    legs.ik_unlimited(side, &row.torso, &row.feet[k], &warm)
+                };
+                let leg = leg.map_err(|source| GaitError::Ik { t, side, source })?;
                 row.q[o..o + 6].copy_from_slice(&leg);
             }
         }

@@ -252,10 +252,10 @@ impl Walker {
     /// each tread kept longer than the foot (the biped's 0.14 m treads for its 0.127 m foot,
     /// the planner's nose clearances and heel gap) and within the rear leg's reach across a
     /// tread at the crouch in the biped's proportion (√(l² − h²), 0.161 m on the biped: a robot
-    /// standing taller reaches less far). When the gait cannot be planned on those stairs (a
-    /// joint limit: the G1's ankle pitches to −0.87 rad where the biped's goes to −1.2), rise
-    /// and longest tread shrink together by 5 % steps until it can, down to half the rise. The
-    /// text as is on the biped.
+    /// standing taller reaches less far). When the gait cannot be planned on those stairs (the
+    /// lead leg stepping down cannot reach its tread with the torso still at the upper tread's
+    /// height: the G1's and Talos's descents), rise and longest tread shrink together by 5 %
+    /// steps until it can, down to half the rise. The text as is on the biped.
     pub fn terrain(&self, model: &Model, text: &str) -> Result<Terrain, TerrainError> {
         if self.scale.length == 1.0 && self.legs.is_closed_form() {
             return Terrain::from_toml_str(text);
