@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Pinocchio reference numbers for the example-robot-data humanoid zoo.
 
-gaitlab's Rust tests load four real URDFs from the PyPI wheel
+gaitlab's Rust tests load five real URDFs from the PyPI wheel
 ``example-robot-data`` 6.0.0 and compare the resulting model against the
 numbers this script writes: total mass, centre of mass and foot-frame poses at
 the neutral configuration, the actuated joints with their axes and limits, and
@@ -77,6 +77,11 @@ ROBOTS = {
         "urdf": "icub_description/robots/icub_reduced.urdf",
         "left": {"last_leg_link": "l_ankle_2", "foot_link": "l_foot", "sole": "l_sole"},
         "right": {"last_leg_link": "r_ankle_2", "foot_link": "r_foot", "sole": "r_sole"},
+    },
+    "romeo": {
+        "urdf": "romeo_description/urdf/romeo_small.urdf",
+        "left": {"last_leg_link": "l_ankle", "sole": "l_sole"},
+        "right": {"last_leg_link": "r_ankle", "sole": "r_sole"},
     },
     "bolt": {
         "urdf": "bolt_description/robots/bolt.urdf",

@@ -23,7 +23,7 @@ for robot in "${robots[@]}"; do
           --metrics "$m" >/dev/null 2>"$tmp/err"; then
         files+=("$m")
       else
-        echo "| $robot | $terrain | not planned: $(head -c 160 "$tmp/err" | tr '\n|' '  ') | | | | |"
+        echo "| $robot | $terrain | not planned: $(grep -v "^warning: " "$tmp/err" | head -c 240 | tr '\n|' '  ') | | | | |"
         continue 2
       fi
     done

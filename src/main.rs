@@ -66,7 +66,7 @@ struct RobotArgs {
     /// URDF file of the robot (default: the shipped biped, assets/biped.urdf).
     #[arg(long, conflicts_with = "robot")]
     urdf: Option<PathBuf>,
-    /// A robot of the zoo, fetched once from PyPI's example-robot-data 6.0.0: g1, talos, icub, bolt.
+    /// A robot of the zoo, fetched once from PyPI's example-robot-data 6.0.0: g1, talos, icub, romeo, bolt.
     #[arg(long)]
     robot: Option<String>,
     /// A folder to look up `package://NAME/...` in, as DIR/NAME/... (repeatable; searched before

@@ -234,12 +234,16 @@ fn an_os_error_is_printed_once() {
 }
 
 #[test]
-fn an_impossible_inertia_is_one_line_naming_the_link() {
+fn an_impossible_inertia_loads_with_one_warning_line_naming_the_link() {
     let urdf = scratch(
         "impossible.urdf",
         r#"<robot name="r"><link name="slab"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="5" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>"#,
     );
-    fails_with(&["model", "--urdf", urdf.to_str().unwrap()], &["slab", "triangle inequality"]);
+    let (ok, out, err) = gaitlab(&["model", "--urdf", urdf.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(out.contains("slab"), "{out}");
+    let warning: Vec<&str> = err.lines().filter(|l| l.contains("triangle inequality")).collect();
+    assert!(warning.len() == 1 && warning[0].starts_with("warning: ") && warning[0].contains("`slab`"), "{err}");
 }
 
 #[test]

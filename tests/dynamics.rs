@@ -457,12 +457,24 @@ fn urdf_errors_have_the_right_variant_and_message() {
     assert!(matches!(err, ModelError::InvalidInertia { ref link, .. } if link == "hollow"), "{err}");
     assert!(err.to_string().contains("`hollow`"), "{err}");
 
-    // Positive definite, but no rigid body has moments (1, 1, 5): I_x + I_y < I_z.
+    // Positive definite, but no rigid body has moments (1, 1, 5): I_x + I_y < I_z. Loaded as
+    // written (as Pinocchio does), named by `impossible_inertias`, and its dynamics are finite.
     let impossible = r#"<robot name="x"><link name="a"><inertial><mass value="1"/>
-        <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="5"/></inertial></link></robot>"#;
-    let err = load_err(impossible);
-    assert!(matches!(err, ModelError::ImpossibleInertia { ref link, .. } if link == "a"), "{err}");
-    assert!(err.to_string().contains("triangle inequality") && !err.to_string().contains('\n'), "{err}");
+        <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="5"/></inertial></link>
+        <link name="b"><inertial><mass value="1"/>
+        <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+        <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+          <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+    let model = Model::from_urdf_str(impossible, &ModelOptions::default()).unwrap();
+    assert_eq!(model.impossible_inertias(), vec![("a", [1.0, 1.0, 5.0])]);
+    let mut data = Data::new(&model);
+    let (q, v) = (model.neutral_configuration(), DVector::from_element(model.nv(), 0.3));
+    let tau = DVector::from_element(model.nv(), 0.5);
+    let a = aba(&model, &mut data, &q, &v, &tau, &[]).clone();
+    let m = crba(&model, &mut data, &q).clone();
+    let nle = nonlinear_effects(&model, &mut data, &q, &v).clone();
+    let by_crba = m.lu().solve(&(tau - nle)).unwrap();
+    assert!((&a - &by_crba).amax() < 1e-9 && a.iter().all(|x| x.is_finite()), "{a} vs {by_crba}");
 
     let prismatic = no_inertia.replace("revolute", "prismatic");
     let err = load_err(&prismatic);

@@ -72,11 +72,26 @@ fn the_zoo_maps_name_each_role_whatever_the_order_names_and_signs() {
     let left: Vec<String> = names(&icub, map.legs[0].joints.iter().map(|m| m.joint));
     assert_eq!(left, ["l_hip_yaw", "l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "l_ankle_roll"]);
     assert!(map.legs[0].joints[3].sign < 0.0, "iCub's knee axis points against the robot's left");
+    // Romeo (Aldebaran's names; its shoulder "yaw" turns about the arm at the zero pose and its
+    // elbow "roll" bends it, so no shoulder roll is found by axes): legs by role, arms held.
+    let romeo = zoo("romeo");
+    let romeo_map = RobotMap::find(&romeo).unwrap();
+    assert!(romeo_map.faces_plus_x && romeo_map.arms.is_none() && romeo_map.held.len() == 31 - 12);
+    for (leg, side) in romeo_map.legs.iter().zip(["L", "R"]) {
+        let expected: Vec<String> = ["HipYaw", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"]
+            .map(|r| format!("{side}{r}"))
+            .into();
+        assert_eq!(names(&romeo, leg.joints.iter().map(|m| m.joint)), expected);
+    }
     // With its sign, a knee's flexion (toward its larger limit) is a positive angle on every
     // robot, as on the biped.
-    for model in
-        [zoo("g1"), zoo("talos"), icub.clone(), Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap()]
-    {
+    for model in [
+        zoo("g1"),
+        zoo("talos"),
+        icub.clone(),
+        romeo,
+        Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap(),
+    ] {
         for leg in RobotMap::find(&model).unwrap().legs {
             let (knee, limits) = (leg.joints[3], model.joints[leg.joints[3].joint].limits);
             let flexion = if limits.upper.abs() >= limits.lower.abs() { limits.upper } else { limits.lower };
@@ -178,7 +193,7 @@ fn model_prints_each_joints_axis_in_the_base_frame_where_the_map_reads_its_role(
     // frame at the zero pose, whatever the child frames (iCub's knee turns about its child z;
     // iCub faces −x, which flips signs, not components).
     let expected = [2, 0, 1, 1, 1, 0];
-    for robot in ["g1", "talos", "icub"] {
+    for robot in ["g1", "talos", "icub", "romeo"] {
         let args = ["model", "--robot", robot, "--json"].map(String::from);
         let v: serde_json::Value = serde_json::from_str(&common::gaitlab(&args, &[])).unwrap();
         let map = RobotMap::find(&zoo(robot)).unwrap();

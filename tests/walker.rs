@@ -140,6 +140,24 @@ fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
     }
 }
 
+/// Known limit: Romeo stands tall (its ankle pitches to −0.52 rad), so its rear leg spans
+/// 0.2035 m at its crouch, less than the 0.207 m tread its 0.186 m foot needs: its stairs are
+/// refused by the planner's reach check, in one line (docs/robots.md).
+#[test]
+fn romeos_stairs_are_refused_by_the_reach_check() {
+    zoo_fetched();
+    let model = load("romeo");
+    let walker = Walker::find(&model).unwrap();
+    for name in ["stairs-up", "stairs-down"] {
+        let terrain = load_terrain_for(Path::new(name), &model).unwrap();
+        let err = walker.plan(&model, &terrain).unwrap_err().to_string();
+        assert!(
+            err.contains("stair tread") && err.contains("rear leg spanning a tread") && !err.contains('\n'),
+            "{err}"
+        );
+    }
+}
+
 #[test]
 fn a_robot_facing_minus_x_walks_forward_with_its_base_turned() {
     zoo_fetched();

@@ -132,9 +132,9 @@ fn every_zoo_robot_loads_with_its_meshes_in_under_two_seconds() {
 }
 
 #[test]
-fn g1_talos_and_icub_stand_with_every_joint_held_on_the_real_plant() {
+fn the_zoo_humanoids_stand_with_every_joint_held_on_the_real_plant() {
     let terrain = gaitlab::app::inputs::load_terrain(std::path::Path::new("flat")).unwrap();
-    for name in ["g1", "talos", "icub"] {
+    for name in ["g1", "talos", "icub", "romeo"] {
         let model = load(name);
         let servos = RobotSource::default().servos(&model).unwrap();
         let m = stand(&model, &terrain, servos, &StandConfig::for_model(&model, 2.0), &mut |_| {}, None).unwrap();
@@ -194,6 +194,7 @@ fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
         ("talos", "stairs-down", 5),
         ("icub", "flat", 5),
         ("icub", "stairs-up", 5),
+        ("romeo", "flat", 4),
     ];
     for (robot, terrain, at_least) in cells {
         let walks: Vec<Value> = (0..5).map(|seed| pid_walk(&dir, robot, terrain, seed)).collect();

@@ -25,10 +25,11 @@ pub const ZOO_PACKAGE: &str = "example-robot-data==6.0.0";
 const ZOO_ROBOTS: &str = "cmeel.prefix/share/example-robot-data/robots";
 
 /// The zoo: name, URDF below [`ZOO_ROBOTS`], what it is (with its licence, from its README).
-pub const ZOO: [(&str, &str, &str); 4] = [
+pub const ZOO: [(&str, &str, &str); 5] = [
     ("g1", "g1_description/urdf/g1_29dof_rev_1_0.urdf", "Unitree G1, 29 joints, 33 kg (BSD-3-Clause)"),
     ("talos", "talos_data/robots/talos_reduced.urdf", "PAL Talos, 32 joints, 90 kg (Apache-2.0)"),
     ("icub", "icub_description/robots/icub_reduced.urdf", "iCub, 29 joints, 28 kg, faces -x (CC-BY-SA-4.0)"),
+    ("romeo", "romeo_description/urdf/romeo_small.urdf", "Aldebaran Romeo, 31 joints, 41 kg (BSD)"),
     ("bolt", "bolt_description/robots/bolt.urdf", "ODRI Bolt, 3 joints a leg, 1.25 kg (BSD-3-Clause)"),
 ];
 
@@ -88,6 +89,9 @@ impl RobotSource {
             Some(path) => Model::from_urdf_file(&path, &options)?,
             None => Model::from_urdf_str(super::inputs::BIPED_URDF, &options).context("built-in biped")?,
         };
+        if let Some(w) = impossible_inertia_warning(&model) {
+            eprintln!("warning: {w}");
+        }
         if let Some(path) = &self.joint_map {
             model.joint_map = Some(super::model_info::load_joint_map(path)?);
             // A map naming an unknown joint, or a joint twice, is refused before any work.
@@ -160,6 +164,23 @@ pub fn placeholder_limits(model: &Model) -> Option<String> {
             model.name
         )
     })
+}
+
+/// A warning naming the links whose inertias no rigid body has ([`Model::impossible_inertias`]),
+/// or `None`.
+pub fn impossible_inertia_warning(model: &Model) -> Option<String> {
+    let links = model.impossible_inertias();
+    let (first, m) = links.first()?;
+    let others = match links.len() - 1 {
+        0 => String::new(),
+        n => format!("; so do {n} other link(s)"),
+    };
+    Some(format!(
+        "`{}`: link `{first}` has principal moments of inertia ({:.3e}, {:.3e}, {:.3e}) kg·m² that break the \
+         triangle inequality (no rigid body has them{others}); simulated as written, as Pinocchio does (fix the URDF's \
+         <inertia> to change it)",
+        model.name, m[0], m[1], m[2]
+    ))
 }
 
 fn absolute(path: &Path) -> PathBuf {

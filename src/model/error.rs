@@ -34,20 +34,6 @@ pub enum ModelError {
         /// Its mass.
         mass: f64,
     },
-    /// Principal moments of inertia that no rigid body can have: one exceeds the sum of the
-    /// other two.
-    #[error(
-        "{origin}: link `{link}` has principal moments of inertia {moments:?} kg·m² that break the \
-         triangle inequality (each must be at most the sum of the other two): no rigid body has them"
-    )]
-    ImpossibleInertia {
-        /// File path or `<string>`.
-        origin: String,
-        /// The link (after merging its fixed-joint children).
-        link: String,
-        /// Its principal moments, ascending.
-        moments: [f64; 3],
-    },
     /// A joint type other than revolute, continuous or fixed.
     #[error(
         "{origin}: joint `{joint}` has unsupported type `{kind}` \

@@ -233,6 +233,22 @@ impl Model {
         self.links.iter().position(|l| l.name == name)
     }
 
+    /// The links whose principal moments of inertia (ascending) break the triangle inequality
+    /// ([`crate::spatial::Inertia::satisfies_triangle_inequality`]): no rigid body has them, but
+    /// they are positive definite, so the dynamics are well defined. Such a model is loaded as
+    /// written, as Pinocchio loads it (Romeo's right shoulder has 0.00066, 0.00068 and
+    /// 0.0066 kg·m²), and the commands say so in a warning; MuJoCo refuses them unless told to
+    /// replace the moments by their mean (`balanceinertia`), which changes the robot.
+    pub fn impossible_inertias(&self) -> Vec<(&str, [f64; 3])> {
+        let moving = usize::from(!self.floating_base);
+        self.links
+            .iter()
+            .skip(moving)
+            .filter(|l| !l.inertia.satisfies_triangle_inequality())
+            .map(|l| (l.name.as_str(), l.inertia.principal_moments().into()))
+            .collect()
+    }
+
     /// Sum of all link masses (kg).
     pub fn total_mass(&self) -> f64 {
         self.links.iter().map(|l| l.inertia.mass).sum()

@@ -174,13 +174,6 @@ impl Builder<'_> {
                     mass: link.inertia.mass,
                 });
             }
-            if !link.inertia.satisfies_triangle_inequality() {
-                return Err(ModelError::ImpossibleInertia {
-                    origin: self.origin.to_owned(),
-                    link: link.name.clone(),
-                    moments: link.inertia.principal_moments().into(),
-                });
-            }
         }
         let frames = joints.iter().zip(&links[1..]).map(|(j, l)| JointFrame::of(j, &l.placement)).collect();
         let files = std::mem::take(&mut self.meshes.borrow_mut().1);

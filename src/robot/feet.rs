@@ -102,7 +102,10 @@ pub fn find_feet(model: &Model) -> Result<([Foot; 2], bool), RobotError> {
             l = p;
         }
         joints.reverse();
-        format!("`{}` (below joints {})", model.links[first].name, joints.join(", "))
+        match joints.is_empty() {
+            true => format!("`{}` (the root link)", model.links[first].name),
+            false => format!("`{}` (below joints {})", model.links[first].name, joints.join(", ")),
+        }
     };
     let Some(&second) = order.iter().find(|&&l| !related(l, first)) else {
         return Err(fail(format!("only one branch of the tree reaches the ground, {}: two feet are needed", below())));
