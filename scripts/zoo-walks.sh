@@ -4,6 +4,9 @@
 # and terrain: falls, routes completed, footsteps completed, ZMP inside the support polygon, and
 # when they fell.
 # Usage: scripts/zoo-walks.sh [robot ...]   (default: g1 icub)
+# A robot is a zoo name, or the arguments that name one, quoted as one word, e.g.
+#   scripts/zoo-walks.sh g1 "--urdf path/to/robot.urdf --visual-collision"
+# (the row is labelled with the URDF's file stem).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
@@ -14,12 +17,20 @@ robots=("$@")
 [ ${#robots[@]} -gt 0 ] || robots=(g1 icub)
 echo "| robot | terrain | falls (of 5) | routes completed (of 5) | footsteps completed | ZMP inside (mean) | fell at (s) |"
 echo "|---|---|---|---|---|---|---|"
-for robot in "${robots[@]}"; do
+for spec in "${robots[@]}"; do
+  if [[ $spec == --* ]]; then
+    read -r -a args <<<"$spec"
+    robot=$(for ((i = 0; i < ${#args[@]}; i++)); do [ "${args[i]}" = --urdf ] && basename "${args[i + 1]}" .urdf; done; true)
+    robot=${robot%%.*}
+  else
+    args=(--robot "$spec")
+    robot=$spec
+  fi
   for terrain in flat stairs-up stairs-down; do
     files=()
     for seed in 0 1 2 3 4; do
       m="$tmp/$robot-$terrain-$seed.json"
-      if "$bin" simulate --robot "$robot" --terrain "$terrain" --controller pid --seed "$seed" \
+      if "$bin" simulate "${args[@]}" --terrain "$terrain" --controller pid --seed "$seed" \
           --metrics "$m" >/dev/null 2>"$tmp/err"; then
         files+=("$m")
       else

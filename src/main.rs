@@ -81,6 +81,10 @@ struct RobotArgs {
     /// --write-joint-map` writes the found one for editing).
     #[arg(long = "joint-map", value_name = "FILE")]
     joint_map: Option<PathBuf>,
+    /// Links without <collision> elements collide with their <visual> geometry (meshes as convex
+    /// hulls), for URDFs that give only visuals.
+    #[arg(long = "visual-collision")]
+    visual_collision: bool,
 }
 
 impl RobotArgs {
@@ -91,6 +95,7 @@ impl RobotArgs {
             package_dirs: self.package_dirs,
             servos: self.servos,
             joint_map: self.joint_map,
+            visual_collision: self.visual_collision,
         }
     }
 }

@@ -158,13 +158,17 @@ fn bench_reports_a_walking_robots_walking_rate_and_none_for_one_it_cannot_walk()
     assert!(bench("bolt")["walk"].is_null());
 }
 
-/// One walk of `robot` on `terrain` with the PID preset on the real plant with the stabiliser:
-/// its metrics.
-fn pid_walk(dir: &std::path::Path, robot: &str, terrain: &str, seed: u64) -> Value {
-    let m = dir.join(format!("{robot}-{terrain}-{seed}.json"));
-    let args = ["simulate", "--robot", robot, "--terrain", terrain, "--controller", "pid", "--seed", &seed.to_string()];
-    let args: Vec<String> =
-        args.iter().map(|a| a.to_string()).chain(["--metrics".to_string(), m.display().to_string()]).collect();
+/// One walk of the robot `robot` names (command-line arguments) on `terrain` with the PID preset
+/// on the real plant with the stabiliser: its metrics.
+fn pid_walk(dir: &std::path::Path, robot: &[&str], terrain: &str, seed: u64) -> Value {
+    let m = dir.join(format!("{}-{terrain}-{seed}.json", robot.len()));
+    let args = ["simulate", "--terrain", terrain, "--controller", "pid", "--seed", &seed.to_string()];
+    let args: Vec<String> = args
+        .iter()
+        .chain(robot)
+        .map(|a| a.to_string())
+        .chain(["--metrics".to_string(), m.display().to_string()])
+        .collect();
     common::gaitlab(&args, &[]);
     serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap()
 }
@@ -197,7 +201,7 @@ fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
         ("romeo", "flat", 4),
     ];
     for (robot, terrain, at_least) in cells {
-        let walks: Vec<Value> = (0..5).map(|seed| pid_walk(&dir, robot, terrain, seed)).collect();
+        let walks: Vec<Value> = (0..5).map(|seed| pid_walk(&dir, &["--robot", robot], terrain, seed)).collect();
         let good = walks.iter().filter(|m| walked(m)).count();
         assert!(
             good >= at_least,
@@ -229,4 +233,52 @@ fn a_foot_meets_the_terrain_on_its_sole_plate_reaching_its_balls_rims() {
     let biped = Model::from_urdf_str(gaitlab::app::inputs::BIPED_URDF, &Default::default()).unwrap();
     let (feet, _) = find_feet(&biped).unwrap();
     assert!(feet.iter().all(|f| f.sole.is_box && f.sole.plate().is_none()));
+}
+
+/// A URDF that gives only visuals: example-robot-data's Alexander (lower body, 13 joints,
+/// 49 kg) has no collision geometry, so it is refused in one line that names
+/// `--visual-collision`; with it, its links collide with their visual meshes' hulls and it
+/// walks the flat floor and both stairs on seeds 0–4 meeting issue 23's criterion.
+#[test]
+fn a_robot_with_visuals_only_walks_with_visual_collision() {
+    let g1 = zoo_urdf("g1").unwrap();
+    let robots = g1.ancestors().nth(3).expect("robots/g1_description/urdf/FILE");
+    let urdf = robots.join("alexander_description/urdf/alexander_v1.lowerBodyOnly.urdf");
+    let urdf = urdf.to_str().unwrap();
+    let refused = std::process::Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(["simulate", "--urdf", urdf, "--duration", "0.1"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        !refused.status.success() && err.trim().lines().count() == 1 && err.contains("--visual-collision"),
+        "{err}"
+    );
+    let dir = common::scratch_dir("visual-collision");
+    for terrain in ["flat", "stairs-up", "stairs-down"] {
+        let walks: Vec<Value> =
+            (0..5).map(|seed| pid_walk(&dir, &["--urdf", urdf, "--visual-collision"], terrain, seed)).collect();
+        assert!(walks.iter().all(walked), "Alexander {terrain}: {walks:?}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--visual-collision` is part of the robot: another digest, recorded in a batch's settings
+/// and restored from them (a merge or a Slurm task rebuilds the same robot), passed on to
+/// shards' command lines.
+#[test]
+fn visual_collision_is_part_of_the_robot() {
+    let g1 = zoo_urdf("g1").unwrap();
+    let urdf = g1.ancestors().nth(3).unwrap().join("alexander_description/urdf/alexander_v1.lowerBodyOnly.urdf");
+    let plain = RobotSource::urdf(&urdf);
+    let colliding = RobotSource { visual_collision: true, ..plain.clone() };
+    let (a, b) = (plain.load().unwrap(), colliding.load().unwrap());
+    assert!(a.links.iter().all(|l| l.shapes.is_empty()) && b.links.iter().any(|l| !l.shapes.is_empty()));
+    assert_ne!(plain.digest(&a).unwrap(), colliding.digest(&b).unwrap());
+    let settings: std::collections::BTreeMap<String, Value> = colliding.settings(&b).unwrap().into_iter().collect();
+    let experiment =
+        gaitlab::batch::Experiment { command: "evaluate".into(), preset: "quick".into(), seed: 0, settings };
+    let restored = RobotSource::of_experiment(&experiment).unwrap();
+    assert!(restored.visual_collision && restored.digest(&b).unwrap() == colliding.digest(&b).unwrap());
+    assert!(colliding.args().contains(&"--visual-collision".to_owned()));
 }

@@ -46,6 +46,9 @@ pub struct RobotSource {
     pub servos: Option<PathBuf>,
     /// Its `--joint-map` file, if any.
     pub joint_map: Option<PathBuf>,
+    /// `--visual-collision`: links without collision geometry collide with their visuals
+    /// ([`ModelOptions::visual_collision`]).
+    pub visual_collision: bool,
 }
 
 impl RobotSource {
@@ -83,6 +86,7 @@ impl RobotSource {
         }
         let options = ModelOptions {
             packages: PackageSearch::with_environment(self.package_dirs.clone()),
+            visual_collision: self.visual_collision,
             ..ModelOptions::default()
         };
         let mut model = match self.urdf_path()? {
@@ -118,6 +122,9 @@ impl RobotSource {
         }
         if let Some(m) = &self.joint_map {
             out.extend(["--joint-map".to_owned(), absolute(m).display().to_string()]);
+        }
+        if self.visual_collision {
+            out.push("--visual-collision".to_owned());
         }
         out
     }
@@ -282,6 +289,9 @@ pub const SERVOS_SETTING: &str = "servos";
 pub const SERVOS_DIGEST_SETTING: &str = "servos_sha256";
 /// ... and its `--joint-map`, absolute (only when given; its roles enter the robot's digest).
 pub const JOINT_MAP_SETTING: &str = "joint_map";
+/// ... and `true` when its links without collision geometry collide with their visuals
+/// (`--visual-collision`; only when given, and part of the robot's digest).
+pub const VISUAL_COLLISION_SETTING: &str = "visual_collision";
 
 impl RobotSource {
     /// The robot as the user named it: the zoo name, the URDF path, or `biped`.
@@ -304,6 +314,9 @@ impl RobotSource {
         }
         for d in &self.package_dirs {
             out.extend(["--package-dir".to_owned(), shell_word(&d.display().to_string())]);
+        }
+        if self.visual_collision {
+            out.push("--visual-collision".to_owned());
         }
         out.join(" ")
     }
@@ -351,6 +364,9 @@ impl RobotSource {
         if let Some(map) = &self.joint_map {
             out.push((JOINT_MAP_SETTING.to_owned(), serde_json::json!(absolute(map).display().to_string())));
         }
+        if self.visual_collision {
+            out.push((VISUAL_COLLISION_SETTING.to_owned(), serde_json::json!(true)));
+        }
         Ok(out)
     }
 
@@ -381,6 +397,10 @@ impl RobotSource {
         if let Some(map) = &model.joint_map {
             digest.update(b"joint map\0");
             digest.update(toml::to_string(map).unwrap_or_default());
+        }
+        // Visuals that collide are another robot for the contacts.
+        if self.visual_collision {
+            digest.update(b"visual collision\0");
         }
         Ok(digest.finalize().iter().map(|b| format!("{b:02x}")).collect())
     }
@@ -438,7 +458,11 @@ impl RobotSource {
             None => None,
             Some(v) => Some(PathBuf::from(v.as_str().ok_or_else(|| bad(JOINT_MAP_SETTING, "a file name"))?)),
         };
-        Ok(RobotSource { urdf, robot: None, package_dirs, servos, joint_map })
+        let visual_collision = match experiment.settings.get(VISUAL_COLLISION_SETTING) {
+            None => false,
+            Some(v) => v.as_bool().ok_or_else(|| bad(VISUAL_COLLISION_SETTING, "true or false"))?,
+        };
+        Ok(RobotSource { urdf, robot: None, package_dirs, servos, joint_map, visual_collision })
     }
 }
 

@@ -13,7 +13,9 @@ use std::sync::Mutex;
 use anyhow::{bail, Result};
 
 use super::inputs::PlantChoice;
-use super::robot::{RobotSource, JOINT_MAP_SETTING, PACKAGE_DIRS_SETTING, ROBOT_SETTING, SERVOS_SETTING};
+use super::robot::{
+    RobotSource, JOINT_MAP_SETTING, PACKAGE_DIRS_SETTING, ROBOT_SETTING, SERVOS_SETTING, VISUAL_COLLISION_SETTING,
+};
 use super::train::Walks;
 use crate::control::params::{ControllerKind, ParamFile, Provenance};
 use crate::train::Fingerprint;
@@ -146,6 +148,7 @@ impl TrainedOn {
             package_dirs: list(PACKAGE_DIRS_SETTING)?.unwrap_or_default(),
             servos: text(SERVOS_SETTING)?.map(PathBuf::from),
             joint_map: text(JOINT_MAP_SETTING)?.map(PathBuf::from),
+            visual_collision: p.extra.get(VISUAL_COLLISION_SETTING).and_then(|v| v.as_bool()).unwrap_or(false),
         };
         let balance = match p.extra.get("balance") {
             None => "on",

@@ -44,11 +44,16 @@ pub struct ModelOptions {
     pub floating_base: bool,
     /// Where `package://` files are looked up (besides the folders above the URDF).
     pub packages: PackageSearch,
+    /// Whether a link without `<collision>` elements collides with its `<visual>` geometry
+    /// (meshes as their convex hulls), for URDFs that give only visuals (`--visual-collision`;
+    /// example-robot-data's Alexander). Off by default: a URDF's collision geometry is what its
+    /// authors chose to collide, and a link without any is meant not to.
+    pub visual_collision: bool,
 }
 
 impl Default for ModelOptions {
     fn default() -> Self {
-        Self { armature: 0.011, floating_base: true, packages: PackageSearch::default() }
+        Self { armature: 0.011, floating_base: true, packages: PackageSearch::default(), visual_collision: false }
     }
 }
 

@@ -378,8 +378,14 @@ impl Builder<'_> {
             Inertia::new(inertial.mass.value, Vector3::zeros(), tensor).transformed(&pose_to_se3(&inertial.origin));
         link.inertia = link.inertia + in_link.transformed(placement);
         let iso = placement.to_isometry();
-        for collision in &source.collision {
-            let (shape, turn) = match &collision.geometry {
+        let collisions: Vec<(&urdf_rs::Geometry, &urdf_rs::Pose)> =
+            if self.options.visual_collision && source.collision.is_empty() {
+                source.visual.iter().map(|v| (&v.geometry, &v.origin)).collect()
+            } else {
+                source.collision.iter().map(|c| (&c.geometry, &c.origin)).collect()
+            };
+        for (geometry, origin) in collisions {
+            let (shape, turn) = match geometry {
                 urdf_rs::Geometry::Mesh { filename, scale } => {
                     let (mesh, path) = self.mesh(&source.name, filename, scale.as_ref())?;
                     let hull =
@@ -388,7 +394,7 @@ impl Builder<'_> {
                 }
                 other => self.shape(&source.name, other)?,
             };
-            let placement = iso * pose_to_isometry(&collision.origin) * turn;
+            let placement = iso * pose_to_isometry(origin) * turn;
             link.shapes.push(CollisionShape { shape, placement });
         }
         for visual in &source.visual {

@@ -91,7 +91,11 @@ pub fn find_feet(model: &Model) -> Result<([Foot; 2], bool), RobotError> {
     let mut order: Vec<usize> = (0..model.nlinks()).filter(|&i| lowest[i].is_some()).collect();
     order.sort_by(|&a, &b| lowest[a].unwrap_or(0.0).total_cmp(&lowest[b].unwrap_or(0.0)));
     let Some(&first) = order.first() else {
-        return Err(fail("no link has collision geometry, so no foot can stand on the ground".to_owned()));
+        let hint = match model.links.iter().any(|l| !l.visuals.is_empty()) {
+            true => " (--visual-collision makes links without it collide with their visuals)",
+            false => "",
+        };
+        return Err(fail(format!("no link has collision geometry, so no foot can stand on the ground{hint}")));
     };
     let related = |a: usize, b: usize| ancestor(model, a, b) || ancestor(model, b, a);
     let below = || {
