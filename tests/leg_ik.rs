@@ -49,7 +49,7 @@ fn angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
 
 #[test]
 fn the_numeric_ik_inverts_the_models_kinematics_on_every_legged_robot() {
-    for robot in [None, Some("g1"), Some("talos"), Some("icub")] {
+    for robot in [None, Some("g1"), Some("talos"), Some("icub"), Some("romeo")] {
         let model = load(robot);
         let map = RobotMap::find(&model).unwrap();
         let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(7);
@@ -121,4 +121,26 @@ fn out_of_reach_and_joint_limits_are_refused_on_the_g1() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// A target just past the straight leg but inside the segments' sum (the iCub's ankle is
+/// offset, so its straight leg reaches 2 mm less than that bound): the iteration stops with the
+/// knee straight, and the refusal says out of reach, with what the straight leg reaches.
+#[test]
+fn a_target_past_the_straight_leg_is_out_of_reach_on_the_icub() {
+    let model = load(Some("icub"));
+    let map = RobotMap::find(&model).unwrap();
+    let chain = LegChain::new(&model, &map.legs[0]);
+    let base = Isometry3::translation(0.0, 0.0, 0.6);
+    let straight = chain.sole_pose(&base, &[0.0; 6]);
+    let down = Isometry3::translation(0.0, 0.0, -0.001) * straight;
+    match chain.solve(&base, &down, &[0.0, 0.0, -0.2, 0.4, -0.2, 0.0]) {
+        Err(IkError::OutOfReach { distance, max }) => {
+            assert!(distance > max && distance - max < 0.0011 && max > 0.45, "{distance} {max}")
+        }
+        other => panic!("{other:?}"),
+    }
+    // 1 mm short of it is solved.
+    let up = Isometry3::translation(0.0, 0.0, 0.001) * straight;
+    assert!(chain.solve(&base, &up, &[0.0, 0.0, -0.2, 0.4, -0.2, 0.0]).is_ok());
 }

@@ -106,7 +106,7 @@ fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
                 // Known limit: even at half the rise the iCub's lead leg cannot reach the lower
                 // tread with the torso still at the upper tread's height (docs/robots.md).
                 let err = walker.plan(&model, &terrain).unwrap_err().to_string();
-                assert!(err.contains("no solution"), "{name}: {err}");
+                assert!(err.contains("out of reach"), "{name}: {err}");
                 continue;
             }
             let plan = walker.plan(&model, &terrain).unwrap_or_else(|e| panic!("{robot} {name}: {e}"));

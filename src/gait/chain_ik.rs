@@ -20,12 +20,14 @@ use nalgebra::{Isometry3, Matrix6, Translation3, UnitQuaternion, Vector3, Vector
 
 use super::IkError;
 use crate::model::Model;
-use crate::robot::Leg;
+use crate::robot::{Leg, LegRole};
 
 /// Iterations before a target counts as unreachable.
 const MAX_ITERATIONS: usize = 200;
 /// Pose error (m, rad) at which the solver stops.
 const TOLERANCE: f64 = 1e-12;
+/// A knee this close to straight (rad) when the iteration stops short means out of reach.
+const STRAIGHT_KNEE_RAD: f64 = 1e-2;
 
 /// One leg's chain, taken from the model (an immutable model: build once, solve often).
 #[derive(Clone, Debug, PartialEq)]
@@ -81,7 +83,8 @@ impl LegChain {
     /// poses), iterating from `warm` (role order; the last solution, or a bent-knee posture).
     ///
     /// # Errors
-    /// [`IkError::OutOfReach`] if the sole is beyond the chain's reach, [`IkError::NoSolution`]
+    /// [`IkError::OutOfReach`] if the sole is beyond the chain's reach (or the iteration stops
+    /// short of it with the knee straight), [`IkError::NoSolution`]
     /// if the iteration does not reach the target, [`IkError::JointLimit`] naming the first
     /// joint of the solution outside its limits.
     pub fn solve(&self, base: &Isometry3<f64>, sole: &Isometry3<f64>, warm: &[f64; 6]) -> Result<[f64; 6], IkError> {
@@ -138,6 +141,12 @@ impl LegChain {
         }
         let residual = e.norm();
         if residual.is_nan() || residual >= 1e-9 {
+            // Stopped with the knee straight: the target is past the leg's reach in its
+            // direction (the segments' sum above is only a bound), so say that.
+            if q[self.chain_of_role[LegRole::Knee as usize]].abs() < STRAIGHT_KNEE_RAD {
+                let max = (self.forward(base, &q).0.translation.vector - first.coords).norm();
+                return Err(IkError::OutOfReach { distance, max });
+            }
             return Err(IkError::NoSolution { residual });
         }
         Ok(q)

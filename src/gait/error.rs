@@ -5,8 +5,10 @@ use crate::shown::shown;
 /// Why a leg IK target was rejected (never a NaN joint angle).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum IkError {
-    /// Hip-to-ankle distance beyond the straight leg.
-    #[error("IK target out of reach: hip-ankle distance {distance:.4} m > leg length {max:.4} m")]
+    /// A target beyond the straight leg: the hip-to-ankle distance over the leg length (the
+    /// closed form), or the first joint's distance to the sole target over what the straight
+    /// chain reaches toward it (the numeric IK).
+    #[error("IK target out of reach: {distance:.4} m from the hip, the straight leg reaches {max:.4} m")]
     OutOfReach { distance: f64, max: f64 },
     /// A joint angle outside its position limit.
     #[error("IK joint limit: {joint} = {value:.4} rad outside [{lo}, {hi}]")]
