@@ -65,9 +65,9 @@ fn missing_and_malformed_files() {
     let bad = scratch("bad.urdf", "<robot name='x'><link name='a'>");
     fails_with(&["model", "--urdf", bad.to_str().unwrap()], &["malformed URDF", "bad.urdf"]);
     let no_inertia = scratch(
-        "noinertia.urdf",
+        "negative-mass.urdf",
         r#"<robot name="r"><link name="base"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
-        <link name="arm"/><joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
+        <link name="arm"><inertial><mass value="-2"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link><joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
     );
     fails_with(&["model", "--urdf", no_inertia.to_str().unwrap()], &["arm", "inertia"]);
     fails_with(&["simulate", "--terrain", "no/such.toml"], &["no/such.toml"]);

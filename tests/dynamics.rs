@@ -453,9 +453,32 @@ fn urdf_errors_have_the_right_variant_and_message() {
         <link name="hollow"/>
         <joint name="j" type="revolute"><parent link="a"/><child link="hollow"/>
           <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
-    let err = load_err(no_inertia);
+    // An empty link moved by a joint (how URDFs spell a multi-axis joint) loads, its joint's
+    // inertia being the armature, as Pinocchio loads it; ABA equals the CRBA solve. Without
+    // armature the joint would have no inertia at all, and it is refused naming the link.
+    let model = Model::from_urdf_str(no_inertia, &ModelOptions::default()).unwrap();
+    let mut data = Data::new(&model);
+    let (q, v) = (model.neutral_configuration(), DVector::from_element(model.nv(), 0.3));
+    let tau = DVector::from_element(model.nv(), 0.5);
+    let a = aba(&model, &mut data, &q, &v, &tau, &[]).clone();
+    let m = crba(&model, &mut data, &q).clone();
+    let nle = nonlinear_effects(&model, &mut data, &q, &v).clone();
+    let by_crba = m.lu().solve(&(tau - nle)).unwrap();
+    assert!((&a - &by_crba).amax() < 1e-9 && a.iter().all(|x| x.is_finite()), "{a} vs {by_crba}");
+    let no_armature = ModelOptions { armature: 0.0, ..ModelOptions::default() };
+    let err = Model::from_urdf_str(no_inertia, &no_armature).unwrap_err();
     assert!(matches!(err, ModelError::InvalidInertia { ref link, .. } if link == "hollow"), "{err}");
     assert!(err.to_string().contains("`hollow`"), "{err}");
+    // A negative mass is refused whatever the armature.
+    let negative = no_inertia.replace(
+        r#"<link name="hollow"/>"#,
+        r#"<link name="hollow"><inertial><mass value="-1"/>
+        <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
+    );
+    assert!(matches!(load_err(&negative), ModelError::InvalidInertia { ref link, .. } if link == "hollow"));
+    // A massless floating base is refused: the root must carry the robot's mass.
+    let massless_root = r#"<robot name="x"><link name="a"/></robot>"#;
+    assert!(matches!(load_err(massless_root), ModelError::InvalidInertia { ref link, .. } if link == "a"));
 
     // Positive definite, but no rigid body has moments (1, 1, 5): I_x + I_y < I_z. Loaded as
     // written (as Pinocchio does), named by `impossible_inertias`, and its dynamics are finite.

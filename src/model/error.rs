@@ -24,7 +24,7 @@ pub enum ModelError {
     #[error(
         "{origin}: link `{link}` has mass {mass} kg and/or an inertia tensor with a negative \
          moment; every moving link (with the fixed links merged into it) needs an <inertial> with \
-         positive mass"
+         positive mass, or none at all between two joints"
     )]
     InvalidInertia {
         /// File path or `<string>`.

@@ -164,10 +164,15 @@ impl Builder<'_> {
                 robot.links[root].name
             )));
         }
-        // A welded root never moves, so it may be massless (e.g. a `world` link).
+        // A welded root never moves, so it may be massless (e.g. a `world` link). Below the
+        // root a link with no mass at all (an empty `<link/>` between two joints, as URDFs spell
+        // a two- or three-axis joint: example-robot-data's human model) is allowed when the
+        // joints have armature: its joint's mass-matrix diagonal is the armature plus the
+        // bodies below, as Pinocchio loads it. A floating root must carry the robot's mass.
         let moving = usize::from(!self.options.floating_base);
-        for link in links.iter().skip(moving) {
-            if !link.inertia.is_massive_body() {
+        for (i, link) in links.iter().enumerate().skip(moving) {
+            let massless = i > 0 && self.options.armature > 0.0 && link.inertia.is_massless();
+            if !link.inertia.is_massive_body() && !massless {
                 return Err(ModelError::InvalidInertia {
                     origin: self.origin.to_owned(),
                     link: link.name.clone(),

@@ -61,6 +61,11 @@ impl Inertia {
             && self.principal_moments()[0] >= -tol
     }
 
+    /// True when there is no mass and no rotational inertia at all (an empty URDF `<link/>`).
+    pub fn is_massless(&self) -> bool {
+        self.mass == 0.0 && self.rotational == Matrix3::zeros()
+    }
+
     /// The principal moments of `I_c` (its eigenvalues), ascending.
     pub fn principal_moments(&self) -> Vector3<f64> {
         let mut m = self.rotational.symmetric_eigenvalues();
