@@ -194,6 +194,9 @@ fn shards_on_a_urdf_merge_from_another_folder_and_another_robot_is_refused_namin
     let out = ok_in(&elsewhere, &a.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(out.contains("(6 finished ones skipped)"), "{out}");
 
+    // Visuals that collide make another robot too, and the refusal says which.
+    refused(&["--urdf", s(&urdf), "--visual-collision"], &["holds units made with robot", "visuals colliding"]);
+
     // A changed URDF is another robot: merge and --resume refuse it.
     let text = std::fs::read_to_string(&urdf).unwrap();
     std::fs::write(&urdf, format!("{text}<!-- edited -->\n")).unwrap();

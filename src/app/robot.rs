@@ -477,7 +477,11 @@ fn recorded_robot(experiment: &Experiment) -> String {
             let digest = text(ROBOT_DIGEST_SETTING).unwrap_or_else(|| "none".into());
             let dirs =
                 experiment.settings.get(PACKAGE_DIRS_SETTING).map_or(String::new(), |d| format!(", package dirs {d}"));
-            format!("robot `{urdf}` (URDF and meshes sha256 {digest}{dirs})")
+            let visuals = match experiment.settings.get(VISUAL_COLLISION_SETTING) {
+                Some(serde_json::Value::Bool(true)) => ", visuals colliding",
+                _ => "",
+            };
+            format!("robot `{urdf}` (URDF and meshes sha256 {digest}{dirs}{visuals})")
         }
     };
     match text(SERVOS_SETTING) {
@@ -490,7 +494,7 @@ fn recorded_robot(experiment: &Experiment) -> String {
 }
 
 /// The robot settings of `experiment` (or of a stored experiment nested in it, none here).
-fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 6] {
+fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 7] {
     [
         ROBOT_SETTING,
         ROBOT_DIGEST_SETTING,
@@ -498,6 +502,7 @@ fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 6] {
         SERVOS_SETTING,
         SERVOS_DIGEST_SETTING,
         JOINT_MAP_SETTING,
+        VISUAL_COLLISION_SETTING,
     ]
     .map(|k| experiment.settings.get(k))
 }
