@@ -395,7 +395,7 @@ def tour_reproduce(folder, ev, when):
     r = load(Path(folder) / "report.json")
     claims = report_claims((Path(folder) / "report.md").read_text())
     runs = sum(len(s["best_costs"]) for s in r["summaries"])
-    walks = len({m["terrain"] for m in load(Path(folder) / "metrics.json")})
+    walks = len({m["terrain"] for m in load(Path(folder) / "metrics.json")["episodes"]})
     blocks = len(list(Path(folder).glob("units/ep-*.json")))
     lines = [
         "```text",

@@ -146,9 +146,12 @@ fn ctrl_c_stops_reproduce_and_its_report_says_what_is_missing() {
     assert!(report.contains("so far — INCOMPLETE: ") && report.contains(" cells incomplete."), "{report}");
     assert!(report.contains("(`fig09_errors.png`): INCOMPLETE, not drawn"), "{report}");
     assert!(!out.join("fig09_errors.png").exists());
-    let episodes: serde_json::Value =
+    let walks: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
-    assert!(episodes.as_array().unwrap().is_empty());
+    assert!(walks["episodes"].as_array().unwrap().is_empty());
+    assert_eq!(walks["interrupted"], true);
+    let incomplete = walks["incomplete"].as_array().unwrap();
+    assert!(incomplete.iter().any(|p| p.as_str().unwrap().ends_with(" terrains walked")), "{incomplete:?}");
     let evaluation: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("evaluate/evaluation.json")).unwrap()).unwrap();
     assert_eq!(evaluation["interrupted"], true);

@@ -108,7 +108,9 @@ fn quick_preset_writes_every_figure_metric_and_claim() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).expect("metrics.json"))
             .expect("metrics.json parses");
-    let episodes = json.as_array().expect("an array of episodes");
+    assert_eq!(json["interrupted"], false);
+    assert_eq!(json["incomplete"].as_array().map(Vec::len), Some(0), "{}", json["incomplete"]);
+    let episodes = json["episodes"].as_array().expect("an array of episodes");
     assert_eq!(episodes.len(), 6, "3 terrains × 2 controllers");
     let csv = std::fs::read_to_string(out.join("metrics.csv")).expect("metrics.csv");
     assert_eq!(csv.lines().count(), 7, "a header and one row per episode");
@@ -160,9 +162,12 @@ fn partial_outputs_are_marked_incomplete(shards: &std::path::Path, out: &std::pa
         assert_eq!(out.join(f).is_file(), !stairs_up, "{f}");
         assert_eq!(report.contains(&format!("(`{f}`): INCOMPLETE, not drawn")), stairs_up, "{f}");
     }
-    let episodes: serde_json::Value =
+    let walks: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
-    assert_eq!(episodes.as_array().unwrap().len(), 4, "2 walks × 2 controllers");
+    assert_eq!(walks["episodes"].as_array().unwrap().len(), 4, "2 walks × 2 controllers");
+    assert_eq!(walks["interrupted"], true);
+    let incomplete: Vec<&str> = walks["incomplete"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    assert!(incomplete.contains(&"2 of 3 terrains walked"), "{incomplete:?}");
     let comparison: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(comparison["interrupted"], true);

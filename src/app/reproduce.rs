@@ -217,7 +217,12 @@ pub fn assemble(
     let drawn = draw_figures(out, &report, &walks, &missing)?;
     let claims = check_claims(&report, &evaluation, &missing);
     let versus_cmaes = versus_cmaes(&report, missing.runs.as_deref());
-    write_json(&out.join("metrics.json"), &episodes)?;
+    let incomplete: Vec<&str> =
+        [&missing.runs, &missing.walks, &missing.evaluation].into_iter().flatten().map(String::as_str).collect();
+    write_json(
+        &out.join("metrics.json"),
+        &WalkMetrics { interrupted: done < total, incomplete: &incomplete, episodes: &episodes },
+    )?;
     write_file(&out.join("metrics.csv"), &metrics_csv(&episodes))?;
     let interrupted = (done < total).then_some((done, total));
     let text =
@@ -226,6 +231,17 @@ pub fn assemble(
     let files = list_files(out)?;
     print_summary(out, &claims, &versus_cmaes, &files, seconds);
     Ok(ReproduceSummary { out: out.to_owned(), files, claims, versus_cmaes, episodes, seconds })
+}
+
+/// `metrics.json`: the terrain walks' episode metrics (one per terrain × controller), and
+/// whether the run they come from was interrupted and what it lacks (like `evaluation.json`'s
+/// `interrupted` and `incomplete_cells`), so that a shorter file says why it is short.
+#[derive(Serialize)]
+struct WalkMetrics<'a> {
+    interrupted: bool,
+    /// Each incomplete part, e.g. `2 of 3 terrains walked` (empty when complete).
+    incomplete: &'a [&'a str],
+    episodes: &'a [EpisodeMetrics],
 }
 
 /// The subfolder of `reproduce`'s output with the evaluation's files (those of
