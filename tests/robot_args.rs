@@ -396,6 +396,12 @@ fn the_whole_study_runs_on_the_g1_with_its_own_weights() {
         let args = ["train", "--robot", "g1", "--controller", kind, "--population", "2", "--iterations", "1"];
         ok_in(manifest(), &[&args[..], &["--out", s(file)]].concat());
     }
+    // A zoo robot is recorded by its name, not by the path of this machine's cache, so the
+    // weights (and a batch's units) are the same robot on a machine whose cache is elsewhere.
+    let file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&a).unwrap()).unwrap();
+    assert_eq!(file["provenance"]["zoo_robot"], "g1", "{}", file["provenance"]);
+    assert!(file["provenance"].get("robot").is_none(), "a cache path is recorded: {}", file["provenance"]);
+    assert_eq!(file["provenance"]["robot_sha256"].as_str().map(str::len), Some(16));
     let weights = ["--weights", &format!("anffopid={}", s(&a)), "--weights", &format!("mciwo-nn={}", s(&m))]
         .map(|x| x.to_owned());
     let weights: Vec<&str> = weights.iter().map(String::as_str).collect();

@@ -278,6 +278,10 @@ pub enum RobotSourceError {
 /// The experiment settings naming a batch's robot (absent for the shipped biped, so that its
 /// plans and unit files stay as they were): its URDF file, absolute...
 pub const ROBOT_SETTING: &str = "robot";
+/// ... or, for a robot of the zoo, its name (`--robot`), in place of the file: the file is in
+/// each machine's own cache, so a plan made on one machine resumes, shards and merges on
+/// another whose cache is elsewhere (the digest still has to match) ...
+pub const ZOO_ROBOT_SETTING: &str = "zoo_robot";
 /// ... a digest of the URDF text and of every file it refers to (a changed file is another
 /// robot) ...
 pub const ROBOT_DIGEST_SETTING: &str = "robot_sha256";
@@ -347,8 +351,14 @@ impl RobotSource {
     /// the shipped biped.
     pub fn settings(&self, model: &Model) -> Result<Vec<(String, serde_json::Value)>> {
         let mut out = Vec::new();
-        if let Some(urdf) = self.urdf_path()? {
-            out.push((ROBOT_SETTING.to_owned(), serde_json::json!(absolute(&urdf).display().to_string())));
+        match (&self.robot, self.urdf_path()?) {
+            (Some(name), _) => out.push((ZOO_ROBOT_SETTING.to_owned(), serde_json::json!(name))),
+            (None, Some(urdf)) => {
+                out.push((ROBOT_SETTING.to_owned(), serde_json::json!(absolute(&urdf).display().to_string())))
+            }
+            (None, None) => {}
+        }
+        if self.urdf_path()?.is_some() {
             out.push((ROBOT_DIGEST_SETTING.to_owned(), serde_json::json!(self.digest(model)?)));
         }
         if !self.package_dirs.is_empty() {
@@ -417,8 +427,9 @@ impl RobotSource {
         provenance: &Provenance,
     ) -> Result<()> {
         let text = |key: &str| provenance.extra.get(key).and_then(|v| v.as_str()).map(str::to_owned);
-        let trained = match (text(ROBOT_SETTING), text(ROBOT_DIGEST_SETTING)) {
-            (Some(urdf), Some(digest)) => (format!("robot `{urdf}`"), digest),
+        let trained = match (text(ZOO_ROBOT_SETTING), text(ROBOT_SETTING), text(ROBOT_DIGEST_SETTING)) {
+            (Some(name), _, Some(digest)) => (format!("zoo robot `{name}`"), digest),
+            (None, Some(urdf), Some(digest)) => (format!("robot `{urdf}`"), digest),
             _ => ("the shipped biped".to_owned(), RobotSource::biped().digest(model)?),
         };
         let here = self.digest(model)?;
@@ -445,6 +456,10 @@ impl RobotSource {
             None => None,
             Some(v) => Some(PathBuf::from(v.as_str().ok_or_else(|| bad(ROBOT_SETTING, "a file name"))?)),
         };
+        let robot = match experiment.settings.get(ZOO_ROBOT_SETTING) {
+            None => None,
+            Some(v) => Some(v.as_str().ok_or_else(|| bad(ZOO_ROBOT_SETTING, "a robot's name"))?.to_owned()),
+        };
         let package_dirs = match experiment.settings.get(PACKAGE_DIRS_SETTING) {
             None => Vec::new(),
             Some(v) => serde_json::from_value::<Vec<PathBuf>>(v.clone())
@@ -462,7 +477,7 @@ impl RobotSource {
             None => false,
             Some(v) => v.as_bool().ok_or_else(|| bad(VISUAL_COLLISION_SETTING, "true or false"))?,
         };
-        Ok(RobotSource { urdf, robot: None, package_dirs, servos, joint_map, visual_collision })
+        Ok(RobotSource { urdf, robot, package_dirs, servos, joint_map, visual_collision })
     }
 }
 
@@ -471,9 +486,10 @@ impl RobotSource {
 fn recorded_robot(experiment: &Experiment) -> String {
     let text =
         |key: &str| experiment.settings.get(key).map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_owned));
-    let robot = match text(ROBOT_SETTING) {
+    let named = text(ZOO_ROBOT_SETTING).map(|n| format!("zoo robot `{n}`"));
+    let robot = match named.or_else(|| text(ROBOT_SETTING).map(|u| format!("robot `{u}`"))) {
         None => "the shipped biped".to_owned(),
-        Some(urdf) => {
+        Some(robot) => {
             let digest = text(ROBOT_DIGEST_SETTING).unwrap_or_else(|| "none".into());
             let dirs =
                 experiment.settings.get(PACKAGE_DIRS_SETTING).map_or(String::new(), |d| format!(", package dirs {d}"));
@@ -481,7 +497,7 @@ fn recorded_robot(experiment: &Experiment) -> String {
                 Some(serde_json::Value::Bool(true)) => ", visuals colliding",
                 _ => "",
             };
-            format!("robot `{urdf}` (URDF and meshes sha256 {digest}{dirs}{visuals})")
+            format!("{robot} (URDF and meshes sha256 {digest}{dirs}{visuals})")
         }
     };
     match text(SERVOS_SETTING) {
@@ -494,9 +510,10 @@ fn recorded_robot(experiment: &Experiment) -> String {
 }
 
 /// The robot settings of `experiment` (or of a stored experiment nested in it, none here).
-fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 7] {
+fn robot_settings(experiment: &Experiment) -> [Option<&serde_json::Value>; 8] {
     [
         ROBOT_SETTING,
+        ZOO_ROBOT_SETTING,
         ROBOT_DIGEST_SETTING,
         PACKAGE_DIRS_SETTING,
         SERVOS_SETTING,
@@ -528,7 +545,8 @@ pub fn check_same_robot(dir: &Path, found: Option<&Experiment>, wanted: &Experim
 pub fn check_unchanged_robot(dir: &Path, found: &Experiment, rebuilt: &Experiment) -> Result<(), RobotSourceError> {
     let digest =
         |e: &Experiment| e.settings.get(ROBOT_DIGEST_SETTING).map(|v| v.as_str().unwrap_or_default().to_owned());
-    match (found.settings.get(ROBOT_SETTING).and_then(|v| v.as_str()), digest(found), digest(rebuilt)) {
+    let urdf = [ROBOT_SETTING, ZOO_ROBOT_SETTING].iter().find_map(|k| found.settings.get(*k).and_then(|v| v.as_str()));
+    match (urdf, digest(found), digest(rebuilt)) {
         (Some(urdf), Some(was), Some(now)) if was != now => {
             Err(RobotSourceError::Changed { urdf: urdf.into(), dir: dir.to_owned(), was, now })
         }

@@ -15,6 +15,7 @@ use anyhow::{bail, Result};
 use super::inputs::PlantChoice;
 use super::robot::{
     RobotSource, JOINT_MAP_SETTING, PACKAGE_DIRS_SETTING, ROBOT_SETTING, SERVOS_SETTING, VISUAL_COLLISION_SETTING,
+    ZOO_ROBOT_SETTING,
 };
 use super::train::Walks;
 use crate::control::params::{ControllerKind, ParamFile, Provenance};
@@ -144,7 +145,7 @@ impl TrainedOn {
         };
         let robot = RobotSource {
             urdf: text(ROBOT_SETTING)?.map(PathBuf::from),
-            robot: None,
+            robot: text(ZOO_ROBOT_SETTING)?,
             package_dirs: list(PACKAGE_DIRS_SETTING)?.unwrap_or_default(),
             servos: text(SERVOS_SETTING)?.map(PathBuf::from),
             joint_map: text(JOINT_MAP_SETTING)?.map(PathBuf::from),
