@@ -388,7 +388,7 @@ fn a_joint_map_is_taken_by_the_walking_commands_and_a_bad_one_refused_in_one_lin
 #[test]
 fn the_whole_study_runs_on_the_g1_with_its_own_weights() {
     // Small budgets: what is checked is that train, compare and evaluate take the G1 end to end
-    // (its walks are sized for it; they fall, see docs/robots.md), and refuse the biped's weights.
+    // (its walks are sized for it, docs/robots.md), and refuse the biped's weights.
     zoo_fetched();
     let dir = scratch_dir("robot-g1-study");
     let (a, m) = (dir.join("a.json"), dir.join("m.json"));

@@ -57,7 +57,8 @@ fn the_damping_scale_is_one_on_the_biped_and_follows_the_joint_inertias_elsewher
     assert_eq!(Walker::find(&biped).unwrap().damping_scale, [1.0; 18]);
     zoo_fetched();
     // Each paper joint's CRBA diagonal at the zero pose, the robot's over the biped's, ÷ √s ÷
-    // the torque scale: computed here from the two mass matrices.
+    // the torque scale, × √g on the legs (g the leg gain factor, which multiplies their torque
+    // scale: the damping ratio kept): computed here from the two mass matrices.
     let inertias = |model: &Model, walker: &Walker| -> Vec<f64> {
         let mut data = gaitlab::model::Data::new(model);
         let m = gaitlab::algorithm::crba(model, &mut data, &model.neutral_configuration());
@@ -68,8 +69,15 @@ fn the_damping_scale_is_one_on_the_biped_and_follows_the_joint_inertias_elsewher
     let g1 = load("g1");
     let walker = Walker::find(&g1).unwrap();
     let own = inertias(&g1, &walker);
+    let biped_efforts =
+        gaitlab::robot::JointLayout::of(&biped, &gaitlab::robot::RobotMap::find(&biped).unwrap()).efforts(&biped);
+    let efforts = walker.layout.efforts(&g1);
+    let ankle = |k: usize| efforts[k].unwrap() / biped_efforts[k].unwrap();
+    let g = walker.scale.mass * walker.scale.length / ankle(4).min(ankle(10));
+    assert!((g - 3.65).abs() < 0.01, "the G1's leg gain factor {g}");
     for k in 0..18 {
-        let expected = own[k] / reference[k] / walker.scale.time() / walker.torque_scale[k];
+        let stiffened = if k < 12 { g.sqrt() } else { 1.0 };
+        let expected = own[k] / reference[k] / walker.scale.time() / walker.torque_scale[k] * stiffened;
         let got = walker.damping_scale[k];
         assert!((got - expected).abs() <= 1e-12 * expected.abs(), "joint {k}: {got} vs {expected}");
         assert!(got.is_finite() && got > 0.0, "joint {k}: {got}");
@@ -176,7 +184,7 @@ fn a_robot_facing_minus_x_walks_forward_with_its_base_turned() {
 }
 
 /// The legs' torque factor by hand: m·s over the ankle pitch's limit ratio, × every leg joint's
-/// scale and none of the arms'; the derivative terms keep their similarity damping.
+/// scale and none of the arms' (the derivative terms' √g: the damping test above).
 #[test]
 fn the_legs_are_stiffened_until_the_ankle_pitch_has_similaritys_torque_scale() {
     let biped = Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap();

@@ -180,33 +180,29 @@ fn walked(m: &Value) -> bool {
 }
 
 /// Issue 23's walking criterion (PID preset, real plant, stabiliser, seeds 0–4: no fall, the
-/// route completed, the ZMP inside the support polygon on ≥ 90 % of loaded steps) where it
-/// holds today: the G1 on the flat floor, Talos on all three terrains, the iCub on the flat
-/// floor and up the stairs. The G1 on the stairs meets it on four seeds of five each way
-/// (stairs-up seed 1 keeps the ZMP inside on 89.5 % of loaded steps; it falls on stairs-down
-/// seed 1), which this checks as a floor; the iCub's stairs-down are not planned (its lead leg
-/// cannot reach the lower tread): docs/robots.md.
+/// route completed, the ZMP inside the support polygon on ≥ 90 % of loaded steps) on every
+/// walk that is planned: the G1 and Talos on all three terrains, the iCub on the flat floor and
+/// up the stairs, Romeo on the flat floor. The iCub's stairs-down are not planned (its lead leg
+/// cannot reach the lower tread), nor Romeo's stairs (its rear leg cannot span a tread):
+/// docs/robots.md.
 #[test]
 fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
     let dir = common::scratch_dir("zoo-walks");
     let cells = [
-        ("g1", "flat", 5),
-        ("g1", "stairs-up", 4),
-        ("g1", "stairs-down", 4),
-        ("talos", "flat", 5),
-        ("talos", "stairs-up", 5),
-        ("talos", "stairs-down", 5),
-        ("icub", "flat", 5),
-        ("icub", "stairs-up", 5),
-        ("romeo", "flat", 4),
+        ("g1", "flat"),
+        ("g1", "stairs-up"),
+        ("g1", "stairs-down"),
+        ("talos", "flat"),
+        ("talos", "stairs-up"),
+        ("talos", "stairs-down"),
+        ("icub", "flat"),
+        ("icub", "stairs-up"),
+        ("romeo", "flat"),
     ];
-    for (robot, terrain, at_least) in cells {
+    for (robot, terrain) in cells {
         let walks: Vec<Value> = (0..5).map(|seed| pid_walk(&dir, &["--robot", robot], terrain, seed)).collect();
         let good = walks.iter().filter(|m| walked(m)).count();
-        assert!(
-            good >= at_least,
-            "{robot} {terrain}: {good} of 5 walks meet the criterion, {at_least} expected: {walks:?}"
-        );
+        assert_eq!(good, 5, "{robot} {terrain}: {good} of 5 walks meet the criterion: {walks:?}");
         if terrain != "flat" {
             assert!(walks.iter().all(|m| m["stairs"]["count"] == 4), "{robot} {terrain}: {walks:?}");
         }

@@ -147,7 +147,8 @@ pub struct Walker {
     /// joint's inertia over the biped's, ÷ √s for the time scale) rather than with the torque
     /// limit: a joint whose limit grew more than its inertia (the G1's ankles: 8.5 × the limit
     /// on 1.0–1.2 × the inertia) otherwise gets a derivative loop that the servo bus's 1 ms
-    /// latency makes unstable. Exactly 1 on the biped.
+    /// latency makes unstable; the leg joints × √g besides, g the [`leg_gain_factor`], which
+    /// keeps their damping ratio on the stiffened legs. Exactly 1 on the biped.
     pub damping_scale: [f64; NUM_JOINTS],
     /// Its gait parameters.
     pub gait: GaitParams,
@@ -195,7 +196,10 @@ impl Walker {
         torque_scale[..NUM_LEG_JOINTS].iter_mut().for_each(|t| *t *= g);
         let inertia = joint_inertias(model, &layout);
         let damping_scale = std::array::from_fn(|k| {
-            let d = inertia[k] / r.inertias[k] / scale.time() / torque_scale[k];
+            // The leg gain factor's √g: the damping ratio the similarity damping has (see
+            // `leg_gain_factor`).
+            let stiffened = if k < NUM_LEG_JOINTS { g.sqrt() } else { 1.0 };
+            let d = inertia[k] / r.inertias[k] / scale.time() / torque_scale[k] * stiffened;
             if d.is_nan() {
                 1.0
             } else {
@@ -298,14 +302,23 @@ impl Walker {
 /// stiffness, and the stance ankle let the CoM run out over the toe in the long single supports
 /// of the stairs (every zoo robot fell on them). Every leg joint gets the factor, not only the
 /// ankles, so that the leg keeps the balance of stiffness between its joints that the limits
-/// give; the derivative terms keep their similarity damping ([`Walker::damping_scale`] is taken
-/// after it). Torques still saturate at each joint's limit. With it, the faster joint rates of
-/// finer encoders ([`crate::sensing::encoder::window_for`]) and the feet on their sole plates
-/// ([`super::Sole::plate`]), the PID preset on the real plant (seeds 0–4) walks Talos over the
-/// flat floor and both stairs and the iCub over the flat floor on every seed, the G1 over the
-/// flat floor on every seed and over each stair on four (every zoo robot fell on the stairs
-/// before). The factor is 3.65 on the G1, 2.38 on Talos, 3.08 on the iCub; 0.8 × it left
-/// Talos's flat walks with the ZMP inside the support only 84 % of the time.
+/// give. Torques still saturate at each joint's limit. The factor is 3.65 on the G1, 2.38 on
+/// Talos, 3.08 on the iCub; 0.8 × it left Talos's flat walks with the ZMP inside the support
+/// only 84 % of the time.
+///
+/// The derivative terms get √g on top of their similarity damping ([`Walker::damping_scale`]):
+/// a joint's damping ratio is ζ = D/(2√(K·I)), so stiffness × g with the damping unchanged
+/// lowers it by √g, and × √g keeps the one the similarity damping gives on the joint's own
+/// inertia. Without it the swing ankle, the foot's small inertia on 3.65 × the stiffness, rang
+/// at ≈ 10 Hz (±0.08 rad of roll and pitch on the G1): the foot landed on one corner of its
+/// sole and bounced for half a second (airborne half of that time), and between the bounces the
+/// body carried it 2–3 cm forward: each foot landed on the last one's error, so the footholds
+/// drifted 5 cm forward and 8 cm sideways going down the stairs, until a toe landed past a
+/// nose (the G1's fall on seed 1). With √g the G1 walks the flat floor and both stairs on
+/// seeds 0–4 with the ZMP inside on ≥ 99 % of loaded steps (before: one fall down, 89.5 % up
+/// on seed 1), and Romeo completes its flat route on every seed; ^0.25 still left the fall,
+/// × g (D with the stiffness: √g × the damping ratio, 3.65 × the similarity damping behind the
+/// bus's 1 ms latency) made the G1 fall on every stair walk.
 pub fn leg_gain_factor(torque_scale: &[f64; NUM_JOINTS], scale: BodyScale) -> f64 {
     let ankles = LegRole::AnklePitch as usize;
     let weaker = torque_scale[ankles].min(torque_scale[NUM_LEG_JOINTS / 2 + ankles]);
