@@ -101,7 +101,7 @@ fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
             let terrain = load_terrain_for(Path::new(name), &model).unwrap();
             if let Some(st) = &terrain.stairs {
                 assert!(
-                    st.rise <= 0.025 * s + 1e-12 && st.rise >= 0.5 * 0.025 * s - 1e-12,
+                    st.rise <= 0.025 * s + 1e-12 && st.rise >= gaitlab::robot::MIN_SHRINK * 0.025 * s - 1e-12,
                     "{robot} {name}: rise {}",
                     st.rise
                 );
@@ -109,13 +109,6 @@ fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
                 // Longer than the foot as the biped's, no longer than the biped's scaled by s.
                 assert!(st.tread >= 0.14 / 0.127 * g.foot_length - 1e-12, "{robot} {name}: tread {}", st.tread);
                 assert!(st.tread <= 0.14 * s + 1e-12, "{robot} {name}: tread {}", st.tread);
-            }
-            if robot == "icub" && name == "stairs-down" {
-                // Known limit: even at half the rise the iCub's lead leg cannot reach the lower
-                // tread with the torso still at the upper tread's height (docs/robots.md).
-                let err = walker.plan(&model, &terrain).unwrap_err().to_string();
-                assert!(err.contains("out of reach"), "{name}: {err}");
-                continue;
             }
             let plan = walker.plan(&model, &terrain).unwrap_or_else(|e| panic!("{robot} {name}: {e}"));
             let mut worst_sole: f64 = 0.0;

@@ -181,9 +181,9 @@ fn walked(m: &Value) -> bool {
 
 /// Issue 23's walking criterion (PID preset, real plant, stabiliser, seeds 0–4: no fall, the
 /// route completed, the ZMP inside the support polygon on ≥ 90 % of loaded steps) on every
-/// walk that is planned: the G1 and Talos on all three terrains, the iCub on the flat floor and
-/// up the stairs, Romeo on the flat floor. The iCub's stairs-down are not planned (its lead leg
-/// cannot reach the lower tread), nor Romeo's stairs (its rear leg cannot span a tread):
+/// walk that is planned: the G1, Talos and the iCub on all three terrains (the iCub's descent
+/// on stairs shrunk to 0.38 of its scaled rise: its lead leg cannot reach further down), Romeo
+/// on the flat floor. Romeo's stairs are not planned (its rear leg cannot span a tread):
 /// docs/robots.md.
 #[test]
 fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
@@ -197,6 +197,7 @@ fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
         ("talos", "stairs-down"),
         ("icub", "flat"),
         ("icub", "stairs-up"),
+        ("icub", "stairs-down"),
         ("romeo", "flat"),
     ];
     for (robot, terrain) in cells {

@@ -14,4 +14,4 @@ pub use error::RobotError;
 pub use feet::{find_feet, lowest_point, Foot, Sole, SOLE_PLATE_M};
 pub use layout::JointLayout;
 pub use map::{Arm, ArmRole, ArmRoles, JointMapFile, Leg, LegRole, LegRoles, Mapped, RobotMap, Sides};
-pub use walker::{BodyScale, Walker};
+pub use walker::{BodyScale, Walker, MIN_SHRINK};

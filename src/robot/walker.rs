@@ -258,8 +258,9 @@ impl Walker {
     /// tread at the crouch in the biped's proportion (√(l² − h²), 0.161 m on the biped: a robot
     /// standing taller reaches less far). When the gait cannot be planned on those stairs (the
     /// lead leg stepping down cannot reach its tread with the torso still at the upper tread's
-    /// height: the G1's and Talos's descents), rise and longest tread shrink together by 5 %
-    /// steps until it can, down to half the rise. The text as is on the biped.
+    /// height: the G1's, Talos's and the iCub's descents), rise and longest tread shrink
+    /// together by 5 % steps until it can, down to a third of the rise ([`MIN_SHRINK`]). The
+    /// text as is on the biped.
     pub fn terrain(&self, model: &Model, text: &str) -> Result<Terrain, TerrainError> {
         if self.scale.length == 1.0 && self.legs.is_closed_form() {
             return Terrain::from_toml_str(text);
@@ -326,7 +327,16 @@ pub fn leg_gain_factor(torque_scale: &[f64; NUM_JOINTS], scale: BodyScale) -> f6
 }
 
 /// The smallest share of its scaled rise a robot's stairs shrink to (see [`Walker::terrain`]).
-const MIN_SHRINK: f64 = 0.5;
+///
+/// A third: the iCub's descent plans at 0.377 (0.95¹⁹; 1.87 cm where it climbs 4.96 cm), the
+/// G1's at 0.74, Talos's at 0.95. The step-to gait keeps the torso at the upper tread's
+/// height until the lead foot is down, and the iCub, standing tall on its −0.733 rad ankles,
+/// runs out of reach late in the lead's swing at every rise from the full one down to 0.40
+/// (the first sample out of reach is 0.1–0.8 mm short whatever the rise: the lead leg is
+/// straight already as its foot comes down). Half, the floor before the twentieth session, left its descent unplanned;
+/// below a third a stair is no longer a stair for the robot (the biped's rise is 11 % of its
+/// thigh and shank, a third of it 3.8 %; the iCub's descent is 4.3 % of its).
+pub const MIN_SHRINK: f64 = 1.0 / 3.0;
 
 /// The tread (m) of the shipped stairs, `terrains/stairs-up.toml` and `stairs-down.toml`.
 const BIPED_TREAD_M: f64 = 0.14;
