@@ -333,9 +333,10 @@ pub fn leg_gain_factor(torque_scale: &[f64; NUM_JOINTS], scale: BodyScale) -> f6
 /// height until the lead foot is down, and the iCub, standing tall on its −0.733 rad ankles,
 /// runs out of reach late in the lead's swing at every rise from the full one down to 0.40
 /// (the first sample out of reach is 0.1–0.8 mm short whatever the rise: the lead leg is
-/// straight already as its foot comes down). Half, the floor before the twentieth session, left its descent unplanned;
-/// below a third a stair is no longer a stair for the robot (the biped's rise is 11 % of its
-/// thigh and shank, a third of it 3.8 %; the iCub's descent is 4.3 % of its).
+/// straight already as its foot comes down). Half, the floor before the twentieth session,
+/// left its descent unplanned; below a third a stair is no longer a stair for the robot (the
+/// biped's rise is 11 % of its thigh and shank, a third of it 3.8 %; the iCub's descent is
+/// 4.3 % of its).
 pub const MIN_SHRINK: f64 = 1.0 / 3.0;
 
 /// The tread (m) of the shipped stairs, `terrains/stairs-up.toml` and `stairs-down.toml`.
