@@ -141,6 +141,47 @@ fn on_the_zoo_robots_the_stairs_are_sized_and_the_plans_hold_to_the_model() {
     }
 }
 
+/// The descent dip is planned only where it is needed: the G1's, Talos's and the iCub's stairs
+/// down, sized with it (the G1 at 0.86 of its scaled rise, Talos at the full one, the iCub at
+/// 0.54), are out of the lead leg's reach without it, and their flat floors and stairs up plan
+/// the same with or without (a gait with a dip of its own, here the smallest positive one,
+/// which moves nothing, is planned as given: no fallback).
+#[test]
+fn the_descent_dip_is_what_lets_the_zoo_descents_plan() {
+    zoo_fetched();
+    for (robot, share) in [("g1", 0.857), ("talos", 1.0), ("icub", 0.54)] {
+        let model = load(robot);
+        let walker = Walker::find(&model).unwrap();
+        assert_eq!(walker.gait.descent_dip, 0.0, "{robot}: no dip of its own");
+        let plain =
+            Walker { gait: GaitParams { descent_dip: f64::MIN_POSITIVE, ..walker.gait.clone() }, ..walker.clone() };
+        for name in ["flat", "stairs-up", "stairs-down"] {
+            let terrain = load_terrain_for(Path::new(name), &model).unwrap();
+            let dipped = walker.plan(&model, &terrain);
+            let undipped = plain.plan(&model, &terrain);
+            if name == "stairs-down" {
+                let st = terrain.stairs.as_ref().unwrap();
+                let sized = st.rise / (0.025 * walker.scale.length);
+                assert!((sized - share).abs() < 0.01, "{robot}: descent at {sized:.3} of its scaled rise");
+                assert!(dipped.is_ok(), "{robot}: {:?}", dipped.err());
+                let err = undipped.unwrap_err().to_string();
+                assert!(err.contains("out of reach"), "{robot}: {err}");
+            } else {
+                let (a, b) = (dipped.unwrap(), undipped.unwrap());
+                let t = 0.5 * a.duration();
+                assert_eq!(a.sample(t).q_des, b.sample(t).q_des, "{robot} {name}");
+            }
+        }
+    }
+    // The biped's walker never plans with a dip: its descent reaches at the upper tread's height.
+    let biped = Model::from_urdf_str(BIPED_URDF, &ModelOptions::default()).unwrap();
+    let walker = Walker::find(&biped).unwrap();
+    let terrain = load_terrain_for(Path::new("stairs-down"), &biped).unwrap();
+    let plan = walker.plan(&biped, &terrain).unwrap();
+    let shipped = gaitlab::gait::plan(&terrain, &GaitParams::default(), &Legs::biped()).unwrap();
+    assert_eq!(plan.sample(3.3).q_des, shipped.sample(3.3).q_des);
+}
+
 /// Known limit: Romeo stands tall (its ankle pitches to −0.52 rad), so its rear leg spans
 /// 0.2035 m at its crouch, less than the 0.207 m tread its 0.186 m foot needs: its stairs are
 /// refused by the planner's reach check, in one line (docs/robots.md).

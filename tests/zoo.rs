@@ -181,10 +181,10 @@ fn walked(m: &Value) -> bool {
 
 /// Issue 23's walking criterion (PID preset, real plant, stabiliser, seeds 0–4: no fall, the
 /// route completed, the ZMP inside the support polygon on ≥ 90 % of loaded steps) on every
-/// walk that is planned: the G1, Talos and the iCub on all three terrains (the iCub's descent
-/// on stairs shrunk to 0.38 of its scaled rise: its lead leg cannot reach further down), Romeo
-/// on the flat floor. Romeo's stairs are not planned (its rear leg cannot span a tread):
-/// docs/robots.md.
+/// walk that is planned: the G1, Talos and the iCub on all three terrains (the G1's descent on
+/// stairs of 0.86 of its scaled rise, the iCub's of 0.54, with the descent dip: their lead legs
+/// cannot reach further down), Romeo on the flat floor. Romeo's stairs are not planned (its
+/// rear leg cannot span a tread): docs/robots.md.
 #[test]
 fn zoo_robots_walk_with_the_pid_preset_over_seeds_0_to_4() {
     let dir = common::scratch_dir("zoo-walks");

@@ -17,7 +17,7 @@ pub use chain_ik::LegChain;
 pub use error::{GaitError, IkError};
 pub use geometry::{LegGeometry, Side, LEG_JOINT_NAMES};
 pub use legs::{Legs, CROUCH};
-pub use params::GaitParams;
+pub use params::{GaitParams, DESCENT_DIP};
 pub use plan::{plan, plan_with_body, BodyMasses, Footstep, GaitPlan, GaitSample};
 pub use planned_ik::{planned_leg, PlannedIk};
 pub use timeline::Support;

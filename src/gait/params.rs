@@ -51,6 +51,11 @@ pub struct GaitParams {
     /// starts, MCIWO-NN from 1). Going up, a trailing foot lands toward the nose behind it,
     /// where it overhangs harmlessly, so the ascent keeps the middle of the tread.
     pub descent_heel_gap: f64,
+    /// Share of a stair's rise (in [0, 1)) by which the CoM dips while the lead leg steps down
+    /// to the lower tread, back up over the double support after its touchdown. Default 0: the
+    /// CoM keeps the upper tread's height until the rear foot follows (`Timeline::base_z`).
+    /// A walker uses [`DESCENT_DIP`] for a robot whose descent cannot be planned without it.
+    pub descent_dip: f64,
     /// Standing double support (s) before the first and after the last step. Default 1.0.
     pub stand_duration: f64,
     /// Shoulder pitch swing amplitude (rad), opposite to the same-side hip pitch. Default 0.2.
@@ -74,6 +79,7 @@ impl Default for GaitParams {
             com_height: 0.21,
             nose_clearance: 0.005,
             descent_heel_gap: 0.02,
+            descent_dip: 0.0,
             stand_duration: 1.0,
             arm_swing: 0.2,
             elbow: -0.3,
@@ -152,9 +158,23 @@ impl GaitParams {
         if !(gap.is_finite() && gap >= 0.0) {
             return Err(GaitError::Param { name: "descent_heel_gap", value: gap, reason: "must be finite and ≥ 0" });
         }
+        let dip = self.descent_dip;
+        if !(0.0..1.0).contains(&dip) {
+            return Err(GaitError::Param { name: "descent_dip", value: dip, reason: "must be in [0, 1)" });
+        }
         Ok(())
     }
 }
+
+/// The [`GaitParams::descent_dip`] a walker plans a robot's descent with when the lead leg
+/// cannot reach the lower tread at the upper tread's height (see `Walker::plan`).
+///
+/// 0.3, measured on the iCub (scratch builds, PID preset, real plant, seeds 0–4): the dip lets
+/// its descent plan at a larger share of its scaled rise the deeper it is (0.54 at 0.3, 0.63 at
+/// 0.4, 0.815 at 0.6 with the rise back over half the double support), but only 0.3 walked
+/// every seed (0.4: 1 fall of 5; 0.6: 3). Deeper, the stance knee folds further while the lead
+/// swings and the CoM comes back up fast in the double support.
+pub const DESCENT_DIP: f64 = 0.3;
 
 #[cfg(test)]
 mod tests {
@@ -170,5 +190,9 @@ mod tests {
         assert!(e.to_string().contains("double_support_ratio"));
         let e = GaitParams::from_toml_str("descent_heel_gap = -0.01\n").unwrap_err();
         assert!(e.to_string().contains("descent_heel_gap"));
+        for bad in ["1.0", "-0.1", "nan"] {
+            let e = GaitParams::from_toml_str(&format!("descent_dip = {bad}\n")).unwrap_err();
+            assert!(e.to_string().contains("descent_dip"), "{bad}: {e}");
+        }
     }
 }

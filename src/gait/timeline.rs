@@ -33,6 +33,8 @@ pub(crate) struct Timeline<'a> {
     plan: &'a FootstepPlan,
     swings: Vec<SwingTrajectory>,
     double_support: f64,
+    /// [`GaitParams::descent_dip`].
+    dip: f64,
     /// ZMP key points: start midpoint, the stance-foot centre of every step, final midpoint.
     keys: Vec<Vector2<f64>>,
 }
@@ -48,7 +50,8 @@ fn xy(pose: &Isometry3<f64>) -> Vector2<f64> {
 impl<'a> Timeline<'a> {
     pub(crate) fn new(plan: &'a FootstepPlan, params: &GaitParams) -> Self {
         let swings = plan.steps.iter().map(|s| SwingTrajectory::new(s, params)).collect();
-        let mut tl = Timeline { plan, swings, double_support: plan.double_support, keys: Vec::new() };
+        let mut tl =
+            Timeline { plan, swings, double_support: plan.double_support, dip: params.descent_dip, keys: Vec::new() };
         let mid = |f: [Isometry3<f64>; 2]| 0.5 * (xy(&f[0]) + xy(&f[1]));
         let mut keys = vec![mid(plan.start)];
         keys.extend(plan.steps.iter().map(|s| xy(&tl.feet(s.lift_off)[slot(s.side.other())])));
@@ -105,6 +108,12 @@ impl<'a> Timeline<'a> {
     /// with the PID baseline walking 1 m down a 5° incline with no edges (footholds 8.7 mm
     /// apart in height), seeds 0–2: the rear-foot rule ended 1 of 3 runs more than 5 cm off the
     /// route end, the mean none (mean footstep error 15–22 mm against 18–31 mm).
+    ///
+    /// With a [`GaitParams::descent_dip`] d, a lead foot stepping down a rise r ahead of the
+    /// stance foot lowers the surface by d·r over its swing (minimum jerk) and raises it back
+    /// over the double support after its touchdown: the lead leg reaches further down while the
+    /// rear foot, still on the upper tread, carries the body, and the rear ankle is back at its
+    /// usual dorsiflexion by the time the CoM moves over the lead foot.
     pub(crate) fn base_z(&self, t: f64) -> f64 {
         let mut z = self.plan.start[0].translation.z.min(self.plan.start[1].translation.z);
         for s in &self.plan.steps {
@@ -120,7 +129,74 @@ impl<'a> Timeline<'a> {
                 (0.5 * (stance.translation.z + s.from.translation.z), 0.5 * (stance.translation.z + s.to.translation.z))
             };
             z += (after - before) * min_jerk((t - s.lift_off) / (s.touchdown + self.double_support - s.lift_off));
+            let drop = stance.translation.z - s.to.translation.z;
+            if self.dip > 0.0 && s.riser && drop > 0.0 && ahead(&s.to, &stance) {
+                let down = min_jerk((t - s.lift_off) / (s.touchdown - s.lift_off));
+                let up = min_jerk((t - s.touchdown) / self.double_support);
+                z -= self.dip * drop * (down - up);
+            }
         }
         z
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::footsteps::plan_footsteps;
+    use crate::gait::LegGeometry;
+    use crate::terrain::Terrain;
+
+    fn stairs_down() -> FootstepPlan {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("terrains/stairs-down.toml");
+        let terrain = Terrain::from_toml_file(&path).unwrap();
+        plan_footsteps(&terrain, &GaitParams::default(), &LegGeometry::default()).unwrap()
+    }
+
+    /// The descent dip by hand: over the first lead step down, the surface is the upper tread's
+    /// less d·r·(min_jerk of the swing − min_jerk of the double support after it), so d·r lower
+    /// at touchdown and back at the upper tread at the double support's end; between, the
+    /// undipped timeline's value less that amount at every instant.
+    #[test]
+    fn a_descent_dip_lowers_the_surface_over_the_lead_swing_and_back() {
+        let plan = stairs_down();
+        let d = 0.3;
+        let dipped = Timeline::new(&plan, &GaitParams { descent_dip: d, ..GaitParams::default() });
+        let undipped = Timeline::new(&plan, &GaitParams::default());
+        let lead = plan.steps.iter().find(|s| s.riser && s.to.translation.z < s.from.translation.z).unwrap();
+        let upper = lead.from.translation.z;
+        let r = upper - lead.to.translation.z;
+        assert!((r - 0.025).abs() < 1e-12, "rise {r}");
+        let ds = plan.double_support;
+        assert!((undipped.base_z(lead.touchdown) - upper).abs() < 1e-12, "the undipped CoM waits for the rear foot");
+        assert!((dipped.base_z(lead.touchdown) - (upper - d * r)).abs() < 1e-12);
+        assert!((dipped.base_z(lead.touchdown + ds) - upper).abs() < 1e-12);
+        for i in 0..=20 {
+            let t = lead.lift_off + (lead.touchdown + ds - lead.lift_off) * i as f64 / 20.0;
+            let expected = d
+                * r
+                * (min_jerk((t - lead.lift_off) / (lead.touchdown - lead.lift_off))
+                    - min_jerk((t - lead.touchdown) / ds));
+            assert!((undipped.base_z(t) - dipped.base_z(t) - expected).abs() < 1e-12, "t = {t}");
+        }
+        // The trailing foot stepping down beside the lead one does not dip.
+        let trail = plan.steps.iter().find(|s| s.lift_off > lead.touchdown && s.riser).unwrap();
+        let mid = 0.5 * (trail.lift_off + trail.touchdown);
+        assert_eq!(undipped.base_z(mid), dipped.base_z(mid));
+    }
+
+    /// Without a dip every instant is the timeline's as it was (the shipped biped's plan).
+    #[test]
+    fn no_dip_no_change_going_up_or_down() {
+        for name in ["stairs-up", "stairs-down"] {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("terrains/{name}.toml"));
+            let terrain = Terrain::from_toml_file(&path).unwrap();
+            let plan = plan_footsteps(&terrain, &GaitParams::default(), &LegGeometry::default()).unwrap();
+            let dipped = Timeline::new(&plan, &GaitParams { descent_dip: 0.3, ..GaitParams::default() });
+            let undipped = Timeline::new(&plan, &GaitParams::default());
+            let changed =
+                (0..2000).map(|i| plan.duration * i as f64 / 2000.0).any(|t| dipped.base_z(t) != undipped.base_z(t));
+            assert_eq!(changed, name == "stairs-down", "{name}");
+        }
     }
 }

@@ -31,7 +31,7 @@ use super::{JointLayout, LegRole, RobotError, RobotMap};
 use crate::balance::StabilizerGains;
 use crate::contact::ContactParams;
 use crate::control::{NUM_JOINTS, NUM_LEG_JOINTS};
-use crate::gait::{GaitError, GaitParams, GaitPlan, Legs, Side, CROUCH};
+use crate::gait::{GaitError, GaitParams, GaitPlan, Legs, Side, CROUCH, DESCENT_DIP};
 use crate::model::{Model, ModelOptions};
 use crate::terrain::{Terrain, TerrainError};
 
@@ -236,7 +236,10 @@ impl Walker {
 
     /// The walk of `model` (this walker's) over `terrain` with this robot's gait and legs; on a
     /// robot other than the biped the torso follows the whole body's CoM
-    /// ([`crate::gait::plan_with_body`]).
+    /// ([`crate::gait::plan_with_body`]). Where that plan runs out of the legs' reach and the
+    /// gait has no [`GaitParams::descent_dip`] of its own, it is planned again with
+    /// [`DESCENT_DIP`] (only stairs down change: the dip lowers the CoM while a lead foot steps
+    /// down), so a robot whose descent plans without it keeps that plan.
     pub fn plan(&self, model: &Model, terrain: &Terrain) -> Result<GaitPlan, GaitError> {
         if self.legs.is_closed_form() && self.scale.length == 1.0 {
             return Ok(crate::gait::plan(terrain, &self.gait, &self.legs)?
@@ -247,9 +250,14 @@ impl Walker {
         let mut masses = |torso: &Isometry3<f64>, paper: &[f64; NUM_JOINTS], out: &mut Vec<(f64, Vector3<f64>)>| {
             body.masses(torso, paper, out)
         };
-        Ok(crate::gait::plan_with_body(terrain, &self.gait, &self.legs, Some(&mut masses))?
-            .with_scale(self.scale)
-            .with_drive(self.torque_scale, self.damping_scale))
+        let plan = match crate::gait::plan_with_body(terrain, &self.gait, &self.legs, Some(&mut masses)) {
+            Err(GaitError::Ik { .. }) if self.gait.descent_dip == 0.0 => {
+                let dipped = GaitParams { descent_dip: DESCENT_DIP, ..self.gait.clone() };
+                crate::gait::plan_with_body(terrain, &dipped, &self.legs, Some(&mut masses))
+            }
+            planned => planned,
+        }?;
+        Ok(plan.with_scale(self.scale).with_drive(self.torque_scale, self.damping_scale))
     }
 
     /// A built-in terrain's TOML `text` sized for `model` (this walker's): lengths × s, then
@@ -258,9 +266,9 @@ impl Walker {
     /// tread at the crouch in the biped's proportion (√(l² − h²), 0.161 m on the biped: a robot
     /// standing taller reaches less far). When the gait cannot be planned on those stairs (the
     /// lead leg stepping down cannot reach its tread with the torso still at the upper tread's
-    /// height: the G1's, Talos's and the iCub's descents), rise and longest tread shrink
-    /// together by 5 % steps until it can, down to a third of the rise ([`MIN_SHRINK`]). The
-    /// text as is on the biped.
+    /// height, even with the descent dip of [`Walker::plan`]: the G1's and the iCub's descents),
+    /// rise and longest tread shrink together by 5 % steps until it can, down to a third of the
+    /// rise ([`MIN_SHRINK`]). The text as is on the biped.
     pub fn terrain(&self, model: &Model, text: &str) -> Result<Terrain, TerrainError> {
         if self.scale.length == 1.0 && self.legs.is_closed_form() {
             return Terrain::from_toml_str(text);
@@ -328,15 +336,14 @@ pub fn leg_gain_factor(torque_scale: &[f64; NUM_JOINTS], scale: BodyScale) -> f6
 
 /// The smallest share of its scaled rise a robot's stairs shrink to (see [`Walker::terrain`]).
 ///
-/// A third: the iCub's descent plans at 0.377 (0.95¹⁹; 1.87 cm where it climbs 4.96 cm), the
-/// G1's at 0.74, Talos's at 0.95. The step-to gait keeps the torso at the upper tread's
-/// height until the lead foot is down, and the iCub, standing tall on its −0.733 rad ankles,
-/// runs out of reach late in the lead's swing at every rise from the full one down to 0.40
-/// (the first sample out of reach is 0.1–0.8 mm short whatever the rise: the lead leg is
-/// straight already as its foot comes down). Half, the floor before the twentieth session,
-/// left its descent unplanned; below a third a stair is no longer a stair for the robot (the
-/// biped's rise is 11 % of its thigh and shank, a third of it 3.8 %; the iCub's descent is
-/// 4.3 % of its).
+/// A third. Without the descent dip ([`DESCENT_DIP`]) the iCub's descent planned at 0.377
+/// (0.95¹⁹; 1.87 cm where it climbs 4.96 cm), the G1's at 0.74, Talos's at 0.95: the step-to
+/// gait keeps the torso at the upper tread's height until the lead foot is down, and the
+/// iCub, standing tall on its −0.733 rad ankles, ran out of reach late in the lead's swing at
+/// every rise from the full one down to 0.40 (the first sample out of reach is 0.1–0.8 mm short
+/// whatever the rise: the lead leg is straight already as its foot comes down). With the dip
+/// they plan at 0.54, 0.86 and 1. Below a third a stair is no longer a stair for the robot (the
+/// biped's rise is 11 % of its thigh and shank, a third of it 3.8 %).
 pub const MIN_SHRINK: f64 = 1.0 / 3.0;
 
 /// The tread (m) of the shipped stairs, `terrains/stairs-up.toml` and `stairs-down.toml`.
