@@ -158,6 +158,36 @@ fn bench_reports_a_walking_robots_walking_rate_and_none_for_one_it_cannot_walk()
     assert!(bench("bolt")["walk"].is_null());
 }
 
+/// `gaitlab model` names the built-in stairs as sized for the robot: the iCub's descent shrunk
+/// for its legs' reach (the sizes its walks use, `tests/walker.rs`), Romeo's stairs refused
+/// with the planner's reason, the biped's the shipped files'.
+#[test]
+fn model_names_the_stairs_sized_for_the_robot() {
+    let model = |robot: &[&str]| -> Value {
+        let args: Vec<String> = ["model", "--json"].iter().chain(robot).map(|a| a.to_string()).collect();
+        serde_json::from_str(&common::gaitlab(&args, &[])).unwrap()
+    };
+    let stairs =
+        |m: &Value, name: &str| m["stairs"].as_array().unwrap().iter().find(|s| s["terrain"] == name).unwrap().clone();
+    let icub = model(&["--robot", "icub"]);
+    let (up, down) = (stairs(&icub, "stairs-up"), stairs(&icub, "stairs-down"));
+    assert_eq!(up["share_of_scaled_rise"].as_f64().unwrap(), 1.0, "{up}");
+    let share = down["share_of_scaled_rise"].as_f64().unwrap();
+    assert!((share - 0.54).abs() < 0.01 && down["refused"].is_null(), "{down}");
+    assert!((down["rise_m"].as_f64().unwrap() - 0.0268).abs() < 1e-4, "{down}");
+    let romeo = model(&["--robot", "romeo"]);
+    for name in ["stairs-up", "stairs-down"] {
+        let why = stairs(&romeo, name)["refused"].as_str().unwrap().to_owned();
+        assert!(why.contains("rear leg spanning a tread"), "{name}: {why}");
+    }
+    let biped = model(&[]);
+    for name in ["stairs-up", "stairs-down"] {
+        let st = stairs(&biped, name);
+        assert_eq!((st["rise_m"].as_f64(), st["tread_m"].as_f64()), (Some(0.025), Some(0.14)), "{st}");
+    }
+    assert!(model(&["--robot", "bolt"])["stairs"].as_array().unwrap().is_empty());
+}
+
 /// One walk of the robot `robot` names (command-line arguments) on `terrain` with the PID preset
 /// on the real plant with the stabiliser: its metrics.
 fn pid_walk(dir: &std::path::Path, robot: &[&str], terrain: &str, seed: u64) -> Value {

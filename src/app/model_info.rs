@@ -42,6 +42,25 @@ pub struct ModelSummary {
     /// Whether the walking commands take the robot, with the gait sized for it, or why not
     /// ([`RobotSource::check_walks`], [`crate::robot::Walker`]).
     pub walking: Result<String, String>,
+    /// The built-in stairs (`stairs-up`, `stairs-down`) as sized for the robot and whether its
+    /// gait plans them; empty when the walking commands do not take it.
+    pub stairs: Vec<StairsSummary>,
+}
+
+/// A built-in staircase as sized for the robot ([`crate::robot::Walker::terrain`]).
+#[derive(Debug, Serialize)]
+pub struct StairsSummary {
+    /// The terrain's name.
+    pub terrain: &'static str,
+    /// Rise (m) of one step.
+    pub rise_m: f64,
+    /// Tread (m) of one step.
+    pub tread_m: f64,
+    /// The rise over the shipped file's × the robot's length scale: below 1 where the stairs
+    /// shrank for the robot's reach.
+    pub share_of_scaled_rise: f64,
+    /// Why its gait does not plan them, when it does not.
+    pub refused: Option<String>,
 }
 
 /// The robot map ([`RobotMap`]) by joint names.
@@ -171,6 +190,7 @@ fn summary_with(
     model: &Model,
     map: Result<RobotMap, crate::robot::RobotError>,
     walking: Result<String, String>,
+    stairs: Vec<StairsSummary>,
 ) -> ModelSummary {
     let q0 = model.neutral_configuration();
     let mut data = Data::new(model);
@@ -235,7 +255,27 @@ fn summary_with(
         files: model.files.clone(),
         map: map.map(|m| map_summary(model, &m)).map_err(|e| e.to_string()),
         walking,
+        stairs,
     }
+}
+
+/// The built-in stairs sized for `model` by `walker`, each planned once.
+fn stairs_summary(model: &Model, walker: &crate::robot::Walker) -> Vec<StairsSummary> {
+    let named = super::inputs::TERRAINS.iter().filter(|(name, _)| name.starts_with("stairs"));
+    named
+        .filter_map(|&(name, text)| {
+            let shipped = crate::terrain::Terrain::from_toml_str(text).ok()?.stairs?;
+            let terrain = walker.terrain(model, text).ok()?;
+            let sized = terrain.stairs.as_ref()?;
+            Some(StairsSummary {
+                terrain: name,
+                rise_m: sized.rise,
+                tread_m: sized.tread,
+                share_of_scaled_rise: sized.rise / (shipped.rise * walker.scale.length),
+                refused: walker.plan(model, &terrain).err().map(|e| e.to_string()),
+            })
+        })
+        .collect()
 }
 
 /// A joint map file (`--joint-map`), one-line errors naming it.
@@ -261,8 +301,10 @@ pub fn model(robot: &RobotSource, json: bool, write: Option<&std::path::Path>) -
     }
     // A `--servos` table is checked against the joints (and summed up in the text).
     let servos = robot.servos.as_ref().map(|_| robot.servos(&model)).transpose()?;
+    let mut stairs = Vec::new();
     let walking = robot.check_walks(&model).map_err(|e| e.to_string()).and_then(|()| {
         let w = crate::robot::Walker::find(&model).map_err(|e| e.to_string())?;
+        stairs = stairs_summary(&model, &w);
         let g = &w.gait;
         Ok(format!(
             "leg {:.2} × the biped's, mass {:.2} ×: steps {:.3} m in {:.2} s (stairs {:.2} s), stance {:.3} m, \
@@ -278,7 +320,7 @@ pub fn model(robot: &RobotSource, json: bool, write: Option<&std::path::Path>) -
             g.ascent_step_height
         ))
     });
-    let s = summary_with(&model, map, walking);
+    let s = summary_with(&model, map, walking, stairs);
     if json {
         println!("{}", serde_json::to_string_pretty(&s)?);
         return Ok(());
@@ -400,6 +442,15 @@ pub fn text(s: &ModelSummary) -> String {
         Ok(sizes) => {
             let _ = writeln!(o, "\nwalking: the walking commands take it (compare, train, evaluate, reproduce, …)");
             let _ = writeln!(o, "  gait: {sizes}");
+            for st in &s.stairs {
+                let share = match st.share_of_scaled_rise {
+                    x if x > 1.0 - 1e-9 => "its scaled rise".to_owned(),
+                    x => format!("{x:.2} × its scaled rise, shrunk to the legs' reach"),
+                };
+                let planned = st.refused.as_ref().map_or(String::new(), |why| format!("; not planned: {why}"));
+                let (rise, tread) = (st.rise_m, st.tread_m);
+                let _ = writeln!(o, "  {}: {rise:.4} × {tread:.3} m ({share}){planned}", st.terrain);
+            }
         }
         Err(why) => {
             let _ = writeln!(o, "\nwalking: no: {why}");
